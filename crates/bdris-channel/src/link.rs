@@ -1,0 +1,66 @@
+//! Rician links with distance-dependent path loss (paper eq. 1):
+//! `H = √ρ (√(ζ/(1+ζ)) H_LoS + √(1/(1+ζ)) H_NLoS)`, with `ρ = ρ₀ d^-α`, the LoS part a
+//! product of steering vectors and the NLoS part i.i.d. CN(0, 1), so E|H_ij|² = ρ.
+
+use crate::error::{ChannelError, non_negative, positive};
+use crate::rng::StreamRng;
+use crate::{C64, CMat};
+use serde::{Deserialize, Serialize};
+
+/// Large-scale and small-scale parameters of one kind of link.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinkParams {
+    /// Path loss at 1 m, ρ₀ (linear, e.g. 1e-3 for −30 dB).
+    pub path_loss_ref: f64,
+    /// Path-loss exponent α.
+    pub exponent: f64,
+    /// Rician factor ζ (linear). `inf` (TOML) makes the link pure LoS.
+    pub rician_factor: f64,
+}
+
+impl LinkParams {
+    /// Large-scale gain ρ₀ d^-α at distance `d` metres.
+    pub fn path_loss(&self, d: f64) -> f64 {
+        self.path_loss_ref * d.powf(-self.exponent)
+    }
+
+    /// The (LoS, NLoS) amplitude weights √(ζ/(1+ζ)), √(1/(1+ζ)).
+    pub fn weights(&self) -> (f64, f64) {
+        if self.rician_factor.is_infinite() {
+            (1.0, 0.0)
+        } else {
+            let z = self.rician_factor;
+            ((z / (1.0 + z)).sqrt(), (1.0 / (1.0 + z)).sqrt())
+        }
+    }
+
+    pub(crate) fn validate(&self, field: &str) -> Result<(), ChannelError> {
+        positive(&format!("{field}.path_loss_ref"), self.path_loss_ref)?;
+        non_negative(&format!("{field}.exponent"), self.exponent)?;
+        let z = self.rician_factor;
+        if z.is_nan() || z < 0.0 {
+            return Err(ChannelError::invalid(
+                format!("{field}.rician_factor"),
+                format!("must be ≥ 0 (inf for pure LoS), got {z}"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Draws the link matrix for a given LoS matrix (unit-modulus entries) at distance `d`:
+    /// the NLoS entries are drawn column by column from `rng`, even for a pure-LoS link,
+    /// so that the random stream does not depend on ζ.
+    pub fn draw(&self, los: &CMat, d: f64, rng: &mut StreamRng) -> CMat {
+        let (wl, wn) = self.weights();
+        let amp = self.path_loss(d).sqrt();
+        let mut h = CMat::zeros(los.nrows(), los.ncols());
+        for j in 0..los.ncols() {
+            for i in 0..los.nrows() {
+                let nlos = rng.complex_normal();
+                h[(i, j)] = (los[(i, j)] * wl + nlos * wn) * C64::from(amp);
+            }
+        }
+        h
+    }
+}

@@ -1,0 +1,238 @@
+//! Scenario and instance files: round trips, strict checking, no panics on bad input.
+
+use bdris_channel::{ChannelError, Instance, Preset, ScenarioConfig};
+use proptest::prelude::*;
+
+fn default_instance() -> Instance {
+    ScenarioConfig::preset(Preset::Default).validate().unwrap().realize(1, 0).instance
+}
+
+#[test]
+fn instance_json_round_trip_is_exact() {
+    let inst = default_instance();
+    let text = inst.to_json_string();
+    let back = Instance::from_json_str(&text, "mem").unwrap();
+    assert_eq!(inst, back);
+    let dir = std::env::temp_dir().join(format!("bdris-channel-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("inst.json");
+    inst.save(&path).unwrap();
+    assert_eq!(Instance::load(&path).unwrap(), inst);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn reads_the_cross_check_instances() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/testdata");
+    if !dir.exists() {
+        eprintln!("shared/testdata not found beside the checkout; skipping");
+        return;
+    }
+    for n in [201, 202, 203] {
+        let inst = Instance::load(dir.join(format!("instance-{n}.json"))).unwrap();
+        assert_eq!((inst.k(), inst.l(), inst.m()), (3, 30, 4));
+        assert_eq!(inst.params().p_max_w, 1.0);
+        // Round trip of a file written by another tool.
+        assert_eq!(Instance::from_json_str(&inst.to_json_string(), "mem").unwrap(), inst);
+    }
+}
+
+#[test]
+fn wrong_row_length_names_the_row() {
+    let inst = default_instance();
+    let mut v: serde_json::Value = serde_json::from_str(&inst.to_json_string()).unwrap();
+    v["h_r"]["re"][2].as_array_mut().unwrap().pop();
+    let err = Instance::from_json_str(&v.to_string(), "x.json").unwrap_err();
+    assert_eq!(err.to_string(), "h_r[2]: expected 30 entries, found 29");
+}
+
+#[test]
+fn bad_params_name_the_field() {
+    let inst = default_instance();
+    let mut v: serde_json::Value = serde_json::from_str(&inst.to_json_string()).unwrap();
+    v["params"]["noise_w"] = serde_json::json!(-1.0);
+    let err = Instance::from_json_str(&v.to_string(), "x.json").unwrap_err();
+    assert!(err.to_string().starts_with("params.noise_w: must be > 0"), "{err}");
+
+    let mut v: serde_json::Value = serde_json::from_str(&inst.to_json_string()).unwrap();
+    v["params"]["eh"]["threshold_w"] = serde_json::json!(1.0);
+    let err = Instance::from_json_str(&v.to_string(), "x.json").unwrap_err();
+    assert!(err.to_string().contains("params.eh.threshold_w"), "{err}");
+
+    let mut v: serde_json::Value = serde_json::from_str(&inst.to_json_string()).unwrap();
+    v["params"].as_object_mut().unwrap().remove("p_max_w");
+    let err = Instance::from_json_str(&v.to_string(), "x.json").unwrap_err();
+    assert!(err.to_string().contains("p_max_w"), "{err}");
+
+    let mut v: serde_json::Value = serde_json::from_str(&inst.to_json_string()).unwrap();
+    v["params"]["p_max_w"] = serde_json::json!("one watt");
+    let err = Instance::from_json_str(&v.to_string(), "x.json").unwrap_err();
+    assert!(err.to_string().contains("params.p_max_w"), "{err}");
+}
+
+#[test]
+fn scenario_toml_round_trip_and_presets() {
+    for p in [Preset::Default, Preset::Paper] {
+        let c = ScenarioConfig::preset(p);
+        let back = ScenarioConfig::from_toml_str(&c.to_toml_string(), "mem").unwrap();
+        assert_eq!(c, back);
+    }
+    let c = ScenarioConfig::from_toml_str(
+        "preset = \"paper\"\np_max_dbm = 40\n[links.ris_user]\nexponent = 2.2\n",
+        "mem",
+    )
+    .unwrap();
+    assert_eq!(c.p_max_dbm, 40.0);
+    assert_eq!(c.eh.threshold_dbm, -28.0);
+    assert_eq!(c.links.ris_user.exponent, 2.2);
+    assert_eq!(c.links.ris_user.rician_factor, 5.0);
+    let j = ScenarioConfig::from_json_str(r#"{"preset": "default", "users": 6}"#, "mem").unwrap();
+    assert_eq!(j.users, 6);
+}
+
+#[test]
+fn scenario_errors_name_the_field() {
+    let e = ScenarioConfig::from_toml_str("preset = \"default\"\np_max_dbmm = 3\n", "s.toml").unwrap_err();
+    assert!(e.to_string().contains("p_max_dbmm"), "{e}");
+    let e = ScenarioConfig::from_toml_str("users = 3\n", "s.toml").unwrap_err();
+    assert!(e.to_string().contains("missing field"), "{e}");
+    let e = ScenarioConfig::from_toml_str("preset = \"default\"\n[links.bs_ris]\nexponent = \"two\"\n", "s.toml")
+        .unwrap_err();
+    assert!(e.to_string().contains("links.bs_ris.exponent"), "{e}");
+    let e = ScenarioConfig::from_toml_str("preset = \"nope\"\n", "s.toml").unwrap_err();
+    assert!(e.to_string().contains("preset"), "{e}");
+
+    let mut c = ScenarioConfig::preset(Preset::Default);
+    c.ris_shape = Some([4, 4]);
+    let e = c.validate().unwrap_err();
+    assert!(e.to_string().starts_with("ris_shape:"), "{e}");
+    let mut c = ScenarioConfig::preset(Preset::Default);
+    c.links.bs_user.path_loss_ref = f64::NAN;
+    assert!(c.validate().unwrap_err().to_string().starts_with("links.bs_user.path_loss_ref"));
+    let mut c = ScenarioConfig::preset(Preset::Default);
+    c.users = 0;
+    assert!(c.validate().unwrap_err().to_string().starts_with("users"));
+    let mut c = ScenarioConfig::preset(Preset::Default);
+    c.csi_error_ratio = 1.0;
+    assert!(c.validate().unwrap_err().to_string().starts_with("csi_error_ratio"));
+    let mut c = ScenarioConfig::preset(Preset::Default);
+    c.eh.threshold_dbm = 30.0;
+    assert!(c.validate().unwrap_err().to_string().starts_with("eh.threshold_dbm"));
+}
+
+#[test]
+fn set_by_dotted_path() {
+    let mut c = ScenarioConfig::preset(Preset::Default);
+    c.set("p_max_dbm", "40").unwrap();
+    c.set("links.bs_ris.exponent", "2.1").unwrap();
+    c.set("geometry.ris", "[50.0, 10.0, 3.0]").unwrap();
+    c.set("ris_shape", "[10, 3]").unwrap();
+    c.set("eh.enabled", "false").unwrap();
+    assert_eq!(c.p_max_dbm, 40.0);
+    assert_eq!(c.links.bs_ris.exponent, 2.1);
+    assert_eq!(c.geometry.ris, [50.0, 10.0, 3.0]);
+    assert_eq!(c.ris_shape, Some([10, 3]));
+    assert!(!c.eh.enabled);
+    assert_eq!(c.validate().unwrap().params().eh.threshold_w, 0.0);
+    assert!(c.set("p_max", "40").unwrap_err().to_string().contains("unknown field"));
+    assert!(c.set("users", "-1").is_err());
+    assert!(c.set("links.nope.exponent", "1").is_err());
+}
+
+/// A structured corruption of a valid instance file.
+#[derive(Debug, Clone)]
+enum Break {
+    DropEntry { field: usize, row: usize },
+    Nan { field: usize },
+    NegativeNoise(f64),
+    RemoveField(usize),
+    WrongCount(usize),
+    Truncate(usize),
+}
+
+fn breaks() -> impl Strategy<Value = Break> {
+    prop_oneof![
+        (0usize..3, 0usize..4).prop_map(|(field, row)| Break::DropEntry { field, row }),
+        (0usize..3).prop_map(|field| Break::Nan { field }),
+        (-1e3f64..=0.0).prop_map(Break::NegativeNoise),
+        (0usize..7).prop_map(Break::RemoveField),
+        (0usize..3).prop_map(Break::WrongCount),
+        (0usize..5000).prop_map(Break::Truncate),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn broken_instance_files_are_errors_not_panics(b in breaks()) {
+        let inst = default_instance();
+        let text = inst.to_json_string();
+        let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let names = ["G", "h_r", "f"];
+        let broken = match b {
+            Break::DropEntry { field, row } => {
+                let row = row.min(v[names[field]]["re"].as_array().unwrap().len() - 1);
+                v[names[field]]["im"][row].as_array_mut().unwrap().pop();
+                v.to_string()
+            }
+            // JSON has no NaN: a serializer that writes one produces `NaN`, which must be
+            // a parse error; a huge exponent overflows to infinity in some parsers.
+            Break::Nan { field } => {
+                let s = text.clone();
+                let key = format!("\"{}\":{{\"re\":[[", names[field]);
+                let key2 = format!("\"{}\":{{\"re\":[", names[field]);
+                let out = if s.contains(&key) {
+                    s.replacen(&key, &format!("{key}NaN,"), 1)
+                } else {
+                    s.replacen(&key2, &format!("{key2}1e999,"), 1)
+                };
+                assert_ne!(out, s, "the corruption must change the file");
+                out
+            }
+            Break::NegativeNoise(x) => { v["params"]["noise_dec_w"] = serde_json::json!(x); v.to_string() }
+            Break::RemoveField(i) => {
+                let keys = ["K", "L", "M", "G", "h_r", "f", "params"];
+                v.as_object_mut().unwrap().remove(keys[i]);
+                v.to_string()
+            }
+            Break::WrongCount(i) => {
+                let keys = ["K", "L", "M"];
+                let n = v[keys[i]].as_u64().unwrap();
+                v[keys[i]] = serde_json::json!(n + 1);
+                v.to_string()
+            }
+            Break::Truncate(n) => text[..n.min(text.len() - 1)].to_string(),
+        };
+        let r = Instance::from_json_str(&broken, "broken.json");
+        prop_assert!(r.is_err(), "accepted a broken file: {:?}", b);
+    }
+
+    #[test]
+    fn broken_scenario_files_are_errors_not_panics(
+        field in prop::sample::select(vec!["p_max_dbm", "noise_dbm", "bandwidth_hz", "csi_error_ratio",
+            "users", "ris_elements", "geometry.user_radius", "links.bs_ris.path_loss_ref", "eh.c"]),
+        bad in prop::sample::select(vec!["nan", "-inf", "-1", "\"x\"", "[1]", "1e999"]),
+    ) {
+        let mut c = ScenarioConfig::preset(Preset::Default);
+        // Either `set` or `validate` must refuse; none may panic.
+        let refused = c.set(field, bad).is_err() || c.validate().is_err();
+        // −1 dBm is a legitimate power; every other combination must be refused.
+        let legit = bad == "-1" && ["p_max_dbm", "noise_dbm"].contains(&field);
+        prop_assert!(refused || legit, "{} = {} accepted", field, bad);
+    }
+
+    #[test]
+    fn arbitrary_text_never_panics(s in ".{0,200}") {
+        let _ = Instance::from_json_str(&s, "fuzz");
+        let _ = ScenarioConfig::from_toml_str(&s, "fuzz");
+        let _ = ScenarioConfig::from_json_str(&s, "fuzz");
+    }
+}
+
+#[test]
+fn io_errors_name_the_path() {
+    let e = Instance::load("/nonexistent/inst.json").unwrap_err();
+    assert!(matches!(e, ChannelError::Io { .. }));
+    assert!(e.to_string().starts_with("/nonexistent/inst.json"));
+}

@@ -1,0 +1,203 @@
+//! `cargo xtask …`: the bootstrap of the bdris workspace.
+//!
+//! It uses only `std`, so it builds on a machine that has nothing but a Rust toolchain.
+//! Before anything that links Clarabel it makes sure the system BLAS/LAPACK that
+//! Clarabel's SDP cones need is present (installing Debian's `libopenblas-dev` when it
+//! runs as root on a Debian-like system), then hands over to cargo:
+//!
+//! - `cargo xtask test [ARGS…]`: the whole test suite (release profile, shared with the
+//!   `bdris` binary so the solver is built once);
+//! - `cargo xtask ci`: `cargo fmt --check`, clippy with `-D warnings`, then the tests;
+//! - `cargo xtask blas`: only the BLAS check / install;
+//! - anything else, e.g. `cargo xtask solve …`, `cargo xtask channel --seed 1`: the `bdris`
+//!   binary of `crates/bdris-cli`, in release mode, with the same arguments.
+
+use std::env;
+use std::path::Path;
+use std::process::{Command, ExitCode};
+
+const BLAS_PACKAGE: &str = "libopenblas-dev";
+
+fn main() -> ExitCode {
+    let args: Vec<String> = env::args().skip(1).collect();
+    let Some(first) = args.first().map(String::as_str) else {
+        eprintln!("{}", usage());
+        return ExitCode::from(1);
+    };
+    match first {
+        "-h" | "--help" | "help" => {
+            println!("{}", usage());
+            ExitCode::SUCCESS
+        }
+        "blas" => to_exit(ensure_blas()),
+        "test" => to_exit(ensure_blas().and_then(|()| run_tests(&args[1..]))),
+        "ci" => to_exit(ensure_blas().and_then(|()| ci())),
+        _ => to_exit(ensure_blas().and_then(|()| run_bdris(&args))),
+    }
+}
+
+fn usage() -> String {
+    "usage: cargo xtask <command> [args…]\n\n\
+     commands:\n  \
+       test [ARGS…]   run the whole test suite (extra ARGS go to `cargo test`)\n  \
+       ci             cargo fmt --check, clippy -D warnings, then the test suite\n  \
+       blas           check (and install if possible) the system BLAS only\n  \
+       <other>        run the `bdris` binary with these arguments, e.g.\n                 \
+                      `cargo xtask channel --seed 1`, `cargo xtask solve --help`"
+        .to_string()
+}
+
+/// An exit code from a step: `Err` carries the code to exit with (the message was printed).
+type Step = Result<(), u8>;
+
+fn to_exit(step: Step) -> ExitCode {
+    match step {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(code) => ExitCode::from(code),
+    }
+}
+
+fn cargo() -> Command {
+    Command::new(env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+}
+
+/// Runs a command, echoing it; maps failure to the command's exit code (1 if unknown).
+fn run(label: &str, cmd: &mut Command) -> Step {
+    eprintln!("xtask: {label}");
+    match cmd.status() {
+        Ok(s) if s.success() => Ok(()),
+        Ok(s) => {
+            let code = s.code().unwrap_or(1).clamp(1, 255) as u8;
+            eprintln!("xtask: `{label}` failed (exit status {code})");
+            Err(code)
+        }
+        Err(e) => {
+            eprintln!("xtask: could not start `{label}`: {e}");
+            Err(1)
+        }
+    }
+}
+
+fn run_tests(extra: &[String]) -> Step {
+    run(
+        "cargo test --workspace --release",
+        cargo()
+            .args(["test", "--workspace", "--release"])
+            .args(extra),
+    )
+}
+
+fn ci() -> Step {
+    run("cargo fmt --all --check", cargo().args(["fmt", "--all", "--check"]))?;
+    run(
+        "cargo clippy --workspace --all-targets -- -D warnings",
+        cargo().args([
+            "clippy",
+            "--workspace",
+            "--all-targets",
+            "--",
+            "-D",
+            "warnings",
+        ]),
+    )?;
+    run_tests(&[])
+}
+
+fn run_bdris(args: &[String]) -> Step {
+    // `--quiet` keeps cargo's own lines off the user's terminal; build errors still show.
+    let status = cargo()
+        .args(["run", "--release", "--quiet", "-p", "bdris-cli", "--bin", "bdris", "--"])
+        .args(args)
+        .status();
+    match status {
+        Ok(s) if s.success() => Ok(()),
+        // The binary's own exit codes (2 = infeasible, 1 = error) pass through unchanged.
+        Ok(s) => Err(s.code().unwrap_or(1).clamp(1, 255) as u8),
+        Err(e) => {
+            eprintln!("xtask: could not start cargo: {e}");
+            Err(1)
+        }
+    }
+}
+
+/// Makes sure the BLAS/LAPACK that Clarabel's SDP cones link against is installed.
+fn ensure_blas() -> Step {
+    if env::var_os("BDRIS_SKIP_BLAS_CHECK").is_some() || cfg!(target_os = "macos") {
+        // macOS links Apple's Accelerate framework, which is always there.
+        return Ok(());
+    }
+    if openblas_present() {
+        return Ok(());
+    }
+    let is_root = Command::new("id")
+        .arg("-u")
+        .output()
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim() == "0")
+        .unwrap_or(false);
+    let has_apt = Path::new("/usr/bin/apt-get").exists();
+    if !(is_root && has_apt) {
+        eprintln!(
+            "xtask: the system OpenBLAS/LAPACK library is missing; Clarabel's SDP cones need it.\n\
+             Install it, then run this command again:\n\n    \
+             sudo apt-get install -y {BLAS_PACKAGE}\n\n\
+             (other systems: install OpenBLAS with its development files through the\n\
+             package manager, or set BDRIS_SKIP_BLAS_CHECK=1 if it is already on the\n\
+             linker's path)"
+        );
+        return Err(1);
+    }
+    eprintln!(
+        "xtask: the system OpenBLAS library is missing; installing `{BLAS_PACKAGE}` with apt-get (running as root)…"
+    );
+    let install = || {
+        Command::new("apt-get")
+            .args(["install", "-y", "--no-install-recommends", BLAS_PACKAGE])
+            .env("DEBIAN_FRONTEND", "noninteractive")
+            .status()
+            .map(|s| s.success())
+            .unwrap_or(false)
+    };
+    // On a fresh machine the package lists may be empty: update once and retry.
+    let ok = install()
+        || (Command::new("apt-get")
+            .arg("update")
+            .env("DEBIAN_FRONTEND", "noninteractive")
+            .status()
+            .map(|s| s.success())
+            .unwrap_or(false)
+            && install());
+    if ok && openblas_present() {
+        eprintln!("xtask: `{BLAS_PACKAGE}` installed.");
+        Ok(())
+    } else {
+        eprintln!(
+            "xtask: installing `{BLAS_PACKAGE}` failed. Run it by hand and try again:\n\n    \
+             apt-get update && apt-get install -y {BLAS_PACKAGE}"
+        );
+        Err(1)
+    }
+}
+
+/// True if the linker can find `libopenblas.so` (the development symlink, not only the
+/// runtime `.so.0`, which is what linking needs).
+fn openblas_present() -> bool {
+    let listed = Command::new("ldconfig")
+        .arg("-p")
+        .output()
+        .or_else(|_| Command::new("/sbin/ldconfig").arg("-p").output())
+        .map(|o| {
+            String::from_utf8_lossy(&o.stdout)
+                .lines()
+                .any(|l| l.trim_start().starts_with("libopenblas.so "))
+        })
+        .unwrap_or(false);
+    listed
+        || [
+            "/usr/lib/x86_64-linux-gnu/libopenblas.so",
+            "/usr/lib/aarch64-linux-gnu/libopenblas.so",
+            "/usr/lib/libopenblas.so",
+            "/usr/lib64/libopenblas.so",
+        ]
+        .iter()
+        .any(|p| Path::new(p).exists())
+}
