@@ -88,7 +88,10 @@ fn run_tests(extra: &[String]) -> Step {
 }
 
 fn ci() -> Step {
-    run("cargo fmt --all --check", cargo().args(["fmt", "--all", "--check"]))?;
+    run(
+        "cargo fmt --all --check",
+        cargo().args(["fmt", "--all", "--check"]),
+    )?;
     run(
         "cargo clippy --workspace --all-targets -- -D warnings",
         cargo().args([
@@ -106,7 +109,16 @@ fn ci() -> Step {
 fn run_bdris(args: &[String]) -> Step {
     // `--quiet` keeps cargo's own lines off the user's terminal; build errors still show.
     let status = cargo()
-        .args(["run", "--release", "--quiet", "-p", "bdris-cli", "--bin", "bdris", "--"])
+        .args([
+            "run",
+            "--release",
+            "--quiet",
+            "-p",
+            "bdris-cli",
+            "--bin",
+            "bdris",
+            "--",
+        ])
         .args(args)
         .status();
     match status {
@@ -120,15 +132,19 @@ fn run_bdris(args: &[String]) -> Step {
     }
 }
 
-/// Makes sure the BLAS/LAPACK that Clarabel's SDP cones link against is installed.
+/// Makes sure the BLAS/LAPACK that Clarabel's SDP cones link against is installed:
+/// OpenBLAS and, because Debian's OpenBLAS links `-lgfortran`, the gfortran runtime's
+/// development symlink.
 fn ensure_blas() -> Step {
     if env::var_os("BDRIS_SKIP_BLAS_CHECK").is_some() || cfg!(target_os = "macos") {
         // macOS links Apple's Accelerate framework, which is always there.
         return Ok(());
     }
-    if openblas_present() {
+    let missing = missing_packages();
+    if missing.is_empty() {
         return Ok(());
     }
+    let list = missing.join(" ");
     let is_root = Command::new("id")
         .arg("-u")
         .output()
@@ -137,21 +153,22 @@ fn ensure_blas() -> Step {
     let has_apt = Path::new("/usr/bin/apt-get").exists();
     if !(is_root && has_apt) {
         eprintln!(
-            "xtask: the system OpenBLAS/LAPACK library is missing; Clarabel's SDP cones need it.\n\
-             Install it, then run this command again:\n\n    \
-             sudo apt-get install -y {BLAS_PACKAGE}\n\n\
-             (other systems: install OpenBLAS with its development files through the\n\
-             package manager, or set BDRIS_SKIP_BLAS_CHECK=1 if it is already on the\n\
-             linker's path)"
+            "xtask: the system OpenBLAS/LAPACK libraries are missing; Clarabel's SDP cones need them.\n\
+             Install them, then run this command again:\n\n    \
+             sudo apt-get install -y {list}\n\n\
+             (other systems: install OpenBLAS and gfortran's runtime with their development\n\
+             files through the package manager, or set BDRIS_SKIP_BLAS_CHECK=1 if they are\n\
+             already on the linker's path)"
         );
         return Err(1);
     }
     eprintln!(
-        "xtask: the system OpenBLAS library is missing; installing `{BLAS_PACKAGE}` with apt-get (running as root)…"
+        "xtask: installing {list} with apt-get (running as root): Clarabel's SDP cones need OpenBLAS…"
     );
     let install = || {
         Command::new("apt-get")
-            .args(["install", "-y", "--no-install-recommends", BLAS_PACKAGE])
+            .args(["install", "-y", "--no-install-recommends"])
+            .args(&missing)
             .env("DEBIAN_FRONTEND", "noninteractive")
             .status()
             .map(|s| s.success())
@@ -166,38 +183,65 @@ fn ensure_blas() -> Step {
             .map(|s| s.success())
             .unwrap_or(false)
             && install());
-    if ok && openblas_present() {
-        eprintln!("xtask: `{BLAS_PACKAGE}` installed.");
+    if ok && missing_packages().is_empty() {
+        eprintln!("xtask: {list} installed.");
         Ok(())
     } else {
         eprintln!(
-            "xtask: installing `{BLAS_PACKAGE}` failed. Run it by hand and try again:\n\n    \
-             apt-get update && apt-get install -y {BLAS_PACKAGE}"
+            "xtask: installing {list} failed. Run it by hand and try again:\n\n    \
+             apt-get update && apt-get install -y {list}"
         );
         Err(1)
     }
 }
 
-/// True if the linker can find `libopenblas.so` (the development symlink, not only the
-/// runtime `.so.0`, which is what linking needs).
-fn openblas_present() -> bool {
-    let listed = Command::new("ldconfig")
-        .arg("-p")
+/// The Debian packages whose libraries the linker cannot find yet.
+fn missing_packages() -> Vec<String> {
+    let mut missing = Vec::new();
+    if !linker_finds("libopenblas.so") {
+        missing.push(BLAS_PACKAGE.to_string());
+    }
+    if !linker_finds("libgfortran.so") {
+        // The gfortran runtime's dev package is versioned with the C compiler.
+        let major = Command::new("cc")
+            .arg("-dumpversion")
+            .output()
+            .ok()
+            .map(|o| {
+                String::from_utf8_lossy(&o.stdout)
+                    .trim()
+                    .split('.')
+                    .next()
+                    .unwrap_or("")
+                    .to_string()
+            })
+            .filter(|v| !v.is_empty() && v.chars().all(|c| c.is_ascii_digit()));
+        missing.push(match major {
+            Some(v) => format!("libgfortran-{v}-dev"),
+            None => "gfortran".to_string(),
+        });
+    }
+    missing
+}
+
+/// True if the C compiler driver (which the Rust linker goes through) resolves `lib` to a
+/// file: `cc -print-file-name=X` prints a path only when it finds X in its search dirs.
+fn linker_finds(lib: &str) -> bool {
+    let via_cc = Command::new("cc")
+        .arg(format!("-print-file-name={lib}"))
         .output()
-        .or_else(|_| Command::new("/sbin/ldconfig").arg("-p").output())
         .map(|o| {
-            String::from_utf8_lossy(&o.stdout)
-                .lines()
-                .any(|l| l.trim_start().starts_with("libopenblas.so "))
+            let p = String::from_utf8_lossy(&o.stdout).trim().to_string();
+            p.contains('/') && Path::new(&p).exists()
         })
         .unwrap_or(false);
-    listed
+    via_cc
         || [
-            "/usr/lib/x86_64-linux-gnu/libopenblas.so",
-            "/usr/lib/aarch64-linux-gnu/libopenblas.so",
-            "/usr/lib/libopenblas.so",
-            "/usr/lib64/libopenblas.so",
+            "/usr/lib/x86_64-linux-gnu",
+            "/usr/lib/aarch64-linux-gnu",
+            "/usr/lib",
+            "/usr/lib64",
         ]
         .iter()
-        .any(|p| Path::new(p).exists())
+        .any(|d| Path::new(d).join(lib).exists())
 }

@@ -45,7 +45,11 @@ pub fn sample_hermitian_bounded(rng: &mut StreamRng, n: usize, bound: f64) -> CM
         .iter()
         .fold(0.0f64, |m, &x| m.max(x.abs()));
     let target = bound * rng.uniform();
-    if spec > 0.0 { h * C64::from(target / spec) } else { h }
+    if spec > 0.0 {
+        h * C64::from(target / spec)
+    } else {
+        h
+    }
 }
 
 #[cfg(test)]
@@ -78,7 +82,10 @@ mod tests {
         for _ in 0..50 {
             let h = sample_hermitian_bounded(&mut rng, 4, 0.3);
             assert!((&h - h.adjoint()).norm() < 1e-14);
-            let spec = h.symmetric_eigenvalues().iter().fold(0.0f64, |m, &x| m.max(x.abs()));
+            let spec = h
+                .symmetric_eigenvalues()
+                .iter()
+                .fold(0.0f64, |m, &x| m.max(x.abs()));
             assert!(spec <= 0.3 + 1e-12);
         }
     }

@@ -58,7 +58,10 @@ pub(crate) fn finite(field: &str, x: f64) -> Result<f64, ChannelError> {
     if x.is_finite() {
         Ok(x)
     } else {
-        Err(ChannelError::invalid(field, format!("must be finite, got {x}")))
+        Err(ChannelError::invalid(
+            field,
+            format!("must be finite, got {x}"),
+        ))
     }
 }
 
@@ -68,7 +71,10 @@ pub(crate) fn positive(field: &str, x: f64) -> Result<f64, ChannelError> {
     if x > 0.0 {
         Ok(x)
     } else {
-        Err(ChannelError::invalid(field, format!("must be > 0, got {x}")))
+        Err(ChannelError::invalid(
+            field,
+            format!("must be > 0, got {x}"),
+        ))
     }
 }
 
@@ -78,6 +84,9 @@ pub(crate) fn non_negative(field: &str, x: f64) -> Result<f64, ChannelError> {
     if x >= 0.0 {
         Ok(x)
     } else {
-        Err(ChannelError::invalid(field, format!("must be ≥ 0, got {x}")))
+        Err(ChannelError::invalid(
+            field,
+            format!("must be ≥ 0, got {x}"),
+        ))
     }
 }

@@ -40,11 +40,19 @@ struct InstanceFile {
 impl Instance {
     /// Builds an instance, checking that `G` is L×K, every `h_r[m]` has L entries, every
     /// `f[m]` has K entries, all entries are finite and the parameters are valid.
-    pub fn new(g: CMat, h_r: Vec<CVec>, f: Vec<CVec>, params: SystemParams) -> Result<Self, ChannelError> {
+    pub fn new(
+        g: CMat,
+        h_r: Vec<CVec>,
+        f: Vec<CVec>,
+        params: SystemParams,
+    ) -> Result<Self, ChannelError> {
         let (l, k) = g.shape();
         let m = h_r.len();
         if l == 0 || k == 0 {
-            return Err(ChannelError::invalid("G", format!("must be non-empty, got {l}×{k}")));
+            return Err(ChannelError::invalid(
+                "G",
+                format!("must be non-empty, got {l}×{k}"),
+            ));
         }
         if m == 0 {
             return Err(ChannelError::invalid("h_r", "needs at least one user"));
@@ -56,7 +64,10 @@ impl Instance {
                 found: f.len(),
             });
         }
-        if let Some(idx) = g.iter().position(|z| !(z.re.is_finite() && z.im.is_finite())) {
+        if let Some(idx) = g
+            .iter()
+            .position(|z| !(z.re.is_finite() && z.im.is_finite()))
+        {
             return Err(ChannelError::invalid(
                 format!("G[{}][{}]", idx % l, idx / l),
                 "must be finite",
@@ -71,8 +82,14 @@ impl Instance {
                         found: v.len(),
                     });
                 }
-                if let Some(j) = v.iter().position(|z| !(z.re.is_finite() && z.im.is_finite())) {
-                    return Err(ChannelError::invalid(format!("{name}[{i}][{j}]"), "must be finite"));
+                if let Some(j) = v
+                    .iter()
+                    .position(|z| !(z.re.is_finite() && z.im.is_finite()))
+                {
+                    return Err(ChannelError::invalid(
+                        format!("{name}[{i}][{j}]"),
+                        "must be finite",
+                    ));
                 }
             }
         }
@@ -112,7 +129,10 @@ impl Instance {
     /// The same channels with other (validated) parameters.
     pub fn with_params(&self, params: SystemParams) -> Result<Self, ChannelError> {
         params.validate("params")?;
-        Ok(Instance { params, ..self.clone() })
+        Ok(Instance {
+            params,
+            ..self.clone()
+        })
     }
 
     /// Parses and validates an instance from JSON text; `what` names the source in errors.

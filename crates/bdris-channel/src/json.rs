@@ -42,8 +42,14 @@ impl CMatJson {
     /// From rows (row `m` is `rows[m]`).
     pub fn from_rows(rows: &[CVec]) -> Self {
         CMatJson {
-            re: rows.iter().map(|r| r.iter().map(|z| z.re).collect()).collect(),
-            im: rows.iter().map(|r| r.iter().map(|z| z.im).collect()).collect(),
+            re: rows
+                .iter()
+                .map(|r| r.iter().map(|z| z.re).collect())
+                .collect(),
+            im: rows
+                .iter()
+                .map(|r| r.iter().map(|z| z.im).collect())
+                .collect(),
         }
     }
 
@@ -54,7 +60,12 @@ impl CMatJson {
     }
 
     /// To `rows` vectors of length `cols`, checking sizes and finiteness.
-    pub fn to_rows(&self, field: &str, rows: usize, cols: usize) -> Result<Vec<CVec>, ChannelError> {
+    pub fn to_rows(
+        &self,
+        field: &str,
+        rows: usize,
+        cols: usize,
+    ) -> Result<Vec<CVec>, ChannelError> {
         for (part, data) in [("re", &self.re), ("im", &self.im)] {
             if data.len() != rows {
                 return Err(ChannelError::Dimension {

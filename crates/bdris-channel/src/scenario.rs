@@ -187,7 +187,10 @@ impl ScenarioConfig {
             path: what.clone(),
             source,
         })?;
-        if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json")) {
+        if path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("json"))
+        {
             Self::from_json_str(&text, &what)
         } else {
             Self::from_toml_str(&text, &what)
@@ -205,16 +208,20 @@ impl ScenarioConfig {
         let parsed: Value = toml::from_str::<toml::Table>(&format!("v = {value}"))
             .map_err(|e| ChannelError::invalid(path, format!("cannot parse `{value}`: {e}")))
             .and_then(|t| {
-                serde_json::to_value(&t["v"]).map_err(|e| ChannelError::invalid(path, e.to_string()))
+                serde_json::to_value(&t["v"])
+                    .map_err(|e| ChannelError::invalid(path, e.to_string()))
             })?;
         let mut root = serde_json::to_value(&*self).expect("scenario serialization cannot fail");
         let mut slot = &mut root;
         for key in path.split('.') {
-            let obj = slot
-                .as_object_mut()
-                .ok_or_else(|| ChannelError::invalid(path, format!("`{key}` is not inside a table")))?;
+            let obj = slot.as_object_mut().ok_or_else(|| {
+                ChannelError::invalid(path, format!("`{key}` is not inside a table"))
+            })?;
             if !obj.contains_key(key) {
-                return Err(ChannelError::invalid(path, format!("unknown field `{key}`")));
+                return Err(ChannelError::invalid(
+                    path,
+                    format!("unknown field `{key}`"),
+                ));
             }
             slot = obj.entry(key.to_string()).or_insert(Value::Null);
         }
@@ -238,7 +245,8 @@ impl ScenarioConfig {
                 .as_str()
                 .ok_or_else(|| parse_err("`preset` must be a string".into()))?;
             let base = ScenarioConfig::preset(name.parse()?);
-            let mut merged = serde_json::to_value(base).expect("scenario serialization cannot fail");
+            let mut merged =
+                serde_json::to_value(base).expect("scenario serialization cannot fail");
             merge(&mut merged, v);
             v = merged;
         }
@@ -263,7 +271,11 @@ impl ScenarioConfig {
                 if y * z != c.ris_elements {
                     return Err(ChannelError::invalid(
                         "ris_shape",
-                        format!("{y} × {z} = {} does not equal ris_elements = {}", y * z, c.ris_elements),
+                        format!(
+                            "{y} × {z} = {} does not equal ris_elements = {}",
+                            y * z,
+                            c.ris_elements
+                        ),
                     ));
                 }
                 (y, z)
@@ -292,7 +304,10 @@ impl ScenarioConfig {
             }
         }
         if distance(&c.geometry.bs, &c.geometry.ris) == 0.0 {
-            return Err(ChannelError::invalid("geometry.ris", "coincides with geometry.bs"));
+            return Err(ChannelError::invalid(
+                "geometry.ris",
+                "coincides with geometry.bs",
+            ));
         }
         let axis = |name: &str, a: &Point3| {
             unit(a).ok_or_else(|| ChannelError::invalid(name, "must be a non-zero finite vector"))
@@ -314,7 +329,11 @@ impl ScenarioConfig {
                 c: c.eh.c,
                 d: c.eh.d_w,
                 c_max_w: c.eh.c_max_w,
-                threshold_w: if c.eh.enabled { dbm_to_w(c.eh.threshold_dbm) } else { 0.0 },
+                threshold_w: if c.eh.enabled {
+                    dbm_to_w(c.eh.threshold_dbm)
+                } else {
+                    0.0
+                },
             },
         };
         // Field names in SI form would confuse a user who wrote dBm: re-map the prefix.
@@ -331,8 +350,16 @@ impl ScenarioConfig {
         })?;
         Ok(Scenario {
             config: c.clone(),
-            bs_array: Ula { n: c.bs_antennas, axis: bs_axis },
-            ris_array: Ura { n_y, n_z, axis_y: ris_y, axis_z: ris_z },
+            bs_array: Ula {
+                n: c.bs_antennas,
+                axis: bs_axis,
+            },
+            ris_array: Ura {
+                n_y,
+                n_z,
+                axis_y: ris_y,
+                axis_z: ris_z,
+            },
             params,
         })
     }
@@ -409,7 +436,9 @@ impl Scenario {
     pub fn realize(&self, seed: u64, index: u64) -> Realization {
         let mut rng = StreamRng::new(seed, index);
         let g = &self.config.geometry;
-        let users: Vec<Point3> = (0..self.config.users).map(|_| g.draw_user(&mut rng)).collect();
+        let users: Vec<Point3> = (0..self.config.users)
+            .map(|_| g.draw_user(&mut rng))
+            .collect();
         let links = &self.config.links;
 
         // G = a_RIS(arrival from BS) a_BS(departure to RIS)ᴴ.
@@ -423,14 +452,22 @@ impl Scenario {
             .iter()
             .map(|u| {
                 let los = column(self.ris_array.steering(&direction(&g.ris, u)));
-                links.ris_user.draw(&los, distance(&g.ris, u), &mut rng).column(0).into_owned()
+                links
+                    .ris_user
+                    .draw(&los, distance(&g.ris, u), &mut rng)
+                    .column(0)
+                    .into_owned()
             })
             .collect();
         let f: Vec<CVec> = users
             .iter()
             .map(|u| {
                 let los = column(self.bs_array.steering(&direction(&g.bs, u)));
-                links.bs_user.draw(&los, distance(&g.bs, u), &mut rng).column(0).into_owned()
+                links
+                    .bs_user
+                    .draw(&los, distance(&g.bs, u), &mut rng)
+                    .column(0)
+                    .into_owned()
             })
             .collect();
         let instance = Instance::new(gm, h_r, f, self.params)

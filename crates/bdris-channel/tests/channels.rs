@@ -16,7 +16,9 @@ fn mean_gains_match_path_loss() {
     let links = &c.links;
     let (mut g_sum, mut hr_sum, mut f_sum) = (0.0, 0.0, 0.0);
     let (mut g_n, mut hr_n, mut f_n) = (0usize, 0usize, 0usize);
-    let pl_g = links.bs_ris.path_loss(distance(&c.geometry.bs, &c.geometry.ris));
+    let pl_g = links
+        .bs_ris
+        .path_loss(distance(&c.geometry.bs, &c.geometry.ris));
     for idx in 0..2000 {
         let r = s.realize(11, idx);
         let inst = &r.instance;
@@ -33,7 +35,10 @@ fn mean_gains_match_path_loss() {
     }
     for (name, sum, n) in [("G", g_sum, g_n), ("h_r", hr_sum, hr_n), ("f", f_sum, f_n)] {
         let ratio = sum / n as f64;
-        assert!((ratio - 1.0).abs() < 0.03, "{name}: mean gain / path loss = {ratio}");
+        assert!(
+            (ratio - 1.0).abs() < 0.03,
+            "{name}: mean gain / path loss = {ratio}"
+        );
     }
 }
 
@@ -41,21 +46,33 @@ fn mean_gains_match_path_loss() {
 fn steering_vectors_have_unit_modulus_and_exact_phase_progression() {
     // A ULA along y seeing a wave from 30° off broadside in the x–y plane: direction
     // cosine sin 30° = 1/2, so element k has phase π k / 2.
-    let ula = Ula { n: 8, axis: [0.0, 1.0, 0.0] };
+    let ula = Ula {
+        n: 8,
+        axis: [0.0, 1.0, 0.0],
+    };
     let u = [(PI / 6.0).cos(), (PI / 6.0).sin(), 0.0];
     let a = ula.steering(&u);
     for (k, z) in a.iter().enumerate() {
         assert!((z.norm() - 1.0).abs() < 1e-15);
         let expected = num_complex::Complex::from_polar(1.0, PI * k as f64 * 0.5);
-        assert!((z - expected).norm() < 1e-12, "element {k}: {z} vs {expected}");
+        assert!(
+            (z - expected).norm() < 1e-12,
+            "element {k}: {z} vs {expected}"
+        );
     }
     // URA: direction cosines (0.3, −0.4) along its axes.
-    let ura = Ura { n_y: 3, n_z: 2, axis_y: [0.0, 1.0, 0.0], axis_z: [0.0, 0.0, 1.0] };
+    let ura = Ura {
+        n_y: 3,
+        n_z: 2,
+        axis_y: [0.0, 1.0, 0.0],
+        axis_z: [0.0, 0.0, 1.0],
+    };
     let u = [(1.0f64 - 0.09 - 0.16).sqrt(), 0.3, -0.4];
     let b = ura.steering(&u);
     for l in 0..6 {
         let (iy, iz) = (l % 3, l / 3);
-        let expected = num_complex::Complex::from_polar(1.0, PI * (0.3 * iy as f64 - 0.4 * iz as f64));
+        let expected =
+            num_complex::Complex::from_polar(1.0, PI * (0.3 * iy as f64 - 0.4 * iz as f64));
         assert!((b[l] - expected).norm() < 1e-12);
         assert!((b[l].norm() - 1.0).abs() < 1e-15);
     }

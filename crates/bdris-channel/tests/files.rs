@@ -4,7 +4,11 @@ use bdris_channel::{ChannelError, Instance, Preset, ScenarioConfig};
 use proptest::prelude::*;
 
 fn default_instance() -> Instance {
-    ScenarioConfig::preset(Preset::Default).validate().unwrap().realize(1, 0).instance
+    ScenarioConfig::preset(Preset::Default)
+        .validate()
+        .unwrap()
+        .realize(1, 0)
+        .instance
 }
 
 #[test]
@@ -33,7 +37,10 @@ fn reads_the_cross_check_instances() {
         assert_eq!((inst.k(), inst.l(), inst.m()), (3, 30, 4));
         assert_eq!(inst.params().p_max_w, 1.0);
         // Round trip of a file written by another tool.
-        assert_eq!(Instance::from_json_str(&inst.to_json_string(), "mem").unwrap(), inst);
+        assert_eq!(
+            Instance::from_json_str(&inst.to_json_string(), "mem").unwrap(),
+            inst
+        );
     }
 }
 
@@ -52,7 +59,10 @@ fn bad_params_name_the_field() {
     let mut v: serde_json::Value = serde_json::from_str(&inst.to_json_string()).unwrap();
     v["params"]["noise_w"] = serde_json::json!(-1.0);
     let err = Instance::from_json_str(&v.to_string(), "x.json").unwrap_err();
-    assert!(err.to_string().starts_with("params.noise_w: must be > 0"), "{err}");
+    assert!(
+        err.to_string().starts_with("params.noise_w: must be > 0"),
+        "{err}"
+    );
 
     let mut v: serde_json::Value = serde_json::from_str(&inst.to_json_string()).unwrap();
     v["params"]["eh"]["threshold_w"] = serde_json::json!(1.0);
@@ -92,12 +102,16 @@ fn scenario_toml_round_trip_and_presets() {
 
 #[test]
 fn scenario_errors_name_the_field() {
-    let e = ScenarioConfig::from_toml_str("preset = \"default\"\np_max_dbmm = 3\n", "s.toml").unwrap_err();
+    let e = ScenarioConfig::from_toml_str("preset = \"default\"\np_max_dbmm = 3\n", "s.toml")
+        .unwrap_err();
     assert!(e.to_string().contains("p_max_dbmm"), "{e}");
     let e = ScenarioConfig::from_toml_str("users = 3\n", "s.toml").unwrap_err();
     assert!(e.to_string().contains("missing field"), "{e}");
-    let e = ScenarioConfig::from_toml_str("preset = \"default\"\n[links.bs_ris]\nexponent = \"two\"\n", "s.toml")
-        .unwrap_err();
+    let e = ScenarioConfig::from_toml_str(
+        "preset = \"default\"\n[links.bs_ris]\nexponent = \"two\"\n",
+        "s.toml",
+    )
+    .unwrap_err();
     assert!(e.to_string().contains("links.bs_ris.exponent"), "{e}");
     let e = ScenarioConfig::from_toml_str("preset = \"nope\"\n", "s.toml").unwrap_err();
     assert!(e.to_string().contains("preset"), "{e}");
@@ -108,16 +122,31 @@ fn scenario_errors_name_the_field() {
     assert!(e.to_string().starts_with("ris_shape:"), "{e}");
     let mut c = ScenarioConfig::preset(Preset::Default);
     c.links.bs_user.path_loss_ref = f64::NAN;
-    assert!(c.validate().unwrap_err().to_string().starts_with("links.bs_user.path_loss_ref"));
+    assert!(
+        c.validate()
+            .unwrap_err()
+            .to_string()
+            .starts_with("links.bs_user.path_loss_ref")
+    );
     let mut c = ScenarioConfig::preset(Preset::Default);
     c.users = 0;
     assert!(c.validate().unwrap_err().to_string().starts_with("users"));
     let mut c = ScenarioConfig::preset(Preset::Default);
     c.csi_error_ratio = 1.0;
-    assert!(c.validate().unwrap_err().to_string().starts_with("csi_error_ratio"));
+    assert!(
+        c.validate()
+            .unwrap_err()
+            .to_string()
+            .starts_with("csi_error_ratio")
+    );
     let mut c = ScenarioConfig::preset(Preset::Default);
     c.eh.threshold_dbm = 30.0;
-    assert!(c.validate().unwrap_err().to_string().starts_with("eh.threshold_dbm"));
+    assert!(
+        c.validate()
+            .unwrap_err()
+            .to_string()
+            .starts_with("eh.threshold_dbm")
+    );
 }
 
 #[test]
@@ -134,7 +163,12 @@ fn set_by_dotted_path() {
     assert_eq!(c.ris_shape, Some([10, 3]));
     assert!(!c.eh.enabled);
     assert_eq!(c.validate().unwrap().params().eh.threshold_w, 0.0);
-    assert!(c.set("p_max", "40").unwrap_err().to_string().contains("unknown field"));
+    assert!(
+        c.set("p_max", "40")
+            .unwrap_err()
+            .to_string()
+            .contains("unknown field")
+    );
     assert!(c.set("users", "-1").is_err());
     assert!(c.set("links.nope.exponent", "1").is_err());
 }

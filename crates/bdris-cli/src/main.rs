@@ -9,7 +9,11 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "bdris", version, about = "BD-RIS assisted RSMA-SWIPT designs under imperfect CSI")]
+#[command(
+    name = "bdris",
+    version,
+    about = "BD-RIS assisted RSMA-SWIPT designs under imperfect CSI"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -59,7 +63,8 @@ fn build_scenario(a: &ScenarioArgs) -> Result<Scenario, String> {
         let (k, v) = kv
             .split_once('=')
             .ok_or_else(|| format!("--set {kv}: expected KEY=VALUE"))?;
-        cfg.set(k.trim(), v.trim()).map_err(|e| format!("--set {e}"))?;
+        cfg.set(k.trim(), v.trim())
+            .map_err(|e| format!("--set {e}"))?;
     }
     cfg.validate().map_err(|e| e.to_string())
 }

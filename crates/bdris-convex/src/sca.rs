@@ -1,0 +1,122 @@
+//! Successive convex approximation: Taylor bounds of log2 and a generic loop.
+
+use crate::CMat;
+use crate::affine::Affine;
+use crate::error::ConvexError;
+
+/// First-order Taylor expansion of log2(u) at u₀ > 0:
+/// log2(u) ≤ log2(u₀) + (u − u₀) / (u₀ ln 2), an upper bound since log2 is concave.
+/// Subtracting it from a concave term gives the convex restriction used in the paper's
+/// Δ₁, Δ₂ (eqs. 27, 30, 41, 49), with the linearization taken of log2 of the *whole*
+/// interference-plus-noise sum.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Log2Taylor {
+    /// u₀.
+    pub at: f64,
+    /// log2(u₀).
+    pub value: f64,
+    /// d log2(u)/du at u₀ = 1 / (u₀ ln 2).
+    pub slope: f64,
+}
+
+impl Log2Taylor {
+    /// The expansion at u₀; an error unless u₀ is finite and > 0.
+    pub fn at(u0: f64) -> Result<Self, ConvexError> {
+        if !(u0.is_finite() && u0 > 0.0) {
+            return Err(ConvexError::InvalidInput {
+                field: "u0",
+                reason: format!("log2 is expanded at a finite positive point, got {u0}"),
+            });
+        }
+        Ok(Log2Taylor {
+            at: u0,
+            value: u0.log2(),
+            slope: 1.0 / (u0 * std::f64::consts::LN_2),
+        })
+    }
+
+    /// The affine upper bound log2(u₀) + slope · (u − u₀) for an affine u.
+    pub fn bound(&self, u: &Affine) -> Affine {
+        u.clone() * self.slope + Affine::constant(self.value - self.slope * self.at)
+    }
+
+    /// Its value at a given u.
+    pub fn eval(&self, u: f64) -> f64 {
+        self.value + self.slope * (u - self.at)
+    }
+
+    /// The gradient of log2(Re tr(A X) + c) with respect to X at the expansion point, as a
+    /// Hermitian matrix in the convention Df[Ξ] = Re tr(Gᴴ Ξ): G = herm(A)ᴴ · slope.
+    pub fn gradient(&self, a: &CMat) -> CMat {
+        (a + a.adjoint()).adjoint() * crate::C64::new(0.5 * self.slope, 0.0)
+    }
+}
+
+/// SCA stopping rules.
+#[derive(Clone, Debug)]
+#[non_exhaustive]
+pub struct ScaSettings {
+    /// Maximum convexified solves. Default 30.
+    pub max_iters: usize,
+    /// Stop when the objective improves by less than this · max(1, |objective|).
+    /// Default 1e-4.
+    pub rel_tol: f64,
+}
+
+impl Default for ScaSettings {
+    fn default() -> Self {
+        ScaSettings {
+            max_iters: 30,
+            rel_tol: 1e-4,
+        }
+    }
+}
+
+/// The result of [`sca_loop`].
+#[derive(Clone, Debug)]
+pub struct ScaReport<S> {
+    /// The last accepted state.
+    pub state: S,
+    /// Objective after each solve.
+    pub history: Vec<f64>,
+    /// Number of solves.
+    pub iterations: usize,
+    /// True if it stopped on the tolerance rather than the iteration limit.
+    pub converged: bool,
+}
+
+/// Runs SCA: `step(state, k)` builds and solves the problem convexified at `state` and
+/// returns the new state with its objective. It stops when the objective improves by
+/// less than the tolerance, or after `max_iters` solves. An error from `step` at the first
+/// iteration is returned; a later one ends the loop with the last good state (the previous
+/// convexification was solved, so its point is valid).
+pub fn sca_loop<S, E, F>(settings: &ScaSettings, init: S, mut step: F) -> Result<ScaReport<S>, E>
+where
+    F: FnMut(&S, usize) -> Result<(S, f64), E>,
+{
+    let mut state = init;
+    let mut history: Vec<f64> = Vec::new();
+    let mut converged = false;
+    for k in 0..settings.max_iters {
+        let (next, obj) = match step(&state, k) {
+            Ok(r) => r,
+            Err(e) if k == 0 => return Err(e),
+            Err(_) => break,
+        };
+        state = next;
+        let done = history
+            .last()
+            .is_some_and(|&prev| (obj - prev).abs() <= settings.rel_tol * obj.abs().max(1.0));
+        history.push(obj);
+        if done {
+            converged = true;
+            break;
+        }
+    }
+    Ok(ScaReport {
+        iterations: history.len(),
+        state,
+        history,
+        converged,
+    })
+}

@@ -1,0 +1,85 @@
+//! The complex circle: diagonal matrices with unit-modulus entries (single-connected RIS).
+
+use crate::linalg::complex_normal;
+use crate::manifold::Manifold;
+use crate::{C64, CMat};
+use rand::Rng;
+
+/// {diag(e^{jθ₁}, …, e^{jθₙ})}, stored as full n×n matrices with zero off-diagonals.
+/// Tangent space at Θ: diagonal ξ with Re(conj(θ_l) ξ_l) = 0; the projection keeps the
+/// diagonal of Z and removes its radial part. All operations touch only the diagonal.
+#[derive(Clone, Debug)]
+pub struct ComplexCircle {
+    n: usize,
+}
+
+impl ComplexCircle {
+    /// The circle manifold of n entries.
+    ///
+    /// # Panics
+    /// If n = 0; see [`ComplexCircle::try_new`].
+    pub fn new(n: usize) -> Self {
+        Self::try_new(n).expect("ComplexCircle::new: need n ≥ 1")
+    }
+
+    /// `None` if n = 0.
+    pub fn try_new(n: usize) -> Option<Self> {
+        (n >= 1).then_some(ComplexCircle { n })
+    }
+}
+
+impl Manifold for ComplexCircle {
+    fn shape(&self) -> (usize, usize) {
+        (self.n, self.n)
+    }
+
+    fn dim(&self) -> usize {
+        self.n
+    }
+
+    fn inner(&self, _x: &CMat, a: &CMat, b: &CMat) -> f64 {
+        (0..self.n).map(|l| (a[(l, l)].conj() * b[(l, l)]).re).sum()
+    }
+
+    fn project_into(&self, x: &CMat, z: &CMat, out: &mut CMat) {
+        out.fill(C64::new(0.0, 0.0));
+        for l in 0..self.n {
+            let (xl, zl) = (x[(l, l)], z[(l, l)]);
+            out[(l, l)] = zl - xl * (xl.conj() * zl).re;
+        }
+    }
+
+    fn retract(&self, x: &CMat, xi: &CMat, t: f64) -> CMat {
+        let mut y = CMat::zeros(self.n, self.n);
+        for l in 0..self.n {
+            let v = x[(l, l)] + xi[(l, l)] * t;
+            let m = v.norm();
+            // A zero entry has no phase: keep the old one (probability zero in practice).
+            y[(l, l)] = if m > 0.0 { v / m } else { x[(l, l)] };
+        }
+        y
+    }
+
+    fn random_point(&self, rng: &mut dyn Rng) -> CMat {
+        let mut y = CMat::zeros(self.n, self.n);
+        for l in 0..self.n {
+            let z = complex_normal(rng);
+            y[(l, l)] = z / z.norm();
+        }
+        y
+    }
+
+    fn distance(&self, x: &CMat) -> f64 {
+        let mut s = 0.0;
+        for j in 0..x.ncols() {
+            for i in 0..x.nrows() {
+                s += if i == j {
+                    (x[(i, i)].norm() - 1.0).powi(2)
+                } else {
+                    x[(i, j)].norm_sqr()
+                };
+            }
+        }
+        s.sqrt()
+    }
+}

@@ -1,0 +1,140 @@
+//! Armijo backtracking along a retraction curve.
+
+use crate::CMat;
+use crate::manifold::Manifold;
+use crate::problem::Problem;
+
+/// Armijo backtracking: accept t when f(R_x(t d)) ≤ f(x) + c₁ t ⟨grad f, d⟩.
+///
+/// Failed trials shrink t to the minimizer of the quadratic through f(x), the slope and
+/// the failed value, clamped to [0.1, `contraction`]·t (plain halving when the model is
+/// not convex). After acceptance, if that quadratic model puts its minimizer elsewhere
+/// (beyond ±10 %), one more evaluation there is kept when it is lower: a nearly exact
+/// line search for one extra cost evaluation, which conjugate gradient needs to stay a
+/// descent method. It never returns a point with a higher cost.
+#[derive(Clone, Debug)]
+#[non_exhaustive]
+pub struct Armijo {
+    /// Sufficient-decrease constant c₁ ∈ (0, 1). Default 1e-4.
+    pub c1: f64,
+    /// Step contraction factor ∈ (0, 1). Default 0.5.
+    pub contraction: f64,
+    /// Maximum trial steps per search. Default 30.
+    pub max_trials: usize,
+    /// Refine an accepted step by quadratic interpolation (one extra evaluation at most).
+    /// Default true.
+    pub refine: bool,
+}
+
+impl Default for Armijo {
+    fn default() -> Self {
+        Armijo {
+            c1: 1e-4,
+            contraction: 0.5,
+            max_trials: 30,
+            refine: true,
+        }
+    }
+}
+
+/// Where a line search starts: the point, the direction, f at the point and the slope
+/// ⟨grad f(x), d⟩ (negative for a descent direction).
+#[derive(Clone, Copy, Debug)]
+pub struct SearchStart<'a> {
+    /// The point x.
+    pub x: &'a CMat,
+    /// The tangent direction d.
+    pub direction: &'a CMat,
+    /// f(x).
+    pub cost: f64,
+    /// ⟨grad f(x), d⟩.
+    pub slope: f64,
+}
+
+/// The result of one line search.
+#[derive(Clone, Debug)]
+pub struct LineSearchOutcome {
+    /// Accepted step (0 if none was found).
+    pub step: f64,
+    /// New point (the old one if `step == 0`).
+    pub x: CMat,
+    /// Cost at `x`.
+    pub cost: f64,
+    /// Cost evaluations used.
+    pub evaluations: usize,
+}
+
+impl Armijo {
+    /// Searches along R_x(t d) from the trial step `t0`. A direction that is not a
+    /// descent direction (slope ≥ 0) returns step 0 and the starting point.
+    pub fn search<M: Manifold + ?Sized, P: Problem + ?Sized>(
+        &self,
+        manifold: &M,
+        problem: &mut P,
+        start: SearchStart<'_>,
+        t0: f64,
+    ) -> LineSearchOutcome {
+        let SearchStart {
+            x,
+            direction: d,
+            cost: f0,
+            slope,
+        } = start;
+        let mut t = t0;
+        let mut evaluations = 0;
+        let mut best: Option<(f64, CMat, f64)> = None;
+        if slope < 0.0 && t0.is_finite() && t0 > 0.0 {
+            for _ in 0..self.max_trials {
+                let y = manifold.retract(x, d, t);
+                let fy = problem.cost(&y);
+                evaluations += 1;
+                let curvature = fy - f0 - slope * t; // model: f0 + slope t + curvature (t/t)²
+                let t_model = (curvature > 0.0).then(|| -slope * t * t / (2.0 * curvature));
+                if fy.is_finite() && fy <= f0 + self.c1 * t * slope {
+                    let mut out = LineSearchOutcome {
+                        step: t,
+                        x: y,
+                        cost: fy,
+                        evaluations,
+                    };
+                    if let Some(tq) = t_model.filter(|tq| self.refine && (tq / t - 1.0).abs() > 0.1)
+                    {
+                        let tq = tq.clamp(0.1 * t, 4.0 * t);
+                        let yq = manifold.retract(x, d, tq);
+                        let fq = problem.cost(&yq);
+                        out.evaluations += 1;
+                        if fq.is_finite() && fq < out.cost {
+                            out.step = tq;
+                            out.x = yq;
+                            out.cost = fq;
+                        }
+                    }
+                    return out;
+                }
+                // Keep the best strict decrease seen, in case Armijo is never met (at the
+                // roundoff floor the sufficient-decrease test can fail for tiny steps).
+                if fy.is_finite() && fy < f0 && best.as_ref().is_none_or(|b| fy < b.0) {
+                    best = Some((fy, y, t));
+                }
+                t = match t_model {
+                    Some(tq) if fy.is_finite() => tq.clamp(0.1 * t, self.contraction * t),
+                    _ => t * self.contraction,
+                };
+            }
+        }
+        match best {
+            Some((cost, x, step)) => LineSearchOutcome {
+                step,
+                x,
+                cost,
+                evaluations,
+            },
+            None => LineSearchOutcome {
+                step: 0.0,
+                x: x.clone(),
+                cost: f0,
+                evaluations,
+            },
+        }
+    }
+}

@@ -1,0 +1,119 @@
+//! The manifold abstraction: a small set of operations, as in Manopt.
+
+use crate::CMat;
+use crate::error::ManifoldError;
+use crate::linalg::inner;
+use rand::Rng;
+
+/// Which retraction a manifold uses to map a tangent step back onto the manifold.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Retraction {
+    /// The polar factor of X + ξ (the nearest point in Frobenius norm): what the paper's
+    /// eq. 68 means. Second order; costs an SVD.
+    #[default]
+    Polar,
+    /// The Q factor of X + ξ with the sign fix (diag R > 0). First order; costs a QR,
+    /// several times cheaper than an SVD.
+    Qr,
+}
+
+/// A Riemannian submanifold of ℂ^{n×p} with the metric ⟨A, B⟩ = Re tr(Aᴴ B).
+///
+/// Implementations write into caller-provided buffers where they can, so a solver
+/// allocates only inside the retraction.
+pub trait Manifold {
+    /// Shape `(n, p)` of a point.
+    fn shape(&self) -> (usize, usize);
+
+    /// Real dimension of the manifold.
+    fn dim(&self) -> usize;
+
+    /// Riemannian metric: ⟨A, B⟩ = Re tr(Aᴴ B) (real, never complex).
+    fn inner(&self, _x: &CMat, a: &CMat, b: &CMat) -> f64 {
+        inner(a, b)
+    }
+
+    /// Norm of a tangent vector.
+    fn norm(&self, x: &CMat, a: &CMat) -> f64 {
+        self.inner(x, a, a).sqrt()
+    }
+
+    /// Orthogonal projection of an ambient `z` onto the tangent space at `x`, into `out`.
+    fn project_into(&self, x: &CMat, z: &CMat, out: &mut CMat);
+
+    /// Projection, allocating the result.
+    fn project(&self, x: &CMat, z: &CMat) -> CMat {
+        let mut out = z.clone();
+        self.project_into(x, z, &mut out);
+        out
+    }
+
+    /// Riemannian gradient from the Euclidean gradient (the projection, for these
+    /// embedded submanifolds with the induced metric).
+    fn egrad_to_rgrad_into(&self, x: &CMat, egrad: &CMat, out: &mut CMat) {
+        self.project_into(x, egrad, out);
+    }
+
+    /// R_x(t ξ): a point on the manifold.
+    fn retract(&self, x: &CMat, xi: &CMat, t: f64) -> CMat;
+
+    /// Vector transport of `xi` (tangent at the old point) to the tangent space at
+    /// `x_new`, by projection, into `out`.
+    fn transport_into(&self, x_new: &CMat, xi: &CMat, out: &mut CMat) {
+        self.project_into(x_new, xi, out);
+    }
+
+    /// A random point (Haar-distributed where that makes sense).
+    fn random_point(&self, rng: &mut dyn Rng) -> CMat;
+
+    /// A random unit-norm tangent vector at `x`.
+    fn random_tangent(&self, x: &CMat, rng: &mut dyn Rng) -> CMat {
+        let (n, p) = self.shape();
+        let z = crate::linalg::gaussian_matrix(rng, n, p);
+        let mut t = self.project(x, &z);
+        let nrm = self.norm(x, &t);
+        if nrm > 0.0 {
+            t /= num_complex::Complex::new(nrm, 0.0);
+        }
+        t
+    }
+
+    /// A deviation measure from the manifold (0 on it), e.g. ‖XᴴX − I‖_F; it includes
+    /// the size of any entry that must be zero (off-diagonal parts for the circle and
+    /// block manifolds).
+    fn distance(&self, x: &CMat) -> f64;
+
+    /// Checks shape and that `distance(x) ≤ tol`.
+    fn check_point(&self, x: &CMat, tol: f64) -> Result<(), ManifoldError> {
+        check_shape(self.shape(), x, "point")?;
+        let deviation = self.distance(x);
+        if deviation <= tol {
+            Ok(())
+        } else {
+            Err(ManifoldError::NotOnManifold {
+                what: "point",
+                deviation,
+                tolerance: tol,
+            })
+        }
+    }
+}
+
+pub(crate) fn check_shape(
+    shape: (usize, usize),
+    x: &CMat,
+    what: &'static str,
+) -> Result<(), ManifoldError> {
+    if x.shape() == shape {
+        Ok(())
+    } else {
+        Err(ManifoldError::Shape {
+            what,
+            expected_rows: shape.0,
+            expected_cols: shape.1,
+            rows: x.nrows(),
+            cols: x.ncols(),
+        })
+    }
+}

@@ -1,0 +1,375 @@
+//! Steepest descent and nonlinear conjugate gradient on a manifold.
+
+use crate::error::ManifoldError;
+use crate::linesearch::{Armijo, SearchStart};
+use crate::manifold::{Manifold, check_shape};
+use crate::problem::Problem;
+use crate::{C64, CMat};
+use std::time::{Duration, Instant};
+
+/// The CG coefficient β_k. Inner products are real (⟨A, B⟩ = Re tr(Aᴴ B)): a complex
+/// inner product here is the classic bug (Manopt.jl #201).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum BetaRule {
+    /// Polak–Ribière+ (the paper's choice): max(0, ⟨g₁, g₁ − T g₀⟩ / ⟨g₀, g₀⟩).
+    #[default]
+    PolakRibierePlus,
+    /// Fletcher–Reeves: ⟨g₁, g₁⟩ / ⟨g₀, g₀⟩.
+    FletcherReeves,
+    /// Hestenes–Stiefel+: max(0, ⟨g₁, y⟩ / ⟨T d₀, y⟩) with y = g₁ − T g₀.
+    HestenesStiefel,
+}
+
+/// Why a solver stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum StopReason {
+    /// ‖grad f‖ ≤ `grad_tol`.
+    GradientTolerance,
+    /// |f_k − f_{k−1}| ≤ `rel_cost_tol` · max(1, |f_k|).
+    CostStagnation,
+    /// `max_iters` reached.
+    MaxIterations,
+    /// `max_time` reached.
+    MaxTime,
+    /// The line search found no decrease even along −grad f.
+    LineSearchFailed,
+}
+
+impl StopReason {
+    /// A readable description.
+    pub fn text(&self) -> &'static str {
+        match self {
+            StopReason::GradientTolerance => "gradient norm below tolerance",
+            StopReason::CostStagnation => "relative cost change below tolerance",
+            StopReason::MaxIterations => "maximum number of iterations reached",
+            StopReason::MaxTime => "time limit reached",
+            StopReason::LineSearchFailed => {
+                "line search found no decrease along the negative gradient"
+            }
+        }
+    }
+}
+
+/// Stopping criteria and line search, shared by both solvers.
+#[derive(Clone, Debug)]
+#[non_exhaustive]
+pub struct Settings {
+    /// Stop when the Riemannian gradient norm is ≤ this. Default 1e-6.
+    pub grad_tol: f64,
+    /// Stop when |f_k − f_{k−1}| ≤ this · max(1, |f_k|). Default 1e-14; 0 disables.
+    pub rel_cost_tol: f64,
+    /// Maximum iterations. Default 1000.
+    pub max_iters: usize,
+    /// Wall-clock limit. Default none.
+    pub max_time: Option<Duration>,
+    /// The line search.
+    pub line_search: Armijo,
+    /// Record the cost and gradient-norm history. Default true.
+    pub record_history: bool,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            grad_tol: 1e-6,
+            rel_cost_tol: 1e-14,
+            max_iters: 1000,
+            max_time: None,
+            line_search: Armijo::default(),
+            record_history: true,
+        }
+    }
+}
+
+impl Settings {
+    fn validate(&self) -> Result<(), ManifoldError> {
+        let bad =
+            |field: &'static str, reason: String| Err(ManifoldError::Invalid { field, reason });
+        if self.grad_tol.is_nan() || self.grad_tol < 0.0 {
+            return bad("grad_tol", format!("must be ≥ 0, got {}", self.grad_tol));
+        }
+        if self.rel_cost_tol.is_nan() || self.rel_cost_tol < 0.0 {
+            return bad(
+                "rel_cost_tol",
+                format!("must be ≥ 0, got {}", self.rel_cost_tol),
+            );
+        }
+        let ls = &self.line_search;
+        if !(ls.c1 > 0.0 && ls.c1 < 1.0) {
+            return bad(
+                "line_search.c1",
+                format!("must lie in (0, 1), got {}", ls.c1),
+            );
+        }
+        if !(ls.contraction > 0.0 && ls.contraction < 1.0) {
+            return bad(
+                "line_search.contraction",
+                format!("must lie in (0, 1), got {}", ls.contraction),
+            );
+        }
+        Ok(())
+    }
+}
+
+/// What a solver returns.
+#[derive(Clone, Debug)]
+pub struct Report {
+    /// Final point.
+    pub x: CMat,
+    /// Cost at `x`.
+    pub cost: f64,
+    /// Riemannian gradient norm at `x`.
+    pub grad_norm: f64,
+    /// Iterations done.
+    pub iterations: usize,
+    /// Cost before the first iteration and after each one.
+    pub cost_history: Vec<f64>,
+    /// Gradient norm before the first iteration and after each one.
+    pub grad_norm_history: Vec<f64>,
+    /// Why it stopped.
+    pub stop_reason: StopReason,
+    /// Cost evaluations (including those inside gradient evaluations).
+    pub cost_evaluations: usize,
+    /// Gradient evaluations.
+    pub gradient_evaluations: usize,
+    /// Times the CG direction was reset to −grad f.
+    pub restarts: usize,
+    /// Wall-clock time.
+    pub elapsed: Duration,
+}
+
+/// Riemannian steepest descent.
+#[derive(Clone, Debug, Default)]
+pub struct SteepestDescent {
+    /// Stopping criteria and line search.
+    pub settings: Settings,
+}
+
+/// Riemannian nonlinear conjugate gradient (paper eqs. 65–68) with a chosen β rule and a
+/// restart whenever the new direction is not a descent direction.
+#[derive(Clone, Debug, Default)]
+pub struct ConjugateGradient {
+    /// Stopping criteria and line search.
+    pub settings: Settings,
+    /// The β rule.
+    pub beta: BetaRule,
+}
+
+impl SteepestDescent {
+    /// Steepest descent with the given settings.
+    pub fn new(settings: Settings) -> Self {
+        SteepestDescent { settings }
+    }
+
+    /// Minimizes `problem` on `manifold` from `x0` (which must lie on it, within 1e-8).
+    pub fn solve<M: Manifold + ?Sized, P: Problem + ?Sized>(
+        &self,
+        manifold: &M,
+        problem: &mut P,
+        x0: CMat,
+    ) -> Result<Report, ManifoldError> {
+        run(manifold, problem, x0, &self.settings, None)
+    }
+}
+
+impl ConjugateGradient {
+    /// CG with the given settings and β rule.
+    pub fn new(settings: Settings, beta: BetaRule) -> Self {
+        ConjugateGradient { settings, beta }
+    }
+
+    /// CG with the given β rule and default settings.
+    pub fn with_beta(beta: BetaRule) -> Self {
+        ConjugateGradient {
+            settings: Settings::default(),
+            beta,
+        }
+    }
+
+    /// Minimizes `problem` on `manifold` from `x0` (which must lie on it, within 1e-8).
+    pub fn solve<M: Manifold + ?Sized, P: Problem + ?Sized>(
+        &self,
+        manifold: &M,
+        problem: &mut P,
+        x0: CMat,
+    ) -> Result<Report, ManifoldError> {
+        run(manifold, problem, x0, &self.settings, Some(self.beta))
+    }
+}
+
+/// Point-on-manifold tolerance for starting points: loose enough for points stored in
+/// text files with 15+ digits, tight enough to catch a non-unitary start.
+const START_TOL: f64 = 1e-8;
+
+fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
+    manifold: &M,
+    problem: &mut P,
+    x0: CMat,
+    settings: &Settings,
+    beta_rule: Option<BetaRule>,
+) -> Result<Report, ManifoldError> {
+    settings.validate()?;
+    check_shape(manifold.shape(), &x0, "x0")?;
+    manifold.check_point(&x0, START_TOL * (1.0 + x0.nrows() as f64))?;
+    let start = Instant::now();
+    let (n, p) = manifold.shape();
+    let zero = || CMat::zeros(n, p);
+    // Every buffer of the loop, allocated once.
+    let (mut egrad, mut grad, mut dir) = (zero(), zero(), zero());
+    let (mut grad_old_t, mut dir_t) = (zero(), zero());
+
+    let mut x = x0;
+    let mut cost = problem.cost_and_gradient(&x, &mut egrad);
+    let (mut cost_evals, mut grad_evals, mut restarts) = (1, 1, 0);
+    manifold.egrad_to_rgrad_into(&x, &egrad, &mut grad);
+    let mut gnorm2 = manifold.inner(&x, &grad, &grad);
+    if !cost.is_finite() || !gnorm2.is_finite() {
+        return Err(ManifoldError::NonFinite { iteration: 0 });
+    }
+    dir.copy_from(&grad);
+    dir.neg_mut();
+    let mut cost_history = Vec::new();
+    let mut grad_history = Vec::new();
+    if settings.record_history {
+        cost_history.push(cost);
+        grad_history.push(gnorm2.sqrt());
+    }
+    // Length ‖t d‖ of the last accepted step, and whether its first trial was accepted.
+    let mut prev_step: Option<(f64, bool)> = None;
+    let mut iterations = 0;
+    let stop_reason = loop {
+        if gnorm2.sqrt() <= settings.grad_tol {
+            break StopReason::GradientTolerance;
+        }
+        if iterations >= settings.max_iters {
+            break StopReason::MaxIterations;
+        }
+        if settings.max_time.is_some_and(|t| start.elapsed() >= t) {
+            break StopReason::MaxTime;
+        }
+        let mut slope = manifold.inner(&x, &grad, &dir);
+        if slope >= 0.0 {
+            dir.copy_from(&grad);
+            dir.neg_mut();
+            slope = -gnorm2;
+            restarts += 1;
+        }
+        let dir_norm = manifold.norm(&x, &dir);
+        let t0 = initial_step(dir_norm, prev_step);
+        let start = SearchStart {
+            x: &x,
+            direction: &dir,
+            cost,
+            slope,
+        };
+        let mut ls = settings.line_search.search(manifold, problem, start, t0);
+        cost_evals += ls.evaluations;
+        if ls.step == 0.0 && beta_rule.is_some() && slope != -gnorm2 {
+            // The CG direction failed: retry once along −grad before giving up.
+            dir.copy_from(&grad);
+            dir.neg_mut();
+            slope = -gnorm2;
+            restarts += 1;
+            let t0 = initial_step(gnorm2.sqrt(), prev_step);
+            let start = SearchStart {
+                x: &x,
+                direction: &dir,
+                cost,
+                slope,
+            };
+            ls = settings.line_search.search(manifold, problem, start, t0);
+            cost_evals += ls.evaluations;
+        }
+        if ls.step == 0.0 {
+            break StopReason::LineSearchFailed;
+        }
+        let step_len = ls.step * manifold.norm(&x, &dir);
+        let first_trial_accepted = ls.evaluations == 1;
+        let x_new = ls.x;
+        let cost_new = problem.cost_and_gradient(&x_new, &mut egrad);
+        cost_evals += 1;
+        grad_evals += 1;
+        if !cost_new.is_finite() {
+            return Err(ManifoldError::NonFinite {
+                iteration: iterations + 1,
+            });
+        }
+        // Transport the old gradient and direction before overwriting them.
+        manifold.transport_into(&x_new, &grad, &mut grad_old_t);
+        manifold.transport_into(&x_new, &dir, &mut dir_t);
+        manifold.egrad_to_rgrad_into(&x_new, &egrad, &mut grad);
+        let gnorm2_new = manifold.inner(&x_new, &grad, &grad);
+        if !gnorm2_new.is_finite() {
+            return Err(ManifoldError::NonFinite {
+                iteration: iterations + 1,
+            });
+        }
+        let beta = match beta_rule {
+            None => 0.0,
+            Some(BetaRule::FletcherReeves) => gnorm2_new / gnorm2,
+            Some(BetaRule::PolakRibierePlus) => {
+                let g1g0 = manifold.inner(&x_new, &grad, &grad_old_t);
+                ((gnorm2_new - g1g0) / gnorm2).max(0.0)
+            }
+            Some(BetaRule::HestenesStiefel) => {
+                let g1g0 = manifold.inner(&x_new, &grad, &grad_old_t);
+                let dg1 = manifold.inner(&x_new, &dir_t, &grad);
+                let dg0 = manifold.inner(&x_new, &dir_t, &grad_old_t);
+                let denom = dg1 - dg0;
+                if denom.abs() > 0.0 {
+                    ((gnorm2_new - g1g0) / denom).max(0.0)
+                } else {
+                    0.0
+                }
+            }
+        };
+        // d ← −g + β T(d)
+        dir.copy_from(&dir_t);
+        dir *= C64::new(beta, 0.0);
+        dir -= &grad;
+        prev_step = Some((step_len, first_trial_accepted));
+        let change = (cost - cost_new).abs();
+        x = x_new;
+        cost = cost_new;
+        gnorm2 = gnorm2_new;
+        iterations += 1;
+        if settings.record_history {
+            cost_history.push(cost);
+            grad_history.push(gnorm2.sqrt());
+        }
+        if settings.rel_cost_tol > 0.0 && change <= settings.rel_cost_tol * cost.abs().max(1.0) {
+            break StopReason::CostStagnation;
+        }
+    };
+    Ok(Report {
+        x,
+        cost,
+        grad_norm: gnorm2.sqrt(),
+        iterations,
+        cost_history,
+        grad_norm_history: grad_history,
+        stop_reason,
+        cost_evaluations: cost_evals,
+        gradient_evaluations: grad_evals,
+        restarts,
+        elapsed: start.elapsed(),
+    })
+}
+
+/// Initial trial step, adaptive as Manopt's `linesearch_adaptive`: reuse the length of the
+/// last accepted step (doubled if its first trial was accepted), so a run of short steps
+/// cannot shrink the next guesses for ever; on the first iteration move 1 unit in the
+/// tangent norm.
+fn initial_step(dir_norm: f64, prev: Option<(f64, bool)>) -> f64 {
+    if dir_norm.is_nan() || dir_norm <= 0.0 {
+        return 1.0;
+    }
+    match prev {
+        Some((len, first_accepted)) if len > 0.0 && len.is_finite() => {
+            (if first_accepted { 2.0 * len } else { len }) / dir_norm
+        }
+        _ => 1.0 / dir_norm,
+    }
+}

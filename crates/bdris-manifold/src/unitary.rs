@@ -1,0 +1,50 @@
+//! The unitary group U(n) = {Θ ∈ ℂ^{n×n} : Θ Θᴴ = I}: the fully-connected BD-RIS.
+
+use crate::CMat;
+use crate::manifold::{Manifold, Retraction};
+use crate::stiefel::Stiefel;
+use rand::Rng;
+
+/// U(n). Tangent space at Θ: {Θ Ω : Ω skew-Hermitian}; projection
+/// Z − Θ herm(Θᴴ Z) (paper eq. 65). It is St(n, n), with the same operations.
+#[derive(Clone, Debug)]
+pub struct Unitary {
+    inner: Stiefel,
+}
+
+impl Unitary {
+    /// U(n) with the polar retraction.
+    ///
+    /// # Panics
+    /// If n = 0; see [`Unitary::try_new`].
+    pub fn new(n: usize) -> Self {
+        Self::try_new(n, Retraction::Polar).expect("Unitary::new: need n ≥ 1")
+    }
+
+    /// U(n) with a chosen retraction, or `None` if n = 0.
+    pub fn try_new(n: usize, retraction: Retraction) -> Option<Self> {
+        Stiefel::try_new(n, n, retraction).map(|inner| Unitary { inner })
+    }
+}
+
+impl Manifold for Unitary {
+    fn shape(&self) -> (usize, usize) {
+        self.inner.shape()
+    }
+    fn dim(&self) -> usize {
+        let n = self.inner.shape().0;
+        n * n
+    }
+    fn project_into(&self, x: &CMat, z: &CMat, out: &mut CMat) {
+        self.inner.project_into(x, z, out)
+    }
+    fn retract(&self, x: &CMat, xi: &CMat, t: f64) -> CMat {
+        self.inner.retract(x, xi, t)
+    }
+    fn random_point(&self, rng: &mut dyn Rng) -> CMat {
+        self.inner.random_point(rng)
+    }
+    fn distance(&self, x: &CMat) -> f64 {
+        self.inner.distance(x)
+    }
+}

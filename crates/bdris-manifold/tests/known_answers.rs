@@ -1,0 +1,234 @@
+//! Known optima: Brockett on Stiefel, and the single-user BD-RIS bounds on the unitary
+//! group, the complex circle and block-diagonal unitaries.
+
+mod common;
+use bdris_manifold::*;
+use common::*;
+
+fn tight() -> Settings {
+    let mut s = Settings::default();
+    s.grad_tol = 1e-9;
+    s.rel_cost_tol = 0.0;
+    s.max_iters = 5000;
+    s
+}
+
+fn solve_single_user<M: Manifold>(m: &M, p: &mut SingleUser, seed: u64, beta: BetaRule) -> Report {
+    let mut r = rng(seed);
+    let x0 = m.random_point(&mut r);
+    let mut settings = tight();
+    // Scale the gradient tolerance with the problem: the cost is O(‖g‖²‖h‖²).
+    settings.grad_tol = 1e-9 * p.unitary_bound();
+    ConjugateGradient::new(settings, beta)
+        .solve(m, p, x0)
+        .unwrap()
+}
+
+/// 1e-6 relative is the requirement; the solver stops at a gradient norm of
+/// 1e-9 × bound, which puts the cost within ~1e-12 relative of a nondegenerate maximum.
+const REL: f64 = 1e-6;
+
+#[test]
+fn single_user_bound_on_unitary_group() {
+    for (i, n) in [8usize, 32, 64].into_iter().enumerate() {
+        let mut p = SingleUser::random(&mut rng(100 + i as u64), n);
+        let m = Unitary::new(n);
+        let rep = solve_single_user(&m, &mut p, 7 + i as u64, BetaRule::PolakRibierePlus);
+        let bound = p.unitary_bound();
+        assert!(
+            (-rep.cost - bound).abs() <= REL * bound,
+            "n = {n}: {} vs {bound}",
+            -rep.cost
+        );
+        assert!(m.distance(&rep.x) <= 1e-12 * n as f64);
+    }
+}
+
+#[test]
+fn single_user_bound_on_unitary_group_with_qr_and_every_beta_rule() {
+    let n = 16;
+    let m = Unitary::try_new(n, Retraction::Qr).unwrap();
+    for (i, beta) in [
+        BetaRule::PolakRibierePlus,
+        BetaRule::FletcherReeves,
+        BetaRule::HestenesStiefel,
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let mut p = SingleUser::random(&mut rng(200 + i as u64), n);
+        let rep = solve_single_user(&m, &mut p, 9, beta);
+        let bound = p.unitary_bound();
+        assert!(
+            (-rep.cost - bound).abs() <= REL * bound,
+            "{beta:?}: {} vs {bound}",
+            -rep.cost
+        );
+    }
+}
+
+#[test]
+fn single_user_bound_on_complex_circle() {
+    for (i, n) in [8usize, 32, 64].into_iter().enumerate() {
+        let mut p = SingleUser::random(&mut rng(300 + i as u64), n);
+        let m = ComplexCircle::new(n);
+        let rep = solve_single_user(&m, &mut p, 11 + i as u64, BetaRule::PolakRibierePlus);
+        let bound = p.circle_bound();
+        assert!(
+            (-rep.cost - bound).abs() <= REL * bound,
+            "n = {n}: {} vs {bound}",
+            -rep.cost
+        );
+        assert!(m.distance(&rep.x) <= 1e-12 * n as f64);
+        // The circle can do no better than the unitary group.
+        assert!(bound <= p.unitary_bound() * (1.0 + 1e-12));
+    }
+}
+
+#[test]
+fn single_user_bound_on_block_diagonal_unitaries() {
+    for (i, (n, g)) in [(8usize, 2usize), (32, 4), (64, 8)].into_iter().enumerate() {
+        let mut p = SingleUser::random(&mut rng(400 + i as u64), n);
+        let m = BlockDiagonalUnitary::uniform(n, g).unwrap();
+        let rep = solve_single_user(&m, &mut p, 13 + i as u64, BetaRule::PolakRibierePlus);
+        let bound = p.block_bound(g);
+        assert!(
+            (-rep.cost - bound).abs() <= REL * bound,
+            "n = {n}, g = {g}: {} vs {bound}",
+            -rep.cost
+        );
+        assert!(m.distance(&rep.x) <= 1e-12 * n as f64);
+        assert!(
+            p.circle_bound() <= bound * (1.0 + 1e-12) && bound <= p.unitary_bound() * (1.0 + 1e-12)
+        );
+    }
+}
+
+#[test]
+fn brockett_on_stiefel_reaches_weighted_smallest_eigenvalues() {
+    for (seed, n, p) in [(1u64, 10usize, 3usize), (2, 20, 5)] {
+        let mut prob = Brockett::random(&mut rng(seed), n, p);
+        let m = Stiefel::new(n, p);
+        let x0 = m.random_point(&mut rng(seed + 50));
+        let mut settings = tight();
+        settings.grad_tol = 1e-10;
+        let cg = ConjugateGradient::new(settings, BetaRule::default());
+        let rep = cg.solve(&m, &mut prob, x0).unwrap();
+        let opt = prob.optimum();
+        assert!(
+            (rep.cost - opt).abs() <= 1e-8 * opt.abs().max(1.0),
+            "{} vs {opt}",
+            rep.cost
+        );
+        assert!(m.distance(&rep.x) < 1e-12 * n as f64);
+    }
+}
+
+#[test]
+fn steepest_descent_also_converges() {
+    let n = 8;
+    let mut p = SingleUser::random(&mut rng(500), n);
+    let m = Unitary::new(n);
+    let mut settings = tight();
+    settings.grad_tol = 1e-8 * p.unitary_bound();
+    let sd = SteepestDescent::new(settings);
+    let rep = sd.solve(&m, &mut p, m.random_point(&mut rng(501))).unwrap();
+    let bound = p.unitary_bound();
+    assert!((-rep.cost - bound).abs() <= REL * bound);
+    assert_eq!(rep.stop_reason, StopReason::GradientTolerance);
+    // Monotone: every accepted step lowers the cost.
+    assert!(rep.cost_history.windows(2).all(|w| w[1] <= w[0]));
+}
+
+#[test]
+fn report_is_consistent() {
+    let n = 8;
+    let mut p = SingleUser::random(&mut rng(600), n);
+    let m = Unitary::new(n);
+    let mut cg = ConjugateGradient::default();
+    cg.settings.max_iters = 5;
+    cg.settings.grad_tol = 0.0;
+    let rep = cg.solve(&m, &mut p, m.random_point(&mut rng(601))).unwrap();
+    assert_eq!(rep.stop_reason, StopReason::MaxIterations);
+    assert_eq!(rep.iterations, 5);
+    assert_eq!(rep.cost_history.len(), 6);
+    assert_eq!(rep.grad_norm_history.len(), 6);
+    assert_eq!(*rep.cost_history.last().unwrap(), rep.cost);
+    assert!(rep.cost_history.windows(2).all(|w| w[1] <= w[0]));
+    assert!(rep.gradient_evaluations == 6 && rep.cost_evaluations >= 6);
+}
+
+#[test]
+fn bad_inputs_are_errors() {
+    let m = Unitary::new(4);
+    let mut p = SingleUser::random(&mut rng(700), 4);
+    let cg = ConjugateGradient::default();
+    let e = cg.solve(&m, &mut p, CMat::identity(3, 3)).unwrap_err();
+    assert!(matches!(e, ManifoldError::Shape { .. }), "{e}");
+    let e = cg
+        .solve(&m, &mut p, CMat::identity(4, 4) * C64::new(2.0, 0.0))
+        .unwrap_err();
+    assert!(matches!(e, ManifoldError::NotOnManifold { .. }), "{e}");
+    let mut bad = ConjugateGradient::default();
+    bad.settings.line_search.c1 = 1.5;
+    assert!(bad.solve(&m, &mut p, CMat::identity(4, 4)).is_err());
+    let mut nan = FnProblem::new(|_: &CMat, _g: Option<&mut CMat>| f64::NAN);
+    assert!(matches!(
+        cg.solve(&m, &mut nan, CMat::identity(4, 4)),
+        Err(ManifoldError::NonFinite { .. })
+    ));
+    assert!(BlockDiagonalUnitary::uniform(10, 3).is_err());
+    assert!(Unitary::try_new(0, Retraction::Polar).is_none());
+    assert!(Stiefel::try_new(3, 4, Retraction::Polar).is_none());
+}
+
+#[test]
+fn gradient_checks_pass_on_every_test_cost_and_fail_on_a_wrong_gradient() {
+    let mut r = rng(800);
+    let n = 12;
+    let mut su = SingleUser::random(&mut r, n);
+    let manifolds: Vec<Box<dyn Manifold>> = vec![
+        Box::new(Unitary::new(n)),
+        Box::new(Unitary::try_new(n, Retraction::Qr).unwrap()),
+        Box::new(ComplexCircle::new(n)),
+        Box::new(BlockDiagonalUnitary::uniform(n, 3).unwrap()),
+    ];
+    for m in &manifolds {
+        let x = m.random_point(&mut r);
+        su.grad_scale = 1.0;
+        let ok = check_gradient(m.as_ref(), &mut su, &x, &mut r);
+        assert!(ok.passed, "correct gradient rejected: slope {}", ok.slope);
+        assert!((ok.slope - 2.0).abs() < 0.2, "slope {}", ok.slope);
+        su.grad_scale = 1.05;
+        let wrong = check_gradient(m.as_ref(), &mut su, &x, &mut r);
+        assert!(
+            !wrong.passed,
+            "5 % wrong gradient accepted: slope {}",
+            wrong.slope
+        );
+        assert!((wrong.slope - 1.0).abs() < 0.2, "slope {}", wrong.slope);
+    }
+    let mut b = Brockett::random(&mut r, 9, 3);
+    let st = Stiefel::new(9, 3);
+    let x = st.random_point(&mut r);
+    let ok = check_gradient(&st, &mut b, &x, &mut r);
+    assert!(ok.passed, "Brockett gradient rejected: slope {}", ok.slope);
+    // A gradient with the conjugate convention (∂f/∂X instead of 2∂f/∂X̄) is wrong.
+    let a = b.a.clone();
+    let mut conj = FnProblem::new(move |x: &CMat, g: Option<&mut CMat>| {
+        let ax = &a * x;
+        if let Some(g) = g {
+            g.copy_from(&(ax.map(|z| z.conj()) * C64::new(2.0, 0.0)));
+        }
+        x.iter()
+            .zip(ax.iter())
+            .map(|(p, q)| (p.conj() * q).re)
+            .sum()
+    });
+    let wrong = check_gradient(&st, &mut conj, &x, &mut r);
+    assert!(
+        !wrong.passed,
+        "conjugated gradient accepted: slope {}",
+        wrong.slope
+    );
+}
