@@ -90,9 +90,10 @@ fn bench(c: &mut Criterion) {
         let bound = (p.f.norm() + p.g.norm() * p.h.norm()).powi(2);
         let m = Unitary::new(n);
         let x0 = m.random_point(&mut r);
-        let mut cg = ConjugateGradient::default();
-        cg.settings.grad_tol = 1e-6 * bound;
-        cg.settings.record_history = false;
+        let mut settings = bdris_manifold::Settings::default();
+        settings.grad_tol = 1e-6 * bound;
+        settings.record_history = false;
+        let cg = ConjugateGradient::new(settings, Default::default());
         solve.bench_with_input(BenchmarkId::new("polar", n), &n, |b, _| {
             b.iter(|| black_box(cg.solve(&m, &mut p, x0.clone()).unwrap().cost))
         });

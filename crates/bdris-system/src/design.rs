@@ -1,0 +1,138 @@
+//! A design: precoders, power-splitting ratios and the scattering matrix, and its JSON
+//! file (`model.md`: `{"v0": K, "v": M×K, "beta": [M], "theta": L×L, …}`).
+
+use crate::error::SystemError;
+use crate::{CMat, CVec, Instance};
+use bdris_channel::json::{CMatJson, CVecJson};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The optimization variables of (P1) except the common-rate split, which is derived.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Design {
+    /// Common-stream precoder v₀ ∈ ℂᴷ.
+    pub v0: CVec,
+    /// Private-stream precoders v_m ∈ ℂᴷ.
+    pub v: Vec<CVec>,
+    /// Power-splitting ratios β_m ∈ [0, 1] (share of power sent to information decoding).
+    pub beta: Vec<f64>,
+    /// Scattering matrix Θ ∈ ℂ^{L×L}.
+    pub theta: CMat,
+}
+
+/// File layout; report fields written by the solver are kept but not required.
+#[derive(Serialize, Deserialize)]
+struct DesignFile {
+    v0: CVecJson,
+    v: CMatJson,
+    beta: Vec<f64>,
+    theta: CMatJson,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    common_rates: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    sum_rate_bps_hz: Option<f64>,
+    #[serde(flatten)]
+    extra: serde_json::Map<String, serde_json::Value>,
+}
+
+impl Design {
+    /// Checks sizes against an instance and that every number is finite.
+    pub fn check(&self, inst: &Instance) -> Result<(), SystemError> {
+        let (k, l, m) = (inst.k(), inst.l(), inst.m());
+        let finite_vec = |name: &str, v: &CVec, n: usize| -> Result<(), SystemError> {
+            if v.len() != n {
+                return Err(SystemError::invalid(
+                    name,
+                    format!("expected {n} entries, found {}", v.len()),
+                ));
+            }
+            if v.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
+                return Err(SystemError::invalid(name, "entries must be finite"));
+            }
+            Ok(())
+        };
+        finite_vec("v0", &self.v0, k)?;
+        if self.v.len() != m {
+            return Err(SystemError::invalid(
+                "v",
+                format!("expected {m} rows, found {}", self.v.len()),
+            ));
+        }
+        for (i, vi) in self.v.iter().enumerate() {
+            finite_vec(&format!("v[{i}]"), vi, k)?;
+        }
+        if self.beta.len() != m {
+            return Err(SystemError::invalid(
+                "beta",
+                format!("expected {m} entries, found {}", self.beta.len()),
+            ));
+        }
+        if let Some(i) = self.beta.iter().position(|b| !b.is_finite()) {
+            return Err(SystemError::invalid(format!("beta[{i}]"), "must be finite"));
+        }
+        if self.theta.shape() != (l, l) {
+            return Err(SystemError::invalid(
+                "theta",
+                format!(
+                    "expected {l}×{l}, found {}×{}",
+                    self.theta.nrows(),
+                    self.theta.ncols()
+                ),
+            ));
+        }
+        if self
+            .theta
+            .iter()
+            .any(|z| !(z.re.is_finite() && z.im.is_finite()))
+        {
+            return Err(SystemError::invalid("theta", "entries must be finite"));
+        }
+        Ok(())
+    }
+
+    /// Total transmit power Σ ‖v_i‖².
+    pub fn power(&self) -> f64 {
+        self.v0.norm_squared() + self.v.iter().map(|v| v.norm_squared()).sum::<f64>()
+    }
+
+    /// Parses a design from JSON, checking it against `inst`.
+    pub fn from_json_str(text: &str, inst: &Instance, what: &str) -> Result<Self, SystemError> {
+        let f: DesignFile =
+            serde_json::from_str(text).map_err(|e| SystemError::invalid(what, e.to_string()))?;
+        let (k, l, m) = (inst.k(), inst.l(), inst.m());
+        let d = Design {
+            v0: f.v0.to_vec("v0", k)?,
+            v: f.v.to_rows("v", m, k)?,
+            beta: f.beta,
+            theta: f.theta.to_mat("theta", l, l)?,
+        };
+        d.check(inst)?;
+        Ok(d)
+    }
+
+    /// Reads a design file.
+    pub fn load(path: impl AsRef<Path>, inst: &Instance) -> Result<Self, SystemError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| SystemError::invalid(path.display().to_string(), e.to_string()))?;
+        Design::from_json_str(&text, inst, &path.display().to_string())
+    }
+
+    /// JSON with the design and the given report fields (e.g. common rates, sum rate).
+    pub fn to_json_value(
+        &self,
+        common_rates: Option<Vec<f64>>,
+        sum_rate: Option<f64>,
+    ) -> serde_json::Value {
+        let f = DesignFile {
+            v0: CVecJson::from_vec(&self.v0),
+            v: CMatJson::from_rows(&self.v),
+            beta: self.beta.clone(),
+            theta: CMatJson::from_mat(&self.theta),
+            common_rates,
+            sum_rate_bps_hz: sum_rate,
+            extra: Default::default(),
+        };
+        serde_json::to_value(f).expect("design serialization cannot fail")
+    }
+}

@@ -1,0 +1,249 @@
+//! Evaluation of a design: worst-case rates (Lemma 1, eqs. 18–20), the optimal
+//! common-rate split, energy harvesting and every constraint slack.
+//!
+//! For user m with equivalent channel h_m = f_m + Gᴴ Θ h_{r,m} and δ_m² = ϱ ‖h_m‖²:
+//! s_m(v) = |h_mᴴ v|² − δ_m² ‖v‖² (worst-case useful power), q_m(v) = |h_mᴴ v|² + δ_m² ‖v‖²
+//! (worst-case interference), σ̄_m² = β_m σ² + σ_d²,
+//! R^o_m = log2(1 + β s_m(v₀) / (β Σ_{i≥1} q_m(v_i) + σ̄²)),
+//! R^p_m = log2(1 + β s_m(v_m) / (β Σ_{i≠m} q_m(v_i) + σ̄²)) (0 if the useful power is
+//! negative), Ê_m = (1 − β_m)(Σ_{i≥0} s_m(v_i) + σ²). The best split of the common rate
+//! gives each user its QoS deficit max(0, R_min − R^p_m) and an equal share of the rest.
+
+use crate::design::Design;
+use crate::eh;
+use crate::error::SystemError;
+use crate::{C64, CMat, CVec, Instance};
+use serde::Serialize;
+
+/// Tolerance of the feasibility checks (relative where a scale exists).
+pub const CHECK_TOL: f64 = 1e-6;
+
+/// Equivalent channels h_m = f_m + Gᴴ Θ h_{r,m}.
+pub fn effective_channels(inst: &Instance, theta: &CMat) -> Vec<CVec> {
+    let gh = inst.g().adjoint();
+    inst.h_r()
+        .iter()
+        .zip(inst.f())
+        .map(|(hr, f)| f + &gh * (theta * hr))
+        .collect()
+}
+
+/// Per-user figures of an evaluation (the field names of the cross-check files).
+#[derive(Clone, Debug, Serialize)]
+pub struct UserEvaluation {
+    /// Worst-case common-stream rate R^o_m, bit/s/Hz.
+    #[serde(rename = "R_common_bps_hz")]
+    pub r_common: f64,
+    /// Worst-case private rate R^p_m, bit/s/Hz.
+    #[serde(rename = "R_private_bps_hz")]
+    pub r_private: f64,
+    /// Common-rate share r^c_m of the optimal split.
+    #[serde(rename = "common_rate_bps_hz")]
+    pub common_rate: f64,
+    /// r^c_m + R^p_m.
+    #[serde(rename = "rate_bps_hz")]
+    pub rate: f64,
+    /// β_m.
+    pub beta: f64,
+    /// δ_m².
+    pub delta2: f64,
+    /// ‖h_m‖².
+    pub gain_h2: f64,
+    /// Worst-case incoming RF power Σ_i s_m(v_i) + σ², W.
+    pub rf_in_w: f64,
+    /// Power sent to the harvester, (1 − β_m) rf_in, W.
+    pub eh_rf_w: f64,
+    /// Ψ_m, W.
+    pub psi_w: f64,
+    /// Harvested DC power, dBm.
+    pub eh_dc_dbm: f64,
+    /// The worst-case useful power of the common stream is negative.
+    pub neg_common_signal: bool,
+    /// The worst-case useful power of the private stream is negative.
+    pub neg_private_signal: bool,
+}
+
+/// Constraint slacks (≥ 0 when satisfied).
+#[derive(Clone, Debug, Serialize)]
+pub struct Slacks {
+    /// rate_m − R_min.
+    pub qos: Vec<f64>,
+    /// R^o_m − Σ_k r^c_k.
+    pub common_rate: Vec<f64>,
+    /// P_max − Σ ‖v_i‖², W.
+    pub power_w: f64,
+    /// Ê_m − Ψ_m, W.
+    pub eh_w: Vec<f64>,
+    /// (Ê_m − Ψ_m) / Ψ_m (Ê_m − Ψ_m when Ψ_m = 0).
+    pub eh_rel: Vec<f64>,
+    /// ‖Θ Θᴴ − I‖_F.
+    pub unitarity_err_fro: f64,
+}
+
+/// Which constraints hold (within [`CHECK_TOL`]).
+#[derive(Clone, Debug, Serialize)]
+pub struct Checks {
+    /// QoS.
+    pub qos: bool,
+    /// Common-rate decodability.
+    pub common_rate: bool,
+    /// r^c ≥ 0.
+    pub common_rates_nonneg: bool,
+    /// Power budget.
+    pub power: bool,
+    /// Energy harvesting.
+    pub eh: bool,
+    /// 0 ≤ β ≤ 1.
+    pub beta_range: bool,
+    /// Θ unitary.
+    pub unitary: bool,
+    /// Worst-case useful powers non-negative.
+    pub signal_terms_nonneg: bool,
+}
+
+/// The full evaluation of a design on an instance.
+#[derive(Clone, Debug, Serialize)]
+pub struct Evaluation {
+    /// Sum-rate with the optimal split, min_m R^o_m + Σ_m R^p_m (bit/s/Hz).
+    pub sum_rate_bps_hz: f64,
+    /// The same in Mbit/s.
+    pub sum_rate_mbps: f64,
+    /// Per-user figures.
+    pub users: Vec<UserEvaluation>,
+    /// Slacks.
+    pub slack: Slacks,
+    /// Checks.
+    pub checks: Checks,
+    /// All checks hold.
+    pub feasible: bool,
+    /// min_m R^o_m − Σ_m max(0, R_min − R^p_m): what is left of the common rate after
+    /// covering every QoS deficit (negative: the QoS targets cannot all be met).
+    pub split_margin_bps_hz: f64,
+}
+
+/// Worst-case rate log2(1 + β s / (β I + σ̄²)), 0 for s ≤ 0.
+pub fn wc_rate(beta: f64, s: f64, interference: f64, noise_bar: f64) -> f64 {
+    if s <= 0.0 {
+        0.0
+    } else {
+        (beta * s / (beta * interference + noise_bar)).ln_1p() / std::f64::consts::LN_2
+    }
+}
+
+/// The common-rate split: deficits plus an equal share of the margin. Returns the shares
+/// and the margin.
+pub fn split_common(r_common: &[f64], r_private: &[f64], r_min: f64) -> (Vec<f64>, f64) {
+    let m = r_common.len() as f64;
+    let min_o = r_common.iter().copied().fold(f64::INFINITY, f64::min);
+    let deficits: Vec<f64> = r_private.iter().map(|&rp| (r_min - rp).max(0.0)).collect();
+    let margin = min_o - deficits.iter().sum::<f64>();
+    let share = margin.max(0.0) / m;
+    (deficits.iter().map(|d| d + share).collect(), margin)
+}
+
+/// Evaluates a design: worst-case rates, split, harvesting and every constraint.
+pub fn evaluate(inst: &Instance, d: &Design) -> Result<Evaluation, SystemError> {
+    d.check(inst)?;
+    let p = inst.params();
+    let psi = eh::psi(&p.eh).ok_or_else(|| {
+        SystemError::invalid(
+            "params.eh.threshold_w",
+            "target not below the saturation power C",
+        )
+    })?;
+    let h = effective_channels(inst, &d.theta);
+    let streams: Vec<&CVec> = std::iter::once(&d.v0).chain(d.v.iter()).collect();
+    let m = inst.m();
+    let mut users = Vec::with_capacity(m);
+    for (u, hu) in h.iter().enumerate() {
+        let gain = hu.norm_squared();
+        let delta2 = p.csi_error_ratio * gain;
+        let a: Vec<f64> = streams.iter().map(|v| hu.dotc(v).norm_sqr()).collect();
+        let pw: Vec<f64> = streams.iter().map(|v| v.norm_squared()).collect();
+        let s: Vec<f64> = a.iter().zip(&pw).map(|(a, p)| a - delta2 * p).collect();
+        let q: Vec<f64> = a.iter().zip(&pw).map(|(a, p)| a + delta2 * p).collect();
+        let beta = d.beta[u];
+        let nb = beta * p.noise_w + p.noise_dec_w;
+        let q_all: f64 = q[1..].iter().sum();
+        let r_common = wc_rate(beta, s[0], q_all, nb);
+        let r_private = wc_rate(beta, s[u + 1], q_all - q[u + 1], nb);
+        let rf_in = s.iter().sum::<f64>() + p.noise_w;
+        let eh_rf = (1.0 - beta) * rf_in;
+        let dc = eh::harvested(&p.eh, eh_rf);
+        users.push(UserEvaluation {
+            r_common,
+            r_private,
+            common_rate: 0.0,
+            rate: 0.0,
+            beta,
+            delta2,
+            gain_h2: gain,
+            rf_in_w: rf_in,
+            eh_rf_w: eh_rf,
+            psi_w: psi,
+            eh_dc_dbm: bdris_channel::units::w_to_dbm(dc),
+            neg_common_signal: s[0] < 0.0,
+            neg_private_signal: s[u + 1] < 0.0,
+        });
+    }
+    let ro: Vec<f64> = users.iter().map(|x| x.r_common).collect();
+    let rp: Vec<f64> = users.iter().map(|x| x.r_private).collect();
+    let (shares, margin) = split_common(&ro, &rp, p.r_min_bps_hz);
+    let total_shares: f64 = shares.iter().sum();
+    for (x, c) in users.iter_mut().zip(&shares) {
+        x.common_rate = *c;
+        x.rate = c + x.r_private;
+    }
+    let min_o = ro.iter().copied().fold(f64::INFINITY, f64::min);
+    let sum_rate = min_o + rp.iter().sum::<f64>();
+    let mut tt = &d.theta * d.theta.adjoint();
+    for i in 0..tt.nrows() {
+        tt[(i, i)] -= C64::new(1.0, 0.0);
+    }
+    let slack = Slacks {
+        qos: users.iter().map(|x| x.rate - p.r_min_bps_hz).collect(),
+        common_rate: ro.iter().map(|r| r - total_shares).collect(),
+        power_w: p.p_max_w - d.power(),
+        eh_w: users.iter().map(|x| x.eh_rf_w - psi).collect(),
+        eh_rel: users
+            .iter()
+            .map(|x| {
+                if psi > 0.0 {
+                    (x.eh_rf_w - psi) / psi
+                } else {
+                    x.eh_rf_w - psi
+                }
+            })
+            .collect(),
+        unitarity_err_fro: tt.norm(),
+    };
+    let checks = Checks {
+        qos: slack.qos.iter().all(|s| *s >= -CHECK_TOL),
+        common_rate: slack.common_rate.iter().all(|s| *s >= -CHECK_TOL),
+        common_rates_nonneg: shares.iter().all(|c| *c >= 0.0),
+        power: slack.power_w >= -CHECK_TOL * p.p_max_w,
+        eh: slack.eh_rel.iter().all(|s| *s >= -CHECK_TOL),
+        beta_range: d.beta.iter().all(|b| (0.0..=1.0).contains(b)),
+        unitary: slack.unitarity_err_fro <= CHECK_TOL,
+        signal_terms_nonneg: users
+            .iter()
+            .all(|x| !x.neg_common_signal && !x.neg_private_signal),
+    };
+    let feasible = checks.qos
+        && checks.common_rate
+        && checks.common_rates_nonneg
+        && checks.power
+        && checks.eh
+        && checks.beta_range
+        && checks.unitary
+        && checks.signal_terms_nonneg;
+    Ok(Evaluation {
+        sum_rate_bps_hz: sum_rate,
+        sum_rate_mbps: bdris_channel::units::bps_hz_to_mbps(sum_rate, p.bandwidth_hz),
+        users,
+        slack,
+        checks,
+        feasible,
+        split_margin_bps_hz: margin,
+    })
+}

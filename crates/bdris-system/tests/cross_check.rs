@@ -1,0 +1,83 @@
+//! Our evaluator against the independent implementation's evaluations in
+//! `shared/testdata` (instances, solutions, evaluation-N.json).
+
+use bdris_system::{Design, Instance, evaluate};
+use serde_json::Value;
+use std::path::PathBuf;
+
+fn testdata() -> Option<PathBuf> {
+    let d = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/testdata");
+    d.exists().then_some(d)
+}
+
+/// Relative agreement to 1e-9 (absolute 1e-12 for numbers near zero, e.g. slacks of a
+/// tight constraint, whose value is pure roundoff in both implementations).
+fn close(ours: f64, theirs: f64, what: &str) {
+    let tol = 1e-9 * theirs.abs().max(ours.abs());
+    assert!(
+        (ours - theirs).abs() <= tol.max(1e-12),
+        "{what}: ours {ours:e}, theirs {theirs:e}"
+    );
+}
+
+#[test]
+fn evaluator_matches_the_independent_implementation() {
+    let Some(dir) = testdata() else {
+        eprintln!("shared/testdata not found; skipping");
+        return;
+    };
+    for n in [201, 202, 203] {
+        let inst = Instance::load(dir.join(format!("instance-{n}.json"))).unwrap();
+        let design = Design::load(dir.join(format!("solution-{n}.json")), &inst).unwrap();
+        let ev = evaluate(&inst, &design).unwrap();
+        let theirs: Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.join(format!("evaluation-{n}.json"))).unwrap(),
+        )
+        .unwrap();
+        close(
+            ev.sum_rate_bps_hz,
+            theirs["sum_rate_bps_hz"].as_f64().unwrap(),
+            "sum_rate",
+        );
+        close(
+            ev.split_margin_bps_hz,
+            theirs["split_margin_bps_hz"].as_f64().unwrap(),
+            "split margin",
+        );
+        assert_eq!(ev.feasible, theirs["feasible"].as_bool().unwrap());
+        let ours = serde_json::to_value(&ev).unwrap();
+        for (u, tu) in theirs["users"].as_array().unwrap().iter().enumerate() {
+            for (key, val) in tu.as_object().unwrap() {
+                let mine = &ours["users"][u][key];
+                match val {
+                    Value::Bool(b) => {
+                        assert_eq!(mine.as_bool(), Some(*b), "instance {n} user {u} {key}")
+                    }
+                    Value::Number(x) => close(
+                        mine.as_f64().unwrap(),
+                        x.as_f64().unwrap(),
+                        &format!("instance {n} user {u} {key}"),
+                    ),
+                    _ => {}
+                }
+            }
+        }
+        for key in ["qos", "common_rate"] {
+            for (i, x) in theirs["slack"][key].as_array().unwrap().iter().enumerate() {
+                let mine = ours["slack"][key][i].as_f64().unwrap();
+                // Slacks of tight constraints are differences of O(1) numbers.
+                assert!(
+                    (mine - x.as_f64().unwrap()).abs() < 1e-9,
+                    "instance {n} slack {key}[{i}]"
+                );
+            }
+        }
+        for (key, val) in theirs["checks"].as_object().unwrap() {
+            assert_eq!(
+                ours["checks"][key].as_bool(),
+                val.as_bool(),
+                "instance {n} check {key}"
+            );
+        }
+    }
+}
