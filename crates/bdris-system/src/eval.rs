@@ -28,6 +28,37 @@ pub fn effective_channels(inst: &Instance, theta: &CMat) -> Vec<CVec> {
         .collect()
 }
 
+/// Worst-case power terms of one user for every stream: s_i = |hᴴv_i|² − δ²‖v_i‖²,
+/// q_i = |hᴴv_i|² + δ²‖v_i‖², with δ² = ϱ‖h‖².
+#[derive(Clone, Debug)]
+pub struct UserTerms {
+    /// ‖h‖².
+    pub gain: f64,
+    /// δ².
+    pub delta2: f64,
+    /// Worst-case useful powers s_i (stream 0 is the common stream).
+    pub s: Vec<f64>,
+    /// Worst-case interfering powers q_i.
+    pub q: Vec<f64>,
+}
+
+/// The worst-case terms of a user with channel `h` for `streams` = [v₀, …, v_M].
+pub fn user_terms(h: &CVec, streams: &[&CVec], csi_error_ratio: f64) -> UserTerms {
+    let gain = h.norm_squared();
+    let delta2 = csi_error_ratio * gain;
+    let (mut s, mut q) = (
+        Vec::with_capacity(streams.len()),
+        Vec::with_capacity(streams.len()),
+    );
+    for v in streams {
+        let a = h.dotc(v).norm_sqr();
+        let pw = v.norm_squared();
+        s.push(a - delta2 * pw);
+        q.push(a + delta2 * pw);
+    }
+    UserTerms { gain, delta2, s, q }
+}
+
 /// Per-user figures of an evaluation (the field names of the cross-check files).
 #[derive(Clone, Debug, Serialize)]
 pub struct UserEvaluation {
@@ -156,12 +187,7 @@ pub fn evaluate(inst: &Instance, d: &Design) -> Result<Evaluation, SystemError> 
     let m = inst.m();
     let mut users = Vec::with_capacity(m);
     for (u, hu) in h.iter().enumerate() {
-        let gain = hu.norm_squared();
-        let delta2 = p.csi_error_ratio * gain;
-        let a: Vec<f64> = streams.iter().map(|v| hu.dotc(v).norm_sqr()).collect();
-        let pw: Vec<f64> = streams.iter().map(|v| v.norm_squared()).collect();
-        let s: Vec<f64> = a.iter().zip(&pw).map(|(a, p)| a - delta2 * p).collect();
-        let q: Vec<f64> = a.iter().zip(&pw).map(|(a, p)| a + delta2 * p).collect();
+        let UserTerms { gain, delta2, s, q } = user_terms(hu, &streams, p.csi_error_ratio);
         let beta = d.beta[u];
         let nb = beta * p.noise_w + p.noise_dec_w;
         let q_all: f64 = q[1..].iter().sum();
@@ -246,4 +272,37 @@ pub fn evaluate(inst: &Instance, d: &Design) -> Result<Evaluation, SystemError> 
         feasible,
         split_margin_bps_hz: margin,
     })
+}
+
+/// Sum-rate of precoders `streams` with ratios `beta` on channels `h` if every constraint
+/// but the power budget and unitarity holds (QoS split, EH, non-negative useful powers),
+/// else `None`: the cheap judge used to compare candidate precoders.
+pub fn feasible_sum_rate(
+    inst: &Instance,
+    h: &[CVec],
+    streams: &[&CVec],
+    beta: &[f64],
+    psi: f64,
+) -> Option<f64> {
+    let p = inst.params();
+    let mut ro = Vec::with_capacity(h.len());
+    let mut rp = Vec::with_capacity(h.len());
+    for (u, hu) in h.iter().enumerate() {
+        let t = user_terms(hu, streams, p.csi_error_ratio);
+        if t.s[0] < 0.0 || t.s[u + 1] < 0.0 {
+            return None;
+        }
+        let b = beta[u];
+        let eh_rf = (1.0 - b) * (t.s.iter().sum::<f64>() + p.noise_w);
+        if eh_rf < psi * (1.0 - CHECK_TOL) {
+            return None;
+        }
+        let nb = b * p.noise_w + p.noise_dec_w;
+        let q_all: f64 = t.q[1..].iter().sum();
+        ro.push(wc_rate(b, t.s[0], q_all, nb));
+        rp.push(wc_rate(b, t.s[u + 1], q_all - t.q[u + 1], nb));
+    }
+    let (_, margin) = split_common(&ro, &rp, p.r_min_bps_hz);
+    (margin >= -CHECK_TOL)
+        .then(|| ro.iter().copied().fold(f64::INFINITY, f64::min) + rp.iter().sum::<f64>())
 }

@@ -8,10 +8,14 @@
 //!   every constraint slack, and true rates under a given channel error;
 //! - [`design::Design`]: precoders, power-splitting ratios and the scattering matrix.
 
+pub mod ao;
 pub mod design;
 pub mod eh;
 mod error;
 pub mod eval;
+pub mod stage1;
+pub mod stage2;
+pub mod stage3;
 
 pub use design::Design;
 pub use error::SystemError;

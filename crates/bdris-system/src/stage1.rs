@@ -1,0 +1,316 @@
+//! Stage 1 (P4): the precoders by SCA on the semidefinite relaxation (eqs. 24–33), then
+//! rank-one extraction and Gaussian randomization.
+//!
+//! Data are scaled before solving (model.md, numerical notes): precoder matrices in units
+//! of P_max, channels in units of √(P_max / σ_d²), so every power term is relative to σ_d²
+//! and O(1). The subtracted log terms of eqs. 26 and 29 are linearized as log2 of the
+//! *whole* interference-plus-noise sum (the paper's eqs. 27/30 write per-stream
+//! denominators, which is not the gradient of that log).
+
+use crate::error::SystemError;
+use crate::eval::feasible_sum_rate;
+use crate::{C64, CMat, CVec, Instance};
+use bdris_convex::{
+    Affine, ConvexError, Herm, Log2Taylor, Model, ScaSettings, SolverSettings,
+    gaussian_randomization, principal_rank_one, sca_loop,
+};
+use rand::Rng;
+
+/// What Stage 1 maximizes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage1Goal {
+    /// The worst-case sum-rate (P4).
+    SumRate,
+    /// Phase one: the smallest QoS margin τ (every user gets r^c_m + φ_m ≥ R_min + τ),
+    /// to find a feasible start.
+    QosMargin,
+}
+
+/// Settings of Stage 1.
+#[derive(Clone, Debug)]
+#[non_exhaustive]
+pub struct Stage1Settings {
+    /// SCA iterations and tolerance.
+    pub sca: ScaSettings,
+    /// Clarabel settings.
+    pub solver: SolverSettings,
+    /// Gaussian-randomization candidates per extraction. Default 50.
+    pub randomizations: usize,
+}
+
+impl Default for Stage1Settings {
+    fn default() -> Self {
+        let mut sca = ScaSettings::default();
+        sca.max_iters = 20;
+        sca.rel_tol = 1e-4;
+        Stage1Settings {
+            sca,
+            solver: SolverSettings::default(),
+            randomizations: 50,
+        }
+    }
+}
+
+/// The result of Stage 1.
+#[derive(Clone, Debug)]
+pub struct Stage1Outcome {
+    /// New precoders [v₀, v₁, …, v_M] (the input ones if nothing better was found).
+    pub streams: Vec<CVec>,
+    /// True if the precoders changed.
+    pub improved: bool,
+    /// SDP solves done.
+    pub sdp_solves: usize,
+    /// Objective of the last relaxed problem (bit/s/Hz, or the QoS margin in phase one).
+    pub relaxed_objective: f64,
+    /// λ₂/λ₁ of each relaxed stream matrix at the end (0 = rank one).
+    pub rank_ratios: Vec<f64>,
+}
+
+/// Per-user data in solver units.
+struct Scaled {
+    /// H̃_m − δ̃_m² I and H̃_m + δ̃_m² I.
+    minus: Vec<CMat>,
+    plus: Vec<CMat>,
+    /// σ̄_m² / σ_d² = β_m σ²/σ_d² + 1.
+    noise_bar: Vec<f64>,
+    /// σ² / σ_d².
+    noise: f64,
+    /// Ψ / σ_d².
+    psi: f64,
+}
+
+fn scale(inst: &Instance, h: &[CVec], beta: &[f64], psi: f64) -> Scaled {
+    let p = inst.params();
+    let kappa = p.p_max_w / p.noise_dec_w;
+    let k = inst.k();
+    let mut minus = Vec::new();
+    let mut plus = Vec::new();
+    for hu in h {
+        let hs = hu * C64::new(kappa.sqrt(), 0.0);
+        let hh = &hs * hs.adjoint();
+        let d2 = p.csi_error_ratio * hs.norm_squared();
+        let id = CMat::identity(k, k) * C64::new(d2, 0.0);
+        minus.push(&hh - &id);
+        plus.push(&hh + &id);
+    }
+    Scaled {
+        minus,
+        plus,
+        noise_bar: beta
+            .iter()
+            .map(|b| b * p.noise_w / p.noise_dec_w + 1.0)
+            .collect(),
+        noise: p.noise_w / p.noise_dec_w,
+        psi: psi / p.noise_dec_w,
+    }
+}
+
+/// Re tr(A X) at a point.
+fn tr(a: &CMat, x: &CMat) -> f64 {
+    (a * x).trace().re
+}
+
+/// Builds and solves the convexified problem at the expansion point `vr` (scaled).
+fn solve_convexified(
+    sc: &Scaled,
+    beta: &[f64],
+    r_min: f64,
+    vr: &[CMat],
+    goal: Stage1Goal,
+    settings: &SolverSettings,
+) -> Result<(Vec<CMat>, f64), ConvexError> {
+    let n_streams = vr.len();
+    let m_users = n_streams - 1;
+    let k = vr[0].nrows();
+    let mut model = Model::new();
+    let v: Vec<Herm> = (0..n_streams).map(|_| model.hermitian_psd(k)).collect();
+    let shares: Vec<_> = (0..m_users).map(|_| model.nonneg()).collect();
+    let tau = model.scalar();
+    let mut power = Affine::zero();
+    for vi in &v {
+        power += &vi.trace_identity();
+    }
+    model.constrain_le(power, 1.0)?;
+    let mut total_shares = Affine::zero();
+    for s in &shares {
+        total_shares = total_shares + *s;
+    }
+    let mut objective = Affine::zero();
+    for u in 0..m_users {
+        let b = beta[u];
+        // Interference + noise of the private stream (all private streams but u's own).
+        let mut w_p = Affine::constant(sc.noise_bar[u]);
+        let mut w_p0 = sc.noise_bar[u];
+        for i in (1..n_streams).filter(|&i| i != u + 1) {
+            v[i].add_trace_to(&mut w_p, &sc.plus[u], b);
+            w_p0 += b * tr(&sc.plus[u], &vr[i]);
+        }
+        let mut u_p = w_p.clone();
+        v[u + 1].add_trace_to(&mut u_p, &sc.minus[u], b);
+        let t_p = model.scalar();
+        model.constrain_log2(t_p, u_p)?;
+        let phi = Affine::from(t_p) - Log2Taylor::at(w_p0)?.bound(&w_p);
+        // Common stream: interference is every private stream.
+        let mut w_o = Affine::constant(sc.noise_bar[u]);
+        let mut w_o0 = sc.noise_bar[u];
+        for i in 1..n_streams {
+            v[i].add_trace_to(&mut w_o, &sc.plus[u], b);
+            w_o0 += b * tr(&sc.plus[u], &vr[i]);
+        }
+        let mut u_o = w_o.clone();
+        v[0].add_trace_to(&mut u_o, &sc.minus[u], b);
+        let t_o = model.scalar();
+        model.constrain_log2(t_o, u_o)?;
+        model.constrain_le(
+            total_shares.clone(),
+            Affine::from(t_o) - Log2Taylor::at(w_o0)?.bound(&w_o),
+        )?;
+        // QoS (shifted by τ in phase one).
+        let qos = Affine::from(shares[u]) + phi.clone();
+        match goal {
+            Stage1Goal::SumRate => model.constrain_ge(qos, r_min)?,
+            Stage1Goal::QosMargin => model.constrain_ge(qos, Affine::from(tau) + r_min)?,
+        }
+        // EH (eq. 31), worst case.
+        let mut rf = Affine::constant(sc.noise);
+        for vi in &v {
+            vi.add_trace_to(&mut rf, &sc.minus[u], 1.0);
+        }
+        model.constrain_ge(rf * (1.0 - b), sc.psi)?;
+        objective = objective + Affine::from(shares[u]) + phi;
+    }
+    match goal {
+        Stage1Goal::SumRate => {
+            model.constrain_eq(tau, 0.0)?;
+            model.maximize(objective)?;
+        }
+        Stage1Goal::QosMargin => {
+            // Bounded so the problem has an optimum; a margin of 1 bit/s/Hz is plenty.
+            model.constrain_le(tau, 1.0)?;
+            model.maximize(tau)?;
+        }
+    }
+    let sol = model.solve(settings)?;
+    Ok((v.iter().map(|h| sol.herm(h)).collect(), sol.objective))
+}
+
+/// Runs Stage 1 from the current precoders `streams` with fixed β and channels `h`.
+/// Extracted candidates are judged by the true worst-case sum-rate and constraints; the
+/// best feasible one replaces the current precoders only if it is better (or, in phase
+/// one, if the current ones are infeasible).
+#[allow(clippy::too_many_arguments)]
+pub fn stage1(
+    inst: &Instance,
+    h: &[CVec],
+    streams: &[CVec],
+    beta: &[f64],
+    psi: f64,
+    goal: Stage1Goal,
+    settings: &Stage1Settings,
+    rng: &mut dyn Rng,
+) -> Result<Stage1Outcome, SystemError> {
+    let p = inst.params();
+    let sc = scale(inst, h, beta, psi);
+    let unit = C64::new((1.0 / p.p_max_w).sqrt(), 0.0);
+    let v0: Vec<CMat> = streams
+        .iter()
+        .map(|v| (v * unit) * (v * unit).adjoint())
+        .collect();
+    let mut solves = 0usize;
+    let report = sca_loop(&settings.sca, (v0, f64::NAN), |(vr, _), _| {
+        solves += 1;
+        let (v, obj) = solve_convexified(&sc, beta, p.r_min_bps_hz, vr, goal, &settings.solver)?;
+        Ok::<_, ConvexError>(((v, obj), obj))
+    });
+    let ((relaxed, relaxed_obj), _) = match report {
+        Ok(r) => (r.state, r.history),
+        Err(e) => {
+            // The convexification is feasible whenever the expansion point is; failure
+            // means the current precoders are infeasible (phase one handles that) or a
+            // numerical problem: keep the current precoders.
+            return Err(e.into());
+        }
+    };
+    let ranks: Vec<_> = relaxed
+        .iter()
+        .map(|x| principal_rank_one(x, 1e-6))
+        .collect::<Result<_, _>>()?;
+    let rank_ratios = ranks.iter().map(|r| r.ratio).collect();
+    let full = C64::new(p.p_max_w.sqrt(), 0.0);
+    let sdr_power: Vec<f64> = relaxed.iter().map(|x| x.trace().re.max(0.0)).collect();
+    // Rescale each stream to its SDR power and the whole candidate to P_max.
+    let rescale = |c: &mut [CVec]| {
+        for (ci, pw) in c.iter_mut().zip(&sdr_power) {
+            let n = ci.norm();
+            if n > 0.0 {
+                *ci *= C64::new(pw.sqrt() / n, 0.0);
+            }
+        }
+        let tot: f64 = c.iter().map(|v| v.norm_squared()).sum();
+        if tot > 0.0 {
+            for ci in c.iter_mut() {
+                *ci *= full / C64::new(tot.sqrt(), 0.0);
+            }
+        }
+    };
+    let judge = |c: &[CVec]| -> Option<f64> {
+        let refs: Vec<&CVec> = c.iter().collect();
+        match goal {
+            Stage1Goal::SumRate => feasible_sum_rate(inst, h, &refs, beta, psi),
+            Stage1Goal::QosMargin => qos_margin(inst, h, &refs, beta, psi),
+        }
+    };
+    let mut principal: Vec<CVec> = ranks.iter().map(|r| r.v.clone()).collect();
+    rescale(&mut principal);
+    let mut best = judge(&principal).map(|s| (principal, s));
+    if let Some((cand, score)) =
+        gaussian_randomization(&relaxed, settings.randomizations, rng, rescale, judge)?
+    {
+        if best.as_ref().is_none_or(|b| score > b.1) {
+            best = Some((cand, score));
+        }
+    }
+    let current_refs: Vec<&CVec> = streams.iter().collect();
+    let current = match goal {
+        Stage1Goal::SumRate => feasible_sum_rate(inst, h, &current_refs, beta, psi),
+        Stage1Goal::QosMargin => qos_margin(inst, h, &current_refs, beta, psi),
+    };
+    let (new_streams, improved) = match (best, current) {
+        (Some((cand, s)), Some(c)) if s > c => (cand, true),
+        (Some((cand, _)), None) => (cand, true),
+        _ => (streams.to_vec(), false),
+    };
+    Ok(Stage1Outcome {
+        streams: new_streams,
+        improved,
+        sdp_solves: solves,
+        relaxed_objective: relaxed_obj,
+        rank_ratios,
+    })
+}
+
+/// Phase-one score: the split margin (≥ 0 means QoS feasible), if EH and signals hold.
+fn qos_margin(
+    inst: &Instance,
+    h: &[CVec],
+    streams: &[&CVec],
+    beta: &[f64],
+    psi: f64,
+) -> Option<f64> {
+    let p = inst.params();
+    let mut ro = Vec::new();
+    let mut rp = Vec::new();
+    for (u, hu) in h.iter().enumerate() {
+        let t = crate::eval::user_terms(hu, streams, p.csi_error_ratio);
+        let b = beta[u];
+        if (1.0 - b) * (t.s.iter().sum::<f64>() + p.noise_w) < psi * (1.0 - crate::eval::CHECK_TOL)
+        {
+            return None;
+        }
+        let nb = b * p.noise_w + p.noise_dec_w;
+        let q_all: f64 = t.q[1..].iter().sum();
+        ro.push(crate::eval::wc_rate(b, t.s[0], q_all, nb));
+        rp.push(crate::eval::wc_rate(b, t.s[u + 1], q_all - t.q[u + 1], nb));
+    }
+    Some(crate::eval::split_common(&ro, &rp, p.r_min_bps_hz).1)
+}

@@ -1,0 +1,237 @@
+//! Stage 3 (P7): the scattering matrix on the manifold of the surface's architecture,
+//! maximizing the worst-case sum-rate while keeping the QoS, common-rate and EH
+//! constraints.
+//!
+//! The paper handles the constraints with a Lagrangian and subgradient dual updates
+//! (eqs. 51–64). We use an interior method instead: Riemannian CG on
+//!
+//! J(Θ) = −[softmin_τ(R^o_1, …, R^o_M) + Σ_m R^p_m] − μ Σ_m [ln(c_m + ε) + ln(e_m + ε)],
+//!
+//! with c_m = R^o_m − Σ_k max(0, R_min − R^p_k) (user m can decode a common stream that
+//! covers every QoS deficit), e_m the relative EH slack, and J = +∞ outside the feasible
+//! set, so the line search never leaves it. softmin_τ(x) = −τ ln Σ e^{−x_m/τ} is within
+//! τ ln M of the minimum. The new Θ is accepted by the caller only if the exact evaluation
+//! says it is feasible and not worse.
+//!
+//! Two forms (model.md): β fixed (the paper's), where e_m = (1 − β_m) S_m / Ψ_m − 1; and
+//! β = β*(Θ) = 1 − Ψ_m / S_m (Stage 2's closed form substituted, the default), where
+//! e_m = S_m / Ψ_m − 1, S_m = Σ_i s_m(v_i) + σ² being the worst-case incoming power.
+//!
+//! Gradients are in the convention of model.md, including δ_m² = ϱ ‖h_m‖²'s dependence on
+//! Θ: with h_m = f_m + Gᴴ Θ h_{r,m}, ∇_Θ = Σ_m G ∇_{h_m} h_{r,m}ᴴ.
+
+use crate::{C64, CMat, CVec, Instance};
+use bdris_manifold::Problem;
+
+/// How β enters Stage 3.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum BetaMode {
+    /// β = β*(Θ), the Stage-2 closed form (default).
+    #[default]
+    Implicit,
+    /// β held fixed, as in the paper.
+    Fixed,
+}
+
+/// The Stage-3 cost for fixed precoders.
+pub struct ThetaCost<'a> {
+    inst: &'a Instance,
+    streams: &'a [CVec],
+    powers: Vec<f64>,
+    beta: &'a [f64],
+    psi: f64,
+    mode: BetaMode,
+    /// Barrier weight μ (bit/s/Hz).
+    pub mu: f64,
+    /// Soft-min temperature τ (bit/s/Hz).
+    pub tau: f64,
+    /// Slack offset ε: constraints tight to within the evaluator's tolerance count as
+    /// satisfied, so a start on the boundary has a finite cost.
+    pub eps: f64,
+}
+
+/// Value and partial derivatives of a per-user quantity with respect to the stream powers
+/// a_i = |hᴴ v_i|² and δ².
+#[derive(Clone, Debug, Default)]
+struct Partials {
+    value: f64,
+    da: Vec<f64>,
+    dd2: f64,
+}
+
+const LN2: f64 = std::f64::consts::LN_2;
+
+impl<'a> ThetaCost<'a> {
+    /// The cost for precoders `streams` = [v₀, …, v_M], ratios `beta` (used in the fixed
+    /// mode only) and EH threshold Ψ.
+    pub fn new(
+        inst: &'a Instance,
+        streams: &'a [CVec],
+        beta: &'a [f64],
+        psi: f64,
+        mode: BetaMode,
+    ) -> Self {
+        ThetaCost {
+            inst,
+            streams,
+            powers: streams.iter().map(|v| v.norm_squared()).collect(),
+            beta,
+            psi,
+            mode,
+            mu: 1e-3,
+            tau: 1e-2,
+            eps: 1e-7,
+        }
+    }
+
+    /// Per-user rates and EH slack with their partials in (a, δ²) after the chain rule
+    /// through β when β = β*(Θ).
+    fn user(&self, u: usize, a: &[f64], d2: f64) -> (Partials, Partials, Partials) {
+        let p = self.inst.params();
+        let n = a.len();
+        let pw = &self.powers;
+        let s: Vec<f64> = (0..n).map(|i| a[i] - d2 * pw[i]).collect();
+        let q: Vec<f64> = (0..n).map(|i| a[i] + d2 * pw[i]).collect();
+        let big_s = s.iter().sum::<f64>() + p.noise_w;
+        let sum_pw: f64 = pw.iter().sum();
+        // β and its partials.
+        let (beta, dbeta_da, dbeta_dd2) = match self.mode {
+            BetaMode::Fixed => (self.beta[u], 0.0, 0.0),
+            BetaMode::Implicit if self.psi > 0.0 => {
+                let g = self.psi / (big_s * big_s);
+                (1.0 - self.psi / big_s, g, -g * sum_pw)
+            }
+            BetaMode::Implicit => (1.0, 0.0, 0.0),
+        };
+        let nb = beta * p.noise_w + p.noise_dec_w;
+        // A rate log2(β X + β Y + σ̄²) − log2(β Y + σ̄²), X useful, Y interference.
+        let rate = |useful: usize, interf: &[usize]| -> Partials {
+            let y: f64 = interf.iter().map(|&i| q[i]).sum();
+            let py: f64 = interf.iter().map(|&i| pw[i]).sum();
+            let num = beta * (s[useful] + y) + nb;
+            let den = beta * y + nb;
+            let mut da = vec![0.0; n];
+            da[useful] = beta / (num * LN2);
+            for &i in interf {
+                da[i] = beta / (num * LN2) - beta / (den * LN2);
+            }
+            let dd2 = (beta * (py - pw[useful]) / num - beta * py / den) / LN2;
+            let dbeta = ((s[useful] + y + p.noise_w) / num - (y + p.noise_w) / den) / LN2;
+            for x in da.iter_mut() {
+                *x += dbeta * dbeta_da;
+            }
+            Partials {
+                value: (num / den).ln() / LN2,
+                da,
+                dd2: dd2 + dbeta * dbeta_dd2,
+            }
+        };
+        let privates: Vec<usize> = (1..n).collect();
+        let ro = rate(0, &privates);
+        let others: Vec<usize> = (1..n).filter(|&i| i != u + 1).collect();
+        let rp = rate(u + 1, &others);
+        // EH slack relative to Ψ (absolute when Ψ = 0, where it never binds).
+        let scale = if self.psi > 0.0 { self.psi } else { 1.0 };
+        let fac = match self.mode {
+            BetaMode::Fixed => 1.0 - self.beta[u],
+            BetaMode::Implicit => 1.0,
+        };
+        let e = Partials {
+            value: if self.psi > 0.0 {
+                fac * big_s / scale - 1.0
+            } else {
+                1.0
+            },
+            da: vec![if self.psi > 0.0 { fac / scale } else { 0.0 }; n],
+            dd2: if self.psi > 0.0 {
+                -fac * sum_pw / scale
+            } else {
+                0.0
+            },
+        };
+        (ro, rp, e)
+    }
+
+    fn channels(&self, theta: &CMat) -> Vec<CVec> {
+        crate::eval::effective_channels(self.inst, theta)
+    }
+
+    /// J and, if asked, its Euclidean gradient.
+    fn eval(&self, theta: &CMat, grad: Option<&mut CMat>) -> f64 {
+        let p = self.inst.params();
+        let h = self.channels(theta);
+        let m = h.len();
+        let mut users = Vec::with_capacity(m);
+        for (u, hu) in h.iter().enumerate() {
+            let a: Vec<f64> = self.streams.iter().map(|v| hu.dotc(v).norm_sqr()).collect();
+            let d2 = p.csi_error_ratio * hu.norm_squared();
+            users.push(self.user(u, &a, d2));
+        }
+        // Soft-min of the common rates.
+        let ro: Vec<f64> = users.iter().map(|x| x.0.value).collect();
+        let rmin = ro.iter().copied().fold(f64::INFINITY, f64::min);
+        let wexp: Vec<f64> = ro.iter().map(|r| (-(r - rmin) / self.tau).exp()).collect();
+        let wsum: f64 = wexp.iter().sum();
+        let softmin = rmin - self.tau * wsum.ln();
+        let deficits: Vec<f64> = users
+            .iter()
+            .map(|x| (p.r_min_bps_hz - x.1.value).max(0.0))
+            .collect();
+        let total_def: f64 = deficits.iter().sum();
+        let mut j = -softmin - users.iter().map(|x| x.1.value).sum::<f64>();
+        let mut inv_c = vec![0.0; m];
+        let mut inv_e = vec![0.0; m];
+        for u in 0..m {
+            let c = ro[u] - total_def + self.eps;
+            let e = users[u].2.value + self.eps;
+            if !(c > 0.0 && e > 0.0 && j.is_finite()) {
+                return f64::INFINITY;
+            }
+            j -= self.mu * (c.ln() + e.ln());
+            inv_c[u] = 1.0 / c;
+            inv_e[u] = 1.0 / e;
+        }
+        let Some(grad) = grad else { return j };
+        // dJ/dR^o_u, dJ/dR^p_u, dJ/de_u.
+        let sum_inv_c: f64 = inv_c.iter().sum();
+        grad.fill(C64::new(0.0, 0.0));
+        let g = self.inst.g();
+        for u in 0..m {
+            let alpha_o = -wexp[u] / wsum - self.mu * inv_c[u];
+            let alpha_p = -1.0
+                - if deficits[u] > 0.0 {
+                    self.mu * sum_inv_c
+                } else {
+                    0.0
+                };
+            let alpha_e = -self.mu * inv_e[u];
+            let (ro_u, rp_u, e_u) = &users[u];
+            // ∇_h = Σ_i F_{a_i} 2 v_i (v_iᴴ h) + F_{δ²} 2ϱ h.
+            let hu = &h[u];
+            let f_d2 = alpha_o * ro_u.dd2 + alpha_p * rp_u.dd2 + alpha_e * e_u.dd2;
+            let mut gh = hu * C64::new(2.0 * p.csi_error_ratio * f_d2, 0.0);
+            for (i, v) in self.streams.iter().enumerate() {
+                let f_a = alpha_o * ro_u.da[i] + alpha_p * rp_u.da[i] + alpha_e * e_u.da[i];
+                gh += v * (v.dotc(hu) * (2.0 * f_a));
+            }
+            // ∇_Θ += G ∇_h h_rᴴ.
+            let ggh = g * gh;
+            grad.gerc(
+                C64::new(1.0, 0.0),
+                &ggh,
+                &self.inst.h_r()[u],
+                C64::new(1.0, 0.0),
+            );
+        }
+        j
+    }
+}
+
+impl Problem for ThetaCost<'_> {
+    fn cost(&mut self, x: &CMat) -> f64 {
+        self.eval(x, None)
+    }
+    fn cost_and_gradient(&mut self, x: &CMat, egrad: &mut CMat) -> f64 {
+        self.eval(x, Some(egrad))
+    }
+}

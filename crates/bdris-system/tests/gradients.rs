@@ -1,0 +1,53 @@
+//! Finite-difference checks of the Stage-3 gradient (both β forms, every architecture),
+//! including δ_m²'s dependence on Θ and a QoS deficit that activates the split term.
+
+use bdris_channel::{Preset, ScenarioConfig};
+use bdris_manifold::{BlockDiagonalUnitary, ComplexCircle, Manifold, Unitary, check_gradient};
+use bdris_system::stage3::{BetaMode, ThetaCost};
+use bdris_system::{C64, CVec, eh};
+use rand::SeedableRng;
+
+#[test]
+fn stage3_gradient_passes_finite_differences() {
+    let mut cfg = ScenarioConfig::preset(Preset::Default);
+    cfg.csi_error_ratio = 0.05;
+    // A QoS target above some users' private rates, so deficits enter the cost.
+    cfg.r_min_mbps = 1.0;
+    let s = cfg.validate().unwrap();
+    let inst = s.realize(3, 0).instance;
+    let psi = eh::psi(&inst.params().eh).unwrap();
+    let k = inst.k();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+    // Precoders: the common stream along the sum of direct channels, privates along f_m.
+    let mut streams = vec![inst.f().iter().fold(CVec::zeros(k), |acc, f| acc + f)];
+    streams.extend(inst.f().iter().cloned());
+    let tot: f64 = streams.iter().map(|v| v.norm_squared()).sum();
+    for v in &mut streams {
+        *v *= C64::new((inst.params().p_max_w / tot).sqrt(), 0.0);
+    }
+    let beta = vec![0.5; inst.m()];
+    let l = inst.l();
+    let manifolds: Vec<Box<dyn Manifold>> = vec![
+        Box::new(Unitary::new(l)),
+        Box::new(ComplexCircle::new(l)),
+        Box::new(BlockDiagonalUnitary::uniform(l, 5).unwrap()),
+    ];
+    for mode in [BetaMode::Implicit, BetaMode::Fixed] {
+        for m in &manifolds {
+            let mut cost = ThetaCost::new(&inst, &streams, &beta, psi, mode);
+            // A large barrier weight and a wide soft-min make every term visible.
+            cost.mu = 0.1;
+            cost.tau = 0.5;
+            // A large slack offset keeps the barrier finite at a random (possibly
+            // infeasible) Θ without changing its derivatives.
+            cost.eps = 100.0;
+            let x = m.random_point(&mut rng);
+            let chk = check_gradient(m.as_ref(), &mut cost, &x, &mut rng);
+            assert!(
+                chk.passed,
+                "{mode:?}: slope {} (tangency {})",
+                chk.slope, chk.tangency_error
+            );
+        }
+    }
+}
