@@ -16,7 +16,17 @@ fn main() {
         }
         Err(_) => Instance::load(&arg).unwrap(),
     };
-    match solve(&inst, &AoSettings::default()).unwrap() {
+    let mut settings = AoSettings::default();
+    if let Some(n) = std::env::args().nth(2) {
+        settings.stage3_max_iters = n.parse().unwrap();
+    }
+    if let Some(n) = std::env::args().nth(3) {
+        settings.stage1.randomizations = n.parse().unwrap();
+    }
+    if let Some(n) = std::env::args().nth(4) {
+        settings.starts = n.parse().unwrap();
+    }
+    match solve(&inst, &settings).unwrap() {
         Outcome::Solved(s) => {
             for r in &s.trace {
                 println!(

@@ -49,8 +49,11 @@ pub struct AoSettings {
     pub stage3_max_iters: usize,
     /// Phase-one SCA rounds before declaring the QoS targets unreachable. Default 5.
     pub phase_one_rounds: usize,
-    /// Seed of the Gaussian randomization.
+    /// Seed of the Gaussian randomization and of the extra starting points.
     pub seed: u64,
+    /// Starting points: the first has Θ = I, the others a seeded random Θ on the
+    /// architecture's manifold; the best result is kept. Default 1.
+    pub starts: usize,
 }
 
 impl Default for AoSettings {
@@ -64,6 +67,7 @@ impl Default for AoSettings {
             stage3_max_iters: 100,
             phase_one_rounds: 5,
             seed: 1,
+            starts: 1,
         }
     }
 }
@@ -195,12 +199,10 @@ pub fn eh_necessary(inst: &Instance, psi: f64) -> Result<(), Infeasibility> {
     Ok(())
 }
 
-/// A starting design: Θ = I (on every architecture's manifold), the common precoder along
-/// the sum of normalized equivalent channels, each private one along its user's channel,
-/// half the power on the common stream.
-pub fn initial_design(inst: &Instance) -> Design {
-    let l = inst.l();
-    let theta = CMat::identity(l, l);
+/// A starting design for a given Θ: the common precoder along the sum of normalized
+/// equivalent channels, each private one along its user's channel, half the power on the
+/// common stream.
+pub fn initial_design(inst: &Instance, theta: CMat) -> Design {
     let h = effective_channels(inst, &theta);
     let p = inst.params().p_max_w;
     let m = inst.m() as f64;
@@ -224,8 +226,51 @@ pub fn initial_design(inst: &Instance) -> Design {
     }
 }
 
-/// Solves (P1) by Algorithm 1. An infeasible instance is an `Ok(Outcome::Infeasible)`.
+fn manifold_of(l: usize, arch: Architecture) -> Result<Box<dyn Manifold>, SystemError> {
+    Ok(match arch {
+        Architecture::FullyConnected => Box::new(Unitary::new(l)),
+        Architecture::SingleConnected => Box::new(ComplexCircle::new(l)),
+        Architecture::GroupConnected(g) => Box::new(BlockDiagonalUnitary::uniform(l, g)?),
+    })
+}
+
+/// Solves (P1) by Algorithm 1 from `settings.starts` starting points and keeps the best.
+/// An infeasible instance is an `Ok(Outcome::Infeasible)`.
 pub fn solve(inst: &Instance, settings: &AoSettings) -> Result<Outcome, SystemError> {
+    let start = Instant::now();
+    let l = inst.l();
+    let mut rng = rand_chacha::ChaCha20Rng::seed_from_u64(settings.seed ^ 0x5354_4152_5453);
+    let manifold = match settings.architecture {
+        Architecture::GroupConnected(g) if g == 0 || l % g != 0 => {
+            return Err(SystemError::invalid(
+                "architecture",
+                format!("group size {g} does not divide L = {l}"),
+            ));
+        }
+        arch => manifold_of(l, arch)?,
+    };
+    let mut best: Option<Outcome> = None;
+    for k in 0..settings.starts.max(1) {
+        let theta = if k == 0 { CMat::identity(l, l) } else { manifold.random_point(&mut rng) };
+        let out = solve_from(inst, settings, theta)?;
+        best = match (best, out) {
+            (None, o) => Some(o),
+            (Some(Outcome::Solved(a)), Outcome::Solved(b)) => Some(Outcome::Solved(
+                if b.evaluation.sum_rate_bps_hz > a.evaluation.sum_rate_bps_hz { b } else { a },
+            )),
+            (Some(Outcome::Infeasible(_)), o @ Outcome::Solved(_)) => Some(o),
+            (Some(a), _) => Some(a),
+        };
+    }
+    let mut out = best.expect("at least one start");
+    if let Outcome::Solved(s) = &mut out {
+        s.elapsed = start.elapsed();
+    }
+    Ok(out)
+}
+
+/// Algorithm 1 from one starting Θ.
+fn solve_from(inst: &Instance, settings: &AoSettings, theta0: CMat) -> Result<Outcome, SystemError> {
     let start = Instant::now();
     let p = inst.params();
     let psi = eh::psi(&p.eh).ok_or_else(|| {
@@ -234,19 +279,11 @@ pub fn solve(inst: &Instance, settings: &AoSettings) -> Result<Outcome, SystemEr
             "target not below the saturation power C",
         )
     })?;
-    if let Architecture::GroupConnected(g) = settings.architecture {
-        if g == 0 || inst.l() % g != 0 {
-            return Err(SystemError::invalid(
-                "architecture",
-                format!("group size {g} does not divide L = {}", inst.l()),
-            ));
-        }
-    }
     if let Err(why) = eh_necessary(inst, psi) {
         return Ok(Outcome::Infeasible(why));
     }
     let mut rng = rand_chacha::ChaCha20Rng::seed_from_u64(settings.seed);
-    let mut d = initial_design(inst);
+    let mut d = initial_design(inst, theta0);
     let mut sdp_total = 0;
     // Stage 2 on the initial precoders.
     let h = effective_channels(inst, &d.theta);
@@ -431,15 +468,9 @@ fn stage3_step(
     cg_settings.record_history = false;
     let cg = ConjugateGradient::new(cg_settings, BetaRule::PolakRibierePlus);
     let l = inst.l();
-    let x0 = project_to_architecture(&d.theta, settings.architecture);
-    let report = match settings.architecture {
-        Architecture::FullyConnected => cg.solve(&Unitary::new(l), &mut cost, x0),
-        Architecture::SingleConnected => cg.solve(&ComplexCircle::new(l), &mut cost, x0),
-        Architecture::GroupConnected(g) => {
-            let m = BlockDiagonalUnitary::uniform(l, g)?;
-            cg.solve(&m, &mut cost, x0)
-        }
-    };
+    let x0 = d.theta.clone();
+    let manifold = manifold_of(l, settings.architecture)?;
+    let report = cg.solve(manifold.as_ref(), &mut cost, x0);
     let report = match report {
         Ok(r) => r,
         // A start with an infinite barrier (constraints tight beyond the offset) or any
@@ -465,19 +496,3 @@ fn stage3_step(
     }
 }
 
-/// The starting Θ must lie on the manifold: Θ = I does for every architecture.
-fn project_to_architecture(theta: &CMat, arch: Architecture) -> CMat {
-    let m: Box<dyn Manifold> = match arch {
-        Architecture::FullyConnected => Box::new(Unitary::new(theta.nrows())),
-        Architecture::SingleConnected => Box::new(ComplexCircle::new(theta.nrows())),
-        Architecture::GroupConnected(g) => match BlockDiagonalUnitary::uniform(theta.nrows(), g) {
-            Ok(b) => Box::new(b),
-            Err(_) => return theta.clone(),
-        },
-    };
-    if m.distance(theta) <= 1e-9 {
-        theta.clone()
-    } else {
-        CMat::identity(theta.nrows(), theta.ncols())
-    }
-}

@@ -26,6 +26,15 @@ fn stage3_gradient_passes_finite_differences() {
         *v *= C64::new((inst.params().p_max_w / tot).sqrt(), 0.0);
     }
     let beta = vec![0.5; inst.m()];
+    // The QoS target must exceed some private rate so the deficit terms are exercised.
+    let d = bdris_system::Design {
+        v0: streams[0].clone(),
+        v: streams[1..].to_vec(),
+        beta: beta.clone(),
+        theta: nalgebra::DMatrix::identity(inst.l(), inst.l()),
+    };
+    let ev = bdris_system::evaluate(&inst, &d).unwrap();
+    assert!(ev.users.iter().any(|u| u.r_private < inst.params().r_min_bps_hz));
     let l = inst.l();
     let manifolds: Vec<Box<dyn Manifold>> = vec![
         Box::new(Unitary::new(l)),

@@ -1,0 +1,166 @@
+//! Algorithm 1 on fixed seeds of the `default` preset: feasibility re-checked by the
+//! evaluator, monotone traces, known answers, clean infeasibility, bad inputs.
+
+use bdris_channel::{Instance, Preset, ScenarioConfig};
+use bdris_system::ao::{AoSettings, Architecture, Outcome, Solved, solve};
+use bdris_system::stage3::BetaMode;
+use bdris_system::{Design, evaluate};
+
+fn default_instance(seed: u64) -> Instance {
+    ScenarioConfig::preset(Preset::Default).validate().unwrap().realize(seed, 0).instance
+}
+
+fn solved(inst: &Instance, s: &AoSettings) -> Box<Solved> {
+    match solve(inst, s).unwrap() {
+        Outcome::Solved(x) => x,
+        Outcome::Infeasible(i) => panic!("unexpectedly infeasible: {}", i.message),
+    }
+}
+
+#[test]
+fn solutions_are_feasible_and_the_trace_is_monotone() {
+    for seed in 1..=4 {
+        let inst = default_instance(seed);
+        for (arch, mode) in [
+            (Architecture::FullyConnected, BetaMode::Implicit),
+            (Architecture::FullyConnected, BetaMode::Fixed),
+            (Architecture::SingleConnected, BetaMode::Implicit),
+            (Architecture::GroupConnected(5), BetaMode::Implicit),
+        ] {
+            let mut st = AoSettings::default();
+            st.architecture = arch;
+            st.beta_mode = mode;
+            let s = solved(&inst, &st);
+            // Re-evaluated from the design alone.
+            let ev = evaluate(&inst, &s.design).unwrap();
+            assert!(ev.feasible, "seed {seed} {arch:?}: {:?}", ev.checks);
+            assert!(ev.slack.unitarity_err_fro <= 1e-9);
+            assert!(ev.slack.power_w >= -1e-9 * inst.params().p_max_w);
+            assert_eq!(ev.sum_rate_bps_hz, s.evaluation.sum_rate_bps_hz);
+            for w in s.trace.windows(2) {
+                assert!(w[1].sum_rate_bps_hz >= w[0].sum_rate_bps_hz, "seed {seed}: trace decreased");
+            }
+            assert!(s.trace.len() >= 2 && s.sdp_solves > 0);
+            // The architecture is respected: off-block entries are zero.
+            if let Architecture::GroupConnected(g) = arch {
+                for i in 0..inst.l() {
+                    for j in 0..inst.l() {
+                        if i / g != j / g {
+                            assert_eq!(s.design.theta[(i, j)].norm(), 0.0);
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// K = 1, M = 1, ϱ = 0, EH off: the sum-rate is log2(1 + P (|f| + ‖g‖ ‖h_r‖)² / (σ² + σ_d²)).
+#[test]
+fn single_user_known_answer() {
+    for seed in [1u64, 2, 3] {
+        let mut cfg = ScenarioConfig::preset(Preset::Default);
+        cfg.bs_antennas = 1;
+        cfg.users = 1;
+        cfg.csi_error_ratio = 0.0;
+        cfg.eh.enabled = false;
+        let inst = cfg.validate().unwrap().realize(seed, 0).instance;
+        let p = inst.params();
+        let g = inst.g().column(0).into_owned();
+        let gain = (inst.f()[0].norm() + g.norm() * inst.h_r()[0].norm()).powi(2);
+        let expected = (1.0 + p.p_max_w * gain / (p.noise_w + p.noise_dec_w)).log2();
+        let s = solved(&inst, &AoSettings::default());
+        let got = s.evaluation.sum_rate_bps_hz;
+        assert!((got - expected).abs() <= 1e-4 * expected, "seed {seed}: {got} vs {expected}");
+    }
+}
+
+#[test]
+fn paper_preset_is_reported_infeasible_with_numbers() {
+    let inst = ScenarioConfig::preset(Preset::Paper).validate().unwrap().realize(1, 0).instance;
+    match solve(&inst, &AoSettings::default()).unwrap() {
+        Outcome::Infeasible(i) => {
+            assert_eq!(i.constraint, "eh");
+            assert!(i.proven);
+            assert!(i.required > 2e-3 && i.reachable < 1e-6, "{i:?}");
+            assert!(i.message.contains("dBm") && i.message.contains("user"), "{}", i.message);
+        }
+        Outcome::Solved(_) => panic!("the paper's EH target cannot be met"),
+    }
+}
+
+#[test]
+fn unreachable_qos_is_infeasible_not_a_crash() {
+    let mut cfg = ScenarioConfig::preset(Preset::Default);
+    cfg.r_min_mbps = 50.0;
+    let inst = cfg.validate().unwrap().realize(1, 0).instance;
+    match solve(&inst, &AoSettings::default()).unwrap() {
+        Outcome::Infeasible(i) => {
+            assert_eq!(i.constraint, "qos");
+            assert!(i.message.starts_with("QoS"), "{}", i.message);
+        }
+        Outcome::Solved(s) => panic!("50 bit/s/Hz per user met? {}", s.evaluation.sum_rate_bps_hz),
+    }
+}
+
+/// Mean over 20 seeds: more power and more elements give more sum-rate.
+#[test]
+fn sum_rate_grows_with_power_and_elements() {
+    let mean = |f: &dyn Fn(&mut ScenarioConfig)| {
+        let mut cfg = ScenarioConfig::preset(Preset::Default);
+        f(&mut cfg);
+        let s = cfg.validate().unwrap();
+        let mut st = AoSettings::default();
+        st.max_outer = 5;
+        (1..=20)
+            .map(|seed| match solve(&s.realize(seed, 0).instance, &st).unwrap() {
+                Outcome::Solved(x) => x.evaluation.sum_rate_bps_hz,
+                Outcome::Infeasible(_) => 0.0,
+            })
+            .sum::<f64>()
+            / 20.0
+    };
+    let p20 = mean(&|c| c.p_max_dbm = 20.0);
+    let p30 = mean(&|c| c.p_max_dbm = 30.0);
+    let l10 = mean(&|c| c.ris_elements = 10);
+    assert!(p30 > p20, "P: {p20} → {p30}");
+    assert!(p30 > l10, "L: {l10} (L = 10) vs {p30} (L = 30)");
+}
+
+#[test]
+fn reaches_the_cross_check_solutions_within_five_percent() {
+    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/testdata");
+    if !dir.exists() {
+        return;
+    }
+    for n in [201, 202, 203] {
+        let inst = Instance::load(dir.join(format!("instance-{n}.json"))).unwrap();
+        let theirs = Design::load(dir.join(format!("solution-{n}.json")), &inst).unwrap();
+        let reference = evaluate(&inst, &theirs).unwrap().sum_rate_bps_hz;
+        let ours = solved(&inst, &AoSettings::default()).evaluation.sum_rate_bps_hz;
+        // The reference is a good local solution, not an optimum: ours is above it on two
+        // of the three instances and 4.4 % below on 201 (docs/model.md).
+        assert!(ours >= 0.95 * reference, "instance {n}: {ours} vs reference {reference}");
+    }
+}
+
+#[test]
+fn bad_inputs_are_typed_errors() {
+    let inst = default_instance(1);
+    let mut st = AoSettings::default();
+    st.architecture = Architecture::GroupConnected(7);
+    assert!(solve(&inst, &st).is_err());
+    let d = bdris_system::ao::initial_design(&inst, nalgebra::DMatrix::identity(inst.l(), inst.l()));
+    let mut bad = d.clone();
+    bad.v.pop();
+    assert!(evaluate(&inst, &bad).unwrap_err().to_string().starts_with("v:"));
+    let mut bad = d.clone();
+    bad.beta[0] = f64::NAN;
+    assert!(evaluate(&inst, &bad).unwrap_err().to_string().contains("beta[0]"));
+    let mut p = *inst.params();
+    p.p_max_w = 0.0;
+    assert!(inst.with_params(p).is_err());
+    let mut p = *inst.params();
+    p.eh.threshold_w = p.eh.c_max_w;
+    assert!(inst.with_params(p).unwrap_err().to_string().contains("threshold"));
+}
