@@ -1,9 +1,13 @@
-//! The `bdris` command line. Today: `bdris channel` draws and summarizes one realization
-//! (and can write it as an instance file); the solver commands arrive with `bdris-system`.
+//! The `bdris` command line: `solve` designs one instance by Algorithm 1 and reports it;
+//! `channel` draws and summarizes one realization (and can write it as an instance file).
+//!
+//! Exit status: 0 solved, 2 infeasible (first line `infeasible: …`), 1 any other error.
 
 use bdris_channel::geometry::distance;
-use bdris_channel::units::w_to_dbm;
-use bdris_channel::{Preset, Scenario, ScenarioConfig};
+use bdris_channel::units::{bps_hz_to_mbps, w_to_dbm};
+use bdris_channel::{Instance, Preset, Scenario, ScenarioConfig};
+use bdris_system::ao::{AoSettings, Architecture, Outcome};
+use bdris_system::stage3::BetaMode;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -21,8 +25,40 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Solve one instance (default: the `default` preset, seed 1) and print a report.
+    Solve(SolveArgs),
     /// Draw one channel realization of a scenario and print a summary.
     Channel(ChannelArgs),
+}
+
+#[derive(Args)]
+struct SolveArgs {
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+    /// Solve this instance file (JSON schema of model.md) instead of drawing one.
+    #[arg(long, value_name = "FILE")]
+    instance: Option<PathBuf>,
+    /// Write the instance that was solved.
+    #[arg(long, value_name = "FILE")]
+    instance_out: Option<PathBuf>,
+    /// Write the solution (design, common rates, evaluation, trace) as JSON.
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// Print the machine-readable report (JSON) on stdout instead of the text report.
+    #[arg(long)]
+    json: bool,
+    /// Surface: `fully` (BD-RIS), `single` (conventional RIS) or `group:G`.
+    #[arg(long, default_value = "fully")]
+    architecture: String,
+    /// How β enters Stage 3: `implicit` (β = β*(Θ), default) or `fixed` (the paper's).
+    #[arg(long, default_value = "implicit")]
+    beta_mode: String,
+    /// Maximum AO iterations.
+    #[arg(long, default_value_t = 20)]
+    max_outer: usize,
+    /// Starting points (the first Θ = I, then seeded random Θ); the best is kept.
+    #[arg(long, default_value_t = 1)]
+    starts: usize,
 }
 
 /// Where the scenario comes from (shared by every command that builds one).
@@ -37,18 +73,18 @@ struct ScenarioArgs {
     /// Override one field, e.g. `--set p_max_dbm=40 --set links.bs_ris.exponent=2.2`.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     overrides: Vec<String>,
+    /// Seed of the channel realization (`solve` also seeds its randomization with it).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Realization index within the seed.
+    #[arg(long, default_value_t = 0)]
+    index: u64,
 }
 
 #[derive(Args)]
 struct ChannelArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
-    /// Seed of the realization.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
-    /// Realization index within the seed.
-    #[arg(long, default_value_t = 0)]
-    index: u64,
     /// Write the drawn instance as JSON (schema of model.md).
     #[arg(long, value_name = "FILE")]
     instance_out: Option<PathBuf>,
@@ -71,11 +107,14 @@ fn build_scenario(a: &ScenarioArgs) -> Result<Scenario, String> {
 
 fn channel(a: &ChannelArgs) -> Result<(), String> {
     let s = build_scenario(&a.scenario)?;
-    let r = s.realize(a.seed, a.index);
+    let r = s.realize(a.scenario.seed, a.scenario.index);
     let inst = &r.instance;
     let c = s.config();
     let p = s.params();
-    println!("bdris channel: seed {} realization {}", a.seed, a.index);
+    println!(
+        "bdris channel: seed {} realization {}",
+        a.scenario.seed, a.scenario.index
+    );
     println!(
         "  K = {} BS antennas (ULA), L = {} RIS elements (URA {} × {}), M = {} users",
         inst.k(),
@@ -131,14 +170,180 @@ fn channel(a: &ChannelArgs) -> Result<(), String> {
     Ok(())
 }
 
+/// A command's failure: infeasible (exit 2) or an error (exit 1).
+enum Failure {
+    Infeasible(String),
+    Error(String),
+}
+
+impl From<String> for Failure {
+    fn from(s: String) -> Self {
+        Failure::Error(s)
+    }
+}
+
+fn parse_architecture(s: &str) -> Result<Architecture, String> {
+    match s {
+        "fully" | "bd-ris" => Ok(Architecture::FullyConnected),
+        "single" => Ok(Architecture::SingleConnected),
+        g if g.starts_with("group:") => g[6..]
+            .parse::<usize>()
+            .map(Architecture::GroupConnected)
+            .map_err(|_| {
+                format!(
+                    "--architecture: group size `{}` is not a positive integer",
+                    &g[6..]
+                )
+            }),
+        other => Err(format!(
+            "--architecture: unknown `{other}` (expected fully, single or group:G)"
+        )),
+    }
+}
+
+fn solve_cmd(a: &SolveArgs) -> Result<(), Failure> {
+    let inst = match &a.instance {
+        Some(path) => Instance::load(path).map_err(|e| e.to_string())?,
+        None => {
+            build_scenario(&a.scenario)?
+                .realize(a.scenario.seed, a.scenario.index)
+                .instance
+        }
+    };
+    if let Some(path) = &a.instance_out {
+        inst.save(path).map_err(|e| e.to_string())?;
+    }
+    let mut st = AoSettings::default();
+    st.architecture = parse_architecture(&a.architecture)?;
+    st.beta_mode = match a.beta_mode.as_str() {
+        "implicit" => BetaMode::Implicit,
+        "fixed" => BetaMode::Fixed,
+        other => {
+            return Err(
+                format!("--beta-mode: unknown `{other}` (expected implicit or fixed)").into(),
+            );
+        }
+    };
+    st.max_outer = a.max_outer;
+    st.starts = a.starts;
+    st.seed = a.scenario.seed;
+    let outcome = bdris_system::ao::solve(&inst, &st).map_err(|e| e.to_string())?;
+    let s = match outcome {
+        Outcome::Solved(s) => s,
+        Outcome::Infeasible(i) => {
+            if a.json {
+                println!(
+                    "{}",
+                    serde_json::json!({"status": "infeasible", "infeasibility": i})
+                );
+            }
+            return Err(Failure::Infeasible(i.message));
+        }
+    };
+    let ev = &s.evaluation;
+    let p = inst.params();
+    let report = serde_json::json!({
+        "status": "solved",
+        "sum_rate_bps_hz": ev.sum_rate_bps_hz,
+        "sum_rate_mbps": ev.sum_rate_mbps,
+        "ao_iterations": s.trace.len() - 1,
+        "sdp_solves": s.sdp_solves,
+        "elapsed_s": s.elapsed.as_secs_f64(),
+        "evaluation": ev,
+        "trace": s.trace,
+    });
+    if let Some(path) = &a.out {
+        let mut v = s.design.to_json_value(
+            Some(ev.users.iter().map(|u| u.common_rate).collect()),
+            Some(ev.sum_rate_bps_hz),
+        );
+        let obj = v.as_object_mut().expect("a design serializes to an object");
+        for (k, val) in report.as_object().expect("object") {
+            obj.insert(k.clone(), val.clone());
+        }
+        std::fs::write(
+            path,
+            serde_json::to_string_pretty(&v).expect("serializable"),
+        )
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    if a.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&report).expect("serializable")
+        );
+        return Ok(());
+    }
+    let mbps = |r: f64| bps_hz_to_mbps(r, p.bandwidth_hz);
+    println!(
+        "bdris solve: K = {}, L = {}, M = {}, P_max = {:.1} dBm, ϱ = {}, {:?}, β {:?}",
+        inst.k(),
+        inst.l(),
+        inst.m(),
+        w_to_dbm(p.p_max_w),
+        p.csi_error_ratio,
+        st.architecture,
+        st.beta_mode
+    );
+    println!(
+        "  {:>4} {:>12} {:>13} {:>12} {:>8} {:>14}",
+        "user", "common Mb/s", "private Mb/s", "total Mb/s", "β", "EH margin (dB)"
+    );
+    for (m, u) in ev.users.iter().enumerate() {
+        println!(
+            "  {:>4} {:>12.4} {:>13.4} {:>12.4} {:>8.4} {:>14.2}",
+            m + 1,
+            mbps(u.common_rate),
+            mbps(u.r_private),
+            mbps(u.rate),
+            u.beta,
+            if u.psi_w > 0.0 {
+                10.0 * (u.eh_rf_w / u.psi_w).log10()
+            } else {
+                f64::INFINITY
+            }
+        );
+    }
+    let t = |f: fn(&bdris_system::ao::TraceRow) -> f64| s.trace.iter().map(f).sum::<f64>() * 1e3;
+    println!(
+        "  sum-rate {:.4} Mbit/s ({:.4} bit/s/Hz), {} AO iterations, {} SDP solves",
+        ev.sum_rate_mbps,
+        ev.sum_rate_bps_hz,
+        s.trace.len() - 1,
+        s.sdp_solves
+    );
+    println!(
+        "  time {:.1} ms (stage 1 {:.1} ms, stage 2 {:.2} ms, stage 3 {:.1} ms)",
+        s.elapsed.as_secs_f64() * 1e3,
+        t(|r| r.stage1_s),
+        t(|r| r.stage2_s),
+        t(|r| r.stage3_s)
+    );
+    println!(
+        "  feasible: {} (QoS {}, common rate {}, power {}, EH {}, ‖ΘΘᴴ − I‖_F = {:.1e})",
+        ev.feasible,
+        ev.checks.qos,
+        ev.checks.common_rate,
+        ev.checks.power,
+        ev.checks.eh,
+        ev.slack.unitarity_err_fro
+    );
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
-        Command::Channel(a) => channel(a),
+        Command::Solve(a) => solve_cmd(a),
+        Command::Channel(a) => channel(a).map_err(Failure::Error),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        Err(msg) => {
+        Err(Failure::Infeasible(msg)) => {
+            println!("infeasible: {msg}");
+            ExitCode::from(2)
+        }
+        Err(Failure::Error(msg)) => {
             eprintln!("error: {msg}");
             ExitCode::from(1)
         }

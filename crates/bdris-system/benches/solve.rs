@@ -1,1 +1,97 @@
-fn main() {}
+//! Each stage and full AO solves: default size (K = 3, M = 4, L = 30) and L = 64, 128
+//! (256 with BDRIS_BENCH_LARGE=1: one Stage 3 there costs seconds).
+
+use bdris_channel::{Preset, ScenarioConfig};
+use bdris_manifold::{ConjugateGradient, Settings, Unitary};
+use bdris_system::ao::{AoSettings, initial_design, solve};
+use bdris_system::eval::effective_channels;
+use bdris_system::stage1::{Stage1Goal, Stage1Settings, stage1};
+use bdris_system::stage2::optimal_beta;
+use bdris_system::stage3::{BetaMode, ThetaCost};
+use bdris_system::{CVec, eh};
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use rand::SeedableRng;
+use std::hint::black_box;
+use std::time::Duration;
+
+fn instance(l: usize) -> bdris_channel::Instance {
+    let mut c = ScenarioConfig::preset(Preset::Default);
+    c.ris_elements = l;
+    c.validate().unwrap().realize(1, 0).instance
+}
+
+fn stages(c: &mut Criterion) {
+    let inst = instance(30);
+    let psi = eh::psi(&inst.params().eh).unwrap();
+    let mut d = initial_design(&inst, nalgebra::DMatrix::identity(30, 30));
+    let h = effective_channels(&inst, &d.theta);
+    let streams: Vec<CVec> = std::iter::once(d.v0.clone())
+        .chain(d.v.iter().cloned())
+        .collect();
+    d.beta = optimal_beta(&inst, &h, &streams.iter().collect::<Vec<_>>(), psi).unwrap();
+    let mut g = c.benchmark_group("stages_default");
+    g.sample_size(20).measurement_time(Duration::from_secs(5));
+    g.bench_function("stage1", |b| {
+        b.iter(|| {
+            let mut rng = rand_chacha::ChaCha20Rng::seed_from_u64(1);
+            black_box(
+                stage1(
+                    &inst,
+                    &h,
+                    &streams,
+                    &d.beta,
+                    psi,
+                    Stage1Goal::SumRate,
+                    &Stage1Settings::default(),
+                    &mut rng,
+                )
+                .unwrap()
+                .sdp_solves,
+            )
+        })
+    });
+    g.bench_function("stage2", |b| {
+        b.iter(|| {
+            black_box(optimal_beta(&inst, &h, &streams.iter().collect::<Vec<_>>(), psi).unwrap())
+        })
+    });
+    g.bench_function("stage3_100_cg_iterations", |b| {
+        b.iter(|| {
+            let mut cost = ThetaCost::new(&inst, &streams, &d.beta, psi, BetaMode::Implicit);
+            let mut s = Settings::default();
+            s.max_iters = 100;
+            s.grad_tol = 1e-8;
+            s.record_history = false;
+            let r = ConjugateGradient::new(s, Default::default()).solve(
+                &Unitary::new(30),
+                &mut cost,
+                d.theta.clone(),
+            );
+            black_box(r.unwrap().cost)
+        })
+    });
+    g.finish();
+
+    let mut g = c.benchmark_group("full_solve");
+    g.sample_size(10).measurement_time(Duration::from_secs(10));
+    let sizes: &[usize] = if std::env::var_os("BDRIS_BENCH_LARGE").is_some() {
+        &[30, 64, 128, 256]
+    } else {
+        &[30, 64, 128]
+    };
+    for &l in sizes {
+        let inst = instance(l);
+        g.bench_with_input(BenchmarkId::from_parameter(l), &inst, |b, inst| {
+            b.iter(|| {
+                black_box(matches!(
+                    solve(inst, &AoSettings::default()).unwrap(),
+                    bdris_system::ao::Outcome::Solved(_)
+                ))
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, stages);
+criterion_main!(benches);

@@ -251,12 +251,20 @@ pub fn solve(inst: &Instance, settings: &AoSettings) -> Result<Outcome, SystemEr
     };
     let mut best: Option<Outcome> = None;
     for k in 0..settings.starts.max(1) {
-        let theta = if k == 0 { CMat::identity(l, l) } else { manifold.random_point(&mut rng) };
+        let theta = if k == 0 {
+            CMat::identity(l, l)
+        } else {
+            manifold.random_point(&mut rng)
+        };
         let out = solve_from(inst, settings, theta)?;
         best = match (best, out) {
             (None, o) => Some(o),
             (Some(Outcome::Solved(a)), Outcome::Solved(b)) => Some(Outcome::Solved(
-                if b.evaluation.sum_rate_bps_hz > a.evaluation.sum_rate_bps_hz { b } else { a },
+                if b.evaluation.sum_rate_bps_hz > a.evaluation.sum_rate_bps_hz {
+                    b
+                } else {
+                    a
+                },
             )),
             (Some(Outcome::Infeasible(_)), o @ Outcome::Solved(_)) => Some(o),
             (Some(a), _) => Some(a),
@@ -270,15 +278,14 @@ pub fn solve(inst: &Instance, settings: &AoSettings) -> Result<Outcome, SystemEr
 }
 
 /// Algorithm 1 from one starting Θ.
-fn solve_from(inst: &Instance, settings: &AoSettings, theta0: CMat) -> Result<Outcome, SystemError> {
+fn solve_from(
+    inst: &Instance,
+    settings: &AoSettings,
+    theta0: CMat,
+) -> Result<Outcome, SystemError> {
     let start = Instant::now();
     let p = inst.params();
-    let psi = eh::psi(&p.eh).ok_or_else(|| {
-        SystemError::invalid(
-            "params.eh.threshold_w",
-            "target not below the saturation power C",
-        )
-    })?;
+    let psi = eh::psi_of(&p.eh)?;
     if let Err(why) = eh_necessary(inst, psi) {
         return Ok(Outcome::Infeasible(why));
     }
@@ -287,9 +294,19 @@ fn solve_from(inst: &Instance, settings: &AoSettings, theta0: CMat) -> Result<Ou
     let mut sdp_total = 0;
     // Stage 2 on the initial precoders.
     let h = effective_channels(inst, &d.theta);
-    match optimal_beta(inst, &h, &streams_of(&d).iter().collect::<Vec<_>>(), psi) {
+    let first = optimal_beta(inst, &h, &streams_of(&d).iter().collect::<Vec<_>>(), psi);
+    match first {
         Ok(b) => d.beta = b,
-        Err(e) => return Ok(Outcome::Infeasible(eh_infeasible(&e, false))),
+        Err(_) => {
+            // EH phase one: put the power where the weakest harvester needs it.
+            let (s, _) = crate::stage1::eh_phase_one(inst, &h, psi, &settings.stage1, &mut rng)?;
+            sdp_total += 1;
+            set_streams(&mut d, s);
+            match optimal_beta(inst, &h, &streams_of(&d).iter().collect::<Vec<_>>(), psi) {
+                Ok(b) => d.beta = b,
+                Err(e) => return Ok(Outcome::Infeasible(eh_infeasible(&e, false))),
+            }
+        }
     }
     // Phase one: raise the smallest QoS margin until the split is feasible.
     let mut ev = evaluate(inst, &d)?;
@@ -495,4 +512,3 @@ fn stage3_step(
         Ok((false, report.iterations))
     }
 }
-

@@ -33,6 +33,17 @@ pub fn psi(p: &EhParams) -> Option<f64> {
     Some((u.ln_1p() - (-r).ln_1p()) / p.c)
 }
 
+/// Ψ of an instance's parameters, as a typed error when ϑ ≥ C (instances are validated
+/// on load, so this only fails for hand-built parameters).
+pub fn psi_of(p: &EhParams) -> Result<f64, crate::SystemError> {
+    psi(p).ok_or_else(|| {
+        crate::SystemError::invalid(
+            "params.eh.threshold_w",
+            "target not below the saturation power C",
+        )
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

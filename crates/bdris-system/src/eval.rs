@@ -176,12 +176,7 @@ pub fn split_common(r_common: &[f64], r_private: &[f64], r_min: f64) -> (Vec<f64
 pub fn evaluate(inst: &Instance, d: &Design) -> Result<Evaluation, SystemError> {
     d.check(inst)?;
     let p = inst.params();
-    let psi = eh::psi(&p.eh).ok_or_else(|| {
-        SystemError::invalid(
-            "params.eh.threshold_w",
-            "target not below the saturation power C",
-        )
-    })?;
+    let psi = eh::psi_of(&p.eh)?;
     let h = effective_channels(inst, &d.theta);
     let streams: Vec<&CVec> = std::iter::once(&d.v0).chain(d.v.iter()).collect();
     let m = inst.m();
@@ -274,22 +269,23 @@ pub fn evaluate(inst: &Instance, d: &Design) -> Result<Evaluation, SystemError> 
     })
 }
 
-/// Sum-rate of precoders `streams` with ratios `beta` on channels `h` if every constraint
-/// but the power budget and unitarity holds (QoS split, EH, non-negative useful powers),
-/// else `None`: the cheap judge used to compare candidate precoders.
-pub fn feasible_sum_rate(
+/// Worst-case (R^o, R^p) of every user for precoders `streams` with ratios `beta`, or
+/// `None` if some user's EH constraint fails or (with `positive_signals`) a worst-case
+/// useful power is negative. The cheap core of the candidate judges.
+pub fn worst_case_rates(
     inst: &Instance,
     h: &[CVec],
     streams: &[&CVec],
     beta: &[f64],
     psi: f64,
-) -> Option<f64> {
+    positive_signals: bool,
+) -> Option<(Vec<f64>, Vec<f64>)> {
     let p = inst.params();
     let mut ro = Vec::with_capacity(h.len());
     let mut rp = Vec::with_capacity(h.len());
     for (u, hu) in h.iter().enumerate() {
         let t = user_terms(hu, streams, p.csi_error_ratio);
-        if t.s[0] < 0.0 || t.s[u + 1] < 0.0 {
+        if positive_signals && (t.s[0] < 0.0 || t.s[u + 1] < 0.0) {
             return None;
         }
         let b = beta[u];
@@ -302,9 +298,35 @@ pub fn feasible_sum_rate(
         ro.push(wc_rate(b, t.s[0], q_all, nb));
         rp.push(wc_rate(b, t.s[u + 1], q_all - t.q[u + 1], nb));
     }
-    let (_, margin) = split_common(&ro, &rp, p.r_min_bps_hz);
+    Some((ro, rp))
+}
+
+/// Sum-rate of precoders `streams` with ratios `beta` on channels `h` if every constraint
+/// but the power budget and unitarity holds (QoS split, EH, non-negative useful powers),
+/// else `None`.
+pub fn feasible_sum_rate(
+    inst: &Instance,
+    h: &[CVec],
+    streams: &[&CVec],
+    beta: &[f64],
+    psi: f64,
+) -> Option<f64> {
+    let (ro, rp) = worst_case_rates(inst, h, streams, beta, psi, true)?;
+    let (_, margin) = split_common(&ro, &rp, inst.params().r_min_bps_hz);
     (margin >= -CHECK_TOL)
         .then(|| ro.iter().copied().fold(f64::INFINITY, f64::min) + rp.iter().sum::<f64>())
+}
+
+/// The split margin (≥ 0: every QoS target can be met) if EH holds: the phase-one score.
+pub fn qos_margin(
+    inst: &Instance,
+    h: &[CVec],
+    streams: &[&CVec],
+    beta: &[f64],
+    psi: f64,
+) -> Option<f64> {
+    let (ro, rp) = worst_case_rates(inst, h, streams, beta, psi, false)?;
+    Some(split_common(&ro, &rp, inst.params().r_min_bps_hz).1)
 }
 
 /// True rates of one user under an actual channel error, for comparison with the
@@ -333,10 +355,22 @@ fn true_rates_from_powers(inst: &Instance, d: &Design, u: usize, pw: &[f64]) -> 
 
 /// Rates under the covariance error model of Lemma 1 (paper eqs. 8–9): user m's channel
 /// covariance is H_m + ΔH_m with H_m = h_m h_mᴴ, and `dh[m]` = ΔH_m Hermitian.
-pub fn rates_with_covariance_error(inst: &Instance, d: &Design, dh: &[CMat]) -> Result<Vec<TrueRates>, SystemError> {
+pub fn rates_with_covariance_error(
+    inst: &Instance,
+    d: &Design,
+    dh: &[CMat],
+) -> Result<Vec<TrueRates>, SystemError> {
     d.check(inst)?;
     if dh.len() != inst.m() || dh.iter().any(|x| x.shape() != (inst.k(), inst.k())) {
-        return Err(SystemError::invalid("dh", format!("expected {} matrices of {}×{}", inst.m(), inst.k(), inst.k())));
+        return Err(SystemError::invalid(
+            "dh",
+            format!(
+                "expected {} matrices of {}×{}",
+                inst.m(),
+                inst.k(),
+                inst.k()
+            ),
+        ));
     }
     let h = effective_channels(inst, &d.theta);
     let streams: Vec<&CVec> = std::iter::once(&d.v0).chain(d.v.iter()).collect();
@@ -353,10 +387,17 @@ pub fn rates_with_covariance_error(inst: &Instance, d: &Design, dh: &[CMat]) -> 
 
 /// Rates under the vector error model the paper states: the true channel is
 /// h_m + Δh_m with `dh[m]` = Δh_m.
-pub fn rates_with_vector_error(inst: &Instance, d: &Design, dh: &[CVec]) -> Result<Vec<TrueRates>, SystemError> {
+pub fn rates_with_vector_error(
+    inst: &Instance,
+    d: &Design,
+    dh: &[CVec],
+) -> Result<Vec<TrueRates>, SystemError> {
     d.check(inst)?;
     if dh.len() != inst.m() || dh.iter().any(|x| x.len() != inst.k()) {
-        return Err(SystemError::invalid("dh", format!("expected {} vectors of length {}", inst.m(), inst.k())));
+        return Err(SystemError::invalid(
+            "dh",
+            format!("expected {} vectors of length {}", inst.m(), inst.k()),
+        ));
     }
     let h = effective_channels(inst, &d.theta);
     let streams: Vec<&CVec> = std::iter::once(&d.v0).chain(d.v.iter()).collect();

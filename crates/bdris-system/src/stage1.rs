@@ -8,7 +8,7 @@
 //! denominators, which is not the gradient of that log).
 
 use crate::error::SystemError;
-use crate::eval::feasible_sum_rate;
+use crate::eval::{feasible_sum_rate, qos_margin};
 use crate::{C64, CMat, CVec, Instance};
 use bdris_convex::{
     Affine, ConvexError, Herm, Log2Taylor, Model, ScaSettings, SolverSettings,
@@ -289,28 +289,64 @@ pub fn stage1(
     })
 }
 
-/// Phase-one score: the split margin (≥ 0 means QoS feasible), if EH and signals hold.
-fn qos_margin(
+/// EH phase one: precoders that maximize min_m S_m / Ψ_m (S_m the worst-case incoming
+/// power), for a start when even β → 0 cannot meet some user's EH target with the
+/// initial precoders. Only the total transmit covariance W = Σ_i V_i matters, so the SDP
+/// has one PSD variable: maximize t s.t. tr((H̃_m − δ̃_m² I) W) + σ̃² ≥ t Ψ̃_m, tr W ≤ 1.
+/// The power goes to the common stream (principal eigenvector or the best Gaussian draw);
+/// private streams start at zero and Stage 1 then shares the power out.
+/// Returns the precoders and the ratio min_m S_m / Ψ_m they reach (≥ 1: EH feasible).
+pub fn eh_phase_one(
     inst: &Instance,
     h: &[CVec],
-    streams: &[&CVec],
-    beta: &[f64],
     psi: f64,
-) -> Option<f64> {
+    settings: &Stage1Settings,
+    rng: &mut dyn Rng,
+) -> Result<(Vec<CVec>, f64), SystemError> {
     let p = inst.params();
-    let mut ro = Vec::new();
-    let mut rp = Vec::new();
-    for (u, hu) in h.iter().enumerate() {
-        let t = crate::eval::user_terms(hu, streams, p.csi_error_ratio);
-        let b = beta[u];
-        if (1.0 - b) * (t.s.iter().sum::<f64>() + p.noise_w) < psi * (1.0 - crate::eval::CHECK_TOL)
-        {
-            return None;
-        }
-        let nb = b * p.noise_w + p.noise_dec_w;
-        let q_all: f64 = t.q[1..].iter().sum();
-        ro.push(crate::eval::wc_rate(b, t.s[0], q_all, nb));
-        rp.push(crate::eval::wc_rate(b, t.s[u + 1], q_all - t.q[u + 1], nb));
+    let sc = scale(inst, h, &vec![1.0; h.len()], psi);
+    let k = inst.k();
+    let mut model = Model::new();
+    let w = model.hermitian_psd(k);
+    let t = model.scalar();
+    model.constrain_le(w.trace_identity(), 1.0)?;
+    for a in &sc.minus {
+        model.constrain_ge(w.trace(a) + sc.noise, Affine::term(t, sc.psi))?;
     }
-    Some(crate::eval::split_common(&ro, &rp, p.r_min_bps_hz).1)
+    model.maximize(t)?;
+    let sol = model.solve(&settings.solver)?;
+    let wm = sol.herm(&w);
+    let full = C64::new(p.p_max_w.sqrt(), 0.0);
+    let ratio = |v: &CVec| -> f64 {
+        h.iter()
+            .map(|hu| {
+                let d2 = p.csi_error_ratio * hu.norm_squared();
+                (hu.dotc(v).norm_sqr() - d2 * v.norm_squared() + p.noise_w) / psi
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    let to_full = |v: &mut CVec| {
+        let n = v.norm();
+        if n > 0.0 {
+            *v *= full / C64::new(n, 0.0);
+        }
+    };
+    let mut best = principal_rank_one(&wm, 1e-6)?.v;
+    to_full(&mut best);
+    let mut best_ratio = ratio(&best);
+    if let Some((c, r)) = gaussian_randomization(
+        std::slice::from_ref(&wm),
+        settings.randomizations,
+        rng,
+        |c| to_full(&mut c[0]),
+        |c| Some(ratio(&c[0])),
+    )? {
+        if r > best_ratio {
+            best = c[0].clone();
+            best_ratio = r;
+        }
+    }
+    let mut streams = vec![best];
+    streams.extend((0..inst.m()).map(|_| CVec::zeros(k)));
+    Ok((streams, best_ratio))
 }

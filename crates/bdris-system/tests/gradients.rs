@@ -34,7 +34,11 @@ fn stage3_gradient_passes_finite_differences() {
         theta: nalgebra::DMatrix::identity(inst.l(), inst.l()),
     };
     let ev = bdris_system::evaluate(&inst, &d).unwrap();
-    assert!(ev.users.iter().any(|u| u.r_private < inst.params().r_min_bps_hz));
+    assert!(
+        ev.users
+            .iter()
+            .any(|u| u.r_private < inst.params().r_min_bps_hz)
+    );
     let l = inst.l();
     let manifolds: Vec<Box<dyn Manifold>> = vec![
         Box::new(Unitary::new(l)),

@@ -30,7 +30,11 @@ proptest! {
 /// sampled covariance error ‖ΔH_m‖₂ ≤ δ_m², nor at the extreme points ±δ_m² I.
 #[test]
 fn worst_case_is_below_every_sampled_covariance_error() {
-    let inst = ScenarioConfig::preset(Preset::Default).validate().unwrap().realize(2, 0).instance;
+    let inst = ScenarioConfig::preset(Preset::Default)
+        .validate()
+        .unwrap()
+        .realize(2, 0)
+        .instance;
     let Outcome::Solved(s) = solve(&inst, &AoSettings::default()).unwrap() else {
         panic!("default preset seed 2 is feasible");
     };
@@ -54,9 +58,18 @@ fn worst_case_is_below_every_sampled_covariance_error() {
         let tr = rates_with_covariance_error(&inst, &s.design, &dh).unwrap();
         for (u, (t, w)) in tr.iter().zip(&ev.users).enumerate() {
             // Relative 1e-12: the two computations differ only by roundoff.
-            assert!(t.r_common >= w.r_common * (1.0 - 1e-12), "draw {draw} user {u}: common");
-            assert!(t.r_private >= w.r_private * (1.0 - 1e-12), "draw {draw} user {u}: private");
-            assert!(t.rf_in_w >= w.rf_in_w * (1.0 - 1e-12), "draw {draw} user {u}: EH");
+            assert!(
+                t.r_common >= w.r_common * (1.0 - 1e-12),
+                "draw {draw} user {u}: common"
+            );
+            assert!(
+                t.r_private >= w.r_private * (1.0 - 1e-12),
+                "draw {draw} user {u}: private"
+            );
+            assert!(
+                t.rf_in_w >= w.rf_in_w * (1.0 - 1e-12),
+                "draw {draw} user {u}: EH"
+            );
         }
     }
 }

@@ -7,7 +7,11 @@ use bdris_system::stage3::BetaMode;
 use bdris_system::{Design, evaluate};
 
 fn default_instance(seed: u64) -> Instance {
-    ScenarioConfig::preset(Preset::Default).validate().unwrap().realize(seed, 0).instance
+    ScenarioConfig::preset(Preset::Default)
+        .validate()
+        .unwrap()
+        .realize(seed, 0)
+        .instance
 }
 
 fn solved(inst: &Instance, s: &AoSettings) -> Box<Solved> {
@@ -38,7 +42,10 @@ fn solutions_are_feasible_and_the_trace_is_monotone() {
             assert!(ev.slack.power_w >= -1e-9 * inst.params().p_max_w);
             assert_eq!(ev.sum_rate_bps_hz, s.evaluation.sum_rate_bps_hz);
             for w in s.trace.windows(2) {
-                assert!(w[1].sum_rate_bps_hz >= w[0].sum_rate_bps_hz, "seed {seed}: trace decreased");
+                assert!(
+                    w[1].sum_rate_bps_hz >= w[0].sum_rate_bps_hz,
+                    "seed {seed}: trace decreased"
+                );
             }
             assert!(s.trace.len() >= 2 && s.sdp_solves > 0);
             // The architecture is respected: off-block entries are zero.
@@ -71,19 +78,30 @@ fn single_user_known_answer() {
         let expected = (1.0 + p.p_max_w * gain / (p.noise_w + p.noise_dec_w)).log2();
         let s = solved(&inst, &AoSettings::default());
         let got = s.evaluation.sum_rate_bps_hz;
-        assert!((got - expected).abs() <= 1e-4 * expected, "seed {seed}: {got} vs {expected}");
+        assert!(
+            (got - expected).abs() <= 1e-4 * expected,
+            "seed {seed}: {got} vs {expected}"
+        );
     }
 }
 
 #[test]
 fn paper_preset_is_reported_infeasible_with_numbers() {
-    let inst = ScenarioConfig::preset(Preset::Paper).validate().unwrap().realize(1, 0).instance;
+    let inst = ScenarioConfig::preset(Preset::Paper)
+        .validate()
+        .unwrap()
+        .realize(1, 0)
+        .instance;
     match solve(&inst, &AoSettings::default()).unwrap() {
         Outcome::Infeasible(i) => {
             assert_eq!(i.constraint, "eh");
             assert!(i.proven);
             assert!(i.required > 2e-3 && i.reachable < 1e-6, "{i:?}");
-            assert!(i.message.contains("dBm") && i.message.contains("user"), "{}", i.message);
+            assert!(
+                i.message.contains("dBm") && i.message.contains("user"),
+                "{}",
+                i.message
+            );
         }
         Outcome::Solved(_) => panic!("the paper's EH target cannot be met"),
     }
@@ -113,10 +131,12 @@ fn sum_rate_grows_with_power_and_elements() {
         let mut st = AoSettings::default();
         st.max_outer = 5;
         (1..=20)
-            .map(|seed| match solve(&s.realize(seed, 0).instance, &st).unwrap() {
-                Outcome::Solved(x) => x.evaluation.sum_rate_bps_hz,
-                Outcome::Infeasible(_) => 0.0,
-            })
+            .map(
+                |seed| match solve(&s.realize(seed, 0).instance, &st).unwrap() {
+                    Outcome::Solved(x) => x.evaluation.sum_rate_bps_hz,
+                    Outcome::Infeasible(_) => 0.0,
+                },
+            )
             .sum::<f64>()
             / 20.0
     };
@@ -137,10 +157,15 @@ fn reaches_the_cross_check_solutions_within_five_percent() {
         let inst = Instance::load(dir.join(format!("instance-{n}.json"))).unwrap();
         let theirs = Design::load(dir.join(format!("solution-{n}.json")), &inst).unwrap();
         let reference = evaluate(&inst, &theirs).unwrap().sum_rate_bps_hz;
-        let ours = solved(&inst, &AoSettings::default()).evaluation.sum_rate_bps_hz;
+        let ours = solved(&inst, &AoSettings::default())
+            .evaluation
+            .sum_rate_bps_hz;
         // The reference is a good local solution, not an optimum: ours is above it on two
         // of the three instances and 4.4 % below on 201 (docs/model.md).
-        assert!(ours >= 0.95 * reference, "instance {n}: {ours} vs reference {reference}");
+        assert!(
+            ours >= 0.95 * reference,
+            "instance {n}: {ours} vs reference {reference}"
+        );
     }
 }
 
@@ -150,17 +175,59 @@ fn bad_inputs_are_typed_errors() {
     let mut st = AoSettings::default();
     st.architecture = Architecture::GroupConnected(7);
     assert!(solve(&inst, &st).is_err());
-    let d = bdris_system::ao::initial_design(&inst, nalgebra::DMatrix::identity(inst.l(), inst.l()));
+    let d =
+        bdris_system::ao::initial_design(&inst, nalgebra::DMatrix::identity(inst.l(), inst.l()));
     let mut bad = d.clone();
     bad.v.pop();
-    assert!(evaluate(&inst, &bad).unwrap_err().to_string().starts_with("v:"));
+    assert!(
+        evaluate(&inst, &bad)
+            .unwrap_err()
+            .to_string()
+            .starts_with("v:")
+    );
     let mut bad = d.clone();
     bad.beta[0] = f64::NAN;
-    assert!(evaluate(&inst, &bad).unwrap_err().to_string().contains("beta[0]"));
+    assert!(
+        evaluate(&inst, &bad)
+            .unwrap_err()
+            .to_string()
+            .contains("beta[0]")
+    );
     let mut p = *inst.params();
     p.p_max_w = 0.0;
     assert!(inst.with_params(p).is_err());
     let mut p = *inst.params();
     p.eh.threshold_w = p.eh.c_max_w;
-    assert!(inst.with_params(p).unwrap_err().to_string().contains("threshold"));
+    assert!(
+        inst.with_params(p)
+            .unwrap_err()
+            .to_string()
+            .contains("threshold")
+    );
+}
+
+/// An EH target that the initial precoders miss but a beamformed start meets: the
+/// EH phase one must find it; a target beyond the necessary condition is proven
+/// infeasible.
+#[test]
+fn eh_phase_one_finds_a_start() {
+    let mut solved_one = false;
+    for seed in 1..=6 {
+        let mut cfg = ScenarioConfig::preset(Preset::Default);
+        cfg.eh.threshold_dbm = -150.0;
+        let inst = cfg.validate().unwrap().realize(seed, 0).instance;
+        match solve(&inst, &AoSettings::default()).unwrap() {
+            Outcome::Solved(s) => {
+                assert!(evaluate(&inst, &s.design).unwrap().feasible);
+                solved_one = true;
+            }
+            // Seed 1's initial precoders deliver 1.67e-10 W against Ψ = 1.70e-10 W (see
+            // tests/stage2.rs): it must be rescued by the phase one.
+            Outcome::Infeasible(i) => {
+                assert_eq!(i.constraint, "eh", "{}", i.message);
+                assert_ne!(seed, 1, "seed 1 not rescued: {}", i.message);
+            }
+        }
+    }
+    assert!(solved_one, "no seed solved at ϑ = −150 dBm");
 }

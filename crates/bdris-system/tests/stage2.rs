@@ -32,13 +32,19 @@ fn closed_form_matches_a_convex_solve_and_a_grid() {
             let t = user_terms(hu, &streams, inst.params().csi_error_ratio);
             let s_in = (t.s.iter().sum::<f64>() + inst.params().noise_w) / psi;
             m.constrain_le(b[u], 1.0).unwrap();
-            m.constrain_ge((Affine::constant(1.0) - b[u]) * s_in, 1.0).unwrap();
+            m.constrain_ge((Affine::constant(1.0) - b[u]) * s_in, 1.0)
+                .unwrap();
             obj = obj + Affine::term(b[u], 1.0 + u as f64);
         }
         m.maximize(obj).unwrap();
         let sol = m.solve(&SolverSettings::default()).unwrap();
         for u in 0..inst.m() {
-            assert!((sol.value(b[u]) - beta[u]).abs() < 1e-7, "seed {seed} user {u}: {} vs {}", sol.value(b[u]), beta[u]);
+            assert!(
+                (sol.value(b[u]) - beta[u]).abs() < 1e-7,
+                "seed {seed} user {u}: {} vs {}",
+                sol.value(b[u]),
+                beta[u]
+            );
             assert!(beta[u] < 1.0 && beta[u] > 0.0);
         }
         // Grid: lowering any β_m lowers the sum-rate; raising it breaks EH.
