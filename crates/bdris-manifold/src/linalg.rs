@@ -59,12 +59,26 @@ pub(crate) fn qf(a: CMat) -> CMat {
 }
 
 /// The polar factor U Vᴴ of A = U Σ Vᴴ (thin SVD): the nearest matrix with orthonormal
-/// columns.
+/// columns. The SVD is faer's: it dominates the retraction, and faer's complex SVD is
+/// several times faster than nalgebra's from n ≈ 32 on (docs/benchmarks.md). faer is
+/// built without rayon, so it runs sequentially and gives the same bits on every run.
 pub(crate) fn polar(a: CMat) -> CMat {
-    let svd = a.svd(true, true);
-    let u = svd.u.expect("SVD computed with U");
-    let v_t = svd.v_t.expect("SVD computed with Vᴴ");
-    u * v_t
+    let (n, p) = a.shape();
+    let fa = faer::Mat::<C64>::from_fn(n, p, |i, j| a[(i, j)]);
+    match fa.thin_svd() {
+        Ok(svd) => {
+            let q = svd.U() * svd.V().adjoint();
+            CMat::from_fn(n, p, |i, j| q[(i, j)])
+        }
+        // faer's SVD reports non-convergence instead of panicking; nalgebra's iterates
+        // further and is the fallback.
+        Err(_) => {
+            let svd = a.svd(true, true);
+            let u = svd.u.expect("SVD computed with U");
+            let v_t = svd.v_t.expect("SVD computed with Vᴴ");
+            u * v_t
+        }
+    }
 }
 
 /// ‖Aᴴ A − I‖_F for an n × p matrix.

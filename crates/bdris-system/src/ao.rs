@@ -47,6 +47,11 @@ pub struct AoSettings {
     pub stage1: Stage1Settings,
     /// Maximum CG iterations of Stage 3 per outer iteration. Default 100.
     pub stage3_max_iters: usize,
+    /// Stage 3 stops when J changes by less than this, relatively. Default 1e-6: over
+    /// seeds 1–20 of the default preset, 1e-6 gave a higher mean sum-rate than 1e-10, 1e-8
+    /// (more AO alternation instead of polishing Θ against fixed precoders) in half the
+    /// time; 1e-5 and 1e-4 were lower (docs/model.md).
+    pub stage3_rel_tol: f64,
     /// Phase-one SCA rounds before declaring the QoS targets unreachable. Default 5.
     pub phase_one_rounds: usize,
     /// Seed of the Gaussian randomization and of the extra starting points.
@@ -65,6 +70,7 @@ impl Default for AoSettings {
             rel_tol: 1e-4,
             stage1: Stage1Settings::default(),
             stage3_max_iters: 100,
+            stage3_rel_tol: 1e-6,
             phase_one_rounds: 5,
             seed: 1,
             starts: 1,
@@ -481,7 +487,7 @@ fn stage3_step(
     let mut cg_settings = Settings::default();
     cg_settings.max_iters = settings.stage3_max_iters;
     cg_settings.grad_tol = 1e-8;
-    cg_settings.rel_cost_tol = 1e-10;
+    cg_settings.rel_cost_tol = settings.stage3_rel_tol;
     cg_settings.record_history = false;
     let cg = ConjugateGradient::new(cg_settings, BetaRule::PolakRibierePlus);
     let l = inst.l();
