@@ -6,7 +6,8 @@
 use bdris_channel::geometry::distance;
 use bdris_channel::units::{bps_hz_to_mbps, w_to_dbm};
 use bdris_channel::{Instance, Preset, Scenario, ScenarioConfig};
-use bdris_system::ao::{AoSettings, Architecture, Outcome};
+use bdris_system::ao::{AoSettings, Outcome};
+use bdris_system::schemes::{Scheme, solve_scheme};
 use bdris_system::stage3::BetaMode;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
@@ -47,9 +48,10 @@ struct SolveArgs {
     /// Print the machine-readable report (JSON) on stdout instead of the text report.
     #[arg(long)]
     json: bool,
-    /// Surface: `fully` (BD-RIS), `single` (conventional RIS) or `group:G`.
-    #[arg(long, default_value = "fully")]
-    architecture: String,
+    /// Design scheme: proposed (fully-connected BD-RIS), b1 (single-connected RIS),
+    /// b2, b3, b4 (the paper's random benchmarks), no-ris, sdma, non-robust, group:G.
+    #[arg(long, default_value = "proposed")]
+    scheme: String,
     /// How β enters Stage 3: `implicit` (β = β*(Θ), default) or `fixed` (the paper's).
     #[arg(long, default_value = "implicit")]
     beta_mode: String,
@@ -182,25 +184,6 @@ impl From<String> for Failure {
     }
 }
 
-fn parse_architecture(s: &str) -> Result<Architecture, String> {
-    match s {
-        "fully" | "bd-ris" => Ok(Architecture::FullyConnected),
-        "single" => Ok(Architecture::SingleConnected),
-        g if g.starts_with("group:") => g[6..]
-            .parse::<usize>()
-            .map(Architecture::GroupConnected)
-            .map_err(|_| {
-                format!(
-                    "--architecture: group size `{}` is not a positive integer",
-                    &g[6..]
-                )
-            }),
-        other => Err(format!(
-            "--architecture: unknown `{other}` (expected fully, single or group:G)"
-        )),
-    }
-}
-
 fn solve_cmd(a: &SolveArgs) -> Result<(), Failure> {
     let inst = match &a.instance {
         Some(path) => Instance::load(path).map_err(|e| e.to_string())?,
@@ -214,7 +197,10 @@ fn solve_cmd(a: &SolveArgs) -> Result<(), Failure> {
         inst.save(path).map_err(|e| e.to_string())?;
     }
     let mut st = AoSettings::default();
-    st.architecture = parse_architecture(&a.architecture)?;
+    let scheme: Scheme = a
+        .scheme
+        .parse()
+        .map_err(|e: bdris_system::SystemError| format!("--{e}"))?;
     st.beta_mode = match a.beta_mode.as_str() {
         "implicit" => BetaMode::Implicit,
         "fixed" => BetaMode::Fixed,
@@ -227,7 +213,7 @@ fn solve_cmd(a: &SolveArgs) -> Result<(), Failure> {
     st.max_outer = a.max_outer;
     st.starts = a.starts;
     st.seed = a.scenario.seed;
-    let outcome = bdris_system::ao::solve(&inst, &st).map_err(|e| e.to_string())?;
+    let outcome = solve_scheme(&inst, scheme, &st).map_err(|e| e.to_string())?;
     let s = match outcome {
         Outcome::Solved(s) => s,
         Outcome::Infeasible(i) => {
@@ -244,6 +230,7 @@ fn solve_cmd(a: &SolveArgs) -> Result<(), Failure> {
     let p = inst.params();
     let report = serde_json::json!({
         "status": "solved",
+        "scheme": scheme.name(),
         "sum_rate_bps_hz": ev.sum_rate_bps_hz,
         "sum_rate_mbps": ev.sum_rate_mbps,
         "ao_iterations": s.trace.len() - 1,
@@ -276,13 +263,13 @@ fn solve_cmd(a: &SolveArgs) -> Result<(), Failure> {
     }
     let mbps = |r: f64| bps_hz_to_mbps(r, p.bandwidth_hz);
     println!(
-        "bdris solve: K = {}, L = {}, M = {}, P_max = {:.1} dBm, ϱ = {}, {:?}, β {:?}",
+        "bdris solve: K = {}, L = {}, M = {}, P_max = {:.1} dBm, ϱ = {}, scheme {}, β {:?}",
         inst.k(),
         inst.l(),
         inst.m(),
         w_to_dbm(p.p_max_w),
         p.csi_error_ratio,
-        st.architecture,
+        scheme.name(),
         st.beta_mode
     );
     println!(

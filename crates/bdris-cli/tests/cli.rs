@@ -49,9 +49,12 @@ fn bad_input_exits_1_naming_the_field() {
     assert_eq!(code, 1);
     assert!(err.contains("/nonexistent.json"), "{err}");
     assert!(!err.contains("panicked"));
-    let (code, _, err) = bdris(&["solve", "--architecture", "group:7"]);
+    let (code, _, err) = bdris(&["solve", "--scheme", "group:7"]);
     assert_eq!(code, 1);
     assert!(err.contains("group size 7"), "{err}");
+    let (code, _, err) = bdris(&["solve", "--scheme", "b9"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("scheme") && err.contains("unknown"), "{err}");
 }
 
 #[test]
@@ -101,6 +104,16 @@ fn instance_round_trip_gives_the_same_solution() {
         assert_eq!(a[key], b[key], "{key}");
     }
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn every_scheme_solves_the_default_scenario() {
+    for scheme in ["b1", "b2", "b3", "b4", "no-ris", "sdma", "group:5"] {
+        let (code, out, err) = bdris(&["solve", "--scheme", scheme, "--max-outer", "2", "--json"]);
+        assert_eq!(code, 0, "{scheme}: {err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(v["scheme"], scheme);
+    }
 }
 
 #[test]

@@ -59,6 +59,15 @@ pub struct AoSettings {
     /// Starting points: the first has Θ = I, the others a seeded random Θ on the
     /// architecture's manifold; the best result is kept. Default 1.
     pub starts: usize,
+    /// Run Stage 1 (false: the precoders of `initial` stay; Benchmark-3).
+    pub run_stage1: bool,
+    /// Run Stage 3 (false: Θ stays; the no-RIS baseline).
+    pub run_stage3: bool,
+    /// β held at these values and Stage 2 skipped (Benchmarks 2 and 3).
+    pub fixed_beta: Option<Vec<f64>>,
+    /// The starting design instead of [`initial_design`] (its Θ must lie on the
+    /// architecture's manifold).
+    pub initial: Option<Design>,
 }
 
 impl Default for AoSettings {
@@ -74,6 +83,10 @@ impl Default for AoSettings {
             phase_one_rounds: 5,
             seed: 1,
             starts: 1,
+            run_stage1: true,
+            run_stage3: true,
+            fixed_beta: None,
+            initial: None,
         }
     }
 }
@@ -296,11 +309,27 @@ fn solve_from(
         return Ok(Outcome::Infeasible(why));
     }
     let mut rng = rand_chacha::ChaCha20Rng::seed_from_u64(settings.seed);
-    let mut d = initial_design(inst, theta0);
+    let mut d = match &settings.initial {
+        Some(d0) if settings.starts <= 1 => d0.clone(),
+        _ => initial_design(inst, theta0),
+    };
+    if settings.stage1.no_common {
+        let pw = p.p_max_w / inst.m() as f64;
+        d.v0 = CVec::zeros(inst.k());
+        for v in &mut d.v {
+            let n = v.norm();
+            if n > 0.0 {
+                *v *= C64::new((pw.sqrt()) / n, 0.0);
+            }
+        }
+    }
     let mut sdp_total = 0;
     // Stage 2 on the initial precoders.
     let h = effective_channels(inst, &d.theta);
-    let first = optimal_beta(inst, &h, &streams_of(&d).iter().collect::<Vec<_>>(), psi);
+    let first = match &settings.fixed_beta {
+        Some(b) => Ok(b.clone()),
+        None => optimal_beta(inst, &h, &streams_of(&d).iter().collect::<Vec<_>>(), psi),
+    };
     match first {
         Ok(b) => d.beta = b,
         Err(_) => {
@@ -317,7 +346,8 @@ fn solve_from(
     // Phase one: raise the smallest QoS margin until the split is feasible.
     let mut ev = evaluate(inst, &d)?;
     let mut rounds = 0;
-    while ev.split_margin_bps_hz < 0.0 && rounds < settings.phase_one_rounds {
+    while settings.run_stage1 && ev.split_margin_bps_hz < 0.0 && rounds < settings.phase_one_rounds
+    {
         rounds += 1;
         let s = streams_of(&d);
         let out = stage1(
@@ -336,10 +366,12 @@ fn solve_from(
             break;
         }
         set_streams(&mut d, out.streams);
-        let refs = streams_of(&d);
-        match optimal_beta(inst, &h, &refs.iter().collect::<Vec<_>>(), psi) {
-            Ok(b) => d.beta = b,
-            Err(e) => return Ok(Outcome::Infeasible(eh_infeasible(&e, false))),
+        if settings.fixed_beta.is_none() {
+            let refs = streams_of(&d);
+            match optimal_beta(inst, &h, &refs.iter().collect::<Vec<_>>(), psi) {
+                Ok(b) => d.beta = b,
+                Err(e) => return Ok(Outcome::Infeasible(eh_infeasible(&e, false))),
+            }
         }
         ev = evaluate(inst, &d)?;
     }
@@ -379,16 +411,22 @@ fn solve_from(
         let h = effective_channels(inst, &d.theta);
         let s = streams_of(&d);
         let (mut improved1, mut sdp) = (false, 0);
-        if let Ok(out) = stage1(
-            inst,
-            &h,
-            &s,
-            &d.beta,
-            psi,
-            Stage1Goal::SumRate,
-            &settings.stage1,
-            &mut rng,
-        ) {
+        let run1 = if settings.run_stage1 {
+            stage1(
+                inst,
+                &h,
+                &s,
+                &d.beta,
+                psi,
+                Stage1Goal::SumRate,
+                &settings.stage1,
+                &mut rng,
+            )
+            .ok()
+        } else {
+            None
+        };
+        if let Some(out) = run1 {
             sdp = out.sdp_solves;
             if out.improved {
                 let mut cand = d.clone();
@@ -405,7 +443,12 @@ fn solve_from(
         let t1 = Instant::now();
         // Stage 2.
         let refs = streams_of(&d);
-        if let Ok(b) = optimal_beta(inst, &h, &refs.iter().collect::<Vec<_>>(), psi) {
+        let stage2 = if settings.fixed_beta.is_some() {
+            None
+        } else {
+            optimal_beta(inst, &h, &refs.iter().collect::<Vec<_>>(), psi).ok()
+        };
+        if let Some(b) = stage2 {
             let mut cand = d.clone();
             cand.beta = b;
             let e = evaluate(inst, &cand)?;
@@ -416,7 +459,11 @@ fn solve_from(
         }
         let t2 = Instant::now();
         // Stage 3.
-        let (accepted3, iters3) = stage3_step(inst, &mut d, &mut ev, psi, settings)?;
+        let (accepted3, iters3) = if settings.run_stage3 {
+            stage3_step(inst, &mut d, &mut ev, psi, settings)?
+        } else {
+            (false, 0)
+        };
         let t3 = Instant::now();
         trace.push(row(
             it,
@@ -442,6 +489,13 @@ fn solve_from(
         sdp_solves: sdp_total,
         elapsed: start.elapsed(),
     })))
+}
+
+impl TraceRow {
+    /// A one-row trace for a design that was not iterated (Benchmark-4).
+    pub fn single(ev: &Evaluation) -> Self {
+        row(0, ev, [0.0; 3], 0, false, false, 0)
+    }
 }
 
 fn row(
@@ -483,7 +537,13 @@ fn stage3_step(
     settings: &AoSettings,
 ) -> Result<(bool, usize), SystemError> {
     let streams = streams_of(d);
-    let mut cost = ThetaCost::new(inst, &streams, &d.beta, psi, settings.beta_mode);
+    // With β held (Benchmarks 2 and 3) Stage 3 must not substitute β*(Θ).
+    let mode = if settings.fixed_beta.is_some() {
+        BetaMode::Fixed
+    } else {
+        settings.beta_mode
+    };
+    let mut cost = ThetaCost::new(inst, &streams, &d.beta, psi, mode);
     let mut cg_settings = Settings::default();
     cg_settings.max_iters = settings.stage3_max_iters;
     cg_settings.grad_tol = 1e-8;
@@ -502,7 +562,7 @@ fn stage3_step(
     };
     let mut cand = d.clone();
     cand.theta = report.x;
-    if settings.beta_mode == BetaMode::Implicit {
+    if mode == BetaMode::Implicit {
         let h = effective_channels(inst, &cand.theta);
         match optimal_beta(inst, &h, &streams.iter().collect::<Vec<_>>(), psi) {
             Ok(b) => cand.beta = b,

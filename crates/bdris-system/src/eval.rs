@@ -343,6 +343,9 @@ pub struct TrueRates {
 
 fn true_rates_from_powers(inst: &Instance, d: &Design, u: usize, pw: &[f64]) -> TrueRates {
     let p = inst.params();
+    // A received power cannot be negative; the covariance model's extreme point
+    // H − δ²I is indefinite, so clamp each stream's power at 0.
+    let pw: Vec<f64> = pw.iter().map(|x| x.max(0.0)).collect();
     let b = d.beta[u];
     let nb = b * p.noise_w + p.noise_dec_w;
     let interf: f64 = pw[1..].iter().sum();

@@ -13,6 +13,8 @@ pub mod design;
 pub mod eh;
 mod error;
 pub mod eval;
+pub mod robustness;
+pub mod schemes;
 pub mod stage1;
 pub mod stage2;
 pub mod stage3;

@@ -36,6 +36,9 @@ pub struct Stage1Settings {
     pub solver: SolverSettings,
     /// Gaussian-randomization candidates per extraction. Default 50.
     pub randomizations: usize,
+    /// No common stream (SDMA): V₀ = 0 and r^c = 0, every user's QoS from its private
+    /// rate alone. Default false.
+    pub no_common: bool,
 }
 
 impl Default for Stage1Settings {
@@ -47,6 +50,7 @@ impl Default for Stage1Settings {
             sca,
             solver: SolverSettings::default(),
             randomizations: 50,
+            no_common: false,
         }
     }
 }
@@ -117,6 +121,7 @@ fn solve_convexified(
     r_min: f64,
     vr: &[CMat],
     goal: Stage1Goal,
+    no_common: bool,
     settings: &SolverSettings,
 ) -> Result<(Vec<CMat>, f64), ConvexError> {
     let n_streams = vr.len();
@@ -138,33 +143,17 @@ fn solve_convexified(
     let mut objective = Affine::zero();
     for u in 0..m_users {
         let b = beta[u];
-        // Interference + noise of the private stream (all private streams but u's own).
-        let mut w_p = Affine::constant(sc.noise_bar[u]);
-        let mut w_p0 = sc.noise_bar[u];
-        for i in (1..n_streams).filter(|&i| i != u + 1) {
-            v[i].add_trace_to(&mut w_p, &sc.plus[u], b);
-            w_p0 += b * tr(&sc.plus[u], &vr[i]);
+        // Private rate lower bound φ_u (eqs. 26–27, whole-sum linearization).
+        let interferers: Vec<usize> = (1..n_streams).filter(|&i| i != u + 1).collect();
+        let phi = rate_bound(&mut model, sc, &v, vr, u, b, u + 1, &interferers)?;
+        if no_common {
+            model.constrain_eq(shares[u], 0.0)?;
+        } else {
+            // Common rate (eqs. 29–30): every private stream interferes.
+            let privates: Vec<usize> = (1..n_streams).collect();
+            let ro = rate_bound(&mut model, sc, &v, vr, u, b, 0, &privates)?;
+            model.constrain_le(total_shares.clone(), ro)?;
         }
-        let mut u_p = w_p.clone();
-        v[u + 1].add_trace_to(&mut u_p, &sc.minus[u], b);
-        let t_p = model.scalar();
-        model.constrain_log2(t_p, u_p)?;
-        let phi = Affine::from(t_p) - Log2Taylor::at(w_p0)?.bound(&w_p);
-        // Common stream: interference is every private stream.
-        let mut w_o = Affine::constant(sc.noise_bar[u]);
-        let mut w_o0 = sc.noise_bar[u];
-        for i in 1..n_streams {
-            v[i].add_trace_to(&mut w_o, &sc.plus[u], b);
-            w_o0 += b * tr(&sc.plus[u], &vr[i]);
-        }
-        let mut u_o = w_o.clone();
-        v[0].add_trace_to(&mut u_o, &sc.minus[u], b);
-        let t_o = model.scalar();
-        model.constrain_log2(t_o, u_o)?;
-        model.constrain_le(
-            total_shares.clone(),
-            Affine::from(t_o) - Log2Taylor::at(w_o0)?.bound(&w_o),
-        )?;
         // QoS (shifted by τ in phase one).
         let qos = Affine::from(shares[u]) + phi.clone();
         match goal {
@@ -179,6 +168,9 @@ fn solve_convexified(
         model.constrain_ge(rf * (1.0 - b), sc.psi)?;
         objective = objective + Affine::from(shares[u]) + phi;
     }
+    if no_common {
+        model.constrain_eq(v[0].trace_identity(), 0.0)?;
+    }
     match goal {
         Stage1Goal::SumRate => {
             model.constrain_eq(tau, 0.0)?;
@@ -192,6 +184,33 @@ fn solve_convexified(
     }
     let sol = model.solve(settings)?;
     Ok((v.iter().map(|h| sol.herm(h)).collect(), sol.objective))
+}
+
+/// The concave lower bound of user u's rate of stream `useful` against `interferers`:
+/// t − Taylor[log2(w)] with t ≤ log2(β s(V_useful) + w) through the exponential cone and
+/// w = β Σ_{i ∈ interferers} q(V_i) + σ̄², linearized at `vr`.
+#[allow(clippy::too_many_arguments)]
+fn rate_bound(
+    model: &mut Model,
+    sc: &Scaled,
+    v: &[Herm],
+    vr: &[CMat],
+    u: usize,
+    b: f64,
+    useful: usize,
+    interferers: &[usize],
+) -> Result<Affine, ConvexError> {
+    let mut w = Affine::constant(sc.noise_bar[u]);
+    let mut w0 = sc.noise_bar[u];
+    for &i in interferers {
+        v[i].add_trace_to(&mut w, &sc.plus[u], b);
+        w0 += b * tr(&sc.plus[u], &vr[i]);
+    }
+    let mut total = w.clone();
+    v[useful].add_trace_to(&mut total, &sc.minus[u], b);
+    let t = model.scalar();
+    model.constrain_log2(t, total)?;
+    Ok(Affine::from(t) - Log2Taylor::at(w0)?.bound(&w))
 }
 
 /// Runs Stage 1 from the current precoders `streams` with fixed β and channels `h`.
@@ -219,7 +238,15 @@ pub fn stage1(
     let mut solves = 0usize;
     let report = sca_loop(&settings.sca, (v0, f64::NAN), |(vr, _), _| {
         solves += 1;
-        let (v, obj) = solve_convexified(&sc, beta, p.r_min_bps_hz, vr, goal, &settings.solver)?;
+        let (v, obj) = solve_convexified(
+            &sc,
+            beta,
+            p.r_min_bps_hz,
+            vr,
+            goal,
+            settings.no_common,
+            &settings.solver,
+        )?;
         Ok::<_, ConvexError>(((v, obj), obj))
     });
     let ((relaxed, relaxed_obj), _) = match report {

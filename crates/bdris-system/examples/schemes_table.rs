@@ -1,0 +1,49 @@
+//! Mean sum-rate, feasible fraction and run time of every scheme over seeds 1..=N of the
+//! default preset (infeasible counts as 0 in the mean):
+//! `cargo run --release -p bdris-system --example schemes_table -- 20`.
+
+use bdris_channel::{Preset, ScenarioConfig};
+use bdris_system::ao::{AoSettings, Outcome};
+use bdris_system::schemes::{Scheme, solve_scheme};
+use std::time::Instant;
+
+fn main() {
+    let n: u64 = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(20);
+    let s = ScenarioConfig::preset(Preset::Default).validate().unwrap();
+    let schemes = [
+        Scheme::Proposed,
+        Scheme::Group(5),
+        Scheme::B1,
+        Scheme::B2,
+        Scheme::B3,
+        Scheme::B4,
+        Scheme::NoRis,
+        Scheme::Sdma,
+        Scheme::NonRobust,
+    ];
+    println!("| scheme | mean sum-rate (bit/s/Hz) | feasible | mean time |");
+    println!("| --- | --- | --- | --- |");
+    for scheme in schemes {
+        let (mut sum, mut feasible, t0) = (0.0, 0, Instant::now());
+        for seed in 1..=n {
+            let inst = s.realize(seed, 0).instance;
+            let mut st = AoSettings::default();
+            st.seed = seed;
+            if let Outcome::Solved(x) = solve_scheme(&inst, scheme, &st).unwrap() {
+                if x.evaluation.feasible {
+                    sum += x.evaluation.sum_rate_bps_hz;
+                    feasible += 1;
+                }
+            }
+        }
+        println!(
+            "| {} | {:.3} | {feasible}/{n} | {:.0} ms |",
+            scheme.name(),
+            sum / n as f64,
+            t0.elapsed().as_secs_f64() * 1e3 / n as f64
+        );
+    }
+}

@@ -1,0 +1,126 @@
+//! Robustness verification: a design against sampled CSI errors under both error models
+//! of model.md.
+//!
+//! - **Covariance** (what Lemma 1 bounds): user m's covariance is h_m h_mᴴ + ΔH_m with
+//!   ΔH_m Hermitian, ‖ΔH_m‖₂ ≤ δ_m². Draws: the extreme points ±δ_m² I and random
+//!   Hermitian directions of random norm (`bdris_channel::csi::sample_hermitian_bounded`).
+//!   The worst-case design must show no outage here.
+//! - **Vector** (what the paper states): the true channel is h_m + Δh_m with Δh_m uniform
+//!   in the ball ‖Δh_m‖ ≤ δ_m. The worst case of Lemma 1 does not cover this model.
+//!
+//! At each draw the design's common-rate split (from its worst-case evaluation) is kept.
+//! User m is in QoS outage if it cannot decode the common stream (true R^o_m < Σ_k r^c_k)
+//! or r^c_m + true R^p_m < R_min; in EH outage if (1 − β_m) × true incoming power < Ψ_m.
+//! The true sum-rate counts the common rate only if every user decodes it.
+
+use crate::design::Design;
+use crate::eh;
+use crate::error::SystemError;
+use crate::eval::{
+    CHECK_TOL, effective_channels, evaluate, rates_with_covariance_error, rates_with_vector_error,
+};
+use crate::{C64, CMat, CVec, Instance};
+use bdris_channel::csi::{sample_hermitian_bounded, sample_in_ball};
+use bdris_channel::rng::StreamRng;
+use serde::Serialize;
+
+/// Which error model to sample.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum ErrorModel {
+    /// ‖ΔH_m‖₂ ≤ δ_m² (Lemma 1).
+    Covariance,
+    /// ‖Δh_m‖ ≤ δ_m (the paper's statement).
+    Vector,
+}
+
+/// Outage statistics of a design.
+#[derive(Clone, Debug, Serialize)]
+pub struct RobustnessReport {
+    /// The error model.
+    pub model: ErrorModel,
+    /// Number of draws.
+    pub draws: usize,
+    /// Fraction of draws with at least one user in QoS outage.
+    pub qos_outage: f64,
+    /// Fraction of draws with at least one user in EH outage.
+    pub eh_outage: f64,
+    /// Smallest true sum-rate over the draws, bit/s/Hz.
+    pub sum_rate_min: f64,
+    /// Mean true sum-rate, bit/s/Hz.
+    pub sum_rate_mean: f64,
+    /// The design's worst-case sum-rate, for comparison.
+    pub worst_case_sum_rate: f64,
+}
+
+/// Draws `draws` errors (seeded by `seed`) of the size of `inst`'s ϱ under `model` and
+/// reports outages. The common-rate split is the one the design was made with: the
+/// worst-case split on `designed_for` (the same instance for a robust design; the ϱ = 0
+/// instance for the non-robust one).
+pub fn verify(
+    inst: &Instance,
+    designed_for: &Instance,
+    d: &Design,
+    model: ErrorModel,
+    draws: usize,
+    seed: u64,
+) -> Result<RobustnessReport, SystemError> {
+    let ev = evaluate(designed_for, d)?;
+    let p = inst.params();
+    let psi = eh::psi_of(&p.eh)?;
+    let shares: Vec<f64> = ev.users.iter().map(|u| u.common_rate).collect();
+    let total_shares: f64 = shares.iter().sum();
+    let h = effective_channels(inst, &d.theta);
+    let d2: Vec<f64> = h
+        .iter()
+        .map(|x| p.csi_error_ratio * x.norm_squared())
+        .collect();
+    let (k, m) = (inst.k(), inst.m());
+    let mut rng = StreamRng::new(seed, 0x524f_4255_5354);
+    let (mut qos_out, mut eh_out, mut sum, mut min) = (0usize, 0usize, 0.0, f64::INFINITY);
+    for draw in 0..draws {
+        let rates = match model {
+            ErrorModel::Covariance => {
+                let dh: Vec<CMat> = (0..m)
+                    .map(|u| match draw {
+                        0 => CMat::identity(k, k) * C64::new(-d2[u], 0.0),
+                        1 => CMat::identity(k, k) * C64::new(d2[u], 0.0),
+                        _ => sample_hermitian_bounded(&mut rng, k, d2[u]),
+                    })
+                    .collect();
+                rates_with_covariance_error(inst, d, &dh)?
+            }
+            ErrorModel::Vector => {
+                let dh: Vec<CVec> = (0..m)
+                    .map(|u| sample_in_ball(&mut rng, k, d2[u].sqrt()))
+                    .collect();
+                rates_with_vector_error(inst, d, &dh)?
+            }
+        };
+        // Tolerances as in the evaluator: equality cases are not outages.
+        let decodes = rates.iter().all(|r| r.r_common >= total_shares - CHECK_TOL);
+        let qos = rates
+            .iter()
+            .zip(&shares)
+            .all(|(r, c)| decodes && c + r.r_private >= p.r_min_bps_hz - CHECK_TOL);
+        let eh_ok = rates
+            .iter()
+            .zip(&d.beta)
+            .all(|(r, b)| (1.0 - b) * r.rf_in_w >= psi * (1.0 - CHECK_TOL));
+        qos_out += usize::from(!qos);
+        eh_out += usize::from(!eh_ok);
+        let s = if decodes { total_shares } else { 0.0 }
+            + rates.iter().map(|r| r.r_private).sum::<f64>();
+        sum += s;
+        min = min.min(s);
+    }
+    let n = draws.max(1) as f64;
+    Ok(RobustnessReport {
+        model,
+        draws,
+        qos_outage: qos_out as f64 / n,
+        eh_outage: eh_out as f64 / n,
+        sum_rate_min: min,
+        sum_rate_mean: sum / n,
+        worst_case_sum_rate: ev.sum_rate_bps_hz,
+    })
+}

@@ -1,0 +1,237 @@
+//! The paper's Benchmarks 1–4 and our baselines, behind one selector that returns the
+//! same [`Outcome`] for every scheme.
+//!
+//! "Random" (model.md): seeded, and redrawn up to [`RANDOM_DRAWS`] times when the draw
+//! breaks a constraint; an instance no draw makes feasible counts as infeasible.
+//! - β random: i.i.d. uniform in (0, 1) per user;
+//! - precoders random: i.i.d. CN(0, 1) entries, scaled together to P_max;
+//! - Θ random: Haar-distributed on the architecture's manifold (U(L) for Benchmark-4).
+
+use crate::ao::{AoSettings, Architecture, Infeasibility, Outcome, Solved, TraceRow, solve};
+use crate::design::Design;
+use crate::eh;
+use crate::error::SystemError;
+use crate::eval::{effective_channels, evaluate};
+use crate::{C64, CMat, CVec, Instance};
+use bdris_manifold::{Manifold, Unitary, complex_normal};
+use rand::{Rng, SeedableRng};
+use serde::Serialize;
+use std::time::Instant;
+
+/// How many times a random draw is repeated before the instance counts as infeasible.
+pub const RANDOM_DRAWS: usize = 100;
+
+/// A design scheme.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum Scheme {
+    /// Algorithm 1 with a fully-connected BD-RIS (the paper's proposal).
+    Proposed,
+    /// Benchmark-1: Algorithm 1 with a single-connected RIS.
+    B1,
+    /// Benchmark-2: Stages 1 and 3 with random β.
+    B2,
+    /// Benchmark-3: Stage 3 only, with random β and random precoders at P_max.
+    B3,
+    /// Benchmark-4: everything random.
+    B4,
+    /// Algorithm 1 with a group-connected BD-RIS of group size g.
+    Group(usize),
+    /// No RIS: direct links only (Stages 1 and 2).
+    NoRis,
+    /// SDMA: no common stream (v₀ = 0, r^c = 0).
+    Sdma,
+    /// Designed with ϱ = 0 and evaluated at the true ϱ.
+    NonRobust,
+}
+
+impl std::str::FromStr for Scheme {
+    type Err = SystemError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Ok(match s {
+            "proposed" => Scheme::Proposed,
+            "b1" => Scheme::B1,
+            "b2" => Scheme::B2,
+            "b3" => Scheme::B3,
+            "b4" => Scheme::B4,
+            "no-ris" => Scheme::NoRis,
+            "sdma" => Scheme::Sdma,
+            "non-robust" => Scheme::NonRobust,
+            g if g.starts_with("group:") => Scheme::Group(g[6..].parse().map_err(|_| {
+                SystemError::invalid(
+                    "scheme",
+                    format!("group size `{}` is not a positive integer", &g[6..]),
+                )
+            })?),
+            other => {
+                return Err(SystemError::invalid(
+                    "scheme",
+                    format!(
+                        "unknown `{other}` (expected proposed, b1, b2, b3, b4, no-ris, sdma, non-robust or group:G)"
+                    ),
+                ));
+            }
+        })
+    }
+}
+
+impl Scheme {
+    /// The name accepted by `FromStr`.
+    pub fn name(&self) -> String {
+        match self {
+            Scheme::Proposed => "proposed".into(),
+            Scheme::B1 => "b1".into(),
+            Scheme::B2 => "b2".into(),
+            Scheme::B3 => "b3".into(),
+            Scheme::B4 => "b4".into(),
+            Scheme::Group(g) => format!("group:{g}"),
+            Scheme::NoRis => "no-ris".into(),
+            Scheme::Sdma => "sdma".into(),
+            Scheme::NonRobust => "non-robust".into(),
+        }
+    }
+}
+
+fn random_beta(m: usize, rng: &mut dyn Rng) -> Vec<f64> {
+    // Uniform in (0, 1): 53-bit uniforms shifted off 0.
+    (0..m)
+        .map(|_| ((rng.next_u64() >> 11) + 1) as f64 / ((1u64 << 53) + 1) as f64)
+        .collect()
+}
+
+fn random_precoders(inst: &Instance, rng: &mut dyn Rng) -> (CVec, Vec<CVec>) {
+    let k = inst.k();
+    let mut all: Vec<CVec> = (0..=inst.m())
+        .map(|_| CVec::from_fn(k, |_, _| complex_normal(rng)))
+        .collect();
+    let tot: f64 = all.iter().map(|v| v.norm_squared()).sum();
+    let scale = C64::new((inst.params().p_max_w / tot).sqrt(), 0.0);
+    for v in &mut all {
+        *v *= scale;
+    }
+    let v0 = all.remove(0);
+    (v0, all)
+}
+
+fn no_feasible_draw(what: &str) -> Outcome {
+    Outcome::Infeasible(Infeasibility {
+        constraint: "random",
+        user: 0,
+        required: 0.0,
+        reachable: 0.0,
+        proven: false,
+        message: format!("no feasible {what} in {RANDOM_DRAWS} random draws"),
+    })
+}
+
+/// Solves `inst` with `scheme`; `base` supplies the solver settings (its architecture,
+/// fixed β and initial design are overridden as the scheme requires).
+pub fn solve_scheme(
+    inst: &Instance,
+    scheme: Scheme,
+    base: &AoSettings,
+) -> Result<Outcome, SystemError> {
+    let mut st = base.clone();
+    let mut rng = rand_chacha::ChaCha20Rng::seed_from_u64(base.seed ^ 0x5343_4845_4d45);
+    let psi = eh::psi_of(&inst.params().eh)?;
+    match scheme {
+        Scheme::Proposed => {
+            st.architecture = Architecture::FullyConnected;
+            solve(inst, &st)
+        }
+        Scheme::B1 => {
+            st.architecture = Architecture::SingleConnected;
+            solve(inst, &st)
+        }
+        Scheme::Group(g) => {
+            st.architecture = Architecture::GroupConnected(g);
+            solve(inst, &st)
+        }
+        Scheme::B2 => {
+            // Random β redrawn until the starting point meets EH.
+            let h = effective_channels(inst, &CMat::identity(inst.l(), inst.l()));
+            let d0 = crate::ao::initial_design(inst, CMat::identity(inst.l(), inst.l()));
+            let streams: Vec<&CVec> = std::iter::once(&d0.v0).chain(d0.v.iter()).collect();
+            for _ in 0..RANDOM_DRAWS {
+                let beta = random_beta(inst.m(), &mut rng);
+                if crate::eval::worst_case_rates(inst, &h, &streams, &beta, psi, false).is_none() {
+                    continue;
+                }
+                st.fixed_beta = Some(beta);
+                if let Outcome::Solved(s) = solve(inst, &st)? {
+                    return Ok(Outcome::Solved(s));
+                }
+            }
+            Ok(no_feasible_draw("β for Benchmark-2"))
+        }
+        Scheme::B3 => {
+            for _ in 0..RANDOM_DRAWS {
+                let beta = random_beta(inst.m(), &mut rng);
+                let (v0, v) = random_precoders(inst, &mut rng);
+                let d = Design {
+                    v0,
+                    v,
+                    beta: beta.clone(),
+                    theta: CMat::identity(inst.l(), inst.l()),
+                };
+                if !evaluate(inst, &d)?.feasible {
+                    continue;
+                }
+                st.fixed_beta = Some(beta);
+                st.initial = Some(d);
+                st.run_stage1 = false;
+                st.starts = 1;
+                if let Outcome::Solved(s) = solve(inst, &st)? {
+                    return Ok(Outcome::Solved(s));
+                }
+            }
+            Ok(no_feasible_draw("β and precoders for Benchmark-3"))
+        }
+        Scheme::B4 => {
+            let start = Instant::now();
+            let unitary = Unitary::new(inst.l());
+            for _ in 0..RANDOM_DRAWS {
+                let beta = random_beta(inst.m(), &mut rng);
+                let (v0, v) = random_precoders(inst, &mut rng);
+                let theta = unitary.random_point(&mut rng);
+                let d = Design { v0, v, beta, theta };
+                let ev = evaluate(inst, &d)?;
+                if ev.feasible {
+                    let trace = vec![TraceRow::single(&ev)];
+                    return Ok(Outcome::Solved(Box::new(Solved {
+                        design: d,
+                        evaluation: ev,
+                        trace,
+                        sdp_solves: 0,
+                        elapsed: start.elapsed(),
+                    })));
+                }
+            }
+            Ok(no_feasible_draw("design for Benchmark-4"))
+        }
+        Scheme::NoRis => {
+            // The surface removed: h_r = 0, so h_m = f_m whatever Θ is.
+            let zeros = vec![CVec::zeros(inst.l()); inst.m()];
+            let direct = Instance::new(inst.g().clone(), zeros, inst.f().to_vec(), *inst.params())?;
+            st.run_stage3 = false;
+            st.starts = 1;
+            solve(&direct, &st)
+        }
+        Scheme::Sdma => {
+            st.stage1.no_common = true;
+            solve(inst, &st)
+        }
+        Scheme::NonRobust => {
+            let mut p = *inst.params();
+            p.csi_error_ratio = 0.0;
+            let nominal = inst.with_params(p)?;
+            match solve(&nominal, &st)? {
+                Outcome::Solved(mut s) => {
+                    // Reported at the true ϱ: it may violate constraints there.
+                    s.evaluation = evaluate(inst, &s.design)?;
+                    Ok(Outcome::Solved(s))
+                }
+                o => Ok(o),
+            }
+        }
+    }
+}

@@ -1,0 +1,141 @@
+//! Benchmarks and baselines on 20 seeds of the default preset, and the robustness claim.
+
+use bdris_channel::{Preset, ScenarioConfig};
+use bdris_system::ao::{AoSettings, Outcome, solve};
+use bdris_system::evaluate;
+use bdris_system::robustness::{ErrorModel, verify};
+use bdris_system::schemes::{Scheme, solve_scheme};
+
+const SEEDS: u64 = 20;
+
+fn mean_sum_rate(scheme: Scheme) -> (f64, usize) {
+    let s = ScenarioConfig::preset(Preset::Default).validate().unwrap();
+    let (mut sum, mut feasible) = (0.0, 0);
+    for seed in 1..=SEEDS {
+        let inst = s.realize(seed, 0).instance;
+        let mut st = AoSettings::default();
+        st.seed = seed;
+        st.max_outer = 8;
+        if let Outcome::Solved(x) = solve_scheme(&inst, scheme, &st).unwrap() {
+            if scheme != Scheme::NonRobust && scheme != Scheme::NoRis {
+                // Every scheme's solution passes the same evaluator.
+                let ev = evaluate(&inst, &x.design).unwrap();
+                assert!(ev.feasible, "{scheme:?} seed {seed}: {:?}", ev.checks);
+            }
+            if x.evaluation.feasible {
+                sum += x.evaluation.sum_rate_bps_hz;
+                feasible += 1;
+            }
+        }
+    }
+    (sum / SEEDS as f64, feasible)
+}
+
+#[test]
+fn schemes_are_ordered_as_the_paper_claims() {
+    let (prop, fp) = mean_sum_rate(Scheme::Proposed);
+    let (b1, _) = mean_sum_rate(Scheme::B1);
+    let (b2, _) = mean_sum_rate(Scheme::B2);
+    let (b4, _) = mean_sum_rate(Scheme::B4);
+    let (no_ris, _) = mean_sum_rate(Scheme::NoRis);
+    let (group, _) = mean_sum_rate(Scheme::Group(5));
+    assert_eq!(
+        fp, SEEDS as usize,
+        "the proposed design is feasible on every seed"
+    );
+    assert!(prop >= b1, "proposed {prop} vs B1 {b1}");
+    assert!(prop >= b2 && b2 >= b4, "proposed {prop}, B2 {b2}, B4 {b4}");
+    assert!(prop >= no_ris, "proposed {prop} vs no RIS {no_ris}");
+    // Group-connected lies between single- and fully-connected (on average, within the
+    // AO's local-optimum noise of 1 %).
+    assert!(
+        group >= b1 * 0.99 && group <= prop * 1.01,
+        "B1 {b1} ≤ group {group} ≤ proposed {prop}"
+    );
+}
+
+#[test]
+fn robust_design_has_no_covariance_outage_and_non_robust_has_some() {
+    let mut cfg = ScenarioConfig::preset(Preset::Default);
+    cfg.csi_error_ratio = 0.05;
+    let s = cfg.validate().unwrap();
+    let mut non_robust_outage = false;
+    for seed in 1..=SEEDS {
+        let inst = s.realize(seed, 0).instance;
+        let Outcome::Solved(r) = solve(&inst, &AoSettings::default()).unwrap() else {
+            panic!("seed {seed} infeasible at ϱ = 0.05");
+        };
+        let rep = verify(&inst, &inst, &r.design, ErrorModel::Covariance, 1000, seed).unwrap();
+        assert_eq!(
+            rep.qos_outage, 0.0,
+            "seed {seed}: QoS outage under covariance errors"
+        );
+        assert_eq!(
+            rep.eh_outage, 0.0,
+            "seed {seed}: EH outage under covariance errors"
+        );
+        assert!(rep.sum_rate_min >= rep.worst_case_sum_rate * (1.0 - 1e-9));
+        if seed <= 5 {
+            let mut p = *inst.params();
+            p.csi_error_ratio = 0.0;
+            let nominal = inst.with_params(p).unwrap();
+            if let Outcome::Solved(nr) = solve(&nominal, &AoSettings::default()).unwrap() {
+                let rep = verify(
+                    &inst,
+                    &nominal,
+                    &nr.design,
+                    ErrorModel::Covariance,
+                    1000,
+                    seed,
+                )
+                .unwrap();
+                non_robust_outage |= rep.qos_outage > 0.0 || rep.eh_outage > 0.0;
+            }
+        }
+    }
+    assert!(
+        non_robust_outage,
+        "the non-robust design never failed at ϱ = 0.05"
+    );
+}
+
+#[test]
+fn vector_error_outage_is_measured_and_reproducible() {
+    let inst = ScenarioConfig::preset(Preset::Default)
+        .validate()
+        .unwrap()
+        .realize(1, 0)
+        .instance;
+    let Outcome::Solved(r) = solve(&inst, &AoSettings::default()).unwrap() else {
+        panic!()
+    };
+    let a = verify(&inst, &inst, &r.design, ErrorModel::Vector, 500, 7).unwrap();
+    let b = verify(&inst, &inst, &r.design, ErrorModel::Vector, 500, 7).unwrap();
+    assert_eq!(a.qos_outage, b.qos_outage);
+    assert_eq!(a.sum_rate_mean, b.sum_rate_mean);
+    assert!((0.0..=1.0).contains(&a.eh_outage) && a.draws == 500);
+}
+
+#[test]
+fn scheme_names_round_trip() {
+    for s in [
+        "proposed",
+        "b1",
+        "b2",
+        "b3",
+        "b4",
+        "no-ris",
+        "sdma",
+        "non-robust",
+        "group:5",
+    ] {
+        assert_eq!(s.parse::<Scheme>().unwrap().name(), s);
+    }
+    assert!("group:x".parse::<Scheme>().is_err());
+    assert!(
+        "b5".parse::<Scheme>()
+            .unwrap_err()
+            .to_string()
+            .contains("unknown")
+    );
+}
