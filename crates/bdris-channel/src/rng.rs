@@ -33,11 +33,7 @@ impl StreamRng {
     /// A derived generator for a sub-task (e.g. figure point × realization), mixing
     /// `parts` into the stream number with SplitMix64 so that nearby tuples do not collide.
     pub fn derive(seed: u64, parts: &[u64]) -> Self {
-        let mut h = 0x9E37_79B9_7F4A_7C15u64;
-        for &p in parts {
-            h = splitmix64(h ^ p);
-        }
-        StreamRng::new(seed, h)
+        StreamRng::new(seed, stream_id(parts))
     }
 
     /// Next raw 64-bit word.
@@ -72,6 +68,16 @@ impl StreamRng {
         let (a, b) = self.normal_pair();
         C64::new(a, b) * std::f64::consts::FRAC_1_SQRT_2
     }
+}
+
+/// A stream number for a tuple of indices (figure, point, realization, …), mixed with
+/// SplitMix64 so nearby tuples do not collide.
+pub fn stream_id(parts: &[u64]) -> u64 {
+    let mut h = 0x9E37_79B9_7F4A_7C15u64;
+    for &p in parts {
+        h = splitmix64(h ^ p);
+    }
+    h
 }
 
 fn splitmix64(mut z: u64) -> u64 {

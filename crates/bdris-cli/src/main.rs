@@ -1,7 +1,16 @@
 //! The `bdris` command line: `solve` designs one instance by Algorithm 1 and reports it;
 //! `channel` draws and summarizes one realization (and can write it as an instance file).
 //!
+//! `figures` runs the paper's figure sweeps, `merge` combines shards, `check-trends`
+//! checks the paper's qualitative claims on the results.
+//!
 //! Exit status: 0 solved, 2 infeasible (first line `infeasible: …`), 1 any other error.
+
+mod figures;
+mod plot;
+mod progress;
+mod sweeps;
+mod trends;
 
 use bdris_channel::geometry::distance;
 use bdris_channel::units::{bps_hz_to_mbps, w_to_dbm};
@@ -30,6 +39,118 @@ enum Command {
     Solve(SolveArgs),
     /// Draw one channel realization of a scenario and print a summary.
     Channel(ChannelArgs),
+    /// Run the figure sweeps of the paper's Section IV (Figs. 3–11).
+    Figures(FiguresArgs),
+    /// Merge shard results (`figures --shard i/n`) of several directories.
+    Merge(MergeArgs),
+    /// Check the paper's qualitative claims on a results directory.
+    CheckTrends(CheckArgs),
+}
+
+#[derive(Args)]
+struct FiguresArgs {
+    /// Figure number 3–11, or `all`.
+    #[arg(long, default_value = "all")]
+    fig: String,
+    /// Channel realizations per point.
+    #[arg(long, default_value_t = 100)]
+    realizations: usize,
+    /// Few points and 2 realizations (a smoke run of every figure in about a minute).
+    #[arg(long)]
+    quick: bool,
+    /// Output directory.
+    #[arg(long, default_value = "results")]
+    out: PathBuf,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Continue an interrupted run, skipping finished tasks.
+    #[arg(long)]
+    resume: bool,
+    /// Run a deterministic share `i/n` of the tasks (0 ≤ i < n); SLURM_ARRAY_TASK_ID and
+    /// SLURM_ARRAY_TASK_COUNT are used when set and this is not.
+    #[arg(long)]
+    shard: Option<String>,
+    /// Base seed of the channel realizations.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+}
+
+#[derive(Args)]
+struct MergeArgs {
+    /// Where the merged results, CSVs and plots go.
+    #[arg(long, default_value = "results")]
+    out: PathBuf,
+    /// Shard output directories.
+    #[arg(required = true)]
+    dirs: Vec<PathBuf>,
+}
+
+#[derive(Args)]
+struct CheckArgs {
+    /// Results directory.
+    dir: PathBuf,
+}
+
+fn parse_shard(a: &FiguresArgs) -> Result<Option<(usize, usize)>, String> {
+    let parse = |i: &str, n: &str, what: &str| -> Result<(usize, usize), String> {
+        let i: usize = i
+            .trim()
+            .parse()
+            .map_err(|_| format!("{what}: `{i}` is not an index"))?;
+        let n: usize = n
+            .trim()
+            .parse()
+            .map_err(|_| format!("{what}: `{n}` is not a count"))?;
+        if n == 0 || i >= n {
+            return Err(format!("{what}: need 0 ≤ i < n, got {i}/{n}"));
+        }
+        Ok((i, n))
+    };
+    if let Some(s) = &a.shard {
+        let (i, n) = s
+            .split_once('/')
+            .ok_or_else(|| format!("--shard: expected i/n, got `{s}`"))?;
+        return parse(i, n, "--shard").map(Some);
+    }
+    match (
+        std::env::var("SLURM_ARRAY_TASK_ID"),
+        std::env::var("SLURM_ARRAY_TASK_COUNT"),
+    ) {
+        (Ok(i), Ok(n)) => parse(&i, &n, "SLURM_ARRAY_TASK_ID/COUNT").map(Some),
+        _ => Ok(None),
+    }
+}
+
+fn figures_cmd(a: &FiguresArgs) -> Result<(), String> {
+    let figs: Vec<u32> = if a.fig == "all" {
+        (3..=11).collect()
+    } else {
+        let f: u32 = a
+            .fig
+            .parse()
+            .map_err(|_| format!("--fig: expected 3–11 or all, got `{}`", a.fig))?;
+        figures::sweep_of(f, false)?;
+        vec![f]
+    };
+    if a.realizations == 0 {
+        return Err("--realizations: must be ≥ 1".into());
+    }
+    let opts = figures::RunOptions {
+        figs,
+        realizations: if a.quick {
+            a.realizations.min(2)
+        } else {
+            a.realizations
+        },
+        quick: a.quick,
+        out: a.out.clone(),
+        threads: a.threads,
+        resume: a.resume,
+        shard: parse_shard(a)?,
+        seed: a.seed,
+    };
+    figures::run(&opts)
 }
 
 #[derive(Args)]
@@ -323,6 +444,13 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Solve(a) => solve_cmd(a),
         Command::Channel(a) => channel(a).map_err(Failure::Error),
+        Command::Figures(a) => figures_cmd(a).map_err(Failure::Error),
+        Command::Merge(a) => figures::merge(&a.out, &a.dirs).map_err(Failure::Error),
+        Command::CheckTrends(a) => match trends::check(&a.dir) {
+            Ok(0) => Ok(()),
+            Ok(n) => Err(Failure::Error(format!("{n} claims broken"))),
+            Err(e) => Err(Failure::Error(e)),
+        },
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,451 @@
+//! Figure sweeps: tasks, the resumable and shardable runner, merging and aggregation.
+//!
+//! A task is one (series, point, realization) of a figure (for convergence figures, one
+//! (series, realization)). Its channel realization is `(seed, stream_id([fig, point, r]))`,
+//! the same for every series of a point (paired comparisons), and the solver's seed is
+//! the same stream id, so a task's record depends on nothing but its identity: results
+//! are identical for any thread count, order or split into shards. Each finished task is
+//! appended to `DIR/figN/results*.jsonl` at once.
+
+use crate::plot;
+use crate::sweeps::{self, CONVERGENCE_ITERS, Kind, Sweep};
+use bdris_channel::rng::stream_id;
+use bdris_channel::{Preset, ScenarioConfig};
+use bdris_system::ao::{AoSettings, Outcome};
+use bdris_system::schemes::{Scheme, solve_scheme};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::collections::{BTreeMap, HashSet};
+use std::io::{BufRead, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::Instant;
+
+/// Options of `bdris figures`.
+pub struct RunOptions {
+    /// Figures to run.
+    pub figs: Vec<u32>,
+    /// Realizations per point.
+    pub realizations: usize,
+    /// Few points (first, middle, last).
+    pub quick: bool,
+    /// Output directory.
+    pub out: PathBuf,
+    /// Worker threads (rayon); `None`: all cores.
+    pub threads: Option<usize>,
+    /// Skip tasks already in the results file.
+    pub resume: bool,
+    /// Run only tasks with index ≡ i (mod n).
+    pub shard: Option<(usize, usize)>,
+    /// Base seed.
+    pub seed: u64,
+}
+
+/// One finished task.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct Record {
+    /// Series index.
+    pub series: usize,
+    /// Point index (0 for convergence figures).
+    pub x: usize,
+    /// Realization.
+    pub r: usize,
+    /// A feasible design was found.
+    pub feasible: bool,
+    /// Worst-case sum-rate, bit/s/Hz (0 when infeasible).
+    pub sum_rate_bps_hz: f64,
+    /// AO iterations.
+    pub ao_iterations: usize,
+    /// Solve time, s (not part of the bit-exact comparison).
+    pub time_s: f64,
+    /// Convergence figures: sum-rate after each AO iteration, padded with the last value.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trace: Option<Vec<f64>>,
+}
+
+/// The sweep as written to `sweep.json` beside the results.
+#[derive(Serialize)]
+struct SweepFile<'a> {
+    sweep: &'a Sweep,
+    realizations: usize,
+    quick: bool,
+    seed: u64,
+    base_preset: &'static str,
+}
+
+fn figure_dir(out: &Path, fig: u32) -> PathBuf {
+    out.join(format!("fig{fig}"))
+}
+
+/// The sweep of a figure number, quick or full.
+pub fn sweep_of(fig: u32, quick: bool) -> Result<Sweep, String> {
+    let s = sweeps::all()
+        .into_iter()
+        .find(|s| s.fig == fig)
+        .ok_or_else(|| format!("--fig: no figure {fig} (the paper's figures are 3–11)"))?;
+    Ok(if quick { sweeps::quick(s) } else { s })
+}
+
+fn tasks(s: &Sweep, realizations: usize) -> Vec<(usize, usize, usize)> {
+    let points = if s.kind == Kind::Convergence {
+        1
+    } else {
+        s.x.len()
+    };
+    let mut t = Vec::new();
+    for si in 0..s.series.len() {
+        for xi in 0..points {
+            for r in 0..realizations {
+                t.push((si, xi, r));
+            }
+        }
+    }
+    t
+}
+
+fn format_value(key: &str, x: f64) -> String {
+    if ["ris_elements", "users", "bs_antennas"].contains(&key) {
+        format!("{}", x.round() as i64)
+    } else {
+        format!("{x}")
+    }
+}
+
+/// Runs one task.
+fn run_task(s: &Sweep, (si, xi, r): (usize, usize, usize), seed: u64) -> Result<Record, String> {
+    let series = &s.series[si];
+    let mut cfg = ScenarioConfig::preset(Preset::Default);
+    for (k, v) in &series.set {
+        cfg.set(k, v).map_err(|e| e.to_string())?;
+    }
+    if let Some(key) = &s.x_key {
+        cfg.set(key, &format_value(key, s.x[xi]))
+            .map_err(|e| e.to_string())?;
+    }
+    let scenario = cfg.validate().map_err(|e| e.to_string())?;
+    let id = stream_id(&[s.fig as u64, xi as u64, r as u64]);
+    let inst = scenario.realize(seed, id).instance;
+    let scheme: Scheme = series
+        .scheme
+        .parse()
+        .map_err(|e: bdris_system::SystemError| e.to_string())?;
+    let mut st = AoSettings::default();
+    st.seed = id;
+    if s.kind == Kind::Convergence {
+        st.max_outer = CONVERGENCE_ITERS;
+    }
+    let t0 = Instant::now();
+    let out = solve_scheme(&inst, scheme, &st).map_err(|e| e.to_string())?;
+    let time_s = t0.elapsed().as_secs_f64();
+    Ok(match out {
+        Outcome::Solved(x) if x.evaluation.feasible => {
+            let trace = (s.kind == Kind::Convergence).then(|| {
+                let mut t: Vec<f64> = x.trace.iter().map(|r| r.sum_rate_bps_hz).collect();
+                let last = *t.last().unwrap_or(&0.0);
+                t.resize(CONVERGENCE_ITERS + 1, last);
+                t
+            });
+            Record {
+                series: si,
+                x: xi,
+                r,
+                feasible: true,
+                sum_rate_bps_hz: x.evaluation.sum_rate_bps_hz,
+                ao_iterations: x.trace.len().saturating_sub(1),
+                time_s,
+                trace,
+            }
+        }
+        _ => Record {
+            series: si,
+            x: xi,
+            r,
+            feasible: false,
+            sum_rate_bps_hz: 0.0,
+            ao_iterations: 0,
+            time_s,
+            trace: (s.kind == Kind::Convergence).then(|| vec![0.0; CONVERGENCE_ITERS + 1]),
+        },
+    })
+}
+
+fn read_records(path: &Path) -> Result<Vec<Record>, String> {
+    let f = std::fs::File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut out = Vec::new();
+    for (i, line) in std::io::BufReader::new(f).lines().enumerate() {
+        let line = line.map_err(|e| format!("{}: {e}", path.display()))?;
+        if line.trim().is_empty() {
+            continue;
+        }
+        // A run killed mid-write leaves a truncated last line: skip it (the task reruns).
+        match serde_json::from_str::<Record>(&line) {
+            Ok(r) => out.push(r),
+            Err(_) => eprintln!("{}: line {} is incomplete, ignored", path.display(), i + 1),
+        }
+    }
+    Ok(out)
+}
+
+fn results_files(dir: &Path) -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with("results") && n.ends_with(".jsonl"))
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+/// Runs the figure sweeps.
+pub fn run(opts: &RunOptions) -> Result<(), String> {
+    let pool = {
+        let mut b = rayon::ThreadPoolBuilder::new();
+        if let Some(n) = opts.threads {
+            b = b.num_threads(n);
+        }
+        b.build().map_err(|e| format!("--threads: {e}"))?
+    };
+    for &fig in &opts.figs {
+        let s = sweep_of(fig, opts.quick)?;
+        let dir = figure_dir(&opts.out, fig);
+        std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        let file_name = match opts.shard {
+            Some((i, n)) => format!("results.shard-{i}-of-{n}.jsonl"),
+            None => "results.jsonl".into(),
+        };
+        let path = dir.join(&file_name);
+        let mut done = HashSet::new();
+        if path.exists() {
+            if !opts.resume {
+                return Err(format!(
+                    "{} already holds results: rerun with --resume to continue it, or remove it",
+                    path.display()
+                ));
+            }
+            for r in read_records(&path)? {
+                done.insert((r.series, r.x, r.r));
+            }
+        }
+        let sweep_file = SweepFile {
+            sweep: &s,
+            realizations: opts.realizations,
+            quick: opts.quick,
+            seed: opts.seed,
+            base_preset: "default",
+        };
+        std::fs::write(
+            dir.join("sweep.json"),
+            serde_json::to_string_pretty(&sweep_file).expect("serializable"),
+        )
+        .map_err(|e| format!("{}: {e}", dir.display()))?;
+        let all = tasks(&s, opts.realizations);
+        let pending: Vec<_> = all
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| opts.shard.is_none_or(|(k, n)| i % n == k))
+            .map(|(_, t)| *t)
+            .filter(|t| !done.contains(t))
+            .collect();
+        eprintln!(
+            "fig {fig}: {} — {} series × {} points × {} realizations; {} tasks to run{}",
+            s.title,
+            s.series.len(),
+            if s.kind == Kind::Convergence {
+                1
+            } else {
+                s.x.len()
+            },
+            opts.realizations,
+            pending.len(),
+            if done.is_empty() {
+                String::new()
+            } else {
+                format!(" ({} already done)", done.len())
+            }
+        );
+        let file = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(&path)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        let writer = Mutex::new(file);
+        let progress = crate::progress::Progress::new(pending.len() as u64, &format!("fig {fig}"));
+        let result: Result<(), String> = pool.install(|| {
+            pending.par_iter().try_for_each(|&t| {
+                let rec = run_task(&s, t, opts.seed)?;
+                let line = serde_json::to_string(&rec).expect("serializable");
+                let mut f = writer.lock().expect("writer lock");
+                writeln!(f, "{line}")
+                    .and_then(|()| f.flush())
+                    .map_err(|e| format!("{}: {e}", path.display()))?;
+                drop(f);
+                progress.inc();
+                Ok(())
+            })
+        });
+        progress.finish();
+        result?;
+        if opts.shard.is_none() {
+            aggregate(&dir, &s)?;
+        }
+    }
+    Ok(())
+}
+
+/// Merges shard results of the given directories into `out` and aggregates them.
+pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<(), String> {
+    for fig in 3..=11u32 {
+        let mut records: BTreeMap<(usize, usize, usize), Record> = BTreeMap::new();
+        let mut sweep_json: Option<PathBuf> = None;
+        for d in dirs {
+            let fd = figure_dir(d, fig);
+            if !fd.exists() {
+                continue;
+            }
+            if sweep_json.is_none() && fd.join("sweep.json").exists() {
+                sweep_json = Some(fd.join("sweep.json"));
+            }
+            for p in results_files(&fd) {
+                for r in read_records(&p)? {
+                    records.entry((r.series, r.x, r.r)).or_insert(r);
+                }
+            }
+        }
+        let Some(sweep_json) = sweep_json else {
+            continue;
+        };
+        let meta: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(&sweep_json)
+                .map_err(|e| format!("{}: {e}", sweep_json.display()))?,
+        )
+        .map_err(|e| format!("{}: {e}", sweep_json.display()))?;
+        let quick = meta["quick"].as_bool().unwrap_or(false);
+        let s = sweep_of(fig, quick)?;
+        let od = figure_dir(out, fig);
+        std::fs::create_dir_all(&od).map_err(|e| format!("{}: {e}", od.display()))?;
+        if sweep_json != od.join("sweep.json") {
+            std::fs::copy(&sweep_json, od.join("sweep.json"))
+                .map_err(|e| format!("{}: {e}", od.display()))?;
+        }
+        let mut text = String::new();
+        for r in records.values() {
+            text.push_str(&serde_json::to_string(r).expect("serializable"));
+            text.push('\n');
+        }
+        // The merged file replaces the shard files in `out`.
+        for p in results_files(&od) {
+            std::fs::remove_file(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+        }
+        std::fs::write(od.join("results.jsonl"), text)
+            .map_err(|e| format!("{}: {e}", od.display()))?;
+        eprintln!("fig {fig}: merged {} records", records.len());
+        aggregate(&od, &s)?;
+    }
+    Ok(())
+}
+
+/// One aggregated point of a curve.
+#[derive(Clone, Debug)]
+pub struct Point {
+    /// Series index.
+    pub series: usize,
+    /// x value.
+    pub x: f64,
+    /// Mean sum-rate, Mbit/s (infeasible counts as 0).
+    pub mean: f64,
+    /// Standard error of the mean, Mbit/s.
+    pub stderr: f64,
+    /// Feasible fraction.
+    pub feasible: f64,
+    /// Realizations.
+    pub count: usize,
+    /// Mean AO iterations.
+    pub ao_iterations: f64,
+    /// Mean solve time, s.
+    pub time_s: f64,
+}
+
+/// Reads a figure directory's records and writes `figN.csv`, `figN.svg` and `figN.png`.
+pub fn aggregate(dir: &Path, s: &Sweep) -> Result<Vec<Point>, String> {
+    let mut records: BTreeMap<(usize, usize, usize), Record> = BTreeMap::new();
+    for p in results_files(dir) {
+        for r in read_records(&p)? {
+            records.entry((r.series, r.x, r.r)).or_insert(r);
+        }
+    }
+    // The default scenario's bandwidth (1 MHz): Mbit/s = bit/s/Hz × bandwidth / 1e6.
+    let bw = ScenarioConfig::preset(Preset::Default).bandwidth_hz / 1e6;
+    let mut points = Vec::new();
+    for si in 0..s.series.len() {
+        for (xi, &xv) in s.x.iter().enumerate() {
+            let vals: Vec<(&Record, f64)> = records
+                .values()
+                .filter(|r| {
+                    r.series == si
+                        && if s.kind == Kind::Convergence {
+                            r.x == 0
+                        } else {
+                            r.x == xi
+                        }
+                })
+                .map(|r| {
+                    let v = match (&r.trace, s.kind) {
+                        (Some(t), Kind::Convergence) => t[xi],
+                        _ => r.sum_rate_bps_hz,
+                    };
+                    (r, v * bw)
+                })
+                .collect();
+            if vals.is_empty() {
+                continue;
+            }
+            let n = vals.len() as f64;
+            let mean = vals.iter().map(|v| v.1).sum::<f64>() / n;
+            let var = if vals.len() > 1 {
+                vals.iter().map(|v| (v.1 - mean).powi(2)).sum::<f64>() / (n - 1.0)
+            } else {
+                0.0
+            };
+            points.push(Point {
+                series: si,
+                x: xv,
+                mean,
+                stderr: (var / n).sqrt(),
+                feasible: vals.iter().filter(|v| v.0.feasible).count() as f64 / n,
+                count: vals.len(),
+                ao_iterations: vals.iter().map(|v| v.0.ao_iterations as f64).sum::<f64>() / n,
+                time_s: vals.iter().map(|v| v.0.time_s).sum::<f64>() / n,
+            });
+        }
+    }
+    let mut csv = String::from(
+        "series,label,scheme,x,mean_sum_rate_mbps,stderr_mbps,feasible_fraction,count,mean_ao_iterations,mean_solve_time_s\n",
+    );
+    for p in &points {
+        let ser = &s.series[p.series];
+        csv.push_str(&format!(
+            "{},\"{}\",{},{},{},{},{},{},{},{}\n",
+            p.series,
+            ser.label,
+            ser.scheme,
+            p.x,
+            p.mean,
+            p.stderr,
+            p.feasible,
+            p.count,
+            p.ao_iterations,
+            p.time_s
+        ));
+    }
+    let stem = dir.join(format!("fig{}", s.fig));
+    std::fs::write(stem.with_extension("csv"), csv)
+        .map_err(|e| format!("{}: {e}", dir.display()))?;
+    plot::draw(&stem, s, &points)?;
+    Ok(points)
+}

@@ -1,0 +1,166 @@
+//! `check-trends DIR`: the qualitative claims of the paper's Section IV, checked on the
+//! figures' CSV files.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// (label, x) → mean sum-rate (Mbit/s) of one figure.
+type Table = BTreeMap<String, Vec<(f64, f64)>>;
+
+fn read_csv(dir: &Path, fig: u32) -> Option<Table> {
+    let text = std::fs::read_to_string(dir.join(format!("fig{fig}/fig{fig}.csv"))).ok()?;
+    let mut t: Table = BTreeMap::new();
+    for line in text.lines().skip(1) {
+        // series,"label",scheme,x,mean,…
+        let (_, rest) = line.split_once(",\"")?;
+        let (label, rest) = rest.split_once("\",")?;
+        let f: Vec<&str> = rest.split(',').collect();
+        let x: f64 = f.get(1)?.parse().ok()?;
+        let mean: f64 = f.get(2)?.parse().ok()?;
+        t.entry(label.to_string()).or_default().push((x, mean));
+    }
+    Some(t)
+}
+
+struct Claims {
+    held: usize,
+    broken: usize,
+}
+
+impl Claims {
+    fn check(&mut self, what: &str, margin: f64) {
+        let ok = margin >= 0.0;
+        if ok {
+            self.held += 1;
+        } else {
+            self.broken += 1;
+        }
+        println!(
+            "{} {what}: margin {margin:+.4} Mbit/s",
+            if ok { "held  " } else { "BROKEN" }
+        );
+    }
+}
+
+fn series<'a>(t: &'a Table, prefix: &str) -> Vec<(&'a String, &'a Vec<(f64, f64)>)> {
+    t.iter().filter(|(k, _)| k.starts_with(prefix)).collect()
+}
+
+fn grows(c: &mut Claims, fig: u32, t: &Table, what: &str) {
+    for (label, pts) in t {
+        if let (Some(first), Some(last)) = (pts.first(), pts.last()) {
+            c.check(
+                &format!("fig {fig}: sum-rate grows with {what} ({label})"),
+                last.1 - first.1,
+            );
+        }
+    }
+}
+
+fn falls(c: &mut Claims, fig: u32, t: &Table, what: &str, prefix: &str) {
+    for (label, pts) in series(t, prefix) {
+        if let (Some(first), Some(last)) = (pts.first(), pts.last()) {
+            c.check(
+                &format!("fig {fig}: sum-rate falls with {what} ({label})"),
+                first.1 - last.1,
+            );
+        }
+    }
+}
+
+/// `a ≥ b` at every common x; the margin is the smallest difference.
+fn dominates(c: &mut Claims, fig: u32, t: &Table, a: &str, b: &str) {
+    if let (Some(pa), Some(pb)) = (t.get(a), t.get(b)) {
+        let m = pa
+            .iter()
+            .zip(pb)
+            .map(|(x, y)| x.1 - y.1)
+            .fold(f64::INFINITY, f64::min);
+        c.check(&format!("fig {fig}: {a} ≥ {b}"), m);
+    }
+}
+
+/// Prints every claim and returns the number broken.
+pub fn check(dir: &Path) -> Result<usize, String> {
+    let mut c = Claims { held: 0, broken: 0 };
+    let mut found = 0;
+    if let Some(t) = read_csv(dir, 5) {
+        found += 1;
+        grows(&mut c, 5, &t, "L");
+    }
+    if let Some(t) = read_csv(dir, 6) {
+        found += 1;
+        grows(&mut c, 6, &t, "P_max");
+        dominates(
+            &mut c,
+            6,
+            &t,
+            "Opt.-BD-RIS",
+            "Benchmark-1 (single-connected)",
+        );
+    }
+    if let Some(t) = read_csv(dir, 7) {
+        found += 1;
+        dominates(&mut c, 7, &t, "Opt.-BD-RIS", "Benchmark-2");
+        dominates(&mut c, 7, &t, "Benchmark-2", "Benchmark-3");
+        dominates(&mut c, 7, &t, "Benchmark-3", "Benchmark-4");
+    }
+    if let Some(t) = read_csv(dir, 8) {
+        found += 1;
+        dominates(&mut c, 8, &t, "M = 4", "M = 2");
+        dominates(&mut c, 8, &t, "M = 6", "M = 4");
+    }
+    if let Some(t) = read_csv(dir, 9) {
+        found += 1;
+        for s in ["Opt.-BD-RIS", "Benchmark-1"] {
+            dominates(
+                &mut c,
+                9,
+                &t,
+                &format!("{s}, R_min = 0.1 Mbit/s"),
+                &format!("{s}, R_min = 1 Mbit/s"),
+            );
+            dominates(
+                &mut c,
+                9,
+                &t,
+                &format!("{s}, R_min = 1 Mbit/s"),
+                &format!("{s}, R_min = 2 Mbit/s"),
+            );
+        }
+        for r in ["0.1", "1", "2"] {
+            dominates(
+                &mut c,
+                9,
+                &t,
+                &format!("Opt.-BD-RIS, R_min = {r} Mbit/s"),
+                &format!("Benchmark-1, R_min = {r} Mbit/s"),
+            );
+        }
+    }
+    if let Some(t) = read_csv(dir, 10) {
+        found += 1;
+        grows(&mut c, 10, &t, "K");
+    }
+    if let Some(t) = read_csv(dir, 11) {
+        found += 1;
+        falls(&mut c, 11, &t, "ϱ", "Opt.-BD-RIS");
+        for p in [20, 30, 40] {
+            dominates(
+                &mut c,
+                11,
+                &t,
+                &format!("Opt.-BD-RIS, P_max = {p} dBm"),
+                &format!("Benchmark-1, P_max = {p} dBm"),
+            );
+        }
+    }
+    if found == 0 {
+        return Err(format!(
+            "{}: no figure CSV found (expected figN/figN.csv)",
+            dir.display()
+        ));
+    }
+    println!("{} claims held, {} broken", c.held, c.broken);
+    Ok(c.broken)
+}
