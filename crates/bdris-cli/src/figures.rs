@@ -112,7 +112,12 @@ fn format_value(key: &str, x: f64) -> String {
 }
 
 /// Runs one task.
-fn run_task(s: &Sweep, (si, xi, r): (usize, usize, usize), seed: u64) -> Result<Record, String> {
+fn run_task(
+    s: &Sweep,
+    (si, xi, r): (usize, usize, usize),
+    seed: u64,
+    quick: bool,
+) -> Result<Record, String> {
     let series = &s.series[si];
     let mut cfg = ScenarioConfig::preset(Preset::Default);
     for (k, v) in &series.set {
@@ -133,6 +138,10 @@ fn run_task(s: &Sweep, (si, xi, r): (usize, usize, usize), seed: u64) -> Result<
     st.seed = id;
     if s.kind == Kind::Convergence {
         st.max_outer = CONVERGENCE_ITERS;
+    } else if quick {
+        // A smoke run: fewer AO iterations (the curves' shape, not their last digit).
+        st.max_outer = 4;
+        st.stage3_max_iters = 40;
     }
     let t0 = Instant::now();
     let out = solve_scheme(&inst, scheme, &st).map_err(|e| e.to_string())?;
@@ -228,6 +237,14 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
                     path.display()
                 ));
             }
+            // A run killed mid-write can leave a partial last line: cut it off so the
+            // appended records start on a line of their own.
+            let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+            let keep = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+            if keep < bytes.len() {
+                std::fs::write(&path, &bytes[..keep])
+                    .map_err(|e| format!("{}: {e}", path.display()))?;
+            }
             for r in read_records(&path)? {
                 done.insert((r.series, r.x, r.r));
             }
@@ -278,7 +295,7 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
         let progress = crate::progress::Progress::new(pending.len() as u64, &format!("fig {fig}"));
         let result: Result<(), String> = pool.install(|| {
             pending.par_iter().try_for_each(|&t| {
-                let rec = run_task(&s, t, opts.seed)?;
+                let rec = run_task(&s, t, opts.seed, opts.quick)?;
                 let line = serde_json::to_string(&rec).expect("serializable");
                 let mut f = writer.lock().expect("writer lock");
                 writeln!(f, "{line}")

@@ -41,7 +41,7 @@ mod sca;
 
 pub use affine::{Affine, Herm, Scalar};
 pub use error::ConvexError;
-pub use model::{Model, Solution, SolverSettings, Status};
+pub use model::{Model, Solution, SolverSettings, Status, single_threaded_blas};
 pub use rank_one::{RankOne, gaussian_randomization, principal_rank_one, sample_complex_gaussian};
 pub use sca::{Log2Taylor, ScaReport, ScaSettings, sca_loop};
 

@@ -256,7 +256,10 @@ impl Model {
 
     /// Solves with Clarabel. Infeasible, unbounded and unsolved outcomes are errors that
     /// carry Clarabel's status; nothing panics.
+    ///
+    /// The first call pins OpenBLAS to one thread (see [`single_threaded_blas`]).
     pub fn solve(&self, settings: &SolverSettings) -> Result<Solution, ConvexError> {
+        single_threaded_blas();
         let (sense, obj) = self
             .objective
             .as_ref()
@@ -374,6 +377,29 @@ impl Model {
             solve_time: Duration::from_secs_f64(sol.solve_time.max(0.0)),
         })
     }
+}
+
+#[cfg(not(target_os = "macos"))]
+unsafe extern "C" {
+    // Exported by every OpenBLAS build (the library Clarabel's SDP cones link here).
+    fn openblas_set_num_threads(num_threads: std::ffi::c_int);
+}
+
+/// Pins OpenBLAS to one thread, once per process. Clarabel's dense blocks here are tiny
+/// (6×6 to 16×16): threads only add overhead, fight the callers' own parallelism (the
+/// figure sweeps ran 12× slower with OpenBLAS's default threads on 2 cores), and make the
+/// floating-point results depend on the core count. With one thread a solve gives the same
+/// bits on every run and whatever the caller's thread count.
+pub fn single_threaded_blas() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        #[cfg(not(target_os = "macos"))]
+        // SAFETY: a plain setter of OpenBLAS's global thread count, called before any
+        // BLAS work of this process that goes through Clarabel.
+        unsafe {
+            openblas_set_num_threads(1)
+        };
+    });
 }
 
 /// Rows `s = svec(R)` for R = [A, −B; B, A] (2n × 2n), upper triangle column by column,

@@ -1,0 +1,188 @@
+//! `bdris figures`: outputs, resume after a killed run, and shard + merge equality.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn bdris() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_bdris"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("bdris-fig-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn run(args: &[&str]) {
+    let out = bdris().args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "bdris {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// The CSV without the solve-time column (a measurement, not a result).
+fn csv_results(dir: &Path) -> String {
+    std::fs::read_to_string(dir.join("fig6/fig6.csv"))
+        .unwrap()
+        .lines()
+        .map(|l| l.rsplit_once(',').unwrap().0.to_string())
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+fn records(dir: &Path) -> Vec<String> {
+    // Records without their time field, sorted.
+    let mut v: Vec<String> = std::fs::read_to_string(dir.join("fig6/results.jsonl"))
+        .unwrap()
+        .lines()
+        .map(|l| {
+            let mut j: serde_json::Value = serde_json::from_str(l).unwrap();
+            j.as_object_mut().unwrap().remove("time_s");
+            j.to_string()
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn quick_fig6_shards_merge_and_resume() {
+    let args = [
+        "figures",
+        "--quick",
+        "--fig",
+        "6",
+        "--realizations",
+        "1",
+        "--threads",
+        "2",
+        "--out",
+    ];
+    // Unsplit run: CSV, SVG, PNG, sweep parameters.
+    let full = tmp("full");
+    run(&[&args[..], &[full.to_str().unwrap()]].concat());
+    for f in [
+        "fig6.csv",
+        "fig6.svg",
+        "fig6.png",
+        "sweep.json",
+        "results.jsonl",
+    ] {
+        assert!(full.join("fig6").join(f).exists(), "{f} missing");
+    }
+    let svg = std::fs::read_to_string(full.join("fig6/fig6.svg")).unwrap();
+    assert!(
+        svg.contains("transmit power budget") && svg.contains("Benchmark-1"),
+        "axis label and legend"
+    );
+    let csv = std::fs::read_to_string(full.join("fig6/fig6.csv")).unwrap();
+    assert_eq!(
+        csv.lines().count(),
+        1 + 2 * 3,
+        "header + 2 series × 3 points"
+    );
+    // A second run without --resume refuses to overwrite.
+    let out = bdris()
+        .args([&args[..], &[full.to_str().unwrap()]].concat())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--resume"));
+
+    // Two shards (one on one thread), merged: the same records and CSV as the unsplit run.
+    let (a, b, merged) = (tmp("a"), tmp("b"), tmp("merged"));
+    run(&[
+        "figures",
+        "--quick",
+        "--fig",
+        "6",
+        "--realizations",
+        "1",
+        "--threads",
+        "1",
+        "--shard",
+        "0/2",
+        "--out",
+        a.to_str().unwrap(),
+    ]);
+    run(&[
+        "figures",
+        "--quick",
+        "--fig",
+        "6",
+        "--realizations",
+        "1",
+        "--shard",
+        "1/2",
+        "--out",
+        b.to_str().unwrap(),
+    ]);
+    run(&[
+        "merge",
+        "--out",
+        merged.to_str().unwrap(),
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+    ]);
+    assert_eq!(records(&merged), records(&full));
+    assert_eq!(csv_results(&merged), csv_results(&full));
+
+    // Killed after the first finished task, then resumed: nothing lost, same results.
+    let killed = tmp("killed");
+    let mut child = bdris()
+        .args([&args[..], &[killed.to_str().unwrap()]].concat())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let results = killed.join("fig6/results.jsonl");
+    let t0 = Instant::now();
+    while std::fs::read_to_string(&results)
+        .map(|s| s.lines().count())
+        .unwrap_or(0)
+        < 1
+    {
+        assert!(t0.elapsed() < Duration::from_secs(120), "no task finished");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let before = std::fs::read_to_string(&results).unwrap().lines().count();
+    assert!(
+        before < 6,
+        "the run finished before it was killed; nothing to resume"
+    );
+    run(&[&args[..], &[killed.to_str().unwrap(), "--resume"]].concat());
+    assert_eq!(records(&killed), records(&full));
+    assert_eq!(csv_results(&killed), csv_results(&full));
+
+    let out = bdris()
+        .args(["check-trends", full.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("fig 6: Opt.-BD-RIS ≥ Benchmark-1"), "{text}");
+    for d in [full, a, b, merged, killed] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+#[test]
+fn bad_figure_options_are_errors() {
+    for args in [
+        vec!["figures", "--fig", "2"],
+        vec!["figures", "--shard", "3/2"],
+        vec!["figures", "--shard", "x"],
+        vec!["figures", "--realizations", "0"],
+    ] {
+        let out = bdris()
+            .args(&args)
+            .args(["--out", "/tmp/bdris-never-written"])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        assert!(!String::from_utf8_lossy(&out.stderr).contains("panicked"));
+    }
+}
