@@ -286,6 +286,19 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
                 format!(" ({} already done)", done.len())
             }
         );
+        eprintln!(
+            "  x = {} ({}); series: {}",
+            s.x.iter()
+                .map(|x| x.to_string())
+                .collect::<Vec<_>>()
+                .join(", "),
+            s.x_label,
+            s.series
+                .iter()
+                .map(|x| format!("{} [{}]", x.label, x.scheme))
+                .collect::<Vec<_>>()
+                .join("; ")
+        );
         let file = std::fs::OpenOptions::new()
             .create(true)
             .append(true)

@@ -218,6 +218,41 @@ pub fn eh_necessary(inst: &Instance, psi: f64) -> Result<(), Infeasibility> {
     Ok(())
 }
 
+/// The necessary QoS condition of model.md: even alone (no interference, all of P_max on
+/// its streams, the best Θ for it and the largest β its EH target allows), user m cannot
+/// exceed R̄_m = log2(1 + β̄ P (1 − ϱ) ḡ_m / (β̄ σ² + σ_d²)) with ḡ_m = (‖f_m‖ + σ₁(G) ‖h_{r,m}‖)²
+/// and β̄ = min(1, 1 − Ψ / (P (1 − ϱ) ḡ_m + σ²)); since r^c_m + R^p_m is at most that
+/// single-user rate, R̄_m < R_min proves the instance infeasible.
+pub fn qos_necessary(inst: &Instance, psi: f64) -> Result<(), Infeasibility> {
+    let p = inst.params();
+    let s1 = inst.g().singular_values().max();
+    for (u, (f, hr)) in inst.f().iter().zip(inst.h_r()).enumerate() {
+        let signal = p.p_max_w * (1.0 - p.csi_error_ratio) * (f.norm() + s1 * hr.norm()).powi(2);
+        let beta = (1.0 - psi / (signal + p.noise_w)).min(1.0);
+        let best = if beta > 0.0 {
+            (1.0 + beta * signal / (beta * p.noise_w + p.noise_dec_w)).log2()
+        } else {
+            0.0
+        };
+        if best < p.r_min_bps_hz {
+            return Err(Infeasibility {
+                constraint: "qos",
+                user: u,
+                required: p.r_min_bps_hz,
+                reachable: best,
+                proven: true,
+                message: format!(
+                    "QoS: user {} needs {:.3} bit/s/Hz but could reach at most {:.3} bit/s/Hz even alone with all the power",
+                    u + 1,
+                    p.r_min_bps_hz,
+                    best
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
 /// A starting design for a given Θ: the common precoder along the sum of normalized
 /// equivalent channels, each private one along its user's channel, half the power on the
 /// common stream.
@@ -305,7 +340,7 @@ fn solve_from(
     let start = Instant::now();
     let p = inst.params();
     let psi = eh::psi_of(&p.eh)?;
-    if let Err(why) = eh_necessary(inst, psi) {
+    if let Err(why) = eh_necessary(inst, psi).and_then(|()| qos_necessary(inst, psi)) {
         return Ok(Outcome::Infeasible(why));
     }
     let mut rng = rand_chacha::ChaCha20Rng::seed_from_u64(settings.seed);

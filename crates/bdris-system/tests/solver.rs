@@ -108,6 +108,20 @@ fn paper_preset_is_reported_infeasible_with_numbers() {
 }
 
 #[test]
+fn qos_beyond_the_single_user_bound_is_proven_infeasible() {
+    let mut cfg = ScenarioConfig::preset(Preset::Default);
+    cfg.r_min_mbps = 1000.0;
+    let inst = cfg.validate().unwrap().realize(1, 0).instance;
+    match solve(&inst, &AoSettings::default()).unwrap() {
+        Outcome::Infeasible(i) => {
+            assert_eq!(i.constraint, "qos");
+            assert!(i.proven && i.reachable < i.required, "{i:?}");
+        }
+        Outcome::Solved(_) => panic!("1000 bit/s/Hz per user"),
+    }
+}
+
+#[test]
 fn unreachable_qos_is_infeasible_not_a_crash() {
     let mut cfg = ScenarioConfig::preset(Preset::Default);
     cfg.r_min_mbps = 50.0;
