@@ -105,7 +105,7 @@ where
         };
     }
     c.configure_series_labels()
-        .position(SeriesLabelPosition::LowerRight)
+        .position(legend_corner(points, (x0, x1), ymax))
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .label_font(("sans-serif", 12))
@@ -113,6 +113,33 @@ where
         .map_err(e)?;
     root.present().map_err(e)?;
     Ok(())
+}
+
+/// The corner whose quarter of the plot holds the fewest data points (error bars
+/// included), so the legend hides as little as possible.
+fn legend_corner(points: &[Point], (x0, x1): (f64, f64), ymax: f64) -> SeriesLabelPosition {
+    let count = |left: bool, upper: bool| {
+        points
+            .iter()
+            .filter(|p| {
+                let fx = (p.x - x0) / (x1 - x0).max(1e-12);
+                let in_x = if left { fx <= 0.5 } else { fx >= 0.5 };
+                let (lo, hi) = ((p.mean - p.stderr) / ymax, (p.mean + p.stderr) / ymax);
+                let in_y = if upper { hi >= 0.55 } else { lo <= 0.45 };
+                in_x && in_y
+            })
+            .count()
+    };
+    [
+        (SeriesLabelPosition::UpperLeft, count(true, true)),
+        (SeriesLabelPosition::LowerRight, count(false, false)),
+        (SeriesLabelPosition::UpperRight, count(false, true)),
+        (SeriesLabelPosition::LowerLeft, count(true, false)),
+    ]
+    .into_iter()
+    .min_by_key(|c| c.1)
+    .map(|c| c.0)
+    .unwrap_or(SeriesLabelPosition::LowerRight)
 }
 
 /// Writes `stem.svg` and `stem.png`.
