@@ -53,7 +53,7 @@ where
         .map(|p| p.mean + p.stderr)
         .fold(0.0f64, f64::max)
         .max(1e-6)
-        * 1.1;
+        * 1.3;
     let mut c = ChartBuilder::on(&root)
         .caption(format!("Fig. {}: {}", s.fig, s.title), ("sans-serif", 18))
         .margin(12)
