@@ -82,7 +82,11 @@ pub fn sweep_of(fig: u32, quick: bool) -> Result<Sweep, String> {
     let s = sweeps::all()
         .into_iter()
         .find(|s| s.fig == fig)
-        .ok_or_else(|| format!("--fig: no figure {fig} (the paper's figures are 3–11)"))?;
+        .ok_or_else(|| {
+            format!(
+                "--fig: no figure {fig} (the paper's figures are 3–11; 12 is the group-size sweep)"
+            )
+        })?;
     Ok(if quick { sweeps::quick(s) } else { s })
 }
 
@@ -123,15 +127,18 @@ fn run_task(
     for (k, v) in &series.set {
         cfg.set(k, v).map_err(|e| e.to_string())?;
     }
-    if let Some(key) = &s.x_key {
-        cfg.set(key, &format_value(key, s.x[xi]))
-            .map_err(|e| e.to_string())?;
+    let mut scheme_name = series.scheme.clone();
+    match s.x_key.as_deref() {
+        Some(sweeps::GROUP_SIZE) => scheme_name = format!("group:{}", s.x[xi].round() as usize),
+        Some(key) => cfg
+            .set(key, &format_value(key, s.x[xi]))
+            .map_err(|e| e.to_string())?,
+        None => {}
     }
     let scenario = cfg.validate().map_err(|e| e.to_string())?;
     let id = stream_id(&[s.fig as u64, xi as u64, r as u64]);
     let inst = scenario.realize(seed, id).instance;
-    let scheme: Scheme = series
-        .scheme
+    let scheme: Scheme = scheme_name
         .parse()
         .map_err(|e: bdris_system::SystemError| e.to_string())?;
     let mut st = AoSettings::default();
@@ -330,7 +337,7 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
 
 /// Merges shard results of the given directories into `out` and aggregates them.
 pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<(), String> {
-    for fig in 3..=11u32 {
+    for fig in 3..=12u32 {
         let mut records: BTreeMap<(usize, usize, usize), Record> = BTreeMap::new();
         let mut sweep_json: Option<PathBuf> = None;
         for d in dirs {

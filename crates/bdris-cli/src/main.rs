@@ -49,7 +49,7 @@ enum Command {
 
 #[derive(Args)]
 struct FiguresArgs {
-    /// Figure number 3–11, or `all`.
+    /// Figure number 3–11 (the paper's), 12 (sum-rate vs group size), or `all`.
     #[arg(long, default_value = "all")]
     fig: String,
     /// Channel realizations per point.
@@ -124,12 +124,12 @@ fn parse_shard(a: &FiguresArgs) -> Result<Option<(usize, usize)>, String> {
 
 fn figures_cmd(a: &FiguresArgs) -> Result<(), String> {
     let figs: Vec<u32> = if a.fig == "all" {
-        (3..=11).collect()
+        (3..=12).collect()
     } else {
         let f: u32 = a
             .fig
             .parse()
-            .map_err(|_| format!("--fig: expected 3–11 or all, got `{}`", a.fig))?;
+            .map_err(|_| format!("--fig: expected 3–12 or all, got `{}`", a.fig))?;
         figures::sweep_of(f, false)?;
         vec![f]
     };

@@ -197,8 +197,20 @@ pub fn all() -> Vec<Sweep> {
             series: p_series(&[("Opt.-BD-RIS", "proposed"), ("Benchmark-1", "b1")]),
             kind: Kind::SumRate,
         },
+        Sweep {
+            fig: 12,
+            title: "Sum-rate vs BD-RIS group size (beyond the paper)".into(),
+            x_label: "group size G (1 = single-connected, 30 = fully connected)".into(),
+            x_key: Some(GROUP_SIZE.into()),
+            x: vec![1.0, 2.0, 3.0, 5.0, 6.0, 10.0, 15.0, 30.0],
+            series: p_series(&[("group-connected BD-RIS", "group")]),
+            kind: Kind::SumRate,
+        },
     ]
 }
+
+/// The x key of the group-size sweep: it sets the scheme `group:G`, not a scenario field.
+pub const GROUP_SIZE: &str = "group_size";
 
 /// The quick variant: the first, middle and last x (convergence: every other iteration).
 pub fn quick(mut s: Sweep) -> Sweep {

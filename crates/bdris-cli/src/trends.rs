@@ -155,6 +155,18 @@ pub fn check(dir: &Path) -> Result<usize, String> {
             );
         }
     }
+    if let Some(t) = read_csv(dir, 12) {
+        found += 1;
+        // More connections can only help: G = 30 (fully connected) ≥ G = 1 (single).
+        for (label, pts) in &t {
+            if let (Some(first), Some(last)) = (pts.first(), pts.last()) {
+                c.check(
+                    &format!("fig 12: fully ≥ single-connected ({label})"),
+                    last.1 - first.1,
+                );
+            }
+        }
+    }
     if found == 0 {
         return Err(format!(
             "{}: no figure CSV found (expected figN/figN.csv)",
