@@ -1,6 +1,6 @@
 //! Block-diagonal matrices with unitary blocks: the group-connected BD-RIS.
 
-use crate::linalg::{gaussian_matrix, orthonormality_error, polar, qf, stiefel_project};
+use crate::linalg::{gaussian_matrix, hermitian_part_in_place, orthonormality_error, polar, qf};
 use crate::manifold::{Manifold, Retraction};
 use crate::{C64, CMat};
 use rand::Rng;
@@ -14,6 +14,8 @@ pub struct BlockDiagonalUnitary {
     offsets: Vec<usize>,
     n: usize,
     retraction: Retraction,
+    // One g×g scratch matrix per block for the projection, so solvers do not allocate.
+    scratch: std::cell::RefCell<Vec<CMat>>,
 }
 
 impl BlockDiagonalUnitary {
@@ -50,11 +52,13 @@ impl BlockDiagonalUnitary {
             offsets.push(n);
             n += s;
         }
+        let scratch = std::cell::RefCell::new(sizes.iter().map(|&s| CMat::zeros(s, s)).collect());
         Ok(BlockDiagonalUnitary {
             sizes,
             offsets,
             n,
             retraction,
+            scratch,
         })
     }
 
@@ -92,14 +96,18 @@ impl Manifold for BlockDiagonalUnitary {
     }
 
     fn project_into(&self, x: &CMat, z: &CMat, out: &mut CMat) {
-        out.fill(C64::new(0.0, 0.0));
-        for (o, s) in self.blocks() {
-            let xb = x.view((o, o), (s, s)).into_owned();
-            let zb = z.view((o, o), (s, s)).into_owned();
-            let mut ob = CMat::zeros(s, s);
-            let (mut sc, mut tmp) = (CMat::zeros(s, s), CMat::zeros(s, s));
-            stiefel_project(&xb, &zb, &mut ob, &mut sc, &mut tmp);
-            out.view_mut((o, o), (s, s)).copy_from(&ob);
+        // Per block: Z_b − X_b herm(X_bᴴ Z_b); zero outside the blocks.
+        let one = C64::new(1.0, 0.0);
+        let zero = C64::new(0.0, 0.0);
+        out.fill(zero);
+        let mut scratch = self.scratch.borrow_mut();
+        for ((o, s), sm) in self.blocks().zip(scratch.iter_mut()) {
+            let (xb, zb) = (x.view((o, o), (s, s)), z.view((o, o), (s, s)));
+            sm.gemm_ad(one, &xb, &zb, zero);
+            hermitian_part_in_place(sm);
+            let mut ob = out.view_mut((o, o), (s, s));
+            ob.copy_from(&zb);
+            ob.gemm(-one, &xb, &*sm, one);
         }
     }
 

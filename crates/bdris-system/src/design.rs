@@ -20,7 +20,7 @@ pub struct Design {
     pub theta: CMat,
 }
 
-/// File layout; report fields written by the solver are kept but not required.
+/// File layout; other report fields (evaluation, trace) may follow and are ignored on read.
 #[derive(Serialize, Deserialize)]
 struct DesignFile {
     v0: CVecJson,
@@ -31,8 +31,6 @@ struct DesignFile {
     common_rates: Option<Vec<f64>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     sum_rate_bps_hz: Option<f64>,
-    #[serde(flatten)]
-    extra: serde_json::Map<String, serde_json::Value>,
 }
 
 impl Design {
@@ -131,7 +129,6 @@ impl Design {
             theta: CMatJson::from_mat(&self.theta),
             common_rates,
             sum_rate_bps_hz: sum_rate,
-            extra: Default::default(),
         };
         serde_json::to_value(f).expect("design serialization cannot fail")
     }
