@@ -13,8 +13,8 @@ pub struct Stiefel {
     n: usize,
     p: usize,
     retraction: Retraction,
-    // Scratch for the projection (p × p and n × p), so solvers do not allocate per call.
-    scratch: RefCell<(CMat, CMat)>,
+    // Scratch for the projection (p × p), so solvers do not allocate per call.
+    scratch: RefCell<CMat>,
 }
 
 impl Clone for Stiefel {
@@ -42,7 +42,7 @@ impl Stiefel {
             n,
             p,
             retraction,
-            scratch: RefCell::new((CMat::zeros(p, p), CMat::zeros(n, p))),
+            scratch: RefCell::new(CMat::zeros(p, p)),
         }
     }
 }
@@ -57,9 +57,7 @@ impl Manifold for Stiefel {
     }
 
     fn project_into(&self, x: &CMat, z: &CMat, out: &mut CMat) {
-        let mut guard = self.scratch.borrow_mut();
-        let (s, tmp) = &mut *guard;
-        stiefel_project(x, z, out, s, tmp);
+        stiefel_project(x, z, out, &mut self.scratch.borrow_mut());
     }
 
     fn retract(&self, x: &CMat, xi: &CMat, t: f64) -> CMat {

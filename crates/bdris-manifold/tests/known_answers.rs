@@ -130,7 +130,10 @@ fn steepest_descent_also_converges() {
     let mut p = SingleUser::random(&mut rng(500), n);
     let m = Unitary::new(n);
     let mut settings = tight();
-    settings.grad_tol = 1e-8 * p.unitary_bound();
+    // 1e-7 × the optimum: steps then still lower the cost by ~‖grad‖² ≈ 1e-10, far above
+    // its rounding (~1e-14 here). At 1e-8 × the optimum the decrease reaches rounding and
+    // whether the line search still sees it depends on the last bits of the retraction.
+    settings.grad_tol = 1e-7 * p.unitary_bound();
     let sd = SteepestDescent::new(settings);
     let rep = sd.solve(&m, &mut p, m.random_point(&mut rng(501))).unwrap();
     let bound = p.unitary_bound();
