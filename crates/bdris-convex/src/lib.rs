@@ -38,12 +38,14 @@ mod error;
 mod model;
 mod rank_one;
 mod sca;
+mod solver;
 
 pub use affine::{Affine, Herm, Scalar};
 pub use error::ConvexError;
-pub use model::{Model, Solution, SolverSettings, Status, single_threaded_blas};
+pub use model::{Model, Solution, SolverSettings, Status};
 pub use rank_one::{RankOne, gaussian_randomization, principal_rank_one, sample_complex_gaussian};
 pub use sca::{Log2Taylor, ScaReport, ScaSettings, sca_loop};
+pub use solver::{Resolver, single_threaded_blas};
 
 /// Complex scalar.
 pub type C64 = num_complex::Complex<f64>;

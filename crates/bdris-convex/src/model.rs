@@ -5,9 +5,7 @@ use crate::affine::{Affine, Herm, Scalar};
 use crate::error::ConvexError;
 use crate::{C64, CMat};
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
-};
+use clarabel::solver::SupportedConeT;
 use std::time::Duration;
 
 /// Solver settings (a subset of Clarabel's, with its defaults unless stated).
@@ -30,6 +28,11 @@ pub struct SolverSettings {
     /// Accept Clarabel's `AlmostSolved` (reduced accuracy) as a solution, flagged in
     /// [`Solution::status`]. Default true.
     pub accept_almost_solved: bool,
+    /// Clarabel's chordal decomposition of sparse PSD constraints. Default true
+    /// (Clarabel's). Models whose PSD blocks are dense gain nothing from it but its
+    /// analysis on every setup, and a decomposed problem cannot be updated in place by a
+    /// [`Resolver`](crate::Resolver).
+    pub chordal_decomposition: bool,
 }
 
 impl Default for SolverSettings {
@@ -42,6 +45,7 @@ impl Default for SolverSettings {
             time_limit: None,
             verbose: false,
             accept_almost_solved: true,
+            chordal_decomposition: true,
         }
     }
 }
@@ -257,9 +261,15 @@ impl Model {
     /// Solves with Clarabel. Infeasible, unbounded and unsolved outcomes are errors that
     /// carry Clarabel's status; nothing panics.
     ///
-    /// The first call pins OpenBLAS to one thread (see [`single_threaded_blas`]).
+    /// The first call pins OpenBLAS to one thread (see [`single_threaded_blas`]). To solve
+    /// a sequence of models of one structure (SCA), [`Resolver`](crate::Resolver) keeps
+    /// Clarabel's setup between them.
     pub fn solve(&self, settings: &SolverSettings) -> Result<Solution, ConvexError> {
-        single_threaded_blas();
+        crate::solver::Resolver::new(settings.clone()).solve(self)
+    }
+
+    /// Clarabel's standard form of the model: `min qᵀx s.t. A x + s = b, s ∈ K`.
+    pub(crate) fn assemble(&self) -> Result<Assembled, ConvexError> {
         let (sense, obj) = self
             .objective
             .as_ref()
@@ -321,85 +331,41 @@ impl Model {
             b.extend(rows.b);
         }
         let m = b.len();
-        let a = CscMatrix::new_from_triplets(m, n, ii, jj, vv);
-        let p = CscMatrix::zeros((n, n));
-
-        let mut builder = DefaultSettingsBuilder::default();
-        builder
-            .verbose(settings.verbose)
-            .max_iter(settings.max_iter)
-            .tol_gap_abs(settings.tol_gap_abs)
-            .tol_gap_rel(settings.tol_gap_rel)
-            .tol_feas(settings.tol_feas);
-        if let Some(t) = settings.time_limit {
-            builder.time_limit(t.as_secs_f64());
-        }
-        let cl_settings = builder
-            .build()
-            .map_err(|e| ConvexError::Setup(e.to_string()))?;
-        let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, cl_settings)
-            .map_err(|e| ConvexError::Setup(e.to_string()))?;
-        solver.solve();
-        let sol = &solver.solution;
-        let status = match sol.status {
-            SolverStatus::Solved => Status::Solved,
-            SolverStatus::AlmostSolved if settings.accept_almost_solved => Status::AlmostSolved,
-            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
-                return Err(ConvexError::Infeasible {
-                    status: format!("{:?}", sol.status),
-                });
-            }
-            SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible => {
-                return Err(ConvexError::Unbounded {
-                    status: format!("{:?}", sol.status),
-                });
-            }
-            other => {
-                return Err(ConvexError::NotSolved {
-                    status: format!("{other:?}"),
-                    iterations: sol.iterations,
-                });
-            }
-        };
-        let x = sol.x.clone();
-        if x.iter().any(|v| !v.is_finite()) {
-            return Err(ConvexError::NotSolved {
-                status: "non-finite solution".into(),
-                iterations: sol.iterations,
-            });
-        }
-        let objective = obj.eval(&x);
-        Ok(Solution {
-            x,
-            objective,
-            status,
-            iterations: sol.iterations,
-            solve_time: Duration::from_secs_f64(sol.solve_time.max(0.0)),
+        Ok(Assembled {
+            q,
+            a: CscMatrix::new_from_triplets(m, n, ii, jj, vv),
+            b,
+            cones,
+            objective: obj.clone(),
         })
     }
 }
 
-#[cfg(not(target_os = "macos"))]
-unsafe extern "C" {
-    // Exported by every OpenBLAS build (the library Clarabel's SDP cones link here).
-    fn openblas_set_num_threads(num_threads: std::ffi::c_int);
+/// A model in Clarabel's standard form, with the objective to report in the model's sense.
+pub(crate) struct Assembled {
+    pub(crate) q: Vec<f64>,
+    pub(crate) a: CscMatrix<f64>,
+    pub(crate) b: Vec<f64>,
+    pub(crate) cones: Vec<SupportedConeT<f64>>,
+    pub(crate) objective: Affine,
 }
 
-/// Pins OpenBLAS to one thread, once per process. Clarabel's dense blocks here are tiny
-/// (6×6 to 16×16): threads only add overhead, fight the callers' own parallelism (the
-/// figure sweeps ran 12× slower with OpenBLAS's default threads on 2 cores), and make the
-/// floating-point results depend on the core count. With one thread a solve gives the same
-/// bits on every run and whatever the caller's thread count.
-pub fn single_threaded_blas() {
-    static ONCE: std::sync::Once = std::sync::Once::new();
-    ONCE.call_once(|| {
-        #[cfg(not(target_os = "macos"))]
-        // SAFETY: a plain setter of OpenBLAS's global thread count, called before any
-        // BLAS work of this process that goes through Clarabel.
-        unsafe {
-            openblas_set_num_threads(1)
-        };
-    });
+impl Solution {
+    pub(crate) fn new(
+        x: Vec<f64>,
+        objective: f64,
+        status: Status,
+        iterations: u32,
+        solve_time: Duration,
+    ) -> Self {
+        Solution {
+            x,
+            objective,
+            status,
+            iterations,
+            solve_time,
+        }
+    }
 }
 
 /// Rows `s = svec(R)` for R = [A, −B; B, A] (2n × 2n), upper triangle column by column,

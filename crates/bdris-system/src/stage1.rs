@@ -11,7 +11,7 @@ use crate::error::SystemError;
 use crate::eval::{feasible_sum_rate, qos_margin};
 use crate::{C64, CMat, CVec, Instance};
 use bdris_convex::{
-    Affine, ConvexError, Herm, Log2Taylor, Model, ScaSettings, SolverSettings,
+    Affine, ConvexError, Herm, Log2Taylor, Model, Resolver, ScaSettings, SolverSettings,
     gaussian_randomization, principal_rank_one, sca_loop,
 };
 use rand::Rng;
@@ -32,7 +32,8 @@ pub enum Stage1Goal {
 pub struct Stage1Settings {
     /// SCA iterations and tolerance.
     pub sca: ScaSettings,
-    /// Clarabel settings. Default: Clarabel's, with gap and feasibility tolerances 1e-6.
+    /// Clarabel settings. Default: Clarabel's, with gap and feasibility tolerances 1e-6 and
+    /// no chordal decomposition.
     pub solver: SolverSettings,
     /// Gaussian-randomization candidates per extraction. Default 50.
     pub randomizations: usize,
@@ -53,6 +54,9 @@ impl Default for Stage1Settings {
         solver.tol_gap_abs = 1e-6;
         solver.tol_gap_rel = 1e-6;
         solver.tol_feas = 1e-6;
+        // The PSD blocks (real embeddings of dense K×K Hermitian matrices) have nothing to
+        // decompose; skipping the analysis saves time on every setup.
+        solver.chordal_decomposition = false;
         Stage1Settings {
             sca,
             solver,
@@ -129,7 +133,7 @@ fn solve_convexified(
     vr: &[CMat],
     goal: Stage1Goal,
     no_common: bool,
-    settings: &SolverSettings,
+    resolver: &mut Resolver,
 ) -> Result<(Vec<CMat>, f64), ConvexError> {
     let n_streams = vr.len();
     let m_users = n_streams - 1;
@@ -189,7 +193,7 @@ fn solve_convexified(
             model.maximize(tau)?;
         }
     }
-    let sol = model.solve(settings)?;
+    let sol = resolver.solve(&model)?;
     Ok((v.iter().map(|h| sol.herm(h)).collect(), sol.objective))
 }
 
@@ -242,9 +246,10 @@ pub fn stage1(
         .iter()
         .map(|v| (v * unit) * (v * unit).adjoint())
         .collect();
-    let mut solves = 0usize;
+    // Every SCA iteration has the same structure (only the Taylor coefficients change):
+    // one Clarabel setup serves them all.
+    let mut resolver = Resolver::new(settings.solver.clone());
     let report = sca_loop(&settings.sca, (v0, f64::NAN), |(vr, _), _| {
-        solves += 1;
         let (v, obj) = solve_convexified(
             &sc,
             beta,
@@ -252,7 +257,7 @@ pub fn stage1(
             vr,
             goal,
             settings.no_common,
-            &settings.solver,
+            &mut resolver,
         )?;
         Ok::<_, ConvexError>(((v, obj), obj))
     });
@@ -317,7 +322,7 @@ pub fn stage1(
     Ok(Stage1Outcome {
         streams: new_streams,
         improved,
-        sdp_solves: solves,
+        sdp_solves: resolver.solves(),
         relaxed_objective: relaxed_obj,
         rank_ratios,
     })

@@ -1,0 +1,88 @@
+//! The resolver: a sequence of models of one structure solved with one Clarabel setup
+//! gives the fresh-setup answers; a structure change or a failed solve sets up afresh.
+
+mod common;
+use bdris_convex::*;
+use common::*;
+
+/// The MISO SDR power minimization of `miso_sdr.rs` with SINR targets γ: same structure
+/// for every γ, coefficients scaled by 1/γ.
+fn miso(h: &[CVec], gamma: f64) -> Model {
+    let n = h[0].len();
+    let hh: Vec<CMat> = h.iter().map(|v| v * v.adjoint()).collect();
+    let mut m = Model::new();
+    let w: Vec<Herm> = (0..h.len()).map(|_| m.hermitian_psd(n)).collect();
+    for k in 0..h.len() {
+        let mut e = w[k].trace(&hh[k]) * (1.0 / gamma);
+        for j in (0..h.len()).filter(|&j| j != k) {
+            w[j].add_trace_to(&mut e, &hh[k], -1.0);
+        }
+        m.constrain_ge(e, 1.0).unwrap();
+    }
+    let mut power = Affine::zero();
+    for wk in &w {
+        power += &wk.trace_identity();
+    }
+    m.minimize(power).unwrap();
+    m
+}
+
+#[test]
+fn one_setup_for_a_sequence_and_the_fresh_answers() {
+    let mut r = rng(11);
+    let h: Vec<CVec> = (0..3).map(|_| random_vec(&mut r, 4)).collect();
+    let settings = SolverSettings::default();
+    let mut resolver = Resolver::new(settings.clone());
+    for g_db in [0.0, 3.0, 6.0, -3.0, 10.0] {
+        let gamma = 10f64.powf(g_db / 10.0);
+        let model = miso(&h, gamma);
+        let kept = resolver.solve(&model).unwrap();
+        let fresh = model.solve(&settings).unwrap();
+        // Both are solved to Clarabel's 1e-8 gaps; they differ only by the equilibration.
+        assert!(
+            (kept.objective - fresh.objective).abs() <= 1e-6 * fresh.objective,
+            "γ = {g_db} dB: {} vs {}",
+            kept.objective,
+            fresh.objective
+        );
+    }
+    assert_eq!((resolver.setups(), resolver.solves()), (1, 5));
+}
+
+#[test]
+fn a_structure_change_or_a_failure_sets_up_afresh() {
+    let mut r = rng(12);
+    let h3: Vec<CVec> = (0..3).map(|_| random_vec(&mut r, 4)).collect();
+    let mut resolver = Resolver::new(SolverSettings::default());
+    let a = resolver.solve(&miso(&h3, 1.0)).unwrap();
+    // Fewer users: other variables and rows.
+    let b = resolver.solve(&miso(&h3[..2], 1.0)).unwrap();
+    assert_eq!(resolver.setups(), 2);
+    assert!(b.objective < a.objective);
+    // An infeasible model of a new structure, then the first one again.
+    let mut bad = Model::new();
+    let x = bad.nonneg();
+    bad.constrain_le(x, -1.0).unwrap();
+    bad.minimize(x).unwrap();
+    assert!(matches!(
+        resolver.solve(&bad),
+        Err(ConvexError::Infeasible { .. })
+    ));
+    let again = resolver.solve(&miso(&h3, 1.0)).unwrap();
+    assert!((again.objective - a.objective).abs() <= 1e-9 * a.objective);
+    assert_eq!((resolver.setups(), resolver.solves()), (4, 4));
+}
+
+#[test]
+fn same_bits_on_every_run() {
+    let mut r = rng(13);
+    let h: Vec<CVec> = (0..3).map(|_| random_vec(&mut r, 3)).collect();
+    let run = || {
+        let mut resolver = Resolver::new(SolverSettings::default());
+        [1.0, 2.0, 4.0]
+            .iter()
+            .map(|&g| resolver.solve(&miso(&h, g)).unwrap().objective.to_bits())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(run(), run());
+}
