@@ -1,5 +1,5 @@
-//! Each stage and full AO solves: default size (K = 3, M = 4, L = 30) and L = 64, 128
-//! (256 with BDRIS_BENCH_LARGE=1: one Stage 3 there costs seconds).
+//! Each stage and full AO solves: default size (K = 3, M = 4, L = 30) and L = 64, 128,
+//! 256 (about 2 s per solve at the two largest).
 
 use bdris_channel::{Preset, ScenarioConfig};
 use bdris_manifold::{ConjugateGradient, Settings, Unitary};
@@ -74,11 +74,7 @@ fn stages(c: &mut Criterion) {
 
     let mut g = c.benchmark_group("full_solve");
     g.sample_size(10).measurement_time(Duration::from_secs(10));
-    let sizes: &[usize] = if std::env::var_os("BDRIS_BENCH_LARGE").is_some() {
-        &[30, 64, 128, 256]
-    } else {
-        &[30, 64, 128]
-    };
+    let sizes: &[usize] = &[30, 64, 128, 256];
     for &l in sizes {
         let inst = instance(l);
         g.bench_with_input(BenchmarkId::from_parameter(l), &inst, |b, inst| {

@@ -18,6 +18,30 @@ use serde::Serialize;
 /// Tolerance of the feasibility checks (relative where a scale exists).
 pub const CHECK_TOL: f64 = 1e-6;
 
+/// ‖ΘΘᴴ − I‖_F. The product is faer's (sequential): at L = 256 nalgebra's complex product
+/// took ~30 ms, and the evaluator runs after every stage.
+pub fn unitarity_error(theta: &CMat) -> f64 {
+    let (n, p) = theta.shape();
+    let t = faer::MatRef::from_column_major_slice(theta.as_slice(), n, p);
+    let mut tt = faer::Mat::<C64>::zeros(n, n);
+    faer::linalg::matmul::matmul(
+        tt.as_mut(),
+        faer::Accum::Replace,
+        t,
+        t.adjoint(),
+        C64::new(1.0, 0.0),
+        faer::Par::Seq,
+    );
+    let mut sum = 0.0;
+    for j in 0..n {
+        for i in 0..n {
+            let e = if i == j { tt[(i, j)] - 1.0 } else { tt[(i, j)] };
+            sum += e.norm_sqr();
+        }
+    }
+    sum.sqrt()
+}
+
 /// Equivalent channels h_m = f_m + Gᴴ Θ h_{r,m}.
 pub fn effective_channels(inst: &Instance, theta: &CMat) -> Vec<CVec> {
     let gh = inst.g().adjoint();
@@ -217,10 +241,7 @@ pub fn evaluate(inst: &Instance, d: &Design) -> Result<Evaluation, SystemError> 
     }
     let min_o = ro.iter().copied().fold(f64::INFINITY, f64::min);
     let sum_rate = min_o + rp.iter().sum::<f64>();
-    let mut tt = &d.theta * d.theta.adjoint();
-    for i in 0..tt.nrows() {
-        tt[(i, i)] -= C64::new(1.0, 0.0);
-    }
+    let unitarity_err_fro = unitarity_error(&d.theta);
     let slack = Slacks {
         qos: users.iter().map(|x| x.rate - p.r_min_bps_hz).collect(),
         common_rate: ro.iter().map(|r| r - total_shares).collect(),
@@ -236,7 +257,7 @@ pub fn evaluate(inst: &Instance, d: &Design) -> Result<Evaluation, SystemError> 
                 }
             })
             .collect(),
-        unitarity_err_fro: tt.norm(),
+        unitarity_err_fro,
     };
     let checks = Checks {
         qos: slack.qos.iter().all(|s| *s >= -CHECK_TOL),
@@ -411,4 +432,26 @@ pub fn rates_with_vector_error(
             true_rates_from_powers(inst, d, u, &pw)
         })
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unitarity_error_known_answers() {
+        // A unitary 3 × 3 (a permutation with phases): zero to rounding.
+        let mut u = CMat::zeros(3, 3);
+        u[(0, 1)] = C64::from_polar(1.0, 0.3);
+        u[(1, 2)] = C64::from_polar(1.0, -1.1);
+        u[(2, 0)] = C64::new(0.0, 1.0);
+        assert!(unitarity_error(&u) < 1e-15);
+        // 2I (n = 4): ΘΘᴴ − I = 3I, Frobenius norm 3·√4 = 6. Rectangular inputs work too.
+        let d = CMat::identity(4, 4) * C64::new(2.0, 0.0);
+        assert!((unitarity_error(&d) - 6.0).abs() < 1e-14);
+        let mut r = CMat::zeros(2, 3);
+        r[(0, 0)] = C64::new(1.0, 0.0);
+        r[(1, 1)] = C64::new(0.0, 1.0);
+        assert!(unitarity_error(&r) < 1e-15);
+    }
 }
