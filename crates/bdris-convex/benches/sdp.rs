@@ -3,7 +3,7 @@
 //! minus a linearized log2), the power budget and M QoS rows. Sizes K = 3, M = 4 (the
 //! default scenario) and K = 8, M = 8. Data are O(1), as after the solver's scaling.
 
-use bdris_convex::{Affine, C64, CMat, CVec, Log2Taylor, Model, SolverSettings};
+use bdris_convex::{Affine, C64, CMat, CVec, Log2Taylor, Model, Resolver, SolverSettings};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use rand::{Rng, SeedableRng};
 use std::hint::black_box;
@@ -95,6 +95,13 @@ fn bench(c: &mut Criterion) {
             BenchmarkId::new("build_and_solve", format!("K{k}_M{m}")),
             &hh,
             |b, hh| b.iter(|| black_box(build(k, m, hh).solve(&settings).unwrap().objective)),
+        );
+        // An SCA iteration after the first: same structure, so the Resolver skips setup.
+        let mut resolver = Resolver::new(settings.clone());
+        g.bench_with_input(
+            BenchmarkId::new("build_and_resolve", format!("K{k}_M{m}")),
+            &hh,
+            |b, hh| b.iter(|| black_box(resolver.solve(&build(k, m, hh)).unwrap().objective)),
         );
     }
     g.finish();

@@ -69,7 +69,7 @@ pub struct Solution {
     pub status: Status,
     /// Interior-point iterations.
     pub iterations: u32,
-    /// Clarabel's solve time (setup included where Clarabel counts it).
+    /// Wall time of the interior-point solve (setup excluded).
     pub solve_time: Duration,
 }
 

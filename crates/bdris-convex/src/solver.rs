@@ -6,7 +6,7 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 /// Solves a sequence of models that share their structure — the same variables, the same
 /// cones and the same nonzero pattern, only coefficients and constants changing, as in the
@@ -19,7 +19,9 @@ use std::time::Duration;
 ///
 /// Each solve starts the interior-point method afresh (Clarabel has no warm start); the
 /// saving is the setup. The equilibration of the first model is kept for the later ones,
-/// so results can differ from a fresh solve in the last digits, reproducibly.
+/// so results can differ from a fresh solve in the last digits, reproducibly, and so can
+/// the iteration count: near tight (1e-8) gaps a re-solve sometimes needs a few more
+/// iterations (docs/benchmarks.md). With a time limit set, every solve sets up afresh.
 ///
 /// ```
 /// use bdris_convex::{Affine, Model, Resolver, SolverSettings};
@@ -97,7 +99,9 @@ impl Resolver {
         } = model.assemble()?;
         self.solves += 1;
         let reused = match self.kept.as_mut() {
-            Some(k) if k.fits(&a, &cones) => {
+            // Clarabel's clock keeps running across re-solves (Clarabel.rs issue #233), so
+            // a time limit would fire early on a kept setup: with one, always set up anew.
+            Some(k) if self.settings.time_limit.is_none() && k.fits(&a, &cones) => {
                 // P is zero and keeps its (empty) pattern.
                 k.solver
                     .update_q(&q)
@@ -123,8 +127,9 @@ impl Resolver {
             });
         }
         let kept = self.kept.as_mut().expect("set up above");
+        let t0 = Instant::now();
         kept.solver.solve();
-        let result = extract(&kept.solver, &self.settings, &objective);
+        let result = extract(&kept.solver, &self.settings, &objective, t0.elapsed());
         if result.is_err() {
             // A failed solve may leave the solver's scaling in a poor state for the next.
             self.kept = None;
@@ -170,6 +175,7 @@ fn extract(
     solver: &DefaultSolver<f64>,
     settings: &SolverSettings,
     objective: &crate::Affine,
+    solve_time: Duration,
 ) -> Result<Solution, ConvexError> {
     let sol = &solver.solution;
     let status = match sol.status {
@@ -200,13 +206,7 @@ fn extract(
         });
     }
     let value = objective.eval(&x);
-    Ok(Solution::new(
-        x,
-        value,
-        status,
-        sol.iterations,
-        Duration::from_secs_f64(sol.solve_time.max(0.0)),
-    ))
+    Ok(Solution::new(x, value, status, sol.iterations, solve_time))
 }
 
 #[cfg(not(target_os = "macos"))]

@@ -86,3 +86,18 @@ fn same_bits_on_every_run() {
     };
     assert_eq!(run(), run());
 }
+
+#[test]
+fn a_time_limit_disables_reuse() {
+    // Clarabel's clock runs on across re-solves, so a kept setup could stop early.
+    let mut r = rng(14);
+    let h: Vec<CVec> = (0..2).map(|_| random_vec(&mut r, 3)).collect();
+    let mut settings = SolverSettings::default();
+    settings.time_limit = Some(std::time::Duration::from_secs(10));
+    let mut resolver = Resolver::new(settings);
+    for g in [1.0, 2.0, 3.0] {
+        let sol = resolver.solve(&miso(&h, g)).unwrap();
+        assert!(sol.solve_time < std::time::Duration::from_secs(10));
+    }
+    assert_eq!((resolver.setups(), resolver.solves()), (3, 3));
+}
