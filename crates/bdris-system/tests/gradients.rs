@@ -64,3 +64,41 @@ fn stage3_gradient_passes_finite_differences() {
         }
     }
 }
+
+/// A private stream orthogonal to its user's channel has worst-case useful power
+/// −δ²‖v‖² < 0: the evaluator calls the design infeasible, and the Stage-3 cost is +∞
+/// there, so the line search never steps into such a Θ.
+#[test]
+fn stage3_cost_is_infinite_where_a_useful_power_is_negative() {
+    let s = ScenarioConfig::preset(Preset::Default).validate().unwrap();
+    let inst = s.realize(4, 0).instance;
+    let psi = eh::psi(&inst.params().eh).unwrap();
+    let theta = nalgebra::DMatrix::identity(inst.l(), inst.l());
+    let h = bdris_system::eval::effective_channels(&inst, &theta);
+    let k = inst.k();
+    let scale = C64::new((inst.params().p_max_w / (inst.m() + 1) as f64).sqrt(), 0.0);
+    let unit = |v: CVec| v.normalize() * scale;
+    // v₁ ⟂ h₁: a Gram–Schmidt step on a fixed vector.
+    let e = CVec::from_fn(k, |i, _| C64::new(1.0 + i as f64, 0.5));
+    let v1 = &e - &h[0] * (h[0].dotc(&e) / h[0].norm_squared());
+    assert!(h[0].dotc(&v1).norm() <= 1e-12 * h[0].norm() * v1.norm());
+    let mut streams = vec![unit(h.iter().fold(CVec::zeros(k), |a, x| a + x)), unit(v1)];
+    streams.extend(h[1..].iter().map(|x| unit(x.clone())));
+    let beta = vec![0.5; inst.m()];
+    let d = bdris_system::Design {
+        v0: streams[0].clone(),
+        v: streams[1..].to_vec(),
+        beta: beta.clone(),
+        theta: theta.clone(),
+    };
+    let ev = bdris_system::evaluate(&inst, &d).unwrap();
+    assert!(ev.users[0].neg_private_signal && !ev.checks.signal_terms_nonneg && !ev.feasible);
+    for mode in [BetaMode::Implicit, BetaMode::Fixed] {
+        let mut cost = ThetaCost::new(&inst, &streams, &beta, psi, mode);
+        cost.eps = 100.0; // every barrier finite: only the signal rule can make J infinite
+        assert_eq!(
+            bdris_manifold::Problem::cost(&mut cost, &theta),
+            f64::INFINITY
+        );
+    }
+}
