@@ -40,6 +40,10 @@ pub struct Stage1Settings {
     /// No common stream (SDMA): V₀ = 0 and r^c = 0, every user's QoS from its private
     /// rate alone. Default false.
     pub no_common: bool,
+    /// Keep one Clarabel setup across the SCA iterations of a call (they share their
+    /// structure; `bdris_convex::Resolver`). Default true; false sets up every SDP afresh
+    /// (same answers to the solver tolerance, ~6 % slower, docs/benchmarks.md).
+    pub reuse_setup: bool,
 }
 
 impl Default for Stage1Settings {
@@ -62,6 +66,7 @@ impl Default for Stage1Settings {
             solver,
             randomizations: 50,
             no_common: false,
+            reuse_setup: true,
         }
     }
 }
@@ -249,7 +254,12 @@ pub fn stage1(
     // Every SCA iteration has the same structure (only the Taylor coefficients change):
     // one Clarabel setup serves them all.
     let mut resolver = Resolver::new(settings.solver.clone());
+    let mut solves = 0usize;
     let report = sca_loop(&settings.sca, (v0, f64::NAN), |(vr, _), _| {
+        solves += 1;
+        if !settings.reuse_setup {
+            resolver = Resolver::new(settings.solver.clone());
+        }
         let (v, obj) = solve_convexified(
             &sc,
             beta,
@@ -322,7 +332,7 @@ pub fn stage1(
     Ok(Stage1Outcome {
         streams: new_streams,
         improved,
-        sdp_solves: resolver.solves(),
+        sdp_solves: solves,
         relaxed_objective: relaxed_obj,
         rank_ratios,
     })
