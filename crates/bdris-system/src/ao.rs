@@ -564,6 +564,27 @@ fn row(
 
 /// Stage 3 on the architecture's manifold; accepts Θ (and, in the implicit form, β*(Θ))
 /// only if the exact evaluation is feasible and not worse.
+/// Switches off (zero power) every private stream whose worst-case useful power
+/// |h_mᴴv_m|² − δ_m²‖v_m‖² is negative for channels `h`, and returns how many. Such a
+/// stream gives its user rate 0 and makes the evaluator reject the design (as the
+/// reference's does); after a Stage-3 step it is a stream that carried (almost) no rate,
+/// so switching it off keeps the step instead of losing it.
+pub(crate) fn switch_off_dead_private_streams(
+    inst: &Instance,
+    h: &[CVec],
+    d: &mut Design,
+) -> usize {
+    let rho = inst.params().csi_error_ratio;
+    let mut n = 0;
+    for (hu, v) in h.iter().zip(d.v.iter_mut()) {
+        if hu.dotc(v).norm_sqr() < rho * hu.norm_squared() * v.norm_squared() {
+            v.fill(C64::new(0.0, 0.0));
+            n += 1;
+        }
+    }
+    n
+}
+
 fn stage3_step(
     inst: &Instance,
     d: &mut Design,
@@ -597,8 +618,10 @@ fn stage3_step(
     };
     let mut cand = d.clone();
     cand.theta = report.x;
+    let h = effective_channels(inst, &cand.theta);
+    switch_off_dead_private_streams(inst, &h, &mut cand);
     if mode == BetaMode::Implicit {
-        let h = effective_channels(inst, &cand.theta);
+        let streams = streams_of(&cand);
         match optimal_beta(inst, &h, &streams.iter().collect::<Vec<_>>(), psi) {
             Ok(b) => cand.beta = b,
             Err(_) => return Ok((false, report.iterations)),
@@ -611,5 +634,33 @@ fn stage3_step(
         Ok((true, report.iterations))
     } else {
         Ok((false, report.iterations))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use bdris_channel::{Preset, ScenarioConfig};
+
+    /// A private stream orthogonal to its user's channel has worst-case useful power
+    /// −δ²‖v‖² < 0: the evaluator rejects the design until the stream is switched off.
+    #[test]
+    fn dead_private_streams_are_switched_off() {
+        let s = ScenarioConfig::preset(Preset::Default).validate().unwrap();
+        let inst = s.realize(4, 0).instance;
+        let mut d = initial_design(&inst, CMat::identity(inst.l(), inst.l()));
+        let h = effective_channels(&inst, &d.theta);
+        let e = CVec::from_fn(inst.k(), |i, _| C64::new(1.0 + i as f64, 0.5));
+        let orth = &e - &h[0] * (h[0].dotc(&e) / h[0].norm_squared());
+        let scale = C64::new(d.v[0].norm() / orth.norm(), 0.0);
+        d.v[0] = orth * scale;
+        let before = evaluate(&inst, &d).unwrap();
+        assert!(before.users[0].neg_private_signal && !before.checks.signal_terms_nonneg);
+        let others: Vec<CVec> = d.v[1..].to_vec();
+        assert_eq!(switch_off_dead_private_streams(&inst, &h, &mut d), 1);
+        assert_eq!(d.v[0].norm(), 0.0);
+        assert_eq!(&d.v[1..], &others[..], "live streams are untouched");
+        let after = evaluate(&inst, &d).unwrap();
+        assert!(after.checks.signal_terms_nonneg && after.users[0].r_private == 0.0);
     }
 }

@@ -9,8 +9,7 @@
 //!
 //! with c_m = R^o_m − Σ_k max(0, R_min − R^p_k) (user m can decode a common stream that
 //! covers every QoS deficit), e_m the relative EH slack, and J = +∞ outside the feasible
-//! set (including a negative worst-case useful power of a user's common or private stream,
-//! which the evaluator counts as infeasible), so the line search never leaves it. softmin_τ(x) = −τ ln Σ e^{−x_m/τ} is within
+//! set, so the line search never leaves it. softmin_τ(x) = −τ ln Σ e^{−x_m/τ} is within
 //! τ ln M of the minimum. The new Θ is accepted by the caller only if the exact evaluation
 //! says it is feasible and not worse.
 //!
@@ -86,17 +85,12 @@ impl<'a> ThetaCost<'a> {
     }
 
     /// Per-user rates and EH slack with their partials in (a, δ²) after the chain rule
-    /// through β when β = β*(Θ); `None` if a worst-case useful power of the user (common
-    /// stream or its own private one) is negative, which the evaluator counts as
-    /// infeasible.
-    fn user(&self, u: usize, a: &[f64], d2: f64) -> Option<(Partials, Partials, Partials)> {
+    /// through β when β = β*(Θ).
+    fn user(&self, u: usize, a: &[f64], d2: f64) -> (Partials, Partials, Partials) {
         let p = self.inst.params();
         let n = a.len();
         let pw = &self.powers;
         let s: Vec<f64> = (0..n).map(|i| a[i] - d2 * pw[i]).collect();
-        if s[0] < 0.0 || s[u + 1] < 0.0 {
-            return None;
-        }
         let q: Vec<f64> = (0..n).map(|i| a[i] + d2 * pw[i]).collect();
         let big_s = s.iter().sum::<f64>() + p.noise_w;
         let sum_pw: f64 = pw.iter().sum();
@@ -155,7 +149,7 @@ impl<'a> ThetaCost<'a> {
                 0.0
             },
         };
-        Some((ro, rp, e))
+        (ro, rp, e)
     }
 
     fn channels(&self, theta: &CMat) -> Vec<CVec> {
@@ -171,10 +165,7 @@ impl<'a> ThetaCost<'a> {
         for (u, hu) in h.iter().enumerate() {
             let a: Vec<f64> = self.streams.iter().map(|v| hu.dotc(v).norm_sqr()).collect();
             let d2 = p.csi_error_ratio * hu.norm_squared();
-            let Some(x) = self.user(u, &a, d2) else {
-                return f64::INFINITY;
-            };
-            users.push(x);
+            users.push(self.user(u, &a, d2));
         }
         // Soft-min of the common rates.
         let ro: Vec<f64> = users.iter().map(|x| x.0.value).collect();
