@@ -36,21 +36,7 @@ fn sdr_is_tight_and_matches_duality() {
         let mut r = rng(seed);
         let h: Vec<CVec> = (0..users).map(|_| random_vec(&mut r, n)).collect();
         let gamma = vec![10f64.powf(g_db / 10.0); users];
-        let hh: Vec<CMat> = h.iter().map(|v| v * v.adjoint()).collect();
-        let mut m = Model::new();
-        let w: Vec<Herm> = (0..users).map(|_| m.hermitian_psd(n)).collect();
-        for k in 0..users {
-            let mut e = w[k].trace(&hh[k]) * (1.0 / gamma[k]);
-            for j in (0..users).filter(|&j| j != k) {
-                w[j].add_trace_to(&mut e, &hh[k], -1.0);
-            }
-            m.constrain_ge(e, 1.0).unwrap();
-        }
-        let mut power = Affine::zero();
-        for wk in &w {
-            power += &wk.trace_identity();
-        }
-        m.minimize(power).unwrap();
+        let (m, w) = miso_power_model(&h, &gamma);
         let sol = m.solve(&SolverSettings::default()).unwrap();
         let p_star = duality_power(&h, &gamma);
         assert!(

@@ -5,26 +5,10 @@ mod common;
 use bdris_convex::*;
 use common::*;
 
-/// The MISO SDR power minimization of `miso_sdr.rs` with SINR targets γ: same structure
-/// for every γ, coefficients scaled by 1/γ.
+/// The MISO SDR power minimization (tests/common) with one SINR target γ for every
+/// user: the same structure for every γ, coefficients scaled by 1/γ.
 fn miso(h: &[CVec], gamma: f64) -> Model {
-    let n = h[0].len();
-    let hh: Vec<CMat> = h.iter().map(|v| v * v.adjoint()).collect();
-    let mut m = Model::new();
-    let w: Vec<Herm> = (0..h.len()).map(|_| m.hermitian_psd(n)).collect();
-    for k in 0..h.len() {
-        let mut e = w[k].trace(&hh[k]) * (1.0 / gamma);
-        for j in (0..h.len()).filter(|&j| j != k) {
-            w[j].add_trace_to(&mut e, &hh[k], -1.0);
-        }
-        m.constrain_ge(e, 1.0).unwrap();
-    }
-    let mut power = Affine::zero();
-    for wk in &w {
-        power += &wk.trace_identity();
-    }
-    m.minimize(power).unwrap();
-    m
+    miso_power_model(h, &vec![gamma; h.len()]).0
 }
 
 #[test]

@@ -1,5 +1,5 @@
 #![allow(dead_code)]
-use bdris_convex::{C64, CMat, CVec};
+use bdris_convex::{Affine, C64, CMat, CVec, Herm, Model};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -30,4 +30,27 @@ pub fn eig_ascending(a: &CMat) -> (Vec<f64>, CMat) {
     let vals = idx.iter().map(|&i| e.eigenvalues[i]).collect();
     let vecs = CMat::from_fn(a.nrows(), a.ncols(), |r, c| e.eigenvectors[(r, idx[c])]);
     (vals, vecs)
+}
+
+/// The MISO SDR power minimization min Σ tr W_k s.t. h_kᴴ W_k h_k / γ_k −
+/// Σ_{j≠k} h_kᴴ W_j h_k ≥ 1 (unit noise), W_k ⪰ 0, with its variables.
+pub fn miso_power_model(h: &[CVec], gamma: &[f64]) -> (Model, Vec<Herm>) {
+    let n = h[0].len();
+    let users = h.len();
+    let hh: Vec<CMat> = h.iter().map(|v| v * v.adjoint()).collect();
+    let mut m = Model::new();
+    let w: Vec<Herm> = (0..users).map(|_| m.hermitian_psd(n)).collect();
+    for k in 0..users {
+        let mut e = w[k].trace(&hh[k]) * (1.0 / gamma[k]);
+        for j in (0..users).filter(|&j| j != k) {
+            w[j].add_trace_to(&mut e, &hh[k], -1.0);
+        }
+        m.constrain_ge(e, 1.0).unwrap();
+    }
+    let mut power = Affine::zero();
+    for wk in &w {
+        power += &wk.trace_identity();
+    }
+    m.minimize(power).unwrap();
+    (m, w)
 }
