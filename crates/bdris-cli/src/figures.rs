@@ -8,10 +8,11 @@
 //! appended to `DIR/figN/results*.jsonl` at once.
 
 use crate::plot;
-use crate::sweeps::{self, CONVERGENCE_ITERS, Kind, Sweep};
+use crate::sweeps::{self, CONVERGENCE_ITERS, Kind, OUTAGE_DRAWS, Sweep};
 use bdris_channel::rng::stream_id;
 use bdris_channel::{Preset, ScenarioConfig};
 use bdris_system::ao::{AoSettings, Outcome};
+use bdris_system::robustness::verify;
 use bdris_system::schemes::{Scheme, solve_scheme};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -61,6 +62,23 @@ pub struct Record {
     /// Convergence figures: sum-rate after each AO iteration, padded with the last value.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub trace: Option<Vec<f64>>,
+    /// Outage figures: the design's outage under sampled errors.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outage: Option<OutageRecord>,
+}
+
+/// Outage of one realization's design (fractions of the error draws with at least one
+/// user in outage; 1 when no design was found).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct OutageRecord {
+    /// Error draws.
+    pub draws: usize,
+    /// QoS outage fraction.
+    pub qos: f64,
+    /// EH outage fraction.
+    pub eh: f64,
+    /// Mean true sum-rate over the draws, bit/s/Hz (0 when no design).
+    pub true_sum_rate_bps_hz: f64,
 }
 
 /// The sweep as written to `sweep.json` beside the results.
@@ -84,7 +102,7 @@ pub fn sweep_of(fig: u32, quick: bool) -> Result<Sweep, String> {
         .find(|s| s.fig == fig)
         .ok_or_else(|| {
             format!(
-                "--fig: no figure {fig} (the paper's figures are 3–11; 12 is the group-size sweep)"
+                "--fig: no figure {fig} (the paper's figures are 3–11; 12 is the group-size sweep, 13 and 14 outage vs ϱ)"
             )
         })?;
     Ok(if quick { sweeps::quick(s) } else { s })
@@ -153,6 +171,9 @@ fn run_task(
     let t0 = Instant::now();
     let out = solve_scheme(&inst, scheme, &st).map_err(|e| e.to_string())?;
     let time_s = t0.elapsed().as_secs_f64();
+    if let Kind::Outage(model) = s.kind {
+        return outage_record(&inst, scheme, &out, model, (si, xi, r), id, quick, time_s);
+    }
     Ok(match out {
         Outcome::Solved(x) if x.evaluation.feasible => {
             let trace = (s.kind == Kind::Convergence).then(|| {
@@ -170,6 +191,7 @@ fn run_task(
                 ao_iterations: x.trace.len().saturating_sub(1),
                 time_s,
                 trace,
+                outage: None,
             }
         }
         _ => Record {
@@ -181,7 +203,77 @@ fn run_task(
             ao_iterations: 0,
             time_s,
             trace: (s.kind == Kind::Convergence).then(|| vec![0.0; CONVERGENCE_ITERS + 1]),
+            outage: None,
         },
+    })
+}
+
+/// The record of an outage-figure task: the design checked against sampled errors (the
+/// draws seeded by the task's stream id, so every series of a point sees the same
+/// errors). `feasible` says a design was found (for the non-robust scheme: at ϱ = 0); a
+/// realization without one counts as full outage.
+#[allow(clippy::too_many_arguments)]
+fn outage_record(
+    inst: &bdris_channel::Instance,
+    scheme: Scheme,
+    out: &Outcome,
+    model: bdris_system::robustness::ErrorModel,
+    (si, xi, r): (usize, usize, usize),
+    id: u64,
+    quick: bool,
+    time_s: f64,
+) -> Result<Record, String> {
+    let draws = if quick {
+        OUTAGE_DRAWS / 4
+    } else {
+        OUTAGE_DRAWS
+    };
+    let (feasible, sum_rate, iters, outage) = match out {
+        Outcome::Solved(x) => {
+            // The non-robust design was made (and splits the common rate) for ϱ = 0.
+            let designed_for = if scheme == Scheme::NonRobust {
+                let mut p = *inst.params();
+                p.csi_error_ratio = 0.0;
+                inst.with_params(p).map_err(|e| e.to_string())?
+            } else {
+                inst.clone()
+            };
+            let rep = verify(inst, &designed_for, &x.design, model, draws, id)
+                .map_err(|e| e.to_string())?;
+            (
+                true,
+                x.evaluation.sum_rate_bps_hz,
+                x.trace.len().saturating_sub(1),
+                OutageRecord {
+                    draws,
+                    qos: rep.qos_outage,
+                    eh: rep.eh_outage,
+                    true_sum_rate_bps_hz: rep.sum_rate_mean,
+                },
+            )
+        }
+        Outcome::Infeasible(_) => (
+            false,
+            0.0,
+            0,
+            OutageRecord {
+                draws,
+                qos: 1.0,
+                eh: 1.0,
+                true_sum_rate_bps_hz: 0.0,
+            },
+        ),
+    };
+    Ok(Record {
+        series: si,
+        x: xi,
+        r,
+        feasible,
+        sum_rate_bps_hz: sum_rate,
+        ao_iterations: iters,
+        time_s,
+        trace: None,
+        outage: Some(outage),
     })
 }
 
@@ -337,7 +429,7 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
 
 /// Merges shard results of the given directories into `out` and aggregates them.
 pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<(), String> {
-    for fig in 3..=12u32 {
+    for fig in sweeps::all().iter().map(|s| s.fig) {
         let mut records: BTreeMap<(usize, usize, usize), Record> = BTreeMap::new();
         let mut sweep_json: Option<PathBuf> = None;
         for d in dirs {
@@ -390,13 +482,15 @@ pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<(), String> {
 /// One aggregated point of a curve.
 #[derive(Clone, Debug)]
 pub struct Point {
-    /// Series index.
+    /// Curve index ([`Sweep::curves`]: the series, or two curves a series in outage
+    /// figures).
     pub series: usize,
     /// x value.
     pub x: f64,
-    /// Mean sum-rate, Mbit/s (infeasible counts as 0).
+    /// Mean sum-rate, Mbit/s (infeasible counts as 0), or mean outage fraction (no design
+    /// counts as 1).
     pub mean: f64,
-    /// Standard error of the mean, Mbit/s.
+    /// Standard error of the mean, in the unit of `mean`.
     pub stderr: f64,
     /// Feasible fraction.
     pub feasible: f64,
@@ -419,7 +513,8 @@ pub fn aggregate(dir: &Path, s: &Sweep) -> Result<Vec<Point>, String> {
     // The default scenario's bandwidth (1 MHz): Mbit/s = bit/s/Hz × bandwidth / 1e6.
     let bw = ScenarioConfig::preset(Preset::Default).bandwidth_hz / 1e6;
     let mut points = Vec::new();
-    for si in 0..s.series.len() {
+    for ci in 0..s.curves().len() {
+        let si = s.series_of_curve(ci);
         for (xi, &xv) in s.x.iter().enumerate() {
             let vals: Vec<(&Record, f64)> = records
                 .values()
@@ -431,12 +526,16 @@ pub fn aggregate(dir: &Path, s: &Sweep) -> Result<Vec<Point>, String> {
                             r.x == xi
                         }
                 })
-                .map(|r| {
-                    let v = match (&r.trace, s.kind) {
-                        (Some(t), Kind::Convergence) => t[xi],
-                        _ => r.sum_rate_bps_hz,
-                    };
-                    (r, v * bw)
+                .filter_map(|r| {
+                    Some(match (&r.trace, &r.outage, s.kind) {
+                        (Some(t), _, Kind::Convergence) => (r, t[xi] * bw),
+                        // Outage fractions are plotted as they are; curve 2i is QoS.
+                        (_, Some(o), Kind::Outage(_)) => {
+                            (r, if ci % 2 == 0 { o.qos } else { o.eh })
+                        }
+                        (_, None, Kind::Outage(_)) => return None,
+                        _ => (r, r.sum_rate_bps_hz * bw),
+                    })
                 })
                 .collect();
             if vals.is_empty() {
@@ -450,7 +549,7 @@ pub fn aggregate(dir: &Path, s: &Sweep) -> Result<Vec<Point>, String> {
                 0.0
             };
             points.push(Point {
-                series: si,
+                series: ci,
                 x: xv,
                 mean,
                 stderr: (var / n).sqrt(),
@@ -461,15 +560,21 @@ pub fn aggregate(dir: &Path, s: &Sweep) -> Result<Vec<Point>, String> {
             });
         }
     }
-    let mut csv = String::from(
-        "series,label,scheme,x,mean_sum_rate_mbps,stderr_mbps,feasible_fraction,count,mean_ao_iterations,mean_solve_time_s\n",
+    // Outage figures: the mean and standard error are of the outage fraction.
+    let (mean_col, stderr_col) = match s.kind {
+        Kind::Outage(_) => ("mean_outage", "stderr_outage"),
+        _ => ("mean_sum_rate_mbps", "stderr_mbps"),
+    };
+    let mut csv = format!(
+        "series,label,scheme,x,{mean_col},{stderr_col},feasible_fraction,count,mean_ao_iterations,mean_solve_time_s\n",
     );
+    let curves = s.curves();
     for p in &points {
-        let ser = &s.series[p.series];
+        let ser = &s.series[s.series_of_curve(p.series)];
         csv.push_str(&format!(
             "{},\"{}\",{},{},{},{},{},{},{},{}\n",
             p.series,
-            ser.label,
+            curves[p.series],
             ser.scheme,
             p.x,
             p.mean,

@@ -39,7 +39,8 @@ enum Command {
     Solve(SolveArgs),
     /// Draw one channel realization of a scenario and print a summary.
     Channel(ChannelArgs),
-    /// Run the figure sweeps of the paper's Section IV (Figs. 3–11).
+    /// Run the figure sweeps: the paper's Section IV (Figs. 3–11) and ours (12: group size,
+    /// 13–14: outage vs ϱ).
     Figures(FiguresArgs),
     /// Merge shard results (`figures --shard i/n`) of several directories.
     Merge(MergeArgs),
@@ -49,7 +50,8 @@ enum Command {
 
 #[derive(Args)]
 struct FiguresArgs {
-    /// Figure number 3–11 (the paper's), 12 (sum-rate vs group size), or `all`.
+    /// Figure number 3–11 (the paper's), 12 (sum-rate vs group size), 13 or 14 (QoS/EH
+    /// outage vs ϱ under covariance / vector errors), or `all`.
     #[arg(long, default_value = "all")]
     fig: String,
     /// Channel realizations per point.
@@ -124,12 +126,12 @@ fn parse_shard(a: &FiguresArgs) -> Result<Option<(usize, usize)>, String> {
 
 fn figures_cmd(a: &FiguresArgs) -> Result<(), String> {
     let figs: Vec<u32> = if a.fig == "all" {
-        (3..=12).collect()
+        crate::sweeps::all().iter().map(|s| s.fig).collect()
     } else {
         let f: u32 = a
             .fig
             .parse()
-            .map_err(|_| format!("--fig: expected 3–12 or all, got `{}`", a.fig))?;
+            .map_err(|_| format!("--fig: expected 3–14 or all, got `{}`", a.fig))?;
         figures::sweep_of(f, false)?;
         vec![f]
     };

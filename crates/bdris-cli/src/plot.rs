@@ -48,12 +48,17 @@ where
                 (a.0.min(x), a.1.max(x))
             });
     let pad = ((x1 - x0) * 0.03).max(1e-9);
-    let ymax = points
-        .iter()
-        .map(|p| p.mean + p.stderr)
-        .fold(0.0f64, f64::max)
-        .max(1e-6)
-        * 1.3;
+    // Outage is a probability: a fixed 0–1 axis keeps an all-zero curve readable.
+    let ymax = if matches!(s.kind, crate::sweeps::Kind::Outage(_)) {
+        1.05
+    } else {
+        points
+            .iter()
+            .map(|p| p.mean + p.stderr)
+            .fold(0.0f64, f64::max)
+            .max(1e-6)
+            * 1.3
+    };
     let mut c = ChartBuilder::on(&root)
         .caption(format!("Fig. {}: {}", s.fig, s.title), ("sans-serif", 18))
         .margin(12)
@@ -63,12 +68,12 @@ where
         .map_err(e)?;
     c.configure_mesh()
         .x_desc(s.x_label.as_str())
-        .y_desc("worst-case sum-rate (Mbit/s)")
+        .y_desc(s.kind.y_label())
         .label_style(("sans-serif", 13))
         .axis_desc_style(("sans-serif", 14))
         .draw()
         .map_err(e)?;
-    for (si, ser) in s.series.iter().enumerate() {
+    for (si, label) in s.curves().iter().enumerate() {
         let color = COLORS[si % COLORS.len()];
         let pts: Vec<&Point> = points.iter().filter(|p| p.series == si).collect();
         let style = ShapeStyle::from(&color).stroke_width(2);
@@ -80,7 +85,7 @@ where
             c.draw_series(DashedLineSeries::new(line, 6, 4, style))
                 .map_err(e)?
         }
-        .label(ser.label.as_str())
+        .label(label.as_str())
         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
         c.draw_series(pts.iter().map(|p| {
             ErrorBar::new_vertical(p.x, p.mean - p.stderr, p.mean, p.mean + p.stderr, style, 6)

@@ -1,5 +1,6 @@
 //! One sweep definition per figure of the paper's Section IV (ranges from model.md).
 
+use bdris_system::robustness::ErrorModel;
 use serde::Serialize;
 
 /// What a figure plots.
@@ -9,7 +10,23 @@ pub enum Kind {
     SumRate,
     /// Mean sum-rate per AO iteration (x = iteration).
     Convergence,
+    /// QoS and EH outage of each series' design under sampled CSI errors of this model:
+    /// two curves per series.
+    Outage(ErrorModel),
 }
+
+impl Kind {
+    /// The y-axis label.
+    pub fn y_label(&self) -> &'static str {
+        match self {
+            Kind::Outage(_) => "outage probability",
+            _ => "worst-case sum-rate (Mbit/s)",
+        }
+    }
+}
+
+/// CSI-error draws per realization in the outage figures (`--quick`: a quarter).
+pub const OUTAGE_DRAWS: usize = 200;
 
 /// One curve: a scheme and scenario overrides (`key=value` as for `--set`).
 #[derive(Clone, Debug, Serialize)]
@@ -39,6 +56,34 @@ pub struct Sweep {
     pub series: Vec<Series>,
     /// Kind.
     pub kind: Kind,
+}
+
+impl Sweep {
+    /// The plotted curves' labels: the series, or for outage figures a QoS and an EH
+    /// curve per series (curve 2i is series i's QoS outage, 2i + 1 its EH outage).
+    pub fn curves(&self) -> Vec<String> {
+        match self.kind {
+            Kind::Outage(_) => self
+                .series
+                .iter()
+                .flat_map(|s| {
+                    [
+                        format!("{}: QoS outage", s.label),
+                        format!("{}: EH outage", s.label),
+                    ]
+                })
+                .collect(),
+            _ => self.series.iter().map(|s| s.label.clone()).collect(),
+        }
+    }
+
+    /// The series a curve belongs to.
+    pub fn series_of_curve(&self, curve: usize) -> usize {
+        match self.kind {
+            Kind::Outage(_) => curve / 2,
+            _ => curve,
+        }
+    }
 }
 
 /// AO iterations shown by the convergence figures (x = 0 … this).
@@ -206,7 +251,34 @@ pub fn all() -> Vec<Sweep> {
             series: p_series(&[("group-connected BD-RIS", "group")]),
             kind: Kind::SumRate,
         },
+        outage_sweep(
+            13,
+            ErrorModel::Covariance,
+            "covariance errors ‖ΔH_m‖₂ ≤ δ_m² (Lemma 1)",
+        ),
+        outage_sweep(
+            14,
+            ErrorModel::Vector,
+            "vector errors ‖Δh_m‖ ≤ δ_m (the paper's model)",
+        ),
     ]
+}
+
+/// Outage vs ϱ of the robust design and of the non-robust one (designed for ϱ = 0) at
+/// the default P_max, under one error model (beyond the paper, model.md).
+fn outage_sweep(fig: u32, model: ErrorModel, what: &str) -> Sweep {
+    Sweep {
+        fig,
+        title: format!("Outage vs CSI error ratio, {what}"),
+        x_label: "CSI error ratio ϱ".into(),
+        x_key: Some("csi_error_ratio".into()),
+        x: vec![0.0, 0.02, 0.04, 0.06, 0.08, 0.1],
+        series: vec![
+            series("robust (proposed)", "proposed", &[]),
+            series("non-robust (designed for ϱ = 0)", "non-robust", &[]),
+        ],
+        kind: Kind::Outage(model),
+    }
 }
 
 /// The x key of the group-size sweep: it sets the scheme `group:G`, not a scenario field.
@@ -214,7 +286,7 @@ pub const GROUP_SIZE: &str = "group_size";
 
 /// The quick variant: the first, middle and last x (convergence: every other iteration).
 pub fn quick(mut s: Sweep) -> Sweep {
-    if s.kind == Kind::SumRate && s.x.len() > 3 {
+    if s.kind != Kind::Convergence && s.x.len() > 3 {
         let n = s.x.len();
         s.x = vec![s.x[0], s.x[n / 2], s.x[n - 1]];
     }

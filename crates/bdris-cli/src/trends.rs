@@ -4,7 +4,7 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-/// (label, x) → mean sum-rate (Mbit/s) of one figure.
+/// (label, x) → mean sum-rate (Mbit/s) or mean outage of one figure.
 type Table = BTreeMap<String, Vec<(f64, f64)>>;
 
 fn read_csv(dir: &Path, fig: u32) -> Option<Table> {
@@ -29,6 +29,10 @@ struct Claims {
 
 impl Claims {
     fn check(&mut self, what: &str, margin: f64) {
+        self.check_in(what, margin, "Mbit/s");
+    }
+
+    fn check_in(&mut self, what: &str, margin: f64, unit: &str) {
         let ok = margin >= 0.0;
         if ok {
             self.held += 1;
@@ -36,7 +40,7 @@ impl Claims {
             self.broken += 1;
         }
         println!(
-            "{} {what}: margin {margin:+.4} Mbit/s",
+            "{} {what}: margin {margin:+.4} {unit}",
             if ok { "held  " } else { "BROKEN" }
         );
     }
@@ -163,6 +167,41 @@ pub fn check(dir: &Path) -> Result<usize, String> {
                 c.check(
                     &format!("fig 12: fully ≥ single-connected ({label})"),
                     last.1 - first.1,
+                );
+            }
+        }
+    }
+    for (fig, model) in [(13, "covariance"), (14, "vector")] {
+        let Some(t) = read_csv(dir, fig) else {
+            continue;
+        };
+        found += 1;
+        for what in ["QoS", "EH"] {
+            let robust = t.get(&format!("robust (proposed): {what} outage"));
+            let naive = t.get(&format!("non-robust (designed for ϱ = 0): {what} outage"));
+            if fig == 13 {
+                // Lemma 1: the worst-case design holds for every covariance error.
+                if let Some(r) = robust {
+                    let worst = r.iter().map(|p| p.1).fold(0.0f64, f64::max);
+                    c.check_in(
+                        &format!(
+                            "fig {fig}: robust design has no {what} outage under {model} errors"
+                        ),
+                        -worst,
+                        "(outage probability)",
+                    );
+                }
+            }
+            if let (Some(r), Some(n)) = (robust, naive) {
+                let m = n
+                    .iter()
+                    .zip(r)
+                    .map(|(a, b)| a.1 - b.1)
+                    .fold(f64::INFINITY, f64::min);
+                c.check_in(
+                    &format!("fig {fig}: non-robust {what} outage ≥ robust under {model} errors"),
+                    m,
+                    "(outage probability)",
                 );
             }
         }

@@ -186,3 +186,56 @@ fn bad_figure_options_are_errors() {
         assert!(!String::from_utf8_lossy(&out.stderr).contains("panicked"));
     }
 }
+
+/// The outage figures: four curves each; under covariance errors the robust design has
+/// no outage at all (Lemma 1), and check-trends says so.
+#[test]
+fn quick_outage_figures() {
+    let dir = tmp("outage");
+    for fig in ["13", "14"] {
+        run(&[
+            "figures",
+            "--quick",
+            "--fig",
+            fig,
+            "--realizations",
+            "1",
+            "--threads",
+            "2",
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+    }
+    for fig in [13, 14] {
+        let csv = std::fs::read_to_string(dir.join(format!("fig{fig}/fig{fig}.csv"))).unwrap();
+        let header = csv.lines().next().unwrap();
+        assert!(header.contains("mean_outage"), "{header}");
+        // 4 curves × 3 quick points.
+        assert_eq!(csv.lines().count(), 1 + 12, "{csv}");
+        for ext in ["svg", "png"] {
+            assert!(dir.join(format!("fig{fig}/fig{fig}.{ext}")).exists());
+        }
+        for line in csv.lines().skip(1) {
+            let f: Vec<&str> = line.split(',').collect();
+            let outage: f64 = f[f.len() - 6].parse().unwrap();
+            assert!((0.0..=1.0).contains(&outage), "{line}");
+            if fig == 13 && line.contains("robust (proposed)") {
+                assert_eq!(outage, 0.0, "Lemma 1 violated: {line}");
+            }
+        }
+    }
+    let out = bdris()
+        .args(["check-trends", dir.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("held   fig 13: robust design has no QoS outage under covariance errors"),
+        "{text}"
+    );
+    assert!(
+        text.contains("fig 14: non-robust EH outage ≥ robust"),
+        "{text}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
