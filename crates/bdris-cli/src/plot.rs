@@ -120,31 +120,35 @@ where
     Ok(())
 }
 
-/// The corner whose quarter of the plot holds the fewest data points (error bars
-/// included), so the legend hides as little as possible.
+/// The legend position (a corner, or the middle of a side) whose region of the plot holds
+/// the fewest data points (error bars included), so the legend hides as little as
+/// possible; corners win ties.
 fn legend_corner(points: &[Point], (x0, x1): (f64, f64), ymax: f64) -> SeriesLabelPosition {
-    let count = |left: bool, upper: bool| {
+    // (position, left half?, band of the y axis as fractions of ymax)
+    let candidates = [
+        (SeriesLabelPosition::UpperLeft, true, (0.55, 1.0)),
+        (SeriesLabelPosition::LowerRight, false, (0.0, 0.45)),
+        (SeriesLabelPosition::UpperRight, false, (0.55, 1.0)),
+        (SeriesLabelPosition::LowerLeft, true, (0.0, 0.45)),
+        (SeriesLabelPosition::MiddleRight, false, (0.3, 0.7)),
+        (SeriesLabelPosition::MiddleLeft, true, (0.3, 0.7)),
+    ];
+    let count = |left: bool, (b0, b1): (f64, f64)| {
         points
             .iter()
             .filter(|p| {
                 let fx = (p.x - x0) / (x1 - x0).max(1e-12);
                 let in_x = if left { fx <= 0.5 } else { fx >= 0.5 };
                 let (lo, hi) = ((p.mean - p.stderr) / ymax, (p.mean + p.stderr) / ymax);
-                let in_y = if upper { hi >= 0.55 } else { lo <= 0.45 };
-                in_x && in_y
+                in_x && hi >= b0 && lo <= b1
             })
             .count()
     };
-    [
-        (SeriesLabelPosition::UpperLeft, count(true, true)),
-        (SeriesLabelPosition::LowerRight, count(false, false)),
-        (SeriesLabelPosition::UpperRight, count(false, true)),
-        (SeriesLabelPosition::LowerLeft, count(true, false)),
-    ]
-    .into_iter()
-    .min_by_key(|c| c.1)
-    .map(|c| c.0)
-    .unwrap_or(SeriesLabelPosition::LowerRight)
+    candidates
+        .into_iter()
+        .min_by_key(|c| count(c.1, c.2))
+        .map(|c| c.0)
+        .unwrap_or(SeriesLabelPosition::LowerRight)
 }
 
 /// Writes `stem.svg` and `stem.png`.

@@ -4,8 +4,10 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-/// (label, x) → mean sum-rate (Mbit/s) or mean outage of one figure.
-type Table = BTreeMap<String, Vec<(f64, f64)>>;
+/// (x, mean sum-rate in Mbit/s or mean outage, feasible fraction) of one point.
+type Row = (f64, f64, f64);
+/// label → the points of that curve, for one figure.
+type Table = BTreeMap<String, Vec<Row>>;
 
 fn read_csv(dir: &Path, fig: u32) -> Option<Table> {
     let text = std::fs::read_to_string(dir.join(format!("fig{fig}/fig{fig}.csv"))).ok()?;
@@ -17,7 +19,10 @@ fn read_csv(dir: &Path, fig: u32) -> Option<Table> {
         let f: Vec<&str> = rest.split(',').collect();
         let x: f64 = f.get(1)?.parse().ok()?;
         let mean: f64 = f.get(2)?.parse().ok()?;
-        t.entry(label.to_string()).or_default().push((x, mean));
+        let feasible: f64 = f.get(4)?.parse().ok()?;
+        t.entry(label.to_string())
+            .or_default()
+            .push((x, mean, feasible));
     }
     Some(t)
 }
@@ -46,7 +51,7 @@ impl Claims {
     }
 }
 
-fn series<'a>(t: &'a Table, prefix: &str) -> Vec<(&'a String, &'a Vec<(f64, f64)>)> {
+fn series<'a>(t: &'a Table, prefix: &str) -> Vec<(&'a String, &'a Vec<Row>)> {
     t.iter().filter(|(k, _)| k.starts_with(prefix)).collect()
 }
 
@@ -180,14 +185,21 @@ pub fn check(dir: &Path) -> Result<usize, String> {
             let robust = t.get(&format!("robust (proposed): {what} outage"));
             let naive = t.get(&format!("non-robust (designed for ϱ = 0): {what} outage"));
             if fig == 13 {
-                // Lemma 1: the worst-case design holds for every covariance error.
+                // Lemma 1: a worst-case design holds for every covariance error. A
+                // realization without a design counts as full outage, so the claim is
+                // that all outage comes from those: mean ≤ 1 − feasible fraction.
                 if let Some(r) = robust {
-                    let worst = r.iter().map(|p| p.1).fold(0.0f64, f64::max);
+                    let m = r
+                        .iter()
+                        // 1e-12: the two fractions are means of 0/1 values, equal up to
+                        // rounding when every outage is a missing design.
+                        .map(|p| (1.0 - p.2) - p.1 + 1e-12)
+                        .fold(f64::INFINITY, f64::min);
                     c.check_in(
                         &format!(
-                            "fig {fig}: robust design has no {what} outage under {model} errors"
+                            "fig {fig}: robust designs have no {what} outage under {model} errors"
                         ),
-                        -worst,
+                        m,
                         "(outage probability)",
                     );
                 }

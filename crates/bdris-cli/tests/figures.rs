@@ -218,9 +218,11 @@ fn quick_outage_figures() {
         for line in csv.lines().skip(1) {
             let f: Vec<&str> = line.split(',').collect();
             let outage: f64 = f[f.len() - 6].parse().unwrap();
+            let feasible: f64 = f[f.len() - 4].parse().unwrap();
             assert!((0.0..=1.0).contains(&outage), "{line}");
             if fig == 13 && line.contains("robust (proposed)") {
-                assert_eq!(outage, 0.0, "Lemma 1 violated: {line}");
+                // Only realizations without a design (counted as full outage) may add.
+                assert!(outage <= 1.0 - feasible + 1e-12, "Lemma 1 violated: {line}");
             }
         }
     }
@@ -230,7 +232,7 @@ fn quick_outage_figures() {
         .unwrap();
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(
-        text.contains("held   fig 13: robust design has no QoS outage under covariance errors"),
+        text.contains("held   fig 13: robust designs have no QoS outage under covariance errors"),
         "{text}"
     );
     assert!(
