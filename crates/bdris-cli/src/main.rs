@@ -16,6 +16,7 @@ use bdris_channel::geometry::distance;
 use bdris_channel::units::{bps_hz_to_mbps, w_to_dbm};
 use bdris_channel::{Instance, Preset, Scenario, ScenarioConfig};
 use bdris_system::ao::{AoSettings, Outcome};
+use bdris_system::robustness::{ErrorModel, verify};
 use bdris_system::schemes::{Scheme, solve_scheme};
 use bdris_system::stage3::BetaMode;
 use clap::{Args, Parser, Subcommand};
@@ -184,6 +185,11 @@ struct SolveArgs {
     /// Starting points (the first Θ = I, then seeded random Θ); the best is kept.
     #[arg(long, default_value_t = 1)]
     starts: usize,
+    /// Check the design against this many sampled CSI errors under each error model
+    /// (covariance, as Lemma 1 bounds; vector, as the paper states) and report the QoS
+    /// and EH outage. 0: no check.
+    #[arg(long, default_value_t = 0, value_name = "DRAWS")]
+    verify: usize,
 }
 
 /// Where the scenario comes from (shared by every command that builds one).
@@ -351,7 +357,33 @@ fn solve_cmd(a: &SolveArgs) -> Result<(), Failure> {
     };
     let ev = &s.evaluation;
     let p = inst.params();
-    let report = serde_json::json!({
+    let robustness = if a.verify > 0 {
+        // The non-robust design was made (and splits its common rate) for ϱ = 0.
+        let designed_for = if scheme == Scheme::NonRobust {
+            let mut q = *p;
+            q.csi_error_ratio = 0.0;
+            inst.with_params(q).map_err(|e| e.to_string())?
+        } else {
+            inst.clone()
+        };
+        [ErrorModel::Covariance, ErrorModel::Vector]
+            .into_iter()
+            .map(|m| {
+                verify(
+                    &inst,
+                    &designed_for,
+                    &s.design,
+                    m,
+                    a.verify,
+                    a.scenario.seed,
+                )
+            })
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| e.to_string())?
+    } else {
+        Vec::new()
+    };
+    let mut report = serde_json::json!({
         "status": "solved",
         "scheme": scheme.name(),
         "sum_rate_bps_hz": ev.sum_rate_bps_hz,
@@ -362,6 +394,9 @@ fn solve_cmd(a: &SolveArgs) -> Result<(), Failure> {
         "evaluation": ev,
         "trace": s.trace,
     });
+    if !robustness.is_empty() {
+        report["robustness"] = serde_json::json!(robustness);
+    }
     if let Some(path) = &a.out {
         let mut v = s.design.to_json_value(
             Some(ev.users.iter().map(|u| u.common_rate).collect()),
@@ -438,6 +473,17 @@ fn solve_cmd(a: &SolveArgs) -> Result<(), Failure> {
         ev.checks.eh,
         ev.slack.unitarity_err_fro
     );
+    for r in &robustness {
+        println!(
+            "  {:?} errors ({} draws): QoS outage {:.1} %, EH outage {:.1} %, true sum-rate mean {:.4} (min {:.4}) bit/s/Hz",
+            r.model,
+            r.draws,
+            100.0 * r.qos_outage,
+            100.0 * r.eh_outage,
+            r.sum_rate_mean,
+            r.sum_rate_min
+        );
+    }
     Ok(())
 }
 

@@ -125,6 +125,36 @@ fn json_report_parses() {
     assert!(v["sum_rate_bps_hz"].as_f64().unwrap() > 0.0);
 }
 
+/// `--verify`: outage under both error models; the robust design has none under
+/// covariance errors (Lemma 1), the non-robust one has some.
+#[test]
+fn verify_reports_outage_under_both_error_models() {
+    let outage = |scheme: &str| {
+        let (code, out, err) = bdris(&["solve", "--json", "--scheme", scheme, "--verify", "50"]);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        let r = v["robustness"].as_array().unwrap().clone();
+        assert_eq!(r.len(), 2);
+        assert_eq!(
+            (r[0]["model"].as_str(), r[1]["model"].as_str()),
+            (Some("Covariance"), Some("Vector"))
+        );
+        assert!(r.iter().all(|x| x["draws"] == 50));
+        r
+    };
+    let robust = outage("proposed");
+    assert_eq!(robust[0]["qos_outage"], 0.0);
+    assert_eq!(robust[0]["eh_outage"], 0.0);
+    let naive = outage("non-robust");
+    assert!(naive[0]["eh_outage"].as_f64().unwrap() > 0.0);
+    let (code, out, _) = bdris(&["solve", "--verify", "20"]);
+    assert_eq!(code, 0);
+    assert!(
+        out.contains("Vector errors (20 draws): QoS outage"),
+        "{out}"
+    );
+}
+
 #[test]
 fn channel_summary_and_instance_out() {
     let path = std::env::temp_dir().join(format!("bdris-ch-{}.json", std::process::id()));
