@@ -16,6 +16,7 @@ use bdris_manifold::{
     BetaRule, BlockDiagonalUnitary, ComplexCircle, ConjugateGradient, Manifold, Settings, Unitary,
 };
 use rand::SeedableRng;
+use rayon::prelude::*;
 use serde::Serialize;
 use std::time::{Duration, Instant};
 
@@ -57,7 +58,8 @@ pub struct AoSettings {
     /// Seed of the Gaussian randomization and of the extra starting points.
     pub seed: u64,
     /// Starting points: the first has Θ = I, the others a seeded random Θ on the
-    /// architecture's manifold; the best result is kept. Default 1.
+    /// architecture's manifold; the best result is kept. The starts run in parallel
+    /// (rayon) with the same result for any thread count. Default 1.
     pub starts: usize,
     /// Run Stage 1 (false: the precoders of `initial` stay; Benchmark-3).
     pub run_stage1: bool,
@@ -303,14 +305,24 @@ pub fn solve(inst: &Instance, settings: &AoSettings) -> Result<Outcome, SystemEr
         }
         arch => manifold_of(l, arch)?,
     };
+    // The starting points are drawn in order from one stream, the starts then run in
+    // parallel (each seeds its own randomization from `settings.seed`), and the best is
+    // chosen in start order: the same result whatever the thread count.
+    let thetas: Vec<CMat> = (0..settings.starts.max(1))
+        .map(|k| {
+            if k == 0 {
+                CMat::identity(l, l)
+            } else {
+                manifold.random_point(&mut rng)
+            }
+        })
+        .collect();
+    let outcomes: Vec<Outcome> = thetas
+        .into_par_iter()
+        .map(|theta| solve_from(inst, settings, theta))
+        .collect::<Result<_, _>>()?;
     let mut best: Option<Outcome> = None;
-    for k in 0..settings.starts.max(1) {
-        let theta = if k == 0 {
-            CMat::identity(l, l)
-        } else {
-            manifold.random_point(&mut rng)
-        };
-        let out = solve_from(inst, settings, theta)?;
+    for out in outcomes {
         best = match (best, out) {
             (None, o) => Some(o),
             (Some(Outcome::Solved(a)), Outcome::Solved(b)) => Some(Outcome::Solved(

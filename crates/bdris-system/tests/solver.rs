@@ -245,3 +245,30 @@ fn eh_phase_one_finds_a_start() {
     }
     assert!(solved_one, "no seed solved at ϑ = −150 dBm");
 }
+
+/// Several starts run in parallel; the design is the same to the bit with one thread or
+/// two, and no worse than the single start Θ = I.
+#[test]
+fn parallel_starts_are_deterministic_and_no_worse() {
+    let inst = default_instance(5);
+    let mut st = AoSettings::default();
+    st.starts = 3;
+    st.max_outer = 4;
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| solved(&inst, &st))
+    };
+    let (one, two) = (run(1), run(2));
+    assert_eq!(one.design, two.design);
+    assert_eq!(
+        one.evaluation.sum_rate_bps_hz.to_bits(),
+        two.evaluation.sum_rate_bps_hz.to_bits()
+    );
+    let mut single = st.clone();
+    single.starts = 1;
+    let base = solved(&inst, &single);
+    assert!(one.evaluation.sum_rate_bps_hz >= base.evaluation.sum_rate_bps_hz);
+}
