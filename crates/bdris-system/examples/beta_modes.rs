@@ -1,16 +1,14 @@
 //! Mean worst-case sum-rate of the fixed-β (paper) and implicit-β Stage 3 over seeds
 //! 1..=N of the default preset: `cargo run --release -p bdris-system --example beta_modes -- 20`.
 
-use bdris_channel::{Preset, ScenarioConfig};
+mod common;
+
 use bdris_system::ao::{AoSettings, Outcome, solve};
 use bdris_system::stage3::BetaMode;
 
 fn main() {
-    let n: u64 = std::env::args()
-        .nth(1)
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(20);
-    let s = ScenarioConfig::preset(Preset::Default).validate().unwrap();
+    let n: u64 = common::arg(1, 20);
+    let s = common::default_scenario();
     for mode in [BetaMode::Fixed, BetaMode::Implicit] {
         let mut st = AoSettings::default();
         st.beta_mode = mode;

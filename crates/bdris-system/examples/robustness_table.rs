@@ -2,19 +2,15 @@
 //! 1..=N of the default preset at a given ϱ:
 //! `cargo run --release -p bdris-system --example robustness_table -- 20 0.05`.
 
+mod common;
+
 use bdris_channel::{Preset, ScenarioConfig};
 use bdris_system::ao::{AoSettings, Outcome, solve};
 use bdris_system::robustness::{ErrorModel, verify};
 
 fn main() {
-    let n: u64 = std::env::args()
-        .nth(1)
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(20);
-    let rho: f64 = std::env::args()
-        .nth(2)
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(0.05);
+    let n: u64 = common::arg(1, 20);
+    let rho: f64 = common::arg(2, 0.05);
     let mut cfg = ScenarioConfig::preset(Preset::Default);
     cfg.csi_error_ratio = rho;
     let s = cfg.validate().unwrap();

@@ -4,15 +4,13 @@
 //! (`reuse_setup`, the default) against one per SDP:
 //! `cargo run --release -p bdris-system --example sca_tolerance -- 20`.
 
-use bdris_channel::{Preset, ScenarioConfig};
+mod common;
+
 use bdris_system::ao::{AoSettings, Outcome, solve};
 
 fn main() {
-    let n: u64 = std::env::args()
-        .nth(1)
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(20);
-    let s = ScenarioConfig::preset(Preset::Default).validate().unwrap();
+    let n: u64 = common::arg(1, 20);
+    let s = common::default_scenario();
     let instances: Vec<_> = (1..=n).map(|seed| s.realize(seed, 0).instance).collect();
     let mut configs = vec![(1e-4, 1e-6, false)];
     for sca_tol in [1e-4, 3e-4, 1e-3, 3e-3] {

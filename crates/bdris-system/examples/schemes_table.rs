@@ -2,17 +2,15 @@
 //! default preset (infeasible counts as 0 in the mean):
 //! `cargo run --release -p bdris-system --example schemes_table -- 20`.
 
-use bdris_channel::{Preset, ScenarioConfig};
+mod common;
+
 use bdris_system::ao::{AoSettings, Outcome};
 use bdris_system::schemes::{Scheme, solve_scheme};
 use std::time::Instant;
 
 fn main() {
-    let n: u64 = std::env::args()
-        .nth(1)
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(20);
-    let s = ScenarioConfig::preset(Preset::Default).validate().unwrap();
+    let n: u64 = common::arg(1, 20);
+    let s = common::default_scenario();
     let schemes = [
         Scheme::Proposed,
         Scheme::Group(5),
