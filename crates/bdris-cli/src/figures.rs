@@ -230,14 +230,7 @@ fn outage_record(
     };
     let (feasible, sum_rate, iters, outage) = match out {
         Outcome::Solved(x) => {
-            // The non-robust design was made (and splits the common rate) for ϱ = 0.
-            let designed_for = if scheme == Scheme::NonRobust {
-                let mut p = *inst.params();
-                p.csi_error_ratio = 0.0;
-                inst.with_params(p).map_err(|e| e.to_string())?
-            } else {
-                inst.clone()
-            };
+            let designed_for = scheme.design_instance(inst).map_err(|e| e.to_string())?;
             let rep = verify(inst, &designed_for, &x.design, model, draws, id)
                 .map_err(|e| e.to_string())?;
             (

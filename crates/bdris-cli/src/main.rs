@@ -358,14 +358,7 @@ fn solve_cmd(a: &SolveArgs) -> Result<(), Failure> {
     let ev = &s.evaluation;
     let p = inst.params();
     let robustness = if a.verify > 0 {
-        // The non-robust design was made (and splits its common rate) for ϱ = 0.
-        let designed_for = if scheme == Scheme::NonRobust {
-            let mut q = *p;
-            q.csi_error_ratio = 0.0;
-            inst.with_params(q).map_err(|e| e.to_string())?
-        } else {
-            inst.clone()
-        };
+        let designed_for = scheme.design_instance(&inst).map_err(|e| e.to_string())?;
         [ErrorModel::Covariance, ErrorModel::Vector]
             .into_iter()
             .map(|m| {

@@ -191,19 +191,18 @@ mod tests {
                 let s = 10f64.powf(-6.0 * j as f64 / (p.max(2) - 1) as f64);
                 ill.column_mut(j).scale_mut(s);
             }
-            for a in [
-                &x + &xi * C64::new(1e-9, 0.0),
-                &x + &xi * C64::new(3.0, 0.0),
-                ill,
+            // Backward stable both: agreement to a few ulps times cond(A)² on the
+            // eigendecomposition path (cond(A) ≤ 1 + 3‖ξ‖ here), to ~ε·cond(A) = 1e-10 on
+            // the SVD path.
+            for (a, tol) in [
+                (&x + &xi * C64::new(1e-9, 0.0), 1e-13 * n as f64),
+                (&x + &xi * C64::new(3.0, 0.0), 1e-11 * n as f64),
+                (ill, 1e-9),
             ] {
                 let got = polar(a.clone());
                 let want = reference_polar(&a);
-                // Both are backward stable: agreement to a few ulps times cond(A).
-                assert!(
-                    (&got - &want).norm() <= 1e-9,
-                    "({n}, {p}): {}",
-                    (&got - &want).norm()
-                );
+                let d = (&got - &want).norm();
+                assert!(d <= tol, "({n}, {p}): {d} > {tol}");
                 assert!(orthonormality_error(&got) <= 1e-12 * n as f64);
             }
         }

@@ -7,6 +7,7 @@ mod common;
 use bdris_channel::{Preset, ScenarioConfig};
 use bdris_system::ao::{AoSettings, Outcome, solve};
 use bdris_system::robustness::{ErrorModel, verify};
+use bdris_system::schemes::Scheme;
 
 fn main() {
     let n: u64 = common::arg(1, 20);
@@ -25,11 +26,12 @@ fn main() {
                 (0, 0.0, 0, 0.0, 0.0, 0.0, 0);
             for seed in 1..=n {
                 let inst = s.realize(seed, 0).instance;
-                let mut p = *inst.params();
-                if !robust {
-                    p.csi_error_ratio = 0.0;
-                }
-                let design_inst = inst.with_params(p).unwrap();
+                let scheme = if robust {
+                    Scheme::Proposed
+                } else {
+                    Scheme::NonRobust
+                };
+                let design_inst = scheme.design_instance(&inst).unwrap();
                 let Outcome::Solved(sol) = solve(&design_inst, &AoSettings::default()).unwrap()
                 else {
                     continue;

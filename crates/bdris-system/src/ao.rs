@@ -7,7 +7,7 @@
 use crate::design::Design;
 use crate::eh;
 use crate::error::SystemError;
-use crate::eval::{Evaluation, effective_channels, evaluate};
+use crate::eval::{Evaluation, effective_channels, evaluate, user_terms};
 use crate::stage1::{Stage1Goal, Stage1Settings, stage1};
 use crate::stage2::{EhShortfall, optimal_beta};
 use crate::stage3::{BetaMode, ThetaCost};
@@ -589,7 +589,8 @@ pub(crate) fn switch_off_dead_private_streams(
     let rho = inst.params().csi_error_ratio;
     let mut n = 0;
     for (hu, v) in h.iter().zip(d.v.iter_mut()) {
-        if hu.dotc(v).norm_sqr() < rho * hu.norm_squared() * v.norm_squared() {
+        // The evaluator's own worst-case useful power s = |hᴴv|² − δ²‖v‖².
+        if user_terms(hu, &[&*v], rho).s[0] < 0.0 {
             v.fill(C64::new(0.0, 0.0));
             n += 1;
         }

@@ -75,6 +75,21 @@ impl std::str::FromStr for Scheme {
 }
 
 impl Scheme {
+    /// The instance the scheme designs against: `inst` itself, except for the non-robust
+    /// design, which is made for perfect CSI (ϱ = 0) and so also splits its common rate
+    /// by that instance's rates. Verifying a design against sampled errors
+    /// ([`crate::robustness::verify`]) needs this as its `designed_for`.
+    pub fn design_instance(&self, inst: &Instance) -> Result<Instance, SystemError> {
+        match self {
+            Scheme::NonRobust => {
+                let mut p = *inst.params();
+                p.csi_error_ratio = 0.0;
+                Ok(inst.with_params(p)?)
+            }
+            _ => Ok(inst.clone()),
+        }
+    }
+
     /// The name accepted by `FromStr`.
     pub fn name(&self) -> String {
         match self {
@@ -221,9 +236,7 @@ pub fn solve_scheme(
             solve(inst, &st)
         }
         Scheme::NonRobust => {
-            let mut p = *inst.params();
-            p.csi_error_ratio = 0.0;
-            let nominal = inst.with_params(p)?;
+            let nominal = scheme.design_instance(inst)?;
             match solve(&nominal, &st)? {
                 Outcome::Solved(mut s) => {
                     // Reported at the true ϱ: it may violate constraints there.

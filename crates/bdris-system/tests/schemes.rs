@@ -76,9 +76,9 @@ fn robust_design_has_no_covariance_outage_and_non_robust_has_some() {
         );
         assert!(rep.sum_rate_min >= rep.worst_case_sum_rate * (1.0 - 1e-9));
         if seed <= 5 {
-            let mut p = *inst.params();
-            p.csi_error_ratio = 0.0;
-            let nominal = inst.with_params(p).unwrap();
+            let nominal = Scheme::NonRobust.design_instance(&inst).unwrap();
+            assert_eq!(nominal.params().csi_error_ratio, 0.0);
+            assert_eq!(nominal.g(), inst.g(), "only ϱ differs");
             if let Outcome::Solved(nr) = solve(&nominal, &AoSettings::default()).unwrap() {
                 let rep = verify(
                     &inst,
