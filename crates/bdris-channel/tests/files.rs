@@ -27,11 +27,8 @@ fn instance_json_round_trip_is_exact() {
 
 #[test]
 fn reads_the_cross_check_instances() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/testdata");
-    if !dir.exists() {
-        eprintln!("shared/testdata not found beside the checkout; skipping");
-        return;
-    }
+    // The cross-check vectors of the workspace's tests/data (a missing file fails).
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data");
     for n in [201, 202, 203] {
         let inst = Instance::load(dir.join(format!("instance-{n}.json"))).unwrap();
         assert_eq!((inst.k(), inst.l(), inst.m()), (3, 30, 4));

@@ -11,9 +11,9 @@ use crate::plot;
 use crate::sweeps::{self, CONVERGENCE_ITERS, Kind, OUTAGE_DRAWS, Sweep};
 use bdris_channel::rng::stream_id;
 use bdris_channel::{Preset, ScenarioConfig};
-use bdris_system::ao::{AoSettings, Outcome};
 use bdris_system::robustness::verify;
 use bdris_system::schemes::{Scheme, solve_scheme};
+use bdris_system::{AoSettings, Outcome};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, HashSet};
@@ -166,7 +166,7 @@ fn run_task(
     } else if quick {
         // A smoke run: fewer AO iterations (the curves' shape, not their last digit).
         st.max_outer = 4;
-        st.stage3_max_iters = 40;
+        st.stage3.max_iters = 40;
     }
     let t0 = Instant::now();
     let out = solve_scheme(&inst, scheme, &st).map_err(|e| e.to_string())?;

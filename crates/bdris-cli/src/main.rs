@@ -15,10 +15,10 @@ mod trends;
 use bdris_channel::geometry::distance;
 use bdris_channel::units::{bps_hz_to_mbps, w_to_dbm};
 use bdris_channel::{Instance, Preset, Scenario, ScenarioConfig};
-use bdris_system::ao::{AoSettings, Outcome};
 use bdris_system::robustness::{ErrorModel, verify};
 use bdris_system::schemes::{Scheme, solve_scheme};
 use bdris_system::stage3::BetaMode;
+use bdris_system::{AoSettings, Outcome};
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -330,7 +330,7 @@ fn solve_cmd(a: &SolveArgs) -> Result<(), Failure> {
         .scheme
         .parse()
         .map_err(|e: bdris_system::SystemError| format!("--{e}"))?;
-    st.beta_mode = match a.beta_mode.as_str() {
+    st.stage3.beta_mode = match a.beta_mode.as_str() {
         "implicit" => BetaMode::Implicit,
         "fixed" => BetaMode::Fixed,
         other => {
@@ -421,7 +421,7 @@ fn solve_cmd(a: &SolveArgs) -> Result<(), Failure> {
         w_to_dbm(p.p_max_w),
         p.csi_error_ratio,
         scheme.name(),
-        st.beta_mode
+        st.stage3.beta_mode
     );
     println!(
         "  {:>4} {:>12} {:>13} {:>12} {:>8} {:>14}",
@@ -442,7 +442,7 @@ fn solve_cmd(a: &SolveArgs) -> Result<(), Failure> {
             }
         );
     }
-    let t = |f: fn(&bdris_system::ao::TraceRow) -> f64| s.trace.iter().map(f).sum::<f64>() * 1e3;
+    let t = |f: fn(&bdris_system::TraceRow) -> f64| s.trace.iter().map(f).sum::<f64>() * 1e3;
     println!(
         "  sum-rate {:.4} Mbit/s ({:.4} bit/s/Hz), {} AO iterations, {} SDP solves",
         ev.sum_rate_mbps,

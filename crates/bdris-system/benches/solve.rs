@@ -3,11 +3,12 @@
 
 use bdris_channel::{Preset, ScenarioConfig};
 use bdris_manifold::{ConjugateGradient, Settings, Unitary};
-use bdris_system::ao::{AoSettings, initial_design, solve};
+use bdris_system::ao::initial_design;
 use bdris_system::eval::effective_channels;
-use bdris_system::stage1::{Stage1Goal, Stage1Settings, stage1};
+use bdris_system::stage1::{Stage1Goal, Stage1Input, Stage1Settings, stage1};
 use bdris_system::stage2::optimal_beta;
 use bdris_system::stage3::{BetaMode, ThetaCost};
+use bdris_system::{AoSettings, solve};
 use bdris_system::{CVec, eh};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use rand::SeedableRng;
@@ -36,12 +37,14 @@ fn stages(c: &mut Criterion) {
             let mut rng = rand_chacha::ChaCha20Rng::seed_from_u64(1);
             black_box(
                 stage1(
-                    &inst,
-                    &h,
-                    &streams,
-                    &d.beta,
-                    psi,
-                    Stage1Goal::SumRate,
+                    &Stage1Input {
+                        inst: &inst,
+                        h: &h,
+                        streams: &streams,
+                        beta: &d.beta,
+                        psi,
+                        goal: Stage1Goal::SumRate,
+                    },
                     &Stage1Settings::default(),
                     &mut rng,
                 )
@@ -81,7 +84,7 @@ fn stages(c: &mut Criterion) {
             b.iter(|| {
                 black_box(matches!(
                     solve(inst, &AoSettings::default()).unwrap(),
-                    bdris_system::ao::Outcome::Solved(_)
+                    bdris_system::Outcome::Solved(_)
                 ))
             })
         });

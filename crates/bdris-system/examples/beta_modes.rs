@@ -3,15 +3,15 @@
 
 mod common;
 
-use bdris_system::ao::{AoSettings, Outcome, solve};
 use bdris_system::stage3::BetaMode;
+use bdris_system::{AoSettings, Outcome, solve};
 
 fn main() {
     let n: u64 = common::arg(1, 20);
     let s = common::default_scenario();
     for mode in [BetaMode::Fixed, BetaMode::Implicit] {
         let mut st = AoSettings::default();
-        st.beta_mode = mode;
+        st.stage3.beta_mode = mode;
         let (mut sum, mut feasible, mut accepted, mut time) = (0.0, 0, 0usize, 0.0);
         for seed in 1..=n {
             if let Outcome::Solved(x) = solve(&s.realize(seed, 0).instance, &st).unwrap() {

@@ -5,9 +5,9 @@
 mod common;
 
 use bdris_channel::{Preset, ScenarioConfig};
-use bdris_system::ao::{AoSettings, Outcome, solve};
 use bdris_system::robustness::{ErrorModel, verify};
 use bdris_system::schemes::Scheme;
+use bdris_system::{AoSettings, Outcome, solve};
 
 fn main() {
     let n: u64 = common::arg(1, 20);

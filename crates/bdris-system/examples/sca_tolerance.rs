@@ -6,7 +6,7 @@
 
 mod common;
 
-use bdris_system::ao::{AoSettings, Outcome, solve};
+use bdris_system::{AoSettings, Outcome, solve};
 
 fn main() {
     let n: u64 = common::arg(1, 20);

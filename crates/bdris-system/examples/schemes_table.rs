@@ -4,8 +4,8 @@
 
 mod common;
 
-use bdris_system::ao::{AoSettings, Outcome};
 use bdris_system::schemes::{Scheme, solve_scheme};
+use bdris_system::{AoSettings, Outcome};
 use std::time::Instant;
 
 fn main() {

@@ -2,7 +2,7 @@
 //! --example solve_one -- [seed | path/to/instance.json]`.
 
 use bdris_channel::{Instance, Preset, ScenarioConfig};
-use bdris_system::ao::{AoSettings, Outcome, solve};
+use bdris_system::{AoSettings, Outcome, solve};
 
 fn main() {
     let arg = std::env::args().nth(1).unwrap_or_else(|| "1".into());
@@ -18,7 +18,7 @@ fn main() {
     };
     let mut settings = AoSettings::default();
     if let Some(n) = std::env::args().nth(2) {
-        settings.stage3_max_iters = n.parse().unwrap();
+        settings.stage3.max_iters = n.parse().unwrap();
     }
     if let Some(n) = std::env::args().nth(3) {
         settings.stage1.randomizations = n.parse().unwrap();

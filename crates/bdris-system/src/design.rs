@@ -88,6 +88,29 @@ impl Design {
         Ok(())
     }
 
+    /// The precoders in stream order [v₀, v₁, …, v_M] (common first), as the stages
+    /// take them.
+    pub fn streams(&self) -> Vec<CVec> {
+        std::iter::once(self.v0.clone())
+            .chain(self.v.iter().cloned())
+            .collect()
+    }
+
+    /// [`Design::streams`] by reference.
+    pub fn stream_refs(&self) -> Vec<&CVec> {
+        std::iter::once(&self.v0).chain(self.v.iter()).collect()
+    }
+
+    /// Sets the precoders from [v₀, v₁, …, v_M].
+    ///
+    /// # Panics
+    /// If `streams` is empty (there is always a common stream, zero in SDMA).
+    pub fn set_streams(&mut self, streams: Vec<CVec>) {
+        let mut it = streams.into_iter();
+        self.v0 = it.next().expect("at least the common stream");
+        self.v = it.collect();
+    }
+
     /// Total transmit power Σ ‖v_i‖².
     pub fn power(&self) -> f64 {
         self.v0.norm_squared() + self.v.iter().map(|v| v.norm_squared()).sum::<f64>()

@@ -8,6 +8,8 @@
 //! R^p_m = log2(1 + β s_m(v_m) / (β Σ_{i≠m} q_m(v_i) + σ̄²)) (0 if the useful power is
 //! negative), Ê_m = (1 − β_m)(Σ_{i≥0} s_m(v_i) + σ²). The best split of the common rate
 //! gives each user its QoS deficit max(0, R_min − R^p_m) and an equal share of the rest.
+//!
+//! Rates under a sampled (true) channel error are in [`crate::robustness`].
 
 use crate::design::Design;
 use crate::eh;
@@ -350,88 +352,34 @@ pub fn qos_margin(
     Some(split_common(&ro, &rp, inst.params().r_min_bps_hz).1)
 }
 
-/// True rates of one user under an actual channel error, for comparison with the
-/// worst case: (R^o_m, R^p_m, incoming RF power E_m before splitting).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct TrueRates {
-    /// Common-stream rate.
-    pub r_common: f64,
-    /// Private rate.
-    pub r_private: f64,
-    /// Σ_i v_iᴴ (H + ΔH) v_i + σ², W.
-    pub rf_in_w: f64,
-}
+/// How far from its manifold a new Θ may be when it is accepted: tighter than
+/// [`CHECK_TOL`], so that retraction round-off never accumulates across AO iterations up
+/// to the evaluator's limit. A candidate may also be as close as the current design.
+pub const ACCEPT_UNITARITY_TOL: f64 = 1e-9;
 
-fn true_rates_from_powers(inst: &Instance, d: &Design, u: usize, pw: &[f64]) -> TrueRates {
-    let p = inst.params();
-    // A received power cannot be negative; the covariance model's extreme point
-    // H − δ²I is indefinite, so clamp each stream's power at 0.
-    let pw: Vec<f64> = pw.iter().map(|x| x.max(0.0)).collect();
-    let b = d.beta[u];
-    let nb = b * p.noise_w + p.noise_dec_w;
-    let interf: f64 = pw[1..].iter().sum();
-    TrueRates {
-        r_common: wc_rate(b, pw[0], interf, nb),
-        r_private: wc_rate(b, pw[u + 1], interf - pw[u + 1], nb),
-        rf_in_w: pw.iter().sum::<f64>() + p.noise_w,
-    }
-}
-
-/// Rates under the covariance error model of Lemma 1 (paper eqs. 8–9): user m's channel
-/// covariance is H_m + ΔH_m with H_m = h_m h_mᴴ, and `dh[m]` = ΔH_m Hermitian.
-pub fn rates_with_covariance_error(
+/// The acceptance step of every AO stage: evaluates `cand` and, if it is feasible, not
+/// worse than `ev`'s sum-rate and no farther from the manifold than
+/// max([`ACCEPT_UNITARITY_TOL`], the current design's distance), makes it the current
+/// design `d` with evaluation `ev`. Returns whether it did, so the sum-rate never
+/// decreases along Algorithm 1.
+pub fn accept_if_not_worse(
     inst: &Instance,
-    d: &Design,
-    dh: &[CMat],
-) -> Result<Vec<TrueRates>, SystemError> {
-    d.check(inst)?;
-    if dh.len() != inst.m() || dh.iter().any(|x| x.shape() != (inst.k(), inst.k())) {
-        return Err(SystemError::invalid(
-            "dh",
-            format!(
-                "expected {} matrices of {}×{}",
-                inst.m(),
-                inst.k(),
-                inst.k()
-            ),
-        ));
+    d: &mut Design,
+    ev: &mut Evaluation,
+    cand: Design,
+) -> Result<bool, SystemError> {
+    let e = evaluate(inst, &cand)?;
+    let theta_tol = ACCEPT_UNITARITY_TOL.max(ev.slack.unitarity_err_fro);
+    if e.feasible
+        && e.sum_rate_bps_hz >= ev.sum_rate_bps_hz
+        && e.slack.unitarity_err_fro <= theta_tol
+    {
+        *d = cand;
+        *ev = e;
+        Ok(true)
+    } else {
+        Ok(false)
     }
-    let h = effective_channels(inst, &d.theta);
-    let streams: Vec<&CVec> = std::iter::once(&d.v0).chain(d.v.iter()).collect();
-    Ok((0..inst.m())
-        .map(|u| {
-            let pw: Vec<f64> = streams
-                .iter()
-                .map(|v| h[u].dotc(v).norm_sqr() + (v.adjoint() * &dh[u] * *v)[(0, 0)].re)
-                .collect();
-            true_rates_from_powers(inst, d, u, &pw)
-        })
-        .collect())
-}
-
-/// Rates under the vector error model the paper states: the true channel is
-/// h_m + Δh_m with `dh[m]` = Δh_m.
-pub fn rates_with_vector_error(
-    inst: &Instance,
-    d: &Design,
-    dh: &[CVec],
-) -> Result<Vec<TrueRates>, SystemError> {
-    d.check(inst)?;
-    if dh.len() != inst.m() || dh.iter().any(|x| x.len() != inst.k()) {
-        return Err(SystemError::invalid(
-            "dh",
-            format!("expected {} vectors of length {}", inst.m(), inst.k()),
-        ));
-    }
-    let h = effective_channels(inst, &d.theta);
-    let streams: Vec<&CVec> = std::iter::once(&d.v0).chain(d.v.iter()).collect();
-    Ok((0..inst.m())
-        .map(|u| {
-            let ht = &h[u] + &dh[u];
-            let pw: Vec<f64> = streams.iter().map(|v| ht.dotc(v).norm_sqr()).collect();
-            true_rates_from_powers(inst, d, u, &pw)
-        })
-        .collect())
 }
 
 #[cfg(test)]

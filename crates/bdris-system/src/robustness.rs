@@ -16,13 +16,95 @@
 use crate::design::Design;
 use crate::eh;
 use crate::error::SystemError;
-use crate::eval::{
-    CHECK_TOL, effective_channels, evaluate, rates_with_covariance_error, rates_with_vector_error,
-};
+use crate::eval::{CHECK_TOL, effective_channels, evaluate, wc_rate};
 use crate::{C64, CMat, CVec, Instance};
 use bdris_channel::csi::{sample_hermitian_bounded, sample_in_ball};
 use bdris_channel::rng::StreamRng;
 use serde::Serialize;
+
+/// True rates of one user under an actual channel error, for comparison with the
+/// worst case: (R^o_m, R^p_m, incoming RF power E_m before splitting).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrueRates {
+    /// Common-stream rate.
+    pub r_common: f64,
+    /// Private rate.
+    pub r_private: f64,
+    /// Σ_i v_iᴴ (H + ΔH) v_i + σ², W.
+    pub rf_in_w: f64,
+}
+
+fn true_rates_from_powers(inst: &Instance, d: &Design, u: usize, pw: &[f64]) -> TrueRates {
+    let p = inst.params();
+    // A received power cannot be negative; the covariance model's extreme point
+    // H − δ²I is indefinite, so clamp each stream's power at 0.
+    let pw: Vec<f64> = pw.iter().map(|x| x.max(0.0)).collect();
+    let b = d.beta[u];
+    let nb = b * p.noise_w + p.noise_dec_w;
+    let interf: f64 = pw[1..].iter().sum();
+    TrueRates {
+        r_common: wc_rate(b, pw[0], interf, nb),
+        r_private: wc_rate(b, pw[u + 1], interf - pw[u + 1], nb),
+        rf_in_w: pw.iter().sum::<f64>() + p.noise_w,
+    }
+}
+
+/// Rates under the covariance error model of Lemma 1 (paper eqs. 8–9): user m's channel
+/// covariance is H_m + ΔH_m with H_m = h_m h_mᴴ, and `dh[m]` = ΔH_m Hermitian.
+pub fn rates_with_covariance_error(
+    inst: &Instance,
+    d: &Design,
+    dh: &[CMat],
+) -> Result<Vec<TrueRates>, SystemError> {
+    d.check(inst)?;
+    if dh.len() != inst.m() || dh.iter().any(|x| x.shape() != (inst.k(), inst.k())) {
+        return Err(SystemError::invalid(
+            "dh",
+            format!(
+                "expected {} matrices of {}×{}",
+                inst.m(),
+                inst.k(),
+                inst.k()
+            ),
+        ));
+    }
+    let h = effective_channels(inst, &d.theta);
+    let streams: Vec<&CVec> = std::iter::once(&d.v0).chain(d.v.iter()).collect();
+    Ok((0..inst.m())
+        .map(|u| {
+            let pw: Vec<f64> = streams
+                .iter()
+                .map(|v| h[u].dotc(v).norm_sqr() + (v.adjoint() * &dh[u] * *v)[(0, 0)].re)
+                .collect();
+            true_rates_from_powers(inst, d, u, &pw)
+        })
+        .collect())
+}
+
+/// Rates under the vector error model the paper states: the true channel is
+/// h_m + Δh_m with `dh[m]` = Δh_m.
+pub fn rates_with_vector_error(
+    inst: &Instance,
+    d: &Design,
+    dh: &[CVec],
+) -> Result<Vec<TrueRates>, SystemError> {
+    d.check(inst)?;
+    if dh.len() != inst.m() || dh.iter().any(|x| x.len() != inst.k()) {
+        return Err(SystemError::invalid(
+            "dh",
+            format!("expected {} vectors of length {}", inst.m(), inst.k()),
+        ));
+    }
+    let h = effective_channels(inst, &d.theta);
+    let streams: Vec<&CVec> = std::iter::once(&d.v0).chain(d.v.iter()).collect();
+    Ok((0..inst.m())
+        .map(|u| {
+            let ht = &h[u] + &dh[u];
+            let pw: Vec<f64> = streams.iter().map(|v| ht.dotc(v).norm_sqr()).collect();
+            true_rates_from_powers(inst, d, u, &pw)
+        })
+        .collect())
+}
 
 /// Which error model to sample.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]

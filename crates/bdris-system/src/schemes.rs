@@ -7,11 +7,14 @@
 //! - precoders random: i.i.d. CN(0, 1) entries, scaled together to P_max;
 //! - Θ random: Haar-distributed on the architecture's manifold (U(L) for Benchmark-4).
 
-use crate::ao::{AoSettings, Architecture, Infeasibility, Outcome, Solved, TraceRow, solve};
+use crate::ao::{AoSettings, initial_design, solve};
+use crate::architecture::Architecture;
 use crate::design::Design;
 use crate::eh;
 use crate::error::SystemError;
 use crate::eval::{effective_channels, evaluate};
+use crate::feasibility::{Constraint, Infeasibility};
+use crate::outcome::{Outcome, Solved, TraceRow};
 use crate::{C64, CMat, CVec, Instance};
 use bdris_manifold::{Manifold, Unitary, complex_normal};
 use rand::{Rng, SeedableRng};
@@ -129,7 +132,7 @@ fn random_precoders(inst: &Instance, rng: &mut dyn Rng) -> (CVec, Vec<CVec>) {
 
 fn no_feasible_draw(what: &str) -> Outcome {
     Outcome::Infeasible(Infeasibility {
-        constraint: "random",
+        constraint: Constraint::Random,
         user: 0,
         required: 0.0,
         reachable: 0.0,
@@ -164,8 +167,8 @@ pub fn solve_scheme(
         Scheme::B2 => {
             // Random β redrawn until the starting point meets EH.
             let h = effective_channels(inst, &CMat::identity(inst.l(), inst.l()));
-            let d0 = crate::ao::initial_design(inst, CMat::identity(inst.l(), inst.l()));
-            let streams: Vec<&CVec> = std::iter::once(&d0.v0).chain(d0.v.iter()).collect();
+            let d0 = initial_design(inst, CMat::identity(inst.l(), inst.l()));
+            let streams = d0.stream_refs();
             for _ in 0..RANDOM_DRAWS {
                 let beta = random_beta(inst.m(), &mut rng);
                 if crate::eval::worst_case_rates(inst, &h, &streams, &beta, psi, false).is_none() {

@@ -229,21 +229,42 @@ fn rate_bound(
     Ok(Affine::from(t) - Log2Taylor::at(w0)?.bound(&w))
 }
 
-/// Runs Stage 1 from the current precoders `streams` with fixed β and channels `h`.
-/// Extracted candidates are judged by the true worst-case sum-rate and constraints; the
-/// best feasible one replaces the current precoders only if it is better (or, in phase
-/// one, if the current ones are infeasible).
-#[allow(clippy::too_many_arguments)]
+/// What Stage 1 works on: the instance, the equivalent channels of the current Θ, the
+/// current precoders, the fixed β, the EH threshold and the goal.
+#[derive(Clone, Copy, Debug)]
+pub struct Stage1Input<'a> {
+    /// The instance.
+    pub inst: &'a Instance,
+    /// Equivalent channels h_m = f_m + Gᴴ Θ h_{r,m} of the current Θ.
+    pub h: &'a [CVec],
+    /// Current precoders [v₀, v₁, …, v_M]: the SCA's expansion point and the candidate to
+    /// beat.
+    pub streams: &'a [CVec],
+    /// Power-splitting ratios, held fixed.
+    pub beta: &'a [f64],
+    /// EH threshold Ψ, W.
+    pub psi: f64,
+    /// What to maximize.
+    pub goal: Stage1Goal,
+}
+
+/// Runs Stage 1 from the current precoders `input.streams` with fixed β and channels
+/// `input.h`. Extracted candidates are judged by the true worst-case sum-rate and
+/// constraints; the best feasible one replaces the current precoders only if it is better
+/// (or, in phase one, if the current ones are infeasible).
 pub fn stage1(
-    inst: &Instance,
-    h: &[CVec],
-    streams: &[CVec],
-    beta: &[f64],
-    psi: f64,
-    goal: Stage1Goal,
+    input: &Stage1Input,
     settings: &Stage1Settings,
     rng: &mut dyn Rng,
 ) -> Result<Stage1Outcome, SystemError> {
+    let Stage1Input {
+        inst,
+        h,
+        streams,
+        beta,
+        psi,
+        goal,
+    } = *input;
     let p = inst.params();
     let sc = scale(inst, h, beta, psi);
     let unit = C64::new((1.0 / p.p_max_w).sqrt(), 0.0);

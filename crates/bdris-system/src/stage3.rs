@@ -19,9 +19,18 @@
 //!
 //! Gradients are in the convention of model.md, including δ_m² = ϱ ‖h_m‖²'s dependence on
 //! Θ: with h_m = f_m + Gᴴ Θ h_{r,m}, ∇_Θ = Σ_m G ∇_{h_m} h_{r,m}ᴴ.
+//!
+//! [`step`] is the driver: CG on the architecture's manifold, the switch-off of private
+//! streams the step left without useful power, β*(Θ) in the implicit form, and the
+//! acceptance of the new Θ by the exact evaluation.
 
+use crate::architecture::Architecture;
+use crate::design::Design;
+use crate::error::SystemError;
+use crate::eval::{Evaluation, accept_if_not_worse, effective_channels, user_terms};
+use crate::stage2::optimal_beta;
 use crate::{C64, CMat, CVec, Instance};
-use bdris_manifold::Problem;
+use bdris_manifold::{BetaRule, ConjugateGradient, Problem, Settings};
 
 /// How β enters Stage 3.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -233,5 +242,147 @@ impl Problem for ThetaCost<'_> {
     }
     fn cost_and_gradient(&mut self, x: &CMat, egrad: &mut CMat) -> f64 {
         self.eval(x, Some(egrad))
+    }
+}
+
+/// Settings of Stage 3.
+#[derive(Clone, Debug)]
+#[non_exhaustive]
+pub struct Stage3Settings {
+    /// How β enters the cost. Default implicit (β = β*(Θ)).
+    pub beta_mode: BetaMode,
+    /// Maximum CG iterations per outer iteration. Default 100.
+    pub max_iters: usize,
+    /// CG stops when J changes by less than this, relatively. Default 1e-6: over seeds
+    /// 1–20 of the default preset, 1e-6 gave a higher mean sum-rate than 1e-10, 1e-8 (more
+    /// AO alternation instead of polishing Θ against fixed precoders) in half the time;
+    /// 1e-5 and 1e-4 were lower (docs/model.md).
+    pub rel_tol: f64,
+}
+
+impl Default for Stage3Settings {
+    fn default() -> Self {
+        Stage3Settings {
+            beta_mode: BetaMode::Implicit,
+            max_iters: 100,
+            rel_tol: 1e-6,
+        }
+    }
+}
+
+/// What one Stage-3 step did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Stage3Outcome {
+    /// The new Θ (and, in the implicit form, β*(Θ)) was accepted.
+    pub accepted: bool,
+    /// CG iterations run.
+    pub iterations: usize,
+}
+
+/// Switches off (zero power) every private stream whose worst-case useful power
+/// |h_mᴴv_m|² − δ_m²‖v_m‖² is negative for channels `h`, and returns how many. Such a
+/// stream gives its user rate 0 and makes the evaluator reject the design (as the
+/// reference's does); after a Stage-3 step it is a stream that carried (almost) no rate,
+/// so switching it off keeps the step instead of losing it.
+pub(crate) fn switch_off_dead_private_streams(
+    inst: &Instance,
+    h: &[CVec],
+    d: &mut Design,
+) -> usize {
+    let rho = inst.params().csi_error_ratio;
+    let mut n = 0;
+    for (hu, v) in h.iter().zip(d.v.iter_mut()) {
+        // The evaluator's own worst-case useful power s = |hᴴv|² − δ²‖v‖².
+        if user_terms(hu, &[&*v], rho).s[0] < 0.0 {
+            v.fill(C64::new(0.0, 0.0));
+            n += 1;
+        }
+    }
+    n
+}
+
+/// Stage 3 on the manifold of `architecture` from the current design `d` (evaluated as
+/// `ev`): CG on [`ThetaCost`], then Θ (and, in the implicit form, β*(Θ)) replaces the
+/// current one only if the exact evaluation is feasible and not worse. `mode` is the
+/// β form to use (the caller forces [`BetaMode::Fixed`] when β is held).
+pub fn step(
+    inst: &Instance,
+    d: &mut Design,
+    ev: &mut Evaluation,
+    psi: f64,
+    architecture: Architecture,
+    mode: BetaMode,
+    settings: &Stage3Settings,
+) -> Result<Stage3Outcome, SystemError> {
+    let streams = d.streams();
+    let mut cost = ThetaCost::new(inst, &streams, &d.beta, psi, mode);
+    let mut cg_settings = Settings::default();
+    cg_settings.max_iters = settings.max_iters;
+    cg_settings.grad_tol = 1e-8;
+    cg_settings.rel_cost_tol = settings.rel_tol;
+    cg_settings.record_history = false;
+    let cg = ConjugateGradient::new(cg_settings, BetaRule::PolakRibierePlus);
+    let manifold = architecture.manifold(inst.l())?;
+    let report = match cg.solve(manifold.as_ref(), &mut cost, d.theta.clone()) {
+        Ok(r) => r,
+        // A start with an infinite barrier (constraints tight beyond the offset) or any
+        // numerical failure: keep Θ.
+        Err(_) => {
+            return Ok(Stage3Outcome {
+                accepted: false,
+                iterations: 0,
+            });
+        }
+    };
+    let iterations = report.iterations;
+    let mut cand = d.clone();
+    cand.theta = report.x;
+    let h = effective_channels(inst, &cand.theta);
+    switch_off_dead_private_streams(inst, &h, &mut cand);
+    if mode == BetaMode::Implicit {
+        match optimal_beta(inst, &h, &cand.stream_refs(), psi) {
+            Ok(b) => cand.beta = b,
+            Err(_) => {
+                return Ok(Stage3Outcome {
+                    accepted: false,
+                    iterations,
+                });
+            }
+        }
+    }
+    let accepted = accept_if_not_worse(inst, d, ev, cand)?;
+    Ok(Stage3Outcome {
+        accepted,
+        iterations,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ao::initial_design;
+    use crate::eval::evaluate;
+    use bdris_channel::{Preset, ScenarioConfig};
+
+    /// A private stream orthogonal to its user's channel has worst-case useful power
+    /// −δ²‖v‖² < 0: the evaluator rejects the design until the stream is switched off.
+    #[test]
+    fn dead_private_streams_are_switched_off() {
+        let s = ScenarioConfig::preset(Preset::Default).validate().unwrap();
+        let inst = s.realize(4, 0).instance;
+        let mut d = initial_design(&inst, CMat::identity(inst.l(), inst.l()));
+        let h = effective_channels(&inst, &d.theta);
+        let e = CVec::from_fn(inst.k(), |i, _| C64::new(1.0 + i as f64, 0.5));
+        let orth = &e - &h[0] * (h[0].dotc(&e) / h[0].norm_squared());
+        let scale = C64::new(d.v[0].norm() / orth.norm(), 0.0);
+        d.v[0] = orth * scale;
+        let before = evaluate(&inst, &d).unwrap();
+        assert!(before.users[0].neg_private_signal && !before.checks.signal_terms_nonneg);
+        let others: Vec<CVec> = d.v[1..].to_vec();
+        assert_eq!(switch_off_dead_private_streams(&inst, &h, &mut d), 1);
+        assert_eq!(d.v[0].norm(), 0.0);
+        assert_eq!(&d.v[1..], &others[..], "live streams are untouched");
+        let after = evaluate(&inst, &d).unwrap();
+        assert!(after.checks.signal_terms_nonneg && after.users[0].r_private == 0.0);
     }
 }

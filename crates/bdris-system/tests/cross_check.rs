@@ -1,13 +1,19 @@
 //! Our evaluator against the independent implementation's evaluations in
-//! `shared/testdata` (instances, solutions, evaluation-N.json).
+//! the workspace's `tests/data` (instances, solutions, evaluation-N.json; provenance in
+//! its README). A missing file fails the test: the data are part of the repository.
 
 use bdris_system::{Design, Instance, evaluate};
 use serde_json::Value;
 use std::path::PathBuf;
 
-fn testdata() -> Option<PathBuf> {
-    let d = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/testdata");
-    d.exists().then_some(d)
+fn testdata() -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/data");
+    assert!(
+        d.join("instance-201.json").exists(),
+        "cross-check vectors missing from {}",
+        d.display()
+    );
+    d
 }
 
 /// Relative agreement to 1e-9 (absolute 1e-12 for numbers near zero, e.g. slacks of a
@@ -22,10 +28,7 @@ fn close(ours: f64, theirs: f64, what: &str) {
 
 #[test]
 fn evaluator_matches_the_independent_implementation() {
-    let Some(dir) = testdata() else {
-        eprintln!("shared/testdata not found; skipping");
-        return;
-    };
+    let dir = testdata();
     for n in [201, 202, 203] {
         let inst = Instance::load(dir.join(format!("instance-{n}.json"))).unwrap();
         let design = Design::load(dir.join(format!("solution-{n}.json")), &inst).unwrap();

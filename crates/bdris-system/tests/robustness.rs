@@ -3,8 +3,9 @@
 use bdris_channel::csi::sample_hermitian_bounded;
 use bdris_channel::rng::StreamRng;
 use bdris_channel::{C64, CMat, CVec, Preset, ScenarioConfig};
-use bdris_system::ao::{AoSettings, Outcome, solve};
-use bdris_system::eval::{effective_channels, evaluate, rates_with_covariance_error};
+use bdris_system::eval::{effective_channels, evaluate};
+use bdris_system::robustness::rates_with_covariance_error;
+use bdris_system::{AoSettings, Outcome, solve};
 use proptest::prelude::*;
 
 proptest! {

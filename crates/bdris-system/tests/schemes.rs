@@ -1,10 +1,10 @@
 //! Benchmarks and baselines on 20 seeds of the default preset, and the robustness claim.
 
 use bdris_channel::{Preset, ScenarioConfig};
-use bdris_system::ao::{AoSettings, Outcome, solve};
 use bdris_system::evaluate;
 use bdris_system::robustness::{ErrorModel, verify};
 use bdris_system::schemes::{Scheme, solve_scheme};
+use bdris_system::{AoSettings, Outcome, solve};
 
 const SEEDS: u64 = 20;
 

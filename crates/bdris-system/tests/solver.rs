@@ -2,8 +2,8 @@
 //! evaluator, monotone traces, known answers, clean infeasibility, bad inputs.
 
 use bdris_channel::{Instance, Preset, ScenarioConfig};
-use bdris_system::ao::{AoSettings, Architecture, Outcome, Solved, solve};
 use bdris_system::stage3::BetaMode;
+use bdris_system::{AoSettings, Architecture, Constraint, Outcome, Solved, solve};
 use bdris_system::{Design, evaluate};
 
 fn default_instance(seed: u64) -> Instance {
@@ -33,7 +33,7 @@ fn solutions_are_feasible_and_the_trace_is_monotone() {
         ] {
             let mut st = AoSettings::default();
             st.architecture = arch;
-            st.beta_mode = mode;
+            st.stage3.beta_mode = mode;
             let s = solved(&inst, &st);
             // Re-evaluated from the design alone.
             let ev = evaluate(&inst, &s.design).unwrap();
@@ -94,7 +94,7 @@ fn paper_preset_is_reported_infeasible_with_numbers() {
         .instance;
     match solve(&inst, &AoSettings::default()).unwrap() {
         Outcome::Infeasible(i) => {
-            assert_eq!(i.constraint, "eh");
+            assert_eq!(i.constraint, Constraint::Eh);
             assert!(i.proven);
             assert!(i.required > 2e-3 && i.reachable < 1e-6, "{i:?}");
             assert!(
@@ -114,7 +114,7 @@ fn qos_beyond_the_single_user_bound_is_proven_infeasible() {
     let inst = cfg.validate().unwrap().realize(1, 0).instance;
     match solve(&inst, &AoSettings::default()).unwrap() {
         Outcome::Infeasible(i) => {
-            assert_eq!(i.constraint, "qos");
+            assert_eq!(i.constraint, Constraint::Qos);
             assert!(i.proven && i.reachable < i.required, "{i:?}");
         }
         Outcome::Solved(_) => panic!("1000 bit/s/Hz per user"),
@@ -128,7 +128,7 @@ fn unreachable_qos_is_infeasible_not_a_crash() {
     let inst = cfg.validate().unwrap().realize(1, 0).instance;
     match solve(&inst, &AoSettings::default()).unwrap() {
         Outcome::Infeasible(i) => {
-            assert_eq!(i.constraint, "qos");
+            assert_eq!(i.constraint, Constraint::Qos);
             assert!(i.message.starts_with("QoS"), "{}", i.message);
         }
         Outcome::Solved(s) => panic!("50 bit/s/Hz per user met? {}", s.evaluation.sum_rate_bps_hz),
@@ -163,10 +163,8 @@ fn sum_rate_grows_with_power_and_elements() {
 
 #[test]
 fn reaches_the_cross_check_solutions_within_five_percent() {
-    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/testdata");
-    if !dir.exists() {
-        return;
-    }
+    // The cross-check vectors of the workspace's tests/data (a missing file fails).
+    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/data");
     for n in [201, 202, 203] {
         let inst = Instance::load(dir.join(format!("instance-{n}.json"))).unwrap();
         let theirs = Design::load(dir.join(format!("solution-{n}.json")), &inst).unwrap();
@@ -238,7 +236,7 @@ fn eh_phase_one_finds_a_start() {
             // Seed 1's initial precoders deliver 1.67e-10 W against Ψ = 1.70e-10 W (see
             // tests/stage2.rs): it must be rescued by the phase one.
             Outcome::Infeasible(i) => {
-                assert_eq!(i.constraint, "eh", "{}", i.message);
+                assert_eq!(i.constraint, Constraint::Eh, "{}", i.message);
                 assert_ne!(seed, 1, "seed 1 not rescued: {}", i.message);
             }
         }

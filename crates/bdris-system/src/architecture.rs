@@ -1,0 +1,37 @@
+//! The surface's architecture and the manifold its scattering matrix lives on: U(L) for a
+//! fully-connected BD-RIS, the torus of unit-modulus diagonals for a single-connected RIS,
+//! block-diagonal unitaries for a group-connected one (paper Section II).
+
+use crate::error::SystemError;
+use bdris_manifold::{BlockDiagonalUnitary, ComplexCircle, Manifold, Unitary};
+use serde::Serialize;
+
+/// The surface's architecture.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize)]
+pub enum Architecture {
+    /// Fully-connected BD-RIS: Θ ∈ U(L) (the paper's proposal).
+    #[default]
+    FullyConnected,
+    /// Single-connected (conventional) RIS: Θ diagonal with unit-modulus entries.
+    SingleConnected,
+    /// Group-connected BD-RIS: block-diagonal with unitary g×g blocks (g divides L).
+    GroupConnected(usize),
+}
+
+impl Architecture {
+    /// The manifold of Θ for a surface of `l` elements; an error names the group size
+    /// that does not divide L.
+    pub fn manifold(self, l: usize) -> Result<Box<dyn Manifold>, SystemError> {
+        Ok(match self {
+            Architecture::FullyConnected => Box::new(Unitary::new(l)),
+            Architecture::SingleConnected => Box::new(ComplexCircle::new(l)),
+            Architecture::GroupConnected(g) if g == 0 || l % g != 0 => {
+                return Err(SystemError::invalid(
+                    "architecture",
+                    format!("group size {g} does not divide L = {l}"),
+                ));
+            }
+            Architecture::GroupConnected(g) => Box::new(BlockDiagonalUnitary::uniform(l, g)?),
+        })
+    }
+}

@@ -1,0 +1,95 @@
+//! What a solve returns: the design with its evaluation and convergence trace, or the
+//! reason there is none.
+
+use crate::design::Design;
+use crate::eval::Evaluation;
+use crate::feasibility::Infeasibility;
+use serde::Serialize;
+use std::time::Duration;
+
+/// One row of the convergence trace.
+#[derive(Clone, Debug, Serialize)]
+pub struct TraceRow {
+    /// Outer iteration (0 = the feasible start).
+    pub iteration: usize,
+    /// Worst-case sum-rate after the iteration, bit/s/Hz.
+    pub sum_rate_bps_hz: f64,
+    /// Stage times, s.
+    pub stage1_s: f64,
+    /// Stage 2 time, s.
+    pub stage2_s: f64,
+    /// Stage 3 time, s.
+    pub stage3_s: f64,
+    /// SDP solves in Stage 1.
+    pub sdp_solves: usize,
+    /// Stage 1 changed the precoders.
+    pub stage1_improved: bool,
+    /// Stage 3 changed Θ.
+    pub stage3_accepted: bool,
+    /// CG iterations in Stage 3.
+    pub stage3_iterations: usize,
+    /// Smallest QoS slack, bit/s/Hz.
+    pub min_qos_slack: f64,
+    /// Smallest relative EH slack.
+    pub min_eh_slack_rel: f64,
+}
+
+/// A solved instance.
+#[derive(Clone, Debug)]
+pub struct Solved {
+    /// The design.
+    pub design: Design,
+    /// Its evaluation.
+    pub evaluation: Evaluation,
+    /// Convergence trace.
+    pub trace: Vec<TraceRow>,
+    /// Total SDP solves.
+    pub sdp_solves: usize,
+    /// Wall-clock time.
+    pub elapsed: Duration,
+}
+
+/// The outcome of a solve: a design, or the reason there is none.
+#[derive(Clone, Debug)]
+pub enum Outcome {
+    /// Feasible design found.
+    Solved(Box<Solved>),
+    /// No feasible design.
+    Infeasible(Infeasibility),
+}
+
+impl TraceRow {
+    /// A one-row trace for a design that was not iterated (Benchmark-4).
+    pub fn single(ev: &Evaluation) -> Self {
+        row(0, ev, [0.0; 3], 0, false, false, 0)
+    }
+}
+
+pub(crate) fn row(
+    iteration: usize,
+    ev: &Evaluation,
+    times: [f64; 3],
+    sdp_solves: usize,
+    stage1_improved: bool,
+    stage3_accepted: bool,
+    stage3_iterations: usize,
+) -> TraceRow {
+    TraceRow {
+        iteration,
+        sum_rate_bps_hz: ev.sum_rate_bps_hz,
+        stage1_s: times[0],
+        stage2_s: times[1],
+        stage3_s: times[2],
+        sdp_solves,
+        stage1_improved,
+        stage3_accepted,
+        stage3_iterations,
+        min_qos_slack: ev.slack.qos.iter().copied().fold(f64::INFINITY, f64::min),
+        min_eh_slack_rel: ev
+            .slack
+            .eh_rel
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min),
+    }
+}
