@@ -90,3 +90,13 @@ pub(crate) fn non_negative(field: &str, x: f64) -> Result<f64, ChannelError> {
         ))
     }
 }
+
+/// "field.path: message" from a path-tracking deserializer error.
+pub(crate) fn describe_path_error(e: &serde_path_to_error::Error<serde_json::Error>) -> String {
+    let path = e.path().to_string();
+    if path == "." || path.is_empty() {
+        e.inner().to_string()
+    } else {
+        format!("{path}: {}", e.inner())
+    }
+}

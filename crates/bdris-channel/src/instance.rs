@@ -144,7 +144,7 @@ impl Instance {
         let value: serde_json::Value =
             serde_json::from_str(text).map_err(|e| parse_err(e.to_string()))?;
         let file: InstanceFile = serde_path_to_error::deserialize(value)
-            .map_err(|e| parse_err(crate::scenario::describe(&e)))?;
+            .map_err(|e| parse_err(crate::error::describe_path_error(&e)))?;
         let g = file.g.to_mat("G", file.l, file.k)?;
         let h_r = file.h_r.to_rows("h_r", file.m, file.l)?;
         let f = file.f.to_rows("f", file.m, file.k)?;

@@ -7,7 +7,9 @@
 //! are identical for any thread count, order or split into shards. Each finished task is
 //! appended to `DIR/figN/results*.jsonl` at once.
 
+use crate::aggregate::aggregate;
 use crate::plot;
+use crate::records::{OutageRecord, Record, read_records, results_files};
 use crate::sweeps::{self, CONVERGENCE_ITERS, Kind, OUTAGE_DRAWS, Sweep};
 use bdris_channel::rng::stream_id;
 use bdris_channel::{Preset, ScenarioConfig};
@@ -15,9 +17,9 @@ use bdris_system::robustness::verify;
 use bdris_system::schemes::{Scheme, solve_scheme};
 use bdris_system::{AoSettings, Outcome};
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 use std::collections::{BTreeMap, HashSet};
-use std::io::{BufRead, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::Instant;
@@ -40,45 +42,6 @@ pub struct RunOptions {
     pub shard: Option<(usize, usize)>,
     /// Base seed.
     pub seed: u64,
-}
-
-/// One finished task.
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-pub struct Record {
-    /// Series index.
-    pub series: usize,
-    /// Point index (0 for convergence figures).
-    pub x: usize,
-    /// Realization.
-    pub r: usize,
-    /// A feasible design was found.
-    pub feasible: bool,
-    /// Worst-case sum-rate, bit/s/Hz (0 when infeasible).
-    pub sum_rate_bps_hz: f64,
-    /// AO iterations.
-    pub ao_iterations: usize,
-    /// Solve time, s (not part of the bit-exact comparison).
-    pub time_s: f64,
-    /// Convergence figures: sum-rate after each AO iteration, padded with the last value.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub trace: Option<Vec<f64>>,
-    /// Outage figures: the design's outage under sampled errors.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub outage: Option<OutageRecord>,
-}
-
-/// Outage of one realization's design (fractions of the error draws with at least one
-/// user in outage; 1 when no design was found).
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-pub struct OutageRecord {
-    /// Error draws.
-    pub draws: usize,
-    /// QoS outage fraction.
-    pub qos: f64,
-    /// EH outage fraction.
-    pub eh: f64,
-    /// Mean true sum-rate over the draws, bit/s/Hz (0 when no design).
-    pub true_sum_rate_bps_hz: f64,
 }
 
 /// The sweep as written to `sweep.json` beside the results.
@@ -270,39 +233,6 @@ fn outage_record(
     })
 }
 
-fn read_records(path: &Path) -> Result<Vec<Record>, String> {
-    let f = std::fs::File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let mut out = Vec::new();
-    for (i, line) in std::io::BufReader::new(f).lines().enumerate() {
-        let line = line.map_err(|e| format!("{}: {e}", path.display()))?;
-        if line.trim().is_empty() {
-            continue;
-        }
-        // A run killed mid-write leaves a truncated last line: skip it (the task reruns).
-        match serde_json::from_str::<Record>(&line) {
-            Ok(r) => out.push(r),
-            Err(_) => eprintln!("{}: line {} is incomplete, ignored", path.display(), i + 1),
-        }
-    }
-    Ok(out)
-}
-
-fn results_files(dir: &Path) -> Vec<PathBuf> {
-    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
-        .into_iter()
-        .flatten()
-        .flatten()
-        .map(|e| e.path())
-        .filter(|p| {
-            p.file_name()
-                .and_then(|n| n.to_str())
-                .is_some_and(|n| n.starts_with("results") && n.ends_with(".jsonl"))
-        })
-        .collect();
-    v.sort();
-    v
-}
-
 /// Runs the figure sweeps.
 pub fn run(opts: &RunOptions) -> Result<(), String> {
     let pool = {
@@ -414,7 +344,7 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
         progress.finish();
         result?;
         if opts.shard.is_none() {
-            aggregate(&dir, &s)?;
+            aggregate_and_plot(&dir, &s)?;
         }
     }
     Ok(())
@@ -467,120 +397,13 @@ pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<(), String> {
         std::fs::write(od.join("results.jsonl"), text)
             .map_err(|e| format!("{}: {e}", od.display()))?;
         eprintln!("fig {fig}: merged {} records", records.len());
-        aggregate(&od, &s)?;
+        aggregate_and_plot(&od, &s)?;
     }
     Ok(())
 }
 
-/// One aggregated point of a curve.
-#[derive(Clone, Debug)]
-pub struct Point {
-    /// Curve index ([`Sweep::curves`]: the series, or two curves a series in outage
-    /// figures).
-    pub series: usize,
-    /// x value.
-    pub x: f64,
-    /// Mean sum-rate, Mbit/s (infeasible counts as 0), or mean outage fraction (no design
-    /// counts as 1).
-    pub mean: f64,
-    /// Standard error of the mean, in the unit of `mean`.
-    pub stderr: f64,
-    /// Feasible fraction.
-    pub feasible: f64,
-    /// Realizations.
-    pub count: usize,
-    /// Mean AO iterations.
-    pub ao_iterations: f64,
-    /// Mean solve time, s.
-    pub time_s: f64,
-}
-
-/// Reads a figure directory's records and writes `figN.csv`, `figN.svg` and `figN.png`.
-pub fn aggregate(dir: &Path, s: &Sweep) -> Result<Vec<Point>, String> {
-    let mut records: BTreeMap<(usize, usize, usize), Record> = BTreeMap::new();
-    for p in results_files(dir) {
-        for r in read_records(&p)? {
-            records.entry((r.series, r.x, r.r)).or_insert(r);
-        }
-    }
-    // The default scenario's bandwidth (1 MHz): Mbit/s = bit/s/Hz × bandwidth / 1e6.
-    let bw = ScenarioConfig::preset(Preset::Default).bandwidth_hz / 1e6;
-    let mut points = Vec::new();
-    for ci in 0..s.curves().len() {
-        let si = s.series_of_curve(ci);
-        for (xi, &xv) in s.x.iter().enumerate() {
-            let vals: Vec<(&Record, f64)> = records
-                .values()
-                .filter(|r| {
-                    r.series == si
-                        && if s.kind == Kind::Convergence {
-                            r.x == 0
-                        } else {
-                            r.x == xi
-                        }
-                })
-                .filter_map(|r| {
-                    Some(match (&r.trace, &r.outage, s.kind) {
-                        (Some(t), _, Kind::Convergence) => (r, t[xi] * bw),
-                        // Outage fractions are plotted as they are; curve 2i is QoS.
-                        (_, Some(o), Kind::Outage(_)) => {
-                            (r, if ci % 2 == 0 { o.qos } else { o.eh })
-                        }
-                        (_, None, Kind::Outage(_)) => return None,
-                        _ => (r, r.sum_rate_bps_hz * bw),
-                    })
-                })
-                .collect();
-            if vals.is_empty() {
-                continue;
-            }
-            let n = vals.len() as f64;
-            let mean = vals.iter().map(|v| v.1).sum::<f64>() / n;
-            let var = if vals.len() > 1 {
-                vals.iter().map(|v| (v.1 - mean).powi(2)).sum::<f64>() / (n - 1.0)
-            } else {
-                0.0
-            };
-            points.push(Point {
-                series: ci,
-                x: xv,
-                mean,
-                stderr: (var / n).sqrt(),
-                feasible: vals.iter().filter(|v| v.0.feasible).count() as f64 / n,
-                count: vals.len(),
-                ao_iterations: vals.iter().map(|v| v.0.ao_iterations as f64).sum::<f64>() / n,
-                time_s: vals.iter().map(|v| v.0.time_s).sum::<f64>() / n,
-            });
-        }
-    }
-    // Outage figures: the mean and standard error are of the outage fraction.
-    let (mean_col, stderr_col) = match s.kind {
-        Kind::Outage(_) => ("mean_outage", "stderr_outage"),
-        _ => ("mean_sum_rate_mbps", "stderr_mbps"),
-    };
-    let mut csv = format!(
-        "series,label,scheme,x,{mean_col},{stderr_col},feasible_fraction,count,mean_ao_iterations,mean_solve_time_s\n",
-    );
-    let curves = s.curves();
-    for p in &points {
-        let ser = &s.series[s.series_of_curve(p.series)];
-        csv.push_str(&format!(
-            "{},\"{}\",{},{},{},{},{},{},{},{}\n",
-            p.series,
-            curves[p.series],
-            ser.scheme,
-            p.x,
-            p.mean,
-            p.stderr,
-            p.feasible,
-            p.count,
-            p.ao_iterations,
-            p.time_s
-        ));
-    }
-    let stem = dir.join(format!("fig{}", s.fig));
-    std::fs::write(stem.with_extension("csv"), csv)
-        .map_err(|e| format!("{}: {e}", dir.display()))?;
-    plot::draw(&stem, s, &points)?;
-    Ok(points)
+/// `figN.csv` from the records of a figure directory, then its SVG and PNG.
+fn aggregate_and_plot(dir: &Path, s: &Sweep) -> Result<(), String> {
+    let points = aggregate(dir, s)?;
+    plot::draw(&dir.join(format!("fig{}", s.fig)), s, &points)
 }

@@ -2,7 +2,7 @@
 //! a legend, ±1 standard-error bars, one colour and marker per series; 640×480 px, which
 //! reads well at paper column width.
 
-use crate::figures::Point;
+use crate::aggregate::Point;
 use crate::sweeps::Sweep;
 use plotters::coord::Shift;
 use plotters::prelude::*;

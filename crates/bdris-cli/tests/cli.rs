@@ -171,3 +171,35 @@ fn channel_summary_and_instance_out() {
     assert_eq!(inst.l(), 30);
     std::fs::remove_file(&path).unwrap();
 }
+
+/// Usage errors exit 1 (clap's own code 2 is "infeasible" here); help and version exit 0.
+#[test]
+fn usage_errors_exit_1_and_help_exits_0() {
+    for args in [
+        &["solve", "--bogus"][..],
+        &["solve", "--max-outer", "x"],
+        &["nonsense"],
+        &[],
+    ] {
+        let (code, _, err) = bdris(args);
+        assert_eq!(code, 1, "{args:?}: {err}");
+        assert!(!err.is_empty(), "{args:?}: a message on stderr");
+    }
+    let (code, out, _) = bdris(&["--help"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("solve"));
+    let (code, out, _) = bdris(&["--version"]);
+    assert_eq!((code, out.trim()), (0, "bdris 0.1.0"));
+}
+
+/// `--json` on an infeasible instance: stdout is exactly one JSON document, the text line
+/// goes to stderr, exit 2.
+#[test]
+fn json_infeasible_keeps_stdout_one_document() {
+    let (code, out, err) = bdris(&["solve", "--preset", "paper", "--json"]);
+    assert_eq!(code, 2);
+    let v: serde_json::Value = serde_json::from_str(&out).expect("stdout is one JSON document");
+    assert_eq!(v["status"], "infeasible");
+    assert_eq!(v["infeasibility"]["constraint"], "eh");
+    assert!(err.starts_with("infeasible: energy harvesting"), "{err}");
+}

@@ -38,13 +38,17 @@ mod error;
 mod model;
 mod rank_one;
 mod sca;
+mod settings;
+mod solution;
 mod solver;
 
 pub use affine::{Affine, Herm, Scalar};
 pub use error::ConvexError;
-pub use model::{Model, Solution, SolverSettings, Status};
+pub use model::Model;
 pub use rank_one::{RankOne, gaussian_randomization, principal_rank_one, sample_complex_gaussian};
 pub use sca::{Log2Taylor, ScaReport, ScaSettings, sca_loop};
+pub use settings::SolverSettings;
+pub use solution::{Solution, Status};
 pub use solver::{Resolver, single_threaded_blas};
 
 /// Complex scalar.

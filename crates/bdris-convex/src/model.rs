@@ -1,104 +1,11 @@
 //! The model: variables, constraints and objective, and its translation to Clarabel's
-//! standard form `min qᵀx  s.t.  A x + s = b, s ∈ K`.
+//! standard form `min qᵀx  s.t.  A x + s = b, s ∈ K`. Solving it is in `solver.rs`, its
+//! settings and results in `settings.rs` and `solution.rs`.
 
 use crate::affine::{Affine, Herm, Scalar};
 use crate::error::ConvexError;
-use crate::{C64, CMat};
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::SupportedConeT;
-use std::time::Duration;
-
-/// Solver settings (a subset of Clarabel's, with its defaults unless stated).
-#[derive(Clone, Debug)]
-#[non_exhaustive]
-pub struct SolverSettings {
-    /// Maximum interior-point iterations. Default 200.
-    pub max_iter: u32,
-    /// Absolute duality-gap tolerance. Default 1e-8.
-    pub tol_gap_abs: f64,
-    /// Relative duality-gap tolerance. Default 1e-8.
-    pub tol_gap_rel: f64,
-    /// Feasibility tolerance. Default 1e-8.
-    pub tol_feas: f64,
-    /// Time limit. Default none.
-    pub time_limit: Option<Duration>,
-    /// Clarabel's own progress output. Default off (quiet); note that Clarabel's verbose
-    /// printing panics on a closed pipe.
-    pub verbose: bool,
-    /// Accept Clarabel's `AlmostSolved` (reduced accuracy) as a solution, flagged in
-    /// [`Solution::status`]. Default true.
-    pub accept_almost_solved: bool,
-    /// Clarabel's chordal decomposition of sparse PSD constraints. Default true
-    /// (Clarabel's). Models whose PSD blocks are dense gain nothing from it but its
-    /// analysis on every setup, and a decomposed problem cannot be updated in place by a
-    /// [`Resolver`](crate::Resolver).
-    pub chordal_decomposition: bool,
-}
-
-impl Default for SolverSettings {
-    fn default() -> Self {
-        SolverSettings {
-            max_iter: 200,
-            tol_gap_abs: 1e-8,
-            tol_gap_rel: 1e-8,
-            tol_feas: 1e-8,
-            time_limit: None,
-            verbose: false,
-            accept_almost_solved: true,
-            chordal_decomposition: true,
-        }
-    }
-}
-
-/// How well a returned solution was solved.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Status {
-    /// Clarabel's `Solved`.
-    Solved,
-    /// Clarabel's `AlmostSolved`: reduced accuracy.
-    AlmostSolved,
-}
-
-/// A solved model: variable values, objective and solver statistics.
-#[derive(Clone, Debug)]
-pub struct Solution {
-    x: Vec<f64>,
-    /// Objective value in the model's sense (maximized or minimized), constant included.
-    pub objective: f64,
-    /// Accuracy of the solution.
-    pub status: Status,
-    /// Interior-point iterations.
-    pub iterations: u32,
-    /// Wall time of the interior-point solve (setup excluded).
-    pub solve_time: Duration,
-}
-
-impl Solution {
-    /// Value of a scalar variable.
-    pub fn value(&self, v: Scalar) -> f64 {
-        self.x[v.0]
-    }
-
-    /// Value of an affine expression.
-    pub fn eval(&self, e: &Affine) -> f64 {
-        e.eval(&self.x)
-    }
-
-    /// Value of a Hermitian variable, as an exactly Hermitian matrix.
-    pub fn herm(&self, h: &Herm) -> CMat {
-        let n = h.n;
-        let mut m = CMat::zeros(n, n);
-        for j in 0..n {
-            m[(j, j)] = C64::new(self.x[h.a(j, j)], 0.0);
-            for i in 0..j {
-                let z = C64::new(self.x[h.a(i, j)], self.x[h.b(i, j)]);
-                m[(i, j)] = z;
-                m[(j, i)] = z.conj();
-            }
-        }
-        m
-    }
-}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Sense {
@@ -258,16 +165,6 @@ impl Model {
         Ok(())
     }
 
-    /// Solves with Clarabel. Infeasible, unbounded and unsolved outcomes are errors that
-    /// carry Clarabel's status; nothing panics.
-    ///
-    /// The first call pins OpenBLAS to one thread (see [`single_threaded_blas`]). To solve
-    /// a sequence of models of one structure (SCA), [`Resolver`](crate::Resolver) keeps
-    /// Clarabel's setup between them.
-    pub fn solve(&self, settings: &SolverSettings) -> Result<Solution, ConvexError> {
-        crate::solver::Resolver::new(settings.clone()).solve(self)
-    }
-
     /// Clarabel's standard form of the model: `min qᵀx s.t. A x + s = b, s ∈ K`.
     pub(crate) fn assemble(&self) -> Result<Assembled, ConvexError> {
         let (sense, obj) = self
@@ -348,24 +245,6 @@ pub(crate) struct Assembled {
     pub(crate) b: Vec<f64>,
     pub(crate) cones: Vec<SupportedConeT<f64>>,
     pub(crate) objective: Affine,
-}
-
-impl Solution {
-    pub(crate) fn new(
-        x: Vec<f64>,
-        objective: f64,
-        status: Status,
-        iterations: u32,
-        solve_time: Duration,
-    ) -> Self {
-        Solution {
-            x,
-            objective,
-            status,
-            iterations,
-            solve_time,
-        }
-    }
 }
 
 /// Rows `s = svec(R)` for R = [A, −B; B, A] (2n × 2n), upper triangle column by column,

@@ -1,7 +1,9 @@
 //! Solving a model with Clarabel, once or as a sequence of models of one structure.
 
 use crate::error::ConvexError;
-use crate::model::{Assembled, Model, Solution, SolverSettings, Status};
+use crate::model::{Assembled, Model};
+use crate::settings::SolverSettings;
+use crate::solution::{Solution, Status};
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
@@ -230,4 +232,16 @@ pub fn single_threaded_blas() {
             openblas_set_num_threads(1)
         };
     });
+}
+
+impl Model {
+    /// Solves with Clarabel. Infeasible, unbounded and unsolved outcomes are errors that
+    /// carry Clarabel's status; nothing panics.
+    ///
+    /// The first call pins OpenBLAS to one thread (see [`single_threaded_blas`]). To solve
+    /// a sequence of models of one structure (SCA), [`Resolver`](crate::Resolver) keeps
+    /// Clarabel's setup between them.
+    pub fn solve(&self, settings: &SolverSettings) -> Result<Solution, ConvexError> {
+        Resolver::new(settings.clone()).solve(self)
+    }
 }

@@ -1,0 +1,120 @@
+//! Aggregation of a figure's records into points of its curves (mean, standard error,
+//! feasible fraction per x and series) and the figure's CSV.
+
+use crate::records::{Record, read_records, results_files};
+use crate::sweeps::{Kind, Sweep};
+use bdris_channel::{Preset, ScenarioConfig};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// One aggregated point of a curve.
+#[derive(Clone, Debug)]
+pub struct Point {
+    /// Curve index ([`Sweep::curves`]: the series, or two curves a series in outage
+    /// figures).
+    pub series: usize,
+    /// x value.
+    pub x: f64,
+    /// Mean sum-rate, Mbit/s (infeasible counts as 0), or mean outage fraction (no design
+    /// counts as 1).
+    pub mean: f64,
+    /// Standard error of the mean, in the unit of `mean`.
+    pub stderr: f64,
+    /// Feasible fraction.
+    pub feasible: f64,
+    /// Realizations.
+    pub count: usize,
+    /// Mean AO iterations.
+    pub ao_iterations: f64,
+    /// Mean solve time, s.
+    pub time_s: f64,
+}
+
+/// Reads a figure directory's records and writes `figN.csv`; returns the points to plot.
+pub fn aggregate(dir: &Path, s: &Sweep) -> Result<Vec<Point>, String> {
+    let mut records: BTreeMap<(usize, usize, usize), Record> = BTreeMap::new();
+    for p in results_files(dir) {
+        for r in read_records(&p)? {
+            records.entry((r.series, r.x, r.r)).or_insert(r);
+        }
+    }
+    // The default scenario's bandwidth (1 MHz): Mbit/s = bit/s/Hz × bandwidth / 1e6.
+    let bw = ScenarioConfig::preset(Preset::Default).bandwidth_hz / 1e6;
+    let mut points = Vec::new();
+    for ci in 0..s.curves().len() {
+        let si = s.series_of_curve(ci);
+        for (xi, &xv) in s.x.iter().enumerate() {
+            let vals: Vec<(&Record, f64)> = records
+                .values()
+                .filter(|r| {
+                    r.series == si
+                        && if s.kind == Kind::Convergence {
+                            r.x == 0
+                        } else {
+                            r.x == xi
+                        }
+                })
+                .filter_map(|r| {
+                    Some(match (&r.trace, &r.outage, s.kind) {
+                        (Some(t), _, Kind::Convergence) => (r, t[xi] * bw),
+                        // Outage fractions are plotted as they are; curve 2i is QoS.
+                        (_, Some(o), Kind::Outage(_)) => {
+                            (r, if ci % 2 == 0 { o.qos } else { o.eh })
+                        }
+                        (_, None, Kind::Outage(_)) => return None,
+                        _ => (r, r.sum_rate_bps_hz * bw),
+                    })
+                })
+                .collect();
+            if vals.is_empty() {
+                continue;
+            }
+            let n = vals.len() as f64;
+            let mean = vals.iter().map(|v| v.1).sum::<f64>() / n;
+            let var = if vals.len() > 1 {
+                vals.iter().map(|v| (v.1 - mean).powi(2)).sum::<f64>() / (n - 1.0)
+            } else {
+                0.0
+            };
+            points.push(Point {
+                series: ci,
+                x: xv,
+                mean,
+                stderr: (var / n).sqrt(),
+                feasible: vals.iter().filter(|v| v.0.feasible).count() as f64 / n,
+                count: vals.len(),
+                ao_iterations: vals.iter().map(|v| v.0.ao_iterations as f64).sum::<f64>() / n,
+                time_s: vals.iter().map(|v| v.0.time_s).sum::<f64>() / n,
+            });
+        }
+    }
+    // Outage figures: the mean and standard error are of the outage fraction.
+    let (mean_col, stderr_col) = match s.kind {
+        Kind::Outage(_) => ("mean_outage", "stderr_outage"),
+        _ => ("mean_sum_rate_mbps", "stderr_mbps"),
+    };
+    let mut csv = format!(
+        "series,label,scheme,x,{mean_col},{stderr_col},feasible_fraction,count,mean_ao_iterations,mean_solve_time_s\n",
+    );
+    let curves = s.curves();
+    for p in &points {
+        let ser = &s.series[s.series_of_curve(p.series)];
+        csv.push_str(&format!(
+            "{},\"{}\",{},{},{},{},{},{},{},{}\n",
+            p.series,
+            curves[p.series],
+            ser.scheme,
+            p.x,
+            p.mean,
+            p.stderr,
+            p.feasible,
+            p.count,
+            p.ao_iterations,
+            p.time_s
+        ));
+    }
+    let stem = dir.join(format!("fig{}", s.fig));
+    std::fs::write(stem.with_extension("csv"), csv)
+        .map_err(|e| format!("{}: {e}", dir.display()))?;
+    Ok(points)
+}

@@ -1,0 +1,97 @@
+//! `bdris figures`: run the figure sweeps, resumable and shardable.
+
+use crate::error::CliError;
+use crate::figures;
+use clap::Args;
+use std::path::PathBuf;
+
+#[derive(Args)]
+pub struct FiguresArgs {
+    /// Figure number 3–11 (the paper's), 12 (sum-rate vs group size), 13 or 14 (QoS/EH
+    /// outage vs ϱ under covariance / vector errors), or `all`.
+    #[arg(long, default_value = "all")]
+    pub fig: String,
+    /// Channel realizations per point.
+    #[arg(long, default_value_t = 100)]
+    pub realizations: usize,
+    /// Few points and 2 realizations (a smoke run of every figure in about a minute).
+    #[arg(long)]
+    pub quick: bool,
+    /// Output directory.
+    #[arg(long, default_value = "results")]
+    pub out: PathBuf,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Continue an interrupted run, skipping finished tasks.
+    #[arg(long)]
+    pub resume: bool,
+    /// Run a deterministic share `i/n` of the tasks (0 ≤ i < n); SLURM_ARRAY_TASK_ID and
+    /// SLURM_ARRAY_TASK_COUNT are used when set and this is not.
+    #[arg(long)]
+    pub shard: Option<String>,
+    /// Base seed of the channel realizations.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+}
+
+fn parse_shard(a: &FiguresArgs) -> Result<Option<(usize, usize)>, String> {
+    let parse = |i: &str, n: &str, what: &str| -> Result<(usize, usize), String> {
+        let i: usize = i
+            .trim()
+            .parse()
+            .map_err(|_| format!("{what}: `{i}` is not an index"))?;
+        let n: usize = n
+            .trim()
+            .parse()
+            .map_err(|_| format!("{what}: `{n}` is not a count"))?;
+        if n == 0 || i >= n {
+            return Err(format!("{what}: need 0 ≤ i < n, got {i}/{n}"));
+        }
+        Ok((i, n))
+    };
+    if let Some(s) = &a.shard {
+        let (i, n) = s
+            .split_once('/')
+            .ok_or_else(|| format!("--shard: expected i/n, got `{s}`"))?;
+        return parse(i, n, "--shard").map(Some);
+    }
+    match (
+        std::env::var("SLURM_ARRAY_TASK_ID"),
+        std::env::var("SLURM_ARRAY_TASK_COUNT"),
+    ) {
+        (Ok(i), Ok(n)) => parse(&i, &n, "SLURM_ARRAY_TASK_ID/COUNT").map(Some),
+        _ => Ok(None),
+    }
+}
+
+/// Runs `bdris figures`.
+pub fn run(a: &FiguresArgs) -> Result<(), CliError> {
+    let figs: Vec<u32> = if a.fig == "all" {
+        crate::sweeps::all().iter().map(|s| s.fig).collect()
+    } else {
+        let f: u32 = a.fig.parse().map_err(|_| {
+            CliError::usage(format!("--fig: expected 3–14 or all, got `{}`", a.fig))
+        })?;
+        figures::sweep_of(f, false).map_err(CliError::Usage)?;
+        vec![f]
+    };
+    if a.realizations == 0 {
+        return Err(CliError::usage("--realizations: must be ≥ 1"));
+    }
+    let opts = figures::RunOptions {
+        figs,
+        realizations: if a.quick {
+            a.realizations.min(2)
+        } else {
+            a.realizations
+        },
+        quick: a.quick,
+        out: a.out.clone(),
+        threads: a.threads,
+        resume: a.resume,
+        shard: parse_shard(a).map_err(CliError::Usage)?,
+        seed: a.seed,
+    };
+    figures::run(&opts).map_err(CliError::Failed)
+}

@@ -1,0 +1,8 @@
+//! One module per subcommand, each with its clap arguments and its `run`.
+
+pub mod channel;
+pub mod check_trends;
+pub mod figures;
+pub mod merge;
+pub mod scenario;
+pub mod solve;

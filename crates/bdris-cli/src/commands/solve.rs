@@ -1,0 +1,316 @@
+//! `bdris solve`: design one instance (drawn from a scenario or read from a file) with a
+//! scheme, optionally verify it against sampled CSI errors, and report it. The report is
+//! built by a pure function ([`build_report`]), tested on its own; [`run`] prints it.
+
+use super::scenario::{ScenarioArgs, build_scenario};
+use crate::error::CliError;
+use bdris_channel::Instance;
+use bdris_channel::units::{bps_hz_to_mbps, w_to_dbm};
+use bdris_system::robustness::{ErrorModel, RobustnessReport, verify};
+use bdris_system::schemes::{Scheme, solve_scheme};
+use bdris_system::stage3::BetaMode;
+use bdris_system::{AoSettings, Outcome, Solved, TraceRow};
+use clap::Args;
+use serde_json::Value;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+#[derive(Args)]
+pub struct SolveArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Solve this instance file (JSON schema of model.md) instead of drawing one.
+    #[arg(long, value_name = "FILE")]
+    pub instance: Option<PathBuf>,
+    /// Write the instance that was solved.
+    #[arg(long, value_name = "FILE")]
+    pub instance_out: Option<PathBuf>,
+    /// Write the solution (design, common rates, evaluation, trace) as JSON.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Print the machine-readable report (JSON) on stdout instead of the text report.
+    #[arg(long)]
+    pub json: bool,
+    /// Design scheme: proposed (fully-connected BD-RIS), b1 (single-connected RIS),
+    /// b2, b3, b4 (the paper's random benchmarks), no-ris, sdma, non-robust, group:G.
+    #[arg(long, default_value = "proposed")]
+    pub scheme: String,
+    /// How β enters Stage 3: `implicit` (β = β*(Θ), default) or `fixed` (the paper's).
+    #[arg(long, default_value = "implicit")]
+    pub beta_mode: String,
+    /// Maximum AO iterations.
+    #[arg(long, default_value_t = 20)]
+    pub max_outer: usize,
+    /// Starting points (the first Θ = I, then seeded random Θ); the best is kept.
+    #[arg(long, default_value_t = 1)]
+    pub starts: usize,
+    /// Check the design against this many sampled CSI errors under each error model
+    /// (covariance, as Lemma 1 bounds; vector, as the paper states) and report the QoS
+    /// and EH outage. 0: no check.
+    #[arg(long, default_value_t = 0, value_name = "DRAWS")]
+    pub verify: usize,
+}
+
+/// What `solve` reports on a solved instance, built without printing.
+#[derive(Clone, Debug)]
+pub struct SolveReport {
+    /// The machine report (`--json`; also merged into the `--out` file).
+    pub json: Value,
+    /// The text report.
+    pub text: String,
+}
+
+/// The reports of design `s` of `inst` by `scheme` (with Stage 3's `beta_mode`), with
+/// the outage checks in `robustness` (empty: none run).
+pub fn build_report(
+    inst: &Instance,
+    scheme: Scheme,
+    beta_mode: BetaMode,
+    s: &Solved,
+    robustness: &[RobustnessReport],
+) -> SolveReport {
+    let ev = &s.evaluation;
+    let mut json = serde_json::json!({
+        "status": "solved",
+        "scheme": scheme.name(),
+        "sum_rate_bps_hz": ev.sum_rate_bps_hz,
+        "sum_rate_mbps": ev.sum_rate_mbps,
+        "ao_iterations": s.trace.len() - 1,
+        "sdp_solves": s.sdp_solves,
+        "elapsed_s": s.elapsed.as_secs_f64(),
+        "evaluation": ev,
+        "trace": s.trace,
+    });
+    if !robustness.is_empty() {
+        json["robustness"] = serde_json::json!(robustness);
+    }
+    let mut text = String::new();
+    text_report(&mut text, inst, scheme, beta_mode, s, robustness)
+        .expect("writing to a String cannot fail");
+    SolveReport { json, text }
+}
+
+fn text_report(
+    t: &mut String,
+    inst: &Instance,
+    scheme: Scheme,
+    beta_mode: BetaMode,
+    s: &Solved,
+    robustness: &[RobustnessReport],
+) -> std::fmt::Result {
+    let p = inst.params();
+    let mbps = |r: f64| bps_hz_to_mbps(r, p.bandwidth_hz);
+    writeln!(
+        t,
+        "bdris solve: K = {}, L = {}, M = {}, P_max = {:.1} dBm, ϱ = {}, scheme {}, β {:?}",
+        inst.k(),
+        inst.l(),
+        inst.m(),
+        w_to_dbm(p.p_max_w),
+        p.csi_error_ratio,
+        scheme.name(),
+        beta_mode
+    )?;
+    writeln!(
+        t,
+        "  {:>4} {:>12} {:>13} {:>12} {:>8} {:>14}",
+        "user", "common Mb/s", "private Mb/s", "total Mb/s", "β", "EH margin (dB)"
+    )?;
+    for (m, u) in s.evaluation.users.iter().enumerate() {
+        writeln!(
+            t,
+            "  {:>4} {:>12.4} {:>13.4} {:>12.4} {:>8.4} {:>14.2}",
+            m + 1,
+            mbps(u.common_rate),
+            mbps(u.r_private),
+            mbps(u.rate),
+            u.beta,
+            if u.psi_w > 0.0 {
+                10.0 * (u.eh_rf_w / u.psi_w).log10()
+            } else {
+                f64::INFINITY
+            }
+        )?;
+    }
+    let ms = |f: fn(&TraceRow) -> f64| s.trace.iter().map(f).sum::<f64>() * 1e3;
+    writeln!(
+        t,
+        "  sum-rate {:.4} Mbit/s ({:.4} bit/s/Hz), {} AO iterations, {} SDP solves",
+        s.evaluation.sum_rate_mbps,
+        s.evaluation.sum_rate_bps_hz,
+        s.trace.len() - 1,
+        s.sdp_solves
+    )?;
+    writeln!(
+        t,
+        "  time {:.1} ms (stage 1 {:.1} ms, stage 2 {:.2} ms, stage 3 {:.1} ms)",
+        s.elapsed.as_secs_f64() * 1e3,
+        ms(|r| r.stage1_s),
+        ms(|r| r.stage2_s),
+        ms(|r| r.stage3_s)
+    )?;
+    writeln!(
+        t,
+        "  feasible: {} (QoS {}, common rate {}, power {}, EH {}, ‖ΘΘᴴ − I‖_F = {:.1e})",
+        s.evaluation.feasible,
+        s.evaluation.checks.qos,
+        s.evaluation.checks.common_rate,
+        s.evaluation.checks.power,
+        s.evaluation.checks.eh,
+        s.evaluation.slack.unitarity_err_fro
+    )?;
+    for r in robustness {
+        writeln!(
+            t,
+            "  {:?} errors ({} draws): QoS outage {:.1} %, EH outage {:.1} %, true sum-rate mean {:.4} (min {:.4}) bit/s/Hz",
+            r.model,
+            r.draws,
+            100.0 * r.qos_outage,
+            100.0 * r.eh_outage,
+            r.sum_rate_mean,
+            r.sum_rate_min
+        )?;
+    }
+    Ok(())
+}
+
+/// Runs `bdris solve`.
+pub fn run(a: &SolveArgs) -> Result<(), CliError> {
+    let inst = match &a.instance {
+        Some(path) => Instance::load(path)?,
+        None => {
+            build_scenario(&a.scenario)?
+                .realize(a.scenario.seed, a.scenario.index)
+                .instance
+        }
+    };
+    if let Some(path) = &a.instance_out {
+        inst.save(path)?;
+    }
+    let mut st = AoSettings::default();
+    let scheme: Scheme = a
+        .scheme
+        .parse()
+        .map_err(|e: bdris_system::SystemError| CliError::usage(format!("--{e}")))?;
+    st.stage3.beta_mode = match a.beta_mode.as_str() {
+        "implicit" => BetaMode::Implicit,
+        "fixed" => BetaMode::Fixed,
+        other => {
+            return Err(CliError::usage(format!(
+                "--beta-mode: unknown `{other}` (expected implicit or fixed)"
+            )));
+        }
+    };
+    st.max_outer = a.max_outer;
+    st.starts = a.starts;
+    st.seed = a.scenario.seed;
+    let s = match solve_scheme(&inst, scheme, &st)? {
+        Outcome::Solved(s) => s,
+        Outcome::Infeasible(i) => {
+            if a.json {
+                println!(
+                    "{}",
+                    serde_json::json!({"status": "infeasible", "infeasibility": i})
+                );
+            }
+            return Err(CliError::Infeasible {
+                why: Box::new(i),
+                json: a.json,
+            });
+        }
+    };
+    let robustness = if a.verify > 0 {
+        let designed_for = scheme.design_instance(&inst)?;
+        [ErrorModel::Covariance, ErrorModel::Vector]
+            .into_iter()
+            .map(|m| {
+                verify(
+                    &inst,
+                    &designed_for,
+                    &s.design,
+                    m,
+                    a.verify,
+                    a.scenario.seed,
+                )
+            })
+            .collect::<Result<Vec<_>, _>>()?
+    } else {
+        Vec::new()
+    };
+    let report = build_report(&inst, scheme, st.stage3.beta_mode, &s, &robustness);
+    if let Some(path) = &a.out {
+        let ev = &s.evaluation;
+        let mut v = s.design.to_json_value(
+            Some(ev.users.iter().map(|u| u.common_rate).collect()),
+            Some(ev.sum_rate_bps_hz),
+        );
+        let obj = v.as_object_mut().expect("a design serializes to an object");
+        for (k, val) in report.json.as_object().expect("object") {
+            obj.insert(k.clone(), val.clone());
+        }
+        std::fs::write(
+            path,
+            serde_json::to_string_pretty(&v).expect("serializable"),
+        )
+        .map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
+    }
+    if a.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&report.json).expect("serializable")
+        );
+    } else {
+        print!("{}", report.text);
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use bdris_channel::{Preset, ScenarioConfig};
+
+    /// The report's numbers are the solve's: JSON fields, the text's per-user rows and
+    /// its sum-rate line, and the robustness lines when outage checks ran.
+    #[test]
+    fn report_carries_the_solved_numbers() {
+        let inst = ScenarioConfig::preset(Preset::Default)
+            .validate()
+            .unwrap()
+            .realize(5, 0)
+            .instance;
+        let Outcome::Solved(s) = solve_scheme(&inst, Scheme::B1, &AoSettings::default()).unwrap()
+        else {
+            panic!("seed 5 is feasible")
+        };
+        let rob = vec![verify(&inst, &inst, &s.design, ErrorModel::Covariance, 20, 1).unwrap()];
+        let r = build_report(&inst, Scheme::B1, BetaMode::Implicit, &s, &rob);
+        assert_eq!(r.json["status"], "solved");
+        assert_eq!(r.json["scheme"], "b1");
+        assert_eq!(
+            r.json["sum_rate_bps_hz"].as_f64().unwrap().to_bits(),
+            s.evaluation.sum_rate_bps_hz.to_bits()
+        );
+        assert_eq!(r.json["ao_iterations"], s.trace.len() - 1);
+        assert_eq!(r.json["robustness"][0]["draws"], 20);
+        assert!(
+            r.text.starts_with("bdris solve: K = 3, L = 30, M = 4"),
+            "{}",
+            r.text
+        );
+        let rows = r
+            .text
+            .lines()
+            .filter(|l| l.trim_start().starts_with(char::is_numeric));
+        assert_eq!(rows.count(), inst.m(), "one row per user:\n{}", r.text);
+        let sum_line = format!("({:.4} bit/s/Hz)", s.evaluation.sum_rate_bps_hz);
+        assert!(r.text.contains(&sum_line), "{}", r.text);
+        assert!(
+            r.text.contains("Covariance errors (20 draws)"),
+            "{}",
+            r.text
+        );
+        let none = build_report(&inst, Scheme::B1, BetaMode::Implicit, &s, &[]);
+        assert!(none.json.get("robustness").is_none() && !none.text.contains("draws"));
+    }
+}

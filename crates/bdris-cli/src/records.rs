@@ -1,0 +1,78 @@
+//! The result records of a figure run (`results*.jsonl`, one line per finished task) and
+//! reading them back.
+
+use serde::{Deserialize, Serialize};
+use std::io::BufRead;
+use std::path::{Path, PathBuf};
+
+/// One finished task.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct Record {
+    /// Series index.
+    pub series: usize,
+    /// Point index (0 for convergence figures).
+    pub x: usize,
+    /// Realization.
+    pub r: usize,
+    /// A feasible design was found.
+    pub feasible: bool,
+    /// Worst-case sum-rate, bit/s/Hz (0 when infeasible).
+    pub sum_rate_bps_hz: f64,
+    /// AO iterations.
+    pub ao_iterations: usize,
+    /// Solve time, s (not part of the bit-exact comparison).
+    pub time_s: f64,
+    /// Convergence figures: sum-rate after each AO iteration, padded with the last value.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trace: Option<Vec<f64>>,
+    /// Outage figures: the design's outage under sampled errors.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outage: Option<OutageRecord>,
+}
+
+/// Outage of one realization's design (fractions of the error draws with at least one
+/// user in outage; 1 when no design was found).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct OutageRecord {
+    /// Error draws.
+    pub draws: usize,
+    /// QoS outage fraction.
+    pub qos: f64,
+    /// EH outage fraction.
+    pub eh: f64,
+    /// Mean true sum-rate over the draws, bit/s/Hz (0 when no design).
+    pub true_sum_rate_bps_hz: f64,
+}
+
+pub(crate) fn read_records(path: &Path) -> Result<Vec<Record>, String> {
+    let f = std::fs::File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut out = Vec::new();
+    for (i, line) in std::io::BufReader::new(f).lines().enumerate() {
+        let line = line.map_err(|e| format!("{}: {e}", path.display()))?;
+        if line.trim().is_empty() {
+            continue;
+        }
+        // A run killed mid-write leaves a truncated last line: skip it (the task reruns).
+        match serde_json::from_str::<Record>(&line) {
+            Ok(r) => out.push(r),
+            Err(_) => eprintln!("{}: line {} is incomplete, ignored", path.display(), i + 1),
+        }
+    }
+    Ok(out)
+}
+
+pub(crate) fn results_files(dir: &Path) -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with("results") && n.ends_with(".jsonl"))
+        })
+        .collect();
+    v.sort();
+    v
+}
