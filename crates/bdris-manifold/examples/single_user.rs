@@ -1,15 +1,15 @@
-//! Single-user BD-RIS gain on U(n): prints the convergence of CG for a chosen n.
-//! `cargo run --release -p bdris-manifold --example single_user -- 64`
+//! Single-user BD-RIS gain on U(n): max |f + gᴴ Θ h|², whose optimum over unitary Θ is
+//! (|f| + ‖g‖ ‖h‖)². Prints the convergence of CG for a chosen n and β rule.
+//! `cargo run --release -p bdris-manifold --example single_user -- 64 [pr|fr|hs]`
 
-use bdris_manifold::{C64, CMat, ConjugateGradient, FnProblem, Manifold, Unitary, complex_normal};
+use bdris_manifold::{
+    BetaRule, C64, CMat, ConjugateGradient, FnProblem, Settings, Unitary, complex_normal,
+};
 use nalgebra::DVector;
 use rand::SeedableRng;
 
-fn main() {
-    let n: usize = std::env::args()
-        .nth(1)
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(32);
+/// Solves the n-element instance with the β rule; returns the relative gap to the bound.
+pub fn run(n: usize, beta: BetaRule) -> f64 {
     let mut r = rand_chacha::ChaCha8Rng::seed_from_u64(2);
     let f = complex_normal(&mut r);
     let g = DVector::from_fn(n, |_, _| complex_normal(&mut r));
@@ -22,18 +22,13 @@ fn main() {
         }
         -s.norm_sqr()
     });
-    let m = Unitary::new(n);
-    let x0 = m.random_point(&mut r);
-    let beta = match std::env::args().nth(2).as_deref() {
-        Some("fr") => bdris_manifold::BetaRule::FletcherReeves,
-        Some("hs") => bdris_manifold::BetaRule::HestenesStiefel,
-        _ => bdris_manifold::BetaRule::PolakRibierePlus,
-    };
-    let mut cg = ConjugateGradient::with_beta(beta);
-    cg.settings.grad_tol = 1e-6 * bound;
-    let rep = cg.solve(&m, &mut p, x0).unwrap();
+    let cg =
+        ConjugateGradient::with_beta(beta).settings(Settings::default().grad_tol(1e-6 * bound));
+    let rep = cg
+        .solve_from_random(&Unitary::new(n), &mut p, &mut r)
+        .expect("a valid problem");
     println!(
-        "n = {n}: cost {:.9e} (bound {:.9e}), {} iterations, {} cost / {} gradient evaluations, {} restarts, {:?}, {:?}",
+        "n = {n}: cost {:.9e} (bound {:.9e}), {} iterations, {} cost / {} gradient evaluations, {} restarts, {}, {:?}",
         -rep.cost,
         bound,
         rep.iterations,
@@ -52,4 +47,20 @@ fn main() {
     {
         println!("  {k:4}  {:.6e}  {:.3e}", -c / bound, gn / bound);
     }
+    (bound + rep.cost) / bound
+}
+
+pub fn main() {
+    let n: usize = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(32);
+    let beta = match std::env::args().nth(2).as_deref() {
+        Some("fr") => BetaRule::FletcherReeves,
+        Some("hs") => BetaRule::HestenesStiefel,
+        _ => BetaRule::PolakRibierePlus,
+    };
+    let gap = run(n, beta);
+    // A gradient of 1e-6 relative to the bound leaves a cost gap of order its square.
+    assert!(gap.abs() < 1e-6, "gap {gap:e}");
 }

@@ -1,5 +1,6 @@
 //! Block-diagonal matrices with unitary blocks: the group-connected BD-RIS.
 
+use crate::error::ManifoldError;
 use crate::linalg::{gaussian_matrix, hermitian_part_in_place, orthonormality_error, polar, qf};
 use crate::manifold::{Manifold, Retraction};
 use crate::{C64, CMat};
@@ -8,40 +9,50 @@ use rand::Rng;
 /// diag(Θ₁, …, Θ_G) with Θ_g ∈ U(n_g), stored as a full matrix with zeros outside the
 /// blocks. `sizes = [1; n]` is the complex circle and `sizes = [n]` the unitary group;
 /// those have their own faster types ([`crate::ComplexCircle`], [`crate::Unitary`]).
-#[derive(Clone, Debug)]
+///
+/// It holds no scratch state, so it is `Send + Sync`.
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct BlockDiagonalUnitary {
     sizes: Vec<usize>,
     offsets: Vec<usize>,
     n: usize,
     retraction: Retraction,
-    // One g×g scratch matrix per block for the projection, so solvers do not allocate.
-    scratch: std::cell::RefCell<Vec<CMat>>,
 }
 
 impl BlockDiagonalUnitary {
-    /// Blocks of the given sizes (each ≥ 1), polar retraction.
-    pub fn new(sizes: Vec<usize>) -> Result<Self, crate::ManifoldError> {
-        Self::with_retraction(sizes, Retraction::Polar)
+    /// Blocks of the given sizes, polar retraction.
+    ///
+    /// # Panics
+    /// If `sizes` is empty or holds a 0; see [`BlockDiagonalUnitary::try_new`].
+    pub fn new(sizes: Vec<usize>) -> Self {
+        Self::try_new(sizes, Retraction::Polar)
+            .expect("BlockDiagonalUnitary::new: need at least one block, each of size ≥ 1")
+    }
+
+    /// `n / g` blocks of size `g`, polar retraction.
+    ///
+    /// # Panics
+    /// Unless g divides n; see [`BlockDiagonalUnitary::try_uniform`].
+    pub fn uniform(n: usize, g: usize) -> Self {
+        Self::try_uniform(n, g, Retraction::Polar)
+            .expect("BlockDiagonalUnitary::uniform: the group size must divide n")
     }
 
     /// `n / g` blocks of size `g`; an error unless g divides n.
-    pub fn uniform(n: usize, g: usize) -> Result<Self, crate::ManifoldError> {
+    pub fn try_uniform(n: usize, g: usize, retraction: Retraction) -> Result<Self, ManifoldError> {
         if g == 0 || n == 0 || n % g != 0 {
-            return Err(crate::ManifoldError::Invalid {
+            return Err(ManifoldError::Invalid {
                 field: "group size",
                 reason: format!("{g} does not divide {n}"),
             });
         }
-        Self::new(vec![g; n / g])
+        Self::try_new(vec![g; n / g], retraction)
     }
 
-    /// Blocks of the given sizes with a chosen retraction.
-    pub fn with_retraction(
-        sizes: Vec<usize>,
-        retraction: Retraction,
-    ) -> Result<Self, crate::ManifoldError> {
+    /// Blocks of the given sizes (each ≥ 1, any mix) with a chosen retraction.
+    pub fn try_new(sizes: Vec<usize>, retraction: Retraction) -> Result<Self, ManifoldError> {
         if sizes.is_empty() || sizes.contains(&0) {
-            return Err(crate::ManifoldError::Invalid {
+            return Err(ManifoldError::Invalid {
                 field: "sizes",
                 reason: "need at least one block, each of size ≥ 1".into(),
             });
@@ -52,13 +63,11 @@ impl BlockDiagonalUnitary {
             offsets.push(n);
             n += s;
         }
-        let scratch = std::cell::RefCell::new(sizes.iter().map(|&s| CMat::zeros(s, s)).collect());
         Ok(BlockDiagonalUnitary {
             sizes,
             offsets,
             n,
             retraction,
-            scratch,
         })
     }
 
@@ -100,14 +109,15 @@ impl Manifold for BlockDiagonalUnitary {
         let one = C64::new(1.0, 0.0);
         let zero = C64::new(0.0, 0.0);
         out.fill(zero);
-        let mut scratch = self.scratch.borrow_mut();
-        for ((o, s), sm) in self.blocks().zip(scratch.iter_mut()) {
+        for (o, s) in self.blocks() {
             let (xb, zb) = (x.view((o, o), (s, s)), z.view((o, o), (s, s)));
+            // g × g per block: cheap, and keeps the type free of shared scratch.
+            let mut sm = CMat::zeros(s, s);
             sm.gemm_ad(one, &xb, &zb, zero);
-            hermitian_part_in_place(sm);
+            hermitian_part_in_place(&mut sm);
             let mut ob = out.view_mut((o, o), (s, s));
             ob.copy_from(&zb);
-            ob.gemm(-one, &xb, &*sm, one);
+            ob.gemm(-one, &xb, &sm, one);
         }
     }
 
@@ -133,7 +143,7 @@ impl Manifold for BlockDiagonalUnitary {
         y
     }
 
-    fn distance(&self, x: &CMat) -> f64 {
+    fn offmanifold(&self, x: &CMat) -> f64 {
         // Off-block entries are summed directly: subtracting block norms from ‖x‖² would
         // leave a roundoff residue whose square root is ~1e-8.
         let mut block_of = vec![0usize; self.n];

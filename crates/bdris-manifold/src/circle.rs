@@ -1,5 +1,6 @@
 //! The complex circle: diagonal matrices with unit-modulus entries (single-connected RIS).
 
+use crate::error::ManifoldError;
 use crate::linalg::complex_normal;
 use crate::manifold::Manifold;
 use crate::{C64, CMat};
@@ -8,7 +9,7 @@ use rand::Rng;
 /// {diag(e^{jθ₁}, …, e^{jθₙ})}, stored as full n×n matrices with zero off-diagonals.
 /// Tangent space at Θ: diagonal ξ with Re(conj(θ_l) ξ_l) = 0; the projection keeps the
 /// diagonal of Z and removes its radial part. All operations touch only the diagonal.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ComplexCircle {
     n: usize,
 }
@@ -22,9 +23,16 @@ impl ComplexCircle {
         Self::try_new(n).expect("ComplexCircle::new: need n ≥ 1")
     }
 
-    /// `None` if n = 0.
-    pub fn try_new(n: usize) -> Option<Self> {
-        (n >= 1).then_some(ComplexCircle { n })
+    /// The circle manifold of n entries; an error if n = 0.
+    pub fn try_new(n: usize) -> Result<Self, ManifoldError> {
+        if n >= 1 {
+            Ok(ComplexCircle { n })
+        } else {
+            Err(ManifoldError::Invalid {
+                field: "n",
+                reason: "the complex circle needs n ≥ 1 entries".into(),
+            })
+        }
     }
 }
 
@@ -69,7 +77,7 @@ impl Manifold for ComplexCircle {
         y
     }
 
-    fn distance(&self, x: &CMat) -> f64 {
+    fn offmanifold(&self, x: &CMat) -> f64 {
         let mut s = 0.0;
         for j in 0..x.ncols() {
             for i in 0..x.nrows() {

@@ -50,8 +50,10 @@
 //! let report = ConjugateGradient::default().solve(&manifold, &mut problem, x0).unwrap();
 //! let bound = (f.norm() + g.norm() * h.norm()).powi(2);
 //! assert!((-report.cost - bound).abs() <= 1e-6 * bound);
-//! assert!(manifold.distance(&report.x) < 1e-10);
+//! assert!(manifold.offmanifold(&report.x) < 1e-10);
 //! ```
+
+#![warn(missing_docs)]
 
 mod blocks;
 mod check;
@@ -76,6 +78,11 @@ pub use problem::{FnProblem, Problem};
 pub use solver::{BetaRule, ConjugateGradient, Report, Settings, SteepestDescent, StopReason};
 pub use stiefel::Stiefel;
 pub use unitary::Unitary;
+
+// The versions this crate is built with, so a user's types match without guessing.
+pub use nalgebra;
+pub use num_complex;
+pub use rand;
 
 /// Complex scalar.
 pub type C64 = num_complex::Complex<f64>;

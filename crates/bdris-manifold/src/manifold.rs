@@ -20,8 +20,8 @@ pub enum Retraction {
 
 /// A Riemannian submanifold of ℂ^{n×p} with the metric ⟨A, B⟩ = Re tr(Aᴴ B).
 ///
-/// Implementations write into caller-provided buffers where they can, so a solver
-/// allocates only inside the retraction.
+/// Implementations write into caller-provided buffers where they can. The manifolds of
+/// this crate hold no interior scratch, so they are `Send + Sync`.
 pub trait Manifold {
     /// Shape `(n, p)` of a point.
     fn shape(&self) -> (usize, usize);
@@ -79,15 +79,15 @@ pub trait Manifold {
         t
     }
 
-    /// A deviation measure from the manifold (0 on it), e.g. ‖XᴴX − I‖_F; it includes
-    /// the size of any entry that must be zero (off-diagonal parts for the circle and
-    /// block manifolds).
-    fn distance(&self, x: &CMat) -> f64;
+    /// How far `x` is off the manifold (0 on it), e.g. ‖XᴴX − I‖_F; it includes the size
+    /// of any entry that must be zero (off-diagonal parts for the circle and block
+    /// manifolds). Not a distance between two points (Manopt's name for this measure).
+    fn offmanifold(&self, x: &CMat) -> f64;
 
-    /// Checks shape and that `distance(x) ≤ tol`.
+    /// Checks shape and that `offmanifold(x) ≤ tol`.
     fn check_point(&self, x: &CMat, tol: f64) -> Result<(), ManifoldError> {
         check_shape(self.shape(), x, "point")?;
-        let deviation = self.distance(x);
+        let deviation = self.offmanifold(x);
         if deviation <= tol {
             Ok(())
         } else {

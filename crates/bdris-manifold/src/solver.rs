@@ -5,6 +5,7 @@ use crate::linesearch::{Armijo, SearchStart};
 use crate::manifold::{Manifold, check_shape};
 use crate::problem::Problem;
 use crate::{C64, CMat};
+use rand::Rng;
 use std::time::{Duration, Instant};
 
 /// The CG coefficient β_k. Inner products are real (⟨A, B⟩ = Re tr(Aᴴ B)): a complex
@@ -37,8 +38,14 @@ pub enum StopReason {
     LineSearchFailed,
 }
 
+impl std::fmt::Display for StopReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.text())
+    }
+}
+
 impl StopReason {
-    /// A readable description.
+    /// A readable description (also its `Display`).
     pub fn text(&self) -> &'static str {
         match self {
             StopReason::GradientTolerance => "gradient norm below tolerance",
@@ -83,8 +90,48 @@ impl Default for Settings {
     }
 }
 
+/// Chainable setters, as argmin's and Pymanopt's solvers take their options:
+/// `Settings::default().max_iters(500).grad_tol(1e-9)`. The solvers validate the settings
+/// once per solve (and [`Settings::validate`] on demand), with an error naming the field.
 impl Settings {
-    fn validate(&self) -> Result<(), ManifoldError> {
+    /// Sets [`Settings::grad_tol`].
+    pub fn grad_tol(mut self, tol: f64) -> Self {
+        self.grad_tol = tol;
+        self
+    }
+
+    /// Sets [`Settings::rel_cost_tol`] (0 disables the test).
+    pub fn rel_cost_tol(mut self, tol: f64) -> Self {
+        self.rel_cost_tol = tol;
+        self
+    }
+
+    /// Sets [`Settings::max_iters`].
+    pub fn max_iters(mut self, n: usize) -> Self {
+        self.max_iters = n;
+        self
+    }
+
+    /// Sets [`Settings::max_time`].
+    pub fn max_time(mut self, limit: Duration) -> Self {
+        self.max_time = Some(limit);
+        self
+    }
+
+    /// Sets [`Settings::line_search`].
+    pub fn line_search(mut self, ls: Armijo) -> Self {
+        self.line_search = ls;
+        self
+    }
+
+    /// Sets [`Settings::record_history`].
+    pub fn record_history(mut self, on: bool) -> Self {
+        self.record_history = on;
+        self
+    }
+
+    /// Checks every field: tolerances ≥ 0 and not NaN, line-search constants in (0, 1).
+    pub fn validate(&self) -> Result<(), ManifoldError> {
         let bad =
             |field: &'static str, reason: String| Err(ManifoldError::Invalid { field, reason });
         if self.grad_tol.is_nan() || self.grad_tol < 0.0 {
@@ -172,6 +219,17 @@ impl SteepestDescent {
     ) -> Result<Report, ManifoldError> {
         run(manifold, problem, x0, &self.settings, None)
     }
+
+    /// Minimizes `problem` from a random point of `manifold` drawn with `rng`.
+    pub fn solve_from_random<M: Manifold + ?Sized, P: Problem + ?Sized>(
+        &self,
+        manifold: &M,
+        problem: &mut P,
+        rng: &mut dyn Rng,
+    ) -> Result<Report, ManifoldError> {
+        let x0 = manifold.random_point(rng);
+        self.solve(manifold, problem, x0)
+    }
 }
 
 impl ConjugateGradient {
@@ -196,6 +254,54 @@ impl ConjugateGradient {
         x0: CMat,
     ) -> Result<Report, ManifoldError> {
         run(manifold, problem, x0, &self.settings, Some(self.beta))
+    }
+
+    /// Minimizes `problem` from a random point of `manifold` drawn with `rng` (Manopt's
+    /// and Pymanopt's default start).
+    ///
+    /// ```
+    /// use bdris_manifold::{ComplexCircle, ConjugateGradient, FnProblem, Settings, CMat, C64};
+    /// use rand::SeedableRng;
+    ///
+    /// // Single-connected RIS alignment: maximize |a + Σ_l b_l θ_l|² over unit-modulus θ;
+    /// // the optimum (|a| + Σ_l |b_l|)² aligns every phase with a's.
+    /// let (a, b) = (C64::new(0.5, -0.2), [C64::new(1.0, 2.0), C64::new(-0.3, 0.4)]);
+    /// let mut p = FnProblem::new(|x: &CMat, grad: Option<&mut CMat>| {
+    ///     let s = a + b[0] * x[(0, 0)] + b[1] * x[(1, 1)];
+    ///     if let Some(g) = grad {
+    ///         g.fill(C64::new(0.0, 0.0));
+    ///         for l in 0..2 {
+    ///             g[(l, l)] = -2.0 * s * b[l].conj();
+    ///         }
+    ///     }
+    ///     -s.norm_sqr()
+    /// });
+    /// let cg = ConjugateGradient::default().settings(Settings::default().grad_tol(1e-10));
+    /// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    /// let r = cg.solve_from_random(&ComplexCircle::new(2), &mut p, &mut rng).unwrap();
+    /// let best = (a.norm() + b[0].norm() + b[1].norm()).powi(2);
+    /// assert!((-r.cost - best).abs() < 1e-9 * best, "{}: {}", r.stop_reason, r.cost);
+    /// ```
+    pub fn solve_from_random<M: Manifold + ?Sized, P: Problem + ?Sized>(
+        &self,
+        manifold: &M,
+        problem: &mut P,
+        rng: &mut dyn Rng,
+    ) -> Result<Report, ManifoldError> {
+        let x0 = manifold.random_point(rng);
+        self.solve(manifold, problem, x0)
+    }
+
+    /// The same solver with other settings (chainable).
+    pub fn settings(mut self, settings: Settings) -> Self {
+        self.settings = settings;
+        self
+    }
+
+    /// The same solver with another β rule (chainable).
+    pub fn beta(mut self, beta: BetaRule) -> Self {
+        self.beta = beta;
+        self
     }
 }
 

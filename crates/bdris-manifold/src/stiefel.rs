@@ -1,26 +1,21 @@
 //! The complex Stiefel manifold St(n, p) = {X ∈ ℂ^{n×p} : Xᴴ X = I_p}.
 
+use crate::error::ManifoldError;
 use crate::linalg::{gaussian_matrix, orthonormality_error, polar, qf, stiefel_project};
 use crate::manifold::{Manifold, Retraction};
 use crate::{C64, CMat};
 use rand::Rng;
-use std::cell::RefCell;
 
 /// St(n, p), p ≤ n. Tangent space at X: {ξ : Xᴴ ξ skew-Hermitian}; projection
 /// Z − X herm(Xᴴ Z).
-#[derive(Debug)]
+///
+/// It holds no scratch state, so it is `Send + Sync` and one value can serve solves on
+/// several threads.
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Stiefel {
     n: usize,
     p: usize,
     retraction: Retraction,
-    // Scratch for the projection (p × p), so solvers do not allocate per call.
-    scratch: RefCell<CMat>,
-}
-
-impl Clone for Stiefel {
-    fn clone(&self) -> Self {
-        Stiefel::with_retraction(self.n, self.p, self.retraction)
-    }
 }
 
 impl Stiefel {
@@ -32,18 +27,21 @@ impl Stiefel {
         Self::try_new(n, p, Retraction::Polar).expect("Stiefel::new: need 1 ≤ p ≤ n")
     }
 
-    /// St(n, p) with a chosen retraction, or `None` unless 1 ≤ p ≤ n.
-    pub fn try_new(n: usize, p: usize, retraction: Retraction) -> Option<Self> {
-        (p >= 1 && p <= n).then(|| Self::with_retraction(n, p, retraction))
+    /// St(n, p) with a chosen retraction; an error unless 1 ≤ p ≤ n.
+    pub fn try_new(n: usize, p: usize, retraction: Retraction) -> Result<Self, ManifoldError> {
+        if p >= 1 && p <= n {
+            Ok(Stiefel { n, p, retraction })
+        } else {
+            Err(ManifoldError::Invalid {
+                field: "p",
+                reason: format!("St(n, p) needs 1 ≤ p ≤ n, got n = {n}, p = {p}"),
+            })
+        }
     }
 
-    fn with_retraction(n: usize, p: usize, retraction: Retraction) -> Self {
-        Stiefel {
-            n,
-            p,
-            retraction,
-            scratch: RefCell::new(CMat::zeros(p, p)),
-        }
+    /// The retraction in use.
+    pub fn retraction(&self) -> Retraction {
+        self.retraction
     }
 }
 
@@ -57,7 +55,9 @@ impl Manifold for Stiefel {
     }
 
     fn project_into(&self, x: &CMat, z: &CMat, out: &mut CMat) {
-        stiefel_project(x, z, out, &mut self.scratch.borrow_mut());
+        // p × p: small next to the n × p products, and allocating keeps the type Sync.
+        let mut s = CMat::zeros(self.p, self.p);
+        stiefel_project(x, z, out, &mut s);
     }
 
     fn retract(&self, x: &CMat, xi: &CMat, t: f64) -> CMat {
@@ -72,7 +72,7 @@ impl Manifold for Stiefel {
         qf(gaussian_matrix(rng, self.n, self.p))
     }
 
-    fn distance(&self, x: &CMat) -> f64 {
+    fn offmanifold(&self, x: &CMat) -> f64 {
         orthonormality_error(x)
     }
 }

@@ -1,13 +1,14 @@
 //! The unitary group U(n) = {Θ ∈ ℂ^{n×n} : Θ Θᴴ = I}: the fully-connected BD-RIS.
 
 use crate::CMat;
+use crate::error::ManifoldError;
 use crate::manifold::{Manifold, Retraction};
 use crate::stiefel::Stiefel;
 use rand::Rng;
 
 /// U(n). Tangent space at Θ: {Θ Ω : Ω skew-Hermitian}; projection
 /// Z − Θ herm(Θᴴ Z) (paper eq. 65). It is St(n, n), with the same operations.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Unitary {
     inner: Stiefel,
 }
@@ -21,9 +22,20 @@ impl Unitary {
         Self::try_new(n, Retraction::Polar).expect("Unitary::new: need n ≥ 1")
     }
 
-    /// U(n) with a chosen retraction, or `None` if n = 0.
-    pub fn try_new(n: usize, retraction: Retraction) -> Option<Self> {
+    /// U(n) with a chosen retraction; an error if n = 0.
+    pub fn try_new(n: usize, retraction: Retraction) -> Result<Self, ManifoldError> {
+        if n == 0 {
+            return Err(ManifoldError::Invalid {
+                field: "n",
+                reason: "U(n) needs n ≥ 1".into(),
+            });
+        }
         Stiefel::try_new(n, n, retraction).map(|inner| Unitary { inner })
+    }
+
+    /// The retraction in use.
+    pub fn retraction(&self) -> Retraction {
+        self.inner.retraction()
     }
 }
 
@@ -44,7 +56,7 @@ impl Manifold for Unitary {
     fn random_point(&self, rng: &mut dyn Rng) -> CMat {
         self.inner.random_point(rng)
     }
-    fn distance(&self, x: &CMat) -> f64 {
-        self.inner.distance(x)
+    fn offmanifold(&self, x: &CMat) -> f64 {
+        self.inner.offmanifold(x)
     }
 }

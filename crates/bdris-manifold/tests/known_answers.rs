@@ -40,7 +40,7 @@ fn single_user_bound_on_unitary_group() {
             "n = {n}: {} vs {bound}",
             -rep.cost
         );
-        assert!(m.distance(&rep.x) <= 1e-12 * n as f64);
+        assert!(m.offmanifold(&rep.x) <= 1e-12 * n as f64);
     }
 }
 
@@ -79,7 +79,7 @@ fn single_user_bound_on_complex_circle() {
             "n = {n}: {} vs {bound}",
             -rep.cost
         );
-        assert!(m.distance(&rep.x) <= 1e-12 * n as f64);
+        assert!(m.offmanifold(&rep.x) <= 1e-12 * n as f64);
         // The circle can do no better than the unitary group.
         assert!(bound <= p.unitary_bound() * (1.0 + 1e-12));
     }
@@ -89,7 +89,7 @@ fn single_user_bound_on_complex_circle() {
 fn single_user_bound_on_block_diagonal_unitaries() {
     for (i, (n, g)) in [(8usize, 2usize), (32, 4), (64, 8)].into_iter().enumerate() {
         let mut p = SingleUser::random(&mut rng(400 + i as u64), n);
-        let m = BlockDiagonalUnitary::uniform(n, g).unwrap();
+        let m = BlockDiagonalUnitary::uniform(n, g);
         let rep = solve_single_user(&m, &mut p, 13 + i as u64, BetaRule::PolakRibierePlus);
         let bound = p.block_bound(g);
         assert!(
@@ -97,7 +97,7 @@ fn single_user_bound_on_block_diagonal_unitaries() {
             "n = {n}, g = {g}: {} vs {bound}",
             -rep.cost
         );
-        assert!(m.distance(&rep.x) <= 1e-12 * n as f64);
+        assert!(m.offmanifold(&rep.x) <= 1e-12 * n as f64);
         assert!(
             p.circle_bound() <= bound * (1.0 + 1e-12) && bound <= p.unitary_bound() * (1.0 + 1e-12)
         );
@@ -120,7 +120,7 @@ fn brockett_on_stiefel_reaches_weighted_smallest_eigenvalues() {
             "{} vs {opt}",
             rep.cost
         );
-        assert!(m.distance(&rep.x) < 1e-12 * n as f64);
+        assert!(m.offmanifold(&rep.x) < 1e-12 * n as f64);
     }
 }
 
@@ -180,9 +180,9 @@ fn bad_inputs_are_errors() {
         cg.solve(&m, &mut nan, CMat::identity(4, 4)),
         Err(ManifoldError::NonFinite { .. })
     ));
-    assert!(BlockDiagonalUnitary::uniform(10, 3).is_err());
-    assert!(Unitary::try_new(0, Retraction::Polar).is_none());
-    assert!(Stiefel::try_new(3, 4, Retraction::Polar).is_none());
+    assert!(BlockDiagonalUnitary::try_uniform(10, 3, Retraction::Polar).is_err());
+    assert!(Unitary::try_new(0, Retraction::Polar).is_err());
+    assert!(Stiefel::try_new(3, 4, Retraction::Polar).is_err());
 }
 
 #[test]
@@ -194,7 +194,7 @@ fn gradient_checks_pass_on_every_test_cost_and_fail_on_a_wrong_gradient() {
         Box::new(Unitary::new(n)),
         Box::new(Unitary::try_new(n, Retraction::Qr).unwrap()),
         Box::new(ComplexCircle::new(n)),
-        Box::new(BlockDiagonalUnitary::uniform(n, 3).unwrap()),
+        Box::new(BlockDiagonalUnitary::uniform(n, 3)),
     ];
     for m in &manifolds {
         let x = m.random_point(&mut r);
@@ -234,4 +234,23 @@ fn gradient_checks_pass_on_every_test_cost_and_fail_on_a_wrong_gradient() {
         "conjugated gradient accepted: slope {}",
         wrong.slope
     );
+}
+
+/// The manifolds carry no interior scratch: one value can be shared across threads (a
+/// `RefCell` inside would fail this at compile time).
+#[test]
+fn manifolds_are_send_and_sync_and_stop_reasons_display() {
+    fn shareable<T: Send + Sync>() {}
+    shareable::<Unitary>();
+    shareable::<Stiefel>();
+    shareable::<ComplexCircle>();
+    shareable::<BlockDiagonalUnitary>();
+    assert_eq!(
+        bdris_manifold::StopReason::GradientTolerance.to_string(),
+        "gradient norm below tolerance"
+    );
+    let e = Stiefel::try_new(3, 4, Retraction::Qr).unwrap_err();
+    assert!(e.to_string().contains("1 ≤ p ≤ n"), "{e}");
+    let bad = bdris_manifold::Settings::default().grad_tol(-1.0);
+    assert!(bad.validate().unwrap_err().to_string().starts_with("grad_tol"));
 }

@@ -18,7 +18,7 @@ fn manifold_of(kind: u8, n: usize) -> Box<dyn Manifold> {
         _ => {
             // The largest divisor of n up to 4.
             let g = (1..=4).rev().find(|g| n % g == 0).unwrap();
-            Box::new(BlockDiagonalUnitary::uniform(n, g).unwrap())
+            Box::new(BlockDiagonalUnitary::uniform(n, g))
         }
     }
 }
@@ -34,8 +34,8 @@ proptest! {
         let x = m.random_point(&mut r);
         let xi = m.random_tangent(&x, &mut r);
         let y = m.retract(&x, &xi, t);
-        prop_assert!(m.distance(&x) <= 1e-12 * n as f64);
-        prop_assert!(m.distance(&y) <= 1e-12 * n as f64, "deviation {}", m.distance(&y));
+        prop_assert!(m.offmanifold(&x) <= 1e-12 * n as f64);
+        prop_assert!(m.offmanifold(&y) <= 1e-12 * n as f64, "deviation {}", m.offmanifold(&y));
         let yy = &y * y.adjoint() - CMat::identity(n, n);
         prop_assert!(yy.norm() <= 1e-12 * n as f64);
     }
@@ -80,7 +80,7 @@ proptest! {
         let xi = m.random_tangent(&x, &mut r);
         prop_assert!(skew_error(&x, &xi) <= 1e-12);
         let y = m.retract(&x, &xi, t);
-        prop_assert!(m.distance(&y) <= 1e-12 * n as f64);
+        prop_assert!(m.offmanifold(&y) <= 1e-12 * n as f64);
     }
 
     /// The Armijo search never returns a higher cost, whatever the direction (ascent

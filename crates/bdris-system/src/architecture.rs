@@ -3,7 +3,7 @@
 //! block-diagonal unitaries for a group-connected one (paper Section II).
 
 use crate::error::SystemError;
-use bdris_manifold::{BlockDiagonalUnitary, ComplexCircle, Manifold, Unitary};
+use bdris_manifold::{BlockDiagonalUnitary, ComplexCircle, Manifold, Retraction, Unitary};
 use serde::Serialize;
 
 /// The surface's architecture.
@@ -31,7 +31,9 @@ impl Architecture {
                     format!("group size {g} does not divide L = {l}"),
                 ));
             }
-            Architecture::GroupConnected(g) => Box::new(BlockDiagonalUnitary::uniform(l, g)?),
+            Architecture::GroupConnected(g) => {
+                Box::new(BlockDiagonalUnitary::try_uniform(l, g, Retraction::Polar)?)
+            }
         })
     }
 }

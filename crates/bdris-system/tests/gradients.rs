@@ -43,7 +43,7 @@ fn stage3_gradient_passes_finite_differences() {
     let manifolds: Vec<Box<dyn Manifold>> = vec![
         Box::new(Unitary::new(l)),
         Box::new(ComplexCircle::new(l)),
-        Box::new(BlockDiagonalUnitary::uniform(l, 5).unwrap()),
+        Box::new(BlockDiagonalUnitary::uniform(l, 5)),
     ];
     for mode in [BetaMode::Implicit, BetaMode::Fixed] {
         for m in &manifolds {
