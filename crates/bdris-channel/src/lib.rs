@@ -26,6 +26,8 @@
 //! assert_eq!(scenario.realize(1, 0).instance, r.instance);
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod array;
 pub mod csi;
 mod error;

@@ -33,6 +33,8 @@
 //! assert!((sol.objective - 1.0).abs() < 1e-7);
 //! ```
 
+#![warn(missing_docs)]
+
 mod affine;
 mod error;
 mod model;

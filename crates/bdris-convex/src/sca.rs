@@ -46,7 +46,7 @@ impl Log2Taylor {
     }
 
     /// The gradient of log2(Re tr(A X) + c) with respect to X at the expansion point, as a
-    /// Hermitian matrix in the convention Df[Ξ] = Re tr(Gᴴ Ξ): G = herm(A)ᴴ · slope.
+    /// Hermitian matrix in the convention Df(X)(Ξ) = Re tr(Gᴴ Ξ): G = herm(A)ᴴ · slope.
     pub fn gradient(&self, a: &CMat) -> CMat {
         (a + a.adjoint()).adjoint() * crate::C64::new(0.5 * self.slope, 0.0)
     }
@@ -90,6 +90,31 @@ pub struct ScaReport<S> {
 /// less than the tolerance, or after `max_iters` solves. An error from `step` at the first
 /// iteration is returned; a later one ends the loop with the last good state (the previous
 /// convexification was solved, so its point is valid).
+///
+/// # Examples
+/// Maximize log2(2 + x) − log2(1 + x) over 0 ≤ x ≤ 4, a difference of concave terms: the
+/// subtracted one is replaced by its tangent at the current point (an upper bound), so
+/// every convexified optimum is feasible and no worse; SCA climbs to x = 0, value 1.
+/// ```
+/// use bdris_convex::{Affine, ConvexError, Log2Taylor, Model, ScaSettings, SolverSettings, sca_loop};
+///
+/// let report = sca_loop(&ScaSettings::default(), 4.0_f64, |&x0, _| {
+///     let mut m = Model::new();
+///     let (t, x) = (m.scalar(), m.scalar());
+///     m.constrain_ge(x, 0.0)?;
+///     m.constrain_le(x, 4.0)?;
+///     m.constrain_log2(t, Affine::from(x) + 2.0)?; // t ≤ log2(2 + x)
+///     let tangent = Log2Taylor::at(1.0 + x0)?.bound(&(Affine::from(x) + 1.0));
+///     m.maximize(Affine::from(t) - tangent)?;
+///     let sol = m.solve(&SolverSettings::default())?;
+///     Ok::<_, ConvexError>((sol.value(x), sol.objective))
+/// })
+/// .unwrap();
+/// assert!(report.state < 1e-6, "x = {}", report.state);
+/// assert!((report.history.last().unwrap() - 1.0).abs() < 1e-6);
+/// // Each solve is no worse than the last (up to the solver's tolerance).
+/// assert!(report.history.windows(2).all(|w| w[1] >= w[0] - 1e-7));
+/// ```
 pub fn sca_loop<S, E, F>(settings: &ScaSettings, init: S, mut step: F) -> Result<ScaReport<S>, E>
 where
     F: FnMut(&S, usize) -> Result<(S, f64), E>,

@@ -24,6 +24,29 @@ pub struct GradientCheck {
 
 /// Checks the Euclidean gradient of `problem` at `x` along a random unit tangent
 /// direction drawn from `rng`: the Taylor remainder must shrink like t².
+///
+/// # Examples
+/// ```
+/// use bdris_manifold::{C64, CMat, FnProblem, Manifold, Unitary, check_gradient};
+/// use rand::SeedableRng;
+///
+/// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+/// let m = Unitary::new(4);
+/// let a = bdris_manifold::gaussian_matrix(&mut rng, 4, 4);
+/// // f(X) = Re tr(Aᴴ X) has Euclidean gradient A; a factor 2 off must fail.
+/// let gradient = |scale: f64| {
+///     let a = a.clone();
+///     FnProblem::new(move |x: &CMat, g: Option<&mut CMat>| {
+///         if let Some(g) = g {
+///             g.copy_from(&(&a * C64::new(scale, 0.0)));
+///         }
+///         (a.adjoint() * x).trace().re
+///     })
+/// };
+/// let x = m.random_point(&mut rng);
+/// assert!(check_gradient(&m, &mut gradient(1.0), &x, &mut rng).passed);
+/// assert!(!check_gradient(&m, &mut gradient(2.0), &x, &mut rng).passed);
+/// ```
 pub fn check_gradient<M: Manifold + ?Sized, P: Problem + ?Sized>(
     manifold: &M,
     problem: &mut P,

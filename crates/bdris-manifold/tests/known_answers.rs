@@ -252,5 +252,10 @@ fn manifolds_are_send_and_sync_and_stop_reasons_display() {
     let e = Stiefel::try_new(3, 4, Retraction::Qr).unwrap_err();
     assert!(e.to_string().contains("1 ≤ p ≤ n"), "{e}");
     let bad = bdris_manifold::Settings::default().grad_tol(-1.0);
-    assert!(bad.validate().unwrap_err().to_string().starts_with("grad_tol"));
+    assert!(
+        bad.validate()
+            .unwrap_err()
+            .to_string()
+            .starts_with("grad_tol")
+    );
 }

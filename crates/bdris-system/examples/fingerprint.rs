@@ -51,17 +51,7 @@ fn line(label: &str, inst: &Instance, scheme: Scheme, seed: u64) {
 
 fn main() {
     let n: u64 = common::arg(1, 20);
-    let schemes = [
-        Scheme::Proposed,
-        Scheme::Group(5),
-        Scheme::B1,
-        Scheme::B2,
-        Scheme::B3,
-        Scheme::B4,
-        Scheme::NoRis,
-        Scheme::Sdma,
-        Scheme::NonRobust,
-    ];
+    let schemes = common::SCHEMES;
     let data = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/data");
     for k in [201, 202, 203] {
         let inst = Instance::load(data.join(format!("instance-{k}.json"))).expect("test data");

@@ -4,24 +4,14 @@
 
 mod common;
 
-use bdris_system::schemes::{Scheme, solve_scheme};
+use bdris_system::schemes::solve_scheme;
 use bdris_system::{AoSettings, Outcome};
 use std::time::Instant;
 
 fn main() {
     let n: u64 = common::arg(1, 20);
     let s = common::default_scenario();
-    let schemes = [
-        Scheme::Proposed,
-        Scheme::Group(5),
-        Scheme::B1,
-        Scheme::B2,
-        Scheme::B3,
-        Scheme::B4,
-        Scheme::NoRis,
-        Scheme::Sdma,
-        Scheme::NonRobust,
-    ];
+    let schemes = common::SCHEMES;
     println!("| scheme | mean sum-rate (bit/s/Hz) | feasible | mean time |");
     println!("| --- | --- | --- | --- |");
     for scheme in schemes {

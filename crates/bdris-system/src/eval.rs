@@ -199,6 +199,22 @@ pub fn split_common(r_common: &[f64], r_private: &[f64], r_min: f64) -> (Vec<f64
 }
 
 /// Evaluates a design: worst-case rates, split, harvesting and every constraint.
+///
+/// # Examples
+/// The starting design of Algorithm 1 evaluated on the default instance:
+/// ```
+/// use bdris_channel::{Preset, ScenarioConfig};
+/// use bdris_system::{CMat, ao::initial_design, evaluate};
+///
+/// let inst = ScenarioConfig::preset(Preset::Default).validate().unwrap().realize(1, 0).instance;
+/// let d = initial_design(&inst, CMat::identity(inst.l(), inst.l()));
+/// let ev = evaluate(&inst, &d).unwrap();
+/// // The sum-rate is the smallest common rate plus the private rates (eq. 21).
+/// let min_common = ev.users.iter().map(|u| u.r_common).fold(f64::INFINITY, f64::min);
+/// let private: f64 = ev.users.iter().map(|u| u.r_private).sum();
+/// assert!((ev.sum_rate_bps_hz - (min_common + private)).abs() < 1e-12);
+/// assert!(ev.checks.power && ev.checks.unitary);
+/// ```
 pub fn evaluate(inst: &Instance, d: &Design) -> Result<Evaluation, SystemError> {
     d.check(inst)?;
     let p = inst.params();

@@ -138,6 +138,23 @@ pub struct RobustnessReport {
 /// reports outages. The common-rate split is the one the design was made with: the
 /// worst-case split on `designed_for` (the same instance for a robust design; the ϱ = 0
 /// instance for the non-robust one).
+///
+/// # Examples
+/// ```
+/// use bdris_channel::{Preset, ScenarioConfig};
+/// use bdris_system::robustness::{ErrorModel, verify};
+/// use bdris_system::{AoSettings, Outcome, solve};
+///
+/// let mut config = ScenarioConfig::preset(Preset::Default);
+/// config.set("csi_error_ratio", "0.05").unwrap();
+/// let inst = config.validate().unwrap().realize(2, 0).instance;
+/// let Outcome::Solved(s) = solve(&inst, &AoSettings::default()).unwrap() else { panic!() };
+/// let cov = verify(&inst, &inst, &s.design, ErrorModel::Covariance, 500, 1).unwrap();
+/// assert_eq!(cov.qos_outage, 0.0); // Lemma 1's worst case covers every such error
+/// assert!(cov.sum_rate_min >= s.evaluation.sum_rate_bps_hz * (1.0 - 1e-9));
+/// let vec = verify(&inst, &inst, &s.design, ErrorModel::Vector, 500, 1).unwrap();
+/// println!("vector errors: QoS outage {:.1} %", 100.0 * vec.qos_outage);
+/// ```
 pub fn verify(
     inst: &Instance,
     designed_for: &Instance,

@@ -143,6 +143,23 @@ fn no_feasible_draw(what: &str) -> Outcome {
 
 /// Solves `inst` with `scheme`; `base` supplies the solver settings (its architecture,
 /// fixed β and initial design are overridden as the scheme requires).
+///
+/// # Examples
+/// The BD-RIS against a conventional RIS on one channel:
+/// ```
+/// use bdris_channel::{Preset, ScenarioConfig};
+/// use bdris_system::schemes::{Scheme, solve_scheme};
+/// use bdris_system::{AoSettings, Outcome};
+///
+/// let inst = ScenarioConfig::preset(Preset::Default).validate().unwrap().realize(3, 0).instance;
+/// let rate = |scheme| match solve_scheme(&inst, scheme, &AoSettings::default()).unwrap() {
+///     Outcome::Solved(s) => s.evaluation.sum_rate_bps_hz,
+///     Outcome::Infeasible(why) => panic!("{}", why.message),
+/// };
+/// let (bd, single) = (rate(Scheme::Proposed), rate(Scheme::B1));
+/// println!("fully-connected {bd:.3}, single-connected {single:.3} bit/s/Hz");
+/// assert!(bd > 0.0 && single > 0.0);
+/// ```
 pub fn solve_scheme(
     inst: &Instance,
     scheme: Scheme,

@@ -59,7 +59,7 @@ pub struct LinksConfig {
     pub bs_user: LinkParams,
 }
 
-/// A scenario as written in a file. Build a [`Scenario`] from it with
+/// A scenario as written in a file. Build a [`Scenario`](crate::Scenario) from it with
 /// [`ScenarioConfig::validate`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

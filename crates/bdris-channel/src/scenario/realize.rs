@@ -51,6 +51,20 @@ impl Scenario {
     /// Order of draws on the ChaCha20 stream (fixed, part of the reproducibility
     /// promise): the M user positions (radius, angle), then G's NLoS entries column by
     /// column, then each h_{r,m}, then each f_m.
+    ///
+    /// # Examples
+    /// ```
+    /// use bdris_channel::{Preset, ScenarioConfig};
+    ///
+    /// let mut config = ScenarioConfig::preset(Preset::Default);
+    /// config.set("ris_elements", "16").unwrap();
+    /// let scenario = config.validate().unwrap();
+    /// let r = scenario.realize(7, 2);
+    /// assert_eq!((r.instance.l(), r.instance.k(), r.instance.m()), (16, 3, 4));
+    /// assert_eq!(r.users.len(), 4);
+    /// assert_eq!(scenario.realize(7, 2), r, "a pure function of (seed, index)");
+    /// assert_ne!(scenario.realize(7, 3).instance, r.instance);
+    /// ```
     pub fn realize(&self, seed: u64, index: u64) -> Realization {
         let mut rng = StreamRng::new(seed, index);
         let g = &self.config.geometry;

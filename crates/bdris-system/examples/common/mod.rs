@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 use bdris_channel::{Preset, Scenario, ScenarioConfig};
+use bdris_system::schemes::Scheme;
 
 /// Positional argument `i` (1-based) parsed as `T`, or `default` if absent or unparsable.
 pub fn arg<T: std::str::FromStr>(i: usize, default: T) -> T {
@@ -17,3 +18,16 @@ pub fn default_scenario() -> Scenario {
         .validate()
         .expect("the default preset is valid")
 }
+
+/// Every scheme of the scheme table (docs/schemes.md), in its order.
+pub const SCHEMES: [Scheme; 9] = [
+    Scheme::Proposed,
+    Scheme::Group(5),
+    Scheme::B1,
+    Scheme::B2,
+    Scheme::B3,
+    Scheme::B4,
+    Scheme::NoRis,
+    Scheme::Sdma,
+    Scheme::NonRobust,
+];
