@@ -15,7 +15,7 @@ use bdris_channel::rng::stream_id;
 use bdris_channel::{Preset, ScenarioConfig};
 use bdris_system::robustness::verify;
 use bdris_system::schemes::{Scheme, solve_scheme};
-use bdris_system::{AoSettings, Outcome};
+use bdris_system::{AoSettings, Effort, Outcome};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::collections::{BTreeMap, HashSet};
@@ -42,6 +42,8 @@ pub struct RunOptions {
     pub shard: Option<(usize, usize)>,
     /// Base seed.
     pub seed: u64,
+    /// Search effort of every solve.
+    pub effort: Effort,
 }
 
 /// The sweep as written to `sweep.json` beside the results.
@@ -52,6 +54,7 @@ struct SweepFile<'a> {
     quick: bool,
     seed: u64,
     base_preset: &'static str,
+    effort: Effort,
 }
 
 fn figure_dir(out: &Path, fig: u32) -> PathBuf {
@@ -102,6 +105,7 @@ fn run_task(
     (si, xi, r): (usize, usize, usize),
     seed: u64,
     quick: bool,
+    effort: Effort,
 ) -> Result<Record, String> {
     let series = &s.series[si];
     let mut cfg = ScenarioConfig::preset(Preset::Default);
@@ -122,7 +126,7 @@ fn run_task(
     let scheme: Scheme = scheme_name
         .parse()
         .map_err(|e: bdris_system::SystemError| e.to_string())?;
-    let mut st = AoSettings::default();
+    let mut st = AoSettings::with_effort(effort);
     st.seed = id;
     if s.kind == Kind::Convergence {
         st.max_outer = CONVERGENCE_ITERS;
@@ -277,6 +281,7 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
             quick: opts.quick,
             seed: opts.seed,
             base_preset: "default",
+            effort: opts.effort,
         };
         std::fs::write(
             dir.join("sweep.json"),
@@ -330,7 +335,7 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
         let progress = crate::progress::Progress::new(pending.len() as u64, &format!("fig {fig}"));
         let result: Result<(), String> = pool.install(|| {
             pending.par_iter().try_for_each(|&t| {
-                let rec = run_task(&s, t, opts.seed, opts.quick)?;
+                let rec = run_task(&s, t, opts.seed, opts.quick, opts.effort)?;
                 let line = serde_json::to_string(&rec).expect("serializable");
                 let mut f = writer.lock().expect("writer lock");
                 writeln!(f, "{line}")

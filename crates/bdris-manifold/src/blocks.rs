@@ -134,6 +134,15 @@ impl Manifold for BlockDiagonalUnitary {
         y
     }
 
+    fn nearest_point(&self, a: &CMat) -> CMat {
+        let mut y = CMat::zeros(self.n, self.n);
+        for (o, s) in self.blocks() {
+            let p = polar(a.view((o, o), (s, s)).into_owned());
+            y.view_mut((o, o), (s, s)).copy_from(&p);
+        }
+        y
+    }
+
     fn random_point(&self, rng: &mut dyn Rng) -> CMat {
         let mut y = CMat::zeros(self.n, self.n);
         for (o, s) in self.blocks() {

@@ -68,6 +68,17 @@ impl Manifold for ComplexCircle {
         y
     }
 
+    fn nearest_point(&self, a: &CMat) -> CMat {
+        let mut y = CMat::zeros(self.n, self.n);
+        for l in 0..self.n {
+            let v = a[(l, l)];
+            let m = v.norm();
+            // A zero entry is equally near every phase: take 1.
+            y[(l, l)] = if m > 0.0 { v / m } else { C64::new(1.0, 0.0) };
+        }
+        y
+    }
+
     fn random_point(&self, rng: &mut dyn Rng) -> CMat {
         let mut y = CMat::zeros(self.n, self.n);
         for l in 0..self.n {

@@ -64,6 +64,12 @@ pub trait Manifold {
         self.project_into(x_new, xi, out);
     }
 
+    /// The point of the manifold nearest to an ambient `a` in Frobenius norm (the polar
+    /// factor for unitary and Stiefel matrices, the phases of the diagonal for the circle,
+    /// block by block for block-diagonal unitaries): how a designed matrix of a larger
+    /// set becomes a start on a smaller one.
+    fn nearest_point(&self, a: &CMat) -> CMat;
+
     /// A random point (Haar-distributed where that makes sense).
     fn random_point(&self, rng: &mut dyn Rng) -> CMat;
 

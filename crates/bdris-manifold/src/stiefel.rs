@@ -68,6 +68,10 @@ impl Manifold for Stiefel {
         }
     }
 
+    fn nearest_point(&self, a: &CMat) -> CMat {
+        polar(a.clone())
+    }
+
     fn random_point(&self, rng: &mut dyn Rng) -> CMat {
         qf(gaussian_matrix(rng, self.n, self.p))
     }

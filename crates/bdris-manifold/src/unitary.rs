@@ -53,6 +53,9 @@ impl Manifold for Unitary {
     fn retract(&self, x: &CMat, xi: &CMat, t: f64) -> CMat {
         self.inner.retract(x, xi, t)
     }
+    fn nearest_point(&self, a: &CMat) -> CMat {
+        self.inner.nearest_point(a)
+    }
     fn random_point(&self, rng: &mut dyn Rng) -> CMat {
         self.inner.random_point(rng)
     }

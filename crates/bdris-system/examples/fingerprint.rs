@@ -7,7 +7,7 @@
 mod common;
 
 use bdris_system::schemes::{Scheme, solve_scheme};
-use bdris_system::{AoSettings, Outcome};
+use bdris_system::{AoSettings, Effort, Outcome};
 use bdris_system::{Design, Instance};
 use std::path::PathBuf;
 
@@ -33,7 +33,8 @@ fn design_hash(d: &Design) -> u64 {
 }
 
 fn line(label: &str, inst: &Instance, scheme: Scheme, seed: u64) {
-    let mut st = AoSettings::default();
+    // `fast` is the solver before the effort levels: its results must not change.
+    let mut st = AoSettings::with_effort(Effort::Fast);
     st.seed = seed;
     match solve_scheme(inst, scheme, &st).expect("a valid instance") {
         Outcome::Solved(s) => println!(

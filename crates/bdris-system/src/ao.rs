@@ -12,14 +12,47 @@ use crate::eh;
 use crate::error::SystemError;
 use crate::eval::{accept_if_not_worse, effective_channels};
 use crate::feasibility::{PhaseOneSettings, necessary_conditions, phase_one};
-use crate::outcome::{Outcome, Solved, row};
+use crate::outcome::{Outcome, Solved, StartKind, row};
 use crate::stage1::{Stage1Goal, Stage1Input, Stage1Settings, stage1};
 use crate::stage2::optimal_beta;
 use crate::stage3::{self, BetaMode, Stage3Settings};
 use crate::{C64, CMat, CVec, Instance};
 use rand::SeedableRng;
 use rayon::prelude::*;
+use serde::Serialize;
 use std::time::Instant;
+
+/// How hard the solver looks for a good local optimum: a preset of [`AoSettings`]'s
+/// strategy fields (docs/quality.md has the numbers behind each).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Effort {
+    /// The single start Θ = I with the implicit β form: the solver before the quality
+    /// work, bit for bit; the fastest.
+    Fast,
+    /// The fixed-β Stage-3 form (2–2.5 % higher mean sum-rate than the implicit one) from
+    /// Θ = I and, for a fully- or group-connected surface, also from the single-connected
+    /// design of the same instance, so that the design is never below Benchmark-1's.
+    #[default]
+    Default,
+    /// As `Default`, plus three seeded random starts.
+    Thorough,
+}
+
+impl std::str::FromStr for Effort {
+    type Err = SystemError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "fast" => Ok(Effort::Fast),
+            "default" => Ok(Effort::Default),
+            "thorough" => Ok(Effort::Thorough),
+            other => Err(SystemError::invalid(
+                "effort",
+                format!("unknown `{other}` (expected fast, default or thorough)"),
+            )),
+        }
+    }
+}
 
 /// Settings of the AO solver.
 #[derive(Clone, Debug)]
@@ -41,8 +74,13 @@ pub struct AoSettings {
     pub seed: u64,
     /// Starting points: the first has Θ = I, the others a seeded random Θ on the
     /// architecture's manifold; the best result is kept. The starts run in parallel
-    /// (rayon) with the same result for any thread count. Default 1.
+    /// (rayon) with the same result for any thread count. Default 1 (thorough: 4).
     pub starts: usize,
+    /// For a fully- or group-connected surface, also start from the single-connected
+    /// design (solved first with these settings, so it is Benchmark-1's design to the
+    /// bit): single-connected ⊂ group-connected ⊂ fully connected, so the result is never
+    /// below Benchmark-1's. Default true (fast: false).
+    pub nest: bool,
     /// Run Stage 1 (false: the precoders of `initial` stay; Benchmark-3).
     pub run_stage1: bool,
     /// Run Stage 3 (false: Θ stays; the no-RIS baseline).
@@ -56,15 +94,31 @@ pub struct AoSettings {
 
 impl Default for AoSettings {
     fn default() -> Self {
+        AoSettings::with_effort(Effort::Default)
+    }
+}
+
+impl AoSettings {
+    /// The settings of an effort level: everything at its default, the strategy fields
+    /// (β form, starts, nesting) as [`Effort`] says.
+    pub fn with_effort(effort: Effort) -> Self {
+        let stage3 = Stage3Settings {
+            beta_mode: match effort {
+                Effort::Fast => BetaMode::Implicit,
+                Effort::Default | Effort::Thorough => BetaMode::Fixed,
+            },
+            ..Stage3Settings::default()
+        };
         AoSettings {
             architecture: Architecture::FullyConnected,
             max_outer: 20,
             rel_tol: 1e-4,
             stage1: Stage1Settings::default(),
-            stage3: Stage3Settings::default(),
+            stage3,
             phase_one_rounds: 5,
             seed: 1,
-            starts: 1,
+            starts: if effort == Effort::Thorough { 4 } else { 1 },
+            nest: effort != Effort::Fast,
             run_stage1: true,
             run_stage3: true,
             fixed_beta: None,
@@ -100,8 +154,16 @@ pub fn initial_design(inst: &Instance, theta: CMat) -> Design {
     }
 }
 
-/// Solves (P1) by Algorithm 1 from `settings.starts` starting points and keeps the best.
-/// An infeasible instance is an `Ok(Outcome::Infeasible)`.
+/// A start: its kind and the design Algorithm 1 begins from (before phase one).
+struct Start {
+    kind: StartKind,
+    design: Design,
+}
+
+/// Solves (P1) by Algorithm 1 from every start the settings ask for and keeps the best:
+/// Θ = I (or `settings.initial`), `settings.starts − 1` seeded random Θ, and, with
+/// `settings.nest`, the single-connected design. An infeasible instance is an
+/// `Ok(Outcome::Infeasible)`.
 ///
 /// # Examples
 /// ```
@@ -123,21 +185,48 @@ pub fn solve(inst: &Instance, settings: &AoSettings) -> Result<Outcome, SystemEr
     // The starting points are drawn in order from one stream, the starts then run in
     // parallel (each seeds its own randomization from `settings.seed`), and the best is
     // chosen in start order: the same result whatever the thread count.
-    let thetas: Vec<CMat> = (0..settings.starts.max(1))
-        .map(|k| {
-            if k == 0 {
-                CMat::identity(l, l)
-            } else {
-                manifold.random_point(&mut rng)
-            }
+    let mut starts: Vec<Start> = (0..settings.starts.max(1))
+        .map(|k| match (&settings.initial, k) {
+            (Some(d0), 0) if settings.starts <= 1 => Start {
+                kind: StartKind::Given,
+                design: d0.clone(),
+            },
+            (_, 0) => Start {
+                kind: StartKind::Identity,
+                design: initial_design(inst, CMat::identity(l, l)),
+            },
+            _ => Start {
+                kind: StartKind::Random(k),
+                design: initial_design(inst, manifold.random_point(&mut rng)),
+            },
         })
         .collect();
-    let outcomes: Vec<Outcome> = thetas
+    let nested = settings.nest
+        && settings.run_stage3
+        && settings.architecture != Architecture::SingleConnected;
+    let mut sdp_before = 0;
+    if nested {
+        // The same settings on the circle: Benchmark-1's solve, bit for bit.
+        let mut single = settings.clone();
+        single.architecture = Architecture::SingleConnected;
+        if let Outcome::Solved(b1) = solve(inst, &single)? {
+            sdp_before = b1.sdp_solves;
+            starts.push(Start {
+                kind: StartKind::SingleConnected,
+                design: b1.design,
+            });
+        }
+    }
+    let outcomes: Vec<Outcome> = starts
         .into_par_iter()
-        .map(|theta| solve_from(inst, settings, theta))
+        .map(|s| solve_from(inst, settings, s))
         .collect::<Result<_, _>>()?;
     let mut best: Option<Outcome> = None;
+    let mut sdp_total = sdp_before;
     for out in outcomes {
+        if let Outcome::Solved(s) = &out {
+            sdp_total += s.sdp_solves;
+        }
         best = Some(match best {
             None => out,
             Some(b) => better(b, out),
@@ -146,6 +235,7 @@ pub fn solve(inst: &Instance, settings: &AoSettings) -> Result<Outcome, SystemEr
     let mut out = best.expect("at least one start");
     if let Outcome::Solved(s) = &mut out {
         s.elapsed = start.elapsed();
+        s.sdp_solves_all_starts = sdp_total;
     }
     Ok(out)
 }
@@ -177,22 +267,15 @@ fn drop_common_stream(inst: &Instance, d: &mut Design) {
     }
 }
 
-/// Algorithm 1 from one starting Θ.
-fn solve_from(
-    inst: &Instance,
-    settings: &AoSettings,
-    theta0: CMat,
-) -> Result<Outcome, SystemError> {
+/// Algorithm 1 from one start.
+fn solve_from(inst: &Instance, settings: &AoSettings, s0: Start) -> Result<Outcome, SystemError> {
     let start = Instant::now();
     let psi = eh::psi_of(&inst.params().eh)?;
     if let Err(why) = necessary_conditions(inst, psi) {
         return Ok(Outcome::Infeasible(why));
     }
     let mut rng = rand_chacha::ChaCha20Rng::seed_from_u64(settings.seed);
-    let mut d = match &settings.initial {
-        Some(d0) if settings.starts <= 1 => d0.clone(),
-        _ => initial_design(inst, theta0),
-    };
+    let mut d = s0.design;
     if settings.stage1.no_common {
         drop_common_stream(inst, &mut d);
     }
@@ -298,6 +381,8 @@ fn solve_from(
         evaluation: ev,
         trace,
         sdp_solves: sdp_total,
+        sdp_solves_all_starts: sdp_total,
         elapsed: start.elapsed(),
+        start: s0.kind,
     })))
 }

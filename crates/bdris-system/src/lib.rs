@@ -15,6 +15,7 @@
 //! | [`stage1`] | precoders by SCA + SDR, rank-one extraction, Gaussian randomization | (P4), eqs. 24–33 |
 //! | [`stage2`] | power-splitting ratios in closed form | (P5) |
 //! | [`stage3`] | Θ by Riemannian CG on the architecture's manifold, and its driver | (P7) |
+//! | [`starts`] | starting points: the channel-aligned Θ on each architecture | |
 //! | [`ao`] | Algorithm 1 and its starting points | Alg. 1 |
 //! | [`outcome`] | solved design with trace, or the reason there is none | |
 //! | [`schemes`] | Benchmarks 1–4 and our baselines behind one selector | Sec. V |
@@ -53,13 +54,14 @@ pub mod schemes;
 pub mod stage1;
 pub mod stage2;
 pub mod stage3;
+pub mod starts;
 
-pub use ao::{AoSettings, solve};
+pub use ao::{AoSettings, Effort, solve};
 pub use architecture::Architecture;
 pub use design::Design;
 pub use error::SystemError;
 pub use eval::{Evaluation, UserEvaluation, evaluate};
 pub use feasibility::{Constraint, Infeasibility};
-pub use outcome::{Outcome, Solved, TraceRow};
+pub use outcome::{Outcome, Solved, StartKind, TraceRow};
 
 pub use bdris_channel::{C64, CMat, CVec, Instance};

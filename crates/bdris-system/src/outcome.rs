@@ -43,10 +43,14 @@ pub struct Solved {
     pub evaluation: Evaluation,
     /// Convergence trace.
     pub trace: Vec<TraceRow>,
-    /// Total SDP solves.
+    /// SDP solves of the start that won.
     pub sdp_solves: usize,
-    /// Wall-clock time.
+    /// SDP solves of every start (and of the nested single-connected solve).
+    pub sdp_solves_all_starts: usize,
+    /// Wall-clock time of the whole solve, every start included.
     pub elapsed: Duration,
+    /// The start the design came from.
+    pub start: StartKind,
 }
 
 /// The outcome of a solve: a design, or the reason there is none.
@@ -91,5 +95,30 @@ pub(crate) fn row(
             .iter()
             .copied()
             .fold(f64::INFINITY, f64::min),
+    }
+}
+
+/// Where a start of Algorithm 1 comes from (reported in [`Solved::start`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StartKind {
+    /// Θ = I with [`initial_design`](crate::ao::initial_design).
+    Identity,
+    /// `AoSettings::initial`.
+    Given,
+    /// The k-th seeded random Θ on the architecture's manifold (k ≥ 1).
+    Random(usize),
+    /// The single-connected design of the same instance ([`AoSettings::nest`](crate::AoSettings::nest)).
+    SingleConnected,
+}
+
+impl std::fmt::Display for StartKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            StartKind::Identity => f.write_str("identity"),
+            StartKind::Given => f.write_str("given"),
+            StartKind::Random(k) => write!(f, "random {k}"),
+            StartKind::SingleConnected => f.write_str("single-connected design"),
+        }
     }
 }

@@ -14,7 +14,7 @@ use crate::eh;
 use crate::error::SystemError;
 use crate::eval::{effective_channels, evaluate};
 use crate::feasibility::{Constraint, Infeasibility};
-use crate::outcome::{Outcome, Solved, TraceRow};
+use crate::outcome::{Outcome, Solved, StartKind, TraceRow};
 use crate::{C64, CMat, CVec, Instance};
 use bdris_manifold::{Manifold, Unitary, complex_normal};
 use rand::{Rng, SeedableRng};
@@ -182,6 +182,8 @@ pub fn solve_scheme(
             solve(inst, &st)
         }
         Scheme::B2 => {
+            // The paper's random benchmarks are one run of their algorithm: no nesting.
+            st.nest = false;
             // Random β redrawn until the starting point meets EH.
             let h = effective_channels(inst, &CMat::identity(inst.l(), inst.l()));
             let d0 = initial_design(inst, CMat::identity(inst.l(), inst.l()));
@@ -199,6 +201,7 @@ pub fn solve_scheme(
             Ok(no_feasible_draw("β for Benchmark-2"))
         }
         Scheme::B3 => {
+            st.nest = false;
             for _ in 0..RANDOM_DRAWS {
                 let beta = random_beta(inst.m(), &mut rng);
                 let (v0, v) = random_precoders(inst, &mut rng);
@@ -237,6 +240,8 @@ pub fn solve_scheme(
                         evaluation: ev,
                         trace,
                         sdp_solves: 0,
+                        sdp_solves_all_starts: 0,
+                        start: StartKind::Given,
                         elapsed: start.elapsed(),
                     })));
                 }

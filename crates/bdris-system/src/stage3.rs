@@ -13,9 +13,12 @@
 //! τ ln M of the minimum. The new Θ is accepted by the caller only if the exact evaluation
 //! says it is feasible and not worse.
 //!
-//! Two forms (model.md): β fixed (the paper's), where e_m = (1 − β_m) S_m / Ψ_m − 1; and
-//! β = β*(Θ) = 1 − Ψ_m / S_m (Stage 2's closed form substituted, the default), where
-//! e_m = S_m / Ψ_m − 1, S_m = Σ_i s_m(v_i) + σ² being the worst-case incoming power.
+//! Two forms (model.md): β fixed (the paper's, the default), where
+//! e_m = (1 − β_m) S_m / Ψ_m − 1; and β = β*(Θ) = 1 − Ψ_m / S_m (Stage 2's closed form
+//! substituted; the `fast` effort), where e_m = S_m / Ψ_m − 1, S_m = Σ_i s_m(v_i) + σ²
+//! being the worst-case incoming power. Within Algorithm 1 the fixed form reaches a
+//! 2–2.5 % higher mean sum-rate (docs/quality.md): a step that cannot trade β against Θ
+//! leaves Stage 1 and 2 more to gain at the next outer iteration.
 //!
 //! Gradients are in the convention of model.md, including δ_m² = ϱ ‖h_m‖²'s dependence on
 //! Θ: with h_m = f_m + Gᴴ Θ h_{r,m}, ∇_Θ = Σ_m G ∇_{h_m} h_{r,m}ᴴ.
@@ -35,11 +38,14 @@ use bdris_manifold::{BetaRule, ConjugateGradient, Problem, Settings};
 /// How β enters Stage 3.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum BetaMode {
-    /// β = β*(Θ), the Stage-2 closed form (default).
-    #[default]
+    /// β = β*(Θ), the Stage-2 closed form (the `fast` effort's).
     Implicit,
-    /// β held fixed, as in the paper.
+    /// β held fixed, as in the paper (default).
+    #[default]
     Fixed,
+    /// Both: a CG run in each form from the same Θ, and the better candidate after the
+    /// exact evaluation is kept (the fixed form first, so ties keep it).
+    Both,
 }
 
 /// The Stage-3 cost for fixed precoders.
@@ -72,7 +78,8 @@ const LN2: f64 = std::f64::consts::LN_2;
 
 impl<'a> ThetaCost<'a> {
     /// The cost for precoders `streams` = [v₀, …, v_M], ratios `beta` (used in the fixed
-    /// mode only) and EH threshold Ψ.
+    /// mode only) and EH threshold Ψ. One cost has one form: [`BetaMode::Both`] is the
+    /// fixed form here ([`step`] runs both forms as two costs).
     pub fn new(
         inst: &'a Instance,
         streams: &'a [CVec],
@@ -105,7 +112,7 @@ impl<'a> ThetaCost<'a> {
         let sum_pw: f64 = pw.iter().sum();
         // β and its partials.
         let (beta, dbeta_da, dbeta_dd2) = match self.mode {
-            BetaMode::Fixed => (self.beta[u], 0.0, 0.0),
+            BetaMode::Fixed | BetaMode::Both => (self.beta[u], 0.0, 0.0),
             BetaMode::Implicit if self.psi > 0.0 => {
                 let g = self.psi / (big_s * big_s);
                 (1.0 - self.psi / big_s, g, -g * sum_pw)
@@ -142,7 +149,7 @@ impl<'a> ThetaCost<'a> {
         // EH slack relative to Ψ (absolute when Ψ = 0, where it never binds).
         let scale = if self.psi > 0.0 { self.psi } else { 1.0 };
         let fac = match self.mode {
-            BetaMode::Fixed => 1.0 - self.beta[u],
+            BetaMode::Fixed | BetaMode::Both => 1.0 - self.beta[u],
             BetaMode::Implicit => 1.0,
         };
         let e = Partials {
@@ -249,7 +256,8 @@ impl Problem for ThetaCost<'_> {
 #[derive(Clone, Debug)]
 #[non_exhaustive]
 pub struct Stage3Settings {
-    /// How β enters the cost. Default implicit (β = β*(Θ)).
+    /// How β enters the cost. Default fixed (the paper's form; the `fast` effort uses
+    /// the implicit one).
     pub beta_mode: BetaMode,
     /// Maximum CG iterations per outer iteration. Default 100.
     pub max_iters: usize,
@@ -263,7 +271,7 @@ pub struct Stage3Settings {
 impl Default for Stage3Settings {
     fn default() -> Self {
         Stage3Settings {
-            beta_mode: BetaMode::Implicit,
+            beta_mode: BetaMode::Fixed,
             max_iters: 100,
             rel_tol: 1e-6,
         }
@@ -314,6 +322,37 @@ pub fn step(
     mode: BetaMode,
     settings: &Stage3Settings,
 ) -> Result<Stage3Outcome, SystemError> {
+    let forms: &[BetaMode] = match mode {
+        BetaMode::Both => &[BetaMode::Fixed, BetaMode::Implicit],
+        BetaMode::Fixed => &[BetaMode::Fixed],
+        BetaMode::Implicit => &[BetaMode::Implicit],
+    };
+    let start = d.clone();
+    let mut out = Stage3Outcome {
+        accepted: false,
+        iterations: 0,
+    };
+    for &form in forms {
+        let (cand, iterations) = candidate(inst, &start, psi, architecture, form, settings)?;
+        out.iterations += iterations;
+        if let Some(cand) = cand {
+            out.accepted |= accept_if_not_worse(inst, d, ev, cand)?;
+        }
+    }
+    Ok(out)
+}
+
+/// One CG run in β form `mode` (not `Both`) from `d`: the candidate design (Θ, streams
+/// switched off, β*(Θ) in the implicit form), or none when CG or β* failed; and the CG
+/// iterations.
+fn candidate(
+    inst: &Instance,
+    d: &Design,
+    psi: f64,
+    architecture: Architecture,
+    mode: BetaMode,
+    settings: &Stage3Settings,
+) -> Result<(Option<Design>, usize), SystemError> {
     let streams = d.streams();
     let mut cost = ThetaCost::new(inst, &streams, &d.beta, psi, mode);
     let mut cg_settings = Settings::default();
@@ -327,12 +366,7 @@ pub fn step(
         Ok(r) => r,
         // A start with an infinite barrier (constraints tight beyond the offset) or any
         // numerical failure: keep Θ.
-        Err(_) => {
-            return Ok(Stage3Outcome {
-                accepted: false,
-                iterations: 0,
-            });
-        }
+        Err(_) => return Ok((None, 0)),
     };
     let iterations = report.iterations;
     let mut cand = d.clone();
@@ -342,19 +376,10 @@ pub fn step(
     if mode == BetaMode::Implicit {
         match optimal_beta(inst, &h, &cand.stream_refs(), psi) {
             Ok(b) => cand.beta = b,
-            Err(_) => {
-                return Ok(Stage3Outcome {
-                    accepted: false,
-                    iterations,
-                });
-            }
+            Err(_) => return Ok((None, iterations)),
         }
     }
-    let accepted = accept_if_not_worse(inst, d, ev, cand)?;
-    Ok(Stage3Outcome {
-        accepted,
-        iterations,
-    })
+    Ok((Some(cand), iterations))
 }
 
 #[cfg(test)]

@@ -33,6 +33,9 @@ pub struct FiguresArgs {
     /// Base seed of the channel realizations.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Search effort of every solve: fast, default or thorough (see `bdris solve --help`).
+    #[arg(long, default_value = "default")]
+    pub effort: String,
 }
 
 fn parse_shard(a: &FiguresArgs) -> Result<Option<(usize, usize)>, String> {
@@ -92,6 +95,10 @@ pub fn run(a: &FiguresArgs) -> Result<(), CliError> {
         resume: a.resume,
         shard: parse_shard(a).map_err(CliError::Usage)?,
         seed: a.seed,
+        effort: a
+            .effort
+            .parse()
+            .map_err(|e: bdris_system::SystemError| CliError::usage(format!("--{e}")))?,
     };
     figures::run(&opts).map_err(CliError::Failed)
 }

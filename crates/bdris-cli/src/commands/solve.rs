@@ -9,7 +9,7 @@ use bdris_channel::units::{bps_hz_to_mbps, w_to_dbm};
 use bdris_system::robustness::{ErrorModel, RobustnessReport, verify};
 use bdris_system::schemes::{Scheme, solve_scheme};
 use bdris_system::stage3::BetaMode;
-use bdris_system::{AoSettings, Outcome, Solved, TraceRow};
+use bdris_system::{AoSettings, Effort, Outcome, Solved, TraceRow};
 use clap::Args;
 use serde_json::Value;
 use std::fmt::Write as _;
@@ -35,15 +35,23 @@ pub struct SolveArgs {
     /// b2, b3, b4 (the paper's random benchmarks), no-ris, sdma, non-robust, group:G.
     #[arg(long, default_value = "proposed")]
     pub scheme: String,
-    /// How β enters Stage 3: `implicit` (β = β*(Θ), default) or `fixed` (the paper's).
-    #[arg(long, default_value = "implicit")]
-    pub beta_mode: String,
+    /// Search effort: `fast` (one start Θ = I, implicit β: the solver before the effort
+    /// levels), `default` (fixed-β Stage 3 from Θ = I and from the single-connected
+    /// design: never below Benchmark-1), `thorough` (default + 3 random starts).
+    #[arg(long, default_value = "default")]
+    pub effort: String,
+    /// How β enters Stage 3: `implicit` (β = β*(Θ)), `fixed` (the paper's) or `both`
+    /// (each step runs both and keeps the better). Default: the effort's (fast: implicit,
+    /// otherwise fixed).
+    #[arg(long)]
+    pub beta_mode: Option<String>,
     /// Maximum AO iterations.
     #[arg(long, default_value_t = 20)]
     pub max_outer: usize,
     /// Starting points (the first Θ = I, then seeded random Θ); the best is kept.
-    #[arg(long, default_value_t = 1)]
-    pub starts: usize,
+    /// Default: the effort's (thorough: 4, otherwise 1).
+    #[arg(long)]
+    pub starts: Option<usize>,
     /// Check the design against this many sampled CSI errors under each error model
     /// (covariance, as Lemma 1 bounds; vector, as the paper states) and report the QoS
     /// and EH outage. 0: no check.
@@ -60,19 +68,27 @@ pub struct SolveReport {
     pub text: String,
 }
 
-/// The reports of design `s` of `inst` by `scheme` (with Stage 3's `beta_mode`), with
-/// the outage checks in `robustness` (empty: none run).
+/// The reports of design `s` of `inst` by `scheme` with settings `st` (of effort
+/// `effort`), with the outage checks in `robustness` (empty: none run).
 pub fn build_report(
     inst: &Instance,
     scheme: Scheme,
-    beta_mode: BetaMode,
+    st: &AoSettings,
+    effort: Effort,
     s: &Solved,
     robustness: &[RobustnessReport],
 ) -> SolveReport {
     let ev = &s.evaluation;
+    let beta_mode = st.stage3.beta_mode;
     let mut json = serde_json::json!({
         "status": "solved",
         "scheme": scheme.name(),
+        "effort": effort,
+        "beta_mode": format!("{beta_mode:?}").to_lowercase(),
+        "starts": st.starts,
+        "nest": st.nest,
+        "start": s.start.to_string(),
+        "sdp_solves_all_starts": s.sdp_solves_all_starts,
         "sum_rate_bps_hz": ev.sum_rate_bps_hz,
         "sum_rate_mbps": ev.sum_rate_mbps,
         "ao_iterations": s.trace.len() - 1,
@@ -85,7 +101,7 @@ pub fn build_report(
         json["robustness"] = serde_json::json!(robustness);
     }
     let mut text = String::new();
-    text_report(&mut text, inst, scheme, beta_mode, s, robustness)
+    text_report(&mut text, inst, scheme, effort, beta_mode, s, robustness)
         .expect("writing to a String cannot fail");
     SolveReport { json, text }
 }
@@ -94,6 +110,7 @@ fn text_report(
     t: &mut String,
     inst: &Instance,
     scheme: Scheme,
+    effort: Effort,
     beta_mode: BetaMode,
     s: &Solved,
     robustness: &[RobustnessReport],
@@ -102,13 +119,14 @@ fn text_report(
     let mbps = |r: f64| bps_hz_to_mbps(r, p.bandwidth_hz);
     writeln!(
         t,
-        "bdris solve: K = {}, L = {}, M = {}, P_max = {:.1} dBm, ϱ = {}, scheme {}, β {:?}",
+        "bdris solve: K = {}, L = {}, M = {}, P_max = {:.1} dBm, ϱ = {}, scheme {}, effort {:?}, β {:?}",
         inst.k(),
         inst.l(),
         inst.m(),
         w_to_dbm(p.p_max_w),
         p.csi_error_ratio,
         scheme.name(),
+        effort,
         beta_mode
     )?;
     writeln!(
@@ -135,11 +153,13 @@ fn text_report(
     let ms = |f: fn(&TraceRow) -> f64| s.trace.iter().map(f).sum::<f64>() * 1e3;
     writeln!(
         t,
-        "  sum-rate {:.4} Mbit/s ({:.4} bit/s/Hz), {} AO iterations, {} SDP solves",
+        "  sum-rate {:.4} Mbit/s ({:.4} bit/s/Hz), {} AO iterations, {} SDP solves (from the {} start; {} SDPs over all starts)",
         s.evaluation.sum_rate_mbps,
         s.evaluation.sum_rate_bps_hz,
         s.trace.len() - 1,
-        s.sdp_solves
+        s.sdp_solves,
+        s.start,
+        s.sdp_solves_all_starts
     )?;
     writeln!(
         t,
@@ -187,22 +207,34 @@ pub fn run(a: &SolveArgs) -> Result<(), CliError> {
     if let Some(path) = &a.instance_out {
         inst.save(path)?;
     }
-    let mut st = AoSettings::default();
+    let effort: Effort = a
+        .effort
+        .parse()
+        .map_err(|e: bdris_system::SystemError| CliError::usage(format!("--{e}")))?;
+    let mut st = AoSettings::with_effort(effort);
     let scheme: Scheme = a
         .scheme
         .parse()
         .map_err(|e: bdris_system::SystemError| CliError::usage(format!("--{e}")))?;
-    st.stage3.beta_mode = match a.beta_mode.as_str() {
-        "implicit" => BetaMode::Implicit,
-        "fixed" => BetaMode::Fixed,
-        other => {
-            return Err(CliError::usage(format!(
-                "--beta-mode: unknown `{other}` (expected implicit or fixed)"
-            )));
-        }
-    };
+    if let Some(mode) = &a.beta_mode {
+        st.stage3.beta_mode = match mode.as_str() {
+            "implicit" => BetaMode::Implicit,
+            "fixed" => BetaMode::Fixed,
+            "both" => BetaMode::Both,
+            other => {
+                return Err(CliError::usage(format!(
+                    "--beta-mode: unknown `{other}` (expected implicit, fixed or both)"
+                )));
+            }
+        };
+    }
     st.max_outer = a.max_outer;
-    st.starts = a.starts;
+    if let Some(n) = a.starts {
+        if n == 0 {
+            return Err(CliError::usage("--starts: must be ≥ 1"));
+        }
+        st.starts = n;
+    }
     st.seed = a.scenario.seed;
     let s = match solve_scheme(&inst, scheme, &st)? {
         Outcome::Solved(s) => s,
@@ -237,7 +269,7 @@ pub fn run(a: &SolveArgs) -> Result<(), CliError> {
     } else {
         Vec::new()
     };
-    let report = build_report(&inst, scheme, st.stage3.beta_mode, &s, &robustness);
+    let report = build_report(&inst, scheme, &st, effort, &s, &robustness);
     if let Some(path) = &a.out {
         let ev = &s.evaluation;
         let mut v = s.design.to_json_value(
@@ -284,7 +316,8 @@ mod tests {
             panic!("seed 5 is feasible")
         };
         let rob = vec![verify(&inst, &inst, &s.design, ErrorModel::Covariance, 20, 1).unwrap()];
-        let r = build_report(&inst, Scheme::B1, BetaMode::Implicit, &s, &rob);
+        let st = AoSettings::default();
+        let r = build_report(&inst, Scheme::B1, &st, Effort::Default, &s, &rob);
         assert_eq!(r.json["status"], "solved");
         assert_eq!(r.json["scheme"], "b1");
         assert_eq!(
@@ -310,7 +343,9 @@ mod tests {
             "{}",
             r.text
         );
-        let none = build_report(&inst, Scheme::B1, BetaMode::Implicit, &s, &[]);
+        assert_eq!(r.json["effort"], "default");
+        assert_eq!(r.json["start"], s.start.to_string());
+        let none = build_report(&inst, Scheme::B1, &st, Effort::Default, &s, &[]);
         assert!(none.json.get("robustness").is_none() && !none.text.contains("draws"));
     }
 }
