@@ -7,7 +7,9 @@
 //!
 //! - `cargo xtask test [ARGS…]`: the whole test suite (release profile, shared with the
 //!   `bdris` binary so the solver is built once);
-//! - `cargo xtask ci`: `cargo fmt --check`, clippy with `-D warnings`, then the tests;
+//! - `cargo xtask ci`: `cargo fmt --check`, clippy with `-D warnings`, the docs with
+//!   warnings as errors, the tests, the benches built, every example run once small (each
+//!   step timed);
 //! - `cargo xtask blas`: only the BLAS check / install;
 //! - anything else, e.g. `cargo xtask solve …`, `cargo xtask channel --seed 1`: the `bdris`
 //!   binary of `crates/bdris-cli`, in release mode, with the same arguments.
@@ -40,7 +42,7 @@ fn usage() -> String {
     "usage: cargo xtask <command> [args…]\n\n\
      commands:\n  \
        test [ARGS…]   run the whole test suite (extra ARGS go to `cargo test`)\n  \
-       ci             cargo fmt --check, clippy -D warnings, then the test suite\n  \
+       ci             fmt, clippy, docs, tests, benches built, examples run (timed)\n  \
        blas           check (and install if possible) the system BLAS only\n  \
        <other>        run the `bdris` binary with these arguments, e.g.\n                 \
                       `cargo xtask channel --seed 1`, `cargo xtask solve --help`"
@@ -87,23 +89,99 @@ fn run_tests(extra: &[String]) -> Step {
     )
 }
 
+/// Every example once with small arguments, so the commands in the docs' tables keep
+/// working: (package, example, arguments).
+const EXAMPLES: &[(&str, &str, &[&str])] = &[
+    ("bdris-manifold", "single_user", &["8"]),
+    ("bdris-manifold", "procrustes", &["4"]),
+    ("bdris-manifold", "top_eigenspace", &["8", "2"]),
+    ("bdris-manifold", "phase_alignment", &["8"]),
+    ("bdris-manifold", "block_procrustes", &[]),
+    ("bdris-system", "solve_one", &["2"]),
+    ("bdris-system", "schemes_table", &["1"]),
+    ("bdris-system", "beta_modes", &["1"]),
+    ("bdris-system", "sca_tolerance", &["1"]),
+    ("bdris-system", "robustness_table", &["1", "0.05"]),
+    ("bdris-system", "fingerprint", &["1"]),
+    ("bdris-system", "quality", &["1"]),
+];
+
+/// A CI step, timed: its label and time are printed when it ends.
+fn timed(label: &str, cmd: &mut Command, times: &mut Vec<(String, f64)>) -> Step {
+    let t0 = std::time::Instant::now();
+    let r = run(label, cmd);
+    let secs = t0.elapsed().as_secs_f64();
+    eprintln!("xtask: `{label}` took {secs:.0} s");
+    times.push((label.to_string(), secs));
+    r
+}
+
 fn ci() -> Step {
-    run(
+    let mut times = Vec::new();
+    let t = &mut times;
+    timed(
         "cargo fmt --all --check",
         cargo().args(["fmt", "--all", "--check"]),
+        t,
     )?;
-    run(
-        "cargo clippy --workspace --all-targets -- -D warnings",
+    timed(
+        "cargo clippy --workspace --all-targets --locked -- -D warnings",
         cargo().args([
             "clippy",
             "--workspace",
             "--all-targets",
+            "--locked",
             "--",
             "-D",
             "warnings",
         ]),
+        t,
     )?;
-    run_tests(&[])
+    timed(
+        "cargo doc --no-deps --workspace --locked (warnings are errors)",
+        cargo()
+            .args(["doc", "--no-deps", "--workspace", "--locked"])
+            .env("RUSTDOCFLAGS", "-D warnings"),
+        t,
+    )?;
+    timed(
+        "cargo test --workspace --release --locked",
+        cargo().args(["test", "--workspace", "--release", "--locked"]),
+        t,
+    )?;
+    timed(
+        "cargo bench --workspace --no-run --locked",
+        cargo().args(["bench", "--workspace", "--no-run", "--locked"]),
+        t,
+    )?;
+    for (pkg, example, args) in EXAMPLES {
+        timed(
+            &format!("example {example} {}", args.join(" ")),
+            cargo()
+                .args([
+                    "run",
+                    "--release",
+                    "--quiet",
+                    "--locked",
+                    "-p",
+                    pkg,
+                    "--example",
+                ])
+                .arg(example)
+                .arg("--")
+                .args(*args)
+                .stdout(std::process::Stdio::null()),
+            t,
+        )?;
+    }
+    eprintln!("xtask: CI step times:");
+    let mut total = 0.0;
+    for (label, secs) in &times {
+        eprintln!("  {secs:6.0} s  {label}");
+        total += secs;
+    }
+    eprintln!("  {total:6.0} s  total");
+    Ok(())
 }
 
 fn run_bdris(args: &[String]) -> Step {

@@ -73,23 +73,17 @@ fn main() {
                 &inst,
                 Unitary::new(inst.l()).random_point(&mut rng),
             ));
+            let (b1_thorough, ..) = timed(&inst, &single(&with(Effort::Thorough)));
+            // (run, the single-connected design it is compared with, extra time).
             let runs = [
                 (timed(&inst, &with(Effort::Fast)), b1_fast, 0.0),
                 (timed(&inst, &alone), b1_fixed, 0.0),
                 (timed(&inst, &from_b1), b1_fixed, b1_ms),
                 (timed(&inst, &from_random), b1_fixed, 0.0),
                 (timed(&inst, &with(Effort::Default)), b1_fixed, 0.0),
-                (timed(&inst, &single(&with(Effort::Thorough))), 0.0, 0.0),
+                (timed(&inst, &with(Effort::Thorough)), b1_thorough, 0.0),
             ];
-            // The thorough b1 is its own reference: replace the placeholder run.
-            let (b1_thorough, ..) = runs[5].0;
-            let thorough = timed(&inst, &with(Effort::Thorough));
             for (i, ((r, ms, _), b1, extra)) in runs.into_iter().enumerate() {
-                let (r, ms, b1) = if i == 5 {
-                    (thorough.0, thorough.1, b1_thorough)
-                } else {
-                    (r, ms, b1)
-                };
                 rate[i].push(r);
                 time[i].push(ms + extra);
                 if r >= b1 * (1.0 - 1e-9) {
