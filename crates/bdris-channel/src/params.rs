@@ -39,7 +39,102 @@ pub struct SystemParams {
     pub eh: EhParams,
 }
 
+/// The scenario keys that describe how channels are drawn, not the instance's parameters:
+/// meaningless for a given instance (`--instance`).
+const SCENARIO_ONLY: &[&str] = &[
+    "bs_antennas",
+    "ris_elements",
+    "ris_shape",
+    "users",
+    "geometry",
+    "arrays",
+    "links",
+];
+
 impl SystemParams {
+    /// Sets one parameter of an existing instance by the name a scenario uses
+    /// (`p_max_dbm`, `noise_dbm`, `noise_dec_dbm`, `bandwidth_hz`, `r_min_mbps` (at the
+    /// current bandwidth), `csi_error_ratio`, `eh.enabled`, `eh.c`, `eh.d_w`, `eh.c_max_w`,
+    /// `eh.threshold_dbm`) or by its SI name in instance files (`p_max_w`, `noise_w`,
+    /// `noise_dec_w`, `r_min_bps_hz`, `eh.d`, `eh.threshold_w`). The value is a number
+    /// (`inf` accepted where the range allows it) or, for `eh.enabled`, `true`/`false`.
+    /// Keys that describe how channels are drawn (sizes, geometry, arrays, links) are
+    /// errors: a drawn instance has no such parameter. The result is validated; errors
+    /// name the key as typed.
+    ///
+    /// ```
+    /// use bdris_channel::{Preset, ScenarioConfig};
+    ///
+    /// let inst = ScenarioConfig::preset(Preset::Default).validate().unwrap().realize(1, 0).instance;
+    /// let mut p = *inst.params();
+    /// p.set("p_max_dbm", "40").unwrap();
+    /// assert!((p.p_max_w - 10.0).abs() < 1e-12);
+    /// assert!(p.set("links.bs_ris.exponent", "2.2").unwrap_err().to_string().contains("--instance"));
+    /// assert!(p.set("csi_error_ratio", "1.5").unwrap_err().to_string().starts_with("csi_error_ratio"));
+    /// ```
+    pub fn set(&mut self, key: &str, value: &str) -> Result<(), ChannelError> {
+        use crate::units::{dbm_to_w, mbps_to_bps_hz};
+        let top = key.split('.').next().unwrap_or(key);
+        if SCENARIO_ONLY.contains(&top) {
+            return Err(ChannelError::invalid(
+                key,
+                "describes how channels are drawn, which a given instance (--instance) no longer has; draw a new instance from a scenario instead",
+            ));
+        }
+        let value = value.trim();
+        let number = || -> Result<f64, ChannelError> {
+            value
+                .parse::<f64>()
+                .map_err(|_| ChannelError::invalid(key, format!("`{value}` is not a number")))
+        };
+        let mut next = *self;
+        match key {
+            "p_max_dbm" => next.p_max_w = dbm_to_w(number()?),
+            "p_max_w" => next.p_max_w = number()?,
+            "noise_dbm" => next.noise_w = dbm_to_w(number()?),
+            "noise_w" => next.noise_w = number()?,
+            "noise_dec_dbm" => next.noise_dec_w = dbm_to_w(number()?),
+            "noise_dec_w" => next.noise_dec_w = number()?,
+            "bandwidth_hz" => next.bandwidth_hz = number()?,
+            "r_min_mbps" => next.r_min_bps_hz = mbps_to_bps_hz(number()?, self.bandwidth_hz),
+            "r_min_bps_hz" => next.r_min_bps_hz = number()?,
+            "csi_error_ratio" => next.csi_error_ratio = number()?,
+            "eh.c" => next.eh.c = number()?,
+            "eh.d_w" | "eh.d" => next.eh.d = number()?,
+            "eh.c_max_w" => next.eh.c_max_w = number()?,
+            "eh.threshold_dbm" => next.eh.threshold_w = dbm_to_w(number()?),
+            "eh.threshold_w" => next.eh.threshold_w = number()?,
+            "eh.enabled" => match value {
+                "false" => next.eh.threshold_w = 0.0,
+                "true" if self.eh.threshold_w > 0.0 => {}
+                "true" => {
+                    return Err(ChannelError::invalid(
+                        key,
+                        "the instance has no EH target to enable; set eh.threshold_dbm",
+                    ));
+                }
+                other => {
+                    return Err(ChannelError::invalid(
+                        key,
+                        format!("`{other}` is not true or false"),
+                    ));
+                }
+            },
+            other => {
+                return Err(ChannelError::invalid(
+                    other,
+                    "unknown parameter (expected p_max_dbm, noise_dbm, noise_dec_dbm, bandwidth_hz, r_min_mbps, csi_error_ratio or eh.*)",
+                ));
+            }
+        }
+        next.validate("").map_err(|e| match e {
+            ChannelError::InvalidField { reason, .. } => ChannelError::invalid(key, reason),
+            e => e,
+        })?;
+        *self = next;
+        Ok(())
+    }
+
     /// Checks ranges; `prefix` is prepended to field names in errors (e.g. `params`).
     pub fn validate(&self, prefix: &str) -> Result<(), ChannelError> {
         let f = |name: &str| {

@@ -12,6 +12,7 @@ mod aggregate;
 mod commands;
 mod error;
 mod figures;
+mod output;
 mod plot;
 mod progress;
 mod records;

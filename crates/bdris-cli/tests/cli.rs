@@ -203,3 +203,160 @@ fn json_infeasible_keeps_stdout_one_document() {
     assert_eq!(v["infeasibility"]["constraint"], "eh");
     assert!(err.starts_with("infeasible: energy harvesting"), "{err}");
 }
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("bdris-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// With `--instance`, `--set` applies to the instance's parameters, and every option
+/// that only chooses how a channel is drawn is refused, never ignored.
+#[test]
+fn instance_options_are_applied_or_refused() {
+    let d = tmp("inst-opts");
+    let inst = d.join("i.json");
+    let (code, _, err) = bdris(&[
+        "channel",
+        "--seed",
+        "2",
+        "--instance-out",
+        inst.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let i = inst.to_str().unwrap();
+    let (code, out, err) = bdris(&[
+        "solve",
+        "--instance",
+        i,
+        "--set",
+        "p_max_dbm=40",
+        "--json",
+        "--effort",
+        "fast",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let (code, out30, _) = bdris(&["solve", "--instance", i, "--json", "--effort", "fast"]);
+    assert_eq!(code, 0);
+    let v30: serde_json::Value = serde_json::from_str(&out30).unwrap();
+    assert!(
+        v["sum_rate_bps_hz"].as_f64().unwrap() > v30["sum_rate_bps_hz"].as_f64().unwrap(),
+        "40 dBm must beat 30 dBm on the same channel"
+    );
+    for bad in [
+        &["--set", "links.bs_ris.exponent=2.2"][..],
+        &["--set", "nonsense=1"],
+        &["--set", "p_max_dbm=abc"],
+        &["--set", "p_max_dbm=40\nusers=9"],
+        &["--preset", "paper"],
+        &["--config", "/missing.toml"],
+        &["--index", "5"],
+        &["--starts", "0"],
+    ] {
+        let mut args = vec!["solve", "--instance", i];
+        args.extend_from_slice(bad);
+        let (code, _, err) = bdris(&args);
+        assert_eq!(code, 1, "{bad:?} must be refused: {err}");
+        assert!(
+            err.starts_with("error: --"),
+            "{bad:?}: the message names the option: {err}"
+        );
+    }
+    std::fs::remove_dir_all(&d).ok();
+}
+
+/// The files a run writes evaluate to its report (no-RIS writes the instance without the
+/// surface it was designed on); no output overwrites the input; a bad scheme writes
+/// nothing; an infeasible run leaves no older `--out` behind.
+#[test]
+fn written_files_match_the_report_and_never_clobber() {
+    let d = tmp("files");
+    let (inst, sol) = (d.join("i.json"), d.join("s.json"));
+    let (i, s) = (inst.to_str().unwrap(), sol.to_str().unwrap());
+    let (code, out, err) = bdris(&[
+        "solve",
+        "--scheme",
+        "no-ris",
+        "--json",
+        "--out",
+        s,
+        "--instance-out",
+        i,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let report: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let instance = bdris_channel::Instance::load(&inst).unwrap();
+    assert!(
+        instance.h_r().iter().all(|h| h.norm() == 0.0),
+        "no-RIS: the surface is removed"
+    );
+    let design = bdris_system::Design::load(&sol, &instance).unwrap();
+    let ev = bdris_system::evaluate(&instance, &design).unwrap();
+    assert!(ev.feasible, "{:?}", ev.checks);
+    assert_eq!(
+        ev.sum_rate_bps_hz.to_bits(),
+        report["sum_rate_bps_hz"].as_f64().unwrap().to_bits()
+    );
+
+    let (code, _, err) = bdris(&["solve", "--instance", i, "--out", i]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("input instance"), "{err}");
+    let other = d.join("other.json");
+    let (code, _, _) = bdris(&[
+        "solve",
+        "--scheme",
+        "b9",
+        "--instance-out",
+        other.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1);
+    assert!(
+        !other.exists(),
+        "an invalid scheme must not write --instance-out"
+    );
+    std::fs::write(&sol, "an older result").unwrap();
+    let (code, _, _) = bdris(&["solve", "--preset", "paper", "--out", s]);
+    assert_eq!(code, 2);
+    assert!(
+        !sol.exists(),
+        "an infeasible run must not leave an older --out"
+    );
+    std::fs::remove_dir_all(&d).ok();
+}
+
+/// A reader that closes the pipe early (`bdris solve --json | head -1`) is no crash.
+#[test]
+fn closed_stdout_is_not_a_panic() {
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_bdris"))
+        .args(["channel", "--seed", "3"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_ne!(out.status.code(), Some(101), "{err}");
+}
+
+/// A full disk on stdout is a reported write error (exit 1, naming stdout), not a panic.
+#[test]
+fn full_stdout_is_a_reported_error() {
+    use std::process::{Command, Stdio};
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
+        eprintln!("no /dev/full on this system");
+        return;
+    };
+    let out = Command::new(env!("CARGO_BIN_EXE_bdris"))
+        .args(["channel", "--seed", "3"])
+        .stdout(Stdio::from(full))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("stdout") && !err.contains("panicked"), "{err}");
+}

@@ -352,7 +352,10 @@ pub fn feasible_sum_rate(
 ) -> Option<f64> {
     let (ro, rp) = worst_case_rates(inst, h, streams, beta, psi, true)?;
     let (_, margin) = split_common(&ro, &rp, inst.params().r_min_bps_hz);
-    (margin >= -CHECK_TOL)
+    // No tolerance here: a candidate whose common rate falls short of the QoS deficits by
+    // any amount would be returned with a (tiny) negative common-rate or QoS slack, which
+    // a stricter evaluator rejects.
+    (margin >= 0.0)
         .then(|| ro.iter().copied().fold(f64::INFINITY, f64::min) + rp.iter().sum::<f64>())
 }
 
@@ -373,10 +376,11 @@ pub fn qos_margin(
 /// to the evaluator's limit. A candidate may also be as close as the current design.
 pub const ACCEPT_UNITARITY_TOL: f64 = 1e-9;
 
-/// The acceptance step of every AO stage: evaluates `cand` and, if it is feasible, not
-/// worse than `ev`'s sum-rate and no farther from the manifold than
-/// max([`ACCEPT_UNITARITY_TOL`], the current design's distance), makes it the current
-/// design `d` with evaluation `ev`. Returns whether it did, so the sum-rate never
+/// The acceptance step of every AO stage: evaluates `cand` and, if it is feasible with a
+/// non-negative split margin (so the common-rate and QoS slacks are ≥ 0 exactly, not
+/// only within [`CHECK_TOL`]), not worse than `ev`'s sum-rate and no farther from the
+/// manifold than max([`ACCEPT_UNITARITY_TOL`], the current design's distance), makes it
+/// the current design `d` with evaluation `ev`. Returns whether it did, so the sum-rate never
 /// decreases along Algorithm 1.
 pub fn accept_if_not_worse(
     inst: &Instance,

@@ -89,6 +89,25 @@ impl Scheme {
                 p.csi_error_ratio = 0.0;
                 Ok(inst.with_params(p)?)
             }
+            _ => self.evaluation_instance(inst),
+        }
+    }
+
+    /// The instance the scheme's design is evaluated on, and so the one to write beside
+    /// it and to verify it against: `inst` itself, except without a RIS (no-RIS), where
+    /// the surface is removed (h_r = 0, so Θ has no effect) — with the real h_r a design
+    /// made for the direct links alone would be judged on a channel it never saw.
+    pub fn evaluation_instance(&self, inst: &Instance) -> Result<Instance, SystemError> {
+        match self {
+            Scheme::NoRis => {
+                let zeros = vec![CVec::zeros(inst.l()); inst.m()];
+                Ok(Instance::new(
+                    inst.g().clone(),
+                    zeros,
+                    inst.f().to_vec(),
+                    *inst.params(),
+                )?)
+            }
             _ => Ok(inst.clone()),
         }
     }
@@ -233,7 +252,8 @@ pub fn solve_scheme(
                 let theta = unitary.random_point(&mut rng);
                 let d = Design { v0, v, beta, theta };
                 let ev = evaluate(inst, &d)?;
-                if ev.feasible {
+                // As for every returned design: no QoS shortfall hidden in the tolerance.
+                if ev.feasible && ev.split_margin_bps_hz >= 0.0 {
                     let trace = vec![TraceRow::single(&ev)];
                     return Ok(Outcome::Solved(Box::new(Solved {
                         design: d,
@@ -250,8 +270,7 @@ pub fn solve_scheme(
         }
         Scheme::NoRis => {
             // The surface removed: h_r = 0, so h_m = f_m whatever Θ is.
-            let zeros = vec![CVec::zeros(inst.l()); inst.m()];
-            let direct = Instance::new(inst.g().clone(), zeros, inst.f().to_vec(), *inst.params())?;
+            let direct = scheme.evaluation_instance(inst)?;
             st.run_stage3 = false;
             st.starts = 1;
             solve(&direct, &st)

@@ -4,6 +4,7 @@
 
 use super::scenario::{ScenarioArgs, build_scenario};
 use crate::error::CliError;
+use crate::output;
 use bdris_channel::Instance;
 use bdris_channel::units::{bps_hz_to_mbps, w_to_dbm};
 use bdris_system::robustness::{ErrorModel, RobustnessReport, verify};
@@ -196,54 +197,31 @@ fn text_report(
 
 /// Runs `bdris solve`.
 pub fn run(a: &SolveArgs) -> Result<(), CliError> {
-    let inst = match &a.instance {
-        Some(path) => Instance::load(path)?,
-        None => {
-            build_scenario(&a.scenario)?
-                .realize(a.scenario.seed, a.scenario.index)
-                .instance
-        }
-    };
+    // Every option is checked before anything is solved or written.
+    let (scheme, st, effort) = settings(a)?;
+    check_paths(a)?;
+    let inst = instance(a)?;
+    // The design is evaluated (and so written and verified) on this instance: the input
+    // one, or for no-RIS the one without the surface.
+    let inst = scheme.evaluation_instance(&inst)?;
     if let Some(path) = &a.instance_out {
-        inst.save(path)?;
+        output::write_atomic(path, inst.to_json_string().as_bytes())?;
     }
-    let effort: Effort = a
-        .effort
-        .parse()
-        .map_err(|e: bdris_system::SystemError| CliError::usage(format!("--{e}")))?;
-    let mut st = AoSettings::with_effort(effort);
-    let scheme: Scheme = a
-        .scheme
-        .parse()
-        .map_err(|e: bdris_system::SystemError| CliError::usage(format!("--{e}")))?;
-    if let Some(mode) = &a.beta_mode {
-        st.stage3.beta_mode = match mode.as_str() {
-            "implicit" => BetaMode::Implicit,
-            "fixed" => BetaMode::Fixed,
-            "both" => BetaMode::Both,
-            other => {
-                return Err(CliError::usage(format!(
-                    "--beta-mode: unknown `{other}` (expected implicit, fixed or both)"
-                )));
-            }
-        };
-    }
-    st.max_outer = a.max_outer;
-    if let Some(n) = a.starts {
-        if n == 0 {
-            return Err(CliError::usage("--starts: must be ≥ 1"));
+    // An older --out must not survive a run that writes none, as if it were its result.
+    if let Some(path) = &a.out {
+        if path.exists() {
+            std::fs::remove_file(path)
+                .map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
         }
-        st.starts = n;
     }
-    st.seed = a.scenario.seed;
     let s = match solve_scheme(&inst, scheme, &st)? {
         Outcome::Solved(s) => s,
         Outcome::Infeasible(i) => {
             if a.json {
-                println!(
-                    "{}",
+                output::print(&format!(
+                    "{}\n",
                     serde_json::json!({"status": "infeasible", "infeasibility": i})
-                );
+                ))?;
             }
             return Err(CliError::Infeasible {
                 why: Box::new(i),
@@ -280,21 +258,105 @@ pub fn run(a: &SolveArgs) -> Result<(), CliError> {
         for (k, val) in report.json.as_object().expect("object") {
             obj.insert(k.clone(), val.clone());
         }
-        std::fs::write(
-            path,
-            serde_json::to_string_pretty(&v).expect("serializable"),
-        )
-        .map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
+        let text = serde_json::to_string_pretty(&v).expect("serializable");
+        output::write_atomic(path, text.as_bytes())?;
     }
     if a.json {
-        println!(
-            "{}",
+        output::print(&format!(
+            "{}\n",
             serde_json::to_string_pretty(&report.json).expect("serializable")
-        );
+        ))
     } else {
-        print!("{}", report.text);
+        output::print(&report.text)
+    }
+}
+
+/// The scheme, the solver settings and the effort the options ask for.
+fn settings(a: &SolveArgs) -> Result<(Scheme, AoSettings, Effort), CliError> {
+    let effort: Effort = a
+        .effort
+        .parse()
+        .map_err(|e: bdris_system::SystemError| CliError::usage(format!("--{e}")))?;
+    let mut st = AoSettings::with_effort(effort);
+    let scheme: Scheme = a
+        .scheme
+        .parse()
+        .map_err(|e: bdris_system::SystemError| CliError::usage(format!("--{e}")))?;
+    if let Some(mode) = &a.beta_mode {
+        st.stage3.beta_mode = match mode.as_str() {
+            "implicit" => BetaMode::Implicit,
+            "fixed" => BetaMode::Fixed,
+            "both" => BetaMode::Both,
+            other => {
+                return Err(CliError::usage(format!(
+                    "--beta-mode: unknown `{other}` (expected implicit, fixed or both)"
+                )));
+            }
+        };
+    }
+    st.max_outer = a.max_outer;
+    if let Some(n) = a.starts {
+        if n == 0 {
+            return Err(CliError::usage("--starts: must be ≥ 1"));
+        }
+        st.starts = n;
+    }
+    st.seed = a.scenario.seed;
+    Ok((scheme, st, effort))
+}
+
+/// No output file may be the input instance or another output.
+fn check_paths(a: &SolveArgs) -> Result<(), CliError> {
+    let outs = [("--out", &a.out), ("--instance-out", &a.instance_out)];
+    if let Some(input) = &a.instance {
+        for (flag, out) in outs {
+            if out.as_ref().is_some_and(|o| output::same_file(o, input)) {
+                return Err(CliError::usage(format!(
+                    "{flag} {}: is the input instance; write elsewhere",
+                    input.display()
+                )));
+            }
+        }
+    }
+    if let (Some(o), Some(i)) = (&a.out, &a.instance_out) {
+        if output::same_file(o, i) {
+            return Err(CliError::usage(format!(
+                "--out and --instance-out are the same file {}",
+                o.display()
+            )));
+        }
     }
     Ok(())
+}
+
+/// The instance to solve: drawn from the scenario options, or read from `--instance`
+/// with `--set` applied to its parameters (the scenario-only options are refused there,
+/// never ignored).
+fn instance(a: &SolveArgs) -> Result<Instance, CliError> {
+    let Some(path) = &a.instance else {
+        return Ok(build_scenario(&a.scenario)?
+            .realize(a.scenario.seed, a.scenario.index())
+            .instance);
+    };
+    let sc = &a.scenario;
+    for (flag, given) in [
+        ("--preset", sc.preset.is_some()),
+        ("--config", sc.config.is_some()),
+        ("--index", sc.index.is_some()),
+    ] {
+        if given {
+            return Err(CliError::usage(format!(
+                "{flag} chooses how a channel is drawn and has no meaning with --instance (the channel is given); --set can change the instance's parameters"
+            )));
+        }
+    }
+    let inst = Instance::load(path)?;
+    let mut p = *inst.params();
+    for (k, v) in sc.pairs()? {
+        p.set(k, v)
+            .map_err(|e| CliError::usage(format!("--set {e}")))?;
+    }
+    Ok(inst.with_params(p)?)
 }
 
 #[cfg(test)]

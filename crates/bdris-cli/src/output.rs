@@ -1,0 +1,43 @@
+//! Writing what a command produces: stdout that tolerates a closed pipe, and files that
+//! never end half-written.
+
+use crate::error::CliError;
+use std::io::Write;
+use std::path::Path;
+
+/// Writes `text` to stdout. A closed pipe (`bdris solve --json | head -1`) is not an
+/// error: the reader has what it wanted. Any other write error names stdout.
+pub fn print(text: &str) -> Result<(), CliError> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(CliError::Failed(format!("stdout: {e}"))),
+    }
+}
+
+/// Writes `contents` to `path` through a temporary file in the same directory and a
+/// rename, so a failed write (full disk, a kill) leaves the old file or none, never a
+/// truncated one. Errors name the path.
+pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), CliError> {
+    let name = path
+        .file_name()
+        .ok_or_else(|| CliError::Failed(format!("{}: not a file name", path.display())))?;
+    let mut tmp_name = std::ffi::OsString::from(".");
+    tmp_name.push(name);
+    tmp_name.push(format!(".tmp{}", std::process::id()));
+    let tmp = path.with_file_name(tmp_name);
+    let result = std::fs::write(&tmp, contents).and_then(|()| std::fs::rename(&tmp, path));
+    result.map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        CliError::Failed(format!("{}: {e}", path.display()))
+    })
+}
+
+/// True if the two paths name the same file (both existing), or are equal as written.
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    match (a.canonicalize(), b.canonicalize()) {
+        (Ok(x), Ok(y)) => x == y,
+        _ => a == b,
+    }
+}
