@@ -1,7 +1,7 @@
 //! Aggregation of a figure's records into points of its curves (mean, standard error,
 //! feasible fraction per x and series) and the figure's CSV.
 
-use crate::records::{Record, read_records, results_files};
+use crate::records::{Record, check_records, definition_hash, read_records, results_files};
 use crate::sweeps::{Kind, Sweep};
 use bdris_channel::{Preset, ScenarioConfig};
 use std::collections::BTreeMap;
@@ -33,8 +33,16 @@ pub struct Point {
 /// Reads a figure directory's records and writes `figN.csv`; returns the points to plot.
 pub fn aggregate(dir: &Path, s: &Sweep) -> Result<Vec<Point>, String> {
     let mut records: BTreeMap<(usize, usize, usize), Record> = BTreeMap::new();
+    // Every record must belong to the sweep this directory's sweep.json defines: no
+    // mean is ever taken over records of two runs.
+    let sp = dir.join("sweep.json");
+    let hash = std::fs::read_to_string(&sp)
+        .map(|text| definition_hash(&text))
+        .map_err(|e| format!("{}: {e}", sp.display()))?;
     for p in results_files(dir) {
-        for r in read_records(&p)? {
+        let rs = read_records(&p)?;
+        check_records(&p, &rs, &hash, |_| true)?;
+        for r in rs {
             records.entry((r.series, r.x, r.r)).or_insert(r);
         }
     }

@@ -9,7 +9,9 @@
 
 use crate::aggregate::aggregate;
 use crate::plot;
-use crate::records::{OutageRecord, Record, read_records, results_files};
+use crate::records::{
+    OutageRecord, Record, check_records, definition_hash, read_records, results_files,
+};
 use crate::sweeps::{self, CONVERGENCE_ITERS, Kind, OUTAGE_DRAWS, Sweep};
 use bdris_channel::rng::stream_id;
 use bdris_channel::{Preset, ScenarioConfig};
@@ -159,6 +161,7 @@ fn run_task(
                 time_s,
                 trace,
                 outage: None,
+                sweep: None,
             }
         }
         _ => Record {
@@ -171,6 +174,7 @@ fn run_task(
             time_s,
             trace: (s.kind == Kind::Convergence).then(|| vec![0.0; CONVERGENCE_ITERS + 1]),
             outage: None,
+            sweep: None,
         },
     })
 }
@@ -234,6 +238,7 @@ fn outage_record(
         time_s,
         trace: None,
         outage: Some(outage),
+        sweep: None,
     })
 }
 
@@ -255,6 +260,18 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
             None => "results.jsonl".into(),
         };
         let path = dir.join(&file_name);
+        let sweep_file = SweepFile {
+            sweep: &s,
+            realizations: opts.realizations,
+            quick: opts.quick,
+            seed: opts.seed,
+            base_preset: "default",
+            effort: opts.effort,
+        };
+        let definition = serde_json::to_string_pretty(&sweep_file).expect("serializable");
+        let hash = definition_hash(&definition);
+        let all = tasks(&s, opts.realizations);
+        let task_set: HashSet<_> = all.iter().copied().collect();
         let mut done = HashSet::new();
         if path.exists() {
             if !opts.resume {
@@ -271,24 +288,24 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
                 std::fs::write(&path, &bytes[..keep])
                     .map_err(|e| format!("{}: {e}", path.display()))?;
             }
-            for r in read_records(&path)? {
-                done.insert((r.series, r.x, r.r));
+            let records = read_records(&path)?;
+            check_records(&path, &records, &hash, |r| {
+                task_set.contains(&(r.series, r.x, r.r))
+            })?;
+            done.extend(records.iter().map(|r| (r.series, r.x, r.r)));
+        }
+        let sweep_path = dir.join("sweep.json");
+        if opts.resume && sweep_path.exists() {
+            let old = std::fs::read_to_string(&sweep_path)
+                .map_err(|e| format!("{}: {e}", sweep_path.display()))?;
+            if old != definition {
+                return Err(format!(
+                    "{}: another sweep definition was run here (seed, realizations, --quick, --effort or the figure's points differ); --resume continues only the same sweep: use another --out",
+                    sweep_path.display()
+                ));
             }
         }
-        let sweep_file = SweepFile {
-            sweep: &s,
-            realizations: opts.realizations,
-            quick: opts.quick,
-            seed: opts.seed,
-            base_preset: "default",
-            effort: opts.effort,
-        };
-        std::fs::write(
-            dir.join("sweep.json"),
-            serde_json::to_string_pretty(&sweep_file).expect("serializable"),
-        )
-        .map_err(|e| format!("{}: {e}", dir.display()))?;
-        let all = tasks(&s, opts.realizations);
+        std::fs::write(&sweep_path, &definition).map_err(|e| format!("{}: {e}", dir.display()))?;
         let pending: Vec<_> = all
             .iter()
             .enumerate()
@@ -335,7 +352,8 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
         let progress = crate::progress::Progress::new(pending.len() as u64, &format!("fig {fig}"));
         let result: Result<(), String> = pool.install(|| {
             pending.par_iter().try_for_each(|&t| {
-                let rec = run_task(&s, t, opts.seed, opts.quick, opts.effort)?;
+                let mut rec = run_task(&s, t, opts.seed, opts.quick, opts.effort)?;
+                rec.sweep = Some(hash.clone());
                 let line = serde_json::to_string(&rec).expect("serializable");
                 let mut f = writer.lock().expect("writer lock");
                 writeln!(f, "{line}")
@@ -355,54 +373,139 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
     Ok(())
 }
 
-/// Merges shard results of the given directories into `out` and aggregates them.
+/// The shard `(i, n)` of a results file name (`results.shard-i-of-n.jsonl`), `None` for an
+/// unsharded `results.jsonl`.
+fn shard_of(path: &Path) -> Option<(usize, usize)> {
+    let name = path.file_name()?.to_str()?;
+    let rest = name
+        .strip_prefix("results.shard-")?
+        .strip_suffix(".jsonl")?;
+    let (i, n) = rest.split_once("-of-")?;
+    Some((i.parse().ok()?, n.parse().ok()?))
+}
+
+/// Merges shard results of the given directories into `out` and aggregates them. Every
+/// directory must exist; per figure, every shard must come from the same sweep
+/// definition (one `sweep.json` text, and every record carries its hash), the shards must
+/// be one complete set `0/n … (n−1)/n`, and together they must hold every task.
 pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<(), String> {
+    for d in dirs {
+        if !d.is_dir() {
+            return Err(format!("{}: no such directory", d.display()));
+        }
+    }
+    let mut merged_any = false;
     for fig in sweeps::all().iter().map(|s| s.fig) {
         let mut records: BTreeMap<(usize, usize, usize), Record> = BTreeMap::new();
-        let mut sweep_json: Option<PathBuf> = None;
+        let mut definition: Option<(PathBuf, String)> = None;
+        let mut shards: Vec<(usize, usize, PathBuf)> = Vec::new();
+        let mut files: Vec<PathBuf> = Vec::new();
         for d in dirs {
             let fd = figure_dir(d, fig);
             if !fd.exists() {
                 continue;
             }
-            if sweep_json.is_none() && fd.join("sweep.json").exists() {
-                sweep_json = Some(fd.join("sweep.json"));
+            let sp = fd.join("sweep.json");
+            let text =
+                std::fs::read_to_string(&sp).map_err(|e| format!("{}: {e}", sp.display()))?;
+            match &definition {
+                None => definition = Some((sp, text)),
+                Some((first, t0)) if *t0 != text => {
+                    return Err(format!(
+                        "fig {fig}: {} and {} are different sweeps (seed, realizations, --quick, --effort or points differ): shards of one sweep only",
+                        first.display(),
+                        sp.display()
+                    ));
+                }
+                Some(_) => {}
             }
             for p in results_files(&fd) {
-                for r in read_records(&p)? {
-                    records.entry((r.series, r.x, r.r)).or_insert(r);
+                match shard_of(&p) {
+                    Some((i, n)) => shards.push((i, n, p.clone())),
+                    None => shards.push((0, 1, p.clone())),
+                }
+                files.push(p);
+            }
+        }
+        let Some((sweep_json, text)) = definition else {
+            continue;
+        };
+        let ns: std::collections::BTreeSet<usize> = shards.iter().map(|s| s.1).collect();
+        if ns.len() > 1 {
+            return Err(format!(
+                "fig {fig}: shards of different splits ({}): merge the shards of one --shard i/n set",
+                shards
+                    .iter()
+                    .map(|(i, n, _)| format!("{i}/{n}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ));
+        }
+        if let Some(&n) = ns.iter().next() {
+            for i in 0..n {
+                let count = shards.iter().filter(|s| s.0 == i).count();
+                if count != 1 {
+                    return Err(format!(
+                        "fig {fig}: shard {i}/{n} {} (the set must be complete, each shard once)",
+                        if count == 0 {
+                            "is missing"
+                        } else {
+                            "appears twice"
+                        }
+                    ));
                 }
             }
         }
-        let Some(sweep_json) = sweep_json else {
-            continue;
-        };
-        let meta: serde_json::Value = serde_json::from_str(
-            &std::fs::read_to_string(&sweep_json)
-                .map_err(|e| format!("{}: {e}", sweep_json.display()))?,
-        )
-        .map_err(|e| format!("{}: {e}", sweep_json.display()))?;
+        let hash = definition_hash(&text);
+        let meta: serde_json::Value =
+            serde_json::from_str(&text).map_err(|e| format!("{}: {e}", sweep_json.display()))?;
         let quick = meta["quick"].as_bool().unwrap_or(false);
+        let realizations = meta["realizations"].as_u64().unwrap_or(0) as usize;
         let s = sweep_of(fig, quick)?;
+        let task_set: HashSet<_> = tasks(&s, realizations).into_iter().collect();
+        for p in &files {
+            let rs = read_records(p)?;
+            check_records(p, &rs, &hash, |r| task_set.contains(&(r.series, r.x, r.r)))?;
+            for r in rs {
+                records.entry((r.series, r.x, r.r)).or_insert(r);
+            }
+        }
+        if records.len() < task_set.len() {
+            return Err(format!(
+                "fig {fig}: the shards hold {} of the sweep's {} tasks: finish them (--resume) before merging",
+                records.len(),
+                task_set.len()
+            ));
+        }
         let od = figure_dir(out, fig);
         std::fs::create_dir_all(&od).map_err(|e| format!("{}: {e}", od.display()))?;
         if sweep_json != od.join("sweep.json") {
-            std::fs::copy(&sweep_json, od.join("sweep.json"))
+            std::fs::write(od.join("sweep.json"), &text)
                 .map_err(|e| format!("{}: {e}", od.display()))?;
         }
-        let mut text = String::new();
+        let mut out_text = String::new();
         for r in records.values() {
-            text.push_str(&serde_json::to_string(r).expect("serializable"));
-            text.push('\n');
+            out_text.push_str(&serde_json::to_string(r).expect("serializable"));
+            out_text.push('\n');
         }
         // The merged file replaces the shard files in `out`.
         for p in results_files(&od) {
             std::fs::remove_file(&p).map_err(|e| format!("{}: {e}", p.display()))?;
         }
-        std::fs::write(od.join("results.jsonl"), text)
+        std::fs::write(od.join("results.jsonl"), out_text)
             .map_err(|e| format!("{}: {e}", od.display()))?;
         eprintln!("fig {fig}: merged {} records", records.len());
         aggregate_and_plot(&od, &s)?;
+        merged_any = true;
+    }
+    if !merged_any {
+        return Err(format!(
+            "no figure results (figN/sweep.json and results files) in {}",
+            dirs.iter()
+                .map(|d| d.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
     }
     Ok(())
 }

@@ -28,6 +28,52 @@ pub struct Record {
     /// Outage figures: the design's outage under sampled errors.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub outage: Option<OutageRecord>,
+    /// The hash of the sweep definition (`sweep.json`) the record belongs to, so a resume
+    /// or a merge can refuse records of another run ([`definition_hash`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sweep: Option<String>,
+}
+
+/// FNV-1a (64 bits, hex) of a sweep definition's text as written to `sweep.json`: every
+/// setting that changes a record (the figure's points and series, realizations, quick,
+/// seed, effort) is in that text.
+pub(crate) fn definition_hash(sweep_json: &str) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in sweep_json.bytes() {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
+
+/// Checks that every record belongs to the sweep of hash `hash` and lies inside its task
+/// set (`in_range`); the error names the file and what differs.
+pub(crate) fn check_records(
+    path: &Path,
+    records: &[Record],
+    hash: &str,
+    in_range: impl Fn(&Record) -> bool,
+) -> Result<(), String> {
+    if let Some(r) = records.iter().find(|r| r.sweep.as_deref() != Some(hash)) {
+        return Err(format!(
+            "{}: holds results of another sweep definition (record series {} x {} realization {} has sweep {}, this run is {hash}: the seed, realizations, --quick, --effort or the figure's points differ); use another --out, or remove the file",
+            path.display(),
+            r.series,
+            r.x,
+            r.r,
+            r.sweep.as_deref().unwrap_or("none (an older bdris)")
+        ));
+    }
+    if let Some(r) = records.iter().find(|r| !in_range(r)) {
+        return Err(format!(
+            "{}: record series {} x {} realization {} is outside this sweep's tasks",
+            path.display(),
+            r.series,
+            r.x,
+            r.r
+        ));
+    }
+    Ok(())
 }
 
 /// Outage of one realization's design (fractions of the error draws with at least one

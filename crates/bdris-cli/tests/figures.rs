@@ -241,3 +241,119 @@ fn quick_outage_figures() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+fn args(v: &[String]) -> Vec<&str> {
+    v.iter().map(String::as_str).collect()
+}
+
+/// `bdris` with SLURM's sharding variables cleared; (exit code, stderr).
+fn status(args: &[&str]) -> (i32, String) {
+    let out = bdris()
+        .args(args)
+        .env_remove("SLURM_ARRAY_TASK_ID")
+        .env_remove("SLURM_ARRAY_TASK_COUNT")
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// Records of two sweep definitions are never mixed: a resume with other settings, and
+/// merges of shards of different sweeps, of different splits, of an incomplete set, or of
+/// a missing directory, all stop with a message (issue #13, class 2).
+#[test]
+fn resume_and_merge_refuse_records_of_another_sweep() {
+    let d = tmp("mix");
+    let s = |p: &Path| p.to_str().unwrap().to_string();
+    let out = s(&d);
+    let base = ["figures", "--fig", "6", "--quick", "--threads", "1"];
+    // The fast effort unless the extra arguments choose one.
+    let with = |extra: &[&str]| -> Vec<String> {
+        let effort: &[&str] = if extra.contains(&"--effort") {
+            &[]
+        } else {
+            &["--effort", "fast"]
+        };
+        base.iter()
+            .chain(effort)
+            .chain(extra)
+            .map(|x| x.to_string())
+            .collect()
+    };
+    let first = with(&["--realizations", "1", "--out", &out]);
+    assert_eq!(status(&args(&first)).0, 0);
+    for other in [
+        with(&["--realizations", "2", "--resume", "--out", &out]),
+        with(&[
+            "--realizations",
+            "1",
+            "--seed",
+            "9",
+            "--resume",
+            "--out",
+            &out,
+        ]),
+        with(&[
+            "--realizations",
+            "1",
+            "--effort",
+            "default",
+            "--resume",
+            "--out",
+            &out,
+        ]),
+    ] {
+        let (code, err) = status(&args(&other));
+        assert_eq!(code, 1, "{other:?}: {err}");
+        assert!(err.contains("another sweep definition"), "{err}");
+    }
+    // The same sweep resumes fine: nothing left to run.
+    let (code, err) = status(&args(&with(&[
+        "--realizations",
+        "1",
+        "--resume",
+        "--out",
+        &out,
+    ])));
+    assert_eq!(code, 0, "{err}");
+
+    // Shards: 0/2 and 1/2 of seed 1 merge; 0/2 with 1/3, 0/2 alone, seeds 1 and 2, or
+    // a missing directory do not.
+    let shard = |name: &str, spec: &str, seed: &str| {
+        let dir = d.join(name);
+        let v = with(&[
+            "--realizations",
+            "1",
+            "--shard",
+            spec,
+            "--seed",
+            seed,
+            "--out",
+            &s(&dir),
+        ]);
+        let (code, err) = status(&args(&v));
+        assert_eq!(code, 0, "{err}");
+        s(&dir)
+    };
+    let a = shard("a", "0/2", "1");
+    let b = shard("b", "1/2", "1");
+    let c = shard("c", "1/3", "1");
+    let e = shard("e", "1/2", "2");
+    let merged = s(&d.join("merged"));
+    assert_eq!(status(&["merge", "--out", &merged, &a, &b]).0, 0);
+    for (dirs, why) in [
+        (vec![a.clone(), c.clone()], "different splits"),
+        (vec![a.clone()], "missing"),
+        (vec![a.clone(), e.clone()], "different sweeps"),
+        (vec![a.clone(), s(&d.join("nowhere"))], "no such directory"),
+    ] {
+        let mut v = vec!["merge", "--out", &merged];
+        v.extend(dirs.iter().map(String::as_str));
+        let (code, err) = status(&v);
+        assert_eq!(code, 1, "{dirs:?}: {err}");
+        assert!(err.contains(why), "{dirs:?}: expected `{why}` in: {err}");
+    }
+    std::fs::remove_dir_all(&d).ok();
+}
