@@ -357,3 +357,41 @@ fn resume_and_merge_refuse_records_of_another_sweep() {
     }
     std::fs::remove_dir_all(&d).ok();
 }
+
+/// `--quick --realizations 3` runs 3 realizations (it ran 2), and a SLURM task id without
+/// its count is an error (it ran every task).
+#[test]
+fn quick_honours_realizations_and_slurm_needs_both_variables() {
+    let d = tmp("quick3");
+    let out = d.to_str().unwrap();
+    let (code, err) = status(&[
+        "figures",
+        "--fig",
+        "6",
+        "--quick",
+        "--realizations",
+        "3",
+        "--effort",
+        "fast",
+        "--out",
+        out,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("fig6/sweep.json")).unwrap()).unwrap();
+    assert_eq!(meta["realizations"], 3);
+    let rs = std::fs::read_to_string(d.join("fig6/results.jsonl")).unwrap();
+    assert!(
+        rs.lines().any(|l| l.contains("\"r\":2")),
+        "realization index 2 ran"
+    );
+    let o = bdris()
+        .args(["figures", "--fig", "6", "--quick", "--out", out])
+        .env("SLURM_ARRAY_TASK_ID", "1")
+        .env_remove("SLURM_ARRAY_TASK_COUNT")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("SLURM_ARRAY_TASK_COUNT"));
+    std::fs::remove_dir_all(&d).ok();
+}

@@ -11,10 +11,11 @@ pub struct FiguresArgs {
     /// outage vs ϱ under covariance / vector errors), or `all`.
     #[arg(long, default_value = "all")]
     pub fig: String,
-    /// Channel realizations per point.
-    #[arg(long, default_value_t = 100)]
-    pub realizations: usize,
-    /// Few points and 2 realizations (a smoke run of every figure in about a minute).
+    /// Channel realizations per point (default 100; with --quick 2).
+    #[arg(long)]
+    pub realizations: Option<usize>,
+    /// Few points and, unless --realizations says otherwise, 2 realizations (a smoke run
+    /// of every figure).
     #[arg(long)]
     pub quick: bool,
     /// Output directory.
@@ -64,6 +65,10 @@ fn parse_shard(a: &FiguresArgs) -> Result<Option<(usize, usize)>, String> {
         std::env::var("SLURM_ARRAY_TASK_COUNT"),
     ) {
         (Ok(i), Ok(n)) => parse(&i, &n, "SLURM_ARRAY_TASK_ID/COUNT").map(Some),
+        (Ok(_), Err(_)) | (Err(_), Ok(_)) => Err(
+            "SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT must be set together (or give --shard i/n)"
+                .into(),
+        ),
         _ => Ok(None),
     }
 }
@@ -79,16 +84,13 @@ pub fn run(a: &FiguresArgs) -> Result<(), CliError> {
         figures::sweep_of(f, false).map_err(CliError::Usage)?;
         vec![f]
     };
-    if a.realizations == 0 {
+    let realizations = a.realizations.unwrap_or(if a.quick { 2 } else { 100 });
+    if realizations == 0 {
         return Err(CliError::usage("--realizations: must be ≥ 1"));
     }
     let opts = figures::RunOptions {
         figs,
-        realizations: if a.quick {
-            a.realizations.min(2)
-        } else {
-            a.realizations
-        },
+        realizations,
         quick: a.quick,
         out: a.out.clone(),
         threads: a.threads,
