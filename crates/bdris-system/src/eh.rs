@@ -23,30 +23,78 @@ pub fn harvested(p: &EhParams, e: f64) -> f64 {
 /// Ψ = d − (1/c) ln(C / (C D + (1 − D) ϑ) − 1), computed as
 /// (ln1p(ϑ e^{cd} / C) − ln1p(−ϑ / C)) / c, which is the same number without the
 /// cancellation of d against (1/c) ln(…) (the naive form loses 8 digits at ϑ = −160 dBm).
+/// ln1p(ϑ e^{cd} / C) is evaluated from its logarithm a = ln(ϑ/C) + cd, so that e^{cd}
+/// cannot overflow (c d > 709.78 with c = 7.1e14, d = 1e-12 gave Ψ = ∞ and a false
+/// "proven infeasible"): ln1p(e^a) = a + ln1p(e^{−a}) for a > 0.
 /// `None` when ϑ ≥ C (the harvester saturates below the target).
 pub fn psi(p: &EhParams) -> Option<f64> {
     let r = p.threshold_w / p.c_max_w;
     if r >= 1.0 {
         return None;
     }
-    let u = r * (p.c * p.d).exp();
-    Some((u.ln_1p() - (-r).ln_1p()) / p.c)
+    let cd = p.c * p.d;
+    // The direct product where e^{cd} is representable (the bits every earlier result was
+    // computed with), the logarithmic form beyond.
+    let l1 = if cd < 700.0 {
+        (r * cd.exp()).ln_1p()
+    } else {
+        let a = r.ln() + cd;
+        if a > 0.0 {
+            a + (-a).exp().ln_1p()
+        } else {
+            a.exp().ln_1p()
+        }
+    };
+    Some((l1 - (-r).ln_1p()) / p.c)
 }
 
 /// Ψ of an instance's parameters, as a typed error when ϑ ≥ C (instances are validated
 /// on load, so this only fails for hand-built parameters).
 pub fn psi_of(p: &EhParams) -> Result<f64, crate::SystemError> {
-    psi(p).ok_or_else(|| {
+    let psi = psi(p).ok_or_else(|| {
         crate::SystemError::invalid(
             "params.eh.threshold_w",
             "target not below the saturation power C",
         )
-    })
+    })?;
+    if psi.is_finite() {
+        Ok(psi)
+    } else {
+        // Never a verdict computed from an overflow.
+        Err(crate::SystemError::invalid(
+            "params.eh",
+            format!(
+                "the RF threshold Ψ is not finite ({psi}) for c = {}, d = {}",
+                p.c, p.d
+            ),
+        ))
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// c d = 710 overflows e^{cd}; Ψ must stay the finite root of the harvester equation:
+    /// with ϑ ≪ C, Ψ ≈ (ln(ϑ/C) + c d) / c when that is positive, ≈ d + ln(ϑ/C)/c.
+    #[test]
+    fn psi_does_not_overflow_at_large_cd() {
+        let p = EhParams {
+            c: 7.1e14,
+            d: 1e-12,
+            c_max_w: 2e-4,
+            threshold_w: 1e-19,
+        };
+        let psi = psi(&p).unwrap();
+        let approx = p.d + (p.threshold_w / p.c_max_w).ln() / p.c;
+        assert!(
+            psi.is_finite() && (psi - approx).abs() <= 1e-12 * approx.abs(),
+            "{psi} vs {approx}"
+        );
+        // The harvested power at Ψ is the target (to the float accuracy of e^{c(d−Ψ)}).
+        let h = harvested(&p, psi);
+        assert!((h - p.threshold_w).abs() <= 1e-9 * p.threshold_w, "{h}");
+    }
 
     fn paper(threshold_w: f64) -> EhParams {
         EhParams {

@@ -21,6 +21,10 @@ pub enum Constraint {
     Qos,
     /// No random draw of a random benchmark met every constraint.
     Random,
+    /// A check other than QoS and EH failed at the feasible start (transmit power,
+    /// unitarity, β range, a negative worst-case useful power): a numerical problem of the
+    /// instance's scale, named in the message.
+    Numerics,
 }
 
 impl Constraint {
@@ -30,6 +34,7 @@ impl Constraint {
             Constraint::Eh => "eh",
             Constraint::Qos => "qos",
             Constraint::Random => "random",
+            Constraint::Numerics => "numerics",
         }
     }
 }
@@ -228,13 +233,71 @@ pub(crate) fn phase_one(
         }
         ev = evaluate(inst, d)?;
     }
-    if ev.split_margin_bps_hz < 0.0 || !ev.feasible {
+    if ev.split_margin_bps_hz < 0.0 || !ev.checks.qos || !ev.checks.common_rate {
         return infeasible(qos_unmet(inst, &ev), sdp_solves);
+    }
+    if !ev.feasible {
+        return infeasible(start_check_failed(&ev), sdp_solves);
     }
     Ok(PhaseOne {
         start: Ok(ev),
         sdp_solves,
     })
+}
+
+/// The report for a start whose QoS targets are met but another check fails: it names
+/// that check (a QoS message with a negative shortfall misled users before).
+fn start_check_failed(ev: &Evaluation) -> Infeasibility {
+    let c = &ev.checks;
+    if !c.eh {
+        let (user, slack) = ev
+            .slack
+            .eh_rel
+            .iter()
+            .copied()
+            .enumerate()
+            .fold((0, f64::INFINITY), |a, b| if b.1 < a.1 { b } else { a });
+        let u = &ev.users[user];
+        return Infeasibility {
+            constraint: Constraint::Eh,
+            user,
+            required: u.psi_w,
+            reachable: u.eh_rf_w,
+            proven: false,
+            message: format!(
+                "energy harvesting: user {} harvests {:.3e} W of RF power against Ψ = {:.3e} W ({:+.2e} relative) at the feasible start",
+                user + 1,
+                u.eh_rf_w,
+                u.psi_w,
+                slack
+            ),
+        };
+    }
+    let failed: Vec<&str> = [
+        (c.power, "transmit power"),
+        (c.unitary, "unitarity of Θ"),
+        (c.beta_range, "β in [0, 1]"),
+        (
+            c.signal_terms_nonneg,
+            "non-negative worst-case useful powers",
+        ),
+        (c.common_rates_nonneg, "non-negative common rates"),
+    ]
+    .into_iter()
+    .filter(|(ok, _)| !ok)
+    .map(|(_, what)| what)
+    .collect();
+    Infeasibility {
+        constraint: Constraint::Numerics,
+        user: 0,
+        required: 0.0,
+        reachable: 0.0,
+        proven: false,
+        message: format!(
+            "the feasible start fails {} although its QoS and EH targets hold: a numerical problem at this scale",
+            failed.join(", ")
+        ),
+    }
 }
 
 /// The report for a start whose QoS targets phase one could not meet.

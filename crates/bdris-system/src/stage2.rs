@@ -19,6 +19,22 @@ pub struct EhShortfall {
     pub available_w: f64,
 }
 
+/// β ≤ `beta` with (1 − β) S ≥ Ψ in floating point. When Ψ/S is below the spacing of
+/// floats near 1 (Ψ = 1e-19 W against S = 1e-8 W at 135 dBm), 1 − Ψ/S rounds to 1 and
+/// the harvested share (1 − β) S to 0: the design would miss its EH target by 100 %.
+/// Stepping β down one float at a time restores it (a few steps at most); designs whose
+/// share is short only by round-off (relative 1e-12) keep their β.
+fn representable_beta(beta: f64, rf_in: f64, psi: f64) -> f64 {
+    let mut b = beta;
+    if (1.0 - b) * rf_in >= psi * (1.0 - 1e-12) {
+        return b;
+    }
+    while b > 0.0 && (1.0 - b) * rf_in < psi {
+        b = f64::from_bits(b.to_bits() - 1);
+    }
+    b
+}
+
 /// β* for precoders `streams` = [v₀, v₁, …, v_M] and equivalent channels `h`, with Ψ.
 pub fn optimal_beta(
     inst: &Instance,
@@ -34,7 +50,7 @@ pub fn optimal_beta(
             let rf_in = t.s.iter().sum::<f64>() + p.noise_w;
             let bound = 1.0 - psi / rf_in;
             if bound > 0.0 {
-                Ok(bound.min(1.0))
+                Ok(representable_beta(bound.min(1.0), rf_in, psi))
             } else {
                 Err(EhShortfall {
                     user: u,
@@ -44,4 +60,22 @@ pub fn optimal_beta(
             }
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// 1 − Ψ/S rounds to 1 when Ψ/S < 2⁻⁵³; the returned β still leaves Ψ for the
+    /// harvester, and an ordinary β is untouched.
+    #[test]
+    fn beta_leaves_the_eh_share_representable() {
+        let (s, psi) = (1e-8, 1e-26);
+        assert_eq!(1.0 - psi / s, 1.0);
+        let b = representable_beta(1.0, s, psi);
+        assert!(b < 1.0 && (1.0 - b) * s >= psi, "{b}");
+        assert!(1.0 - b < 1e-15, "only the float spacing is given up");
+        let ordinary = 1.0 - 1e-3 / 2.0;
+        assert_eq!(representable_beta(ordinary, 2.0, 1e-3), ordinary);
+    }
 }

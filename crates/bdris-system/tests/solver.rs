@@ -270,3 +270,27 @@ fn parallel_starts_are_deterministic_and_no_worse() {
     let base = solved(&inst, &single);
     assert!(one.evaluation.sum_rate_bps_hz >= base.evaluation.sum_rate_bps_hz);
 }
+
+/// Verdicts at extreme scales are computed in floating point that holds (issue #13,
+/// class 3): e^{cd} overflowing (c = 7.1e14, d = 1e-12) gave Ψ = ∞ and a "proven"
+/// EH infeasibility, and at 135 dBm β* = 1 − Ψ/S rounded to 1 left the harvester nothing
+/// and was reported as a QoS shortfall of a negative amount. Both instances are feasible.
+#[test]
+fn extreme_scales_give_no_false_infeasibility() {
+    for sets in [
+        vec![("eh.c", "7.1e14"), ("eh.d_w", "1e-12")],
+        vec![("p_max_dbm", "135")],
+    ] {
+        let mut cfg = ScenarioConfig::preset(Preset::Default);
+        for (k, v) in &sets {
+            cfg.set(k, v).unwrap();
+        }
+        let inst = cfg.validate().unwrap().realize(1, 0).instance;
+        let mut st = AoSettings::with_effort(bdris_system::Effort::Fast);
+        st.max_outer = 3;
+        match solve(&inst, &st).unwrap() {
+            Outcome::Solved(s) => assert!(s.evaluation.feasible, "{sets:?}"),
+            Outcome::Infeasible(i) => panic!("{sets:?}: {}", i.message),
+        }
+    }
+}
