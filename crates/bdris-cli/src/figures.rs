@@ -102,6 +102,15 @@ fn format_value(key: &str, x: f64) -> String {
 }
 
 /// Runs one task.
+/// Whether the sweep's x-axis changes the dimensions of the channel (L or K), so that its
+/// points cannot share one channel realization.
+fn dimension_axis(s: &Sweep) -> bool {
+    matches!(
+        s.x_key.as_deref(),
+        Some("ris_elements" | "bs_antennas" | "users" | "ris_shape")
+    )
+}
+
 fn run_task(
     s: &Sweep,
     (si, xi, r): (usize, usize, usize),
@@ -123,7 +132,14 @@ fn run_task(
         None => {}
     }
     let scenario = cfg.validate().map_err(|e| e.to_string())?;
-    let id = stream_id(&[s.fig as u64, xi as u64, r as u64]);
+    // Common random numbers: every series and x-point of realization r sees the same
+    // channel (and the same solver seed), so curves are paired comparisons, except where
+    // the x-axis changes the system's dimensions (L, K): there each point draws its own.
+    let id = if dimension_axis(s) {
+        stream_id(&[s.fig as u64, xi as u64, r as u64])
+    } else {
+        stream_id(&[s.fig as u64, r as u64])
+    };
     let inst = scenario.realize(seed, id).instance;
     let scheme: Scheme = scheme_name
         .parse()

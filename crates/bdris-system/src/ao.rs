@@ -179,6 +179,12 @@ struct Start {
 /// }
 /// ```
 pub fn solve(inst: &Instance, settings: &AoSettings) -> Result<Outcome, SystemError> {
+    let canonical = settings.architecture.canonical(inst.l());
+    if canonical != settings.architecture {
+        let mut s = settings.clone();
+        s.architecture = canonical;
+        return solve(inst, &s);
+    }
     let start = Instant::now();
     let l = inst.l();
     let mut rng = rand_chacha::ChaCha20Rng::seed_from_u64(settings.seed ^ 0x5354_4152_5453);

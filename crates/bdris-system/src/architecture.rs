@@ -19,6 +19,18 @@ pub enum Architecture {
 }
 
 impl Architecture {
+    /// The same set of scattering matrices in its canonical name: groups of 1 are the
+    /// single-connected RIS and one group of L the fully-connected BD-RIS, so `group:1`
+    /// solves exactly as Benchmark-1 and `group:L` exactly as the proposal (a figure that
+    /// sweeps the group size must meet both ends).
+    pub fn canonical(self, l: usize) -> Architecture {
+        match self {
+            Architecture::GroupConnected(1) => Architecture::SingleConnected,
+            Architecture::GroupConnected(g) if g == l => Architecture::FullyConnected,
+            a => a,
+        }
+    }
+
     /// The manifold of Θ for a surface of `l` elements; an error names the group size
     /// that does not divide L.
     pub fn manifold(self, l: usize) -> Result<Box<dyn Manifold>, SystemError> {
