@@ -111,13 +111,23 @@ fn dimension_axis(s: &Sweep) -> bool {
     )
 }
 
-fn run_task(
+/// One point of a sweep, ready to solve: its scenario (after the series' overrides and
+/// the swept value), instance, scheme, settings and stream id.
+struct Point {
+    cfg: ScenarioConfig,
+    inst: bdris_channel::Instance,
+    scheme: Scheme,
+    st: AoSettings,
+    id: u64,
+}
+
+fn point(
     s: &Sweep,
     (si, xi, r): (usize, usize, usize),
     seed: u64,
     quick: bool,
     effort: Effort,
-) -> Result<Record, String> {
+) -> Result<Point, String> {
     let series = &s.series[si];
     let mut cfg = ScenarioConfig::preset(Preset::Default);
     for (k, v) in &series.set {
@@ -153,13 +163,46 @@ fn run_task(
         st.max_outer = 4;
         st.stage3.max_iters = 40;
     }
+    Ok(Point {
+        cfg,
+        inst,
+        scheme,
+        st,
+        id,
+    })
+}
+
+fn run_task(
+    s: &Sweep,
+    (si, xi, r): (usize, usize, usize),
+    seed: u64,
+    quick: bool,
+    effort: Effort,
+) -> Result<Record, String> {
+    let Point {
+        inst,
+        scheme,
+        st,
+        id,
+        ..
+    } = point(s, (si, xi, r), seed, quick, effort)?;
     let t0 = Instant::now();
     let out = solve_scheme(&inst, scheme, &st).map_err(|e| e.to_string())?;
     let time_s = t0.elapsed().as_secs_f64();
     if let Kind::Outage(model) = s.kind {
         return outage_record(&inst, scheme, &out, model, (si, xi, r), id, quick, time_s);
     }
-    Ok(match out {
+    Ok(point_record(s, (si, xi, r), &out, time_s))
+}
+
+/// The record of a solved point of a sum-rate or convergence figure.
+fn point_record(
+    s: &Sweep,
+    (si, xi, r): (usize, usize, usize),
+    out: &Outcome,
+    time_s: f64,
+) -> Record {
+    match out {
         Outcome::Solved(x) if x.evaluation.feasible => {
             let trace = (s.kind == Kind::Convergence).then(|| {
                 let mut t: Vec<f64> = x.trace.iter().map(|r| r.sum_rate_bps_hz).collect();
@@ -192,7 +235,118 @@ fn run_task(
             outage: None,
             sweep: None,
         },
-    })
+    }
+}
+
+/// Whether a sweep runs one task per realization, solving its points in an order where
+/// each can start from the designs of the points it contains (docs/figures.md): sum-rate
+/// figures whose points share one channel.
+fn chained(s: &Sweep) -> bool {
+    s.kind == Kind::SumRate && !dimension_axis(s)
+}
+
+/// The coordinates of a point in the inclusion order of feasible sets: a larger P_max, a
+/// smaller R_min and a smaller ϱ only enlarge the feasible set; and the rest of the
+/// scenario, which must be equal for two points to be comparable.
+fn order_key(cfg: &ScenarioConfig) -> ((f64, f64, f64), serde_json::Value) {
+    let mut rest = cfg.clone();
+    rest.p_max_dbm = 0.0;
+    rest.r_min_mbps = 0.0;
+    rest.csi_error_ratio = 0.0;
+    (
+        (cfg.p_max_dbm, cfg.r_min_mbps, cfg.csi_error_ratio),
+        serde_json::to_value(rest).expect("serializable"),
+    )
+}
+
+/// Schemes whose design may seed another point's solve (the random benchmarks and the
+/// non-robust design are single runs of their own definition).
+fn warm_startable(s: Scheme) -> bool {
+    matches!(
+        s,
+        Scheme::Proposed | Scheme::B1 | Scheme::Group(_) | Scheme::Sdma
+    )
+}
+
+/// Every point of realization `r` of a chained sweep. Points are solved in a linear
+/// extension of the inclusion order (P_max up, R_min and ϱ down; Benchmark-1 first at each
+/// point), and each starts also from the best design of the same scheme at a point whose
+/// feasible set lies inside its own, so the curves are monotone in those parameters per
+/// realization; a fully- or group-connected point nests the Benchmark-1 design of the
+/// same point when the sweep has one, so it is never below it.
+/// A solved point of a chain: (scheme, inclusion coordinates, rest of the scenario,
+/// sum-rate, design).
+type SolvedPoint = (
+    Scheme,
+    (f64, f64, f64),
+    serde_json::Value,
+    f64,
+    bdris_system::Design,
+);
+
+fn run_chain(
+    s: &Sweep,
+    r: usize,
+    (seed, quick, effort): (u64, bool, Effort),
+    emit: &(dyn Fn(Record) -> Result<(), String> + Sync),
+) -> Result<(), String> {
+    let points_per_series = s.x.len();
+    let mut jobs = Vec::new();
+    for si in 0..s.series.len() {
+        for xi in 0..points_per_series {
+            let p = point(s, (si, xi, r), seed, quick, effort)?;
+            let (key, rest) = order_key(&p.cfg);
+            jobs.push((si, xi, key, rest, p));
+        }
+    }
+    let rank = |sc: Scheme| match sc {
+        Scheme::B1 | Scheme::Group(1) => 0,
+        _ => 1,
+    };
+    jobs.sort_by(|a, b| {
+        (a.2.0)
+            .total_cmp(&b.2.0)
+            .then((b.2.1).total_cmp(&a.2.1))
+            .then((b.2.2).total_cmp(&a.2.2))
+            .then(rank(a.4.scheme).cmp(&rank(b.4.scheme)))
+            .then((a.0, a.1).cmp(&(b.0, b.1)))
+    });
+    let mut solved: Vec<SolvedPoint> = Vec::new();
+    for (si, xi, key, rest, p) in jobs {
+        let mut st = p.st;
+        if warm_startable(p.scheme) {
+            let inside = |k: &(f64, f64, f64)| k.0 <= key.0 && k.1 >= key.1 && k.2 >= key.2;
+            st.warm_start = solved
+                .iter()
+                .filter(|(sc, k, re, ..)| *sc == p.scheme && *re == rest && inside(k))
+                .max_by(|a, b| a.3.total_cmp(&b.3))
+                .map(|x| x.4.clone());
+            if matches!(p.scheme, Scheme::Proposed | Scheme::Group(_)) {
+                st.nest_design = solved
+                    .iter()
+                    .find(|(sc, k, re, ..)| {
+                        matches!(sc, Scheme::B1 | Scheme::Group(1)) && *k == key && *re == rest
+                    })
+                    .map(|x| x.4.clone());
+            }
+        }
+        let t0 = Instant::now();
+        let out = solve_scheme(&p.inst, p.scheme, &st).map_err(|e| e.to_string())?;
+        let time_s = t0.elapsed().as_secs_f64();
+        if let Outcome::Solved(x) = &out {
+            if x.evaluation.feasible {
+                solved.push((
+                    p.scheme,
+                    key,
+                    rest,
+                    x.evaluation.sum_rate_bps_hz,
+                    x.design.clone(),
+                ));
+            }
+        }
+        emit(point_record(s, (si, xi, r), &out, time_s))?;
+    }
+    Ok(())
 }
 
 /// The record of an outage-figure task: the design checked against sampled errors (the
@@ -322,13 +476,33 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
             }
         }
         std::fs::write(&sweep_path, &definition).map_err(|e| format!("{}: {e}", dir.display()))?;
+        let in_shard = |i: usize| opts.shard.is_none_or(|(k, n)| i % n == k);
         let pending: Vec<_> = all
             .iter()
             .enumerate()
-            .filter(|(i, _)| opts.shard.is_none_or(|(k, n)| i % n == k))
+            .filter(|(i, _)| in_shard(*i))
             .map(|(_, t)| *t)
             .filter(|t| !done.contains(t))
             .collect();
+        // Chained sweeps run one task per realization (sharded by realization); a
+        // realization with any record missing is solved again, whole (the records are
+        // deterministic) and only the missing records are written.
+        let chains: Vec<usize> = if chained(&s) {
+            (0..opts.realizations)
+                .filter(|&r| opts.shard.is_none_or(|(k, n)| r % n == k))
+                .filter(|&r| all.iter().any(|t| t.2 == r && !done.contains(t)))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let pending: Vec<_> = if chained(&s) {
+            all.iter()
+                .copied()
+                .filter(|t| chains.contains(&t.2) && !done.contains(t))
+                .collect()
+        } else {
+            pending
+        };
         eprintln!(
             "fig {fig}: {} — {} series × {} points × {} realizations; {} tasks to run{}",
             s.title,
@@ -366,19 +540,41 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
             .map_err(|e| format!("{}: {e}", path.display()))?;
         let writer = Mutex::new(file);
         let progress = crate::progress::Progress::new(pending.len() as u64, &format!("fig {fig}"));
+        // Testing hook: stop (as a kill would) after this many records of the run.
+        let fail_after: Option<usize> = std::env::var("BDRIS_FAIL_AFTER_RECORDS")
+            .ok()
+            .and_then(|v| v.parse().ok());
+        let written = std::sync::atomic::AtomicUsize::new(0);
+        let write = |mut rec: Record| -> Result<(), String> {
+            if done.contains(&(rec.series, rec.x, rec.r)) {
+                return Ok(());
+            }
+            rec.sweep = Some(hash.clone());
+            let line = serde_json::to_string(&rec).expect("serializable");
+            let mut f = writer.lock().expect("writer lock");
+            writeln!(f, "{line}")
+                .and_then(|()| f.flush())
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+            drop(f);
+            progress.inc();
+            let n = written.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
+            if fail_after.is_some_and(|k| n >= k) {
+                return Err(format!(
+                    "stopped after {n} records (BDRIS_FAIL_AFTER_RECORDS)"
+                ));
+            }
+            Ok(())
+        };
         let result: Result<(), String> = pool.install(|| {
-            pending.par_iter().try_for_each(|&t| {
-                let mut rec = run_task(&s, t, opts.seed, opts.quick, opts.effort)?;
-                rec.sweep = Some(hash.clone());
-                let line = serde_json::to_string(&rec).expect("serializable");
-                let mut f = writer.lock().expect("writer lock");
-                writeln!(f, "{line}")
-                    .and_then(|()| f.flush())
-                    .map_err(|e| format!("{}: {e}", path.display()))?;
-                drop(f);
-                progress.inc();
-                Ok(())
-            })
+            if chained(&s) {
+                chains.par_iter().try_for_each(|&r| {
+                    run_chain(&s, r, (opts.seed, opts.quick, opts.effort), &write)
+                })
+            } else {
+                pending
+                    .par_iter()
+                    .try_for_each(|&t| write(run_task(&s, t, opts.seed, opts.quick, opts.effort)?))
+            }
         });
         progress.finish();
         result?;

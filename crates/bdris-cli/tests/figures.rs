@@ -1,8 +1,7 @@
 //! `bdris figures`: outputs, resume after a killed run, and shard + merge equality.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+use std::process::Command;
 
 fn bdris() -> Command {
     Command::new(env!("CARGO_BIN_EXE_bdris"))
@@ -130,30 +129,20 @@ fn quick_fig6_shards_merge_and_resume() {
     assert_eq!(records(&merged), records(&full));
     assert_eq!(csv_results(&merged), csv_results(&full));
 
-    // Killed after the first finished task, then resumed: nothing lost, same results.
+    // Stopped after its second record (deterministically, by the runner's testing hook,
+    // as a kill would), then resumed: nothing lost, same results.
     let killed = tmp("killed");
-    let mut child = bdris()
+    let out = bdris()
         .args([&args[..], &[killed.to_str().unwrap()]].concat())
-        .stderr(Stdio::null())
-        .spawn()
+        .env("BDRIS_FAIL_AFTER_RECORDS", "2")
+        .env_remove("SLURM_ARRAY_TASK_ID")
+        .env_remove("SLURM_ARRAY_TASK_COUNT")
+        .output()
         .unwrap();
+    assert_eq!(out.status.code(), Some(1), "the hook stops the run");
     let results = killed.join("fig6/results.jsonl");
-    let t0 = Instant::now();
-    while std::fs::read_to_string(&results)
-        .map(|s| s.lines().count())
-        .unwrap_or(0)
-        < 1
-    {
-        assert!(t0.elapsed() < Duration::from_secs(120), "no task finished");
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    child.kill().unwrap();
-    child.wait().unwrap();
     let before = std::fs::read_to_string(&results).unwrap().lines().count();
-    assert!(
-        before < 6,
-        "the run finished before it was killed; nothing to resume"
-    );
+    assert_eq!(before, 2, "two records written before the stop");
     run(&[&args[..], &[killed.to_str().unwrap(), "--resume"]].concat());
     assert_eq!(records(&killed), records(&full));
     assert_eq!(csv_results(&killed), csv_results(&full));
@@ -393,5 +382,72 @@ fn quick_honours_realizations_and_slurm_needs_both_variables() {
         .unwrap();
     assert_eq!(o.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&o.stderr).contains("SLURM_ARRAY_TASK_COUNT"));
+    std::fs::remove_dir_all(&d).ok();
+}
+
+/// Fig. 9 at the default effort, per realization and power (not only on average): each
+/// curve grows with P_max, a smaller R_min is never below a larger one (its feasible set
+/// contains the other's, and its solve starts from that design), and the BD-RIS is never
+/// below Benchmark-1 (nested start). Tolerance 1e-9 relative: the guarantees are exact.
+#[test]
+fn chained_figure_is_monotone_per_realization() {
+    let d = tmp("chain9");
+    let (code, err) = status(&[
+        "figures",
+        "--fig",
+        "9",
+        "--quick",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let mut rate = std::collections::HashMap::new();
+    for line in std::fs::read_to_string(d.join("fig9/results.jsonl"))
+        .unwrap()
+        .lines()
+    {
+        let v: serde_json::Value = serde_json::from_str(line).unwrap();
+        let key = (
+            v["series"].as_u64().unwrap(),
+            v["x"].as_u64().unwrap(),
+            v["r"].as_u64().unwrap(),
+        );
+        rate.insert(key, v["sum_rate_bps_hz"].as_f64().unwrap());
+    }
+    let at = |s: u64, x: u64, r: u64| rate[&(s, x, r)];
+    let ge = |a: f64, b: f64, what: String| assert!(a >= b * (1.0 - 1e-9), "{what}: {a} < {b}");
+    for r in 0..2 {
+        for x in 0..3 {
+            // Series: (proposed, b1) at R_min = 0.1, 1, 2 Mbit/s.
+            for pair in [0, 2, 4] {
+                ge(
+                    at(pair, x, r),
+                    at(pair + 1, x, r),
+                    format!("proposed ≥ b1, series {pair} x {x} r {r}"),
+                );
+            }
+            for s in [0, 1] {
+                ge(
+                    at(s, x, r),
+                    at(s + 2, x, r),
+                    format!("R_min 0.1 ≥ 1, series {s} x {x} r {r}"),
+                );
+                ge(
+                    at(s + 2, x, r),
+                    at(s + 4, x, r),
+                    format!("R_min 1 ≥ 2, series {s} x {x} r {r}"),
+                );
+            }
+            if x > 0 {
+                for s in 0..6 {
+                    ge(
+                        at(s, x, r),
+                        at(s, x - 1, r),
+                        format!("P_max up, series {s} x {x} r {r}"),
+                    );
+                }
+            }
+        }
+    }
     std::fs::remove_dir_all(&d).ok();
 }

@@ -91,6 +91,14 @@ pub struct AoSettings {
     /// The starting design instead of [`initial_design`] (its Θ must lie on the
     /// architecture's manifold).
     pub initial: Option<Design>,
+    /// One more start: a design of a tighter instance on the same channel (a smaller
+    /// P_max, a larger R_min or ϱ), feasible here too, so the result is at least its
+    /// value there (figure sweeps, docs/figures.md). Used when its Θ lies on the
+    /// architecture's manifold and its power within P_max; ignored otherwise.
+    pub warm_start: Option<Design>,
+    /// With `nest`: the single-connected design to start from, when the caller has
+    /// solved Benchmark-1 on this instance already (a figure run); `None` solves it.
+    pub nest_design: Option<Design>,
 }
 
 impl Default for AoSettings {
@@ -124,6 +132,8 @@ impl AoSettings {
             run_stage3: true,
             fixed_beta: None,
             initial: None,
+            warm_start: None,
+            nest_design: None,
         }
     }
 }
@@ -208,20 +218,40 @@ pub fn solve(inst: &Instance, settings: &AoSettings) -> Result<Outcome, SystemEr
             },
         })
         .collect();
+    if let Some(w) = &settings.warm_start {
+        let on_manifold = w.check(inst).is_ok()
+            && manifold
+                .check_point(&w.theta, 1e-8 * (1.0 + l as f64))
+                .is_ok()
+            && w.power() <= inst.params().p_max_w * (1.0 + 1e-12);
+        if on_manifold {
+            starts.push(Start {
+                kind: StartKind::Warm,
+                design: w.clone(),
+            });
+        }
+    }
     let nested = settings.nest
         && settings.run_stage3
         && settings.architecture != Architecture::SingleConnected;
     let mut sdp_before = 0;
     if nested {
-        // The same settings on the circle: Benchmark-1's solve, bit for bit.
-        let mut single = settings.clone();
-        single.architecture = Architecture::SingleConnected;
-        if let Outcome::Solved(b1) = solve(inst, &single)? {
-            sdp_before = b1.sdp_solves;
+        if let Some(d) = &settings.nest_design {
             starts.push(Start {
                 kind: StartKind::SingleConnected,
-                design: b1.design,
+                design: d.clone(),
             });
+        } else {
+            // The same settings on the circle: Benchmark-1's solve, bit for bit.
+            let mut single = settings.clone();
+            single.architecture = Architecture::SingleConnected;
+            if let Outcome::Solved(b1) = solve(inst, &single)? {
+                sdp_before = b1.sdp_solves_all_starts;
+                starts.push(Start {
+                    kind: StartKind::SingleConnected,
+                    design: b1.design,
+                });
+            }
         }
     }
     let outcomes: Vec<Outcome> = starts

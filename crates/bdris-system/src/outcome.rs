@@ -108,6 +108,8 @@ pub enum StartKind {
     Given,
     /// The k-th seeded random Θ on the architecture's manifold (k ≥ 1).
     Random(usize),
+    /// `AoSettings::warm_start`: a design of a tighter instance.
+    Warm,
     /// The single-connected design of the same instance ([`AoSettings::nest`](crate::AoSettings::nest)).
     SingleConnected,
 }
@@ -119,6 +121,7 @@ impl std::fmt::Display for StartKind {
             StartKind::Given => f.write_str("given"),
             StartKind::Random(k) => write!(f, "random {k}"),
             StartKind::SingleConnected => f.write_str("single-connected design"),
+            StartKind::Warm => f.write_str("warm start"),
         }
     }
 }
