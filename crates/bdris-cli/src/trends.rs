@@ -9,22 +9,46 @@ type Row = (f64, f64, f64);
 /// label → the points of that curve, for one figure.
 type Table = BTreeMap<String, Vec<Row>>;
 
-fn read_csv(dir: &Path, fig: u32) -> Option<Table> {
-    let text = std::fs::read_to_string(dir.join(format!("fig{fig}/fig{fig}.csv"))).ok()?;
+/// A figure's curves from its CSV: `Ok(None)` when the figure was not run; an error (with
+/// the file and line) for a malformed line, a non-finite number or a CSV without data,
+/// never a silently skipped figure.
+fn read_csv(dir: &Path, fig: u32) -> Result<Option<Table>, String> {
+    let path = dir.join(format!("fig{fig}/fig{fig}.csv"));
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        return Ok(None);
+    };
     let mut t: Table = BTreeMap::new();
-    for line in text.lines().skip(1) {
+    for (i, line) in text.lines().enumerate().skip(1) {
+        let bad = |why: &str| format!("{}: line {}: {why}: `{line}`", path.display(), i + 1);
         // series,"label",scheme,x,mean,…
-        let (_, rest) = line.split_once(",\"")?;
-        let (label, rest) = rest.split_once("\",")?;
+        let (_, rest) = line
+            .split_once(",\"")
+            .ok_or_else(|| bad("no quoted label"))?;
+        let (label, rest) = rest
+            .split_once("\",")
+            .ok_or_else(|| bad("no quoted label"))?;
         let f: Vec<&str> = rest.split(',').collect();
-        let x: f64 = f.get(1)?.parse().ok()?;
-        let mean: f64 = f.get(2)?.parse().ok()?;
-        let feasible: f64 = f.get(4)?.parse().ok()?;
+        let num = |k: usize, what: &str| -> Result<f64, String> {
+            let v: f64 = f
+                .get(k)
+                .ok_or_else(|| bad(&format!("no {what} column")))?
+                .parse()
+                .map_err(|_| bad(&format!("{what} is not a number")))?;
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(bad(&format!("{what} is {v}")))
+            }
+        };
+        let (x, mean, feasible) = (num(1, "x")?, num(2, "mean")?, num(4, "feasible fraction")?);
         t.entry(label.to_string())
             .or_default()
             .push((x, mean, feasible));
     }
-    Some(t)
+    if t.is_empty() {
+        return Err(format!("{}: no data rows", path.display()));
+    }
+    Ok(Some(t))
 }
 
 struct Claims {
@@ -77,27 +101,42 @@ fn falls(c: &mut Claims, fig: u32, t: &Table, what: &str, prefix: &str) {
     }
 }
 
-/// `a ≥ b` at every common x; the margin is the smallest difference.
-fn dominates(c: &mut Claims, fig: u32, t: &Table, a: &str, b: &str) {
-    if let (Some(pa), Some(pb)) = (t.get(a), t.get(b)) {
-        let m = pa
-            .iter()
-            .zip(pb)
-            .map(|(x, y)| x.1 - y.1)
-            .fold(f64::INFINITY, f64::min);
-        c.check(&format!("fig {fig}: {a} ≥ {b}"), m);
+/// `a ≥ b` at every x; the margin is the smallest difference. Points are matched by x
+/// (a curve missing a point of the other breaks the claim, with the x named); a missing
+/// curve is an error.
+fn dominates(c: &mut Claims, fig: u32, t: &Table, a: &str, b: &str) -> Result<(), String> {
+    let curve = |name: &str| {
+        t.get(name)
+            .ok_or_else(|| format!("fig {fig}: curve `{name}` missing from the CSV"))
+    };
+    let (pa, pb) = (curve(a)?, curve(b)?);
+    let xs_a: Vec<f64> = pa.iter().map(|p| p.0).collect();
+    let xs_b: Vec<f64> = pb.iter().map(|p| p.0).collect();
+    if xs_a != xs_b {
+        c.check(
+            &format!("fig {fig}: {a} ≥ {b} (points differ: x = {xs_a:?} vs {xs_b:?})"),
+            f64::NEG_INFINITY,
+        );
+        return Ok(());
     }
+    let m = pa
+        .iter()
+        .zip(pb)
+        .map(|(x, y)| x.1 - y.1)
+        .fold(f64::INFINITY, f64::min);
+    c.check(&format!("fig {fig}: {a} ≥ {b}"), m);
+    Ok(())
 }
 
 /// Prints every claim and returns the number broken.
 pub fn check(dir: &Path) -> Result<usize, String> {
     let mut c = Claims { held: 0, broken: 0 };
     let mut found = 0;
-    if let Some(t) = read_csv(dir, 5) {
+    if let Some(t) = read_csv(dir, 5)? {
         found += 1;
         grows(&mut c, 5, &t, "L");
     }
-    if let Some(t) = read_csv(dir, 6) {
+    if let Some(t) = read_csv(dir, 6)? {
         found += 1;
         grows(&mut c, 6, &t, "P_max");
         dominates(
@@ -106,20 +145,20 @@ pub fn check(dir: &Path) -> Result<usize, String> {
             &t,
             "Opt.-BD-RIS",
             "Benchmark-1 (single-connected)",
-        );
+        )?;
     }
-    if let Some(t) = read_csv(dir, 7) {
+    if let Some(t) = read_csv(dir, 7)? {
         found += 1;
-        dominates(&mut c, 7, &t, "Opt.-BD-RIS", "Benchmark-2");
-        dominates(&mut c, 7, &t, "Benchmark-2", "Benchmark-3");
-        dominates(&mut c, 7, &t, "Benchmark-3", "Benchmark-4");
+        dominates(&mut c, 7, &t, "Opt.-BD-RIS", "Benchmark-2")?;
+        dominates(&mut c, 7, &t, "Benchmark-2", "Benchmark-3")?;
+        dominates(&mut c, 7, &t, "Benchmark-3", "Benchmark-4")?;
     }
-    if let Some(t) = read_csv(dir, 8) {
+    if let Some(t) = read_csv(dir, 8)? {
         found += 1;
-        dominates(&mut c, 8, &t, "M = 4", "M = 2");
-        dominates(&mut c, 8, &t, "M = 6", "M = 4");
+        dominates(&mut c, 8, &t, "M = 4", "M = 2")?;
+        dominates(&mut c, 8, &t, "M = 6", "M = 4")?;
     }
-    if let Some(t) = read_csv(dir, 9) {
+    if let Some(t) = read_csv(dir, 9)? {
         found += 1;
         for s in ["Opt.-BD-RIS", "Benchmark-1"] {
             dominates(
@@ -128,14 +167,14 @@ pub fn check(dir: &Path) -> Result<usize, String> {
                 &t,
                 &format!("{s}, R_min = 0.1 Mbit/s"),
                 &format!("{s}, R_min = 1 Mbit/s"),
-            );
+            )?;
             dominates(
                 &mut c,
                 9,
                 &t,
                 &format!("{s}, R_min = 1 Mbit/s"),
                 &format!("{s}, R_min = 2 Mbit/s"),
-            );
+            )?;
         }
         for r in ["0.1", "1", "2"] {
             dominates(
@@ -144,14 +183,14 @@ pub fn check(dir: &Path) -> Result<usize, String> {
                 &t,
                 &format!("Opt.-BD-RIS, R_min = {r} Mbit/s"),
                 &format!("Benchmark-1, R_min = {r} Mbit/s"),
-            );
+            )?;
         }
     }
-    if let Some(t) = read_csv(dir, 10) {
+    if let Some(t) = read_csv(dir, 10)? {
         found += 1;
         grows(&mut c, 10, &t, "K");
     }
-    if let Some(t) = read_csv(dir, 11) {
+    if let Some(t) = read_csv(dir, 11)? {
         found += 1;
         falls(&mut c, 11, &t, "ϱ", "Opt.-BD-RIS");
         for p in [20, 30, 40] {
@@ -161,10 +200,10 @@ pub fn check(dir: &Path) -> Result<usize, String> {
                 &t,
                 &format!("Opt.-BD-RIS, P_max = {p} dBm"),
                 &format!("Benchmark-1, P_max = {p} dBm"),
-            );
+            )?;
         }
     }
-    if let Some(t) = read_csv(dir, 12) {
+    if let Some(t) = read_csv(dir, 12)? {
         found += 1;
         // More connections can only help: G = 30 (fully connected) ≥ G = 1 (single).
         for (label, pts) in &t {
@@ -177,7 +216,7 @@ pub fn check(dir: &Path) -> Result<usize, String> {
         }
     }
     for (fig, model) in [(13, "covariance"), (14, "vector")] {
-        let Some(t) = read_csv(dir, fig) else {
+        let Some(t) = read_csv(dir, fig)? else {
             continue;
         };
         found += 1;

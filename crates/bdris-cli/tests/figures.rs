@@ -147,12 +147,18 @@ fn quick_fig6_shards_merge_and_resume() {
     assert_eq!(records(&killed), records(&full));
     assert_eq!(csv_results(&killed), csv_results(&full));
 
+    // The BD-RIS starts from the Benchmark-1 design of the same point: the claim holds
+    // by construction, so check-trends must say `held` and exit 0.
     let out = bdris()
         .args(["check-trends", full.to_str().unwrap()])
         .output()
         .unwrap();
     let text = String::from_utf8_lossy(&out.stdout);
-    assert!(text.contains("fig 6: Opt.-BD-RIS ≥ Benchmark-1"), "{text}");
+    assert!(
+        text.contains("held   fig 6: Opt.-BD-RIS ≥ Benchmark-1"),
+        "{text}"
+    );
+    assert_eq!(out.status.code(), Some(0), "{text}");
     for d in [full, a, b, merged, killed] {
         let _ = std::fs::remove_dir_all(d);
     }
@@ -448,6 +454,83 @@ fn chained_figure_is_monotone_per_realization() {
                 }
             }
         }
+    }
+    std::fs::remove_dir_all(&d).ok();
+}
+
+/// check-trends on hand-written CSVs: a dominance that fails is reported BROKEN with exit
+/// 1; a malformed line, a NaN mean, a header-only CSV and a missing point are errors or
+/// broken claims, never a silently skipped figure (issue #13, class 12).
+#[test]
+fn check_trends_reports_broken_claims_and_refuses_bad_csvs() {
+    let d = tmp("trends");
+    let header = "series,label,scheme,x,mean_sum_rate_mbps,stderr_mbps,feasible_fraction,count,mean_ao_iterations,mean_solve_time_s\n";
+    let write = |rows: &str| {
+        std::fs::create_dir_all(d.join("fig6")).unwrap();
+        std::fs::write(d.join("fig6/fig6.csv"), format!("{header}{rows}")).unwrap();
+    };
+    let trends = || {
+        let o = bdris()
+            .args(["check-trends", d.to_str().unwrap()])
+            .output()
+            .unwrap();
+        (
+            o.status.code(),
+            String::from_utf8_lossy(&o.stdout).into_owned(),
+            String::from_utf8_lossy(&o.stderr).into_owned(),
+        )
+    };
+    let row = |s: u32, label: &str, x: u32, mean: &str| {
+        format!("{s},\"{label}\",x,{x},{mean},0.1,1,10,3,0.1\n")
+    };
+    let bd = "Opt.-BD-RIS";
+    let b1 = "Benchmark-1 (single-connected)";
+    write(
+        &[
+            row(0, bd, 20, "5.0"),
+            row(0, bd, 30, "6.0"),
+            row(1, b1, 20, "5.5"),
+            row(1, b1, 30, "5.9"),
+        ]
+        .concat(),
+    );
+    let (code, out, _) = trends();
+    assert_eq!(code, Some(1), "{out}");
+    assert!(
+        out.contains("BROKEN fig 6: Opt.-BD-RIS ≥ Benchmark-1 (single-connected): margin -0.5000"),
+        "{out}"
+    );
+    assert!(
+        out.contains("held   fig 6: sum-rate grows with P_max (Opt.-BD-RIS)"),
+        "{out}"
+    );
+    // A point missing from one curve breaks the comparison instead of misaligning it.
+    write(
+        &[
+            row(0, bd, 20, "5.0"),
+            row(0, bd, 30, "6.0"),
+            row(1, b1, 30, "5.0"),
+        ]
+        .concat(),
+    );
+    let (code, out, _) = trends();
+    assert_eq!(code, Some(1));
+    assert!(
+        out.contains("BROKEN fig 6: Opt.-BD-RIS ≥ Benchmark-1 (single-connected) (points differ"),
+        "{out}"
+    );
+    for (rows, why) in [
+        (row(0, bd, 20, "NaN"), "mean is NaN"),
+        ("0,no quotes,x,20,5\n".to_string(), "no quoted label"),
+        (String::new(), "no data rows"),
+    ] {
+        write(&rows);
+        let (code, out, err) = trends();
+        assert_eq!(code, Some(1), "{why}: {out}");
+        assert!(
+            err.contains(why) && err.contains("fig6.csv"),
+            "{why}: {err}"
+        );
     }
     std::fs::remove_dir_all(&d).ok();
 }
