@@ -111,6 +111,7 @@ fn gaussian_randomization_is_reproducible_and_keeps_the_best_feasible() {
     let x1 = CMat::identity(2, 2);
     let run = |seed: u64| {
         let mut judged = 0;
+        let mut scores: Vec<Option<f64>> = Vec::new();
         let out = gaussian_randomization(
             &[x0.clone(), x1.clone()],
             50,
@@ -123,15 +124,28 @@ fn gaussian_randomization_is_reproducible_and_keeps_the_best_feasible() {
             |c| {
                 judged += 1;
                 // Feasible if the second stream's first entry has positive real part.
-                (c[1][0].re > 0.0).then(|| c[1].norm())
+                let s = (c[1][0].re > 0.0).then(|| c[1].norm());
+                scores.push(s);
+                s
             },
         )
         .unwrap();
-        (out, judged)
+        (out, judged, scores)
     };
-    let (a1, n1) = run(7);
-    let (a2, _) = run(7);
-    let (a3, _) = run(8);
+    let (a1, n1, scores) = run(7);
+    let (a2, ..) = run(7);
+    let (a3, ..) = run(8);
+    // The kept candidate is the maximum of every feasible score, not the first or last
+    // feasible one (a judge that kept either would fail here).
+    let feasible: Vec<f64> = scores.iter().flatten().copied().collect();
+    let max = feasible.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    assert!(feasible.len() >= 3, "the test needs several feasible draws");
+    assert_ne!(
+        feasible[0], max,
+        "the first feasible draw is not the best here"
+    );
+    assert_ne!(*feasible.last().unwrap(), max, "nor is the last");
+    assert_eq!(a1.as_ref().unwrap().1, max);
     assert_eq!(n1, 50);
     let (best, score) = a1.clone().unwrap();
     assert_eq!(a1.unwrap().0, a2.unwrap().0, "same seed, same result");

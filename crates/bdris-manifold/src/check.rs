@@ -69,12 +69,13 @@ pub fn check_gradient<M: Manifold + ?Sized, P: Problem + ?Sized>(
         .iter()
         .map(|&t| (problem.cost(&manifold.retract(x, &xi, t)) - f0 - t * df).abs())
         .collect();
-    // Roundoff floor: a few ulps of the cost.
+    // Roundoff floor: a few ulps of the cost. Steps that leave the cost's domain (a
+    // barrier's +∞ at the largest steps) say nothing about the gradient: skipped.
     let floor = 1e-13 * f0.abs().max(1e-300) + 1e-300;
     let usable: Vec<(f64, f64)> = steps
         .iter()
         .zip(&errors)
-        .filter(|&(_, &e)| e > 100.0 * floor)
+        .filter(|&(_, &e)| e.is_finite() && e > 100.0 * floor)
         .map(|(&t, &e)| (t.ln(), e.ln()))
         .collect();
     let window = 8;

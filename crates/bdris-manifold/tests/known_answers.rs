@@ -259,3 +259,34 @@ fn manifolds_are_send_and_sync_and_stop_reasons_display() {
             .starts_with("grad_tol")
     );
 }
+
+/// A cost with a barrier (+∞ a little way from x, as Stage 3's is at a tight constraint):
+/// the steps that leave its domain are skipped, a correct gradient still passes and a
+/// wrong one still fails.
+#[test]
+fn gradient_check_skips_steps_outside_the_cost_domain() {
+    let mut rng = rng(21);
+    let m = Unitary::new(4);
+    let a = gaussian_matrix(&mut rng, 4, 4);
+    let x = m.random_point(&mut rng);
+    let f0 = (a.adjoint() * &x).trace().re;
+    let make = |scale: f64| {
+        let a = a.clone();
+        FnProblem::new(move |y: &CMat, g: Option<&mut CMat>| {
+            if let Some(g) = g {
+                g.copy_from(&(&a * C64::new(scale, 0.0)));
+            }
+            let f = (a.adjoint() * y).trace().re;
+            // A wall at a distance ~1e-2 in cost on both sides.
+            if (f - f0).abs() > 1e-2 {
+                f64::INFINITY
+            } else {
+                f
+            }
+        })
+    };
+    let ok = check_gradient(&m, &mut make(1.0), &x, &mut rng);
+    assert!(ok.errors.iter().any(|e| e.is_infinite()), "the wall is hit");
+    assert!(ok.passed, "slope {}", ok.slope);
+    assert!(!check_gradient(&m, &mut make(2.0), &x, &mut rng).passed);
+}

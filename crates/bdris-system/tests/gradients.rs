@@ -64,3 +64,47 @@ fn stage3_gradient_passes_finite_differences() {
         }
     }
 }
+
+/// At the production weights (μ = 1e-3, τ = 1e-2, ε = 1e-7) and a solved, feasible design
+/// — where the barrier is steep and every constraint near tight — the gradient still
+/// passes; and with μ = 0 and a vanishing soft-min temperature the cost is minus the
+/// evaluator's sum-rate (both β forms: the design's β is β*(Θ) after Stage 2), so Stage 3
+/// optimizes the quantity that is reported.
+#[test]
+fn stage3_cost_at_production_settings_and_against_the_evaluator() {
+    use bdris_system::{AoSettings, Effort, Outcome, solve};
+    let s = ScenarioConfig::preset(Preset::Default).validate().unwrap();
+    let inst = s.realize(2, 0).instance;
+    let psi = eh::psi(&inst.params().eh).unwrap();
+    let Outcome::Solved(sol) = solve(&inst, &AoSettings::with_effort(Effort::Fast)).unwrap() else {
+        panic!("seed 2 is feasible")
+    };
+    let d = &sol.design;
+    let streams = d.streams();
+    let sum_rate = sol.evaluation.sum_rate_bps_hz;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    let m = Unitary::new(inst.l());
+    // With β fixed at β*(Θ) every EH constraint is tight at the design, so the largest
+    // finite-difference steps leave the barrier's domain (J = +∞); check_gradient skips
+    // those and fits the rest.
+    for mode in [BetaMode::Implicit, BetaMode::Fixed] {
+        let mut probe = ThetaCost::new(&inst, &streams, &d.beta, psi, mode);
+        let chk = check_gradient(&m, &mut probe, &d.theta, &mut rng);
+        assert!(
+            chk.passed,
+            "{mode:?} at production settings: slope {}, errors {:?}",
+            chk.slope, chk.errors
+        );
+        let mut cost = ThetaCost::new(&inst, &streams, &d.beta, psi, mode);
+        cost.mu = 0.0;
+        cost.tau = 1e-9;
+        let j = bdris_manifold::Problem::cost(&mut cost, &d.theta);
+        // softmin_τ is within τ ln M below the minimum; the rest is round-off of sums of
+        // O(1) rates.
+        let tol = 1e-9 * (inst.m() as f64).ln() + 1e-12 * sum_rate;
+        assert!(
+            (j + sum_rate).abs() <= tol,
+            "{mode:?}: J = {j}, sum-rate {sum_rate}"
+        );
+    }
+}
