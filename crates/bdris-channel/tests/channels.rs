@@ -2,7 +2,7 @@
 
 use bdris_channel::array::{Ula, Ura};
 use bdris_channel::geometry::distance;
-use bdris_channel::{Preset, ScenarioConfig};
+use bdris_channel::{C64, CMat, Preset, ScenarioConfig};
 use std::f64::consts::PI;
 
 /// Mean of |entry|² / (ρ₀ d^-α) over 2000 realizations must be within 3 % of 1 for each
@@ -135,4 +135,85 @@ fn paper_preset_differs_only_in_eh_threshold() {
     assert!((s.params().noise_w - 1e-11).abs() < 1e-24);
     assert!((s.params().p_max_w - 1.0).abs() < 1e-15);
     assert!((s.params().eh.threshold_w - 1e-19).abs() < 1e-32);
+}
+
+/// The Rician weights at a finite ζ (at ζ = 3: √(3/4) on LoS, √(1/4) on NLoS; swapped
+/// weights also sum to 1 in power, so only a finite ζ tells them apart), and the sample
+/// mean of many draws of one link: √ρ √(ζ/(1+ζ)) H_LoS, within 5 standard errors.
+#[test]
+fn rician_weights_and_mean_of_the_link() {
+    use bdris_channel::link::LinkParams;
+    use bdris_channel::rng::StreamRng;
+    let link = LinkParams {
+        path_loss_ref: 1e-3,
+        exponent: 2.0,
+        rician_factor: 3.0,
+    };
+    let (wl, wn) = link.weights();
+    assert!(
+        (wl - 0.75f64.sqrt()).abs() < 1e-15 && (wn - 0.5).abs() < 1e-15,
+        "{wl} {wn}"
+    );
+    let los = CMat::from_fn(3, 2, |i, j| {
+        C64::from_polar(1.0, 0.7 * i as f64 - 1.3 * j as f64)
+    });
+    let (d, n) = (10.0, 4000);
+    let amp = link.path_loss(d).sqrt();
+    let mut sum = CMat::zeros(3, 2);
+    for k in 0..n {
+        sum += link.draw(&los, d, &mut StreamRng::new(5, k));
+    }
+    let mean = sum / C64::from(n as f64);
+    let expected = &los * C64::from(amp * wl);
+    // Each entry's mean has standard error amp · wn / √n per complex dimension.
+    let se = amp * wn / (n as f64).sqrt();
+    for (m, e) in mean.iter().zip(expected.iter()) {
+        assert!((m - e).norm() < 5.0 * se, "mean {m} vs {e} (se {se:e})");
+    }
+}
+
+/// CN(0, 1) draws are circular: E[z²] = 0 (an implementation that drew real and
+/// imaginary parts from one normal, or with unequal variances, fails), E|z|² = 1.
+#[test]
+fn complex_normal_draws_are_circular() {
+    let mut r = bdris_channel::rng::StreamRng::new(9, 0);
+    let n = 20_000;
+    let (mut z2, mut p) = (C64::new(0.0, 0.0), 0.0);
+    for _ in 0..n {
+        let z = r.complex_normal();
+        z2 += z * z;
+        p += z.norm_sqr();
+    }
+    let (z2, p) = (z2 / n as f64, p / n as f64);
+    // Var(z²) = E|z|⁴ = 2 and Var|z|² = 1 for CN(0, 1): 5 standard errors.
+    assert!(z2.norm() < 5.0 * (2.0 / n as f64).sqrt(), "E[z²] = {z2}");
+    assert!((p - 1.0).abs() < 5.0 / (n as f64).sqrt(), "E|z|² = {p}");
+}
+
+/// Golden values: the first words of the ChaCha20 stream (seed 1, stream 0) and the
+/// first entries of the default preset's realization (1, 0), to the bit. "Same seed, same
+/// bits" must hold across processes, machines and releases: a change of the generator, of
+/// the order of draws or of a conversion fails here (update only on purpose, and say so).
+#[test]
+fn golden_bits_of_the_stream_and_the_default_channel() {
+    let mut r = bdris_channel::rng::StreamRng::new(1, 0);
+    assert_eq!(
+        [r.next_u64(), r.next_u64(), r.next_u64()],
+        [0x3be1ef3cd4299010, 0x9487784247d0fc57, 0x9ed549453f4ab493]
+    );
+    let s = ScenarioConfig::preset(Preset::Default).validate().unwrap();
+    let inst = s.realize(1, 0).instance;
+    let bits = |z: C64| (z.re.to_bits(), z.im.to_bits());
+    assert_eq!(
+        bits(inst.g()[(0, 0)]),
+        (0x3f4259478796522d, 0xbf2247272384c062)
+    );
+    assert_eq!(
+        bits(inst.h_r()[0][0]),
+        (0x3f522a2f3174d239, 0xbefb669f697f72e5)
+    );
+    assert_eq!(
+        bits(inst.f()[0][0]),
+        (0x3ef03287375260b4, 0xbec97a277f05d4a6)
+    );
 }
