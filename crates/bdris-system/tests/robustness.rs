@@ -74,3 +74,84 @@ fn worst_case_is_below_every_sampled_covariance_error() {
         }
     }
 }
+
+/// Outage under vector errors recounted independently of `robustness.rs`: the test draws
+/// its own errors uniformly in each ball ‖Δh_m‖ ≤ δ_m (Gaussian direction, radius
+/// U^(1/2K)), computes the true received powers (h_m + Δh_m)ᴴ v_i itself and applies the
+/// outage definitions of docs/model.md. The non-robust design (made for ϱ = 0) is checked
+/// at a small and a large ϱ: `verify` must agree with the recount within the binomial
+/// error of two independent estimates, and outage must grow with ϱ.
+#[test]
+fn vector_outage_recounted_independently_grows_with_the_error() {
+    use bdris_system::robustness::{ErrorModel, verify};
+    use bdris_system::schemes::Scheme;
+    let n = 2000;
+    let mut recounts = Vec::new();
+    for rho in [0.005, 0.1] {
+        let mut cfg = ScenarioConfig::preset(Preset::Default);
+        cfg.csi_error_ratio = rho;
+        let inst = cfg.validate().unwrap().realize(3, 0).instance;
+        let nominal = Scheme::NonRobust.design_instance(&inst).unwrap();
+        let Outcome::Solved(s) = solve(&nominal, &AoSettings::default()).unwrap() else {
+            panic!("seed 3 is feasible at ϱ = 0")
+        };
+        let d = &s.design;
+        let ev0 = evaluate(&nominal, d).unwrap();
+        let shares: Vec<f64> = ev0.users.iter().map(|u| u.common_rate).collect();
+        let total: f64 = shares.iter().sum();
+        let p = *inst.params();
+        let psi = bdris_system::eh::psi(&p.eh).unwrap();
+        let h = effective_channels(&inst, &d.theta);
+        let streams = d.streams();
+        let k = inst.k();
+        let mut r = StreamRng::new(77, 1);
+        let (mut qos_out, mut eh_out) = (0usize, 0usize);
+        for _ in 0..n {
+            let (mut qos_ok, mut eh_ok, mut decodes) = (true, true, true);
+            let mut users = Vec::new();
+            for (u, hu) in h.iter().enumerate() {
+                let delta = (rho * hu.norm_squared()).sqrt();
+                let dir = CVec::from_fn(k, |_, _| r.complex_normal());
+                let radius = delta * r.uniform().powf(1.0 / (2.0 * k as f64));
+                let ht = hu + dir.clone() * C64::from(radius / dir.norm());
+                let pw: Vec<f64> = streams.iter().map(|v| ht.dotc(v).norm_sqr()).collect();
+                let b = d.beta[u];
+                let nb = b * p.noise_w + p.noise_dec_w;
+                let interf: f64 = pw[1..].iter().sum();
+                let rate = |s: f64, i: f64| (1.0 + b * s / (b * i + nb)).log2();
+                let ro = rate(pw[0], interf);
+                let rp = rate(pw[u + 1], interf - pw[u + 1]);
+                decodes &= ro >= total - 1e-6;
+                users.push(rp);
+                eh_ok &= (1.0 - b) * (pw.iter().sum::<f64>() + p.noise_w) >= psi * (1.0 - 1e-6);
+            }
+            for (rp, c) in users.iter().zip(&shares) {
+                qos_ok &= decodes && c + rp >= p.r_min_bps_hz - 1e-6;
+            }
+            qos_out += usize::from(!qos_ok);
+            eh_out += usize::from(!eh_ok);
+        }
+        let (q, e) = (qos_out as f64 / n as f64, eh_out as f64 / n as f64);
+        let rep = verify(&inst, &nominal, d, ErrorModel::Vector, n, 5).unwrap();
+        // Two independent estimates of one probability: 5 standard errors of their
+        // difference, plus two draws of slack.
+        let tol = |x: f64| 5.0 * (2.0 * x * (1.0 - x) / n as f64).sqrt() + 2.0 / n as f64;
+        assert!(
+            (rep.qos_outage - q).abs() <= tol(q),
+            "ϱ {rho}: QoS verify {} vs recount {q}",
+            rep.qos_outage
+        );
+        assert!(
+            (rep.eh_outage - e).abs() <= tol(e),
+            "ϱ {rho}: EH verify {} vs recount {e}",
+            rep.eh_outage
+        );
+        recounts.push((q, e));
+    }
+    let ((q0, e0), (q1, e1)) = (recounts[0], recounts[1]);
+    assert!(q1 + e1 > q0 + e0, "outage must grow with ϱ: {recounts:?}");
+    assert!(
+        e1 > 0.0,
+        "a design made for perfect CSI misses EH under 10 % errors"
+    );
+}

@@ -34,22 +34,42 @@ fn mean_sum_rate(scheme: Scheme) -> (f64, usize) {
 #[test]
 fn schemes_are_ordered_as_the_paper_claims() {
     let (prop, fp) = mean_sum_rate(Scheme::Proposed);
-    let (b1, _) = mean_sum_rate(Scheme::B1);
-    let (b2, _) = mean_sum_rate(Scheme::B2);
-    let (b4, _) = mean_sum_rate(Scheme::B4);
-    let (no_ris, _) = mean_sum_rate(Scheme::NoRis);
-    let (group, _) = mean_sum_rate(Scheme::Group(5));
-    assert_eq!(
-        fp, SEEDS as usize,
-        "the proposed design is feasible on every seed"
-    );
+    let (b1, f1) = mean_sum_rate(Scheme::B1);
+    let (b2, f2) = mean_sum_rate(Scheme::B2);
+    let (b3, f3) = mean_sum_rate(Scheme::B3);
+    let (b4, f4) = mean_sum_rate(Scheme::B4);
+    let (no_ris, fn_) = mean_sum_rate(Scheme::NoRis);
+    let (group, fg) = mean_sum_rate(Scheme::Group(5));
+    let (sdma, fs) = mean_sum_rate(Scheme::Sdma);
+    let all = SEEDS as usize;
+    // The default preset is feasible: every scheme finds a design on every seed (the
+    // random ones by redrawing, docs/schemes.md), so no mean hides a missing design.
+    for (name, f) in [
+        ("proposed", fp),
+        ("b1", f1),
+        ("b2", f2),
+        ("b3", f3),
+        ("b4", f4),
+        ("no-ris", fn_),
+        ("group:5", fg),
+        ("sdma", fs),
+    ] {
+        assert_eq!(f, all, "{name}: feasible on {f} of {all} seeds");
+    }
     assert!(prop >= b1, "proposed {prop} vs B1 {b1}");
-    assert!(prop >= b2 && b2 >= b4, "proposed {prop}, B2 {b2}, B4 {b4}");
-    assert!(prop >= no_ris, "proposed {prop} vs no RIS {no_ris}");
-    // Group-connected lies between single- and fully-connected (on average, within the
-    // AO's local-optimum noise of 1 %).
+    // The benchmarks in the paper's order: each randomizes one more block.
     assert!(
-        group >= b1 * 0.99 && group <= prop * 1.01,
+        prop >= b2 && b2 >= b3 && b3 >= b4,
+        "proposed {prop}, B2 {b2}, B3 {b3}, B4 {b4}"
+    );
+    assert!(prop >= no_ris, "proposed {prop} vs no RIS {no_ris}");
+    // The paper's point: rate splitting beats SDMA (its feasible set contains SDMA's).
+    assert!(prop >= sdma, "RSMA {prop} vs SDMA {sdma}");
+    // Group-connected lies between single- and fully-connected (on average, within the
+    // AO's local-optimum noise of 1 %; per instance group ≥ b1 by construction,
+    // tests/nesting.rs).
+    assert!(
+        group >= b1 && group <= prop * 1.01,
         "B1 {b1} ≤ group {group} ≤ proposed {prop}"
     );
 }
