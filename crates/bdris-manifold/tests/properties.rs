@@ -10,26 +10,42 @@ fn skew_error(x: &CMat, xi: &CMat) -> f64 {
     (&a + a.adjoint()).norm()
 }
 
-fn manifold_of(kind: u8, n: usize) -> Box<dyn Manifold> {
+/// Block sizes in 1..=5 summing to n, drawn from `seed` (a mix such as [3, 1, 5, 2, …]).
+fn mixed_sizes(n: usize, seed: u64) -> Vec<usize> {
+    let mut sizes = Vec::new();
+    let (mut left, mut z) = (n, seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1);
+    while left > 0 {
+        z ^= z << 13;
+        z ^= z >> 7;
+        z ^= z << 17;
+        let s = (1 + (z % 5) as usize).min(left);
+        sizes.push(s);
+        left -= s;
+    }
+    sizes
+}
+
+fn manifold_of(kind: u8, n: usize, seed: u64) -> Box<dyn Manifold> {
     match kind {
         0 => Box::new(Unitary::new(n)),
         1 => Box::new(Unitary::try_new(n, Retraction::Qr).unwrap()),
         2 => Box::new(ComplexCircle::new(n)),
-        _ => {
+        3 => {
             // The largest divisor of n up to 4.
             let g = (1..=4).rev().find(|g| n % g == 0).unwrap();
             Box::new(BlockDiagonalUnitary::uniform(n, g))
         }
+        _ => Box::new(BlockDiagonalUnitary::new(mixed_sizes(n, seed))),
     }
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(48))]
+    #![proptest_config(ProptestConfig::with_cases(1000))]
 
     /// ‖ΘΘᴴ − I‖_F ≤ 1e-12·n after a tangent step of any size up to 10.
     #[test]
-    fn retractions_stay_on_the_manifold(kind in 0u8..4, n in 1usize..=64, t in 0.0f64..10.0, seed in 0u64..1000) {
-        let m = manifold_of(kind, n);
+    fn retractions_stay_on_the_manifold(kind in 0u8..5, n in 1usize..=64, t in 0.0f64..10.0, seed in 0u64..1000) {
+        let m = manifold_of(kind, n, seed);
         let mut r = rng(seed);
         let x = m.random_point(&mut r);
         let xi = m.random_tangent(&x, &mut r);
@@ -42,8 +58,8 @@ proptest! {
 
     /// Projection is idempotent and lands in the tangent space (Θᴴ ξ skew-Hermitian).
     #[test]
-    fn projection_is_idempotent_and_tangent(kind in 0u8..4, n in 1usize..=32, seed in 0u64..1000) {
-        let m = manifold_of(kind, n);
+    fn projection_is_idempotent_and_tangent(kind in 0u8..5, n in 1usize..=32, seed in 0u64..1000) {
+        let m = manifold_of(kind, n, seed);
         let mut r = rng(seed);
         let x = m.random_point(&mut r);
         let z = gaussian_matrix(&mut r, n, n);
@@ -59,8 +75,8 @@ proptest! {
 
     /// Transport by projection gives tangent vectors at the new point.
     #[test]
-    fn transport_gives_tangent_vectors(kind in 0u8..4, n in 1usize..=32, t in 0.0f64..3.0, seed in 0u64..1000) {
-        let m = manifold_of(kind, n);
+    fn transport_gives_tangent_vectors(kind in 0u8..5, n in 1usize..=32, t in 0.0f64..3.0, seed in 0u64..1000) {
+        let m = manifold_of(kind, n, seed);
         let mut r = rng(seed);
         let x = m.random_point(&mut r);
         let xi = m.random_tangent(&x, &mut r);
@@ -86,8 +102,8 @@ proptest! {
     /// The Armijo search never returns a higher cost, whatever the direction (ascent
     /// directions included) and initial step.
     #[test]
-    fn armijo_never_increases_the_cost(kind in 0u8..4, n in 2usize..=16, t0 in 1e-6f64..100.0, flip in any::<bool>(), seed in 0u64..1000) {
-        let m = manifold_of(kind, n);
+    fn armijo_never_increases_the_cost(kind in 0u8..5, n in 2usize..=16, t0 in 1e-6f64..100.0, flip in any::<bool>(), seed in 0u64..1000) {
+        let m = manifold_of(kind, n, seed);
         let mut r = rng(seed);
         let mut p = SingleUser::random(&mut r, n);
         let x = m.random_point(&mut r);
