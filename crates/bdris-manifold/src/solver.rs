@@ -93,41 +93,33 @@ impl Default for Settings {
 /// Chainable setters, as argmin's and Pymanopt's solvers take their options:
 /// `Settings::default().max_iters(500).grad_tol(1e-9)`. The solvers validate the settings
 /// once per solve (and [`Settings::validate`] on demand), with an error naming the field.
+/// A chainable setter `fn field(self, value) -> Self` for each listed field.
+macro_rules! setters {
+    ($($(#[$doc:meta])* $field:ident: $ty:ty => $value:expr;)*) => {
+        $(
+            $(#[$doc])*
+            pub fn $field(mut self, value: $ty) -> Self {
+                self.$field = $value(value);
+                self
+            }
+        )*
+    };
+}
+
 impl Settings {
-    /// Sets [`Settings::grad_tol`].
-    pub fn grad_tol(mut self, tol: f64) -> Self {
-        self.grad_tol = tol;
-        self
-    }
-
-    /// Sets [`Settings::rel_cost_tol`] (0 disables the test).
-    pub fn rel_cost_tol(mut self, tol: f64) -> Self {
-        self.rel_cost_tol = tol;
-        self
-    }
-
-    /// Sets [`Settings::max_iters`].
-    pub fn max_iters(mut self, n: usize) -> Self {
-        self.max_iters = n;
-        self
-    }
-
-    /// Sets [`Settings::max_time`].
-    pub fn max_time(mut self, limit: Duration) -> Self {
-        self.max_time = Some(limit);
-        self
-    }
-
-    /// Sets [`Settings::line_search`].
-    pub fn line_search(mut self, ls: Armijo) -> Self {
-        self.line_search = ls;
-        self
-    }
-
-    /// Sets [`Settings::record_history`].
-    pub fn record_history(mut self, on: bool) -> Self {
-        self.record_history = on;
-        self
+    setters! {
+        /// Sets [`Settings::grad_tol`].
+        grad_tol: f64 => std::convert::identity;
+        /// Sets [`Settings::rel_cost_tol`] (0 disables the test).
+        rel_cost_tol: f64 => std::convert::identity;
+        /// Sets [`Settings::max_iters`].
+        max_iters: usize => std::convert::identity;
+        /// Sets [`Settings::max_time`].
+        max_time: Duration => Some;
+        /// Sets [`Settings::line_search`].
+        line_search: Armijo => std::convert::identity;
+        /// Sets [`Settings::record_history`].
+        record_history: bool => std::convert::identity;
     }
 
     /// Checks every field: tolerances ≥ 0 and not NaN, line-search constants in (0, 1).
