@@ -15,8 +15,42 @@ pub struct LinkParams {
     pub path_loss_ref: f64,
     /// Path-loss exponent α.
     pub exponent: f64,
-    /// Rician factor ζ (linear). `inf` (TOML) makes the link pure LoS.
+    /// Rician factor ζ (linear). `inf` (TOML, `--set`) or `"inf"` (JSON) makes the link
+    /// pure LoS.
+    #[serde(with = "f64_or_inf")]
     pub rician_factor: f64,
+}
+
+/// A float that may be infinite: a number, or the string `"inf"` / `"infinity"` (JSON
+/// numbers cannot be infinite); written back the same way.
+mod f64_or_inf {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
+        if x.is_infinite() && *x > 0.0 {
+            s.serialize_str("inf")
+        } else {
+            s.serialize_f64(*x)
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum Num {
+            F(f64),
+            S(String),
+        }
+        match Num::deserialize(d)? {
+            Num::F(x) => Ok(x),
+            Num::S(s) if matches!(s.to_ascii_lowercase().as_str(), "inf" | "infinity" | "+inf") => {
+                Ok(f64::INFINITY)
+            }
+            Num::S(s) => Err(serde::de::Error::custom(format!(
+                "expected a number or \"inf\", got \"{s}\""
+            ))),
+        }
+    }
 }
 
 impl LinkParams {

@@ -267,3 +267,41 @@ fn io_errors_name_the_path() {
     assert!(matches!(e, ChannelError::Io { .. }));
     assert!(e.to_string().starts_with("/nonexistent/inst.json"));
 }
+
+/// `inf` is accepted where it means something (a pure-LoS Rician factor) in TOML files,
+/// JSON files (as "inf") and `--set`, survives a round trip, and is refused elsewhere
+/// with the field named (issue #13, class 10: it gave "invalid type: null").
+#[test]
+fn infinite_rician_factor_in_toml_json_and_set() {
+    use bdris_channel::{Preset, ScenarioConfig};
+    let toml_text = "preset = \"default\"\n[links.ris_user]\npath_loss_ref = 1e-3\nexponent = 2.2\nrician_factor = inf\n";
+    let a = ScenarioConfig::from_toml_str(toml_text, "a.toml").unwrap();
+    assert!(a.links.ris_user.rician_factor.is_infinite());
+    let json_text = r#"{"preset": "default", "links": {"ris_user": {"path_loss_ref": 1e-3, "exponent": 2.2, "rician_factor": "inf"}}}"#;
+    let b = ScenarioConfig::from_json_str(json_text, "b.json").unwrap();
+    assert_eq!(a, b);
+    let mut c = ScenarioConfig::preset(Preset::Default);
+    c.set("links.ris_user.rician_factor", "inf").unwrap();
+    c.set("p_max_dbm", "40").unwrap();
+    assert!(c.links.ris_user.rician_factor.is_infinite() && c.p_max_dbm == 40.0);
+    let back = ScenarioConfig::from_toml_str(&c.to_toml_string(), "round trip").unwrap();
+    assert_eq!(back, c);
+    // Pure LoS: the RIS–user channel is a scaled steering vector, the same on every draw.
+    let s = c.validate().unwrap();
+    let (r1, r2) = (s.realize(1, 0), s.realize(2, 0));
+    let ratio = r1.instance.h_r()[0][1] / r1.instance.h_r()[0][0];
+    assert!(
+        (ratio.norm() - 1.0).abs() < 1e-12,
+        "unit-modulus LoS entries"
+    );
+    assert_ne!(
+        r1.instance.h_r()[0],
+        r2.instance.h_r()[0],
+        "users move between seeds"
+    );
+    let err = ScenarioConfig::preset(Preset::Default)
+        .set("p_max_dbm", "inf")
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("p_max_dbm"), "{err}");
+}

@@ -9,11 +9,11 @@ use std::path::Path;
 impl ScenarioConfig {
     /// Parses a TOML scenario; `what` names the source in errors.
     pub fn from_toml_str(text: &str, what: &str) -> Result<Self, ChannelError> {
-        let v: Value = toml::from_str(text).map_err(|e| ChannelError::Parse {
+        let v: toml::Value = toml::from_str(text).map_err(|e| ChannelError::Parse {
             what: what.to_string(),
             message: e.to_string(),
         })?;
-        Self::from_value(v, what)
+        Self::from_value(toml_to_json(v), what)
     }
 
     /// Parses a JSON scenario; `what` names the source in errors.
@@ -53,10 +53,7 @@ impl ScenarioConfig {
     pub fn set(&mut self, path: &str, value: &str) -> Result<(), ChannelError> {
         let parsed: Value = toml::from_str::<toml::Table>(&format!("v = {value}"))
             .map_err(|e| ChannelError::invalid(path, format!("cannot parse `{value}`: {e}")))
-            .and_then(|t| {
-                serde_json::to_value(&t["v"])
-                    .map_err(|e| ChannelError::invalid(path, e.to_string()))
-            })?;
+            .map(|mut t| toml_to_json(t.remove("v").expect("the key just written")))?;
         let mut root = serde_json::to_value(&*self).expect("scenario serialization cannot fail");
         let mut slot = &mut root;
         for key in path.split('.') {
@@ -97,6 +94,33 @@ impl ScenarioConfig {
             v = merged;
         }
         serde_path_to_error::deserialize(v).map_err(|e| parse_err(describe_path_error(&e)))
+    }
+}
+
+/// TOML → JSON, keeping the non-finite floats TOML can write (`inf`, `-inf`, `nan`),
+/// which JSON numbers cannot hold, as the strings `"inf"`, `"-inf"`, `"nan"`: a field that
+/// accepts infinity (`rician_factor`) reads them, any other reports a type error naming it.
+fn toml_to_json(v: toml::Value) -> Value {
+    match v {
+        toml::Value::Float(f) if !f.is_finite() => Value::String(
+            if f.is_nan() {
+                "nan"
+            } else if f > 0.0 {
+                "inf"
+            } else {
+                "-inf"
+            }
+            .into(),
+        ),
+        toml::Value::Float(f) => serde_json::json!(f),
+        toml::Value::Integer(i) => serde_json::json!(i),
+        toml::Value::String(s) => Value::String(s),
+        toml::Value::Boolean(b) => Value::Bool(b),
+        toml::Value::Datetime(d) => Value::String(d.to_string()),
+        toml::Value::Array(a) => Value::Array(a.into_iter().map(toml_to_json).collect()),
+        toml::Value::Table(t) => {
+            Value::Object(t.into_iter().map(|(k, v)| (k, toml_to_json(v))).collect())
+        }
     }
 }
 
