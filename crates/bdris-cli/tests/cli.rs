@@ -360,3 +360,30 @@ fn full_stdout_is_a_reported_error() {
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(err.contains("stdout") && !err.contains("panicked"), "{err}");
 }
+
+/// Sizes that cannot fit are refused up front with the field named (L = 100 000 asked
+/// for a 160 GB allocation; a wrapping ris_shape product was accepted).
+#[test]
+fn impossible_sizes_are_refused_with_the_field() {
+    for (set, field) in [
+        ("ris_elements=100000", "ris_elements"),
+        ("ris_shape=[4611686018427387905, 4]", "ris_shape"),
+        ("users=100000", "users"),
+    ] {
+        let (code, _, err) = bdris(&["channel", "--set", set]);
+        assert_eq!(code, 1, "{set}: {err}");
+        assert!(
+            err.contains(field) && !err.contains("panicked"),
+            "{set}: {err}"
+        );
+    }
+    let (code, _, err) = bdris(&[
+        "figures",
+        "--realizations",
+        "18446744073709551615",
+        "--out",
+        "/tmp/bdris-never",
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.contains("--realizations"), "{err}");
+}

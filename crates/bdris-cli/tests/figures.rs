@@ -534,3 +534,26 @@ fn check_trends_reports_broken_claims_and_refuses_bad_csvs() {
     }
     std::fs::remove_dir_all(&d).ok();
 }
+
+/// A thread count far beyond the cores is capped with a word on stderr, not obeyed.
+#[test]
+fn threads_are_capped_at_a_multiple_of_the_cores() {
+    let d = tmp("threads");
+    let (code, err) = status(&[
+        "figures",
+        "--fig",
+        "6",
+        "--quick",
+        "--realizations",
+        "1",
+        "--effort",
+        "fast",
+        "--threads",
+        "100000",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("--threads 100000 capped at"), "{err}");
+    std::fs::remove_dir_all(&d).ok();
+}

@@ -9,8 +9,17 @@ use crate::geometry::{Point3, distance};
 use crate::params::{EhParams, SystemParams};
 use crate::units::{dbm_to_w, mbps_to_bps_hz};
 
+/// The largest surface a scenario may ask for (a solve at L = 2048 already takes minutes).
+pub const MAX_RIS_ELEMENTS: usize = 4096;
+/// The largest BS array.
+pub const MAX_BS_ANTENNAS: usize = 256;
+/// The most users.
+pub const MAX_USERS: usize = 256;
+
 impl ScenarioConfig {
-    /// Checks every value and converts to SI units.
+    /// Checks every value and converts to SI units. Sizes are bounded
+    /// ([`MAX_RIS_ELEMENTS`], [`MAX_BS_ANTENNAS`], [`MAX_USERS`]) so that a typo cannot ask
+    /// for a 160 GB allocation.
     pub fn validate(&self) -> Result<Scenario, ChannelError> {
         let c = self;
         for (name, n) in [
@@ -22,17 +31,35 @@ impl ScenarioConfig {
                 return Err(ChannelError::invalid(name, "must be ≥ 1"));
             }
         }
+        // Sizes a solve can hold: Θ and its CG workspaces are ~10 dense L×L complex
+        // matrices (16 bytes an entry), the SDPs are (K+1)-sized per user.
+        for (name, n, max) in [
+            ("ris_elements", c.ris_elements, MAX_RIS_ELEMENTS),
+            ("bs_antennas", c.bs_antennas, MAX_BS_ANTENNAS),
+            ("users", c.users, MAX_USERS),
+        ] {
+            if n > max {
+                let gib = 160.0 * (n as f64).powi(2) / f64::powi(2.0, 30);
+                return Err(ChannelError::invalid(
+                    name,
+                    if name == "ris_elements" {
+                        format!(
+                            "{n} is beyond the supported {max}: Θ and its workspaces alone would need ~{gib:.0} GiB"
+                        )
+                    } else {
+                        format!("{n} is beyond the supported {max}")
+                    },
+                ));
+            }
+        }
         let (n_y, n_z) = match c.ris_shape {
             None => most_square(c.ris_elements),
             Some([y, z]) => {
-                if y * z != c.ris_elements {
+                // Checked: [4611686018427387905, 4] must not wrap around to L.
+                if y.checked_mul(z) != Some(c.ris_elements) {
                     return Err(ChannelError::invalid(
                         "ris_shape",
-                        format!(
-                            "{y} × {z} = {} does not equal ris_elements = {}",
-                            y * z,
-                            c.ris_elements
-                        ),
+                        format!("{y} × {z} does not equal ris_elements = {}", c.ris_elements),
                     ));
                 }
                 (y, z)

@@ -73,6 +73,9 @@ fn parse_shard(a: &FiguresArgs) -> Result<Option<(usize, usize)>, String> {
     }
 }
 
+/// The most realizations per point a figure run accepts.
+const MAX_REALIZATIONS: usize = 1_000_000;
+
 /// Runs `bdris figures`.
 pub fn run(a: &FiguresArgs) -> Result<(), CliError> {
     let figs: Vec<u32> = if a.fig == "all" {
@@ -88,12 +91,27 @@ pub fn run(a: &FiguresArgs) -> Result<(), CliError> {
     if realizations == 0 {
         return Err(CliError::usage("--realizations: must be ≥ 1"));
     }
+    // The task list is built up front: bound it (1e6 realizations of a 100-solve point
+    // is already years of computing).
+    if realizations > MAX_REALIZATIONS {
+        return Err(CliError::usage(format!(
+            "--realizations: {realizations} is beyond the supported {MAX_REALIZATIONS}"
+        )));
+    }
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let threads = a.threads.map(|t| {
+        let cap = 4 * cores;
+        if t > cap {
+            eprintln!("bdris figures: --threads {t} capped at {cap} (4 × the {cores} cores)");
+        }
+        t.clamp(1, cap)
+    });
     let opts = figures::RunOptions {
         figs,
         realizations,
         quick: a.quick,
         out: a.out.clone(),
-        threads: a.threads,
+        threads,
         resume: a.resume,
         shard: parse_shard(a).map_err(CliError::Usage)?,
         seed: a.seed,

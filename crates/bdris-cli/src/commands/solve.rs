@@ -299,7 +299,18 @@ fn settings(a: &SolveArgs) -> Result<(Scheme, AoSettings, Effort), CliError> {
         if n == 0 {
             return Err(CliError::usage("--starts: must be ≥ 1"));
         }
+        if n > 64 {
+            eprintln!(
+                "bdris solve: --starts {n} runs Algorithm 1 {n} times: expect ~{n}× a solve's time"
+            );
+        }
         st.starts = n;
+    }
+    if a.verify > 1_000_000 {
+        eprintln!(
+            "bdris solve: --verify {} evaluates the design that many times per error model: expect a long run",
+            a.verify
+        );
     }
     st.seed = a.scenario.seed;
     Ok((scheme, st, effort))
