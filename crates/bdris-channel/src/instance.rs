@@ -64,13 +64,10 @@ impl Instance {
                 found: f.len(),
             });
         }
-        if let Some(idx) = g
-            .iter()
-            .position(|z| !(z.re.is_finite() && z.im.is_finite()))
-        {
+        if let Some(idx) = g.iter().position(|z| !usable(z)) {
             return Err(ChannelError::invalid(
                 format!("G[{}][{}]", idx % l, idx / l),
-                "must be finite",
+                unusable(&g[idx]),
             ));
         }
         for (name, rows, n) in [("h_r", &h_r, l), ("f", &f, k)] {
@@ -82,13 +79,10 @@ impl Instance {
                         found: v.len(),
                     });
                 }
-                if let Some(j) = v
-                    .iter()
-                    .position(|z| !(z.re.is_finite() && z.im.is_finite()))
-                {
+                if let Some(j) = v.iter().position(|z| !usable(z)) {
                     return Err(ChannelError::invalid(
                         format!("{name}[{i}][{j}]"),
-                        "must be finite",
+                        unusable(&v[j]),
                     ));
                 }
             }
@@ -182,5 +176,25 @@ impl Instance {
             path: path.display().to_string(),
             source,
         })
+    }
+}
+
+/// The largest channel amplitude accepted: physical gains are far below 1, and squares,
+/// products with P_max and sums over L must stay finite in every stage (a 1e308 entry
+/// overflowed inside the SDP).
+pub const MAX_CHANNEL_ENTRY: f64 = 1e50;
+
+fn usable(z: &crate::C64) -> bool {
+    z.re.is_finite() && z.im.is_finite() && z.norm() <= MAX_CHANNEL_ENTRY
+}
+
+fn unusable(z: &crate::C64) -> String {
+    if z.re.is_finite() && z.im.is_finite() {
+        format!(
+            "|{z}| = {:e} is beyond the supported {MAX_CHANNEL_ENTRY:e}",
+            z.norm()
+        )
+    } else {
+        "must be finite".into()
     }
 }

@@ -305,3 +305,24 @@ fn infinite_rician_factor_in_toml_json_and_set() {
         .to_string();
     assert!(err.contains("p_max_dbm"), "{err}");
 }
+
+/// A finite but absurd channel entry (1e308) is refused at load with its field, instead
+/// of overflowing inside the SDP ("a coefficient … is not finite").
+#[test]
+fn absurd_channel_entries_are_refused_at_load() {
+    use bdris_channel::{Instance, Preset, ScenarioConfig};
+    let inst = ScenarioConfig::preset(Preset::Default)
+        .validate()
+        .unwrap()
+        .realize(1, 0)
+        .instance;
+    let mut v: serde_json::Value = serde_json::from_str(&inst.to_json_string()).unwrap();
+    let text = v.to_string();
+    assert!(Instance::from_json_str(&text, "ok").is_ok());
+    // Entry 0 of h_r[1] (the file keeps real and imaginary parts as M × L arrays).
+    v["h_r"]["re"][1][0] = serde_json::json!(1e308);
+    let err = Instance::from_json_str(&v.to_string(), "bad")
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("h_r[1]") && err.contains("beyond"), "{err}");
+}

@@ -38,9 +38,16 @@ impl Architecture {
             Architecture::FullyConnected => Box::new(Unitary::new(l)),
             Architecture::SingleConnected => Box::new(ComplexCircle::new(l)),
             Architecture::GroupConnected(g) if g == 0 || l % g != 0 => {
+                let valid: Vec<String> = (1..=l)
+                    .filter(|d| l % d == 0)
+                    .map(|d| d.to_string())
+                    .collect();
                 return Err(SystemError::invalid(
                     "architecture",
-                    format!("group size {g} does not divide L = {l}"),
+                    format!(
+                        "group size {g} does not divide L = {l} (valid: {})",
+                        valid.join(", ")
+                    ),
                 ));
             }
             Architecture::GroupConnected(g) => {

@@ -125,6 +125,10 @@ impl ScenarioConfig {
             ChannelError::InvalidField { field, reason } => ChannelError::InvalidField {
                 field: match field.as_str() {
                     "eh.threshold_w" => "eh.threshold_dbm".into(),
+                    "p_max_w" => "p_max_dbm".into(),
+                    "noise_w" => "noise_dbm".into(),
+                    "noise_dec_w" => "noise_dec_dbm".into(),
+                    "r_min_bps_hz" => "r_min_mbps".into(),
                     "eh.d" => "eh.d_w".into(),
                     _ => field,
                 },
