@@ -39,6 +39,17 @@ pub struct SystemParams {
     pub eh: EhParams,
 }
 
+/// A dotted key must name a field: no empty part (`""`, `"a..b"`, `"."`).
+pub(crate) fn check_key(key: &str) -> Result<(), ChannelError> {
+    if key.split('.').any(|part| part.trim().is_empty()) {
+        return Err(ChannelError::invalid(
+            if key.is_empty() { "(empty key)" } else { key },
+            "a key is one or more field names joined by dots, e.g. p_max_dbm or links.bs_ris.exponent",
+        ));
+    }
+    Ok(())
+}
+
 /// The scenario keys that describe how channels are drawn, not the instance's parameters:
 /// meaningless for a given instance (`--instance`).
 const SCENARIO_ONLY: &[&str] = &[
@@ -74,6 +85,7 @@ impl SystemParams {
     /// ```
     pub fn set(&mut self, key: &str, value: &str) -> Result<(), ChannelError> {
         use crate::units::{dbm_to_w, mbps_to_bps_hz};
+        check_key(key)?;
         let top = key.split('.').next().unwrap_or(key);
         if SCENARIO_ONLY.contains(&top) {
             return Err(ChannelError::invalid(

@@ -51,6 +51,7 @@ impl ScenarioConfig {
     /// Sets one field by its dotted path (`p_max_dbm`, `links.bs_ris.exponent`,
     /// `geometry.ris`), the value written as in TOML (`40`, `[50.0, 10.0, 2.0]`, `false`).
     pub fn set(&mut self, path: &str, value: &str) -> Result<(), ChannelError> {
+        crate::params::check_key(path)?;
         let parsed: Value = toml::from_str::<toml::Table>(&format!("v = {value}"))
             .map_err(|e| ChannelError::invalid(path, format!("cannot parse `{value}`: {e}")))
             .map(|mut t| toml_to_json(t.remove("v").expect("the key just written")))?;
