@@ -17,9 +17,10 @@ fn smallest_eigenvalue_and_its_projector() {
         m.minimize(x.trace(&c)).unwrap();
         let sol = m.solve(&SolverSettings::default()).unwrap();
         assert_eq!(sol.status, Status::Solved);
-        // Clarabel's gap tolerances are 1e-8 (relative to O(1) data).
+        // Clarabel's gap tolerances are 1e-8 (relative to O(1) data): 1e-7 relative
+        // leaves a factor 10 (it was 1e-6 absolute).
         assert!(
-            (sol.objective - vals[0]).abs() < 1e-6,
+            (sol.objective - vals[0]).abs() < 1e-7 * (1.0 + vals[0].abs()),
             "n = {n}: {} vs {}",
             sol.objective,
             vals[0]
@@ -53,7 +54,7 @@ fn non_hermitian_coefficients_use_their_hermitian_part() {
     m.constrain_eq(x.trace_identity(), 1.0).unwrap();
     m.minimize(x.trace(&a)).unwrap();
     let sol = m.solve(&SolverSettings::default()).unwrap();
-    assert!((sol.objective - vals[0]).abs() < 1e-6);
+    assert!((sol.objective - vals[0]).abs() < 1e-7 * (1.0 + vals[0].abs()));
 }
 
 #[test]

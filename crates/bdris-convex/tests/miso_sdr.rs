@@ -39,8 +39,9 @@ fn sdr_is_tight_and_matches_duality() {
         let (m, w) = miso_power_model(&h, &gamma);
         let sol = m.solve(&SolverSettings::default()).unwrap();
         let p_star = duality_power(&h, &gamma);
+        // Clarabel's default gaps are 1e-8: 1e-7 relative leaves a factor 10 (was 1e-6).
         assert!(
-            (sol.objective - p_star).abs() <= 1e-6 * p_star,
+            (sol.objective - p_star).abs() <= 1e-7 * p_star,
             "{} vs {p_star}",
             sol.objective
         );

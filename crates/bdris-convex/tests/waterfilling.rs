@@ -48,8 +48,9 @@ fn matches_closed_form() {
             .zip(&wf)
             .map(|(gi, pi)| (1.0 + gi * pi).log2())
             .sum();
+        // Clarabel's default gaps are 1e-8: 1e-7 relative leaves a factor 10 (was 1e-6).
         assert!(
-            (sol.objective - rate).abs() < 1e-6,
+            (sol.objective - rate).abs() < 1e-7 * (1.0 + rate),
             "{} vs {rate}",
             sol.objective
         );

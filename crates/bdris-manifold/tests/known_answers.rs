@@ -24,9 +24,10 @@ fn solve_single_user<M: Manifold>(m: &M, p: &mut SingleUser, seed: u64, beta: Be
         .unwrap()
 }
 
-/// 1e-6 relative is the requirement; the solver stops at a gradient norm of
-/// 1e-9 × bound, which puts the cost within ~1e-12 relative of a nondegenerate maximum.
-const REL: f64 = 1e-6;
+/// The solver stops at a gradient norm of 1e-9 × bound, which puts the cost within
+/// ~1e-12 relative of a nondegenerate maximum (every known answer here passes at 1e-11);
+/// 1e-10 leaves room for another platform's round-off (it was 1e-6).
+const REL: f64 = 1e-10;
 
 #[test]
 fn single_user_bound_on_unitary_group() {

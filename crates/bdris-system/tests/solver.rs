@@ -78,8 +78,11 @@ fn single_user_known_answer() {
         let expected = (1.0 + p.p_max_w * gain / (p.noise_w + p.noise_dec_w)).log2();
         let s = solved(&inst, &AoSettings::default());
         let got = s.evaluation.sum_rate_bps_hz;
+        // The AO reaches the closed form to ~1e-12 relative (it passes at 1e-11 here);
+        // 1e-10 leaves room for another platform's round-off. (It was 1e-4, which a
+        // solver stuck 0.01 % below the optimum would have passed.)
         assert!(
-            (got - expected).abs() <= 1e-4 * expected,
+            (got - expected).abs() <= 1e-10 * expected,
             "seed {seed}: {got} vs {expected}"
         );
     }
