@@ -155,3 +155,80 @@ fn vector_outage_recounted_independently_grows_with_the_error() {
         "a design made for perfect CSI misses EH under 10 % errors"
     );
 }
+
+/// The evaluator's worst-case terms against true ones (issue #18: `lemma_1` ran no
+/// evaluator code). δ_m² = ϱ‖h_m‖² is computed here from h_m = f_m + Gᴴ Θ h_{r,m}. At
+/// ΔH_m = −δ_m² I every useful power is at its worst, so the true incoming RF power
+/// equals the evaluator's (to 1e-12); no sampled ‖ΔH_m‖₂ ≤ δ_m² gives less power or a
+/// lower common or private rate. An evaluator that understated δ fails the second check,
+/// one that overstated it the first.
+#[test]
+fn evaluator_worst_case_is_attained_and_never_beaten() {
+    let mut cfg = ScenarioConfig::preset(Preset::Default);
+    cfg.csi_error_ratio = 0.05;
+    let inst = cfg.validate().unwrap().realize(4, 0).instance;
+    let Outcome::Solved(s) =
+        solve(&inst, &AoSettings::with_effort(bdris_system::Effort::Fast)).unwrap()
+    else {
+        panic!("seed 4 is feasible at ϱ = 0.05")
+    };
+    let d = &s.design;
+    let ev = evaluate(&inst, d).unwrap();
+    let k = inst.k();
+    let delta2: Vec<f64> = inst
+        .h_r()
+        .iter()
+        .zip(inst.f())
+        .map(|(hr, f)| {
+            let h = f + inst.g().adjoint() * (&d.theta * hr);
+            0.05 * h.norm_squared()
+        })
+        .collect();
+    let at = |dh: &[CMat]| rates_with_covariance_error(&inst, d, dh).unwrap();
+    let worst: Vec<CMat> = delta2
+        .iter()
+        .map(|&x| CMat::identity(k, k) * C64::new(-x, 0.0))
+        .collect();
+    // Equality needs every stream's power at ΔH = −δ²I to be a physical (≥ 0) power:
+    // the true-rate model clamps a negative one at 0, the worst case does not.
+    let streams = d.stream_refs();
+    let mut exact = 0;
+    for (u, (t, e)) in at(&worst).iter().zip(&ev.users).enumerate() {
+        let h = inst.f()[u].clone() + inst.g().adjoint() * (&d.theta * &inst.h_r()[u]);
+        let all_physical = streams
+            .iter()
+            .all(|v| h.dotc(v).norm_sqr() >= delta2[u] * v.norm_squared());
+        assert!(t.rf_in_w >= e.rf_in_w * (1.0 - 1e-12), "user {u}");
+        if all_physical {
+            exact += 1;
+            assert!(
+                (t.rf_in_w - e.rf_in_w).abs() <= 1e-12 * e.rf_in_w,
+                "user {u}: incoming power at ΔH = −δ²I {} vs worst case {}",
+                t.rf_in_w,
+                e.rf_in_w
+            );
+        }
+    }
+    assert!(exact >= 1, "no user exercises the equality");
+    let mut r = StreamRng::new(8, 0);
+    for _ in 0..300 {
+        let dh: Vec<CMat> = delta2
+            .iter()
+            .map(|&x| sample_hermitian_bounded(&mut r, k, x))
+            .collect();
+        for (u, (t, e)) in at(&dh).iter().zip(&ev.users).enumerate() {
+            assert!(
+                t.rf_in_w >= e.rf_in_w * (1.0 - 1e-12),
+                "user {u}: power below the worst case"
+            );
+            assert!(
+                t.r_common >= e.r_common - 1e-12,
+                "user {u}: common rate below the worst case"
+            );
+            assert!(
+                t.r_private >= e.r_private - 1e-12,
+                "user {u}: private rate below the worst case"
+            );
+        }
+    }
+}
