@@ -8,7 +8,7 @@ use bdris_system::eval::effective_channels;
 use bdris_system::stage1::{Stage1Goal, Stage1Input, Stage1Settings, stage1};
 use bdris_system::stage2::optimal_beta;
 use bdris_system::stage3::{BetaMode, ThetaCost};
-use bdris_system::{AoSettings, solve};
+use bdris_system::{AoSettings, Effort, solve};
 use bdris_system::{CVec, eh};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use rand::SeedableRng;
@@ -83,7 +83,8 @@ fn stages(c: &mut Criterion) {
         g.bench_with_input(BenchmarkId::from_parameter(l), &inst, |b, inst| {
             b.iter(|| {
                 black_box(matches!(
-                    solve(inst, &AoSettings::default()).unwrap(),
+                    // One start, implicit β: the solver docs/benchmarks.md times.
+                    solve(inst, &AoSettings::with_effort(Effort::Fast)).unwrap(),
                     bdris_system::Outcome::Solved(_)
                 ))
             })
@@ -92,5 +93,30 @@ fn stages(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, stages);
+/// One benchmark per seed (1–20) of the default preset and per effort: criterion's
+/// medians over the 20 ids are the distribution a figure run pays, not one instance.
+/// `cargo bench -p bdris-system --bench solve -- seeds`
+fn seeds(c: &mut Criterion) {
+    let s = ScenarioConfig::preset(Preset::Default).validate().unwrap();
+    for (name, effort) in [("fast", Effort::Fast), ("default", Effort::Default)] {
+        let mut g = c.benchmark_group(format!("seeds_{name}"));
+        g.sample_size(10).measurement_time(Duration::from_secs(3));
+        for seed in 1..=20u64 {
+            let inst = s.realize(seed, 0).instance;
+            let mut st = AoSettings::with_effort(effort);
+            st.seed = seed;
+            g.bench_with_input(BenchmarkId::from_parameter(seed), &inst, |b, inst| {
+                b.iter(|| {
+                    black_box(matches!(
+                        solve(inst, &st).unwrap(),
+                        bdris_system::Outcome::Solved(_)
+                    ))
+                })
+            });
+        }
+        g.finish();
+    }
+}
+
+criterion_group!(benches, stages, seeds);
 criterion_main!(benches);

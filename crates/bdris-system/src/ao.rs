@@ -341,7 +341,7 @@ fn solve_from(inst: &Instance, settings: &AoSettings, s0: Start) -> Result<Outco
     } else {
         settings.stage3.beta_mode
     };
-    let mut trace = vec![row(0, &ev, [0.0; 3], 0, false, false, 0)];
+    let mut trace = vec![row(0, &ev, [0.0; 3], 0, false, Default::default())];
     for it in 1..=settings.max_outer {
         let before = ev.sum_rate_bps_hz;
         // Stage 1.
@@ -390,10 +390,7 @@ fn solve_from(inst: &Instance, settings: &AoSettings, s0: Start) -> Result<Outco
                 &settings.stage3,
             )?
         } else {
-            stage3::Stage3Outcome {
-                accepted: false,
-                iterations: 0,
-            }
+            stage3::Stage3Outcome::default()
         };
         let t3 = Instant::now();
         trace.push(row(
@@ -406,8 +403,7 @@ fn solve_from(inst: &Instance, settings: &AoSettings, s0: Start) -> Result<Outco
             ],
             sdp,
             improved1,
-            s3.accepted,
-            s3.iterations,
+            s3,
         ));
         if ev.sum_rate_bps_hz - before <= settings.rel_tol * ev.sum_rate_bps_hz.abs().max(1.0) {
             break;

@@ -4,6 +4,7 @@
 use crate::design::Design;
 use crate::eval::Evaluation;
 use crate::feasibility::Infeasibility;
+use crate::stage3::Stage3Outcome;
 use serde::Serialize;
 use std::time::Duration;
 
@@ -28,6 +29,8 @@ pub struct TraceRow {
     pub stage3_accepted: bool,
     /// CG iterations in Stage 3.
     pub stage3_iterations: usize,
+    /// Cost evaluations of Stage 3's CG (line-search trials included).
+    pub stage3_cost_evaluations: usize,
     /// Smallest QoS slack, bit/s/Hz.
     pub min_qos_slack: f64,
     /// Smallest relative EH slack.
@@ -65,7 +68,7 @@ pub enum Outcome {
 impl TraceRow {
     /// A one-row trace for a design that was not iterated (Benchmark-4).
     pub fn single(ev: &Evaluation) -> Self {
-        row(0, ev, [0.0; 3], 0, false, false, 0)
+        row(0, ev, [0.0; 3], 0, false, Stage3Outcome::default())
     }
 }
 
@@ -75,8 +78,7 @@ pub(crate) fn row(
     times: [f64; 3],
     sdp_solves: usize,
     stage1_improved: bool,
-    stage3_accepted: bool,
-    stage3_iterations: usize,
+    stage3: Stage3Outcome,
 ) -> TraceRow {
     TraceRow {
         iteration,
@@ -86,8 +88,9 @@ pub(crate) fn row(
         stage3_s: times[2],
         sdp_solves,
         stage1_improved,
-        stage3_accepted,
-        stage3_iterations,
+        stage3_accepted: stage3.accepted,
+        stage3_iterations: stage3.iterations,
+        stage3_cost_evaluations: stage3.cost_evaluations,
         min_qos_slack: ev.slack.qos.iter().copied().fold(f64::INFINITY, f64::min),
         min_eh_slack_rel: ev
             .slack

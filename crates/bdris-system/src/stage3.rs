@@ -279,12 +279,14 @@ impl Default for Stage3Settings {
 }
 
 /// What one Stage-3 step did.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Stage3Outcome {
     /// The new Θ (and, in the implicit form, β*(Θ)) was accepted.
     pub accepted: bool,
     /// CG iterations run.
     pub iterations: usize,
+    /// Cost evaluations of the CG runs (line-search trials and gradients included).
+    pub cost_evaluations: usize,
 }
 
 /// Switches off (zero power) every private stream whose worst-case useful power
@@ -331,10 +333,12 @@ pub fn step(
     let mut out = Stage3Outcome {
         accepted: false,
         iterations: 0,
+        cost_evaluations: 0,
     };
     for &form in forms {
-        let (cand, iterations) = candidate(inst, &start, psi, architecture, form, settings)?;
+        let (cand, iterations, evals) = candidate(inst, &start, psi, architecture, form, settings)?;
         out.iterations += iterations;
+        out.cost_evaluations += evals;
         if let Some(cand) = cand {
             out.accepted |= accept_if_not_worse(inst, d, ev, cand)?;
         }
@@ -344,7 +348,7 @@ pub fn step(
 
 /// One CG run in β form `mode` (not `Both`) from `d`: the candidate design (Θ, streams
 /// switched off, β*(Θ) in the implicit form), or none when CG or β* failed; and the CG
-/// iterations.
+/// iterations and cost evaluations.
 fn candidate(
     inst: &Instance,
     d: &Design,
@@ -352,7 +356,7 @@ fn candidate(
     architecture: Architecture,
     mode: BetaMode,
     settings: &Stage3Settings,
-) -> Result<(Option<Design>, usize), SystemError> {
+) -> Result<(Option<Design>, usize, usize), SystemError> {
     let streams = d.streams();
     let mut cost = ThetaCost::new(inst, &streams, &d.beta, psi, mode);
     let mut cg_settings = Settings::default();
@@ -366,9 +370,9 @@ fn candidate(
         Ok(r) => r,
         // A start with an infinite barrier (constraints tight beyond the offset) or any
         // numerical failure: keep Θ.
-        Err(_) => return Ok((None, 0)),
+        Err(_) => return Ok((None, 0, 0)),
     };
-    let iterations = report.iterations;
+    let (iterations, evals) = (report.iterations, report.cost_evaluations);
     let mut cand = d.clone();
     cand.theta = report.x;
     let h = effective_channels(inst, &cand.theta);
@@ -376,10 +380,10 @@ fn candidate(
     if mode == BetaMode::Implicit {
         match optimal_beta(inst, &h, &cand.stream_refs(), psi) {
             Ok(b) => cand.beta = b,
-            Err(_) => return Ok((None, iterations)),
+            Err(_) => return Ok((None, iterations, evals)),
         }
     }
-    Ok((Some(cand), iterations))
+    Ok((Some(cand), iterations, evals))
 }
 
 #[cfg(test)]

@@ -101,6 +101,20 @@ pub fn build_report(
     if !robustness.is_empty() {
         json["robustness"] = serde_json::json!(robustness);
     }
+    // Where the time went, for the winning start (the other starts and the nested
+    // Benchmark-1 solve are in `elapsed_s` and `sdp_solves_all_starts`).
+    let sum = |f: fn(&TraceRow) -> f64| s.trace.iter().map(f).sum::<f64>();
+    json["stats"] = serde_json::json!({
+        "ao_iterations": s.trace.len() - 1,
+        "sdp_solves": s.sdp_solves,
+        "sdp_solves_all_starts": s.sdp_solves_all_starts,
+        "stage1_s": sum(|r| r.stage1_s),
+        "stage2_s": sum(|r| r.stage2_s),
+        "stage3_s": sum(|r| r.stage3_s),
+        "cg_iterations": s.trace.iter().map(|r| r.stage3_iterations).sum::<usize>(),
+        "cost_evaluations": s.trace.iter().map(|r| r.stage3_cost_evaluations).sum::<usize>(),
+        "elapsed_s": s.elapsed.as_secs_f64(),
+    });
     let mut text = String::new();
     text_report(&mut text, inst, scheme, effort, beta_mode, s, robustness)
         .expect("writing to a String cannot fail");
@@ -417,6 +431,14 @@ mod tests {
             r.text
         );
         assert_eq!(r.json["effort"], "default");
+        let stats = &r.json["stats"];
+        assert_eq!(stats["ao_iterations"], s.trace.len() - 1);
+        assert!(
+            stats["cg_iterations"].as_u64().unwrap() > 0
+                && stats["cost_evaluations"].as_u64().unwrap()
+                    >= stats["cg_iterations"].as_u64().unwrap()
+        );
+        assert!(stats["stage1_s"].as_f64().unwrap() > 0.0);
         assert_eq!(r.json["start"], s.start.to_string());
         let none = build_report(&inst, Scheme::B1, &st, Effort::Default, &s, &[]);
         assert!(none.json.get("robustness").is_none() && !none.text.contains("draws"));
