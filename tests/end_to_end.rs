@@ -88,6 +88,16 @@ fn scenario_to_instance_to_solution_to_verified_design() {
         assert_eq!(c.as_f64().unwrap().to_bits(), u.common_rate.to_bits());
     }
 
+    // The solution file says what made it: version, scheme, effort, every setting, and
+    // the instance file by its hash.
+    let prov = &file["provenance"];
+    assert_eq!(prov["scheme"], "proposed");
+    assert_eq!(prov["effort"], "default");
+    assert_eq!(prov["settings"]["stage3"]["beta_mode"], "fixed");
+    assert_eq!(prov["settings"]["seed"], 1);
+    assert_eq!(prov["instance"]["fnv1a"].as_str().map(str::len), Some(16));
+    assert!(prov["bdris_version"].is_string());
+
     // --verify: no outage under the covariance errors the design is robust to.
     let rob = report["robustness"].as_array().unwrap();
     let cov = rob.iter().find(|r| r["model"] == "Covariance").unwrap();

@@ -108,6 +108,48 @@ impl Default for AoSettings {
 }
 
 impl AoSettings {
+    /// Every setting as JSON, for a solution file to say what made it (the given
+    /// designs — `initial`, `warm_start`, `nest_design` — as whether they were given).
+    pub fn to_json(&self) -> serde_json::Value {
+        let s1 = &self.stage1;
+        let sv = &s1.solver;
+        serde_json::json!({
+            "architecture": self.architecture,
+            "max_outer": self.max_outer,
+            "rel_tol": self.rel_tol,
+            "stage1": {
+                "sca": {"max_iters": s1.sca.max_iters, "rel_tol": s1.sca.rel_tol},
+                "solver": {
+                    "max_iter": sv.max_iter,
+                    "tol_gap_abs": sv.tol_gap_abs,
+                    "tol_gap_rel": sv.tol_gap_rel,
+                    "tol_feas": sv.tol_feas,
+                    "time_limit_s": sv.time_limit.map(|t| t.as_secs_f64()),
+                    "accept_almost_solved": sv.accept_almost_solved,
+                    "chordal_decomposition": sv.chordal_decomposition,
+                },
+                "randomizations": s1.randomizations,
+                "no_common": s1.no_common,
+                "reuse_setup": s1.reuse_setup,
+            },
+            "stage3": {
+                "beta_mode": format!("{:?}", self.stage3.beta_mode).to_lowercase(),
+                "max_iters": self.stage3.max_iters,
+                "rel_tol": self.stage3.rel_tol,
+            },
+            "phase_one_rounds": self.phase_one_rounds,
+            "seed": self.seed,
+            "starts": self.starts,
+            "nest": self.nest,
+            "run_stage1": self.run_stage1,
+            "run_stage3": self.run_stage3,
+            "fixed_beta": self.fixed_beta,
+            "initial_given": self.initial.is_some(),
+            "warm_start_given": self.warm_start.is_some(),
+            "nest_design_given": self.nest_design.is_some(),
+        })
+    }
+
     /// The settings of an effort level: everything at its default, the strategy fields
     /// (β form, starts, nesting) as [`Effort`] says.
     pub fn with_effort(effort: Effort) -> Self {

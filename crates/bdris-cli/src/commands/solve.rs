@@ -272,6 +272,7 @@ pub fn run(a: &SolveArgs) -> Result<(), CliError> {
         for (k, val) in report.json.as_object().expect("object") {
             obj.insert(k.clone(), val.clone());
         }
+        obj.insert("provenance".into(), provenance(a, scheme, effort, &st)?);
         let text = serde_json::to_string_pretty(&v).expect("serializable");
         output::write_atomic(path, text.as_bytes())?;
     }
@@ -283,6 +284,52 @@ pub fn run(a: &SolveArgs) -> Result<(), CliError> {
     } else {
         output::print(&report.text)
     }
+}
+
+/// What made a solution file: the bdris version, the command line, the instance's source
+/// (a scenario with its overrides, seed and index, or an instance file with the FNV-1a
+/// hash of its bytes), the scheme, the effort and every solver setting.
+fn provenance(
+    a: &SolveArgs,
+    scheme: Scheme,
+    effort: Effort,
+    st: &AoSettings,
+) -> Result<serde_json::Value, CliError> {
+    let instance = match &a.instance {
+        Some(path) => {
+            let bytes = std::fs::read(path)
+                .map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
+            let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+            for b in bytes {
+                h ^= u64::from(b);
+                h = h.wrapping_mul(0x0100_0000_01b3);
+            }
+            serde_json::json!({
+                "file": path.display().to_string(),
+                "fnv1a": format!("{h:016x}"),
+                "set": a.scenario.overrides,
+            })
+        }
+        None => serde_json::json!({
+            "preset": a
+                .scenario
+                .preset
+                .clone()
+                .or_else(|| a.scenario.config.is_none().then(|| "default".to_string())),
+            "config": a.scenario.config.as_ref().map(|p| p.display().to_string()),
+            "set": a.scenario.overrides,
+            "seed": a.scenario.seed,
+            "index": a.scenario.index(),
+        }),
+    };
+    Ok(serde_json::json!({
+        "bdris_version": env!("CARGO_PKG_VERSION"),
+        "command": std::env::args().collect::<Vec<_>>(),
+        "instance": instance,
+        "scheme": scheme.name(),
+        "effort": effort,
+        "settings": st.to_json(),
+    }))
 }
 
 /// The scheme, the solver settings and the effort the options ask for.
