@@ -28,8 +28,9 @@ use std::time::Instant;
 #[serde(rename_all = "lowercase")]
 pub enum Effort {
     /// The single start Θ = I with the implicit β form: the solver before the quality
-    /// work (the same designs, `examples/fingerprint`, except SDMA designs that were short
-    /// of R_min by less than the 1e-6 tolerance, which are no longer returned); the fastest.
+    /// work (the same designs, `examples/fingerprint`, except where that solver returned
+    /// an SDMA or Benchmark-2 design short of R_min by less than the evaluator's 1e-6
+    /// tolerance: 23 of 207 fingerprint lines; those are no longer returned); the fastest.
     Fast,
     /// The fixed-β Stage-3 form (2–2.5 % higher mean sum-rate than the implicit one) from
     /// Θ = I and, for a fully- or group-connected surface, also from the single-connected

@@ -371,6 +371,23 @@ pub fn qos_margin(
     Some(split_common(&ro, &rp, inst.params().r_min_bps_hz).1)
 }
 
+/// Relative safety margin on R_min when a design has no common stream (SDMA): the QoS
+/// targets are then met by private rates alone and nothing covers a shortfall, so a rate
+/// exactly at R_min in our arithmetic can be 1e-12 below it in another implementation's.
+pub const NO_COMMON_QOS_MARGIN: f64 = 1e-9;
+
+/// With no common stream (v₀ = 0), every private rate must exceed R_min by
+/// [`NO_COMMON_QOS_MARGIN`] relative; with one, the split margin covers the deficits.
+pub fn private_qos_margin_ok(inst: &Instance, d: &Design, r_private: &[f64]) -> bool {
+    if d.v0.iter().any(|z| z.norm() != 0.0) {
+        return true;
+    }
+    let r_min = inst.params().r_min_bps_hz;
+    r_private
+        .iter()
+        .all(|&r| r >= r_min * (1.0 + NO_COMMON_QOS_MARGIN))
+}
+
 /// How far from its manifold a new Θ may be when it is accepted: tighter than
 /// [`CHECK_TOL`], so that retraction round-off never accumulates across AO iterations up
 /// to the evaluator's limit. A candidate may also be as close as the current design.
@@ -390,7 +407,10 @@ pub fn accept_if_not_worse(
 ) -> Result<bool, SystemError> {
     let e = evaluate(inst, &cand)?;
     let theta_tol = ACCEPT_UNITARITY_TOL.max(ev.slack.unitarity_err_fro);
+    let r_private: Vec<f64> = e.users.iter().map(|u| u.r_private).collect();
     if e.feasible
+        && e.split_margin_bps_hz >= 0.0
+        && private_qos_margin_ok(inst, &cand, &r_private)
         && e.sum_rate_bps_hz >= ev.sum_rate_bps_hz
         && e.slack.unitarity_err_fro <= theta_tol
     {

@@ -8,7 +8,7 @@
 //! denominators, which is not the gradient of that log).
 
 use crate::error::SystemError;
-use crate::eval::{feasible_sum_rate, qos_margin};
+use crate::eval::{feasible_sum_rate, qos_margin, worst_case_rates};
 use crate::{C64, CMat, CVec, Instance};
 use bdris_convex::{
     Affine, ConvexError, Herm, Log2Taylor, Model, Resolver, ScaSettings, SolverSettings,
@@ -310,6 +310,12 @@ pub fn stage1(
     let sdr_power: Vec<f64> = relaxed.iter().map(|x| x.trace().re.max(0.0)).collect();
     // Rescale each stream to its SDR power and the whole candidate to P_max.
     let rescale = |c: &mut [CVec]| {
+        if settings.no_common {
+            // SDMA: the relaxation's V₀ is zero only to the solver's tolerance; a tiny
+            // common stream left in would carry a common rate of ~1e-11 whose split an
+            // evaluator with a relative tolerance rejects.
+            c[0].fill(C64::new(0.0, 0.0));
+        }
         for (ci, pw) in c.iter_mut().zip(&sdr_power) {
             let n = ci.norm();
             if n > 0.0 {
@@ -326,7 +332,19 @@ pub fn stage1(
     let judge = |c: &[CVec]| -> Option<f64> {
         let refs: Vec<&CVec> = c.iter().collect();
         match goal {
-            Stage1Goal::SumRate => feasible_sum_rate(inst, h, &refs, beta, psi),
+            Stage1Goal::SumRate => {
+                let score = feasible_sum_rate(inst, h, &refs, beta, psi)?;
+                if settings.no_common {
+                    // No common stream covers a shortfall: keep the private rates a
+                    // hair above R_min (crate::eval::NO_COMMON_QOS_MARGIN).
+                    let (_, rp) = worst_case_rates(inst, h, &refs, beta, psi, true)?;
+                    let floor = p.r_min_bps_hz * (1.0 + crate::eval::NO_COMMON_QOS_MARGIN);
+                    if rp.iter().any(|&r| r < floor) {
+                        return None;
+                    }
+                }
+                Some(score)
+            }
             Stage1Goal::QosMargin => qos_margin(inst, h, &refs, beta, psi),
         }
     };

@@ -30,6 +30,15 @@ fn returned_designs_have_non_negative_slacks() {
             };
             let ev = &x.evaluation;
             let what = format!("seed {seed} {}", scheme.name());
+            if scheme == Scheme::Sdma {
+                // Exactly no common stream (a 1e-11 remainder of the relaxation carried a
+                // common rate an evaluator with a relative tolerance rejected).
+                assert!(
+                    x.design.v0.iter().all(|z| z.norm() == 0.0),
+                    "{what}: v0 = {}",
+                    x.design.v0
+                );
+            }
             assert!(ev.feasible, "{what}");
             assert!(
                 ev.split_margin_bps_hz >= 0.0,
