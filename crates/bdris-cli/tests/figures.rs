@@ -557,3 +557,39 @@ fn threads_are_capped_at_a_multiple_of_the_cores() {
     assert!(err.contains("--threads 100000 capped at"), "{err}");
     std::fs::remove_dir_all(&d).ok();
 }
+
+/// Every figure sweep runs once in quick mode (issue #18): each writes its CSV with one
+/// row per curve and point, its SVG and PNG, and records for every task.
+#[test]
+fn every_figure_runs_in_quick_mode() {
+    let d = tmp("all");
+    let (code, err) = status(&[
+        "figures",
+        "--quick",
+        "--realizations",
+        "1",
+        "--effort",
+        "fast",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    for fig in 3..=14 {
+        let dir = d.join(format!("fig{fig}"));
+        for ext in ["csv", "svg", "png"] {
+            assert!(
+                dir.join(format!("fig{fig}.{ext}")).exists(),
+                "fig {fig}: no .{ext}"
+            );
+        }
+        let csv = std::fs::read_to_string(dir.join(format!("fig{fig}.csv"))).unwrap();
+        let rows = csv.lines().count() - 1;
+        assert!(rows >= 2, "fig {fig}: {rows} rows");
+        let records = std::fs::read_to_string(dir.join("results.jsonl"))
+            .unwrap()
+            .lines()
+            .count();
+        assert!(records >= 2, "fig {fig}: {records} records");
+    }
+    std::fs::remove_dir_all(&d).ok();
+}
