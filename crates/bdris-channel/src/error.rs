@@ -53,6 +53,16 @@ impl ChannelError {
     }
 }
 
+/// A number for a message: as written for ordinary magnitudes, in scientific notation
+/// beyond (a plain `{}` prints 1e300 with 300 digits).
+pub(crate) fn num(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-4..1e6).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
 /// Checks that `x` is finite.
 pub(crate) fn finite(field: &str, x: f64) -> Result<f64, ChannelError> {
     if x.is_finite() {
@@ -60,7 +70,7 @@ pub(crate) fn finite(field: &str, x: f64) -> Result<f64, ChannelError> {
     } else {
         Err(ChannelError::invalid(
             field,
-            format!("must be finite, got {x}"),
+            format!("must be finite, got {}", num(x)),
         ))
     }
 }
@@ -73,7 +83,7 @@ pub(crate) fn positive(field: &str, x: f64) -> Result<f64, ChannelError> {
     } else {
         Err(ChannelError::invalid(
             field,
-            format!("must be > 0, got {x}"),
+            format!("must be > 0, got {}", num(x)),
         ))
     }
 }
@@ -86,7 +96,7 @@ pub(crate) fn non_negative(field: &str, x: f64) -> Result<f64, ChannelError> {
     } else {
         Err(ChannelError::invalid(
             field,
-            format!("must be ≥ 0, got {x}"),
+            format!("must be ≥ 0, got {}", num(x)),
         ))
     }
 }

@@ -136,7 +136,7 @@ impl Instance {
             message,
         };
         let value: serde_json::Value =
-            serde_json::from_str(text).map_err(|e| parse_err(e.to_string()))?;
+            crate::json::parse_strict(text).map_err(|e| parse_err(e.to_string()))?;
         let file: InstanceFile = serde_path_to_error::deserialize(value)
             .map_err(|e| parse_err(crate::error::describe_path_error(&e)))?;
         let g = file.g.to_mat("G", file.l, file.k)?;

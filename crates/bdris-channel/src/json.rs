@@ -130,3 +130,64 @@ impl CVecJson {
         Ok(CVec::from_fn(n, |j, _| C64::new(self.re[j], self.im[j])))
     }
 }
+
+/// Parses JSON text into a `Value`, refusing duplicate keys in any object (serde_json
+/// keeps the last one silently, so `{"p_max_dbm": 30, "p_max_dbm": 40}` would be read as
+/// 40 without a word).
+pub(crate) fn parse_strict(text: &str) -> Result<serde_json::Value, serde_json::Error> {
+    use serde::de::{Error as _, MapAccess, SeqAccess, Visitor};
+    use serde_json::Value;
+    struct Strict(Value);
+    struct V;
+    impl<'de> Visitor<'de> for V {
+        type Value = Strict;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("a JSON value")
+        }
+        fn visit_bool<E>(self, b: bool) -> Result<Strict, E> {
+            Ok(Strict(Value::Bool(b)))
+        }
+        fn visit_i64<E>(self, x: i64) -> Result<Strict, E> {
+            Ok(Strict(x.into()))
+        }
+        fn visit_u64<E>(self, x: u64) -> Result<Strict, E> {
+            Ok(Strict(x.into()))
+        }
+        fn visit_f64<E>(self, x: f64) -> Result<Strict, E> {
+            Ok(Strict(serde_json::json!(x)))
+        }
+        fn visit_str<E>(self, s: &str) -> Result<Strict, E> {
+            Ok(Strict(Value::String(s.to_string())))
+        }
+        fn visit_unit<E>(self) -> Result<Strict, E> {
+            Ok(Strict(Value::Null))
+        }
+        fn visit_seq<A: SeqAccess<'de>>(self, mut a: A) -> Result<Strict, A::Error> {
+            let mut v = Vec::new();
+            while let Some(Strict(x)) = a.next_element()? {
+                v.push(x);
+            }
+            Ok(Strict(Value::Array(v)))
+        }
+        fn visit_map<A: MapAccess<'de>>(self, mut m: A) -> Result<Strict, A::Error> {
+            let mut obj = serde_json::Map::new();
+            while let Some(k) = m.next_key::<String>()? {
+                if obj.contains_key(&k) {
+                    return Err(A::Error::custom(format!("duplicate key `{k}`")));
+                }
+                let Strict(v) = m.next_value()?;
+                obj.insert(k, v);
+            }
+            Ok(Strict(Value::Object(obj)))
+        }
+    }
+    impl<'de> serde::Deserialize<'de> for Strict {
+        fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+            d.deserialize_any(V)
+        }
+    }
+    let mut de = serde_json::Deserializer::from_str(text);
+    let Strict(v) = serde::Deserialize::deserialize(&mut de)?;
+    de.end()?;
+    Ok(v)
+}

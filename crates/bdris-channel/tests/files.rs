@@ -326,3 +326,33 @@ fn absurd_channel_entries_are_refused_at_load() {
         .to_string();
     assert!(err.contains("h_r[1]") && err.contains("beyond"), "{err}");
 }
+
+/// A key given twice in a JSON config or instance is an error naming it (serde_json
+/// silently kept the last one: issue #13, class 1).
+#[test]
+fn duplicate_json_keys_are_refused() {
+    use bdris_channel::{Instance, Preset, ScenarioConfig};
+    let err = ScenarioConfig::from_json_str(
+        r#"{"preset": "default", "p_max_dbm": 30, "p_max_dbm": 40}"#,
+        "dup.json",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        err.starts_with("dup.json") && err.contains("duplicate key `p_max_dbm`"),
+        "{err}"
+    );
+    let inst = ScenarioConfig::preset(Preset::Default)
+        .validate()
+        .unwrap()
+        .realize(1, 0)
+        .instance;
+    let text = inst.to_json_string();
+    let doubled = text.replacen("{", "{\"K\": 3, ", 1);
+    let err = Instance::from_json_str(&doubled, "inst.json")
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("duplicate key `K`"), "{err}");
+    // The strict parser reads a normal file to the same bits.
+    assert_eq!(Instance::from_json_str(&text, "ok").unwrap(), inst);
+}

@@ -18,7 +18,7 @@ impl ScenarioConfig {
 
     /// Parses a JSON scenario; `what` names the source in errors.
     pub fn from_json_str(text: &str, what: &str) -> Result<Self, ChannelError> {
-        let v: Value = serde_json::from_str(text).map_err(|e| ChannelError::Parse {
+        let v: Value = crate::json::parse_strict(text).map_err(|e| ChannelError::Parse {
             what: what.to_string(),
             message: e.to_string(),
         })?;
