@@ -387,3 +387,20 @@ fn impossible_sizes_are_refused_with_the_field() {
     assert_eq!(code, 1);
     assert!(err.contains("--realizations"), "{err}");
 }
+
+/// A dBm value that is no power in W (under- or overflow) names the dBm field and says so.
+#[test]
+fn dbm_values_that_are_no_power_name_the_field() {
+    for (set, field) in [
+        ("noise_dbm=-1e300", "noise_dbm"),
+        ("p_max_dbm=1e300", "p_max_dbm"),
+    ] {
+        let (code, _, err) = bdris(&["channel", "--set", set]);
+        assert_eq!(code, 1, "{set}");
+        assert!(
+            err.contains(&format!("{field}: ")) && err.contains("dBm is"),
+            "{set}: {err}"
+        );
+        assert!(err.len() < 200, "no 300-digit numbers: {err}");
+    }
+}

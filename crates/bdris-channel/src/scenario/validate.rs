@@ -102,6 +102,24 @@ impl ScenarioConfig {
         c.links.bs_ris.validate("links.bs_ris")?;
         c.links.ris_user.validate("links.ris_user")?;
         c.links.bs_user.validate("links.bs_user")?;
+        // A finite dBm value can still be no power at all in W (−1e300 dBm is 0 W, 1e300
+        // dBm is ∞): say so in the user's unit.
+        for (name, dbm) in [
+            ("p_max_dbm", c.p_max_dbm),
+            ("noise_dbm", c.noise_dbm),
+            ("noise_dec_dbm", c.noise_dec_dbm),
+        ] {
+            let w = dbm_to_w(dbm);
+            if !(w > 0.0 && w.is_finite()) {
+                return Err(ChannelError::invalid(
+                    name,
+                    format!(
+                        "{} dBm is {w} W in floating point: give a power between about −3000 and 3000 dBm",
+                        crate::error::num(dbm)
+                    ),
+                ));
+            }
+        }
         let params = SystemParams {
             p_max_w: dbm_to_w(c.p_max_dbm),
             noise_w: dbm_to_w(c.noise_dbm),
