@@ -226,25 +226,64 @@ fn bad_inputs_are_typed_errors() {
 /// infeasible.
 #[test]
 fn eh_phase_one_finds_a_start() {
-    let mut solved_one = false;
+    // ϑ = −150 dBm: on some seeds the initial precoders miss a user's EH target even
+    // with β → 0 (Stage 2 has no β), so only the EH phase one can give a start.
+    let (mut rescued, mut solved_one) = (0, false);
     for seed in 1..=6 {
         let mut cfg = ScenarioConfig::preset(Preset::Default);
         cfg.eh.threshold_dbm = -150.0;
         let inst = cfg.validate().unwrap().realize(seed, 0).instance;
+        let d0 = bdris_system::ao::initial_design(
+            &inst,
+            nalgebra::DMatrix::identity(inst.l(), inst.l()),
+        );
+        let h = bdris_system::eval::effective_channels(&inst, &d0.theta);
+        let psi = bdris_system::eh::psi(&inst.params().eh).unwrap();
+        let needs_phase_one =
+            bdris_system::stage2::optimal_beta(&inst, &h, &d0.stream_refs(), psi).is_err();
         match solve(&inst, &AoSettings::default()).unwrap() {
             Outcome::Solved(s) => {
                 assert!(evaluate(&inst, &s.design).unwrap().feasible);
                 solved_one = true;
+                rescued += usize::from(needs_phase_one);
             }
-            // Seed 1's initial precoders deliver 1.67e-10 W against Ψ = 1.70e-10 W (see
-            // tests/stage2.rs): it must be rescued by the phase one.
             Outcome::Infeasible(i) => {
                 assert_eq!(i.constraint, Constraint::Eh, "{}", i.message);
-                assert_ne!(seed, 1, "seed 1 not rescued: {}", i.message);
             }
         }
     }
     assert!(solved_one, "no seed solved at ϑ = −150 dBm");
+    assert!(
+        rescued >= 1,
+        "no seed needed and passed the EH phase one: the test exercises nothing"
+    );
+}
+
+/// The unproven path: every user alone could reach R_min = 3 bit/s/Hz (the necessary
+/// condition passes), but the search finds no design meeting all four at once: the
+/// outcome is a QoS infeasibility marked not proven, with its numbers.
+#[test]
+fn qos_targets_missed_by_the_search_are_not_claimed_proven() {
+    let mut cfg = ScenarioConfig::preset(Preset::Default);
+    cfg.r_min_mbps = 3.0;
+    let inst = cfg.validate().unwrap().realize(1, 0).instance;
+    let psi = bdris_system::eh::psi(&inst.params().eh).unwrap();
+    assert!(bdris_system::feasibility::necessary_conditions(&inst, psi).is_ok());
+    let st = AoSettings::with_effort(bdris_system::Effort::Fast);
+    match solve(&inst, &st).unwrap() {
+        Outcome::Infeasible(i) => {
+            assert_eq!(i.constraint, Constraint::Qos, "{}", i.message);
+            assert!(!i.proven, "a search failure is not a proof: {}", i.message);
+            assert!(
+                i.required == inst.params().r_min_bps_hz && i.reachable < i.required,
+                "{i:?}"
+            );
+        }
+        Outcome::Solved(s) => panic!(
+            "3 bit/s/Hz for all four met? {}",
+            s.evaluation.sum_rate_bps_hz
+        ),
+    }
 }
 
 /// Several starts run in parallel; the design is the same to the bit with one thread or
