@@ -477,32 +477,31 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
         }
         std::fs::write(&sweep_path, &definition).map_err(|e| format!("{}: {e}", dir.display()))?;
         let in_shard = |i: usize| opts.shard.is_none_or(|(k, n)| i % n == k);
-        let pending: Vec<_> = all
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| in_shard(*i))
-            .map(|(_, t)| *t)
-            .filter(|t| !done.contains(t))
-            .collect();
         // Chained sweeps run one task per realization (sharded by realization); a
         // realization with any record missing is solved again, whole (the records are
-        // deterministic) and only the missing records are written.
+        // deterministic) and only the missing records are written. Other sweeps run one
+        // task per point, sharded by task index.
         let chains: Vec<usize> = if chained(&s) {
             (0..opts.realizations)
-                .filter(|&r| opts.shard.is_none_or(|(k, n)| r % n == k))
+                .filter(|&r| in_shard(r))
                 .filter(|&r| all.iter().any(|t| t.2 == r && !done.contains(t)))
                 .collect()
         } else {
             Vec::new()
         };
-        let pending: Vec<_> = if chained(&s) {
-            all.iter()
-                .copied()
-                .filter(|t| chains.contains(&t.2) && !done.contains(t))
-                .collect()
-        } else {
-            pending
-        };
+        let pending: Vec<_> = all
+            .iter()
+            .enumerate()
+            .filter(|&(i, t)| {
+                !done.contains(t)
+                    && if chained(&s) {
+                        chains.contains(&t.2)
+                    } else {
+                        in_shard(i)
+                    }
+            })
+            .map(|(_, t)| *t)
+            .collect();
         eprintln!(
             "fig {fig}: {} — {} series × {} points × {} realizations; {} tasks to run{}",
             s.title,

@@ -38,8 +38,13 @@ pub struct Record {
 /// setting that changes a record (the figure's points and series, realizations, quick,
 /// seed, effort) is in that text.
 pub(crate) fn definition_hash(sweep_json: &str) -> String {
+    fnv1a(sweep_json.as_bytes())
+}
+
+/// FNV-1a (64 bits) of some bytes, as 16 hex digits.
+pub(crate) fn fnv1a(bytes: &[u8]) -> String {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in sweep_json.bytes() {
+    for &b in bytes {
         h ^= u64::from(b);
         h = h.wrapping_mul(0x0100_0000_01b3);
     }

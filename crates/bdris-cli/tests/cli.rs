@@ -327,6 +327,9 @@ fn written_files_match_the_report_and_never_clobber() {
 }
 
 /// A reader that closes the pipe early (`bdris solve --json | head -1`) is no crash.
+/// Racy by nature: if the child writes before the pipe closes, the write succeeds and the
+/// test passes whatever the code does; it can only fail when the bug is there. The
+/// deterministic check of the same code path is `full_stdout_is_a_reported_error`.
 #[test]
 fn closed_stdout_is_not_a_panic() {
     use std::process::{Command, Stdio};

@@ -299,14 +299,9 @@ fn provenance(
         Some(path) => {
             let bytes = std::fs::read(path)
                 .map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
-            let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-            for b in bytes {
-                h ^= u64::from(b);
-                h = h.wrapping_mul(0x0100_0000_01b3);
-            }
             serde_json::json!({
                 "file": path.display().to_string(),
-                "fnv1a": format!("{h:016x}"),
+                "fnv1a": crate::records::fnv1a(&bytes),
                 "set": a.scenario.overrides,
             })
         }
