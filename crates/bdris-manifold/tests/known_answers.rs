@@ -126,6 +126,31 @@ fn brockett_on_stiefel_reaches_weighted_smallest_eigenvalues() {
 }
 
 #[test]
+fn brockett_on_stiefel_with_the_qr_retraction() {
+    // The same optimum through the other retraction: a QR retraction that lost the sign
+    // normalization of R (columns flipped between iterations) or left the manifold would
+    // stall the line search or end off the manifold.
+    for (seed, n, p) in [(3u64, 12usize, 4usize), (4, 7, 7)] {
+        let mut prob = Brockett::random(&mut rng(seed), n, p);
+        let m = Stiefel::try_new(n, p, Retraction::Qr).unwrap();
+        let x0 = m.random_point(&mut rng(seed + 50));
+        let mut settings = tight();
+        settings.grad_tol = 1e-10;
+        let cg = ConjugateGradient::new(settings, BetaRule::default());
+        let rep = cg.solve(&m, &mut prob, x0).unwrap();
+        let opt = prob.optimum();
+        // Same tolerance as the polar case above: the CG stops at ‖grad‖ ≤ 1e-10, so the
+        // cost is within ~1e-20 × curvature of the optimum; 1e-8 leaves room for rounding.
+        assert!(
+            (rep.cost - opt).abs() <= 1e-8 * opt.abs().max(1.0),
+            "n {n} p {p}: {} vs {opt}",
+            rep.cost
+        );
+        assert!(m.offmanifold(&rep.x) < 1e-12 * n as f64);
+    }
+}
+
+#[test]
 fn steepest_descent_also_converges() {
     let n = 8;
     let mut p = SingleUser::random(&mut rng(500), n);

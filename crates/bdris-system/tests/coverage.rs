@@ -1,0 +1,231 @@
+//! Public items the solver tests reach only through `solve`: the candidate judges against
+//! the evaluator, the common-rate split by hand, Stage 1's relaxation bound and its setup
+//! reuse, and the design file round trip.
+
+use bdris_channel::{Preset, ScenarioConfig};
+use bdris_system::ao::initial_design;
+use bdris_system::eval::{
+    effective_channels, feasible_sum_rate, qos_margin, split_common, worst_case_rates,
+};
+use bdris_system::stage1::{Stage1Goal, Stage1Input, Stage1Settings, stage1};
+use bdris_system::{AoSettings, C64, CMat, CVec, Design, Effort, Instance, Outcome, evaluate};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+fn instance(seed: u64) -> Instance {
+    let s = ScenarioConfig::preset(Preset::Default).validate().unwrap();
+    s.realize(seed, 0).instance
+}
+
+/// Three designs per instance: Algorithm 1's start, a solved design, and the start with
+/// its power moved to the private streams (common rate small, QoS deficits likely).
+fn designs(inst: &Instance, seed: u64) -> Vec<(&'static str, Design)> {
+    let start = initial_design(inst, CMat::identity(inst.l(), inst.l()));
+    let mut skew = start.clone();
+    skew.v0 *= C64::new(0.05, 0.0);
+    let mut st = AoSettings::with_effort(Effort::Fast);
+    st.seed = seed;
+    let mut out = vec![("start", start), ("skewed", skew)];
+    if let Outcome::Solved(x) = bdris_system::solve(inst, &st).unwrap() {
+        out.push(("solved", x.design));
+    }
+    out
+}
+
+#[test]
+fn candidate_judges_agree_with_the_evaluator() {
+    let mut skew_infeasible = 0;
+    for seed in 1..=8u64 {
+        let inst = instance(seed);
+        let psi = bdris_system::eh::psi_of(&inst.params().eh).unwrap();
+        for (what, d) in designs(&inst, seed) {
+            let ev = evaluate(&inst, &d).unwrap();
+            let h = effective_channels(&inst, &d.theta);
+            let streams = d.stream_refs();
+            let eh_ok = ev.checks.eh;
+            // Same arithmetic as `evaluate`: equal bits, not only close.
+            match worst_case_rates(&inst, &h, &streams, &d.beta, psi, false) {
+                Some((ro, rp)) => {
+                    assert!(
+                        eh_ok,
+                        "seed {seed} {what}: rates returned although EH fails"
+                    );
+                    for (u, x) in ev.users.iter().enumerate() {
+                        assert_eq!(ro[u], x.r_common, "seed {seed} {what} user {u}");
+                        assert_eq!(rp[u], x.r_private, "seed {seed} {what} user {u}");
+                    }
+                }
+                None => assert!(!eh_ok, "seed {seed} {what}: None although EH holds"),
+            }
+            let margin = qos_margin(&inst, &h, &streams, &d.beta, psi);
+            assert_eq!(margin, eh_ok.then_some(ev.split_margin_bps_hz), "{what}");
+            let rate = feasible_sum_rate(&inst, &h, &streams, &d.beta, psi);
+            let admissible =
+                eh_ok && ev.split_margin_bps_hz >= 0.0 && ev.checks.signal_terms_nonneg;
+            assert_eq!(
+                rate,
+                admissible.then_some(ev.sum_rate_bps_hz),
+                "seed {seed} {what}"
+            );
+            if what == "skewed" && rate.is_none() {
+                skew_infeasible += 1;
+            }
+            if what == "solved" {
+                assert!(
+                    rate.is_some(),
+                    "seed {seed}: a solved design must be admissible"
+                );
+            }
+        }
+    }
+    // The skewed designs exercise the `None` branch on some seeds (else this test checks
+    // only one side of the judges).
+    assert!(skew_infeasible > 0, "no skewed design missed its QoS split");
+}
+
+#[test]
+fn common_split_by_hand() {
+    // Deficits 0.5, 0, 0; margin min(3, 2, 4) − 0.5 = 1.5, shared equally (0.5 each).
+    let (shares, margin) = split_common(&[3.0, 2.0, 4.0], &[0.5, 1.5, 2.0], 1.0);
+    assert_eq!(margin, 1.5);
+    assert_eq!(shares, vec![1.0, 0.5, 0.5]);
+    // Deficits 0.75 + 0.5 exceed the smallest common rate 1: negative margin, the shares
+    // are the deficits alone (nothing to share out).
+    let (shares, margin) = split_common(&[1.0, 2.0], &[0.25, 0.5], 1.0);
+    assert_eq!(margin, 1.0 - 1.25);
+    assert_eq!(shares, vec![0.75, 0.5]);
+}
+
+/// Input rate, relaxed objective, rank ratios, output rate, SDP solves, and each output
+/// stream's share of the power.
+type Stage1Run = (f64, f64, Vec<f64>, Option<f64>, usize, Vec<f64>);
+
+fn stage1_at_start(inst: &Instance, settings: &Stage1Settings, seed: u64) -> Stage1Run {
+    // A feasible input with room to improve: Algorithm 1 after one AO iteration (the
+    // identity start's equal-power precoders miss the QoS split on some seeds).
+    let mut st = AoSettings::with_effort(Effort::Fast);
+    st.seed = seed;
+    st.max_outer = 1;
+    let Outcome::Solved(x) = bdris_system::solve(inst, &st).unwrap() else {
+        panic!("seed {seed} solves");
+    };
+    let d = x.design;
+    let psi = bdris_system::eh::psi_of(&inst.params().eh).unwrap();
+    let h = effective_channels(inst, &d.theta);
+    let streams = d.streams();
+    let input = Stage1Input {
+        inst,
+        h: &h,
+        streams: &streams,
+        beta: &d.beta,
+        psi,
+        goal: Stage1Goal::SumRate,
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let out = stage1(&input, settings, &mut rng).unwrap();
+    let before = feasible_sum_rate(inst, &h, &d.stream_refs(), &d.beta, psi).unwrap();
+    let refs: Vec<&CVec> = out.streams.iter().collect();
+    let after = feasible_sum_rate(inst, &h, &refs, &d.beta, psi);
+    let total: f64 = out.streams.iter().map(|v| v.norm_squared()).sum();
+    let powers = out
+        .streams
+        .iter()
+        .map(|v| v.norm_squared() / total)
+        .collect();
+    (
+        before,
+        out.relaxed_objective,
+        out.rank_ratios,
+        after,
+        out.sdp_solves,
+        powers,
+    )
+}
+
+#[test]
+fn stage1_relaxation_brackets_the_extracted_rate() {
+    let settings = Stage1Settings::default();
+    let mut tight = 0;
+    for seed in 1..=6u64 {
+        let inst = instance(seed);
+        let (before, relaxed, ranks, after, _, powers) = stage1_at_start(&inst, &settings, seed);
+        let after = after.expect("Stage 1 keeps a feasible design feasible");
+        // The first convexification is exact at the (feasible) input, and SCA never
+        // decreases its objective: the relaxation's value is at least the input's rate
+        // (to the SDP's 1e-6 gap).
+        assert!(
+            relaxed >= before - 1e-5,
+            "seed {seed}: relaxed {relaxed} < input {before}"
+        );
+        // Stage 1 never returns worse precoders than it was given.
+        assert!(after >= before, "seed {seed}: {after} < {before}");
+        // Where the relaxation is rank one, the extracted precoders are the relaxed point
+        // (rescaled to full power, which only raises every SINR), and the concave
+        // surrogate lies below the true rate: the extracted rate is at least the relaxed
+        // objective, to the SDP's gap.
+        // A stream the relaxation gives (almost) no power has a meaningless eigenvalue
+        // ratio (seen ≈ 0.9 at 1e-7 of P_max): only the powered streams must be rank one.
+        let powered_rank_one = ranks
+            .iter()
+            .zip(&powers)
+            .all(|(r, pw)| *r < 1e-4 || *pw < 1e-3);
+        if powered_rank_one {
+            tight += 1;
+            assert!(
+                after >= relaxed - 1e-5,
+                "seed {seed}: extracted {after} < relaxed {relaxed}"
+            );
+        }
+    }
+    assert!(
+        tight > 0,
+        "no seed had a rank-one relaxation: the second bound went unchecked"
+    );
+}
+
+#[test]
+fn stage1_setup_reuse_matches_a_fresh_setup() {
+    let reuse = Stage1Settings::default();
+    let mut fresh = Stage1Settings::default();
+    fresh.reuse_setup = false;
+    for seed in 1..=4u64 {
+        let inst = instance(seed);
+        let a = stage1_at_start(&inst, &reuse, seed);
+        let b = stage1_at_start(&inst, &fresh, seed);
+        // Same problems from different factorizations (a warm-started setup vs a new
+        // one): each SDP is solved to Clarabel's 1e-6 gap on its scaled objective, and the
+        // SCA's expansion points inherit the difference (seen: 1.6e-5 relative after
+        // three SDPs on seed 1). 1e-4 relative allows that and catches a reused setup
+        // that keeps stale coefficients (the answers then differ in the second digit).
+        let rel = (a.1 - b.1).abs() / a.1.abs().max(1.0);
+        assert!(rel <= 1e-4, "seed {seed}: relaxed {} vs {}", a.1, b.1);
+        let (ra, rb) = (a.3.unwrap(), b.3.unwrap());
+        assert!(
+            (ra - rb).abs() <= 1e-4 * ra.max(1.0),
+            "seed {seed}: {ra} vs {rb}"
+        );
+        // The SDP counts may differ by one where an SCA step's gain sits at its 1e-4
+        // stopping threshold (seen on seed 2), so they are not compared.
+    }
+}
+
+#[test]
+fn design_file_round_trip_is_bit_exact() {
+    let inst = instance(3);
+    let mut st = AoSettings::with_effort(Effort::Fast);
+    st.seed = 3;
+    let Outcome::Solved(x) = bdris_system::solve(&inst, &st).unwrap() else {
+        panic!("seed 3 solves");
+    };
+    let text = x.design.to_json_value(None, Some(1.0)).to_string();
+    let back = Design::from_json_str(&text, &inst, "design").unwrap();
+    assert_eq!(back, x.design);
+    // A design for another instance size is refused, naming the field.
+    let mut other = ScenarioConfig::preset(Preset::Default);
+    other.ris_elements = 16;
+    let small = other.validate().unwrap().realize(3, 0).instance;
+    let err = Design::from_json_str(&text, &small, "design")
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("theta"), "{err}");
+}
