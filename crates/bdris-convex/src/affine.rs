@@ -64,6 +64,39 @@ impl Herm {
         }
     }
 
+    /// The entry X_ij as (Re, Im) affine expressions, for any i, j < n
+    /// (X_ji = conj X_ij, real diagonal).
+    pub fn entry(&self, i: usize, j: usize) -> (Affine, Affine) {
+        use std::cmp::Ordering;
+        let var = |k: usize, c: f64| Affine {
+            terms: vec![(k, c)],
+            ..Affine::default()
+        };
+        match i.cmp(&j) {
+            Ordering::Equal => (var(self.a(i, i), 1.0), Affine::zero()),
+            Ordering::Less => (var(self.a(i, j), 1.0), var(self.b(i, j), 1.0)),
+            Ordering::Greater => (var(self.a(j, i), 1.0), var(self.b(j, i), -1.0)),
+        }
+    }
+
+    /// The vector X h as (Re, Im) affine expressions per entry.
+    pub fn times_vector(&self, h: &crate::CVec) -> Vec<(Affine, Affine)> {
+        (0..self.n)
+            .map(|i| {
+                let (mut re, mut im) = (Affine::zero(), Affine::zero());
+                for (j, hj) in h.iter().enumerate() {
+                    let (xr, xi) = self.entry(i, j);
+                    // (xr + i xi)(hr + i hi) = (xr hr − xi hi) + i (xr hi + xi hr).
+                    re += &(xr.clone() * hj.re);
+                    re += &(xi.clone() * -hj.im);
+                    im += &(xr * hj.im);
+                    im += &(xi * hj.re);
+                }
+                (re, im)
+            })
+            .collect()
+    }
+
     /// tr X (real for Hermitian X).
     pub fn trace_identity(&self) -> Affine {
         let mut e = Affine::zero();
@@ -71,6 +104,57 @@ impl Herm {
             e.terms.push((self.a(j, j), 1.0));
         }
         e
+    }
+}
+
+/// A Hermitian n×n matrix whose entries are affine expressions, for a linear matrix
+/// inequality [`crate::Model::constrain_psd`]. Only the upper triangle is stored
+/// (M_ji = conj M_ij); the diagonal's imaginary parts are ignored.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HermExpr {
+    pub(crate) n: usize,
+    /// (Re, Im) of M_ij for i ≤ j, at j·n + i.
+    pub(crate) entries: Vec<(Affine, Affine)>,
+}
+
+impl HermExpr {
+    /// The n×n zero matrix.
+    pub fn zeros(n: usize) -> Self {
+        HermExpr {
+            n,
+            entries: vec![(Affine::zero(), Affine::zero()); n * n],
+        }
+    }
+
+    /// Size n.
+    pub fn n(&self) -> usize {
+        self.n
+    }
+
+    /// M_ij += re + i·im (and so M_ji += re − i·im), for i ≤ j. On the diagonal only
+    /// `re` counts. Panics if i > j or j ≥ n (a programming error, not data).
+    pub fn add(&mut self, i: usize, j: usize, re: &Affine, im: &Affine) {
+        assert!(
+            i <= j && j < self.n,
+            "HermExpr::add({i}, {j}) on a {0}×{0} matrix",
+            self.n
+        );
+        let slot = &mut self.entries[j * self.n + i];
+        slot.0 += re;
+        if i < j {
+            slot.1 += im;
+        }
+    }
+
+    /// (Re, Im) of M_ij for any i, j.
+    pub(crate) fn get(&self, i: usize, j: usize) -> (Affine, Affine) {
+        if i <= j {
+            let (re, im) = &self.entries[j * self.n + i];
+            (re.clone(), if i == j { Affine::zero() } else { im.clone() })
+        } else {
+            let (re, im) = &self.entries[i * self.n + j];
+            (re.clone(), -im.clone())
+        }
     }
 }
 

@@ -3,7 +3,9 @@
 //! A thin, typed modelling layer over [Clarabel](https://clarabel.org) for the convex
 //! problems of RIS precoder design: real scalars, complex Hermitian PSD matrices, affine
 //! expressions with `Re tr(A X)` terms, linear constraints, `t ≤ log(affine)` through the
-//! exponential cone; plus the tools around it: first-order Taylor bounds of `log2` for SCA,
+//! exponential cone, linear matrix inequalities ([`HermExpr`]) and the S-procedure worst
+//! cases of a quadratic form over a ball of channel errors ([`worst_case_quadratic_ge`],
+//! [`worst_case_quadratic_le`]); plus the tools around it: first-order Taylor bounds of `log2` for SCA,
 //! a generic SCA loop, rank-one extraction and Gaussian randomization for SDR.
 //!
 //! It knows nothing of RSMA or SWIPT and can be used by any project.
@@ -39,15 +41,17 @@ mod affine;
 mod error;
 mod model;
 mod rank_one;
+mod robust;
 mod sca;
 mod settings;
 mod solution;
 mod solver;
 
-pub use affine::{Affine, Herm, Scalar};
+pub use affine::{Affine, Herm, HermExpr, Scalar};
 pub use error::ConvexError;
 pub use model::Model;
 pub use rank_one::{RankOne, gaussian_randomization, principal_rank_one, sample_complex_gaussian};
+pub use robust::{rank_one_worst_cases, worst_case_quadratic_ge, worst_case_quadratic_le};
 pub use sca::{Log2Taylor, ScaReport, ScaSettings, sca_loop};
 pub use settings::SolverSettings;
 pub use solution::{Solution, Status};

@@ -2,7 +2,7 @@
 //! standard form `min qᵀx  s.t.  A x + s = b, s ∈ K`. Solving it is in `solver.rs`, its
 //! settings and results in `settings.rs` and `solution.rs`.
 
-use crate::affine::{Affine, Herm, Scalar};
+use crate::affine::{Affine, Herm, HermExpr, Scalar};
 use crate::error::ConvexError;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::SupportedConeT;
@@ -23,6 +23,7 @@ pub struct Model {
     eq: Vec<Affine>,
     ge: Vec<Affine>,
     exp: Vec<(Affine, Affine)>,
+    lmis: Vec<HermExpr>,
     objective: Option<(Sense, Affine)>,
 }
 
@@ -149,6 +150,21 @@ impl Model {
         self.constrain_log(t.into() * std::f64::consts::LN_2, u)
     }
 
+    /// The linear matrix inequality M ⪰ 0 for a Hermitian matrix of affine entries, in the
+    /// same real embedding as the PSD variables ([`Model::hermitian_psd`]).
+    pub fn constrain_psd(&mut self, m: HermExpr) -> Result<(), ConvexError> {
+        let what = format!("matrix inequality {}", self.lmis.len());
+        if m.n == 0 {
+            return Err(ConvexError::InvalidModel(format!("{what}: a 0×0 matrix")));
+        }
+        for (re, im) in &m.entries {
+            self.checked(re, &what)?;
+            self.checked(im, &what)?;
+        }
+        self.lmis.push(m);
+        Ok(())
+    }
+
     /// Maximize e.
     pub fn maximize(&mut self, e: impl Into<Affine>) -> Result<(), ConvexError> {
         let e = e.into();
@@ -204,6 +220,9 @@ impl Model {
         for h in &self.herms {
             push_psd_embedding(&mut psd, h);
         }
+        for m in &self.lmis {
+            push_lmi_embedding(&mut psd, m);
+        }
 
         let mut cones = Vec::new();
         if !zero.b.is_empty() {
@@ -217,6 +236,11 @@ impl Model {
             self.herms
                 .iter()
                 .map(|h| SupportedConeT::PSDTriangleConeT(2 * h.n)),
+        );
+        cones.extend(
+            self.lmis
+                .iter()
+                .map(|m| SupportedConeT::PSDTriangleConeT(2 * m.n)),
         );
 
         let (mut ii, mut jj, mut vv, mut b) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
@@ -278,6 +302,26 @@ fn push_psd_embedding(rows: &mut Rows, h: &Herm) {
                 None => Affine::zero(),
             };
             rows.push(&e);
+        }
+    }
+}
+
+/// Rows `s = svec(R)` for the embedding R = [A, −B; B, A] of M = A + iB, as
+/// [`push_psd_embedding`] does for a variable.
+fn push_lmi_embedding(rows: &mut Rows, m: &HermExpr) {
+    let n = m.n;
+    let s2 = std::f64::consts::SQRT_2;
+    for jc in 0..2 * n {
+        for ir in 0..=jc {
+            let scale = if ir == jc { 1.0 } else { s2 };
+            let e = match (ir < n, jc < n) {
+                (true, true) => m.get(ir, jc).0,
+                (false, false) => m.get(ir - n, jc - n).0,
+                // R[i, n + j] = −B_ij.
+                (true, false) => -m.get(ir, jc - n).1,
+                (false, true) => unreachable!("ir ≤ jc"),
+            };
+            rows.push(&(e * scale));
         }
     }
 }

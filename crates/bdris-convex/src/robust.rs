@@ -1,0 +1,115 @@
+//! Worst cases of a quadratic form over a ball of channel errors, by the S-procedure.
+//!
+//! For a Hermitian PSD variable V, a nominal vector h and a radius δ ≥ 0:
+//! - min_{‖Δ‖ ≤ δ} (h + Δ)ᴴ V (h + Δ) ≥ t  ⇔  ∃ λ ≥ 0:
+//!   [[V + λI, V h], [hᴴ V, hᴴ V h − t − λ δ²]] ⪰ 0;
+//! - max_{‖Δ‖ ≤ δ} (h + Δ)ᴴ V (h + Δ) ≤ t  ⇔  ∃ λ ≥ 0:
+//!   [[λI − V, −V h], [−hᴴ V, t − hᴴ V h − λ δ²]] ⪰ 0.
+//!
+//! Both are exact (the S-lemma is lossless for one quadratic constraint over ℂ). For a
+//! rank-one V = v vᴴ the two values are (max(0, |hᴴv| − δ‖v‖))² and (|hᴴv| + δ‖v‖)².
+
+use crate::affine::{Affine, Herm, HermExpr, Scalar};
+use crate::error::ConvexError;
+use crate::model::Model;
+use crate::{CMat, CVec};
+
+fn check(v: &Herm, h: &CVec, delta: f64, what: &str) -> Result<(), ConvexError> {
+    if h.len() != v.n() {
+        return Err(ConvexError::InvalidModel(format!(
+            "{what}: h has length {} for a {}×{} matrix",
+            h.len(),
+            v.n(),
+            v.n()
+        )));
+    }
+    if !(delta.is_finite() && delta >= 0.0)
+        || h.iter().any(|z| !(z.re.is_finite() && z.im.is_finite()))
+    {
+        return Err(ConvexError::InvalidModel(format!(
+            "{what}: δ must be finite and ≥ 0 and h finite (δ = {delta})"
+        )));
+    }
+    Ok(())
+}
+
+/// The (n+1)×(n+1) matrix sign·[[V, V h], [hᴴ V, hᴴ V h]] + [[λI, 0], [0, c]].
+fn bordered(v: &Herm, h: &CVec, sign: f64, lambda: Scalar, corner: Affine) -> HermExpr {
+    let n = v.n();
+    let mut m = HermExpr::zeros(n + 1);
+    for j in 0..n {
+        for i in 0..=j {
+            let (re, im) = v.entry(i, j);
+            m.add(i, j, &(re * sign), &(im * sign));
+        }
+        m.add(j, j, &Affine::from(lambda), &Affine::zero());
+    }
+    for (i, (re, im)) in v.times_vector(h).into_iter().enumerate() {
+        m.add(i, n, &(re * sign), &(im * sign));
+    }
+    let hh: CMat = h * h.adjoint();
+    let quad = v.trace(&hh) * sign;
+    m.add(n, n, &(quad + corner), &Affine::zero());
+    m
+}
+
+/// Constrains t ≤ min_{‖Δ‖ ≤ δ} (h + Δ)ᴴ V (h + Δ) (the worst-case received power of a
+/// covariance V under a bounded channel error) and returns the S-procedure multiplier λ.
+///
+/// # Examples
+/// ```
+/// use bdris_convex::{Affine, Model, SolverSettings, worst_case_quadratic_ge, C64, CVec};
+///
+/// // V = I₂, h = (3, 4): min over ‖Δ‖ ≤ 1 of ‖h + Δ‖² = (5 − 1)² = 16.
+/// let mut m = Model::new();
+/// let v = m.hermitian_psd(2);
+/// for (i, j, x) in [(0, 0, 1.0), (1, 1, 1.0), (0, 1, 0.0)] {
+///     let (re, im) = v.entry(i, j);
+///     m.constrain_eq(re, x).unwrap();
+///     if i != j { m.constrain_eq(im, 0.0).unwrap(); }
+/// }
+/// let t = m.scalar();
+/// let h = CVec::from_vec(vec![C64::new(3.0, 0.0), C64::new(4.0, 0.0)]);
+/// worst_case_quadratic_ge(&mut m, &v, &h, 1.0, t).unwrap();
+/// m.maximize(t).unwrap();
+/// let sol = m.solve(&SolverSettings::default()).unwrap();
+/// assert!((sol.value(t) - 16.0).abs() < 1e-6);
+/// ```
+pub fn worst_case_quadratic_ge(
+    model: &mut Model,
+    v: &Herm,
+    h: &CVec,
+    delta: f64,
+    t: impl Into<Affine>,
+) -> Result<Scalar, ConvexError> {
+    check(v, h, delta, "worst_case_quadratic_ge")?;
+    let lambda = model.nonneg();
+    let corner = -t.into() - Affine::term(lambda, delta * delta);
+    model.constrain_psd(bordered(v, h, 1.0, lambda, corner))?;
+    Ok(lambda)
+}
+
+/// Constrains t ≥ max_{‖Δ‖ ≤ δ} (h + Δ)ᴴ V (h + Δ) (the worst-case interference of a
+/// covariance V) and returns the S-procedure multiplier λ.
+pub fn worst_case_quadratic_le(
+    model: &mut Model,
+    v: &Herm,
+    h: &CVec,
+    delta: f64,
+    t: impl Into<Affine>,
+) -> Result<Scalar, ConvexError> {
+    check(v, h, delta, "worst_case_quadratic_le")?;
+    let lambda = model.nonneg();
+    let corner = t.into() - Affine::term(lambda, delta * delta);
+    model.constrain_psd(bordered(v, h, -1.0, lambda, corner))?;
+    Ok(lambda)
+}
+
+/// (max(0, |hᴴv| − δ‖v‖))² and (|hᴴv| + δ‖v‖)²: the two worst cases for V = v vᴴ, in
+/// closed form.
+pub fn rank_one_worst_cases(v: &CVec, h: &CVec, delta: f64) -> (f64, f64) {
+    let r = h.dotc(v).norm();
+    let e = delta * v.norm();
+    let low = (r - e).max(0.0);
+    (low * low, (r + e) * (r + e))
+}
