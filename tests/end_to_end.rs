@@ -100,12 +100,12 @@ fn scenario_to_instance_to_solution_to_verified_design() {
 
     // --verify: no outage under the covariance errors the design is robust to.
     let rob = report["robustness"].as_array().unwrap();
-    let cov = rob.iter().find(|r| r["model"] == "Covariance").unwrap();
+    let cov = rob.iter().find(|r| r["model"] == "covariance").unwrap();
     assert_eq!(cov["draws"], 200);
     assert_eq!(cov["qos_outage"].as_f64(), Some(0.0), "{cov}");
     assert_eq!(cov["eh_outage"].as_f64(), Some(0.0), "{cov}");
     assert!(cov["sum_rate_min"].as_f64().unwrap() >= reported * (1.0 - 1e-9));
-    assert!(rob.iter().any(|r| r["model"] == "Vector"));
+    assert!(rob.iter().any(|r| r["model"] == "vector"));
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -42,7 +42,7 @@ pub mod units;
 
 pub use error::ChannelError;
 pub use instance::Instance;
-pub use params::{EhParams, SystemParams};
+pub use params::{EhParams, ErrorModel, SystemParams};
 pub use scenario::{Preset, Realization, Scenario, ScenarioConfig};
 
 /// Complex scalar used throughout bdris.

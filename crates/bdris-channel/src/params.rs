@@ -19,6 +19,63 @@ pub struct EhParams {
     pub threshold_w: f64,
 }
 
+/// What the CSI error bound δ_m bounds, and so what "worst case" means for a design.
+///
+/// - `Covariance` (the paper's Lemma 1, the default): the channel covariance
+///   h_m h_mᴴ + ΔH_m with ‖ΔH_m‖₂ ≤ δ_m². Worst-case useful and interfering powers
+///   |h_mᴴ v|² ∓ δ_m² ‖v‖².
+/// - `Vector` (the error the paper states): the channel h_m + Δh_m with ‖Δh_m‖ ≤ δ_m.
+///   Worst-case useful power (max(0, |h_mᴴ v| − δ_m ‖v‖))², interfering power
+///   (|h_mᴴ v| + δ_m ‖v‖)², each term at its own worst error (a safe, conservative
+///   bound on the SINR and on the harvested power).
+///
+/// It is a property of the design problem, not of the channel: `--set
+/// design.error_model=vector` applies to a given instance too.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ErrorModel {
+    /// ‖ΔH_m‖₂ ≤ δ_m² (Lemma 1; the paper's figures).
+    #[default]
+    Covariance,
+    /// ‖Δh_m‖ ≤ δ_m (the paper's stated error).
+    Vector,
+}
+
+impl ErrorModel {
+    /// Its name in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            ErrorModel::Covariance => "covariance",
+            ErrorModel::Vector => "vector",
+        }
+    }
+
+    /// True for the default (so files of covariance designs keep their old layout).
+    pub fn is_covariance(&self) -> bool {
+        *self == ErrorModel::Covariance
+    }
+}
+
+impl std::fmt::Display for ErrorModel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for ErrorModel {
+    type Err = ChannelError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim() {
+            "covariance" => Ok(ErrorModel::Covariance),
+            "vector" => Ok(ErrorModel::Vector),
+            other => Err(ChannelError::invalid(
+                "design.error_model",
+                format!("unknown `{other}` (expected covariance or vector)"),
+            )),
+        }
+    }
+}
+
 /// Everything but the channels that defines a problem instance (all SI units).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -37,6 +94,9 @@ pub struct SystemParams {
     pub csi_error_ratio: f64,
     /// Energy-harvesting model.
     pub eh: EhParams,
+    /// What δ_m bounds (`design.error_model`); absent in files means covariance.
+    #[serde(default, skip_serializing_if = "ErrorModel::is_covariance")]
+    pub error_model: ErrorModel,
 }
 
 /// A dotted key must name a field: no empty part (`""`, `"a..b"`, `"."`).
@@ -111,6 +171,12 @@ impl SystemParams {
             "r_min_mbps" => next.r_min_bps_hz = mbps_to_bps_hz(number()?, self.bandwidth_hz),
             "r_min_bps_hz" => next.r_min_bps_hz = number()?,
             "csi_error_ratio" => next.csi_error_ratio = number()?,
+            "design.error_model" | "error_model" => {
+                next.error_model = value.trim_matches('"').parse().map_err(|e| match e {
+                    ChannelError::InvalidField { reason, .. } => ChannelError::invalid(key, reason),
+                    e => e,
+                })?
+            }
             "eh.c" => next.eh.c = number()?,
             "eh.d_w" | "eh.d" => next.eh.d = number()?,
             "eh.c_max_w" => next.eh.c_max_w = number()?,
@@ -135,7 +201,7 @@ impl SystemParams {
             other => {
                 return Err(ChannelError::invalid(
                     other,
-                    "unknown parameter (expected p_max_dbm, noise_dbm, noise_dec_dbm, bandwidth_hz, r_min_mbps, csi_error_ratio or eh.*)",
+                    "unknown parameter (expected p_max_dbm, noise_dbm, noise_dec_dbm, bandwidth_hz, r_min_mbps, csi_error_ratio, design.error_model or eh.*)",
                 ));
             }
         }
@@ -145,6 +211,17 @@ impl SystemParams {
         })?;
         *self = next;
         Ok(())
+    }
+
+    /// The error model the worst cases are computed under: `error_model`, except that
+    /// with ϱ = 0 both models are the nominal channel and the covariance arithmetic is
+    /// used, so that every design coincides bit for bit with the non-robust one.
+    pub fn worst_case_model(&self) -> ErrorModel {
+        if self.csi_error_ratio == 0.0 {
+            ErrorModel::Covariance
+        } else {
+            self.error_model
+        }
     }
 
     /// Checks ranges; `prefix` is prepended to field names in errors (e.g. `params`).

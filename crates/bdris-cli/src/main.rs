@@ -41,7 +41,7 @@ enum Command {
     /// Draw one channel realization of a scenario and print a summary.
     Channel(commands::channel::ChannelArgs),
     /// Run the figure sweeps: the paper's Section IV (Figs. 3–11) and ours (12: group size,
-    /// 13–14: outage vs ϱ).
+    /// 13–14: outage vs ϱ, 15: sum-rate of the covariance- and vector-robust designs vs ϱ).
     Figures(commands::figures::FiguresArgs),
     /// Merge shard results (`figures --shard i/n`) of several directories.
     Merge(commands::merge::MergeArgs),

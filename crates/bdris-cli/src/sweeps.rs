@@ -261,11 +261,29 @@ pub fn all() -> Vec<Sweep> {
             ErrorModel::Vector,
             "vector errors ‖Δh_m‖ ≤ δ_m (the paper's model)",
         ),
+        Sweep {
+            fig: 15,
+            title: "The price of robustness to the stated error (beyond the paper)".into(),
+            x_label: "CSI error ratio ϱ".into(),
+            x_key: Some("csi_error_ratio".into()),
+            x: vec![0.0, 0.02, 0.04, 0.06, 0.08, 0.1],
+            series: vec![
+                series("covariance-robust (Lemma 1)", "proposed", &[]),
+                series("vector-robust (S-procedure)", "proposed", &[vector()]),
+            ],
+            kind: Kind::SumRate,
+        },
     ]
 }
 
-/// Outage vs ϱ of the robust design and of the non-robust one (designed for ϱ = 0) at
-/// the default P_max, under one error model (beyond the paper, model.md).
+/// The override that makes a series' design robust to vector errors.
+fn vector() -> (&'static str, String) {
+    ("design.error_model", "vector".to_string())
+}
+
+/// Outage vs ϱ of the robust design (the paper's, covariance errors), of the non-robust
+/// one (designed for ϱ = 0) and of the design robust to vector errors, at the default
+/// P_max, under one error model (beyond the paper, model.md).
 fn outage_sweep(fig: u32, model: ErrorModel, what: &str) -> Sweep {
     Sweep {
         fig,
@@ -274,8 +292,9 @@ fn outage_sweep(fig: u32, model: ErrorModel, what: &str) -> Sweep {
         x_key: Some("csi_error_ratio".into()),
         x: vec![0.0, 0.02, 0.04, 0.06, 0.08, 0.1],
         series: vec![
-            series("robust (proposed)", "proposed", &[]),
+            series("covariance-robust (proposed)", "proposed", &[]),
             series("non-robust (designed for ϱ = 0)", "non-robust", &[]),
+            series("vector-robust (proposed)", "proposed", &[vector()]),
         ],
         kind: Kind::Outage(model),
     }

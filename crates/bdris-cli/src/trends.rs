@@ -221,7 +221,11 @@ pub fn check(dir: &Path) -> Result<usize, String> {
         };
         found += 1;
         for what in ["QoS", "EH"] {
-            let robust = t.get(&format!("robust (proposed): {what} outage"));
+            // The paper's (covariance-robust) design; "robust (proposed)" before the
+            // vector-robust series was added.
+            let robust = t
+                .get(&format!("covariance-robust (proposed): {what} outage"))
+                .or_else(|| t.get(&format!("robust (proposed): {what} outage")));
             let naive = t.get(&format!("non-robust (designed for ϱ = 0): {what} outage"));
             if fig == 13 {
                 // Lemma 1: a worst-case design holds for every covariance error. A
@@ -243,6 +247,23 @@ pub fn check(dir: &Path) -> Result<usize, String> {
                     );
                 }
             }
+            if fig == 14 {
+                // The S-procedure design holds for every vector error (as fig 13's robust
+                // design for every covariance error), missing designs aside.
+                if let Some(r) = t.get(&format!("vector-robust (proposed): {what} outage")) {
+                    let m = r
+                        .iter()
+                        .map(|p| (1.0 - p.2) - p.1 + 1e-12)
+                        .fold(f64::INFINITY, f64::min);
+                    c.check_in(
+                        &format!(
+                            "fig {fig}: vector-robust designs have no {what} outage under {model} errors"
+                        ),
+                        m,
+                        "(outage probability)",
+                    );
+                }
+            }
             if let (Some(r), Some(n)) = (robust, naive) {
                 let m = n
                     .iter()
@@ -256,6 +277,19 @@ pub fn check(dir: &Path) -> Result<usize, String> {
                 );
             }
         }
+    }
+    if let Some(t) = read_csv(dir, 15)? {
+        found += 1;
+        // The vector model's worst cases are below the covariance ones term by term
+        // (eval.rs), so its feasible set is smaller: robustness to the stated error costs
+        // sum-rate, and nothing at ϱ = 0 where the designs coincide.
+        dominates(
+            &mut c,
+            15,
+            &t,
+            "covariance-robust (Lemma 1)",
+            "vector-robust (S-procedure)",
+        )?;
     }
     if found == 0 {
         return Err(format!(

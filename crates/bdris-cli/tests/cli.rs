@@ -137,7 +137,7 @@ fn verify_reports_outage_under_both_error_models() {
         assert_eq!(r.len(), 2);
         assert_eq!(
             (r[0]["model"].as_str(), r[1]["model"].as_str()),
-            (Some("Covariance"), Some("Vector"))
+            (Some("covariance"), Some("vector"))
         );
         assert!(r.iter().all(|x| x["draws"] == 50));
         r
@@ -406,4 +406,74 @@ fn dbm_values_that_are_no_power_name_the_field() {
         );
         assert!(err.len() < 200, "no 300-digit numbers: {err}");
     }
+}
+
+/// `--error-model vector` makes the design robust to the stated vector error: the report
+/// says so, the instance file carries it, `--instance` re-solves it to the same bits, and
+/// `--verify` finds no vector-error outage; a wrong name exits 1 naming the field.
+#[test]
+fn error_model_vector_end_to_end() {
+    let inst = std::env::temp_dir().join(format!("bdris-vec-{}.json", std::process::id()));
+    let base = [
+        "solve",
+        "--json",
+        "--effort",
+        "fast",
+        "--seed",
+        "2",
+        "--set",
+        "csi_error_ratio=0.05",
+        "--verify",
+        "200",
+    ];
+    let mut args = base.to_vec();
+    args.extend([
+        "--error-model",
+        "vector",
+        "--instance-out",
+        inst.to_str().unwrap(),
+    ]);
+    let (code, out, err) = bdris(&args);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["error_model"], "vector");
+    let rob = v["robustness"].as_array().unwrap();
+    assert_eq!(rob[1]["model"], "vector");
+    assert_eq!(
+        (rob[1]["qos_outage"].as_f64(), rob[1]["eh_outage"].as_f64()),
+        (Some(0.0), Some(0.0))
+    );
+    let file = std::fs::read_to_string(&inst).unwrap();
+    assert!(
+        file.contains("\"error_model\": \"vector\"") || file.contains("\"error_model\":\"vector\""),
+        "{file}"
+    );
+    // The instance file alone (no flag) gives the same design.
+    let (code, again, err) = bdris(&[
+        "solve",
+        "--json",
+        "--effort",
+        "fast",
+        "--seed",
+        "2",
+        "--instance",
+        inst.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let w: serde_json::Value = serde_json::from_str(&again).unwrap();
+    assert_eq!(w["sum_rate_bps_hz"], v["sum_rate_bps_hz"]);
+    assert_eq!(w["error_model"], "vector");
+    // The covariance design of the same instance is another (larger worst-case) design.
+    let (code, cov, err) = bdris(&base);
+    assert_eq!(code, 0, "{err}");
+    let c: serde_json::Value = serde_json::from_str(&cov).unwrap();
+    assert_eq!(c["error_model"], "covariance");
+    assert!(c["sum_rate_bps_hz"].as_f64() > v["sum_rate_bps_hz"].as_f64());
+    let (code, _, err) = bdris(&["solve", "--error-model", "vectr"]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("design.error_model") && err.contains("vectr"),
+        "{err}"
+    );
+    let _ = std::fs::remove_file(&inst);
 }

@@ -182,8 +182,9 @@ fn bad_figure_options_are_errors() {
     }
 }
 
-/// The outage figures: four curves each; under covariance errors the robust design has
-/// no outage at all (Lemma 1), and check-trends says so.
+/// The outage figures: six curves each; under covariance errors the covariance-robust
+/// design has no outage at all (Lemma 1), under vector errors the vector-robust one, and
+/// check-trends says so.
 #[test]
 fn quick_outage_figures() {
     let dir = tmp("outage");
@@ -205,8 +206,8 @@ fn quick_outage_figures() {
         let csv = std::fs::read_to_string(dir.join(format!("fig{fig}/fig{fig}.csv"))).unwrap();
         let header = csv.lines().next().unwrap();
         assert!(header.contains("mean_outage"), "{header}");
-        // 4 curves × 3 quick points.
-        assert_eq!(csv.lines().count(), 1 + 12, "{csv}");
+        // 6 curves (QoS and EH of three designs) × 3 quick points.
+        assert_eq!(csv.lines().count(), 1 + 18, "{csv}");
         for ext in ["svg", "png"] {
             assert!(dir.join(format!("fig{fig}/fig{fig}.{ext}")).exists());
         }
@@ -215,9 +216,16 @@ fn quick_outage_figures() {
             let outage: f64 = f[f.len() - 6].parse().unwrap();
             let feasible: f64 = f[f.len() - 4].parse().unwrap();
             assert!((0.0..=1.0).contains(&outage), "{line}");
-            if fig == 13 && line.contains("robust (proposed)") {
-                // Only realizations without a design (counted as full outage) may add.
+            // Each robust design under the errors it was made for: only realizations
+            // without a design (counted as full outage) may add.
+            if fig == 13 && line.contains("covariance-robust (proposed)") {
                 assert!(outage <= 1.0 - feasible + 1e-12, "Lemma 1 violated: {line}");
+            }
+            if fig == 14 && line.contains("vector-robust (proposed)") {
+                assert!(
+                    outage <= 1.0 - feasible + 1e-12,
+                    "S-procedure design in outage: {line}"
+                );
             }
         }
     }
@@ -234,6 +242,14 @@ fn quick_outage_figures() {
         text.contains("fig 14: non-robust EH outage ≥ robust"),
         "{text}"
     );
+    for what in ["QoS", "EH"] {
+        assert!(
+            text.contains(&format!(
+                "held   fig 14: vector-robust designs have no {what} outage under vector errors"
+            )),
+            "{text}"
+        );
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -574,7 +590,7 @@ fn every_figure_runs_in_quick_mode() {
         d.to_str().unwrap(),
     ]);
     assert_eq!(code, 0, "{err}");
-    for fig in 3..=14 {
+    for fig in 3..=15 {
         let dir = d.join(format!("fig{fig}"));
         for ext in ["csv", "svg", "png"] {
             assert!(

@@ -9,12 +9,18 @@
 //! negative), Ê_m = (1 − β_m)(Σ_{i≥0} s_m(v_i) + σ²). The best split of the common rate
 //! gives each user its QoS deficit max(0, R_min − R^p_m) and an equal share of the rest.
 //!
+//! That is the covariance error model (Lemma 1, the default). Under the vector error
+//! model (`SystemParams::error_model`, ‖Δh_m‖ ≤ δ_m) the same formulas hold with
+//! s_m(v) = (max(0, |h_mᴴ v| − δ_m ‖v‖))² and q_m(v) = (|h_mᴴ v| + δ_m ‖v‖)²
+//! ([`user_terms`]); every stage of the solver judges candidates through these functions.
+//!
 //! Rates under a sampled (true) channel error are in [`crate::robustness`].
 
 use crate::design::Design;
 use crate::eh;
 use crate::error::SystemError;
 use crate::{C64, CMat, CVec, Instance};
+use bdris_channel::ErrorModel;
 use serde::Serialize;
 
 /// Tolerance of the feasibility checks (relative where a scale exists).
@@ -68,8 +74,31 @@ pub struct UserTerms {
     pub q: Vec<f64>,
 }
 
-/// The worst-case terms of a user with channel `h` for `streams` = [v₀, …, v_M].
-pub fn user_terms(h: &CVec, streams: &[&CVec], csi_error_ratio: f64) -> UserTerms {
+/// The worst-case terms of a user with channel `h` for `streams` = [v₀, …, v_M], with
+/// δ² = ϱ‖h‖² (`csi_error_ratio` ϱ) read under `model`:
+/// covariance s_i = |hᴴv_i|² − δ²‖v_i‖², q_i = |hᴴv_i|² + δ²‖v_i‖² (Lemma 1);
+/// vector s_i = (max(0, |hᴴv_i| − δ‖v_i‖))², q_i = (|hᴴv_i| + δ‖v_i‖)² (the exact
+/// minimum and maximum of |(h + Δh)ᴴ v_i|² over ‖Δh‖ ≤ δ).
+///
+/// ```
+/// use bdris_system::eval::user_terms;
+/// use bdris_system::{C64, CVec};
+/// use bdris_channel::ErrorModel;
+///
+/// let h = CVec::from_vec(vec![C64::new(3.0, 0.0), C64::new(0.0, 4.0)]); // ‖h‖ = 5
+/// let v = CVec::from_vec(vec![C64::new(1.0, 0.0), C64::new(0.0, 0.0)]); // hᴴv = 3
+/// // ϱ = 0.04: δ² = 1, δ = 1.
+/// let cov = user_terms(&h, &[&v], 0.04, ErrorModel::Covariance);
+/// assert!((cov.s[0] - 8.0).abs() < 1e-12 && (cov.q[0] - 10.0).abs() < 1e-12);
+/// let vec = user_terms(&h, &[&v], 0.04, ErrorModel::Vector);
+/// assert!((vec.s[0] - 4.0).abs() < 1e-12 && (vec.q[0] - 16.0).abs() < 1e-12);
+/// ```
+pub fn user_terms(
+    h: &CVec,
+    streams: &[&CVec],
+    csi_error_ratio: f64,
+    model: ErrorModel,
+) -> UserTerms {
     let gain = h.norm_squared();
     let delta2 = csi_error_ratio * gain;
     let (mut s, mut q) = (
@@ -79,10 +108,25 @@ pub fn user_terms(h: &CVec, streams: &[&CVec], csi_error_ratio: f64) -> UserTerm
     for v in streams {
         let a = h.dotc(v).norm_sqr();
         let pw = v.norm_squared();
-        s.push(a - delta2 * pw);
-        q.push(a + delta2 * pw);
+        let (si, qi) = vector_or_covariance_terms(a, pw, delta2, model);
+        s.push(si);
+        q.push(qi);
     }
     UserTerms { gain, delta2, s, q }
+}
+
+/// The worst-case useful and interfering powers (s, q) of one stream with
+/// a = |hᴴv|², pw = ‖v‖² and δ² under `model` (see [`user_terms`]).
+#[inline]
+pub fn vector_or_covariance_terms(a: f64, pw: f64, delta2: f64, model: ErrorModel) -> (f64, f64) {
+    match model {
+        ErrorModel::Covariance => (a - delta2 * pw, a + delta2 * pw),
+        ErrorModel::Vector => {
+            let (r, e) = (a.sqrt(), (delta2 * pw).sqrt());
+            let low = (r - e).max(0.0);
+            (low * low, (r + e) * (r + e))
+        }
+    }
 }
 
 /// Per-user figures of an evaluation (the field names of the cross-check files).
@@ -224,7 +268,8 @@ pub fn evaluate(inst: &Instance, d: &Design) -> Result<Evaluation, SystemError> 
     let m = inst.m();
     let mut users = Vec::with_capacity(m);
     for (u, hu) in h.iter().enumerate() {
-        let UserTerms { gain, delta2, s, q } = user_terms(hu, &streams, p.csi_error_ratio);
+        let UserTerms { gain, delta2, s, q } =
+            user_terms(hu, &streams, p.csi_error_ratio, p.worst_case_model());
         let beta = d.beta[u];
         let nb = beta * p.noise_w + p.noise_dec_w;
         let q_all: f64 = q[1..].iter().sum();
@@ -323,7 +368,7 @@ pub fn worst_case_rates(
     let mut ro = Vec::with_capacity(h.len());
     let mut rp = Vec::with_capacity(h.len());
     for (u, hu) in h.iter().enumerate() {
-        let t = user_terms(hu, streams, p.csi_error_ratio);
+        let t = user_terms(hu, streams, p.csi_error_ratio, p.worst_case_model());
         if positive_signals && (t.s[0] < 0.0 || t.s[u + 1] < 0.0) {
             return None;
         }

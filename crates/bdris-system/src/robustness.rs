@@ -5,8 +5,11 @@
 //!   ΔH_m Hermitian, ‖ΔH_m‖₂ ≤ δ_m². Draws: the extreme points ±δ_m² I and random
 //!   Hermitian directions of random norm (`bdris_channel::csi::sample_hermitian_bounded`).
 //!   The worst-case design must show no outage here.
-//! - **Vector** (what the paper states): the true channel is h_m + Δh_m with Δh_m uniform
-//!   in the ball ‖Δh_m‖ ≤ δ_m. The worst case of Lemma 1 does not cover this model.
+//! - **Vector** (what the paper states): the true channel is h_m + Δh_m with
+//!   ‖Δh_m‖ ≤ δ_m. Draws: ∓δ_m h_m/‖h_m‖, the errors that most reduce user m's private
+//!   and common useful powers (−δ_m e^{−jφ} v/‖v‖), then uniform on the sphere and in
+//!   the ball in turn. The worst case of Lemma 1 does not cover this model; a design
+//!   made for it (`SystemParams::error_model = Vector`) does.
 //!
 //! At each draw the design's common-rate split (from its worst-case evaluation) is kept.
 //! User m is in QoS outage if it cannot decode the common stream (true R^o_m < Σ_k r^c_k)
@@ -106,13 +109,29 @@ pub fn rates_with_vector_error(
         .collect())
 }
 
-/// Which error model to sample.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-pub enum ErrorModel {
-    /// ‖ΔH_m‖₂ ≤ δ_m² (Lemma 1).
-    Covariance,
-    /// ‖Δh_m‖ ≤ δ_m (the paper's statement).
-    Vector,
+/// Which error model to sample (the same type as the design's
+/// `SystemParams::error_model`).
+pub use bdris_channel::ErrorModel;
+
+/// r x / ‖x‖ (0 for x = 0).
+fn along(x: &CVec, r: f64) -> CVec {
+    let n = x.norm();
+    if n > 0.0 {
+        x * C64::new(r / n, 0.0)
+    } else {
+        x.clone()
+    }
+}
+
+/// The error of norm r that minimizes |(h + Δh)ᴴ v|: Δh = −r e^{−jφ} v/‖v‖ with
+/// e^{jφ} = hᴴv/|hᴴv|, so that (h + Δh)ᴴ v = (|hᴴv| − r‖v‖) e^{jφ}.
+fn against(h: &CVec, v: &CVec, r: f64) -> CVec {
+    let a = h.dotc(v);
+    let (na, nv) = (a.norm(), v.norm());
+    if na == 0.0 || nv == 0.0 {
+        return CVec::zeros(h.len());
+    }
+    v * (-(a / na).conj() * (r / nv))
 }
 
 /// Outage statistics of a design.
@@ -190,7 +209,21 @@ pub fn verify(
             }
             ErrorModel::Vector => {
                 let dh: Vec<CVec> = (0..m)
-                    .map(|u| sample_in_ball(&mut rng, k, d2[u].sqrt()))
+                    .map(|u| {
+                        let r = d2[u].sqrt();
+                        match draw {
+                            0 => along(&h[u], -r),
+                            1 => along(&h[u], r),
+                            2 => against(&h[u], &d.v[u], r),
+                            3 => against(&h[u], &d.v0, r),
+                            _ => {
+                                let x = sample_in_ball(&mut rng, k, r);
+                                // Every other draw on the sphere ‖Δh‖ = δ, where the
+                                // worst cases of convex terms lie.
+                                if draw % 2 == 0 { along(&x, r) } else { x }
+                            }
+                        }
+                    })
                     .collect();
                 rates_with_vector_error(inst, d, &dh)?
             }

@@ -10,9 +10,11 @@
 use crate::error::SystemError;
 use crate::eval::{feasible_sum_rate, qos_margin, worst_case_rates};
 use crate::{C64, CMat, CVec, Instance};
+use bdris_channel::ErrorModel;
 use bdris_convex::{
-    Affine, ConvexError, Herm, Log2Taylor, Model, Resolver, ScaSettings, SolverSettings,
-    gaussian_randomization, principal_rank_one, sca_loop,
+    Affine, ConvexError, Herm, Log2Taylor, Model, Resolver, ScaSettings, Scalar, SolverSettings,
+    gaussian_randomization, principal_rank_one, rank_one_worst_cases, sca_loop,
+    worst_case_quadratic_ge, worst_case_quadratic_le,
 };
 use rand::Rng;
 
@@ -97,6 +99,11 @@ struct Scaled {
     noise: f64,
     /// Ψ / σ_d².
     psi: f64,
+    /// Scaled channels √κ h_m and error radii δ̃_m = √(ϱ) ‖√κ h_m‖ (vector error model).
+    hs: Vec<CVec>,
+    delta: Vec<f64>,
+    /// The vector error model: worst cases by the S-procedure instead of H̃ ∓ δ̃² I.
+    vector: bool,
 }
 
 fn scale(inst: &Instance, h: &[CVec], beta: &[f64], psi: f64) -> Scaled {
@@ -105,6 +112,8 @@ fn scale(inst: &Instance, h: &[CVec], beta: &[f64], psi: f64) -> Scaled {
     let k = inst.k();
     let mut minus = Vec::new();
     let mut plus = Vec::new();
+    let mut scaled = Vec::new();
+    let mut delta = Vec::new();
     for hu in h {
         let hs = hu * C64::new(kappa.sqrt(), 0.0);
         let hh = &hs * hs.adjoint();
@@ -112,6 +121,8 @@ fn scale(inst: &Instance, h: &[CVec], beta: &[f64], psi: f64) -> Scaled {
         let id = CMat::identity(k, k) * C64::new(d2, 0.0);
         minus.push(&hh - &id);
         plus.push(&hh + &id);
+        delta.push(d2.sqrt());
+        scaled.push(hs);
     }
     Scaled {
         minus,
@@ -122,6 +133,67 @@ fn scale(inst: &Instance, h: &[CVec], beta: &[f64], psi: f64) -> Scaled {
             .collect(),
         noise: p.noise_w / p.noise_dec_w,
         psi: psi / p.noise_dec_w,
+        hs: scaled,
+        delta,
+        vector: p.worst_case_model() == ErrorModel::Vector,
+    }
+}
+
+/// Vector error model: the worst-case interference (|h̃ᴴṽ| + δ̃‖ṽ‖)² of every private
+/// stream at every user for rank-one (scaled) precoders: the first SCA expansion point.
+fn rank_one_interference(sc: &Scaled, streams: &[CVec], unit: C64) -> Vec<Vec<f64>> {
+    sc.hs
+        .iter()
+        .zip(&sc.delta)
+        .map(|(hs, &d)| {
+            streams
+                .iter()
+                .enumerate()
+                .map(|(i, v)| {
+                    if i == 0 {
+                        0.0
+                    } else {
+                        rank_one_worst_cases(&(v * unit), hs, d).1
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The S-procedure variables of one user under the vector error model: s[i] ≤ the
+/// worst-case useful power of stream i (every stream), q[i] ≥ the worst-case
+/// interference of private stream i (i ≥ 1), and q's values at the expansion point.
+struct VectorTerms<'a> {
+    s: Vec<Scalar>,
+    q: Vec<Option<Scalar>>,
+    q0: &'a [f64],
+}
+
+impl<'a> VectorTerms<'a> {
+    fn new(
+        model: &mut Model,
+        sc: &Scaled,
+        v: &[Herm],
+        u: usize,
+        q0: &'a [f64],
+    ) -> Result<Self, ConvexError> {
+        let (hs, d) = (&sc.hs[u], sc.delta[u]);
+        let mut s = Vec::with_capacity(v.len());
+        let mut q = Vec::with_capacity(v.len());
+        for (i, vi) in v.iter().enumerate() {
+            let si = model.scalar();
+            worst_case_quadratic_ge(model, vi, hs, d, si)?;
+            s.push(si);
+            q.push(if i == 0 {
+                None
+            } else {
+                let qi = model.scalar();
+                worst_case_quadratic_le(model, vi, hs, d, qi)?;
+                Some(qi)
+            });
+        }
+        Ok(VectorTerms { s, q, q0 })
     }
 }
 
@@ -130,21 +202,29 @@ fn tr(a: &CMat, x: &CMat) -> f64 {
     (a * x).trace().re
 }
 
-/// Builds and solves the convexified problem at the expansion point `vr` (scaled).
+/// Builds and solves the convexified problem at the expansion point `prev` (scaled).
 fn solve_convexified(
     sc: &Scaled,
     beta: &[f64],
     r_min: f64,
-    vr: &[CMat],
+    prev: &Convexified,
     goal: Stage1Goal,
     no_common: bool,
     resolver: &mut Resolver,
-) -> Result<(Vec<CMat>, f64), ConvexError> {
+) -> Result<Convexified, ConvexError> {
+    let (vr, q_prev) = (&prev.v, &prev.q);
     let n_streams = vr.len();
     let m_users = n_streams - 1;
     let k = vr[0].nrows();
     let mut model = Model::new();
     let v: Vec<Herm> = (0..n_streams).map(|_| model.hermitian_psd(k)).collect();
+    let vector: Vec<VectorTerms> = if sc.vector {
+        (0..m_users)
+            .map(|u| VectorTerms::new(&mut model, sc, &v, u, &q_prev[u]))
+            .collect::<Result<_, _>>()?
+    } else {
+        Vec::new()
+    };
     let shares: Vec<_> = (0..m_users).map(|_| model.nonneg()).collect();
     let tau = model.scalar();
     let mut power = Affine::zero();
@@ -161,13 +241,14 @@ fn solve_convexified(
         let b = beta[u];
         // Private rate lower bound φ_u (eqs. 26–27, whole-sum linearization).
         let interferers: Vec<usize> = (1..n_streams).filter(|&i| i != u + 1).collect();
-        let phi = rate_bound(&mut model, sc, &v, vr, u, b, u + 1, &interferers)?;
+        let vt = vector.get(u);
+        let phi = rate_bound(&mut model, sc, &v, vr, vt, u, b, u + 1, &interferers)?;
         if no_common {
             model.constrain_eq(shares[u], 0.0)?;
         } else {
             // Common rate (eqs. 29–30): every private stream interferes.
             let privates: Vec<usize> = (1..n_streams).collect();
-            let ro = rate_bound(&mut model, sc, &v, vr, u, b, 0, &privates)?;
+            let ro = rate_bound(&mut model, sc, &v, vr, vt, u, b, 0, &privates)?;
             model.constrain_le(total_shares.clone(), ro)?;
         }
         // QoS (shifted by τ in phase one).
@@ -178,8 +259,14 @@ fn solve_convexified(
         }
         // EH (eq. 31), worst case.
         let mut rf = Affine::constant(sc.noise);
-        for vi in &v {
-            vi.add_trace_to(&mut rf, &sc.minus[u], 1.0);
+        match vt {
+            // Per-term worst cases, as the evaluator's Σ_i s_m(v_i).
+            Some(vt) => vt.s.iter().for_each(|si| rf += &Affine::from(*si)),
+            None => {
+                for vi in &v {
+                    vi.add_trace_to(&mut rf, &sc.minus[u], 1.0);
+                }
+            }
         }
         model.constrain_ge(rf * (1.0 - b), sc.psi)?;
         objective = objective + Affine::from(shares[u]) + phi;
@@ -199,7 +286,29 @@ fn solve_convexified(
         }
     }
     let sol = resolver.solve(&model)?;
-    Ok((v.iter().map(|h| sol.herm(h)).collect(), sol.objective))
+    let q_values = vector
+        .iter()
+        .map(|vt| {
+            vt.q.iter()
+                .map(|q| q.map_or(0.0, |q| sol.value(q)))
+                .collect()
+        })
+        .collect();
+    Ok(Convexified {
+        v: v.iter().map(|h| sol.herm(h)).collect(),
+        q: q_values,
+        objective: sol.objective,
+    })
+}
+
+/// The solution of one convexified problem: the stream matrices, (vector error model)
+/// the worst-case interference values q[u][i] for the next expansion point, and the
+/// objective.
+#[derive(Clone)]
+struct Convexified {
+    v: Vec<CMat>,
+    q: Vec<Vec<f64>>,
+    objective: f64,
 }
 
 /// The concave lower bound of user u's rate of stream `useful` against `interferers`:
@@ -211,6 +320,7 @@ fn rate_bound(
     sc: &Scaled,
     v: &[Herm],
     vr: &[CMat],
+    vector: Option<&VectorTerms>,
     u: usize,
     b: f64,
     useful: usize,
@@ -218,12 +328,28 @@ fn rate_bound(
 ) -> Result<Affine, ConvexError> {
     let mut w = Affine::constant(sc.noise_bar[u]);
     let mut w0 = sc.noise_bar[u];
-    for &i in interferers {
-        v[i].add_trace_to(&mut w, &sc.plus[u], b);
-        w0 += b * tr(&sc.plus[u], &vr[i]);
-    }
-    let mut total = w.clone();
-    v[useful].add_trace_to(&mut total, &sc.minus[u], b);
+    let total = match vector {
+        None => {
+            for &i in interferers {
+                v[i].add_trace_to(&mut w, &sc.plus[u], b);
+                w0 += b * tr(&sc.plus[u], &vr[i]);
+            }
+            let mut total = w.clone();
+            v[useful].add_trace_to(&mut total, &sc.minus[u], b);
+            total
+        }
+        Some(vt) => {
+            // The S-procedure bounds stand in for the traces; the expansion point's
+            // interference is the previous solution's q (tight there: the objective
+            // pushes every q down onto its worst case).
+            for &i in interferers {
+                let qi = vt.q[i].expect("private streams have an interference bound");
+                w += &Affine::term(qi, b);
+                w0 += b * vt.q0[i];
+            }
+            w.clone() + Affine::term(vt.s[useful], b)
+        }
+    };
     let t = model.scalar();
     model.constrain_log2(t, total)?;
     Ok(Affine::from(t) - Log2Taylor::at(w0)?.bound(&w))
@@ -276,24 +402,35 @@ pub fn stage1(
     // one Clarabel setup serves them all.
     let mut resolver = Resolver::new(settings.solver.clone());
     let mut solves = 0usize;
-    let report = sca_loop(&settings.sca, (v0, f64::NAN), |(vr, _), _| {
+    let q0 = if sc.vector {
+        rank_one_interference(&sc, streams, unit)
+    } else {
+        Vec::new()
+    };
+    let init = Convexified {
+        v: v0,
+        q: q0,
+        objective: f64::NAN,
+    };
+    let report = sca_loop(&settings.sca, init, |prev, _| {
         solves += 1;
         if !settings.reuse_setup {
             resolver = Resolver::new(settings.solver.clone());
         }
-        let (v, obj) = solve_convexified(
+        let next = solve_convexified(
             &sc,
             beta,
             p.r_min_bps_hz,
-            vr,
+            prev,
             goal,
             settings.no_common,
             &mut resolver,
         )?;
-        Ok::<_, ConvexError>(((v, obj), obj))
+        let obj = next.objective;
+        Ok::<_, ConvexError>((next, obj))
     });
-    let ((relaxed, relaxed_obj), _) = match report {
-        Ok(r) => (r.state, r.history),
+    let (relaxed, relaxed_obj) = match report {
+        Ok(r) => (r.state.v, r.state.objective),
         Err(e) => {
             // The convexification is feasible whenever the expansion point is; failure
             // means the current precoders are infeasible (phase one handles that) or a
@@ -398,8 +535,17 @@ pub fn eh_phase_one(
     let w = model.hermitian_psd(k);
     let t = model.scalar();
     model.constrain_le(w.trace_identity(), 1.0)?;
-    for a in &sc.minus {
-        model.constrain_ge(w.trace(a) + sc.noise, Affine::term(t, sc.psi))?;
+    for (u, a) in sc.minus.iter().enumerate() {
+        let worst = if sc.vector {
+            // The exact worst case over the error ball; equal to the evaluator's per-term
+            // bound for the rank-one (common-stream only) precoders extracted below.
+            let su = model.scalar();
+            worst_case_quadratic_ge(&mut model, &w, &sc.hs[u], sc.delta[u], su)?;
+            Affine::from(su)
+        } else {
+            w.trace(a)
+        };
+        model.constrain_ge(worst + sc.noise, Affine::term(t, sc.psi))?;
     }
     model.maximize(t)?;
     let sol = model.solve(&settings.solver)?;
@@ -409,7 +555,13 @@ pub fn eh_phase_one(
         h.iter()
             .map(|hu| {
                 let d2 = p.csi_error_ratio * hu.norm_squared();
-                (hu.dotc(v).norm_sqr() - d2 * v.norm_squared() + p.noise_w) / psi
+                let (worst, _) = crate::eval::vector_or_covariance_terms(
+                    hu.dotc(v).norm_sqr(),
+                    v.norm_squared(),
+                    d2,
+                    p.worst_case_model(),
+                );
+                (worst + p.noise_w) / psi
             })
             .fold(f64::INFINITY, f64::min)
     };

@@ -46,7 +46,7 @@ pub fn optimal_beta(
     h.iter()
         .enumerate()
         .map(|(u, hu)| {
-            let t = user_terms(hu, streams, p.csi_error_ratio);
+            let t = user_terms(hu, streams, p.csi_error_ratio, p.worst_case_model());
             let rf_in = t.s.iter().sum::<f64>() + p.noise_w;
             let bound = 1.0 - psi / rf_in;
             if bound > 0.0 {

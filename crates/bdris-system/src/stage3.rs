@@ -33,6 +33,7 @@ use crate::error::SystemError;
 use crate::eval::{Evaluation, accept_if_not_worse, effective_channels, user_terms};
 use crate::stage2::optimal_beta;
 use crate::{C64, CMat, CVec, Instance};
+use bdris_channel::ErrorModel;
 use bdris_manifold::{BetaRule, ConjugateGradient, Problem, Settings};
 
 /// How β enters Stage 3.
@@ -76,6 +77,41 @@ struct Partials {
 
 const LN2: f64 = std::f64::consts::LN_2;
 
+/// One stream's worst-case terms under the vector error model with their partials:
+/// with r = |hᴴv| = √a and e = δ‖v‖, s = (max(0, r − e))² and q = (r + e)².
+/// ∂/∂a = ∂/∂r / (2r); ∂e/∂δ² = e / (2δ²). Where r = 0 (v ⟂ h, or v = 0) the partial in
+/// a is taken as 0 (its product with ∂a/∂h = 2 v vᴴh vanishes there), and at δ² = 0
+/// the partial in δ² as 0 (ϱ = 0 or h = 0: ∂δ²/∂h = 2ϱh vanishes).
+struct VectorTerm {
+    s: f64,
+    q: f64,
+    sa: f64,
+    qa: f64,
+    sd: f64,
+    qd: f64,
+}
+
+impl VectorTerm {
+    fn new(a: f64, pw: f64, d2: f64) -> Self {
+        let (r, e) = (a.sqrt(), (d2 * pw).sqrt());
+        let low = (r - e).max(0.0);
+        let (sa, qa) = if r > 0.0 {
+            (low / r, (r + e) / r)
+        } else {
+            (0.0, 0.0)
+        };
+        let de = if d2 > 0.0 { e / (2.0 * d2) } else { 0.0 };
+        VectorTerm {
+            s: low * low,
+            q: (r + e) * (r + e),
+            sa,
+            qa,
+            sd: -2.0 * low * de,
+            qd: 2.0 * (r + e) * de,
+        }
+    }
+}
+
 impl<'a> ThetaCost<'a> {
     /// The cost for precoders `streams` = [v₀, …, v_M], ratios `beta` (used in the fixed
     /// mode only) and EH threshold Ψ. One cost has one form: [`BetaMode::Both`] is the
@@ -101,21 +137,45 @@ impl<'a> ThetaCost<'a> {
     }
 
     /// Per-user rates and EH slack with their partials in (a, δ²) after the chain rule
-    /// through β when β = β*(Θ).
+    /// through β when β = β*(Θ). The worst-case terms s_i(a_i, δ²), q_i(a_i, δ²) are the
+    /// evaluator's (`eval::vector_or_covariance_terms`); under the covariance model
+    /// ∂s/∂a = ∂q/∂a = 1 and ∂s/∂δ² = −‖v‖², ∂q/∂δ² = ‖v‖², written out so that the
+    /// default's arithmetic is the one it always was.
     fn user(&self, u: usize, a: &[f64], d2: f64) -> (Partials, Partials, Partials) {
         let p = self.inst.params();
         let n = a.len();
         let pw = &self.powers;
-        let s: Vec<f64> = (0..n).map(|i| a[i] - d2 * pw[i]).collect();
-        let q: Vec<f64> = (0..n).map(|i| a[i] + d2 * pw[i]).collect();
+        let vector = p.worst_case_model() == ErrorModel::Vector;
+        let (s, q, terms) = if vector {
+            let t: Vec<VectorTerm> = (0..n).map(|i| VectorTerm::new(a[i], pw[i], d2)).collect();
+            (
+                t.iter().map(|x| x.s).collect::<Vec<f64>>(),
+                t.iter().map(|x| x.q).collect::<Vec<f64>>(),
+                Some(t),
+            )
+        } else {
+            (
+                (0..n).map(|i| a[i] - d2 * pw[i]).collect(),
+                (0..n).map(|i| a[i] + d2 * pw[i]).collect(),
+                None,
+            )
+        };
         let big_s = s.iter().sum::<f64>() + p.noise_w;
         let sum_pw: f64 = pw.iter().sum();
-        // β and its partials.
-        let (beta, dbeta_da, dbeta_dd2) = match self.mode {
+        // ∂(Σ_i s_i)/∂δ².
+        let sum_sd = match &terms {
+            Some(t) => t.iter().map(|x| x.sd).sum::<f64>(),
+            None => -sum_pw,
+        };
+        // ∂s_i/∂a_i and ∂q_i/∂a_i (1 under the covariance model).
+        let sa = |i: usize| terms.as_ref().map_or(1.0, |t| t[i].sa);
+        let qa = |i: usize| terms.as_ref().map_or(1.0, |t| t[i].qa);
+        // β and its partials (∂β/∂s_i = g for every i).
+        let (beta, dbeta_ds, dbeta_dd2) = match self.mode {
             BetaMode::Fixed | BetaMode::Both => (self.beta[u], 0.0, 0.0),
             BetaMode::Implicit if self.psi > 0.0 => {
                 let g = self.psi / (big_s * big_s);
-                (1.0 - self.psi / big_s, g, -g * sum_pw)
+                (1.0 - self.psi / big_s, g, g * sum_sd)
             }
             BetaMode::Implicit => (1.0, 0.0, 0.0),
         };
@@ -123,18 +183,26 @@ impl<'a> ThetaCost<'a> {
         // A rate log2(β X + β Y + σ̄²) − log2(β Y + σ̄²), X useful, Y interference.
         let rate = |useful: usize, interf: &[usize]| -> Partials {
             let y: f64 = interf.iter().map(|&i| q[i]).sum();
-            let py: f64 = interf.iter().map(|&i| pw[i]).sum();
             let num = beta * (s[useful] + y) + nb;
             let den = beta * y + nb;
             let mut da = vec![0.0; n];
-            da[useful] = beta / (num * LN2);
+            // ∂R/∂s_useful and ∂R/∂q_i.
+            let gs = beta / (num * LN2);
+            let gq = beta / (num * LN2) - beta / (den * LN2);
+            da[useful] = gs * sa(useful);
             for &i in interf {
-                da[i] = beta / (num * LN2) - beta / (den * LN2);
+                da[i] = gq * qa(i);
             }
-            let dd2 = (beta * (py - pw[useful]) / num - beta * py / den) / LN2;
+            let dd2 = match &terms {
+                Some(t) => gs * t[useful].sd + gq * interf.iter().map(|&i| t[i].qd).sum::<f64>(),
+                None => {
+                    let py: f64 = interf.iter().map(|&i| pw[i]).sum();
+                    (beta * (py - pw[useful]) / num - beta * py / den) / LN2
+                }
+            };
             let dbeta = ((s[useful] + y + p.noise_w) / num - (y + p.noise_w) / den) / LN2;
-            for x in da.iter_mut() {
-                *x += dbeta * dbeta_da;
+            for (i, x) in da.iter_mut().enumerate() {
+                *x += dbeta * (dbeta_ds * sa(i));
             }
             Partials {
                 value: (num / den).ln() / LN2,
@@ -158,9 +226,17 @@ impl<'a> ThetaCost<'a> {
             } else {
                 1.0
             },
-            da: vec![if self.psi > 0.0 { fac / scale } else { 0.0 }; n],
+            da: (0..n)
+                .map(|i| {
+                    if self.psi > 0.0 {
+                        fac / scale * sa(i)
+                    } else {
+                        0.0
+                    }
+                })
+                .collect(),
             dd2: if self.psi > 0.0 {
-                -fac * sum_pw / scale
+                fac * sum_sd / scale
             } else {
                 0.0
             },
@@ -299,11 +375,15 @@ pub(crate) fn switch_off_dead_private_streams(
     h: &[CVec],
     d: &mut Design,
 ) -> usize {
-    let rho = inst.params().csi_error_ratio;
+    let (rho, model) = (
+        inst.params().csi_error_ratio,
+        inst.params().worst_case_model(),
+    );
     let mut n = 0;
     for (hu, v) in h.iter().zip(d.v.iter_mut()) {
-        // The evaluator's own worst-case useful power s = |hᴴv|² − δ²‖v‖².
-        if user_terms(hu, &[&*v], rho).s[0] < 0.0 {
+        // The evaluator's own worst-case useful power (covariance: |hᴴv|² − δ²‖v‖², which
+        // can be negative; vector: never negative, so nothing is switched off).
+        if user_terms(hu, &[&*v], rho, model).s[0] < 0.0 {
             v.fill(C64::new(0.0, 0.0));
             n += 1;
         }

@@ -1,7 +1,7 @@
 //! Finite-difference checks of the Stage-3 gradient (both β forms, every architecture),
 //! including δ_m²'s dependence on Θ and a QoS deficit that activates the split term.
 
-use bdris_channel::{Preset, ScenarioConfig};
+use bdris_channel::{ErrorModel, Preset, ScenarioConfig};
 use bdris_manifold::{BlockDiagonalUnitary, ComplexCircle, Manifold, Unitary, check_gradient};
 use bdris_system::stage3::{BetaMode, ThetaCost};
 use bdris_system::{C64, CVec, eh};
@@ -9,8 +9,20 @@ use rand::SeedableRng;
 
 #[test]
 fn stage3_gradient_passes_finite_differences() {
+    gradient_check(ErrorModel::Covariance);
+}
+
+/// The vector error model's terms (max(0, |hᴴv| − δ‖v‖))² and (|hᴴv| + δ‖v‖)², with δ's
+/// dependence on Θ through ‖h‖: every architecture, both β forms.
+#[test]
+fn stage3_gradient_under_the_vector_error_model() {
+    gradient_check(ErrorModel::Vector);
+}
+
+fn gradient_check(model: ErrorModel) {
     let mut cfg = ScenarioConfig::preset(Preset::Default);
     cfg.csi_error_ratio = 0.05;
+    cfg.design.error_model = model;
     // A QoS target above some users' private rates, so deficits enter the cost.
     cfg.r_min_mbps = 1.0;
     let s = cfg.validate().unwrap();
@@ -58,7 +70,7 @@ fn stage3_gradient_passes_finite_differences() {
             let chk = check_gradient(m.as_ref(), &mut cost, &x, &mut rng);
             assert!(
                 chk.passed,
-                "{mode:?}: slope {} (tangency {})",
+                "{model} {mode:?}: slope {} (tangency {})",
                 chk.slope, chk.tangency_error
             );
         }
@@ -72,8 +84,19 @@ fn stage3_gradient_passes_finite_differences() {
 /// optimizes the quantity that is reported.
 #[test]
 fn stage3_cost_at_production_settings_and_against_the_evaluator() {
+    cost_against_the_evaluator(ErrorModel::Covariance);
+}
+
+#[test]
+fn stage3_cost_against_the_evaluator_under_the_vector_error_model() {
+    cost_against_the_evaluator(ErrorModel::Vector);
+}
+
+fn cost_against_the_evaluator(model: ErrorModel) {
     use bdris_system::{AoSettings, Effort, Outcome, solve};
-    let s = ScenarioConfig::preset(Preset::Default).validate().unwrap();
+    let mut cfg = ScenarioConfig::preset(Preset::Default);
+    cfg.design.error_model = model;
+    let s = cfg.validate().unwrap();
     let inst = s.realize(2, 0).instance;
     let psi = eh::psi(&inst.params().eh).unwrap();
     let Outcome::Solved(sol) = solve(&inst, &AoSettings::with_effort(Effort::Fast)).unwrap() else {
@@ -92,7 +115,7 @@ fn stage3_cost_at_production_settings_and_against_the_evaluator() {
         let chk = check_gradient(&m, &mut probe, &d.theta, &mut rng);
         assert!(
             chk.passed,
-            "{mode:?} at production settings: slope {}, errors {:?}",
+            "{model} {mode:?} at production settings: slope {}, errors {:?}",
             chk.slope, chk.errors
         );
         let mut cost = ThetaCost::new(&inst, &streams, &d.beta, psi, mode);
@@ -104,7 +127,7 @@ fn stage3_cost_at_production_settings_and_against_the_evaluator() {
         let tol = 1e-9 * (inst.m() as f64).ln() + 1e-12 * sum_rate;
         assert!(
             (j + sum_rate).abs() <= tol,
-            "{mode:?}: J = {j}, sum-rate {sum_rate}"
+            "{model} {mode:?}: J = {j}, sum-rate {sum_rate}"
         );
     }
 }

@@ -29,7 +29,12 @@ fn closed_form_matches_a_convex_solve_and_a_grid() {
         let b: Vec<_> = (0..inst.m()).map(|_| m.nonneg()).collect();
         let mut obj = Affine::zero();
         for (u, hu) in h.iter().enumerate() {
-            let t = user_terms(hu, &streams, inst.params().csi_error_ratio);
+            let t = user_terms(
+                hu,
+                &streams,
+                inst.params().csi_error_ratio,
+                inst.params().worst_case_model(),
+            );
             let s_in = (t.s.iter().sum::<f64>() + inst.params().noise_w) / psi;
             m.constrain_le(b[u], 1.0).unwrap();
             m.constrain_ge((Affine::constant(1.0) - b[u]) * s_in, 1.0)

@@ -93,6 +93,26 @@ pub struct ScenarioConfig {
     pub arrays: ArrayConfig,
     /// Path loss and Rician factors.
     pub links: LinksConfig,
+    /// Design-problem settings that are not channel parameters (the error model).
+    /// Optional in files; written only when not the default.
+    #[serde(default, skip_serializing_if = "DesignConfig::is_default")]
+    pub design: DesignConfig,
+}
+
+/// Design-problem settings of a scenario (`[design]` in a file).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DesignConfig {
+    /// What the CSI error bound bounds: `covariance` (Lemma 1, default) or `vector`.
+    #[serde(default)]
+    pub error_model: crate::params::ErrorModel,
+}
+
+impl DesignConfig {
+    /// True when every field has its default.
+    pub fn is_default(&self) -> bool {
+        *self == DesignConfig::default()
+    }
 }
 
 impl Default for ScenarioConfig {
@@ -137,6 +157,7 @@ impl ScenarioConfig {
                 ris_user: link(2.5, 5.0),
                 bs_user: link(4.0, 3.0),
             },
+            design: DesignConfig::default(),
         }
     }
 }

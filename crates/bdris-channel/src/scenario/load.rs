@@ -52,10 +52,28 @@ impl ScenarioConfig {
     /// `geometry.ris`), the value written as in TOML (`40`, `[50.0, 10.0, 2.0]`, `false`).
     pub fn set(&mut self, path: &str, value: &str) -> Result<(), ChannelError> {
         crate::params::check_key(path)?;
-        let parsed: Value = toml::from_str::<toml::Table>(&format!("v = {value}"))
-            .map_err(|e| ChannelError::invalid(path, format!("cannot parse `{value}`: {e}")))
-            .map(|mut t| toml_to_json(t.remove("v").expect("the key just written")))?;
+        let bare_word = !value.is_empty()
+            && value
+                .chars()
+                .all(|c| c.is_ascii_alphabetic() || c == '_' || c == '-')
+            && !matches!(value, "true" | "false" | "inf" | "nan");
+        let parsed: Value = if bare_word {
+            // A word (`vector`) is a string: no quotes needed on a command line.
+            Value::String(value.to_string())
+        } else {
+            toml::from_str::<toml::Table>(&format!("v = {value}"))
+                .map_err(|e| ChannelError::invalid(path, format!("cannot parse `{value}`: {e}")))
+                .map(|mut t| toml_to_json(t.remove("v").expect("the key just written")))?
+        };
         let mut root = serde_json::to_value(&*self).expect("scenario serialization cannot fail");
+        // The design table is left out of the serialization while it has its defaults;
+        // put it back so that its fields can be set.
+        if let Some(obj) = root.as_object_mut() {
+            obj.entry("design").or_insert_with(|| {
+                serde_json::to_value(crate::scenario::DesignConfig::default())
+                    .expect("serializable")
+            });
+        }
         let mut slot = &mut root;
         for key in path.split('.') {
             let obj = slot.as_object_mut().ok_or_else(|| {

@@ -25,5 +25,5 @@ pub mod load;
 pub mod realize;
 pub mod validate;
 
-pub use config::{EhConfig, LinksConfig, Preset, ScenarioConfig};
+pub use config::{DesignConfig, EhConfig, LinksConfig, Preset, ScenarioConfig};
 pub use realize::{Realization, Scenario};

@@ -137,6 +137,7 @@ impl ScenarioConfig {
                     0.0
                 },
             },
+            error_model: c.design.error_model,
         };
         // Field names in SI form would confuse a user who wrote dBm: re-map the prefix.
         params.validate("").map_err(|e| match e {

@@ -8,7 +8,8 @@ use std::path::PathBuf;
 #[derive(Args)]
 pub struct FiguresArgs {
     /// Figure number 3–11 (the paper's), 12 (sum-rate vs group size), 13 or 14 (QoS/EH
-    /// outage vs ϱ under covariance / vector errors), or `all`.
+    /// outage vs ϱ under covariance / vector errors), 15 (sum-rate vs ϱ of the
+    /// covariance- and vector-robust designs), or `all`.
     #[arg(long, default_value = "all")]
     pub fig: String,
     /// Channel realizations per point (default 100; with --quick 2).
@@ -82,7 +83,7 @@ pub fn run(a: &FiguresArgs) -> Result<(), CliError> {
         crate::sweeps::all().iter().map(|s| s.fig).collect()
     } else {
         let f: u32 = a.fig.parse().map_err(|_| {
-            CliError::usage(format!("--fig: expected 3–14 or all, got `{}`", a.fig))
+            CliError::usage(format!("--fig: expected 3–15 or all, got `{}`", a.fig))
         })?;
         figures::sweep_of(f, false).map_err(CliError::Usage)?;
         vec![f]

@@ -46,6 +46,12 @@ pub struct SolveArgs {
     /// otherwise fixed).
     #[arg(long)]
     pub beta_mode: Option<String>,
+    /// What the CSI error bound bounds, and so what the design is robust to:
+    /// `covariance` (Lemma 1, the paper's design; the default) or `vector`
+    /// (‖Δh_m‖ ≤ δ_m, the error the paper states; S-procedure Stage 1, ~10× slower).
+    /// The same as `--set design.error_model=…`; works with --instance too.
+    #[arg(long, value_name = "MODEL")]
+    pub error_model: Option<String>,
     /// Maximum AO iterations.
     #[arg(long, default_value_t = 20)]
     pub max_outer: usize,
@@ -85,6 +91,7 @@ pub fn build_report(
         "status": "solved",
         "scheme": scheme.name(),
         "effort": effort,
+        "error_model": inst.params().error_model,
         "beta_mode": format!("{beta_mode:?}").to_lowercase(),
         "starts": st.starts,
         "nest": st.nest,
@@ -134,12 +141,13 @@ fn text_report(
     let mbps = |r: f64| bps_hz_to_mbps(r, p.bandwidth_hz);
     writeln!(
         t,
-        "bdris solve: K = {}, L = {}, M = {}, P_max = {:.1} dBm, ϱ = {}, scheme {}, effort {:?}, β {:?}",
+        "bdris solve: K = {}, L = {}, M = {}, P_max = {:.1} dBm, ϱ = {} ({} errors), scheme {}, effort {:?}, β {:?}",
         inst.k(),
         inst.l(),
         inst.m(),
         w_to_dbm(p.p_max_w),
         p.csi_error_ratio,
+        p.error_model,
         scheme.name(),
         effort,
         beta_mode
@@ -214,7 +222,7 @@ pub fn run(a: &SolveArgs) -> Result<(), CliError> {
     // Every option is checked before anything is solved or written.
     let (scheme, st, effort) = settings(a)?;
     check_paths(a)?;
-    let inst = instance(a)?;
+    let inst = with_error_model(instance(a)?, a)?;
     // The design is evaluated (and so written and verified) on this instance: the input
     // one, or for no-RIS the one without the surface.
     let inst = scheme.evaluation_instance(&inst)?;
@@ -423,6 +431,17 @@ fn instance(a: &SolveArgs) -> Result<Instance, CliError> {
         p.set(k, v)
             .map_err(|e| CliError::usage(format!("--set {e}")))?;
     }
+    Ok(inst.with_params(p)?)
+}
+
+/// `inst` with `--error-model` applied (after `--set`, so the flag wins).
+fn with_error_model(inst: Instance, a: &SolveArgs) -> Result<Instance, CliError> {
+    let Some(m) = &a.error_model else {
+        return Ok(inst);
+    };
+    let mut p = *inst.params();
+    p.set("design.error_model", m)
+        .map_err(|e| CliError::usage(format!("--error-model: {e}")))?;
     Ok(inst.with_params(p)?)
 }
 
