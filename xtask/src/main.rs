@@ -11,6 +11,8 @@
 //!   warnings as errors, the tests, the benches built, every example run once small (each
 //!   step timed);
 //! - `cargo xtask blas`: only the BLAS check / install;
+//! - `cargo xtask python [--wheel]`: the Python module (`crates/bdris-py`) built and its
+//!   pytest suite run in a throwaway venv (numpy and pytest from PyPI);
 //! - anything else, e.g. `cargo xtask solve …`, `cargo xtask channel --seed 1`: the `bdris`
 //!   binary of `crates/bdris-cli`, in release mode, with the same arguments.
 
@@ -34,6 +36,7 @@ fn main() -> ExitCode {
         "blas" => to_exit(ensure_blas()),
         "test" => to_exit(ensure_blas().and_then(|()| run_tests(&args[1..]))),
         "ci" => to_exit(ensure_blas().and_then(|()| ci())),
+        "python" => to_exit(ensure_blas().and_then(|()| python(&args[1..]))),
         _ => to_exit(ensure_blas().and_then(|()| run_bdris(&args))),
     }
 }
@@ -44,6 +47,8 @@ fn usage() -> String {
        test [ARGS…]   run the whole test suite (extra ARGS go to `cargo test`)\n  \
        ci             fmt, clippy, docs, tests, benches built, examples run (timed)\n  \
        blas           check (and install if possible) the system BLAS only\n  \
+       python [--wheel]  build the Python module and run its tests in a throwaway venv\n                 \
+                      (--wheel: build the wheel with maturin and test the installed wheel)\n  \
        <other>        run the `bdris` binary with these arguments, e.g.\n                 \
                       `cargo xtask channel --seed 1`, `cargo xtask solve --help`"
         .to_string()
@@ -174,6 +179,12 @@ fn ci() -> Step {
             t,
         )?;
     }
+    let t0 = std::time::Instant::now();
+    python(&[])?;
+    times.push((
+        "python bindings (cargo xtask python)".into(),
+        t0.elapsed().as_secs_f64(),
+    ));
     eprintln!("xtask: CI step times:");
     let mut total = 0.0;
     for (label, secs) in &times {
@@ -182,6 +193,117 @@ fn ci() -> Step {
     }
     eprintln!("  {total:6.0} s  total");
     Ok(())
+}
+
+/// Builds the Python extension and runs crates/bdris-py/tests with pytest in a new venv
+/// under target/ (removed first, so nothing of an earlier run is reused). With `--wheel`
+/// the wheel is built by maturin (the path of `pip install ./crates/bdris-py`) and
+/// installed; otherwise the built library is imported from a scratch directory. If the
+/// venv cannot get numpy and pytest from PyPI (no network), the step says so loudly and
+/// is skipped rather than failed: the Rust suite does not depend on it.
+fn python(args: &[String]) -> Step {
+    let wheel = match args {
+        [] => false,
+        [w] if w == "--wheel" => true,
+        other => {
+            eprintln!("xtask python: unknown arguments {other:?} (expected nothing or --wheel)");
+            return Err(1);
+        }
+    };
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("xtask lives in the workspace")
+        .to_path_buf();
+    let target = env::var("CARGO_TARGET_DIR")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|_| root.join("target"));
+    let venv = target.join("py-venv");
+    let _ = std::fs::remove_dir_all(&venv);
+    let python = env::var("PYTHON").unwrap_or_else(|_| "python3".into());
+    run(
+        "python3 -m venv target/py-venv",
+        Command::new(&python).arg("-m").arg("venv").arg(&venv),
+    )?;
+    let vpy = venv.join("bin").join("python");
+    let mut pkgs = vec!["numpy", "pytest"];
+    if wheel {
+        pkgs.push("maturin>=1.7,<2");
+    }
+    if run(
+        "pip install numpy pytest",
+        Command::new(&vpy)
+            .args([
+                "-m",
+                "pip",
+                "install",
+                "--quiet",
+                "--disable-pip-version-check",
+            ])
+            .args(&pkgs),
+    )
+    .is_err()
+    {
+        eprintln!(
+            "xtask: *** SKIPPED the Python tests: pip could not install {pkgs:?} (is PyPI reachable?) ***"
+        );
+        return Ok(());
+    }
+    run(
+        "cargo build --release --locked -p bdris-py -p bdris-cli",
+        cargo().args([
+            "build",
+            "--release",
+            "--locked",
+            "-p",
+            "bdris-py",
+            "-p",
+            "bdris-cli",
+        ]),
+    )?;
+    let mut pytest = Command::new(&vpy);
+    pytest
+        .args(["-m", "pytest", "-q"])
+        .arg(root.join("crates/bdris-py/tests"))
+        .env("BDRIS_BIN", target.join("release").join("bdris"));
+    if wheel {
+        let wheels = target.join("wheels");
+        let _ = std::fs::remove_dir_all(&wheels);
+        run(
+            "maturin build --release",
+            Command::new(venv.join("bin").join("maturin"))
+                .args(["build", "--release", "--locked", "--manifest-path"])
+                .arg(root.join("crates/bdris-py/Cargo.toml"))
+                .arg("--out")
+                .arg(&wheels),
+        )?;
+        let built: Vec<_> = std::fs::read_dir(&wheels)
+            .map(|d| d.filter_map(|e| e.ok()).map(|e| e.path()).collect())
+            .unwrap_or_default();
+        run(
+            "pip install the wheel",
+            Command::new(&vpy)
+                .args(["-m", "pip", "install", "--quiet", "--no-deps"])
+                .args(&built),
+        )?;
+    } else {
+        let module_dir = venv.join("module");
+        std::fs::create_dir_all(&module_dir).map_err(|e| {
+            eprintln!("xtask: {e}");
+            1u8
+        })?;
+        std::fs::copy(
+            target.join("release").join("libbdris_py.so"),
+            module_dir.join("bdris.abi3.so"),
+        )
+        .map_err(|e| {
+            eprintln!("xtask: copying the built module: {e}");
+            1u8
+        })?;
+        pytest.env("PYTHONPATH", &module_dir);
+    }
+    // Run from outside the source tree so that nothing there shadows the module.
+    pytest.current_dir(&venv);
+    run("pytest crates/bdris-py/tests", &mut pytest)
 }
 
 fn run_bdris(args: &[String]) -> Step {

@@ -1,0 +1,679 @@
+//! Python bindings of bdris: a thin layer over `bdris-channel` and `bdris-system` (no
+//! model logic here). The Python module is `bdris`; its API, docstrings and layout
+//! conventions are in crates/bdris-py/README.md.
+
+mod convert;
+
+use bdris_channel::{
+    ErrorModel, Instance as RsInstance, Preset, Scenario as RsScenario, ScenarioConfig,
+};
+use bdris_system::robustness::verify as rs_verify;
+use bdris_system::schemes::{Scheme, solve_scheme};
+use bdris_system::stage3::BetaMode;
+use bdris_system::{
+    AoSettings, CMat, Design, Effort, Evaluation, Outcome, Solved, evaluate as rs_evaluate,
+};
+use convert::{json_to_py, matrix, overrides, reals, rows, value_error, vector};
+use pyo3::create_exception;
+use pyo3::exceptions::PyException;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use rayon::prelude::*;
+
+create_exception!(
+    bdris,
+    Infeasible,
+    PyException,
+    "The instance is infeasible (a normal outcome, not an error). Attributes: \
+     constraint ('eh', 'qos', 'random' or 'numerics'), user (0-based), required, \
+     reachable (W for EH, bit/s/Hz for QoS), proven (a necessary condition fails), \
+     message."
+);
+
+/// A scenario: how channels are drawn (geometry, arrays, links) and the system
+/// parameters.
+///
+/// Scenario.preset(name="default", overrides=None, **kwargs) takes any scenario field by
+/// its dotted path, with `__` for the dots in keyword names:
+/// `Scenario.preset("default", p_max_dbm=40, eh__threshold_dbm=-150)` or
+/// `Scenario.preset(overrides={"links.bs_ris.exponent": 2.2})`.
+#[pyclass(module = "bdris", frozen)]
+struct Scenario {
+    inner: RsScenario,
+}
+
+#[pymethods]
+impl Scenario {
+    /// A preset (`default`, feasible; `paper`, the paper's EH target) with overrides.
+    #[staticmethod]
+    #[pyo3(signature = (name = "default", overrides = None, **kwargs))]
+    fn preset(
+        name: &str,
+        overrides: Option<&Bound<'_, PyDict>>,
+        kwargs: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        let preset: Preset = name.parse().map_err(value_error)?;
+        let mut cfg = ScenarioConfig::preset(preset);
+        for (k, v) in convert::overrides(overrides, kwargs)? {
+            cfg.set(&k, &v).map_err(value_error)?;
+        }
+        Ok(Scenario {
+            inner: cfg.validate().map_err(value_error)?,
+        })
+    }
+
+    /// A scenario file (TOML or JSON, as `bdris solve --config`), with overrides.
+    #[staticmethod]
+    #[pyo3(signature = (path, overrides = None, **kwargs))]
+    fn from_file(
+        path: &str,
+        overrides: Option<&Bound<'_, PyDict>>,
+        kwargs: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        let mut cfg = ScenarioConfig::load(path).map_err(value_error)?;
+        for (k, v) in convert::overrides(overrides, kwargs)? {
+            cfg.set(&k, &v).map_err(value_error)?;
+        }
+        Ok(Scenario {
+            inner: cfg.validate().map_err(value_error)?,
+        })
+    }
+
+    /// Realization `index` of seed `seed`: the same channel as `bdris solve --seed S
+    /// --index I`.
+    #[pyo3(signature = (seed, index = 0))]
+    fn realize(&self, seed: u64, index: u64) -> Instance {
+        Instance {
+            inner: self.inner.realize(seed, index).instance,
+        }
+    }
+
+    /// The scenario as TOML (every field), as `--config` reads it.
+    fn to_toml(&self) -> String {
+        self.inner.config().to_toml_string()
+    }
+
+    fn __repr__(&self) -> String {
+        let c = self.inner.config();
+        format!(
+            "Scenario(K={}, L={}, M={}, p_max_dbm={}, csi_error_ratio={}, error_model={})",
+            c.bs_antennas,
+            c.ris_elements,
+            c.users,
+            c.p_max_dbm,
+            c.csi_error_ratio,
+            c.design.error_model
+        )
+    }
+}
+
+/// One channel realization with its parameters: G (L×K), h_r (M×L, row m is h_{r,m}),
+/// f (M×K, row m is f_m) as complex128 arrays, and `params` (SI units) as a dict.
+///
+/// Instance(G, h_r, f, **params) builds one from your own arrays; params are set as
+/// `bdris solve --set` sets them (`p_max_dbm=40`, `r_min_mbps=1`, `csi_error_ratio=0.05`,
+/// `design__error_model="vector"`, `eh__threshold_dbm=-150`, or SI names such as
+/// `p_max_w`), starting from the default preset's parameters.
+#[pyclass(module = "bdris", frozen)]
+#[derive(Clone)]
+struct Instance {
+    inner: RsInstance,
+}
+
+#[pymethods]
+impl Instance {
+    #[new]
+    #[pyo3(signature = (G, h_r, f, **params))]
+    #[allow(non_snake_case)]
+    fn new(
+        G: &Bound<'_, PyAny>,
+        h_r: &Bound<'_, PyAny>,
+        f: &Bound<'_, PyAny>,
+        params: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        let g = matrix("G", G)?;
+        let hr = rows("h_r", h_r)?;
+        let ff = rows("f", f)?;
+        let mut p = *ScenarioConfig::preset(Preset::Default)
+            .validate()
+            .map_err(value_error)?
+            .params();
+        for (k, v) in overrides(None, params)? {
+            p.set(&k, &v).map_err(value_error)?;
+        }
+        Ok(Instance {
+            inner: RsInstance::new(g, hr, ff, p).map_err(value_error)?,
+        })
+    }
+
+    /// The same instance with parameters changed (`inst.with_params(p_max_dbm=40)`).
+    #[pyo3(signature = (**params))]
+    fn with_params(&self, params: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let mut p = *self.inner.params();
+        for (k, v) in overrides(None, params)? {
+            p.set(&k, &v).map_err(value_error)?;
+        }
+        Ok(Instance {
+            inner: self.inner.with_params(p).map_err(value_error)?,
+        })
+    }
+
+    /// BS–RIS channel G, L×K.
+    #[getter(G)]
+    fn g<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<bdris_system::C64>> {
+        convert::to_array2(py, self.inner.g())
+    }
+
+    /// RIS–user channels, M×L (row m is h_{r,m}).
+    #[getter]
+    fn h_r<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<bdris_system::C64>> {
+        convert::rows_to_array2(py, self.inner.h_r(), self.inner.l())
+    }
+
+    /// BS–user channels, M×K (row m is f_m).
+    #[getter]
+    fn f<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<bdris_system::C64>> {
+        convert::rows_to_array2(py, self.inner.f(), self.inner.k())
+    }
+
+    /// The parameters (SI units), as in instance files.
+    #[getter]
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let mut v = serde_json::to_value(self.inner.params()).map_err(value_error)?;
+        v["error_model"] = serde_json::json!(self.inner.params().error_model);
+        json_to_py(py, &v)
+    }
+
+    /// BS antennas K.
+    #[getter(K)]
+    fn k(&self) -> usize {
+        self.inner.k()
+    }
+
+    /// RIS elements L.
+    #[getter(L)]
+    fn l(&self) -> usize {
+        self.inner.l()
+    }
+
+    /// Users M.
+    #[getter(M)]
+    fn m(&self) -> usize {
+        self.inner.m()
+    }
+
+    /// The instance file (JSON), interchangeable with `bdris solve --instance`.
+    fn to_json(&self) -> String {
+        self.inner.to_json_string()
+    }
+
+    /// An instance from its JSON text.
+    #[staticmethod]
+    fn from_json(text: &str) -> PyResult<Self> {
+        Ok(Instance {
+            inner: RsInstance::from_json_str(text, "instance").map_err(value_error)?,
+        })
+    }
+
+    /// An instance file.
+    #[staticmethod]
+    fn load(path: &str) -> PyResult<Self> {
+        Ok(Instance {
+            inner: RsInstance::load(path).map_err(value_error)?,
+        })
+    }
+
+    /// Writes the instance file.
+    fn save(&self, path: &str) -> PyResult<()> {
+        self.inner.save(path).map_err(value_error)
+    }
+
+    fn __repr__(&self) -> String {
+        let p = self.inner.params();
+        format!(
+            "Instance(K={}, L={}, M={}, p_max_w={}, csi_error_ratio={}, error_model={})",
+            self.inner.k(),
+            self.inner.l(),
+            self.inner.m(),
+            p.p_max_w,
+            p.csi_error_ratio,
+            p.error_model
+        )
+    }
+}
+
+/// A solved design: Θ (`theta`, L×L), the precoders (`v0`, K; `V`, M×K with row m the
+/// private precoder v_m), the power-splitting ratios `beta`, the common-rate split
+/// `common_rates`, the worst-case `sum_rate` (bit/s/Hz) and per-user `rates`, the AO
+/// `trace` (a list of dicts), `stats` (times and counts) and the full `evaluation`.
+#[pyclass(module = "bdris", frozen)]
+#[derive(Clone)]
+struct Solution {
+    design: Design,
+    evaluation: Evaluation,
+    trace: serde_json::Value,
+    stats: serde_json::Value,
+    scheme: Scheme,
+    /// The error model it was made robust to.
+    error_model: ErrorModel,
+}
+
+impl Solution {
+    fn from_solved(s: &Solved, scheme: Scheme, error_model: ErrorModel) -> Self {
+        let sum = |f: fn(&bdris_system::TraceRow) -> f64| s.trace.iter().map(f).sum::<f64>();
+        let stats = serde_json::json!({
+            "ao_iterations": s.trace.len() - 1,
+            "sdp_solves": s.sdp_solves,
+            "sdp_solves_all_starts": s.sdp_solves_all_starts,
+            "stage1_s": sum(|r| r.stage1_s),
+            "stage2_s": sum(|r| r.stage2_s),
+            "stage3_s": sum(|r| r.stage3_s),
+            "cg_iterations": s.trace.iter().map(|r| r.stage3_iterations).sum::<usize>(),
+            "cost_evaluations": s.trace.iter().map(|r| r.stage3_cost_evaluations).sum::<usize>(),
+            "elapsed_s": s.elapsed.as_secs_f64(),
+            "start": s.start.to_string(),
+        });
+        Solution {
+            design: s.design.clone(),
+            evaluation: s.evaluation.clone(),
+            trace: serde_json::to_value(&s.trace).unwrap_or_default(),
+            stats,
+            scheme,
+            error_model,
+        }
+    }
+
+    fn json(&self) -> serde_json::Value {
+        let ev = &self.evaluation;
+        let common: Vec<f64> = ev.users.iter().map(|u| u.common_rate).collect();
+        let mut v = self
+            .design
+            .to_json_value(Some(common), Some(ev.sum_rate_bps_hz));
+        v["scheme"] = serde_json::json!(self.scheme.name());
+        v["error_model"] = serde_json::json!(self.error_model);
+        v["evaluation"] = serde_json::to_value(ev).unwrap_or_default();
+        if !self.trace.is_null() {
+            v["trace"] = self.trace.clone();
+        }
+        if !self.stats.is_null() {
+            v["stats"] = self.stats.clone();
+        }
+        v
+    }
+}
+
+#[pymethods]
+impl Solution {
+    /// Θ, L×L.
+    #[getter]
+    fn theta<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<bdris_system::C64>> {
+        convert::to_array2(py, &self.design.theta)
+    }
+
+    /// Common-stream precoder v₀, K.
+    #[getter]
+    fn v0<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<bdris_system::C64>> {
+        convert::to_array1(py, &self.design.v0)
+    }
+
+    /// Private precoders, M×K (row m is v_m).
+    #[getter(V)]
+    fn v<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<bdris_system::C64>> {
+        convert::rows_to_array2(py, &self.design.v, self.design.v0.len())
+    }
+
+    /// Power-splitting ratios β_m.
+    #[getter]
+    fn beta<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<f64>> {
+        convert::reals_to_array(py, &self.design.beta)
+    }
+
+    /// The common-rate split r^c_m, bit/s/Hz.
+    #[getter]
+    fn common_rates<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<f64>> {
+        let c: Vec<f64> = self
+            .evaluation
+            .users
+            .iter()
+            .map(|u| u.common_rate)
+            .collect();
+        convert::reals_to_array(py, &c)
+    }
+
+    /// Per-user rates r^c_m + R^p_m, bit/s/Hz.
+    #[getter]
+    fn rates<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<f64>> {
+        let c: Vec<f64> = self.evaluation.users.iter().map(|u| u.rate).collect();
+        convert::reals_to_array(py, &c)
+    }
+
+    /// Worst-case sum-rate, bit/s/Hz.
+    #[getter]
+    fn sum_rate(&self) -> f64 {
+        self.evaluation.sum_rate_bps_hz
+    }
+
+    /// Worst-case sum-rate, Mbit/s at the instance's bandwidth.
+    #[getter]
+    fn sum_rate_mbps(&self) -> f64 {
+        self.evaluation.sum_rate_mbps
+    }
+
+    /// All constraints hold.
+    #[getter]
+    fn feasible(&self) -> bool {
+        self.evaluation.feasible
+    }
+
+    /// The scheme that made it.
+    #[getter]
+    fn scheme(&self) -> String {
+        self.scheme.name()
+    }
+
+    /// The AO trace: one dict per iteration.
+    #[getter]
+    fn trace<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        json_to_py(py, &self.trace)
+    }
+
+    /// Where the time went: AO iterations, SDPs, CG iterations, stage times.
+    #[getter]
+    fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        json_to_py(py, &self.stats)
+    }
+
+    /// The full evaluation (per-user rates, slacks, checks), as in `bdris solve --json`.
+    #[getter]
+    fn evaluation<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        json_to_py(
+            py,
+            &serde_json::to_value(&self.evaluation).map_err(value_error)?,
+        )
+    }
+
+    /// The solution file (JSON), readable by `bdris` (e.g. the layout of `solve --out`).
+    fn to_json(&self) -> String {
+        serde_json::to_string_pretty(&self.json()).unwrap_or_default()
+    }
+
+    /// A solution from JSON (a file of `bdris solve --out`, or `to_json()`), checked
+    /// against `inst` and evaluated on it. `scheme` says how it was made (for verify:
+    /// `non-robust` designs were made for ϱ = 0).
+    #[staticmethod]
+    #[pyo3(signature = (text, inst, scheme = "proposed"))]
+    fn from_json(text: &str, inst: &Instance, scheme: &str) -> PyResult<Self> {
+        let design = Design::from_json_str(text, &inst.inner, "solution").map_err(value_error)?;
+        let evaluation = rs_evaluate(&inst.inner, &design).map_err(value_error)?;
+        Ok(Solution {
+            design,
+            evaluation,
+            trace: serde_json::Value::Null,
+            stats: serde_json::Value::Null,
+            scheme: scheme.parse().map_err(value_error)?,
+            error_model: inst.inner.params().error_model,
+        })
+    }
+
+    /// The error model the design is robust to (`covariance` or `vector`).
+    #[getter]
+    fn error_model(&self) -> String {
+        self.error_model.name().into()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Solution(scheme={}, sum_rate={:.6} bit/s/Hz, feasible={})",
+            self.scheme.name(),
+            self.evaluation.sum_rate_bps_hz,
+            self.evaluation.feasible
+        )
+    }
+}
+
+/// The solver settings of `bdris solve` with the same options.
+fn settings(
+    scheme: &str,
+    seed: u64,
+    effort: &str,
+    beta_mode: Option<&str>,
+    max_outer: usize,
+    starts: Option<usize>,
+) -> PyResult<(Scheme, AoSettings)> {
+    let effort: Effort = effort.parse().map_err(value_error)?;
+    let scheme: Scheme = scheme.parse().map_err(value_error)?;
+    let mut st = AoSettings::with_effort(effort);
+    if let Some(mode) = beta_mode {
+        st.stage3.beta_mode = match mode {
+            "implicit" => BetaMode::Implicit,
+            "fixed" => BetaMode::Fixed,
+            "both" => BetaMode::Both,
+            other => {
+                return Err(value_error(format!(
+                    "beta_mode: unknown `{other}` (expected implicit, fixed or both)"
+                )));
+            }
+        };
+    }
+    if max_outer == 0 {
+        return Err(value_error("max_outer: must be ≥ 1"));
+    }
+    st.max_outer = max_outer;
+    if let Some(n) = starts {
+        if n == 0 {
+            return Err(value_error("starts: must be ≥ 1"));
+        }
+        st.starts = n;
+    }
+    st.seed = seed;
+    Ok((scheme, st))
+}
+
+fn with_model(inst: &RsInstance, error_model: Option<&str>) -> PyResult<RsInstance> {
+    let Some(m) = error_model else {
+        return Ok(inst.clone());
+    };
+    let mut p = *inst.params();
+    p.error_model = m.parse::<ErrorModel>().map_err(value_error)?;
+    inst.with_params(p).map_err(value_error)
+}
+
+fn infeasible(py: Python<'_>, i: &bdris_system::Infeasibility) -> PyErr {
+    let err = Infeasible::new_err(i.message.clone());
+    let v = err.value(py);
+    let set = |k: &str, x: Bound<'_, PyAny>| {
+        let _ = v.setattr(k, x);
+    };
+    set(
+        "constraint",
+        i.constraint.name().into_pyobject(py).unwrap().into_any(),
+    );
+    set("user", i.user.into_pyobject(py).unwrap().into_any());
+    set("required", i.required.into_pyobject(py).unwrap().into_any());
+    set(
+        "reachable",
+        i.reachable.into_pyobject(py).unwrap().into_any(),
+    );
+    set(
+        "proven",
+        pyo3::types::PyBool::new(py, i.proven).to_owned().into_any(),
+    );
+    set(
+        "message",
+        i.message.clone().into_pyobject(py).unwrap().into_any(),
+    );
+    err
+}
+
+/// Solves `inst` by `scheme` (proposed, b1, b2, b3, b4, no-ris, sdma, non-robust,
+/// group:G) with the solver's `seed`, `effort` (fast, default, thorough) and optional
+/// `error_model` (covariance, vector: overrides the instance's), `beta_mode`,
+/// `max_outer`, `starts`; the same design, bit for bit, as `bdris solve --instance …
+/// --seed SEED` with the same options. The GIL is released while solving. Raises
+/// `bdris.Infeasible` (with the constraint, user and numbers) if the instance is
+/// infeasible, `ValueError` for bad options.
+#[pyfunction]
+#[pyo3(signature = (inst, scheme = "proposed", seed = 1, effort = "default", error_model = None, beta_mode = None, max_outer = 20, starts = None))]
+#[allow(clippy::too_many_arguments)]
+fn solve(
+    py: Python<'_>,
+    inst: &Instance,
+    scheme: &str,
+    seed: u64,
+    effort: &str,
+    error_model: Option<&str>,
+    beta_mode: Option<&str>,
+    max_outer: usize,
+    starts: Option<usize>,
+) -> PyResult<Solution> {
+    let (scheme, st) = settings(scheme, seed, effort, beta_mode, max_outer, starts)?;
+    let inst = with_model(&inst.inner, error_model)?;
+    let out = py.detach(|| run(&inst, scheme, &st));
+    match out.map_err(value_error)? {
+        Outcome::Solved(s) => Ok(Solution::from_solved(&s, scheme, inst.params().error_model)),
+        Outcome::Infeasible(i) => Err(infeasible(py, &i)),
+    }
+}
+
+/// The CLI's evaluation instance (no-RIS designs are judged without the surface).
+fn run(
+    inst: &RsInstance,
+    scheme: Scheme,
+    st: &AoSettings,
+) -> Result<Outcome, bdris_system::SystemError> {
+    let inst = scheme.evaluation_instance(inst)?;
+    solve_scheme(&inst, scheme, st)
+}
+
+/// Solves every instance of `instances` in parallel (rayon, one task per instance) with
+/// the options of `solve`; returns a list with a Solution or the `bdris.Infeasible`
+/// exception (not raised) per instance, in order: the same results as a loop of `solve`.
+#[pyfunction]
+#[pyo3(signature = (instances, scheme = "proposed", seed = 1, effort = "default", error_model = None, beta_mode = None, max_outer = 20, starts = None))]
+#[allow(clippy::too_many_arguments)]
+fn solve_many<'py>(
+    py: Python<'py>,
+    instances: Vec<Bound<'py, Instance>>,
+    scheme: &str,
+    seed: u64,
+    effort: &str,
+    error_model: Option<&str>,
+    beta_mode: Option<&str>,
+    max_outer: usize,
+    starts: Option<usize>,
+) -> PyResult<Bound<'py, PyList>> {
+    let (scheme, st) = settings(scheme, seed, effort, beta_mode, max_outer, starts)?;
+    let insts = instances
+        .iter()
+        .map(|i| with_model(&i.get().inner, error_model))
+        .collect::<PyResult<Vec<_>>>()?;
+    let outs = py.detach(|| {
+        insts
+            .par_iter()
+            .map(|i| run(i, scheme, &st))
+            .collect::<Vec<_>>()
+    });
+    let items = outs
+        .into_iter()
+        .zip(&insts)
+        .map(|(o, inst)| -> PyResult<Bound<'py, PyAny>> {
+            match o.map_err(value_error)? {
+                Outcome::Solved(s) => Ok(Bound::new(
+                    py,
+                    Solution::from_solved(&s, scheme, inst.params().error_model),
+                )?
+                .into_any()),
+                Outcome::Infeasible(i) => Ok(infeasible(py, &i).value(py).clone().into_any()),
+            }
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    PyList::new(py, items)
+}
+
+/// A design from a Solution or a dict {"theta", "v0", "V", "beta"} of arrays, with the
+/// scheme and error model it was made with (a dict: proposed, the instance's model).
+fn design_of(
+    inst: &RsInstance,
+    design: &Bound<'_, PyAny>,
+) -> PyResult<(Design, Scheme, ErrorModel)> {
+    if let Ok(s) = design.cast::<Solution>() {
+        let s = s.get();
+        s.design.check(inst).map_err(value_error)?;
+        return Ok((s.design.clone(), s.scheme, s.error_model));
+    }
+    let d = design.cast::<PyDict>().map_err(|_| {
+        value_error("design: expected a bdris.Solution or a dict with theta, v0, V and beta")
+    })?;
+    let get = |k: &str| {
+        d.get_item(k)?
+            .ok_or_else(|| value_error(format!("design: missing `{k}`")))
+    };
+    let theta: CMat = matrix("theta", &get("theta")?)?;
+    let v0 = vector("v0", &get("v0")?)?;
+    let v = rows("V", &get("V")?)?;
+    let beta = reals("beta", &get("beta")?)?;
+    let d = Design { v0, v, beta, theta };
+    d.check(inst).map_err(value_error)?;
+    Ok((d, Scheme::Proposed, inst.params().error_model))
+}
+
+/// The worst-case evaluation of a design (a Solution or a dict of arrays) on `inst`, as
+/// a dict: sum-rate, per-user rates, slacks, checks, feasibility (the layout of
+/// `bdris solve --json`'s `evaluation`).
+#[pyfunction]
+fn evaluate<'py>(
+    py: Python<'py>,
+    inst: &Instance,
+    design: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let (d, _, _) = design_of(&inst.inner, design)?;
+    let ev = rs_evaluate(&inst.inner, &d).map_err(value_error)?;
+    json_to_py(py, &serde_json::to_value(&ev).map_err(value_error)?)
+}
+
+/// Checks a design against `n` sampled CSI errors of `model` (covariance: ‖ΔH_m‖₂ ≤ δ_m²;
+/// vector: ‖Δh_m‖ ≤ δ_m) drawn with `seed`, as `bdris solve --verify`: QoS and EH outage
+/// fractions and the true sum-rate. A Solution is checked with the common-rate split it
+/// was made with (its error model; ϱ = 0 for a non-robust design).
+#[pyfunction]
+#[pyo3(signature = (inst, design, n = 1000, model = "vector", seed = 1))]
+fn verify<'py>(
+    py: Python<'py>,
+    inst: &Instance,
+    design: &Bound<'py, PyAny>,
+    n: usize,
+    model: &str,
+    seed: u64,
+) -> PyResult<Bound<'py, PyAny>> {
+    let (d, scheme, made_for) = design_of(&inst.inner, design)?;
+    let model: ErrorModel = model.parse().map_err(value_error)?;
+    // The split the design was made with: on its scheme's design instance, under the
+    // error model it was made robust to.
+    let designed_for = scheme
+        .design_instance(&with_model(&inst.inner, Some(made_for.name()))?)
+        .map_err(value_error)?;
+    let inner = inst.inner.clone();
+    let r = py
+        .detach(|| rs_verify(&inner, &designed_for, &d, model, n, seed))
+        .map_err(value_error)?;
+    json_to_py(py, &serde_json::to_value(&r).map_err(value_error)?)
+}
+
+/// bdris: BD-RIS assisted RSMA-SWIPT designs under imperfect CSI, compiled (Rust).
+///
+/// Draw a channel with `Scenario.preset(...).realize(seed)` or build an `Instance` from
+/// your arrays, then `solve`, `evaluate`, `verify`; `solve_many` runs a list in parallel.
+#[pymodule]
+#[pyo3(name = "bdris")]
+fn bdris_py(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<Scenario>()?;
+    m.add_class::<Instance>()?;
+    m.add_class::<Solution>()?;
+    m.add("Infeasible", m.py().get_type::<Infeasible>())?;
+    m.add_function(wrap_pyfunction!(solve, m)?)?;
+    m.add_function(wrap_pyfunction!(solve_many, m)?)?;
+    m.add_function(wrap_pyfunction!(evaluate, m)?)?;
+    m.add_function(wrap_pyfunction!(verify, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,164 @@
+"""Tests of the Python bindings (run by `cargo xtask python`, and by `cargo xtask ci`).
+
+BDRIS_BIN names the `bdris` binary for the CLI comparisons (set by xtask).
+"""
+
+import json
+import os
+import subprocess
+import tempfile
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import bdris
+
+
+def realize(seed=3, **overrides):
+    return bdris.Scenario.preset("default", **overrides).realize(seed)
+
+
+def cplx(obj):
+    """A {"re", "im"} pair of the interchange files as a complex array."""
+    return np.asarray(obj["re"]) + 1j * np.asarray(obj["im"])
+
+
+def test_solve_equals_the_cli_bit_for_bit():
+    inst = realize(3)
+    sol = bdris.solve(inst, seed=3)
+    with tempfile.TemporaryDirectory() as d:
+        ip = os.path.join(d, "inst.json")
+        op = os.path.join(d, "sol.json")
+        inst.save(ip)
+        subprocess.run(
+            [os.environ["BDRIS_BIN"], "solve", "--instance", ip, "--seed", "3", "--out", op],
+            check=True,
+            capture_output=True,
+        )
+        with open(op) as f:
+            cli = json.load(f)
+    assert np.array_equal(sol.theta, cplx(cli["theta"]))
+    assert np.array_equal(sol.V, cplx(cli["v"]))
+    assert np.array_equal(sol.v0, cplx(cli["v0"]))
+    assert np.array_equal(sol.beta, np.asarray(cli["beta"]))
+    assert sol.sum_rate == cli["sum_rate_bps_hz"]
+    assert sol.feasible
+    # The CLI's solution file reads back as a Solution with the same design.
+    back = bdris.Solution.from_json(json.dumps(cli), inst)
+    assert np.array_equal(back.theta, sol.theta) and back.sum_rate == sol.sum_rate
+
+
+def test_instance_from_arrays_round_trips():
+    inst = realize(5, p_max_dbm=35)
+    again = bdris.Instance(inst.G, inst.h_r, inst.f, p_max_dbm=35)
+    for name in ["G", "h_r", "f"]:
+        assert np.array_equal(getattr(inst, name), getattr(again, name)), name
+    assert again.params == inst.params
+    assert (again.K, again.L, again.M) == (3, 30, 4)
+    assert bdris.Instance.from_json(inst.to_json()).to_json() == inst.to_json()
+    # Same channel, same parameters: the same design.
+    assert bdris.solve(again, effort="fast").sum_rate == bdris.solve(inst, effort="fast").sum_rate
+
+
+def test_bad_arrays_raise_value_error_naming_the_field():
+    inst = realize(1)
+    with pytest.raises(ValueError, match=r"^G: expected a 2-D numpy array of dtype complex128"):
+        bdris.Instance(inst.G.real, inst.h_r, inst.f)
+    with pytest.raises(ValueError, match=r"^h_r"):
+        bdris.Instance(inst.G, inst.h_r[0], inst.f)  # 1-D
+    bad = inst.G.copy()
+    bad[2, 1] = np.nan
+    with pytest.raises(ValueError, match=r"G\[2\]\[1\]"):
+        bdris.Instance(bad, inst.h_r, inst.f)
+    with pytest.raises(ValueError, match=r"h_r\[0\]"):
+        bdris.Instance(inst.G, inst.h_r[:, :29], inst.f)  # L mismatch
+    with pytest.raises(ValueError, match=r"^p_max_dbm"):
+        bdris.Instance(inst.G, inst.h_r, inst.f, p_max_dbm="loud")
+    with pytest.raises(ValueError, match=r"csi_error_ratio"):
+        inst.with_params(csi_error_ratio=1.5)
+    with pytest.raises(ValueError, match=r"effort"):
+        bdris.solve(inst, effort="hard")
+    with pytest.raises(ValueError, match=r"scheme"):
+        bdris.solve(inst, scheme="b9")
+    with pytest.raises(ValueError, match=r"unknown field"):
+        bdris.Scenario.preset("default", no_such_field=1)
+
+
+def test_infeasible_raises_with_the_numbers():
+    inst = bdris.Scenario.preset("paper").realize(1)
+    with pytest.raises(bdris.Infeasible) as e:
+        bdris.solve(inst)
+    assert e.value.constraint == "eh"
+    assert e.value.user == 0
+    assert e.value.proven is True
+    assert e.value.required > e.value.reachable > 0
+    assert "energy harvesting" in str(e.value)
+
+
+def test_solve_many_equals_the_loop():
+    insts = [realize(s) for s in range(1, 5)] + [bdris.Scenario.preset("paper").realize(1)]
+    many = bdris.solve_many(insts, effort="fast", seed=2)
+    assert len(many) == 5
+    for inst, got in zip(insts[:4], many[:4]):
+        one = bdris.solve(inst, effort="fast", seed=2)
+        assert isinstance(got, bdris.Solution)
+        assert np.array_equal(got.theta, one.theta) and got.sum_rate == one.sum_rate
+    assert isinstance(many[4], bdris.Infeasible)
+
+
+def test_the_gil_is_released_while_solving():
+    inst = realize(2)
+    ticks = []
+    done = threading.Event()
+
+    def count():
+        while not done.is_set():
+            ticks.append(time.perf_counter())
+            time.sleep(0.001)
+
+    t = threading.Thread(target=count)
+    t.start()
+    t0 = time.perf_counter()
+    bdris.solve(inst, seed=2)
+    t1 = time.perf_counter()
+    done.set()
+    t.join()
+    during = [x for x in ticks if t0 < x < t1]
+    # The counter ticks about every millisecond when it can run; a solve holding the
+    # GIL would leave it at 0–1 ticks for its whole duration (> 50 ms).
+    assert t1 - t0 > 0.05
+    assert len(during) >= 20, (len(during), t1 - t0)
+
+
+def test_evaluate_and_verify():
+    inst = realize(4, csi_error_ratio=0.05)
+    cov = bdris.solve(inst, effort="fast", seed=4)
+    vec = bdris.solve(inst, effort="fast", seed=4, error_model="vector")
+    ev = bdris.evaluate(inst, cov)
+    assert ev["sum_rate_bps_hz"] == cov.sum_rate and ev["feasible"]
+    # The same design given as a dict of arrays.
+    d = {"theta": cov.theta, "v0": cov.v0, "V": cov.V, "beta": cov.beta}
+    assert bdris.evaluate(inst, d)["sum_rate_bps_hz"] == cov.sum_rate
+    r = bdris.verify(inst, cov, 300, "covariance")
+    assert r["qos_outage"] == 0.0 and r["eh_outage"] == 0.0  # Lemma 1
+    assert bdris.verify(inst, cov, 300, "vector")["eh_outage"] > 0.0
+    assert (cov.error_model, vec.error_model) == ("covariance", "vector")
+    # The Solution knows the model it was made for: no need to change the instance.
+    rv = bdris.verify(inst, vec, 300, "vector")
+    assert rv["qos_outage"] == 0.0 and rv["eh_outage"] == 0.0
+    assert vec.sum_rate < cov.sum_rate  # the price of robustness to vector errors
+    with pytest.raises(ValueError, match=r"missing `beta`"):
+        bdris.evaluate(inst, {"theta": cov.theta, "v0": cov.v0, "V": cov.V})
+
+
+def test_solution_json_round_trip():
+    inst = realize(6)
+    sol = bdris.solve(inst, effort="fast", seed=6)
+    back = bdris.Solution.from_json(sol.to_json(), inst)
+    for name in ["theta", "v0", "V", "beta", "common_rates"]:
+        assert np.array_equal(getattr(back, name), getattr(sol, name)), name
+    assert back.sum_rate == sol.sum_rate
+    assert isinstance(sol.trace, list) and sol.trace[-1]["sum_rate_bps_hz"] == sol.sum_rate
+    assert sol.stats["ao_iterations"] == len(sol.trace) - 1
