@@ -78,6 +78,30 @@ fn bad_params_name_the_field() {
 }
 
 #[test]
+fn the_commented_template_reads_back_as_its_preset() {
+    for (p, name) in [(Preset::Default, "default"), (Preset::Paper, "paper")] {
+        let mut c = ScenarioConfig::preset(p);
+        let text = c.to_commented_toml(name);
+        assert!(
+            text.contains("# transmit power budget P_max, dBm\np_max_dbm = 30.0"),
+            "{text}"
+        );
+        assert!(text.contains("error_model = \"covariance\""), "{text}");
+        assert_eq!(ScenarioConfig::from_toml_str(&text, "template").unwrap(), c);
+        // Every field line has its comment.
+        let lines: Vec<&str> = text.lines().collect();
+        for (i, l) in lines.iter().enumerate() {
+            if l.contains(" = ") && !l.starts_with('#') && !l.starts_with("preset") {
+                assert!(lines[i - 1].starts_with("# "), "no comment for `{l}`");
+            }
+        }
+        c.design.error_model = bdris_channel::ErrorModel::Vector;
+        let back = ScenarioConfig::from_toml_str(&c.to_commented_toml(name), "t").unwrap();
+        assert_eq!(back, c);
+    }
+}
+
+#[test]
 fn scenario_toml_round_trip_and_presets() {
     for p in [Preset::Default, Preset::Paper] {
         let c = ScenarioConfig::preset(p);
@@ -102,8 +126,15 @@ fn scenario_errors_name_the_field() {
     let e = ScenarioConfig::from_toml_str("preset = \"default\"\np_max_dbmm = 3\n", "s.toml")
         .unwrap_err();
     assert!(e.to_string().contains("p_max_dbmm"), "{e}");
-    let e = ScenarioConfig::from_toml_str("users = 3\n", "s.toml").unwrap_err();
-    assert!(e.to_string().contains("missing field"), "{e}");
+    // A partial file patches the default preset; a wrong type still names the field.
+    let c = ScenarioConfig::from_toml_str("users = 3\n", "s.toml").unwrap();
+    let mut expected = ScenarioConfig::preset(Preset::Default);
+    expected.users = 3;
+    assert_eq!(c, expected);
+    let e = ScenarioConfig::from_toml_str("users = \"three\"\n", "s.toml").unwrap_err();
+    assert!(e.to_string().contains("users"), "{e}");
+    let e = ScenarioConfig::from_toml_str("[eh]\nthreshold = -20\n", "s.toml").unwrap_err();
+    assert!(e.to_string().contains("threshold"), "{e}");
     let e = ScenarioConfig::from_toml_str(
         "preset = \"default\"\n[links.bs_ris]\nexponent = \"two\"\n",
         "s.toml",

@@ -47,6 +47,9 @@ enum Command {
     Merge(commands::merge::MergeArgs),
     /// Check the paper's qualitative claims on a results directory.
     CheckTrends(commands::check_trends::CheckArgs),
+    /// Print a complete, commented scenario file (every field with its unit) to edit and
+    /// pass to `--config`; fields left out of a file keep the preset's values.
+    Config(commands::config::ConfigArgs),
 }
 
 fn main() -> ExitCode {
@@ -66,6 +69,7 @@ fn main() -> ExitCode {
         Command::Figures(a) => commands::figures::run(a),
         Command::Merge(a) => commands::merge::run(a),
         Command::CheckTrends(a) => commands::check_trends::run(a),
+        Command::Config(a) => commands::config::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

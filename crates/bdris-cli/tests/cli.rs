@@ -477,3 +477,59 @@ fn error_model_vector_end_to_end() {
     );
     let _ = std::fs::remove_file(&inst);
 }
+
+/// `bdris config` prints a commented template that `--config` reads back as the preset;
+/// a partial file patches the default preset, an unknown field is an error naming it.
+#[test]
+fn config_template_and_partial_files() {
+    let dir = std::env::temp_dir().join(format!("bdris-cfg-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let full = dir.join("full.toml");
+    let (code, _, err) = bdris(&[
+        "config",
+        "--preset",
+        "paper",
+        "--out",
+        full.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&full).unwrap();
+    assert!(
+        text.contains("# harvested DC target ϑ per user, dBm\nthreshold_dbm = -28.0"),
+        "{text}"
+    );
+    let solve_json = |args: &[&str]| {
+        let mut a = vec!["solve", "--json", "--effort", "fast"];
+        a.extend(args);
+        let (code, out, err) = bdris(&a);
+        (code, out, err)
+    };
+    // The paper template behaves as --preset paper (infeasible, exit 2).
+    let (code, _, _) = solve_json(&["--config", full.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    // A two-line file: the default preset with P_max = 40 dBm, as --set would give.
+    let part = dir.join("part.toml");
+    std::fs::write(&part, "p_max_dbm = 40\n[links.bs_user]\nexponent = 3.5\n").unwrap();
+    let (code, a, err) = solve_json(&["--config", part.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let (code, b, err) = solve_json(&[
+        "--set",
+        "p_max_dbm=40",
+        "--set",
+        "links.bs_user.exponent=3.5",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let (va, vb): (serde_json::Value, serde_json::Value) = (
+        serde_json::from_str(&a).unwrap(),
+        serde_json::from_str(&b).unwrap(),
+    );
+    assert_eq!(va["sum_rate_bps_hz"], vb["sum_rate_bps_hz"]);
+    std::fs::write(&part, "p_max_dbm = 40\n[eh]\nthreshold = -20\n").unwrap();
+    let (code, _, err) = solve_json(&["--config", part.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(err.contains("threshold"), "{err}");
+    let (code, _, err) = bdris(&["config", "--preset", "nope"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("preset"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -1,5 +1,6 @@
-//! Reading a scenario: TOML or JSON text and files (strict: unknown fields are errors, a
-//! `preset` key names the base the file patches), and dotted `--set` overrides.
+//! Reading a scenario: TOML or JSON text and files (a patch on a preset: a `preset` key
+//! names the base, `default` when absent; unknown fields are errors), dotted `--set`
+//! overrides, and the commented template of `bdris config`.
 
 use super::config::ScenarioConfig;
 use crate::error::{ChannelError, describe_path_error};
@@ -46,6 +47,53 @@ impl ScenarioConfig {
     /// TOML text of this configuration (every field).
     pub fn to_toml_string(&self) -> String {
         toml::to_string(self).expect("scenario serialization cannot fail")
+    }
+
+    /// Every field as commented TOML (`bdris config --preset P`): a file to copy and
+    /// edit. Reading it back gives this configuration.
+    pub fn to_commented_toml(&self, preset: &str) -> String {
+        // In the struct's order; the design table is written even at its defaults.
+        let mut text = toml::to_string(self).expect("scenario serialization cannot fail");
+        if self.design.is_default() {
+            text.push_str(&format!(
+                "\n[design]\nerror_model = \"{}\"\n",
+                self.design.error_model
+            ));
+        }
+        let mut out = format!(
+            "# A bdris scenario (the `{preset}` preset). Every field is optional: a field left\n\
+             # out keeps the preset's value, and `preset = \"default\"` or `\"paper\"` names the\n\
+             # base (default when absent). Unknown fields are errors. Use it with\n\
+             # `bdris solve --config FILE` (and `--set KEY=VALUE` on top).\n\
+             preset = \"{preset}\"\n\n"
+        );
+        let mut section = String::new();
+        for line in text.lines() {
+            if let Some(name) = line.strip_prefix('[').and_then(|l| l.strip_suffix(']')) {
+                section = name.to_string();
+                if let Some(doc) = field_doc(&section) {
+                    out.push_str(&format!("# {doc}\n"));
+                }
+            } else if let Some((key, _)) = line.split_once(" = ") {
+                let path = if section.is_empty() {
+                    key.to_string()
+                } else {
+                    format!("{section}.{key}")
+                };
+                if let Some(doc) = field_doc(&path) {
+                    out.push_str(&format!("# {doc}\n"));
+                }
+            }
+            out.push_str(line);
+            out.push('\n');
+            if line.starts_with("ris_elements = ") && self.ris_shape.is_none() {
+                out.push_str(&format!(
+                    "# {}\n# ris_shape = [5, 6]\n",
+                    field_doc("ris_shape").unwrap_or_default()
+                ));
+            }
+        }
+        out
     }
 
     /// Sets one field by its dotted path (`p_max_dbm`, `links.bs_ris.exponent`,
@@ -102,16 +150,26 @@ impl ScenarioConfig {
         let obj = v
             .as_object_mut()
             .ok_or_else(|| parse_err("a scenario must be a table of fields".into()))?;
-        if let Some(p) = obj.remove("preset") {
-            let name = p
-                .as_str()
-                .ok_or_else(|| parse_err("`preset` must be a string".into()))?;
-            let base = ScenarioConfig::preset(name.parse()?);
-            let mut merged =
-                serde_json::to_value(base).expect("scenario serialization cannot fail");
-            merge(&mut merged, v);
-            v = merged;
+        // A file is a patch on a preset (`preset = "…"`, the default preset when absent):
+        // fields not given keep the preset's values; unknown fields stay errors.
+        let base = match obj.remove("preset") {
+            Some(p) => {
+                let name = p
+                    .as_str()
+                    .ok_or_else(|| parse_err("`preset` must be a string".into()))?;
+                ScenarioConfig::preset(name.parse()?)
+            }
+            None => ScenarioConfig::preset(crate::scenario::Preset::Default),
+        };
+        let mut merged = serde_json::to_value(base).expect("scenario serialization cannot fail");
+        if let Value::Object(m) = &mut merged {
+            m.entry("design").or_insert_with(|| {
+                serde_json::to_value(crate::scenario::DesignConfig::default())
+                    .expect("serializable")
+            });
         }
+        merge(&mut merged, v);
+        v = merged;
         serde_path_to_error::deserialize(v).map_err(|e| parse_err(describe_path_error(&e)))
     }
 }
@@ -158,4 +216,52 @@ fn merge(base: &mut Value, patch: Value) {
         }
         (slot, v) => *slot = v,
     }
+}
+
+/// One line of documentation per field of the template (units and meaning).
+fn field_doc(path: &str) -> Option<&'static str> {
+    Some(match path {
+        "bs_antennas" => "BS antennas K",
+        "ris_elements" => "BD-RIS elements L",
+        "ris_shape" => "URA shape [L_y, L_z] (optional; the most square factorization of L)",
+        "users" => "single-antenna users M",
+        "p_max_dbm" => "transmit power budget P_max, dBm",
+        "noise_dbm" => "antenna noise power σ², dBm",
+        "noise_dec_dbm" => "information-decoding circuit noise σ_d², dBm",
+        "bandwidth_hz" => "bandwidth B, Hz (only to report Mbit/s)",
+        "r_min_mbps" => "QoS target per user R_min, Mbit/s at B",
+        "csi_error_ratio" => "CSI error ratio ϱ ∈ [0, 1): δ_m² = ϱ ‖h_m‖²",
+        "eh" => "energy harvesting: sigmoid Λ(E) = C / (1 + exp(−c (E − d)))",
+        "eh.enabled" => "false removes the EH constraint",
+        "eh.c" => "steepness c, 1/W",
+        "eh.d_w" => "turn-on point d, W",
+        "eh.c_max_w" => "saturation power C, W",
+        "eh.threshold_dbm" => "harvested DC target ϑ per user, dBm",
+        "geometry" => "positions, m (x, y, z)",
+        "geometry.bs" => "BS array reference element",
+        "geometry.ris" => "RIS array reference element",
+        "geometry.user_center" => "centre of the disc users are dropped in (z: their height)",
+        "geometry.user_radius" => "radius of that disc, m",
+        "arrays" => "array orientations (unit vectors)",
+        "arrays.bs_axis" => "axis of the BS's ULA",
+        "arrays.ris_axis_y" => "first axis of the RIS's URA (L_y elements)",
+        "arrays.ris_axis_z" => "second axis of the RIS's URA (L_z elements)",
+        "links.bs_ris" => "BS → RIS link (G): path loss ρ₀ d^(−α), Rician factor ζ",
+        "links.ris_user" => "RIS → user links (h_r)",
+        "links.bs_user" => "BS → user direct links (f)",
+        "links.bs_ris.path_loss_ref"
+        | "links.ris_user.path_loss_ref"
+        | "links.bs_user.path_loss_ref" => "path loss at 1 m ρ₀ (linear; 1e-3 is −30 dB)",
+        "links.bs_ris.exponent" | "links.ris_user.exponent" | "links.bs_user.exponent" => {
+            "path-loss exponent α"
+        }
+        "links.bs_ris.rician_factor"
+        | "links.ris_user.rician_factor"
+        | "links.bs_user.rician_factor" => "Rician factor ζ (linear; inf: pure line of sight)",
+        "design" => "the design problem (not the channel)",
+        "design.error_model" => {
+            "what δ_m bounds: \"covariance\" (‖ΔH_m‖₂ ≤ δ_m², the paper's Lemma 1) or \"vector\" (‖Δh_m‖ ≤ δ_m)"
+        }
+        _ => return None,
+    })
 }

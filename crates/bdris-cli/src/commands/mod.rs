@@ -2,6 +2,7 @@
 
 pub mod channel;
 pub mod check_trends;
+pub mod config;
 pub mod figures;
 pub mod merge;
 pub mod scenario;

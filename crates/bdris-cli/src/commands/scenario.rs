@@ -12,7 +12,9 @@ pub struct ScenarioArgs {
     /// infeasible).
     #[arg(long)]
     pub preset: Option<String>,
-    /// Scenario file (TOML or JSON); replaces the preset.
+    /// Scenario file (TOML or JSON): a patch on a preset (its `preset` key, `default`
+    /// when absent); fields left out keep the preset's values. `bdris config` prints a
+    /// complete, commented one.
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
     /// Override one field, e.g. `--set p_max_dbm=40 --set links.bs_ris.exponent=2.2`.
