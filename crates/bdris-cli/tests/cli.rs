@@ -533,3 +533,63 @@ fn config_template_and_partial_files() {
     assert!(err.contains("preset"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A solution file carries what made it (the instance solved, every solver option, the
+/// version and commit): `solve --from FILE` re-solves it to the same design bit for bit,
+/// for a scenario draw, another scheme and the vector error model alike.
+#[test]
+fn from_a_solution_file_reproduces_the_design() {
+    let dir = std::env::temp_dir().join(format!("bdris-from-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let cases: [&[&str]; 3] = [
+        &["--seed", "4", "--set", "p_max_dbm=35"],
+        &["--seed", "2", "--scheme", "no-ris", "--effort", "fast"],
+        &[
+            "--seed",
+            "3",
+            "--effort",
+            "fast",
+            "--set",
+            "csi_error_ratio=0.02",
+            "--error-model",
+            "vector",
+            "--max-outer",
+            "3",
+        ],
+    ];
+    for (i, args) in cases.iter().enumerate() {
+        let file = dir.join(format!("sol{i}.json"));
+        let mut a = vec!["solve", "--out", file.to_str().unwrap()];
+        a.extend(*args);
+        let (code, _, err) = bdris(&a);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+        let prov = &v["provenance"];
+        assert!(prov["git_commit"].is_string() && prov["solved_instance"]["params"].is_object());
+        let (code, out, err) = bdris(&[
+            "solve",
+            "--json",
+            "--with-design",
+            "--from",
+            file.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{err}");
+        let r: serde_json::Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(r["reproduces"]["same_design"], true, "case {i}: {args:?}");
+        assert_eq!(r["sum_rate_bps_hz"], v["sum_rate_bps_hz"]);
+        assert_eq!(r["design"]["theta"], v["theta"], "case {i}");
+    }
+    // --from takes the place of the instance and solver options.
+    let file = dir.join("sol0.json");
+    let (code, _, err) = bdris(&["solve", "--from", file.to_str().unwrap(), "--scheme", "b1"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("--scheme") && err.contains("--from"), "{err}");
+    // A file without the provenance says what it lacks.
+    let plain = dir.join("plain.json");
+    std::fs::write(&plain, r#"{"theta": 1}"#).unwrap();
+    let (code, _, err) = bdris(&["solve", "--from", plain.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(err.contains("provenance"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -59,6 +59,15 @@ pub struct SolveArgs {
     /// Default: the effort's (thorough: 4, otherwise 1).
     #[arg(long)]
     pub starts: Option<usize>,
+    /// Re-solve the solution file FILE (written by `--out`): its instance and every
+    /// solver option are read from the file, and the new design is compared with the
+    /// file's, bit for bit. Takes the place of the instance and solver options.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["instance", "preset", "config", "overrides", "index", "scheme", "effort", "beta_mode", "starts", "error_model", "max_outer"])]
+    pub from: Option<PathBuf>,
+    /// Include the design (theta, v0, v, beta in the layout of the solution file) in the
+    /// `--json` report.
+    #[arg(long)]
+    pub with_design: bool,
     /// Check the design against this many sampled CSI errors under each error model
     /// (covariance, as Lemma 1 bounds; vector, as the paper states) and report the QoS
     /// and EH outage. 0: no check.
@@ -220,9 +229,24 @@ fn text_report(
 /// Runs `bdris solve`.
 pub fn run(a: &SolveArgs) -> Result<(), CliError> {
     // Every option is checked before anything is solved or written.
-    let (scheme, st, effort) = settings(a)?;
     check_paths(a)?;
-    let inst = with_error_model(instance(a)?, a)?;
+    let (scheme, st, effort, inst, earlier) = match &a.from {
+        Some(path) => {
+            let f = from_file(path)?;
+            (
+                f.scheme,
+                f.settings,
+                f.effort,
+                f.instance,
+                Some((path, f.design)),
+            )
+        }
+        None => {
+            let (scheme, st, effort) = settings(a)?;
+            let inst = with_error_model(instance(a)?, a)?;
+            (scheme, st, effort, inst, None)
+        }
+    };
     // The design is evaluated (and so written and verified) on this instance: the input
     // one, or for no-RIS the one without the surface.
     let inst = scheme.evaluation_instance(&inst)?;
@@ -251,25 +275,35 @@ pub fn run(a: &SolveArgs) -> Result<(), CliError> {
             });
         }
     };
+    let reproduces = earlier.map(|(path, d)| (path, d == s.design));
     let robustness = if a.verify > 0 {
         let designed_for = scheme.design_instance(&inst)?;
         [ErrorModel::Covariance, ErrorModel::Vector]
             .into_iter()
-            .map(|m| {
-                verify(
-                    &inst,
-                    &designed_for,
-                    &s.design,
-                    m,
-                    a.verify,
-                    a.scenario.seed,
-                )
-            })
+            .map(|m| verify(&inst, &designed_for, &s.design, m, a.verify, st.seed))
             .collect::<Result<Vec<_>, _>>()?
     } else {
         Vec::new()
     };
-    let report = build_report(&inst, scheme, &st, effort, &s, &robustness);
+    let mut report = build_report(&inst, scheme, &st, effort, &s, &robustness);
+    if let Some((path, same)) = reproduces {
+        report.json["reproduces"] = serde_json::json!({
+            "file": path.display().to_string(),
+            "same_design": same,
+        });
+        report.text.push_str(&format!(
+            "  re-solved {}: {}\n",
+            path.display(),
+            if same {
+                "the same design, bit for bit"
+            } else {
+                "a DIFFERENT design from the file's (another bdris version or build?)"
+            }
+        ));
+    }
+    if a.with_design {
+        report.json["design"] = s.design.to_json_value(None, None);
+    }
     if let Some(path) = &a.out {
         let ev = &s.evaluation;
         let mut v = s.design.to_json_value(
@@ -280,7 +314,10 @@ pub fn run(a: &SolveArgs) -> Result<(), CliError> {
         for (k, val) in report.json.as_object().expect("object") {
             obj.insert(k.clone(), val.clone());
         }
-        obj.insert("provenance".into(), provenance(a, scheme, effort, &st)?);
+        obj.insert(
+            "provenance".into(),
+            provenance(a, scheme, effort, &st, &inst)?,
+        );
         let text = serde_json::to_string_pretty(&v).expect("serializable");
         output::write_atomic(path, text.as_bytes())?;
     }
@@ -302,9 +339,11 @@ fn provenance(
     scheme: Scheme,
     effort: Effort,
     st: &AoSettings,
+    inst: &Instance,
 ) -> Result<serde_json::Value, CliError> {
-    let instance = match &a.instance {
-        Some(path) => {
+    let instance = match (&a.from, &a.instance) {
+        (Some(path), _) => serde_json::json!({ "from": path.display().to_string() }),
+        (None, Some(path)) => {
             let bytes = std::fs::read(path)
                 .map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
             serde_json::json!({
@@ -313,7 +352,7 @@ fn provenance(
                 "set": a.scenario.overrides,
             })
         }
-        None => serde_json::json!({
+        (None, None) => serde_json::json!({
             "preset": a
                 .scenario
                 .preset
@@ -325,29 +364,130 @@ fn provenance(
             "index": a.scenario.index(),
         }),
     };
+    let solved: serde_json::Value =
+        serde_json::from_str(&inst.to_json_string()).expect("an instance serializes to JSON");
     Ok(serde_json::json!({
         "bdris_version": env!("CARGO_PKG_VERSION"),
+        "git_commit": env!("BDRIS_GIT_COMMIT"),
         "command": std::env::args().collect::<Vec<_>>(),
         "instance": instance,
         "scheme": scheme.name(),
         "effort": effort,
         "settings": st.to_json(),
+        // What `--from` reads back: the instance solved and the options that made it.
+        "solved_instance": solved,
+        "solver": {
+            "scheme": scheme.name(),
+            "effort": effort,
+            "seed": st.seed,
+            "beta_mode": format!("{:?}", st.stage3.beta_mode).to_lowercase(),
+            "max_outer": st.max_outer,
+            "starts": st.starts,
+        },
     }))
+}
+
+/// What `--from` reads from a solution file.
+struct FromFile {
+    scheme: Scheme,
+    settings: AoSettings,
+    effort: Effort,
+    instance: Instance,
+    design: bdris_system::Design,
+}
+
+fn from_file(path: &std::path::Path) -> Result<FromFile, CliError> {
+    let what = path.display().to_string();
+    let bad = |m: String| CliError::Failed(format!("--from {what}: {m}"));
+    let text = std::fs::read_to_string(path).map_err(|e| bad(e.to_string()))?;
+    let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| bad(e.to_string()))?;
+    let prov = &v["provenance"];
+    let (Some(inst_v), Some(solver)) = (
+        prov.get("solved_instance"),
+        prov.get("solver").and_then(|x| x.as_object()),
+    ) else {
+        return Err(bad(
+            "no provenance.solved_instance / provenance.solver: not a solution file of `bdris solve --out` (bdris ≥ 0.1 with --from support)"
+                .into(),
+        ));
+    };
+    let instance = Instance::from_json_str(
+        &inst_v.to_string(),
+        &format!("{what}: provenance.solved_instance"),
+    )?;
+    let field = |k: &str| {
+        solver
+            .get(k)
+            .ok_or_else(|| bad(format!("provenance.solver.{k} is missing")))
+    };
+    let text_of = |k: &str| -> Result<String, CliError> {
+        field(k)?
+            .as_str()
+            .map(str::to_string)
+            .ok_or_else(|| bad(format!("provenance.solver.{k} is not a string")))
+    };
+    let number = |k: &str| -> Result<u64, CliError> {
+        field(k)?.as_u64().ok_or_else(|| {
+            bad(format!(
+                "provenance.solver.{k} is not a non-negative integer"
+            ))
+        })
+    };
+    let (scheme, settings, effort) = solver_settings(
+        &text_of("scheme")?,
+        &text_of("effort")?,
+        Some(&text_of("beta_mode")?),
+        number("max_outer")? as usize,
+        Some(number("starts")? as usize),
+        number("seed")?,
+    )?;
+    let design =
+        bdris_system::Design::from_json_str(&text, &scheme.evaluation_instance(&instance)?, &what)?;
+    Ok(FromFile {
+        scheme,
+        settings,
+        effort,
+        instance,
+        design,
+    })
 }
 
 /// The scheme, the solver settings and the effort the options ask for.
 fn settings(a: &SolveArgs) -> Result<(Scheme, AoSettings, Effort), CliError> {
-    let effort: Effort = a
-        .effort
+    if a.verify > 1_000_000 {
+        eprintln!(
+            "bdris solve: --verify {} evaluates the design that many times per error model: expect a long run",
+            a.verify
+        );
+    }
+    solver_settings(
+        &a.scheme,
+        &a.effort,
+        a.beta_mode.as_deref(),
+        a.max_outer,
+        a.starts,
+        a.scenario.seed,
+    )
+}
+
+/// The solver settings of these options (shared by the command line and `--from`).
+fn solver_settings(
+    scheme: &str,
+    effort: &str,
+    beta_mode: Option<&str>,
+    max_outer: usize,
+    starts: Option<usize>,
+    seed: u64,
+) -> Result<(Scheme, AoSettings, Effort), CliError> {
+    let effort: Effort = effort
         .parse()
         .map_err(|e: bdris_system::SystemError| CliError::usage(format!("--{e}")))?;
     let mut st = AoSettings::with_effort(effort);
-    let scheme: Scheme = a
-        .scheme
+    let scheme: Scheme = scheme
         .parse()
         .map_err(|e: bdris_system::SystemError| CliError::usage(format!("--{e}")))?;
-    if let Some(mode) = &a.beta_mode {
-        st.stage3.beta_mode = match mode.as_str() {
+    if let Some(mode) = beta_mode {
+        st.stage3.beta_mode = match mode {
             "implicit" => BetaMode::Implicit,
             "fixed" => BetaMode::Fixed,
             "both" => BetaMode::Both,
@@ -358,8 +498,8 @@ fn settings(a: &SolveArgs) -> Result<(Scheme, AoSettings, Effort), CliError> {
             }
         };
     }
-    st.max_outer = a.max_outer;
-    if let Some(n) = a.starts {
+    st.max_outer = max_outer;
+    if let Some(n) = starts {
         if n == 0 {
             return Err(CliError::usage("--starts: must be ≥ 1"));
         }
@@ -370,20 +510,14 @@ fn settings(a: &SolveArgs) -> Result<(Scheme, AoSettings, Effort), CliError> {
         }
         st.starts = n;
     }
-    if a.verify > 1_000_000 {
-        eprintln!(
-            "bdris solve: --verify {} evaluates the design that many times per error model: expect a long run",
-            a.verify
-        );
-    }
-    st.seed = a.scenario.seed;
+    st.seed = seed;
     Ok((scheme, st, effort))
 }
 
 /// No output file may be the input instance or another output.
 fn check_paths(a: &SolveArgs) -> Result<(), CliError> {
     let outs = [("--out", &a.out), ("--instance-out", &a.instance_out)];
-    if let Some(input) = &a.instance {
+    for input in a.instance.iter().chain(a.from.iter()) {
         for (flag, out) in outs {
             if out.as_ref().is_some_and(|o| output::same_file(o, input)) {
                 return Err(CliError::usage(format!(
