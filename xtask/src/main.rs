@@ -225,12 +225,13 @@ fn python(args: &[String]) -> Step {
         Command::new(&python).arg("-m").arg("venv").arg(&venv),
     )?;
     let vpy = venv.join("bin").join("python");
-    let mut pkgs = vec!["numpy", "pytest"];
+    // scipy reads the .mat exports (tests/test_bdris.py).
+    let mut pkgs = vec!["numpy", "pytest", "scipy"];
     if wheel {
         pkgs.push("maturin>=1.7,<2");
     }
     if run(
-        "pip install numpy pytest",
+        "pip install numpy pytest scipy",
         Command::new(&vpy)
             .args([
                 "-m",

@@ -11,6 +11,7 @@
 mod aggregate;
 mod commands;
 mod error;
+mod export;
 mod figures;
 mod output;
 mod plot;
@@ -37,7 +38,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Solve one instance (default: the `default` preset, seed 1) and print a report.
-    Solve(commands::solve::SolveArgs),
+    Solve(Box<commands::solve::SolveArgs>),
     /// Draw one channel realization of a scenario and print a summary.
     Channel(commands::channel::ChannelArgs),
     /// Run the figure sweeps: the paper's Section IV (Figs. 3–11) and ours (12: group size,

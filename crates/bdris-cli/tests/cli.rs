@@ -593,3 +593,32 @@ fn from_a_solution_file_reproduces_the_design() {
     assert!(err.contains("provenance"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `--export` writes .npz and .mat (read by numpy and scipy in crates/bdris-py/tests);
+/// any other extension is refused before solving.
+#[test]
+fn export_formats_are_checked_first() {
+    let dir = std::env::temp_dir().join(format!("bdris-exp-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("sol.csv");
+    let (code, _, err) = bdris(&["solve", "--export", bad.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(err.contains("--export") && err.contains(".npz"), "{err}");
+    assert!(!bad.exists());
+    let (npz, mat) = (dir.join("s.npz"), dir.join("s.MAT"));
+    let (code, _, err) = bdris(&[
+        "solve",
+        "--effort",
+        "fast",
+        "--export",
+        npz.to_str().unwrap(),
+        "--export",
+        mat.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let z = std::fs::read(&npz).unwrap();
+    assert_eq!(&z[..4], b"PK\x03\x04");
+    let m = std::fs::read(&mat).unwrap();
+    assert!(m.starts_with(b"MATLAB 5.0 MAT-file") && &m[126..128] == b"IM");
+    let _ = std::fs::remove_dir_all(&dir);
+}

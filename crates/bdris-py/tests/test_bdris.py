@@ -162,3 +162,34 @@ def test_solution_json_round_trip():
     assert back.sum_rate == sol.sum_rate
     assert isinstance(sol.trace, list) and sol.trace[-1]["sum_rate_bps_hz"] == sol.sum_rate
     assert sol.stats["ao_iterations"] == len(sol.trace) - 1
+
+
+def test_cli_exports_read_in_numpy_and_matlab_format():
+    """`bdris solve --export x.npz --export x.mat`: numpy.load and scipy.io.loadmat read
+    the same design as the JSON solution file, in the documented layout."""
+    with tempfile.TemporaryDirectory() as d:
+        paths = {e: os.path.join(d, "sol." + e) for e in ["json", "npz", "mat"]}
+        subprocess.run(
+            [os.environ["BDRIS_BIN"], "solve", "--seed", "2", "--effort", "fast",
+             "--out", paths["json"], "--export", paths["npz"], "--export", paths["mat"]],
+            check=True,
+            capture_output=True,
+        )
+        with open(paths["json"]) as f:
+            j = json.load(f)
+        z = np.load(paths["npz"])
+        assert z["theta"].dtype == np.complex128 and z["theta"].shape == (30, 30)
+        assert np.array_equal(z["theta"], cplx(j["theta"]))
+        assert np.array_equal(z["V"], cplx(j["v"])) and z["V"].shape == (4, 3)
+        assert np.array_equal(z["v0"], cplx(j["v0"])) and z["v0"].shape == (3,)
+        assert np.array_equal(z["beta"], np.asarray(j["beta"]))
+        assert float(z["sum_rate_bps_hz"]) == j["sum_rate_bps_hz"]
+        inst = bdris.Instance.from_json(json.dumps(j["provenance"]["solved_instance"]))
+        assert np.array_equal(z["G"], inst.G) and np.array_equal(z["h_r"], inst.h_r)
+        sio = pytest.importorskip("scipy.io")
+        m = sio.loadmat(paths["mat"])
+        assert np.array_equal(m["theta"], z["theta"])
+        assert np.array_equal(m["V"], z["V"])
+        assert m["v0"].shape == (3, 1) and np.array_equal(m["v0"][:, 0], z["v0"])
+        assert np.array_equal(m["beta"][:, 0], z["beta"])
+        assert m["sum_rate_bps_hz"][0, 0] == j["sum_rate_bps_hz"]

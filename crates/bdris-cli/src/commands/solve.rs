@@ -64,6 +64,11 @@ pub struct SolveArgs {
     /// file's, bit for bit. Takes the place of the instance and solver options.
     #[arg(long, value_name = "FILE", conflicts_with_all = ["instance", "preset", "config", "overrides", "index", "scheme", "effort", "beta_mode", "starts", "error_model", "max_outer"])]
     pub from: Option<PathBuf>,
+    /// Also write the solution (design, rates and the instance solved) for numpy
+    /// (`FILE.npz`, `numpy.load`) or MATLAB (`FILE.mat`, level 5, `load`); repeatable.
+    /// Layout: docs/model.md, "Interchange files".
+    #[arg(long, value_name = "FILE")]
+    pub export: Vec<PathBuf>,
     /// Include the design (theta, v0, v, beta in the layout of the solution file) in the
     /// `--json` report.
     #[arg(long)]
@@ -304,6 +309,12 @@ pub fn run(a: &SolveArgs) -> Result<(), CliError> {
     if a.with_design {
         report.json["design"] = s.design.to_json_value(None, None);
     }
+    if !a.export.is_empty() {
+        let vars = crate::export::variables(&inst, &s.design, &s.evaluation);
+        for path in &a.export {
+            crate::export::write(path, &vars)?;
+        }
+    }
     if let Some(path) = &a.out {
         let ev = &s.evaluation;
         let mut v = s.design.to_json_value(
@@ -516,6 +527,18 @@ fn solver_settings(
 
 /// No output file may be the input instance or another output.
 fn check_paths(a: &SolveArgs) -> Result<(), CliError> {
+    for path in &a.export {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        if !matches!(ext.as_deref(), Some("npz" | "mat")) {
+            return Err(CliError::usage(format!(
+                "--export {}: the extension must be .npz (numpy) or .mat (MATLAB)",
+                path.display()
+            )));
+        }
+    }
     let outs = [("--out", &a.out), ("--instance-out", &a.instance_out)];
     for input in a.instance.iter().chain(a.from.iter()) {
         for (flag, out) in outs {
