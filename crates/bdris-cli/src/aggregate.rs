@@ -3,7 +3,6 @@
 
 use crate::records::{Record, check_records, definition_hash, read_records, results_files};
 use crate::sweeps::{Kind, Sweep};
-use bdris_channel::{Preset, ScenarioConfig};
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -46,8 +45,9 @@ pub fn aggregate(dir: &Path, s: &Sweep) -> Result<Vec<Point>, String> {
             records.entry((r.series, r.x, r.r)).or_insert(r);
         }
     }
-    // The default scenario's bandwidth (1 MHz): Mbit/s = bit/s/Hz × bandwidth / 1e6.
-    let bw = ScenarioConfig::preset(Preset::Default).bandwidth_hz / 1e6;
+    // The base scenario's bandwidth (the default's 1 MHz unless a sweep file sets it):
+    // Mbit/s = bit/s/Hz × bandwidth / 1e6.
+    let bw = s.base_config()?.bandwidth_hz / 1e6;
     let mut points = Vec::new();
     for ci in 0..s.curves().len() {
         let si = s.series_of_curve(ci);
@@ -121,7 +121,7 @@ pub fn aggregate(dir: &Path, s: &Sweep) -> Result<Vec<Point>, String> {
             p.time_s
         ));
     }
-    let stem = dir.join(format!("fig{}", s.fig));
+    let stem = dir.join(s.dir_name());
     std::fs::write(stem.with_extension("csv"), csv)
         .map_err(|e| format!("{}: {e}", dir.display()))?;
     Ok(points)

@@ -13,8 +13,8 @@ use crate::records::{
     OutageRecord, Record, check_records, definition_hash, read_records, results_files,
 };
 use crate::sweeps::{self, CONVERGENCE_ITERS, Kind, OUTAGE_DRAWS, Sweep};
+use bdris_channel::ScenarioConfig;
 use bdris_channel::rng::stream_id;
-use bdris_channel::{Preset, ScenarioConfig};
 use bdris_system::robustness::verify;
 use bdris_system::schemes::{Scheme, solve_scheme};
 use bdris_system::{AoSettings, Effort, Outcome};
@@ -26,10 +26,10 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::Instant;
 
-/// Options of `bdris figures`.
+/// Options of `bdris figures` and `bdris sweep`.
 pub struct RunOptions {
-    /// Figures to run.
-    pub figs: Vec<u32>,
+    /// Sweeps to run (full or quick already).
+    pub sweeps: Vec<Sweep>,
     /// Realizations per point.
     pub realizations: usize,
     /// Few points (first, middle, last).
@@ -59,8 +59,8 @@ struct SweepFile<'a> {
     effort: Effort,
 }
 
-fn figure_dir(out: &Path, fig: u32) -> PathBuf {
-    out.join(format!("fig{fig}"))
+fn figure_dir(out: &Path, s: &Sweep) -> PathBuf {
+    out.join(s.dir_name())
 }
 
 /// The sweep of a figure number, quick or full.
@@ -93,7 +93,8 @@ fn tasks(s: &Sweep, realizations: usize) -> Vec<(usize, usize, usize)> {
     t
 }
 
-fn format_value(key: &str, x: f64) -> String {
+/// The text `--set` gets for value `x` of field `key` (integers for the dimensions).
+pub(crate) fn format_value(key: &str, x: f64) -> String {
     if ["ris_elements", "users", "bs_antennas"].contains(&key) {
         format!("{}", x.round() as i64)
     } else {
@@ -129,7 +130,7 @@ fn point(
     effort: Effort,
 ) -> Result<Point, String> {
     let series = &s.series[si];
-    let mut cfg = ScenarioConfig::preset(Preset::Default);
+    let mut cfg = s.base_config()?;
     for (k, v) in &series.set {
         cfg.set(k, v).map_err(|e| e.to_string())?;
     }
@@ -421,9 +422,9 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
         }
         b.build().map_err(|e| format!("--threads: {e}"))?
     };
-    for &fig in &opts.figs {
-        let s = sweep_of(fig, opts.quick)?;
-        let dir = figure_dir(&opts.out, fig);
+    for s in &opts.sweeps {
+        let fig = s.dir_name();
+        let dir = figure_dir(&opts.out, s);
         std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
         let file_name = match opts.shard {
             Some((i, n)) => format!("results.shard-{i}-of-{n}.jsonl"),
@@ -431,7 +432,7 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
         };
         let path = dir.join(&file_name);
         let sweep_file = SweepFile {
-            sweep: &s,
+            sweep: s,
             realizations: opts.realizations,
             quick: opts.quick,
             seed: opts.seed,
@@ -440,7 +441,7 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
         };
         let definition = serde_json::to_string_pretty(&sweep_file).expect("serializable");
         let hash = definition_hash(&definition);
-        let all = tasks(&s, opts.realizations);
+        let all = tasks(s, opts.realizations);
         let task_set: HashSet<_> = all.iter().copied().collect();
         let mut done = HashSet::new();
         if path.exists() {
@@ -481,7 +482,7 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
         // realization with any record missing is solved again, whole (the records are
         // deterministic) and only the missing records are written. Other sweeps run one
         // task per point, sharded by task index.
-        let chains: Vec<usize> = if chained(&s) {
+        let chains: Vec<usize> = if chained(s) {
             (0..opts.realizations)
                 .filter(|&r| in_shard(r))
                 .filter(|&r| all.iter().any(|t| t.2 == r && !done.contains(t)))
@@ -494,7 +495,7 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
             .enumerate()
             .filter(|&(i, t)| {
                 !done.contains(t)
-                    && if chained(&s) {
+                    && if chained(s) {
                         chains.contains(&t.2)
                     } else {
                         in_shard(i)
@@ -503,7 +504,7 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
             .map(|(_, t)| *t)
             .collect();
         eprintln!(
-            "fig {fig}: {} — {} series × {} points × {} realizations; {} tasks to run{}",
+            "{fig}: {} — {} series × {} points × {} realizations; {} tasks to run{}",
             s.title,
             s.series.len(),
             if s.kind == Kind::Convergence {
@@ -538,7 +539,7 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
             .open(&path)
             .map_err(|e| format!("{}: {e}", path.display()))?;
         let writer = Mutex::new(file);
-        let progress = crate::progress::Progress::new(pending.len() as u64, &format!("fig {fig}"));
+        let progress = crate::progress::Progress::new(pending.len() as u64, &fig);
         // Testing hook: stop (as a kill would) after this many records of the run.
         let fail_after: Option<usize> = std::env::var("BDRIS_FAIL_AFTER_RECORDS")
             .ok()
@@ -565,20 +566,20 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
             Ok(())
         };
         let result: Result<(), String> = pool.install(|| {
-            if chained(&s) {
+            if chained(s) {
                 chains.par_iter().try_for_each(|&r| {
-                    run_chain(&s, r, (opts.seed, opts.quick, opts.effort), &write)
+                    run_chain(s, r, (opts.seed, opts.quick, opts.effort), &write)
                 })
             } else {
                 pending
                     .par_iter()
-                    .try_for_each(|&t| write(run_task(&s, t, opts.seed, opts.quick, opts.effort)?))
+                    .try_for_each(|&t| write(run_task(s, t, opts.seed, opts.quick, opts.effort)?))
             }
         });
         progress.finish();
         result?;
         if opts.shard.is_none() {
-            aggregate_and_plot(&dir, &s)?;
+            aggregate_and_plot(&dir, s)?;
         }
     }
     Ok(())
@@ -606,13 +607,25 @@ pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<(), String> {
         }
     }
     let mut merged_any = false;
-    for fig in sweeps::all().iter().map(|s| s.fig) {
+    // Every sweep directory (one with a sweep.json) of any of the directories.
+    let mut names: std::collections::BTreeSet<String> = std::collections::BTreeSet::new();
+    for d in dirs {
+        for e in std::fs::read_dir(d).map_err(|e| format!("{}: {e}", d.display()))? {
+            let p = e.map_err(|e| format!("{}: {e}", d.display()))?.path();
+            if p.join("sweep.json").is_file() {
+                if let Some(n) = p.file_name().and_then(|n| n.to_str()) {
+                    names.insert(n.to_string());
+                }
+            }
+        }
+    }
+    for fig in names {
         let mut records: BTreeMap<(usize, usize, usize), Record> = BTreeMap::new();
         let mut definition: Option<(PathBuf, String)> = None;
         let mut shards: Vec<(usize, usize, PathBuf)> = Vec::new();
         let mut files: Vec<PathBuf> = Vec::new();
         for d in dirs {
-            let fd = figure_dir(d, fig);
+            let fd = d.join(&fig);
             if !fd.exists() {
                 continue;
             }
@@ -623,7 +636,7 @@ pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<(), String> {
                 None => definition = Some((sp, text)),
                 Some((first, t0)) if *t0 != text => {
                     return Err(format!(
-                        "fig {fig}: {} and {} are different sweeps (seed, realizations, --quick, --effort or points differ): shards of one sweep only",
+                        "{fig}: {} and {} are different sweeps (seed, realizations, --quick, --effort or points differ): shards of one sweep only",
                         first.display(),
                         sp.display()
                     ));
@@ -644,7 +657,7 @@ pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<(), String> {
         let ns: std::collections::BTreeSet<usize> = shards.iter().map(|s| s.1).collect();
         if ns.len() > 1 {
             return Err(format!(
-                "fig {fig}: shards of different splits ({}): merge the shards of one --shard i/n set",
+                "{fig}: shards of different splits ({}): merge the shards of one --shard i/n set",
                 shards
                     .iter()
                     .map(|(i, n, _)| format!("{i}/{n}"))
@@ -657,7 +670,7 @@ pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<(), String> {
                 let count = shards.iter().filter(|s| s.0 == i).count();
                 if count != 1 {
                     return Err(format!(
-                        "fig {fig}: shard {i}/{n} {} (the set must be complete, each shard once)",
+                        "{fig}: shard {i}/{n} {} (the set must be complete, each shard once)",
                         if count == 0 {
                             "is missing"
                         } else {
@@ -670,9 +683,10 @@ pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<(), String> {
         let hash = definition_hash(&text);
         let meta: serde_json::Value =
             serde_json::from_str(&text).map_err(|e| format!("{}: {e}", sweep_json.display()))?;
-        let quick = meta["quick"].as_bool().unwrap_or(false);
         let realizations = meta["realizations"].as_u64().unwrap_or(0) as usize;
-        let s = sweep_of(fig, quick)?;
+        // The sweep as it was run (quick or full, shipped or a user's file).
+        let s: Sweep = serde_json::from_value(meta["sweep"].clone())
+            .map_err(|e| format!("{}: sweep: {e}", sweep_json.display()))?;
         let task_set: HashSet<_> = tasks(&s, realizations).into_iter().collect();
         for p in &files {
             let rs = read_records(p)?;
@@ -683,12 +697,12 @@ pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<(), String> {
         }
         if records.len() < task_set.len() {
             return Err(format!(
-                "fig {fig}: the shards hold {} of the sweep's {} tasks: finish them (--resume) before merging",
+                "{fig}: the shards hold {} of the sweep's {} tasks: finish them (--resume) before merging",
                 records.len(),
                 task_set.len()
             ));
         }
-        let od = figure_dir(out, fig);
+        let od = out.join(&fig);
         std::fs::create_dir_all(&od).map_err(|e| format!("{}: {e}", od.display()))?;
         if sweep_json != od.join("sweep.json") {
             std::fs::write(od.join("sweep.json"), &text)
@@ -705,7 +719,7 @@ pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<(), String> {
         }
         std::fs::write(od.join("results.jsonl"), out_text)
             .map_err(|e| format!("{}: {e}", od.display()))?;
-        eprintln!("fig {fig}: merged {} records", records.len());
+        eprintln!("{fig}: merged {} records", records.len());
         aggregate_and_plot(&od, &s)?;
         merged_any = true;
     }
@@ -724,5 +738,5 @@ pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<(), String> {
 /// `figN.csv` from the records of a figure directory, then its SVG and PNG.
 fn aggregate_and_plot(dir: &Path, s: &Sweep) -> Result<(), String> {
     let points = aggregate(dir, s)?;
-    plot::draw(&dir.join(format!("fig{}", s.fig)), s, &points)
+    plot::draw(&dir.join(s.dir_name()), s, &points)
 }

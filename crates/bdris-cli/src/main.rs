@@ -17,6 +17,7 @@ mod output;
 mod plot;
 mod progress;
 mod records;
+mod sweep_file;
 mod sweeps;
 mod trends;
 
@@ -44,6 +45,9 @@ enum Command {
     /// Run the figure sweeps: the paper's Section IV (Figs. 3–11) and ours (12: group size,
     /// 13–14: outage vs ϱ, 15: sum-rate of the covariance- and vector-robust designs vs ϱ).
     Figures(commands::figures::FiguresArgs),
+    /// Run your own sweep from a file (base scenario, x axis, series, labels) with the
+    /// figure runner: resume, shards, merge, common channels, CSV and plots.
+    Sweep(commands::sweep::SweepArgs),
     /// Merge shard results (`figures --shard i/n`) of several directories.
     Merge(commands::merge::MergeArgs),
     /// Check the paper's qualitative claims on a results directory.
@@ -68,6 +72,7 @@ fn main() -> ExitCode {
         Command::Solve(a) => commands::solve::run(a),
         Command::Channel(a) => commands::channel::run(a),
         Command::Figures(a) => commands::figures::run(a),
+        Command::Sweep(a) => commands::sweep::run(a),
         Command::Merge(a) => commands::merge::run(a),
         Command::CheckTrends(a) => commands::check_trends::run(a),
         Command::Config(a) => commands::config::run(a),

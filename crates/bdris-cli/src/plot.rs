@@ -60,7 +60,14 @@ where
             * 1.3
     };
     let mut c = ChartBuilder::on(&root)
-        .caption(format!("Fig. {}: {}", s.fig, s.title), ("sans-serif", 18))
+        .caption(
+            if s.fig == 0 {
+                s.title.clone()
+            } else {
+                format!("Fig. {}: {}", s.fig, s.title)
+            },
+            ("sans-serif", 18),
+        )
         .margin(12)
         .x_label_area_size(40)
         .y_label_area_size(56)

@@ -1,10 +1,11 @@
-//! One sweep definition per figure of the paper's Section IV (ranges from model.md).
+//! What a sweep is (`Sweep`: its series, x axis and kind), and the paper's figures as the
+//! sweep files shipped in `sweeps/` (ranges from model.md).
 
 use bdris_system::robustness::ErrorModel;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// What a figure plots.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Kind {
     /// Mean worst-case sum-rate against a swept scenario field.
     SumRate,
@@ -29,7 +30,7 @@ impl Kind {
 pub const OUTAGE_DRAWS: usize = 200;
 
 /// One curve: a scheme and scenario overrides (`key=value` as for `--set`).
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct Series {
     /// Legend label.
     pub label: String,
@@ -39,11 +40,27 @@ pub struct Series {
     pub set: Vec<(String, String)>,
 }
 
+/// The scenario every series of a user-defined sweep starts from.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct Base {
+    /// Preset name (`default` or `paper`).
+    pub preset: String,
+    /// Overrides applied before the series' own (`key=value` as for `--set`).
+    pub set: Vec<(String, String)>,
+}
+
 /// A figure's sweep.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct Sweep {
-    /// Figure number in the paper.
+    /// Figure number in the paper (0 for a user-defined sweep); it also keys the channel
+    /// streams of the realizations.
     pub fig: u32,
+    /// Output directory name of a user-defined sweep (the paper's figures: `figN`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Base scenario of a user-defined sweep (the paper's figures: the default preset).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub base: Option<Base>,
     /// Title.
     pub title: String,
     /// x-axis label with unit.
@@ -59,6 +76,27 @@ pub struct Sweep {
 }
 
 impl Sweep {
+    /// The directory and file stem of its results: its name, or `figN`.
+    pub fn dir_name(&self) -> String {
+        self.name
+            .clone()
+            .unwrap_or_else(|| format!("fig{}", self.fig))
+    }
+
+    /// The scenario its series start from, before their overrides.
+    pub fn base_config(&self) -> Result<bdris_channel::ScenarioConfig, String> {
+        use bdris_channel::{Preset, ScenarioConfig};
+        let Some(b) = &self.base else {
+            return Ok(ScenarioConfig::preset(Preset::Default));
+        };
+        let preset: Preset = b.preset.parse().map_err(|e| format!("base.{e}"))?;
+        let mut cfg = ScenarioConfig::preset(preset);
+        for (k, v) in &b.set {
+            cfg.set(k, v).map_err(|e| format!("base.set: {e}"))?;
+        }
+        Ok(cfg)
+    }
+
     /// The plotted curves' labels: the series, or for outage figures a QoS and an EH
     /// curve per series (curve 2i is series i's QoS outage, 2i + 1 its EH outage).
     pub fn curves(&self) -> Vec<String> {
@@ -89,215 +127,32 @@ impl Sweep {
 /// AO iterations shown by the convergence figures (x = 0 … this).
 pub const CONVERGENCE_ITERS: usize = 10;
 
-fn series(label: &str, scheme: &str, set: &[(&str, String)]) -> Series {
-    Series {
-        label: label.into(),
-        scheme: scheme.into(),
-        set: set
-            .iter()
-            .map(|(k, v)| (k.to_string(), v.clone()))
-            .collect(),
-    }
-}
+/// The paper's figures (and ours), as shipped sweep files: `figures` runs these.
+const SHIPPED: [(&str, &str); 13] = [
+    ("fig3", include_str!("../../../sweeps/fig3.toml")),
+    ("fig4", include_str!("../../../sweeps/fig4.toml")),
+    ("fig5", include_str!("../../../sweeps/fig5.toml")),
+    ("fig6", include_str!("../../../sweeps/fig6.toml")),
+    ("fig7", include_str!("../../../sweeps/fig7.toml")),
+    ("fig8", include_str!("../../../sweeps/fig8.toml")),
+    ("fig9", include_str!("../../../sweeps/fig9.toml")),
+    ("fig10", include_str!("../../../sweeps/fig10.toml")),
+    ("fig11", include_str!("../../../sweeps/fig11.toml")),
+    ("fig12", include_str!("../../../sweeps/fig12.toml")),
+    ("fig13", include_str!("../../../sweeps/fig13.toml")),
+    ("fig14", include_str!("../../../sweeps/fig14.toml")),
+    ("fig15", include_str!("../../../sweeps/fig15.toml")),
+];
 
-fn p_series(schemes: &[(&str, &str)]) -> Vec<Series> {
-    let mut out = Vec::new();
-    for p in [20, 30, 40] {
-        for (name, scheme) in schemes {
-            out.push(series(
-                &format!("{name}, P_max = {p} dBm"),
-                scheme,
-                &[("p_max_dbm", p.to_string())],
-            ));
-        }
-    }
-    out
-}
-
-const P_RANGE: [f64; 5] = [20.0, 25.0, 30.0, 35.0, 40.0];
-
-/// Every figure's sweep.
+/// Every figure's sweep, from the shipped files `sweeps/figN.toml` (embedded).
 pub fn all() -> Vec<Sweep> {
-    let conv_x: Vec<f64> = (0..=CONVERGENCE_ITERS).map(|i| i as f64).collect();
-    let p_label = "transmit power budget P_max (dBm)".to_string();
-    vec![
-        Sweep {
-            fig: 3,
-            title: "Convergence for different numbers of BD-RIS elements".into(),
-            x_label: "AO iteration".into(),
-            x_key: None,
-            x: conv_x.clone(),
-            series: [10, 20, 30, 40]
-                .iter()
-                .map(|l| {
-                    series(
-                        &format!("L = {l}"),
-                        "proposed",
-                        &[("ris_elements", l.to_string())],
-                    )
-                })
-                .collect(),
-            kind: Kind::Convergence,
-        },
-        Sweep {
-            fig: 4,
-            title: "Convergence for different CSI error ratios".into(),
-            x_label: "AO iteration".into(),
-            x_key: None,
-            x: conv_x,
-            series: [0.0, 0.01, 0.05, 0.1]
-                .iter()
-                .map(|r| {
-                    series(
-                        &format!("ϱ = {r}"),
-                        "proposed",
-                        &[("csi_error_ratio", r.to_string())],
-                    )
-                })
-                .collect(),
-            kind: Kind::Convergence,
-        },
-        Sweep {
-            fig: 5,
-            title: "Sum-rate vs number of BD-RIS elements".into(),
-            x_label: "number of BD-RIS elements L".into(),
-            x_key: Some("ris_elements".into()),
-            x: vec![10.0, 20.0, 30.0, 40.0, 50.0, 60.0],
-            series: p_series(&[("Opt.-BD-RIS", "proposed")]),
-            kind: Kind::SumRate,
-        },
-        Sweep {
-            fig: 6,
-            title: "BD-RIS vs single-connected RIS".into(),
-            x_label: p_label.clone(),
-            x_key: Some("p_max_dbm".into()),
-            x: P_RANGE.to_vec(),
-            series: vec![
-                series("Opt.-BD-RIS", "proposed", &[]),
-                series("Benchmark-1 (single-connected)", "b1", &[]),
-            ],
-            kind: Kind::SumRate,
-        },
-        Sweep {
-            fig: 7,
-            title: "Proposed vs Benchmarks 2–4".into(),
-            x_label: p_label.clone(),
-            x_key: Some("p_max_dbm".into()),
-            x: P_RANGE.to_vec(),
-            series: vec![
-                series("Opt.-BD-RIS", "proposed", &[]),
-                series("Benchmark-2", "b2", &[]),
-                series("Benchmark-3", "b3", &[]),
-                series("Benchmark-4", "b4", &[]),
-            ],
-            kind: Kind::SumRate,
-        },
-        Sweep {
-            fig: 8,
-            title: "Sum-rate vs power for different numbers of users".into(),
-            x_label: p_label.clone(),
-            x_key: Some("p_max_dbm".into()),
-            x: P_RANGE.to_vec(),
-            series: [2, 4, 6]
-                .iter()
-                .map(|m| series(&format!("M = {m}"), "proposed", &[("users", m.to_string())]))
-                .collect(),
-            kind: Kind::SumRate,
-        },
-        Sweep {
-            fig: 9,
-            title: "Sum-rate vs power for different QoS targets".into(),
-            x_label: p_label,
-            x_key: Some("p_max_dbm".into()),
-            x: P_RANGE.to_vec(),
-            series: [0.1, 1.0, 2.0]
-                .iter()
-                .flat_map(|r| {
-                    [("Opt.-BD-RIS", "proposed"), ("Benchmark-1", "b1")].map(|(n, s)| {
-                        series(
-                            &format!("{n}, R_min = {r} Mbit/s"),
-                            s,
-                            &[("r_min_mbps", r.to_string())],
-                        )
-                    })
-                })
-                .collect(),
-            kind: Kind::SumRate,
-        },
-        Sweep {
-            fig: 10,
-            title: "Sum-rate vs number of BS antennas".into(),
-            x_label: "number of BS antennas K".into(),
-            x_key: Some("bs_antennas".into()),
-            x: vec![2.0, 3.0, 4.0, 5.0, 6.0],
-            series: p_series(&[("Opt.-BD-RIS", "proposed")]),
-            kind: Kind::SumRate,
-        },
-        Sweep {
-            fig: 11,
-            title: "Sum-rate vs CSI error ratio".into(),
-            x_label: "CSI error ratio ϱ".into(),
-            x_key: Some("csi_error_ratio".into()),
-            x: vec![0.0, 0.02, 0.04, 0.06, 0.08, 0.1],
-            series: p_series(&[("Opt.-BD-RIS", "proposed"), ("Benchmark-1", "b1")]),
-            kind: Kind::SumRate,
-        },
-        Sweep {
-            fig: 12,
-            title: "Sum-rate vs BD-RIS group size (beyond the paper)".into(),
-            x_label: "group size G (1 = single-connected, 30 = fully connected)".into(),
-            x_key: Some(GROUP_SIZE.into()),
-            x: vec![1.0, 2.0, 3.0, 5.0, 6.0, 10.0, 15.0, 30.0],
-            series: p_series(&[("group-connected BD-RIS", "group")]),
-            kind: Kind::SumRate,
-        },
-        outage_sweep(
-            13,
-            ErrorModel::Covariance,
-            "covariance errors ‖ΔH_m‖₂ ≤ δ_m² (Lemma 1)",
-        ),
-        outage_sweep(
-            14,
-            ErrorModel::Vector,
-            "vector errors ‖Δh_m‖ ≤ δ_m (the paper's model)",
-        ),
-        Sweep {
-            fig: 15,
-            title: "The price of robustness to the stated error (beyond the paper)".into(),
-            x_label: "CSI error ratio ϱ".into(),
-            x_key: Some("csi_error_ratio".into()),
-            x: vec![0.0, 0.02, 0.04, 0.06, 0.08, 0.1],
-            series: vec![
-                series("covariance-robust (Lemma 1)", "proposed", &[]),
-                series("vector-robust (S-procedure)", "proposed", &[vector()]),
-            ],
-            kind: Kind::SumRate,
-        },
-    ]
-}
-
-/// The override that makes a series' design robust to vector errors.
-fn vector() -> (&'static str, String) {
-    ("design.error_model", "vector".to_string())
-}
-
-/// Outage vs ϱ of the robust design (the paper's, covariance errors), of the non-robust
-/// one (designed for ϱ = 0) and of the design robust to vector errors, at the default
-/// P_max, under one error model (beyond the paper, model.md).
-fn outage_sweep(fig: u32, model: ErrorModel, what: &str) -> Sweep {
-    Sweep {
-        fig,
-        title: format!("Outage vs CSI error ratio, {what}"),
-        x_label: "CSI error ratio ϱ".into(),
-        x_key: Some("csi_error_ratio".into()),
-        x: vec![0.0, 0.02, 0.04, 0.06, 0.08, 0.1],
-        series: vec![
-            series("covariance-robust (proposed)", "proposed", &[]),
-            series("non-robust (designed for ϱ = 0)", "non-robust", &[]),
-            series("vector-robust (proposed)", "proposed", &[vector()]),
-        ],
-        kind: Kind::Outage(model),
-    }
+    SHIPPED
+        .iter()
+        .map(|(stem, text)| {
+            crate::sweep_file::parse(text, &format!("sweeps/{stem}.toml"), stem)
+                .expect("the shipped sweep files are valid (tests/figures.rs runs each)")
+        })
+        .collect()
 }
 
 /// The x key of the group-size sweep: it sets the scheme `group:G`, not a scenario field.

@@ -609,3 +609,161 @@ fn every_figure_runs_in_quick_mode() {
     }
     std::fs::remove_dir_all(&d).ok();
 }
+
+/// The shipped sweep file of Fig. 6, run by `bdris sweep`, reproduces the records that
+/// `figures --fig 6` made before the figures became files (tests/data/README.md).
+#[test]
+fn shipped_fig6_file_reproduces_the_records() {
+    let dir = tmp("shipped6");
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../sweeps/fig6.toml");
+    run(&[
+        "sweep",
+        file.to_str().unwrap(),
+        "--quick",
+        "--realizations",
+        "2",
+        "--threads",
+        "2",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let reference = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fig6-quick-r2.jsonl"),
+    )
+    .unwrap();
+    let mut want: Vec<String> = reference
+        .lines()
+        .map(|l| {
+            serde_json::from_str::<serde_json::Value>(l)
+                .unwrap()
+                .to_string()
+        })
+        .collect();
+    want.sort();
+    assert_eq!(records(&dir), want);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A user's own sweep end to end: a base scenario, a range on a dotted field, two series
+/// with overrides; the CSV (means recomputed from the records), SVG and PNG; resume and
+/// the error for a misspelt field before anything runs.
+#[test]
+fn user_defined_sweep_end_to_end() {
+    let dir = tmp("user");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("exponent.toml");
+    std::fs::write(
+        &file,
+        r#"title = "Sum-rate vs the RIS-user path-loss exponent"
+kind = "sum-rate"
+x_label = "RIS-user path-loss exponent"
+
+[x]
+key = "links.ris_user.exponent"
+range = [2.0, 2.4, 0.2]
+
+[base]
+preset = "default"
+set = { p_max_dbm = 35, ris_elements = 16 }
+
+[[series]]
+label = "BD-RIS"
+scheme = "proposed"
+
+[[series]]
+label = "RIS, R_min = 0.5 Mbit/s"
+scheme = "b1"
+set = { r_min_mbps = 0.5 }
+"#,
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let args = [
+        "sweep",
+        file.to_str().unwrap(),
+        "--realizations",
+        "2",
+        "--effort",
+        "fast",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    run(&args);
+    let d = out.join("exponent");
+    for f in [
+        "exponent.csv",
+        "exponent.svg",
+        "exponent.png",
+        "sweep.json",
+        "results.jsonl",
+    ] {
+        assert!(d.join(f).exists(), "{f} missing");
+    }
+    let csv = std::fs::read_to_string(d.join("exponent.csv")).unwrap();
+    // 2 series × 3 points.
+    assert_eq!(csv.lines().count(), 1 + 6, "{csv}");
+    assert!(csv.contains("\"RIS, R_min = 0.5 Mbit/s\",b1,2.2,"), "{csv}");
+    // The means are those of the records (bit/s/Hz × 1 MHz / 1e6 = Mbit/s).
+    let recs: Vec<serde_json::Value> = std::fs::read_to_string(d.join("results.jsonl"))
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(recs.len(), 12);
+    for line in csv.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let series: u64 = f[0].parse().unwrap();
+        let n = f.len();
+        let x: f64 = f[n - 7].parse().unwrap();
+        let mean: f64 = f[n - 6].parse().unwrap();
+        let xi = [2.0, 2.2, 2.4]
+            .iter()
+            .position(|v| (v - x).abs() < 1e-12)
+            .unwrap() as u64;
+        let vals: Vec<f64> = recs
+            .iter()
+            .filter(|r| r["series"] == series && r["x"] == xi)
+            .map(|r| {
+                if r["feasible"] == true {
+                    r["sum_rate_bps_hz"].as_f64().unwrap()
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        assert_eq!(vals.len(), 2);
+        let want = vals.iter().sum::<f64>() / 2.0;
+        assert!(
+            (mean - want).abs() <= 1e-12 * want.max(1.0),
+            "{line}: {want}"
+        );
+    }
+    // Running it again without --resume refuses; with --resume there is nothing to do.
+    let again = bdris().args(args).output().unwrap();
+    assert!(!again.status.success());
+    let mut resume = args.to_vec();
+    resume.push("--resume");
+    run(&resume);
+    // A misspelt field is an error naming it, before any solve.
+    std::fs::write(
+        &file,
+        std::fs::read_to_string(&file)
+            .unwrap()
+            .replace("r_min_mbps", "r_min_mbs"),
+    )
+    .unwrap();
+    let bad = bdris().args(args).output().unwrap();
+    assert_eq!(bad.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(
+        err.contains("r_min_mbs") && err.contains("series 2"),
+        "{err}"
+    );
+    // The shipped files print as a starting point.
+    let shown = bdris()
+        .args(["sweep", "--show-figure", "9"])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&shown.stdout).contains("key = \"p_max_dbm\""));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -12,6 +12,13 @@ pub struct FiguresArgs {
     /// covariance- and vector-robust designs), or `all`.
     #[arg(long, default_value = "all")]
     pub fig: String,
+    #[command(flatten)]
+    pub run: RunArgs,
+}
+
+/// The options of a sweep run, shared by `figures` and `sweep`.
+#[derive(Args)]
+pub struct RunArgs {
     /// Channel realizations per point (default 100; with --quick 2).
     #[arg(long)]
     pub realizations: Option<usize>,
@@ -40,7 +47,7 @@ pub struct FiguresArgs {
     pub effort: String,
 }
 
-fn parse_shard(a: &FiguresArgs) -> Result<Option<(usize, usize)>, String> {
+fn parse_shard(a: &RunArgs) -> Result<Option<(usize, usize)>, String> {
     let parse = |i: &str, n: &str, what: &str| -> Result<(usize, usize), String> {
         let i: usize = i
             .trim()
@@ -78,16 +85,24 @@ fn parse_shard(a: &FiguresArgs) -> Result<Option<(usize, usize)>, String> {
 const MAX_REALIZATIONS: usize = 1_000_000;
 
 /// Runs `bdris figures`.
-pub fn run(a: &FiguresArgs) -> Result<(), CliError> {
-    let figs: Vec<u32> = if a.fig == "all" {
-        crate::sweeps::all().iter().map(|s| s.fig).collect()
+pub fn run(args: &FiguresArgs) -> Result<(), CliError> {
+    let quick = args.run.quick;
+    let sweeps: Vec<crate::sweeps::Sweep> = if args.fig == "all" {
+        crate::sweeps::all()
+            .into_iter()
+            .map(|s| if quick { crate::sweeps::quick(s) } else { s })
+            .collect()
     } else {
-        let f: u32 = a.fig.parse().map_err(|_| {
-            CliError::usage(format!("--fig: expected 3–15 or all, got `{}`", a.fig))
+        let f: u32 = args.fig.parse().map_err(|_| {
+            CliError::usage(format!("--fig: expected 3–15 or all, got `{}`", args.fig))
         })?;
-        figures::sweep_of(f, false).map_err(CliError::Usage)?;
-        vec![f]
+        vec![figures::sweep_of(f, quick).map_err(CliError::Usage)?]
     };
+    run_sweeps(sweeps, &args.run)
+}
+
+/// Runs sweeps with the shared options (`figures` and `sweep`).
+pub fn run_sweeps(sweeps: Vec<crate::sweeps::Sweep>, a: &RunArgs) -> Result<(), CliError> {
     let realizations = a.realizations.unwrap_or(if a.quick { 2 } else { 100 });
     if realizations == 0 {
         return Err(CliError::usage("--realizations: must be ≥ 1"));
@@ -108,7 +123,7 @@ pub fn run(a: &FiguresArgs) -> Result<(), CliError> {
         t.clamp(1, cap)
     });
     let opts = figures::RunOptions {
-        figs,
+        sweeps,
         realizations,
         quick: a.quick,
         out: a.out.clone(),

@@ -7,3 +7,4 @@ pub mod figures;
 pub mod merge;
 pub mod scenario;
 pub mod solve;
+pub mod sweep;

@@ -1,0 +1,50 @@
+//! `bdris sweep FILE.toml`: a user-defined sweep (format: `sweep_file.rs`, docs/figures.md)
+//! run by the engine of `figures` (resume, shards, merge, progress, common channels).
+
+use super::figures::{RunArgs, run_sweeps};
+use crate::error::CliError;
+use crate::output;
+use clap::Args;
+use std::path::PathBuf;
+
+/// Arguments of `bdris sweep`.
+#[derive(Args)]
+pub struct SweepArgs {
+    /// The sweep file (TOML): a base scenario, the x axis (any scenario field by its
+    /// dotted path, a list or a range), the series (schemes and overrides) and labels.
+    #[arg(value_name = "FILE", required_unless_present = "show_figure")]
+    pub file: Option<PathBuf>,
+    /// Print the shipped sweep file of paper figure N (3–15) instead, as a starting point
+    /// for your own study.
+    #[arg(long, value_name = "N", conflicts_with = "file")]
+    pub show_figure: Option<u32>,
+    #[command(flatten)]
+    pub run: RunArgs,
+}
+
+/// Runs `bdris sweep`.
+pub fn run(a: &SweepArgs) -> Result<(), CliError> {
+    if let Some(n) = a.show_figure {
+        let s = crate::figures::sweep_of(n, false).map_err(CliError::Usage)?;
+        return output::print(&crate::sweep_file::render(&s));
+    }
+    let path = a
+        .file
+        .as_ref()
+        .expect("clap requires FILE without --show-figure");
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError::usage(format!("{}: {e}", path.display())))?;
+    let stem = path
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("sweep")
+        .to_string();
+    let s = crate::sweep_file::parse(&text, &path.display().to_string(), &stem)
+        .map_err(CliError::Usage)?;
+    let s = if a.run.quick {
+        crate::sweeps::quick(s)
+    } else {
+        s
+    };
+    run_sweeps(vec![s], &a.run)
+}

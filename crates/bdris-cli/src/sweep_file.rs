@@ -1,0 +1,406 @@
+//! Sweep files: a study as TOML (`bdris sweep FILE.toml`), and the paper's figures as the
+//! same files (`sweeps/figN.toml`, embedded in the binary). The format:
+//!
+//! ```toml
+//! name = "my-study"              # results directory (default: the file's stem)
+//! title = "Sum-rate vs P_max"    # plot title
+//! kind = "sum-rate"              # sum-rate | convergence | outage-covariance | outage-vector
+//! x_label = "P_max (dBm)"
+//! fig = 6                        # the paper's figures only: keys their channel streams
+//!
+//! [x]                            # not for convergence (x = AO iteration)
+//! key = "p_max_dbm"              # any scenario field by its dotted path, or group_size
+//! values = [20, 25, 30]          # or: range = [20, 40, 5] (start, stop, step)
+//!
+//! [base]                         # optional
+//! preset = "default"
+//! set = { r_min_mbps = 0.5, "links.bs_ris.exponent" = 2.2 }
+//!
+//! [[series]]
+//! label = "BD-RIS"
+//! scheme = "proposed"            # default proposed
+//! set = { "design.error_model" = "vector" }
+//! ```
+
+use crate::sweeps::{Base, CONVERGENCE_ITERS, GROUP_SIZE, Kind, Series, Sweep};
+use bdris_system::robustness::ErrorModel;
+use serde::Deserialize;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct File {
+    fig: Option<u32>,
+    name: Option<String>,
+    title: String,
+    kind: String,
+    x_label: Option<String>,
+    x: Option<FileX>,
+    base: Option<FileBase>,
+    series: Vec<FileSeries>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileX {
+    key: String,
+    values: Option<Vec<f64>>,
+    range: Option<[f64; 3]>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileBase {
+    preset: Option<String>,
+    set: Option<toml::Table>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileSeries {
+    label: String,
+    scheme: Option<String>,
+    set: Option<toml::Table>,
+}
+
+/// The `key=value` pairs of a TOML table, nested tables flattened to dotted keys, values
+/// written as `--set` reads them.
+fn pairs(prefix: &str, t: &toml::Table, out: &mut Vec<(String, String)>) {
+    for (k, v) in t {
+        let key = if prefix.is_empty() {
+            k.clone()
+        } else {
+            format!("{prefix}.{k}")
+        };
+        match v {
+            toml::Value::Table(inner) => pairs(&key, inner, out),
+            toml::Value::String(s) => out.push((key, s.clone())),
+            toml::Value::Integer(i) => out.push((key, i.to_string())),
+            toml::Value::Float(f) => out.push((key, f.to_string())),
+            other => out.push((key, other.to_string())),
+        }
+    }
+}
+
+/// A value of a `range`: start + k·step, rounded to 12 significant digits so that
+/// `[0, 0.1, 0.02]` gives 0.06, not 0.060000000000000005.
+fn range(start: f64, stop: f64, step: f64) -> Result<Vec<f64>, String> {
+    if !(start.is_finite() && stop.is_finite() && step.is_finite() && step > 0.0) {
+        return Err(format!(
+            "x.range: need finite start and stop and a step > 0, got [{start}, {stop}, {step}]"
+        ));
+    }
+    let n = ((stop - start) / step + 1e-9).floor();
+    if !(0.0..=10_000.0).contains(&n) {
+        return Err(format!(
+            "x.range: [{start}, {stop}, {step}] gives {} points (1 to 10001 allowed)",
+            n + 1.0
+        ));
+    }
+    (0..=n as usize)
+        .map(|k| {
+            format!("{:.11e}", start + k as f64 * step)
+                .parse::<f64>()
+                .map_err(|e| e.to_string())
+        })
+        .collect()
+}
+
+/// Parses a sweep file; `what` names it in errors, `stem` is the default name. Every
+/// series' overrides and the x key are tried on the base scenario, so a misspelt field
+/// is an error here, not after hours of solving.
+pub fn parse(text: &str, what: &str, stem: &str) -> Result<Sweep, String> {
+    let f: File = toml::from_str(text).map_err(|e| format!("{what}: {e}"))?;
+    let err = |m: String| format!("{what}: {m}");
+    let kind = match f.kind.as_str() {
+        "sum-rate" => Kind::SumRate,
+        "convergence" => Kind::Convergence,
+        "outage-covariance" => Kind::Outage(ErrorModel::Covariance),
+        "outage-vector" => Kind::Outage(ErrorModel::Vector),
+        other => {
+            return Err(err(format!(
+                "kind: unknown `{other}` (expected sum-rate, convergence, outage-covariance or outage-vector)"
+            )));
+        }
+    };
+    let (x_key, x) = match (kind, f.x) {
+        (Kind::Convergence, None) => (None, (0..=CONVERGENCE_ITERS).map(|i| i as f64).collect()),
+        (Kind::Convergence, Some(_)) => {
+            return Err(err(
+                "x: a convergence sweep has no x table (x = AO iteration)".into(),
+            ));
+        }
+        (_, None) => return Err(err("x: missing (key and values or range)".into())),
+        (_, Some(x)) => {
+            let values = match (x.values, x.range) {
+                (Some(v), None) => v,
+                (None, Some([a, b, c])) => range(a, b, c).map_err(err)?,
+                _ => return Err(err("x: give exactly one of values and range".into())),
+            };
+            if values.is_empty() || values.iter().any(|v| !v.is_finite()) {
+                return Err(err("x.values: need at least one finite value".into()));
+            }
+            (Some(x.key), values)
+        }
+    };
+    if f.series.is_empty() {
+        return Err(err("series: at least one [[series]] is needed".into()));
+    }
+    let base = f.base.map(|b| {
+        let mut set = Vec::new();
+        if let Some(t) = &b.set {
+            pairs("", t, &mut set);
+        }
+        Base {
+            preset: b.preset.unwrap_or_else(|| "default".into()),
+            set,
+        }
+    });
+    let series: Vec<Series> = f
+        .series
+        .into_iter()
+        .map(|s| {
+            let mut set = Vec::new();
+            if let Some(t) = &s.set {
+                pairs("", t, &mut set);
+            }
+            Series {
+                label: s.label,
+                scheme: s.scheme.unwrap_or_else(|| "proposed".into()),
+                set,
+            }
+        })
+        .collect();
+    let sweep = Sweep {
+        fig: f.fig.unwrap_or(0),
+        name: match (f.fig, f.name) {
+            (_, Some(n)) => Some(n),
+            (Some(_), None) => None,
+            (None, None) => Some(stem.to_string()),
+        },
+        base,
+        title: f.title,
+        x_label: f
+            .x_label
+            .unwrap_or_else(|| x_key.clone().unwrap_or_else(|| "AO iteration".into())),
+        x_key,
+        x,
+        series,
+        kind,
+    };
+    check(&sweep).map_err(err)?;
+    Ok(sweep)
+}
+
+/// Every series' scenario builds at the first and last x.
+fn check(s: &Sweep) -> Result<(), String> {
+    if let Some(n) = &s.name {
+        if n.is_empty() || n.contains(['/', '\\']) || n.starts_with('.') {
+            return Err(format!("name: `{n}` is not a directory name"));
+        }
+    }
+    let base = s.base_config()?;
+    for (i, series) in s.series.iter().enumerate() {
+        let what = format!("series {} (`{}`)", i + 1, series.label);
+        // On a group-size axis the scheme is `group`, made `group:G` at each x.
+        let scheme = if s.x_key.as_deref() == Some(GROUP_SIZE) {
+            if series.scheme != "group" {
+                return Err(format!(
+                    "{what}: x.key = \"{GROUP_SIZE}\" needs scheme = \"group\" (it becomes group:G at each x)"
+                ));
+            }
+            format!("group:{}", s.x[0].round().max(1.0) as usize)
+        } else {
+            series.scheme.clone()
+        };
+        scheme
+            .parse::<bdris_system::schemes::Scheme>()
+            .map_err(|e| format!("{what}: {e}"))?;
+        let mut cfg = base.clone();
+        for (k, v) in &series.set {
+            cfg.set(k, v).map_err(|e| format!("{what}: set {e}"))?;
+        }
+        for x in [s.x[0], s.x[s.x.len() - 1]] {
+            let mut c = cfg.clone();
+            match s.x_key.as_deref() {
+                Some(GROUP_SIZE) | None => {}
+                Some(key) => c
+                    .set(key, &crate::figures::format_value(key, x))
+                    .map_err(|e| format!("x.key: {e}"))?,
+            }
+            c.validate()
+                .map_err(|e| format!("{what} at x = {x}: {e}"))?;
+        }
+    }
+    Ok(())
+}
+
+/// The file of a sweep (what `parse` reads back as the same sweep).
+pub fn render(s: &Sweep) -> String {
+    use std::fmt::Write;
+    let q = |t: &str| toml::Value::String(t.to_string()).to_string();
+    let num = |x: f64| {
+        if x.fract() == 0.0 && x.abs() < 1e15 {
+            format!("{x:.1}")
+        } else {
+            format!("{x}")
+        }
+    };
+    // A number that reads back as the same text is written bare, anything else quoted.
+    let value = |v: &str| {
+        let bare = v.parse::<i64>().is_ok_and(|i| i.to_string() == v)
+            || v.parse::<f64>()
+                .is_ok_and(|f| f.is_finite() && f.to_string() == v);
+        if bare { v.to_string() } else { q(v) }
+    };
+    let key = |k: &str| {
+        if k.chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+        {
+            k.to_string()
+        } else {
+            q(k)
+        }
+    };
+    let table = |set: &[(String, String)]| {
+        let items: Vec<String> = set
+            .iter()
+            .map(|(k, v)| format!("{} = {}", key(k), value(v)))
+            .collect();
+        format!("{{ {} }}", items.join(", "))
+    };
+    let kind = match s.kind {
+        Kind::SumRate => "sum-rate",
+        Kind::Convergence => "convergence",
+        Kind::Outage(ErrorModel::Covariance) => "outage-covariance",
+        Kind::Outage(ErrorModel::Vector) => "outage-vector",
+    };
+    let mut t = String::new();
+    if s.fig != 0 {
+        let _ = writeln!(t, "fig = {}", s.fig);
+    }
+    if let Some(n) = &s.name {
+        let _ = writeln!(t, "name = {}", q(n));
+    }
+    let _ = writeln!(t, "title = {}", q(&s.title));
+    let _ = writeln!(t, "kind = \"{kind}\"");
+    let _ = writeln!(t, "x_label = {}", q(&s.x_label));
+    if let Some(key) = &s.x_key {
+        let values: Vec<String> = s.x.iter().map(|&x| num(x)).collect();
+        let _ = writeln!(
+            t,
+            "\n[x]\nkey = {}\nvalues = [{}]",
+            q(key),
+            values.join(", ")
+        );
+    }
+    if let Some(b) = &s.base {
+        let _ = writeln!(t, "\n[base]\npreset = {}", q(&b.preset));
+        if !b.set.is_empty() {
+            let _ = writeln!(t, "set = {}", table(&b.set));
+        }
+    }
+    for se in &s.series {
+        let _ = writeln!(
+            t,
+            "\n[[series]]\nlabel = {}\nscheme = {}",
+            q(&se.label),
+            q(&se.scheme)
+        );
+        if !se.set.is_empty() {
+            let _ = writeln!(t, "set = {}", table(&se.set));
+        }
+    }
+    t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_shipped_figure_round_trips_through_render() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../sweeps");
+        for s in crate::sweeps::all() {
+            let text = render(&s);
+            assert_eq!(
+                parse(&text, "mem", "unused").unwrap(),
+                s,
+                "fig {}:\n{text}",
+                s.fig
+            );
+            // The files are in the canonical form render writes.
+            let file = std::fs::read_to_string(dir.join(format!("fig{}.toml", s.fig))).unwrap();
+            assert_eq!(file, text, "fig {}", s.fig);
+        }
+    }
+
+    #[test]
+    fn ranges_and_errors() {
+        let text =
+            |x: &str, series: &str| format!("title = \"t\"\nkind = \"sum-rate\"\n{x}\n{series}");
+        let one = "[[series]]\nlabel = \"a\"\n";
+        let s = parse(
+            &text(
+                "[x]\nkey = \"csi_error_ratio\"\nrange = [0, 0.1, 0.02]",
+                one,
+            ),
+            "f",
+            "st",
+        )
+        .unwrap();
+        assert_eq!(s.x, vec![0.0, 0.02, 0.04, 0.06, 0.08, 0.1]);
+        assert_eq!(s.name.as_deref(), Some("st"));
+        assert_eq!(s.series[0].scheme, "proposed");
+        let e = parse(
+            &text("[x]\nkey = \"p_max_dbmm\"\nvalues = [20]", one),
+            "f",
+            "st",
+        )
+        .unwrap_err();
+        assert!(e.contains("p_max_dbmm"), "{e}");
+        let e = parse(
+            &text(
+                "[x]\nkey = \"p_max_dbm\"\nvalues = [20]",
+                "[[series]]\nlabel = \"a\"\nscheme = \"b9\"\n",
+            ),
+            "f",
+            "st",
+        )
+        .unwrap_err();
+        assert!(e.contains("series 1") && e.contains("b9"), "{e}");
+        let e = parse(
+            &text(
+                "[x]\nkey = \"p_max_dbm\"\nvalues = [20]",
+                "[[series]]\nlabel = \"a\"\nset = { users = \"many\" }\n",
+            ),
+            "f",
+            "st",
+        )
+        .unwrap_err();
+        assert!(e.contains("users"), "{e}");
+        let e = parse(
+            &text(
+                "[x]\nkey = \"p_max_dbm\"\nvalues = [20]\nrange = [1, 2, 1]",
+                one,
+            ),
+            "f",
+            "st",
+        )
+        .unwrap_err();
+        assert!(e.contains("exactly one"), "{e}");
+        let e = parse(
+            &text("[x]\nkey = \"p_max_dbm\"\nvalues = [20]", one).replace("sum-rate", "rates"),
+            "f",
+            "st",
+        )
+        .unwrap_err();
+        assert!(e.contains("kind"), "{e}");
+        let e = parse(
+            &text("[x]\nkey = \"p_max_dbm\"\nvalues = [20]\ncolour = 1", one),
+            "f",
+            "st",
+        )
+        .unwrap_err();
+        assert!(e.contains("colour"), "{e}");
+    }
+}
