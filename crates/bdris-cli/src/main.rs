@@ -14,6 +14,8 @@ mod error;
 mod export;
 mod figures;
 mod output;
+mod paper;
+mod pgf;
 mod plot;
 mod progress;
 mod records;

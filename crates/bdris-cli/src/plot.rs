@@ -130,7 +130,11 @@ where
 /// The legend position (a corner, or the middle of a side) whose region of the plot holds
 /// the fewest data points (error bars included), so the legend hides as little as
 /// possible; corners win ties.
-fn legend_corner(points: &[Point], (x0, x1): (f64, f64), ymax: f64) -> SeriesLabelPosition {
+pub(crate) fn legend_corner(
+    points: &[Point],
+    (x0, x1): (f64, f64),
+    ymax: f64,
+) -> SeriesLabelPosition {
     // (position, left half?, band of the y axis as fractions of ymax)
     let candidates = [
         (SeriesLabelPosition::UpperLeft, true, (0.55, 1.0)),
@@ -158,9 +162,14 @@ fn legend_corner(points: &[Point], (x0, x1): (f64, f64), ymax: f64) -> SeriesLab
         .unwrap_or(SeriesLabelPosition::LowerRight)
 }
 
-/// Writes `stem.svg` and `stem.png`.
+/// Writes `stem.svg` and `stem.png` (screen), and for a paper `stem.pdf` (vector, column
+/// width) and `stem.tex` (pgfplots).
 pub fn draw(stem: &Path, s: &Sweep, points: &[Point]) -> Result<(), String> {
     register_font();
+    let tex = stem.with_extension("tex");
+    std::fs::write(&tex, crate::pgf::picture(s, points))
+        .map_err(|e| format!("{}: {e}", tex.display()))?;
+    crate::paper::draw_pdf(stem, s, points)?;
     let svg = stem.with_extension("svg");
     chart(
         SVGBackend::new(&svg, (640, 480)).into_drawing_area(),

@@ -694,11 +694,31 @@ set = { r_min_mbps = 0.5 }
         "exponent.csv",
         "exponent.svg",
         "exponent.png",
+        "exponent.pdf",
+        "exponent.tex",
         "sweep.json",
         "results.jsonl",
     ] {
         assert!(d.join(f).exists(), "{f} missing");
     }
+    // The paper figure: a vector PDF with the serif font embedded, 3.5 in × 2.6 in
+    // (252 × 187 pt), and a pgfplots picture with one \addplot and legend entry per curve.
+    let pdf = std::fs::read(d.join("exponent.pdf")).unwrap();
+    let text = String::from_utf8_lossy(&pdf);
+    assert!(pdf.starts_with(b"%PDF-"), "not a PDF");
+    assert!(text.contains("DejaVuSerif"), "font not embedded");
+    assert!(text.contains("/MediaBox [0 0 252 187]"), "not column width");
+    let tex = std::fs::read_to_string(d.join("exponent.tex")).unwrap();
+    assert!(
+        tex.contains("width=3.5in") && tex.contains("font=\\footnotesize"),
+        "{tex}"
+    );
+    assert_eq!(tex.matches("\\addplot").count(), 2, "{tex}");
+    assert!(
+        tex.contains("\\addlegendentry{RIS, $R_{\\min}$ = 0.5 Mbit/s}"),
+        "{tex}"
+    );
+    assert!(!tex.contains("title="), "no title inside a paper figure");
     let csv = std::fs::read_to_string(d.join("exponent.csv")).unwrap();
     // 2 series × 3 points.
     assert_eq!(csv.lines().count(), 1 + 6, "{csv}");

@@ -1,0 +1,166 @@
+//! Figures for a paper: a pgfplots picture (`NAME.tex`, `\input` it in LaTeX) at IEEE
+//! column width (3.5 in) with the document's own 8 pt serif text (`\footnotesize`),
+//! distinct marks and line styles per curve (readable in greyscale), error bars, a legend
+//! with the marks, no title inside the plot (the caption is the paper's), subscripts
+//! and Greek letters in LaTeX, integer ticks where x takes integer values; outage figures
+//! carry a commented `ymode=log` line to switch on. The data are inline, so the file
+//! compiles alone with `\usepackage{pgfplots}`.
+
+use crate::aggregate::Point;
+use crate::sweeps::{Kind, Sweep};
+use std::fmt::Write;
+
+/// pgfplots marks and dash patterns, cycled independently of the colours.
+const MARKS: [&str; 7] = ["o", "square", "triangle", "diamond", "x", "+", "pentagon"];
+const DASHES: [&str; 4] = ["solid", "dashed", "dotted", "dashdotted"];
+const COLORS: [&str; 6] = [
+    "{rgb,255:red,0;green,114;blue,178}",
+    "{rgb,255:red,213;green,94;blue,0}",
+    "{rgb,255:red,0;green,158;blue,115}",
+    "{rgb,255:red,204;green,121;blue,167}",
+    "{rgb,255:red,86;green,180;blue,233}",
+    "{rgb,255:red,230;green,159;blue,0}",
+];
+
+/// Plain text of a label as LaTeX: the symbols of our labels in math mode, the rest
+/// escaped.
+pub fn latex(text: &str) -> String {
+    // Longest first, so that P_max is not read as P followed by _max.
+    const SYMBOLS: [(&str, &str); 16] = [
+        ("P_max", "$P_{\\max}$"),
+        ("R_min", "$R_{\\min}$"),
+        ("ΔH_m", "$\\Delta H_m$"),
+        ("Δh_m", "$\\Delta h_m$"),
+        ("δ_m²", "$\\delta_m^2$"),
+        ("δ_m", "$\\delta_m$"),
+        ("h_m", "$h_m$"),
+        ("‖₂", "$\\|_2$"),
+        ("‖", "$\\|$"),
+        ("≤", "$\\le$"),
+        ("≥", "$\\ge$"),
+        ("ϱ", "$\\varrho$"),
+        ("–", "--"),
+        ("Mbit/s", "Mbit/s"),
+        ("×", "$\\times$"),
+        ("→", "$\\to$"),
+    ];
+    let mut out = String::new();
+    let mut rest = text;
+    'outer: while let Some(c) = rest.chars().next() {
+        for (from, to) in SYMBOLS {
+            if let Some(r) = rest.strip_prefix(from) {
+                out.push_str(to);
+                rest = r;
+                continue 'outer;
+            }
+        }
+        match c {
+            '%' | '&' | '#' | '_' | '$' | '{' | '}' => {
+                out.push('\\');
+                out.push(c);
+            }
+            '\\' => out.push_str("\\textbackslash{}"),
+            '~' => out.push_str("\\textasciitilde{}"),
+            '^' => out.push_str("\\textasciicircum{}"),
+            _ => out.push(c),
+        }
+        rest = &rest[c.len_utf8()..];
+    }
+    // Adjacent math runs ($a$$b$) merge.
+    out.replace("$$", "")
+}
+
+/// The pgfplots picture of a sweep's aggregated points.
+pub fn picture(s: &Sweep, points: &[Point]) -> String {
+    let mut t = String::new();
+    let integer_x = s.x.iter().all(|x| x.fract() == 0.0) && s.x.len() <= 12;
+    let outage = matches!(s.kind, Kind::Outage(_));
+    let _ = writeln!(
+        t,
+        "% {} — bdris {} (`bdris sweep`/`figures`); \\input this file in LaTeX with\n\
+         % \\usepackage{{pgfplots}} \\pgfplotsset{{compat=1.16}}. The data are the figure's CSV.",
+        s.title,
+        env!("CARGO_PKG_VERSION")
+    );
+    t.push_str("\\begin{tikzpicture}\n\\begin{axis}[\n");
+    t.push_str("  width=3.5in, height=2.6in, font=\\footnotesize,\n");
+    let _ = writeln!(t, "  xlabel={{{}}},", latex(&s.x_label));
+    let _ = writeln!(t, "  ylabel={{{}}},", latex(s.kind.y_label()));
+    // Few points: tick each one (the sweep's own values); plain decimals, never 2·10⁻².
+    if integer_x || s.x.len() <= 8 {
+        t.push_str("  xtick=data,\n");
+    }
+    t.push_str(
+        "  scaled ticks=false, xticklabel style={/pgf/number format/fixed}, yticklabel style={/pgf/number format/fixed},\n",
+    );
+    if outage {
+        t.push_str(
+            "  ymin=0, ymax=1,\n  % ymode=log, ymin=1e-3,   % a log axis for small outage\n",
+        );
+    } else {
+        t.push_str("  ymin=0,\n");
+    }
+    // The legend where it hides the fewest points (as in the PNG and PDF).
+    let (x0, x1) =
+        s.x.iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |a, &x| {
+                (a.0.min(x), a.1.max(x))
+            });
+    let ymax = if outage {
+        1.0
+    } else {
+        points
+            .iter()
+            .map(|p| p.mean + p.stderr)
+            .fold(1e-6, f64::max)
+            * 1.1
+    };
+    use plotters::prelude::SeriesLabelPosition as P;
+    let pos = match crate::plot::legend_corner(points, (x0, x1), ymax) {
+        P::UpperLeft => "legend pos=north west",
+        P::UpperRight => "legend pos=north east",
+        P::LowerLeft => "legend pos=south west",
+        P::MiddleRight => "legend style={at={(0.97,0.5)}, anchor=east}",
+        P::MiddleLeft => "legend style={at={(0.03,0.5)}, anchor=west}",
+        _ => "legend pos=south east",
+    };
+    let _ = writeln!(t, "  {pos},");
+    t.push_str(
+        "  grid=major, grid style={gray!25},\n  legend cell align=left, legend style={font=\\scriptsize, fill=white, fill opacity=0.85, text opacity=1},\n  error bars/y dir=both, error bars/y explicit,\n]\n",
+    );
+    for (ci, label) in s.curves().iter().enumerate() {
+        let color = COLORS[ci % COLORS.len()];
+        let mark = MARKS[ci % MARKS.len()];
+        let dash = DASHES[(ci / 2 + ci) % DASHES.len()];
+        let _ = writeln!(
+            t,
+            "\\addplot+[color={color}, mark={mark}, {dash}, thick, mark options={{solid, scale=0.9}}] table[x=x, y=y, y error=e] {{\nx y e"
+        );
+        for p in points.iter().filter(|p| p.series == ci) {
+            let _ = writeln!(t, "{} {} {}", p.x, p.mean, p.stderr);
+        }
+        let _ = writeln!(t, "}};\n\\addlegendentry{{{}}}", latex(label));
+    }
+    t.push_str("\\end{axis}\n\\end{tikzpicture}\n");
+    t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn labels_become_latex() {
+        assert_eq!(
+            latex("transmit power budget P_max (dBm)"),
+            "transmit power budget $P_{\\max}$ (dBm)"
+        );
+        assert_eq!(latex("CSI error ratio ϱ"), "CSI error ratio $\\varrho$");
+        assert_eq!(
+            latex("vector errors ‖Δh_m‖ ≤ δ_m"),
+            "vector errors $\\|\\Delta h_m\\|$ $\\le$ $\\delta_m$"
+        );
+        assert_eq!(latex("50% & a_b #1"), "50\\% \\& a\\_b \\#1");
+        assert_eq!(latex("R_min = 1 Mbit/s"), "$R_{\\min}$ = 1 Mbit/s");
+    }
+}
