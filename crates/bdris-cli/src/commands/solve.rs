@@ -155,7 +155,7 @@ fn text_report(
     let mbps = |r: f64| bps_hz_to_mbps(r, p.bandwidth_hz);
     writeln!(
         t,
-        "bdris solve: K = {}, L = {}, M = {}, P_max = {:.1} dBm, ϱ = {} ({} errors), scheme {}, effort {:?}, β {:?}",
+        "bdris solve: K = {}, L = {}, M = {}, P_max = {:.1} dBm, ϱ = {} ({} errors), scheme {}, effort {}, β {}",
         inst.k(),
         inst.l(),
         inst.m(),
@@ -163,8 +163,8 @@ fn text_report(
         p.csi_error_ratio,
         p.error_model,
         scheme.name(),
-        effort,
-        beta_mode
+        format!("{effort:?}").to_lowercase(),
+        format!("{beta_mode:?}").to_lowercase()
     )?;
     writeln!(
         t,
@@ -180,11 +180,7 @@ fn text_report(
             mbps(u.r_private),
             mbps(u.rate),
             u.beta,
-            if u.psi_w > 0.0 {
-                10.0 * (u.eh_rf_w / u.psi_w).log10()
-            } else {
-                f64::INFINITY
-            }
+            eh_margin_db(u.eh_rf_w, u.psi_w)
         )?;
     }
     let ms = |f: fn(&TraceRow) -> f64| s.trace.iter().map(f).sum::<f64>() * 1e3;
@@ -229,6 +225,17 @@ fn text_report(
         )?;
     }
     Ok(())
+}
+
+/// 10 log10(harvested RF share / target) in dB, for the report: a margin within the
+/// evaluator's 1e-6 relative tolerance of 0 (4e-6 dB) prints as 0.00, not −0.00, which
+/// would read as a violation.
+fn eh_margin_db(eh_rf_w: f64, psi_w: f64) -> f64 {
+    if psi_w <= 0.0 {
+        return f64::INFINITY;
+    }
+    let db = 10.0 * (eh_rf_w / psi_w).log10();
+    if db.abs() < 1e-5 { 0.0 } else { db }
 }
 
 /// Runs `bdris solve`.
