@@ -222,6 +222,7 @@ fn point_record(
                 trace,
                 outage: None,
                 sweep: None,
+                resolve: None,
             }
         }
         _ => Record {
@@ -235,6 +236,7 @@ fn point_record(
             trace: (s.kind == Kind::Convergence).then(|| vec![0.0; CONVERGENCE_ITERS + 1]),
             outage: None,
             sweep: None,
+            resolve: None,
         },
     }
 }
@@ -410,6 +412,7 @@ fn outage_record(
         trace: None,
         outage: Some(outage),
         sweep: None,
+        resolve: None,
     })
 }
 
@@ -550,6 +553,10 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
                 return Ok(());
             }
             rec.sweep = Some(hash.clone());
+            // A quick run caps Stage 3's CG too, which `bdris solve` has no option for.
+            if !opts.quick {
+                rec.resolve = Some(resolve_command(s, (rec.series, rec.x, rec.r), opts)?);
+            }
             let line = serde_json::to_string(&rec).expect("serializable");
             let mut f = writer.lock().expect("writer lock");
             writeln!(f, "{line}")
@@ -583,6 +590,55 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+/// `bdris solve` arguments that solve one task's instance alone: the base preset, every
+/// override and the swept value as `--set`, the channel seed and realization index, the
+/// solver seed, the scheme and the effort (and the AO cap of quick and convergence runs).
+fn resolve_command(
+    s: &Sweep,
+    task: (usize, usize, usize),
+    opts: &RunOptions,
+) -> Result<String, String> {
+    let p = point(s, task, opts.seed, opts.quick, opts.effort)?;
+    let quote = |v: &str| {
+        if v.chars()
+            .all(|c| c.is_ascii_alphanumeric() || "._-+:=".contains(c))
+        {
+            v.to_string()
+        } else {
+            format!("'{}'", v.replace('\'', "'\\''"))
+        }
+    };
+    let mut cmd = format!(
+        "bdris solve --seed {} --index {} --solver-seed {}",
+        opts.seed, p.id, p.st.seed
+    );
+    if let Some(b) = &s.base {
+        cmd.push_str(&format!(" --preset {}", quote(&b.preset)));
+        for (k, v) in &b.set {
+            cmd.push_str(&format!(" --set {}", quote(&format!("{k}={v}"))));
+        }
+    }
+    for (k, v) in &s.series[task.0].set {
+        cmd.push_str(&format!(" --set {}", quote(&format!("{k}={v}"))));
+    }
+    match s.x_key.as_deref() {
+        Some(sweeps::GROUP_SIZE) | None => {}
+        Some(key) => cmd.push_str(&format!(
+            " --set {}",
+            quote(&format!("{key}={}", format_value(key, s.x[task.1])))
+        )),
+    }
+    cmd.push_str(&format!(
+        " --scheme {} --effort {}",
+        quote(&p.scheme.name()),
+        format!("{:?}", opts.effort).to_lowercase()
+    ));
+    if p.st.max_outer != AoSettings::default().max_outer {
+        cmd.push_str(&format!(" --max-outer {}", p.st.max_outer));
+    }
+    Ok(cmd)
 }
 
 /// The shard `(i, n)` of a results file name (`results.shard-i-of-n.jsonl`), `None` for an

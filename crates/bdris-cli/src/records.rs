@@ -32,6 +32,11 @@ pub struct Record {
     /// or a merge can refuse records of another run ([`definition_hash`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sweep: Option<String>,
+    /// The `bdris solve` command that solves this point's instance alone (the same
+    /// channel, scheme and solver seed; a chained sweep's point may be higher than that
+    /// cold solve, since it also starts from its neighbours' designs).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub resolve: Option<String>,
 }
 
 /// FNV-1a (64 bits, hex) of a sweep definition's text as written to `sweep.json`: every

@@ -787,3 +787,49 @@ set = { r_min_mbps = 0.5 }
     assert!(String::from_utf8_lossy(&shown.stdout).contains("key = \"p_max_dbm\""));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A record names the `bdris solve` command of its point; on a sweep whose points are not
+/// chained (an axis that changes K) it gives the record's sum-rate exactly.
+#[test]
+fn a_record_resolves_with_bdris_solve() {
+    let dir = tmp("resolve");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("antennas.toml");
+    std::fs::write(
+        &file,
+        "title = \"t\"\nkind = \"sum-rate\"\n[x]\nkey = \"bs_antennas\"\nvalues = [2, 4]\n[base]\nset = { ris_elements = 12 }\n[[series]]\nlabel = \"RIS\"\nscheme = \"b1\"\nset = { r_min_mbps = 0.2 }\n",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    run(&[
+        "sweep",
+        file.to_str().unwrap(),
+        "--realizations",
+        "1",
+        "--seed",
+        "5",
+        "--effort",
+        "fast",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(out.join("antennas/results.jsonl")).unwrap();
+    let mut checked = 0;
+    for line in text.lines() {
+        let rec: serde_json::Value = serde_json::from_str(line).unwrap();
+        let cmd = rec["resolve"].as_str().unwrap();
+        assert!(cmd.starts_with("bdris solve --seed 5 --index "), "{cmd}");
+        let args: Vec<&str> = cmd.split(' ').skip(1).collect();
+        let o = bdris().args(&args).arg("--json").output().unwrap();
+        assert!(
+            o.status.success(),
+            "{cmd}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert_eq!(v["sum_rate_bps_hz"], rec["sum_rate_bps_hz"], "{cmd}");
+        checked += 1;
+    }
+    assert_eq!(checked, 2);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -59,10 +59,14 @@ pub struct SolveArgs {
     /// Default: the effort's (thorough: 4, otherwise 1).
     #[arg(long)]
     pub starts: Option<usize>,
+    /// Seed of the solver's randomization (Gaussian draws, random starts). Default: --seed.
+    /// A figure record's `resolve` command sets it to the point's stream index.
+    #[arg(long, value_name = "SEED")]
+    pub solver_seed: Option<u64>,
     /// Re-solve the solution file FILE (written by `--out`): its instance and every
     /// solver option are read from the file, and the new design is compared with the
     /// file's, bit for bit. Takes the place of the instance and solver options.
-    #[arg(long, value_name = "FILE", conflicts_with_all = ["instance", "preset", "config", "overrides", "index", "scheme", "effort", "beta_mode", "starts", "error_model", "max_outer"])]
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["instance", "preset", "config", "overrides", "index", "scheme", "effort", "beta_mode", "starts", "error_model", "max_outer", "solver_seed"])]
     pub from: Option<PathBuf>,
     /// Also write the solution (design, rates and the instance solved) for numpy
     /// (`FILE.npz`, `numpy.load`) or MATLAB (`FILE.mat`, level 5, `load`); repeatable.
@@ -484,7 +488,7 @@ fn settings(a: &SolveArgs) -> Result<(Scheme, AoSettings, Effort), CliError> {
         a.beta_mode.as_deref(),
         a.max_outer,
         a.starts,
-        a.scenario.seed,
+        a.solver_seed.unwrap_or(a.scenario.seed),
     )
 }
 
