@@ -19,14 +19,7 @@ const SERIF: &[u8] = include_bytes!("../assets/DejaVuSerif.ttf");
 /// 3.5 in × 2.6 in at 72 units per inch (1 SVG unit = 1 pt in the PDF).
 const SIZE: (u32, u32) = (252, 187);
 
-const COLORS: [RGBColor; 6] = [
-    RGBColor(0, 114, 178),
-    RGBColor(213, 94, 0),
-    RGBColor(0, 158, 115),
-    RGBColor(204, 121, 167),
-    RGBColor(86, 180, 233),
-    RGBColor(230, 159, 0),
-];
+use crate::plot::COLORS;
 
 /// Dash patterns (on, off) in pt; (0, 0) is solid.
 const DASHES: [(u32, u32); 3] = [(0, 0), (4, 2), (1, 2)];
@@ -41,12 +34,7 @@ fn chart(svg: &mut String, s: &Sweep, points: &[Point]) -> Result<(), String> {
     let root = SVGBackend::with_string(svg, SIZE).into_drawing_area();
     let e = |x: DrawingAreaErrorKind<std::io::Error>| x.to_string();
     root.fill(&WHITE).map_err(e)?;
-    let (x0, x1) =
-        s.x.iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |a, &x| {
-                (a.0.min(x), a.1.max(x))
-            });
-    let pad = ((x1 - x0) * 0.03).max(1e-9);
+    let (x0, x1, pad) = crate::plot::x_range(s);
     let ymax = if matches!(s.kind, Kind::Outage(_)) {
         1.0
     } else {

@@ -23,7 +23,18 @@ fn register_font() {
     });
 }
 
-const COLORS: [RGBColor; 6] = [
+/// The smallest and largest x of a sweep and the 3 % padding of the axis around them.
+pub(crate) fn x_range(s: &Sweep) -> (f64, f64, f64) {
+    let (x0, x1) =
+        s.x.iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |a, &x| {
+                (a.0.min(x), a.1.max(x))
+            });
+    (x0, x1, ((x1 - x0) * 0.03).max(1e-9))
+}
+
+/// Okabe–Ito colours (distinguishable with colour-vision deficiencies).
+pub(crate) const COLORS: [RGBColor; 6] = [
     RGBColor(0, 114, 178),
     RGBColor(213, 94, 0),
     RGBColor(0, 158, 115),
@@ -42,12 +53,7 @@ where
 {
     let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
     root.fill(&WHITE).map_err(e)?;
-    let (x0, x1) =
-        s.x.iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |a, &x| {
-                (a.0.min(x), a.1.max(x))
-            });
-    let pad = ((x1 - x0) * 0.03).max(1e-9);
+    let (x0, x1, pad) = x_range(s);
     // Outage is a probability: a fixed 0–1 axis keeps an all-zero curve readable.
     let ymax = if matches!(s.kind, crate::sweeps::Kind::Outage(_)) {
         1.05

@@ -128,6 +128,23 @@ fn dominates(c: &mut Claims, fig: u32, t: &Table, a: &str, b: &str) -> Result<()
     Ok(())
 }
 
+/// The claim that a robust design has no outage under the errors it was made for: a
+/// realization without a design counts as full outage, so all outage must come from
+/// those (mean ≤ 1 − feasible fraction).
+fn no_outage(c: &mut Claims, fig: u32, who: &str, what: &str, model: &str, r: &[Row]) {
+    let m = r
+        .iter()
+        // 1e-12: the two fractions are means of 0/1 values, equal up to rounding when
+        // every outage is a missing design.
+        .map(|p| (1.0 - p.2) - p.1 + 1e-12)
+        .fold(f64::INFINITY, f64::min);
+    c.check_in(
+        &format!("fig {fig}: {who} designs have no {what} outage under {model} errors"),
+        m,
+        "(outage probability)",
+    );
+}
+
 /// Prints every claim and returns the number broken.
 pub fn check(dir: &Path) -> Result<usize, String> {
     let mut c = Claims { held: 0, broken: 0 };
@@ -232,36 +249,14 @@ pub fn check(dir: &Path) -> Result<usize, String> {
                 // realization without a design counts as full outage, so the claim is
                 // that all outage comes from those: mean ≤ 1 − feasible fraction.
                 if let Some(r) = robust {
-                    let m = r
-                        .iter()
-                        // 1e-12: the two fractions are means of 0/1 values, equal up to
-                        // rounding when every outage is a missing design.
-                        .map(|p| (1.0 - p.2) - p.1 + 1e-12)
-                        .fold(f64::INFINITY, f64::min);
-                    c.check_in(
-                        &format!(
-                            "fig {fig}: robust designs have no {what} outage under {model} errors"
-                        ),
-                        m,
-                        "(outage probability)",
-                    );
+                    no_outage(&mut c, fig, "robust", what, model, r);
                 }
             }
             if fig == 14 {
                 // The S-procedure design holds for every vector error (as fig 13's robust
                 // design for every covariance error), missing designs aside.
                 if let Some(r) = t.get(&format!("vector-robust (proposed): {what} outage")) {
-                    let m = r
-                        .iter()
-                        .map(|p| (1.0 - p.2) - p.1 + 1e-12)
-                        .fold(f64::INFINITY, f64::min);
-                    c.check_in(
-                        &format!(
-                            "fig {fig}: vector-robust designs have no {what} outage under {model} errors"
-                        ),
-                        m,
-                        "(outage probability)",
-                    );
+                    no_outage(&mut c, fig, "vector-robust", what, model, r);
                 }
             }
             if let (Some(r), Some(n)) = (robust, naive) {

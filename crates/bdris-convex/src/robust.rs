@@ -53,6 +53,24 @@ fn bordered(v: &Herm, h: &CVec, sign: f64, lambda: Scalar, corner: Affine) -> He
     m
 }
 
+/// The S-procedure LMI of either bound: sign +1 for t ≤ min (corner −t − λδ²), −1 for
+/// t ≥ max (corner t − λδ²).
+fn bound(
+    model: &mut Model,
+    v: &Herm,
+    h: &CVec,
+    delta: f64,
+    t: Affine,
+    sign: f64,
+    what: &str,
+) -> Result<Scalar, ConvexError> {
+    check(v, h, delta, what)?;
+    let lambda = model.nonneg();
+    let corner = t * -sign - Affine::term(lambda, delta * delta);
+    model.constrain_psd(bordered(v, h, sign, lambda, corner))?;
+    Ok(lambda)
+}
+
 /// Constrains t ≤ min_{‖Δ‖ ≤ δ} (h + Δ)ᴴ V (h + Δ) (the worst-case received power of a
 /// covariance V under a bounded channel error) and returns the S-procedure multiplier λ.
 ///
@@ -82,11 +100,7 @@ pub fn worst_case_quadratic_ge(
     delta: f64,
     t: impl Into<Affine>,
 ) -> Result<Scalar, ConvexError> {
-    check(v, h, delta, "worst_case_quadratic_ge")?;
-    let lambda = model.nonneg();
-    let corner = -t.into() - Affine::term(lambda, delta * delta);
-    model.constrain_psd(bordered(v, h, 1.0, lambda, corner))?;
-    Ok(lambda)
+    bound(model, v, h, delta, t.into(), 1.0, "worst_case_quadratic_ge")
 }
 
 /// Constrains t ≥ max_{‖Δ‖ ≤ δ} (h + Δ)ᴴ V (h + Δ) (the worst-case interference of a
@@ -98,11 +112,15 @@ pub fn worst_case_quadratic_le(
     delta: f64,
     t: impl Into<Affine>,
 ) -> Result<Scalar, ConvexError> {
-    check(v, h, delta, "worst_case_quadratic_le")?;
-    let lambda = model.nonneg();
-    let corner = t.into() - Affine::term(lambda, delta * delta);
-    model.constrain_psd(bordered(v, h, -1.0, lambda, corner))?;
-    Ok(lambda)
+    bound(
+        model,
+        v,
+        h,
+        delta,
+        t.into(),
+        -1.0,
+        "worst_case_quadratic_le",
+    )
 }
 
 /// (max(0, |hᴴv| − δ‖v‖))² and (|hᴴv| + δ‖v‖)²: the two worst cases for V = v vᴴ, in

@@ -105,48 +105,39 @@ fn single_user_bound_on_block_diagonal_unitaries() {
     }
 }
 
+/// Brockett's cost on St(n, p) with one retraction: the optimum is the weighted sum of
+/// the p smallest eigenvalues. CG stops at ‖grad‖ ≤ 1e-10, so the cost is within
+/// ~1e-20 × curvature of it; 1e-8 relative leaves room for rounding.
+fn brockett_reaches_its_optimum(m: &Stiefel, seed: u64, n: usize, p: usize) {
+    let mut prob = Brockett::random(&mut rng(seed), n, p);
+    let x0 = m.random_point(&mut rng(seed + 50));
+    let mut settings = tight();
+    settings.grad_tol = 1e-10;
+    let cg = ConjugateGradient::new(settings, BetaRule::default());
+    let rep = cg.solve(m, &mut prob, x0).unwrap();
+    let opt = prob.optimum();
+    assert!(
+        (rep.cost - opt).abs() <= 1e-8 * opt.abs().max(1.0),
+        "n {n} p {p}: {} vs {opt}",
+        rep.cost
+    );
+    assert!(m.offmanifold(&rep.x) < 1e-12 * n as f64);
+}
+
 #[test]
 fn brockett_on_stiefel_reaches_weighted_smallest_eigenvalues() {
     for (seed, n, p) in [(1u64, 10usize, 3usize), (2, 20, 5)] {
-        let mut prob = Brockett::random(&mut rng(seed), n, p);
-        let m = Stiefel::new(n, p);
-        let x0 = m.random_point(&mut rng(seed + 50));
-        let mut settings = tight();
-        settings.grad_tol = 1e-10;
-        let cg = ConjugateGradient::new(settings, BetaRule::default());
-        let rep = cg.solve(&m, &mut prob, x0).unwrap();
-        let opt = prob.optimum();
-        assert!(
-            (rep.cost - opt).abs() <= 1e-8 * opt.abs().max(1.0),
-            "{} vs {opt}",
-            rep.cost
-        );
-        assert!(m.offmanifold(&rep.x) < 1e-12 * n as f64);
+        brockett_reaches_its_optimum(&Stiefel::new(n, p), seed, n, p);
     }
 }
 
 #[test]
 fn brockett_on_stiefel_with_the_qr_retraction() {
-    // The same optimum through the other retraction: a QR retraction that lost the sign
-    // normalization of R (columns flipped between iterations) or left the manifold would
-    // stall the line search or end off the manifold.
+    // A QR retraction that lost the sign normalization of R (columns flipped between
+    // iterations) or left the manifold would stall the line search or end off it.
     for (seed, n, p) in [(3u64, 12usize, 4usize), (4, 7, 7)] {
-        let mut prob = Brockett::random(&mut rng(seed), n, p);
         let m = Stiefel::try_new(n, p, Retraction::Qr).unwrap();
-        let x0 = m.random_point(&mut rng(seed + 50));
-        let mut settings = tight();
-        settings.grad_tol = 1e-10;
-        let cg = ConjugateGradient::new(settings, BetaRule::default());
-        let rep = cg.solve(&m, &mut prob, x0).unwrap();
-        let opt = prob.optimum();
-        // Same tolerance as the polar case above: the CG stops at ‖grad‖ ≤ 1e-10, so the
-        // cost is within ~1e-20 × curvature of the optimum; 1e-8 leaves room for rounding.
-        assert!(
-            (rep.cost - opt).abs() <= 1e-8 * opt.abs().max(1.0),
-            "n {n} p {p}: {} vs {opt}",
-            rep.cost
-        );
-        assert!(m.offmanifold(&rep.x) < 1e-12 * n as f64);
+        brockett_reaches_its_optimum(&m, seed, n, p);
     }
 }
 

@@ -260,19 +260,7 @@ struct Solution {
 
 impl Solution {
     fn from_solved(s: &Solved, scheme: Scheme, error_model: ErrorModel) -> Self {
-        let sum = |f: fn(&bdris_system::TraceRow) -> f64| s.trace.iter().map(f).sum::<f64>();
-        let stats = serde_json::json!({
-            "ao_iterations": s.trace.len() - 1,
-            "sdp_solves": s.sdp_solves,
-            "sdp_solves_all_starts": s.sdp_solves_all_starts,
-            "stage1_s": sum(|r| r.stage1_s),
-            "stage2_s": sum(|r| r.stage2_s),
-            "stage3_s": sum(|r| r.stage3_s),
-            "cg_iterations": s.trace.iter().map(|r| r.stage3_iterations).sum::<usize>(),
-            "cost_evaluations": s.trace.iter().map(|r| r.stage3_cost_evaluations).sum::<usize>(),
-            "elapsed_s": s.elapsed.as_secs_f64(),
-            "start": s.start.to_string(),
-        });
+        let stats = s.stats();
         Solution {
             design: s.design.clone(),
             evaluation: s.evaluation.clone(),
@@ -444,16 +432,7 @@ fn settings(
     let scheme: Scheme = scheme.parse().map_err(value_error)?;
     let mut st = AoSettings::with_effort(effort);
     if let Some(mode) = beta_mode {
-        st.stage3.beta_mode = match mode {
-            "implicit" => BetaMode::Implicit,
-            "fixed" => BetaMode::Fixed,
-            "both" => BetaMode::Both,
-            other => {
-                return Err(value_error(format!(
-                    "beta_mode: unknown `{other}` (expected implicit, fixed or both)"
-                )));
-            }
-        };
+        st.stage3.beta_mode = mode.parse::<BetaMode>().map_err(value_error)?;
     }
     if max_outer == 0 {
         return Err(value_error("max_outer: must be ≥ 1"));

@@ -56,6 +56,28 @@ pub struct Solved {
     pub start: StartKind,
 }
 
+impl Solved {
+    /// Where the time went, for the start that won (the other starts and a nested
+    /// Benchmark-1 solve are in `elapsed_s` and `sdp_solves_all_starts`): AO iterations,
+    /// SDPs, stage times, CG iterations and cost evaluations, as JSON (the `stats` of
+    /// `bdris solve --json` and of the Python `Solution`).
+    pub fn stats(&self) -> serde_json::Value {
+        let sum = |f: fn(&TraceRow) -> f64| self.trace.iter().map(f).sum::<f64>();
+        serde_json::json!({
+            "ao_iterations": self.trace.len().saturating_sub(1),
+            "sdp_solves": self.sdp_solves,
+            "sdp_solves_all_starts": self.sdp_solves_all_starts,
+            "stage1_s": sum(|r| r.stage1_s),
+            "stage2_s": sum(|r| r.stage2_s),
+            "stage3_s": sum(|r| r.stage3_s),
+            "cg_iterations": self.trace.iter().map(|r| r.stage3_iterations).sum::<usize>(),
+            "cost_evaluations": self.trace.iter().map(|r| r.stage3_cost_evaluations).sum::<usize>(),
+            "elapsed_s": self.elapsed.as_secs_f64(),
+            "start": self.start.to_string(),
+        })
+    }
+}
+
 /// The outcome of a solve: a design, or the reason there is none.
 #[derive(Clone, Debug)]
 pub enum Outcome {

@@ -49,6 +49,21 @@ pub enum BetaMode {
     Both,
 }
 
+impl std::str::FromStr for BetaMode {
+    type Err = SystemError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "implicit" => Ok(BetaMode::Implicit),
+            "fixed" => Ok(BetaMode::Fixed),
+            "both" => Ok(BetaMode::Both),
+            other => Err(SystemError::invalid(
+                "beta-mode",
+                format!("unknown `{other}` (expected implicit, fixed or both)"),
+            )),
+        }
+    }
+}
+
 /// The Stage-3 cost for fixed precoders.
 pub struct ThetaCost<'a> {
     inst: &'a Instance,

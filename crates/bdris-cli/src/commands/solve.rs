@@ -126,20 +126,7 @@ pub fn build_report(
     if !robustness.is_empty() {
         json["robustness"] = serde_json::json!(robustness);
     }
-    // Where the time went, for the winning start (the other starts and the nested
-    // Benchmark-1 solve are in `elapsed_s` and `sdp_solves_all_starts`).
-    let sum = |f: fn(&TraceRow) -> f64| s.trace.iter().map(f).sum::<f64>();
-    json["stats"] = serde_json::json!({
-        "ao_iterations": s.trace.len() - 1,
-        "sdp_solves": s.sdp_solves,
-        "sdp_solves_all_starts": s.sdp_solves_all_starts,
-        "stage1_s": sum(|r| r.stage1_s),
-        "stage2_s": sum(|r| r.stage2_s),
-        "stage3_s": sum(|r| r.stage3_s),
-        "cg_iterations": s.trace.iter().map(|r| r.stage3_iterations).sum::<usize>(),
-        "cost_evaluations": s.trace.iter().map(|r| r.stage3_cost_evaluations).sum::<usize>(),
-        "elapsed_s": s.elapsed.as_secs_f64(),
-    });
+    json["stats"] = s.stats();
     let mut text = String::new();
     text_report(&mut text, inst, scheme, effort, beta_mode, s, robustness)
         .expect("writing to a String cannot fail");
@@ -509,16 +496,9 @@ fn solver_settings(
         .parse()
         .map_err(|e: bdris_system::SystemError| CliError::usage(format!("--{e}")))?;
     if let Some(mode) = beta_mode {
-        st.stage3.beta_mode = match mode {
-            "implicit" => BetaMode::Implicit,
-            "fixed" => BetaMode::Fixed,
-            "both" => BetaMode::Both,
-            other => {
-                return Err(CliError::usage(format!(
-                    "--beta-mode: unknown `{other}` (expected implicit, fixed or both)"
-                )));
-            }
-        };
+        st.stage3.beta_mode = mode
+            .parse()
+            .map_err(|e: bdris_system::SystemError| CliError::usage(format!("--{e}")))?;
     }
     st.max_outer = max_outer;
     if let Some(n) = starts {
