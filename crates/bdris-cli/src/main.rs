@@ -50,6 +50,8 @@ enum Command {
     /// Run your own sweep from a file (base scenario, x axis, series, labels) with the
     /// figure runner: resume, shards, merge, common channels, CSV and plots.
     Sweep(commands::sweep::SweepArgs),
+    /// Draw a figure CSV again (PNG, SVG, PDF for a paper, pgfplots), without its records.
+    Plot(commands::plot::PlotArgs),
     /// Merge shard results (`figures --shard i/n`) of several directories.
     Merge(commands::merge::MergeArgs),
     /// Check the paper's qualitative claims on a results directory.
@@ -75,6 +77,7 @@ fn main() -> ExitCode {
         Command::Channel(a) => commands::channel::run(a),
         Command::Figures(a) => commands::figures::run(a),
         Command::Sweep(a) => commands::sweep::run(a),
+        Command::Plot(a) => commands::plot::run(a),
         Command::Merge(a) => commands::merge::run(a),
         Command::CheckTrends(a) => commands::check_trends::run(a),
         Command::Config(a) => commands::config::run(a),

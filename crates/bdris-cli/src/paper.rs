@@ -55,7 +55,7 @@ fn chart(svg: &mut String, s: &Sweep, points: &[Point]) -> Result<(), String> {
     let integer_x = s.x.iter().all(|x| x.fract() == 0.0);
     let few = s.x.len() <= 8;
     c.configure_mesh()
-        .x_desc(s.x_label.as_str())
+        .x_desc(crate::plot::subscripts(&s.x_label))
         .y_desc(s.kind.y_label())
         .label_style(font.clone())
         .axis_desc_style(font.clone())
@@ -86,7 +86,7 @@ fn chart(svg: &mut String, s: &Sweep, points: &[Point]) -> Result<(), String> {
             c.draw_series(DashedLineSeries::new(line, on, off, style))
                 .map_err(e)?
         };
-        let anno = anno.label(label.as_str());
+        let anno = anno.label(crate::plot::subscripts(label));
         // Marks: circle, triangle, square, cross by curve, in the legend too.
         let seg = move |x: i32, y: i32| {
             EmptyElement::at((x, y)) + PathElement::new(vec![(0, 0), (14, 0)], style)

@@ -23,6 +23,21 @@ fn register_font() {
     });
 }
 
+/// A label with its subscripts as Unicode subscript letters (P_max → Pₘₐₓ, R_min → Rₘᵢₙ,
+/// ΔH_m → ΔHₘ): the plot fonts (DejaVu) have them, and plotters draws text as it is.
+pub(crate) fn subscripts(label: &str) -> String {
+    const SUBS: [(&str, &str); 6] = [
+        ("P_max", "Pₘₐₓ"),
+        ("R_min", "Rₘᵢₙ"),
+        ("ΔH_m", "ΔHₘ"),
+        ("Δh_m", "Δhₘ"),
+        ("δ_m", "δₘ"),
+        ("h_m", "hₘ"),
+    ];
+    SUBS.iter()
+        .fold(label.to_string(), |t, (from, to)| t.replace(from, to))
+}
+
 /// The smallest and largest x of a sweep and the 3 % padding of the axis around them.
 pub(crate) fn x_range(s: &Sweep) -> (f64, f64, f64) {
     let (x0, x1) =
@@ -80,7 +95,7 @@ where
         .build_cartesian_2d((x0 - pad)..(x1 + pad), 0.0..ymax)
         .map_err(e)?;
     c.configure_mesh()
-        .x_desc(s.x_label.as_str())
+        .x_desc(subscripts(&s.x_label))
         .y_desc(s.kind.y_label())
         .label_style(("sans-serif", 13))
         .axis_desc_style(("sans-serif", 14))
@@ -98,7 +113,7 @@ where
             c.draw_series(DashedLineSeries::new(line, 6, 4, style))
                 .map_err(e)?
         }
-        .label(label.as_str())
+        .label(subscripts(label))
         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
         c.draw_series(pts.iter().map(|p| {
             ErrorBar::new_vertical(p.x, p.mean - p.stderr, p.mean, p.mean + p.stderr, style, 6)

@@ -779,6 +779,37 @@ set = { r_min_mbps = 0.5 }
         err.contains("r_min_mbs") && err.contains("series 2"),
         "{err}"
     );
+    // `bdris plot` draws a CSV again without its records (here: renamed, so the sweep
+    // file must be given).
+    let csv_copy = dir.join("copy.csv");
+    std::fs::copy(d.join("exponent.csv"), &csv_copy).unwrap();
+    let o = bdris()
+        .args(["plot", csv_copy.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--sweep"));
+    std::fs::write(
+        &file,
+        std::fs::read_to_string(&file)
+            .unwrap()
+            .replace("r_min_mbs", "r_min_mbps"),
+    )
+    .unwrap();
+    run(&[
+        "plot",
+        csv_copy.to_str().unwrap(),
+        "--sweep",
+        file.to_str().unwrap(),
+    ]);
+    for ext in ["png", "svg", "pdf", "tex"] {
+        assert!(dir.join(format!("copy.{ext}")).exists(), "copy.{ext}");
+    }
+    let tex = std::fs::read_to_string(dir.join("copy.tex")).unwrap();
+    assert_eq!(
+        tex,
+        std::fs::read_to_string(d.join("exponent.tex")).unwrap()
+    );
     // The shipped files print as a starting point.
     let shown = bdris()
         .args(["sweep", "--show-figure", "9"])

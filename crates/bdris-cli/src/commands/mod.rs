@@ -5,6 +5,7 @@ pub mod check_trends;
 pub mod config;
 pub mod figures;
 pub mod merge;
+pub mod plot;
 pub mod scenario;
 pub mod solve;
 pub mod sweep;
