@@ -109,6 +109,7 @@ const EXAMPLES: &[(&str, &str, &[&str])] = &[
     ("bdris-system", "robustness_table", &["1", "0.05"]),
     ("bdris-system", "fingerprint", &["1"]),
     ("bdris-system", "quality", &["1"]),
+    ("bdris-system", "speed_study", &["1"]),
 ];
 
 /// A CI step, timed: its label and time are printed when it ends.
