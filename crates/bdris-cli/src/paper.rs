@@ -52,8 +52,6 @@ fn chart(svg: &mut String, s: &Sweep, points: &[Point]) -> Result<(), String> {
         .y_label_area_size(30)
         .build_cartesian_2d((x0 - pad)..(x1 + pad), 0.0..ymax)
         .map_err(e)?;
-    let integer_x = s.x.iter().all(|x| x.fract() == 0.0);
-    let few = s.x.len() <= 8;
     c.configure_mesh()
         .x_desc(crate::plot::subscripts(&s.x_label))
         .y_desc(s.kind.y_label())
@@ -61,16 +59,8 @@ fn chart(svg: &mut String, s: &Sweep, points: &[Point]) -> Result<(), String> {
         .axis_desc_style(font.clone())
         .light_line_style(WHITE)
         .bold_line_style(RGBColor(225, 225, 225))
-        .x_labels(if few { s.x.len() } else { 6 })
-        .x_label_formatter(&|v| {
-            if integer_x {
-                format!("{}", v.round() as i64)
-            } else {
-                // Plain decimals at the sweep's own precision.
-                let t = format!("{v:.3}");
-                t.trim_end_matches('0').trim_end_matches('.').to_string()
-            }
-        })
+        .x_labels(crate::plot::x_label_count(s))
+        .x_label_formatter(&|v| crate::plot::x_tick_text(s, *v))
         .y_labels(6)
         .draw()
         .map_err(e)?;

@@ -38,6 +38,26 @@ pub(crate) fn subscripts(label: &str) -> String {
         .fold(label.to_string(), |t, (from, to)| t.replace(from, to))
 }
 
+/// How many x labels to ask plotters for: every point when there are few.
+pub(crate) fn x_label_count(s: &Sweep) -> usize {
+    if s.x.len() <= 8 { s.x.len() } else { 6 }
+}
+
+/// An x tick's text: integers where the sweep's x are integers (no 2.5 antennas: such a
+/// tick is left blank), otherwise plain decimals (0.02, never 2·10⁻²).
+pub(crate) fn x_tick_text(s: &Sweep, v: f64) -> String {
+    if s.x.iter().all(|x| x.fract() == 0.0) {
+        if (v - v.round()).abs() < 1e-9 {
+            format!("{}", v.round() as i64)
+        } else {
+            String::new()
+        }
+    } else {
+        let t = format!("{v:.3}");
+        t.trim_end_matches('0').trim_end_matches('.').to_string()
+    }
+}
+
 /// The smallest and largest x of a sweep and the 3 % padding of the axis around them.
 pub(crate) fn x_range(s: &Sweep) -> (f64, f64, f64) {
     let (x0, x1) =
@@ -80,15 +100,15 @@ where
             .max(1e-6)
             * 1.3
     };
+    let caption = subscripts(&if s.fig == 0 {
+        s.title.clone()
+    } else {
+        format!("Fig. {}: {}", s.fig, s.title)
+    });
+    // A long title (the outage figures') shrinks rather than running off the canvas.
+    let caption_size = if caption.chars().count() > 60 { 15 } else { 18 };
     let mut c = ChartBuilder::on(&root)
-        .caption(
-            if s.fig == 0 {
-                s.title.clone()
-            } else {
-                format!("Fig. {}: {}", s.fig, s.title)
-            },
-            ("sans-serif", 18),
-        )
+        .caption(&caption, ("sans-serif", caption_size))
         .margin(12)
         .x_label_area_size(40)
         .y_label_area_size(56)
@@ -97,6 +117,8 @@ where
     c.configure_mesh()
         .x_desc(subscripts(&s.x_label))
         .y_desc(s.kind.y_label())
+        .x_labels(x_label_count(s))
+        .x_label_formatter(&|v| x_tick_text(s, *v))
         .label_style(("sans-serif", 13))
         .axis_desc_style(("sans-serif", 14))
         .draw()
