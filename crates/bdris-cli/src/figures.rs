@@ -55,7 +55,7 @@ struct SweepFile<'a> {
     realizations: usize,
     quick: bool,
     seed: u64,
-    base_preset: &'static str,
+    base_preset: &'a str,
     effort: Effort,
 }
 
@@ -439,7 +439,9 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
             realizations: opts.realizations,
             quick: opts.quick,
             seed: opts.seed,
-            base_preset: "default",
+            // The paper's figures: "default" (as before sweep files, so their sweep.json
+            // and record hashes are unchanged); a user sweep: its own base.
+            base_preset: s.base.as_ref().map_or("default", |b| b.preset.as_str()),
             effort: opts.effort,
         };
         let definition = serde_json::to_string_pretty(&sweep_file).expect("serializable");

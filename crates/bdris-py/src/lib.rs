@@ -419,7 +419,7 @@ impl Solution {
     }
 }
 
-/// The solver settings of `bdris solve` with the same options.
+/// The solver settings of `bdris solve` with the same options (`AoSettings::from_options`).
 fn settings(
     scheme: &str,
     seed: u64,
@@ -430,31 +430,30 @@ fn settings(
 ) -> PyResult<(Scheme, AoSettings)> {
     let effort: Effort = effort.parse().map_err(value_error)?;
     let scheme: Scheme = scheme.parse().map_err(value_error)?;
-    let mut st = AoSettings::with_effort(effort);
-    if let Some(mode) = beta_mode {
-        st.stage3.beta_mode = mode.parse::<BetaMode>().map_err(value_error)?;
-    }
-    if max_outer == 0 {
-        return Err(value_error("max_outer: must be ≥ 1"));
-    }
-    st.max_outer = max_outer;
-    if let Some(n) = starts {
-        if n == 0 {
-            return Err(value_error("starts: must be ≥ 1"));
-        }
-        st.starts = n;
-    }
-    st.seed = seed;
+    let beta_mode = beta_mode
+        .map(str::parse::<BetaMode>)
+        .transpose()
+        .map_err(value_error)?;
+    let st = AoSettings::from_options(effort, beta_mode, max_outer, starts, seed)
+        .map_err(value_error)?;
     Ok((scheme, st))
 }
 
-fn with_model(inst: &RsInstance, error_model: Option<&str>) -> PyResult<RsInstance> {
+fn with_model(inst: &RsInstance, error_model: Option<ErrorModel>) -> PyResult<RsInstance> {
     let Some(m) = error_model else {
         return Ok(inst.clone());
     };
     let mut p = *inst.params();
-    p.error_model = m.parse::<ErrorModel>().map_err(value_error)?;
+    p.error_model = m;
     inst.with_params(p).map_err(value_error)
+}
+
+/// An `error_model` option (`covariance` or `vector`).
+fn model_option(error_model: Option<&str>) -> PyResult<Option<ErrorModel>> {
+    error_model
+        .map(str::parse::<ErrorModel>)
+        .transpose()
+        .map_err(value_error)
 }
 
 fn infeasible(py: Python<'_>, i: &bdris_system::Infeasibility) -> PyErr {
@@ -506,7 +505,7 @@ fn solve(
     starts: Option<usize>,
 ) -> PyResult<Solution> {
     let (scheme, st) = settings(scheme, seed, effort, beta_mode, max_outer, starts)?;
-    let inst = with_model(&inst.inner, error_model)?;
+    let inst = with_model(&inst.inner, model_option(error_model)?)?;
     let out = py.detach(|| run(&inst, scheme, &st));
     match out.map_err(value_error)? {
         Outcome::Solved(s) => Ok(Solution::from_solved(&s, scheme, inst.params().error_model)),
@@ -542,9 +541,10 @@ fn solve_many<'py>(
     starts: Option<usize>,
 ) -> PyResult<Bound<'py, PyList>> {
     let (scheme, st) = settings(scheme, seed, effort, beta_mode, max_outer, starts)?;
+    let model = model_option(error_model)?;
     let insts = instances
         .iter()
-        .map(|i| with_model(&i.get().inner, error_model))
+        .map(|i| with_model(&i.get().inner, model))
         .collect::<PyResult<Vec<_>>>()?;
     let outs = py.detach(|| {
         insts
@@ -629,7 +629,7 @@ fn verify<'py>(
     // The split the design was made with: on its scheme's design instance, under the
     // error model it was made robust to.
     let designed_for = scheme
-        .design_instance(&with_model(&inst.inner, Some(made_for.name()))?)
+        .design_instance(&with_model(&inst.inner, Some(made_for))?)
         .map_err(value_error)?;
     let inner = inst.inner.clone();
     let r = py

@@ -151,6 +151,34 @@ impl AoSettings {
         })
     }
 
+    /// The settings of `bdris solve` (and the Python `solve`) with these options: the
+    /// effort's, then the β form, the AO cap, the number of starts and the seed. Errors
+    /// name the option (`max-outer`, `starts`).
+    pub fn from_options(
+        effort: Effort,
+        beta_mode: Option<BetaMode>,
+        max_outer: usize,
+        starts: Option<usize>,
+        seed: u64,
+    ) -> Result<Self, SystemError> {
+        let mut st = AoSettings::with_effort(effort);
+        if let Some(mode) = beta_mode {
+            st.stage3.beta_mode = mode;
+        }
+        if max_outer == 0 {
+            return Err(SystemError::invalid("max-outer", "must be ≥ 1"));
+        }
+        st.max_outer = max_outer;
+        if let Some(n) = starts {
+            if n == 0 {
+                return Err(SystemError::invalid("starts", "must be ≥ 1"));
+            }
+            st.starts = n;
+        }
+        st.seed = seed;
+        Ok(st)
+    }
+
     /// The settings of an effort level: everything at its default, the strategy fields
     /// (β form, starts, nesting) as [`Effort`] says.
     pub fn with_effort(effort: Effort) -> Self {

@@ -108,6 +108,8 @@ struct VectorTerm {
 
 impl VectorTerm {
     fn new(a: f64, pw: f64, d2: f64) -> Self {
+        // The values are the evaluator's, to the bit.
+        let (s, q) = crate::eval::vector_or_covariance_terms(a, pw, d2, ErrorModel::Vector);
         let (r, e) = (a.sqrt(), (d2 * pw).sqrt());
         let low = (r - e).max(0.0);
         let (sa, qa) = if r > 0.0 {
@@ -117,8 +119,8 @@ impl VectorTerm {
         };
         let de = if d2 > 0.0 { e / (2.0 * d2) } else { 0.0 };
         VectorTerm {
-            s: low * low,
-            q: (r + e) * (r + e),
+            s,
+            q,
             sa,
             qa,
             sd: -2.0 * low * de,

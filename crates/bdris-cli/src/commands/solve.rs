@@ -488,31 +488,16 @@ fn solver_settings(
     starts: Option<usize>,
     seed: u64,
 ) -> Result<(Scheme, AoSettings, Effort), CliError> {
-    let effort: Effort = effort
-        .parse()
-        .map_err(|e: bdris_system::SystemError| CliError::usage(format!("--{e}")))?;
-    let mut st = AoSettings::with_effort(effort);
-    let scheme: Scheme = scheme
-        .parse()
-        .map_err(|e: bdris_system::SystemError| CliError::usage(format!("--{e}")))?;
-    if let Some(mode) = beta_mode {
-        st.stage3.beta_mode = mode
-            .parse()
-            .map_err(|e: bdris_system::SystemError| CliError::usage(format!("--{e}")))?;
+    let usage = |e: bdris_system::SystemError| CliError::usage(format!("--{e}"));
+    let effort: Effort = effort.parse().map_err(usage)?;
+    let scheme: Scheme = scheme.parse().map_err(usage)?;
+    let beta_mode = beta_mode.map(str::parse).transpose().map_err(usage)?;
+    if let Some(n) = starts.filter(|&n| n > 64) {
+        eprintln!(
+            "bdris solve: --starts {n} runs Algorithm 1 {n} times: expect ~{n}× a solve's time"
+        );
     }
-    st.max_outer = max_outer;
-    if let Some(n) = starts {
-        if n == 0 {
-            return Err(CliError::usage("--starts: must be ≥ 1"));
-        }
-        if n > 64 {
-            eprintln!(
-                "bdris solve: --starts {n} runs Algorithm 1 {n} times: expect ~{n}× a solve's time"
-            );
-        }
-        st.starts = n;
-    }
-    st.seed = seed;
+    let st = AoSettings::from_options(effort, beta_mode, max_outer, starts, seed).map_err(usage)?;
     Ok((scheme, st, effort))
 }
 
