@@ -52,7 +52,7 @@ pub use error::ConvexError;
 pub use model::Model;
 pub use rank_one::{RankOne, gaussian_randomization, principal_rank_one, sample_complex_gaussian};
 pub use robust::{rank_one_worst_cases, worst_case_quadratic_ge, worst_case_quadratic_le};
-pub use sca::{Log2Taylor, ScaReport, ScaSettings, sca_loop};
+pub use sca::{Log2Taylor, ScaReport, ScaSettings, sca_loop, sca_loop_from};
 pub use settings::SolverSettings;
 pub use solution::{Solution, Status};
 pub use solver::{Resolver, single_threaded_blas};

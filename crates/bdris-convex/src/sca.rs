@@ -115,12 +115,41 @@ pub struct ScaReport<S> {
 /// // Each solve is no worse than the last (up to the solver's tolerance).
 /// assert!(report.history.windows(2).all(|w| w[1] >= w[0] - 1e-7));
 /// ```
-pub fn sca_loop<S, E, F>(settings: &ScaSettings, init: S, mut step: F) -> Result<ScaReport<S>, E>
+pub fn sca_loop<S, E, F>(settings: &ScaSettings, init: S, step: F) -> Result<ScaReport<S>, E>
+where
+    F: FnMut(&S, usize) -> Result<(S, f64), E>,
+{
+    sca_loop_from(settings, init, None, step)
+}
+
+/// [`sca_loop`] from a state whose objective is known: with `init_objective` the loop
+/// can stop after the first solve, when it improves on the start by less than the
+/// tolerance, instead of needing two solves to see convergence. The value must be the
+/// convexified problem's objective at `init` (for a Taylor-based restriction, the true
+/// objective there, where the bounds are tight).
+///
+/// ```
+/// use bdris_convex::{ScaSettings, sca_loop, sca_loop_from};
+///
+/// // A "solve" that cannot improve on its start: one solve with the start's value known,
+/// // two without.
+/// let step = |&x: &f64, _| Ok::<_, ()>((x, 1.0));
+/// let s = ScaSettings::default();
+/// assert_eq!(sca_loop_from(&s, 0.0, Some(1.0), step).unwrap().iterations, 1);
+/// assert_eq!(sca_loop(&s, 0.0, step).unwrap().iterations, 2);
+/// ```
+pub fn sca_loop_from<S, E, F>(
+    settings: &ScaSettings,
+    init: S,
+    init_objective: Option<f64>,
+    mut step: F,
+) -> Result<ScaReport<S>, E>
 where
     F: FnMut(&S, usize) -> Result<(S, f64), E>,
 {
     let mut state = init;
     let mut history: Vec<f64> = Vec::new();
+    let mut last = init_objective.filter(|v| v.is_finite());
     let mut converged = false;
     for k in 0..settings.max_iters {
         let (next, obj) = match step(&state, k) {
@@ -129,10 +158,10 @@ where
             Err(_) => break,
         };
         state = next;
-        let done = history
-            .last()
-            .is_some_and(|&prev| (obj - prev).abs() <= settings.rel_tol * obj.abs().max(1.0));
+        let done =
+            last.is_some_and(|prev| (obj - prev).abs() <= settings.rel_tol * obj.abs().max(1.0));
         history.push(obj);
+        last = Some(obj);
         if done {
             converged = true;
             break;

@@ -215,6 +215,11 @@ fn extract(
 unsafe extern "C" {
     // Exported by every OpenBLAS build (the library Clarabel's SDP cones link here).
     fn openblas_set_num_threads(num_threads: std::ffi::c_int);
+    // Stops OpenBLAS's worker threads. They are started when the library loads and, idle,
+    // spin on sched_yield for the life of the process even with one thread set (OpenBLAS
+    // 0.3.21: 1.6 s of system time over 20 default solves, a core taken from the caller's
+    // own threads). Single-threaded calls never restart them.
+    fn blas_thread_shutdown_() -> std::ffi::c_int;
 }
 
 /// Pins OpenBLAS to one thread, once per process. Clarabel's dense blocks here are tiny
@@ -226,10 +231,12 @@ pub fn single_threaded_blas() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         #[cfg(not(target_os = "macos"))]
-        // SAFETY: a plain setter of OpenBLAS's global thread count, called before any
-        // BLAS work of this process that goes through Clarabel.
+        // SAFETY: a plain setter of OpenBLAS's global thread count and the shutdown of its
+        // idle pool, called once before any BLAS work of this process that goes through
+        // Clarabel (other callers wait on the `Once`).
         unsafe {
-            openblas_set_num_threads(1)
+            openblas_set_num_threads(1);
+            blas_thread_shutdown_();
         };
     });
 }

@@ -13,7 +13,7 @@ use crate::{C64, CMat, CVec, Instance};
 use bdris_channel::ErrorModel;
 use bdris_convex::{
     Affine, ConvexError, Herm, Log2Taylor, Model, Resolver, ScaSettings, Scalar, SolverSettings,
-    gaussian_randomization, principal_rank_one, rank_one_worst_cases, sca_loop,
+    gaussian_randomization, principal_rank_one, rank_one_worst_cases, sca_loop_from,
     worst_case_quadratic_ge, worst_case_quadratic_le,
 };
 use rand::Rng;
@@ -412,7 +412,21 @@ pub fn stage1(
         q: q0,
         objective: f64::NAN,
     };
-    let report = sca_loop(&settings.sca, init, |prev, _| {
+    let current_refs: Vec<&CVec> = streams.iter().collect();
+    let current = match goal {
+        Stage1Goal::SumRate => feasible_sum_rate(inst, h, &current_refs, beta, psi),
+        Stage1Goal::QosMargin => qos_margin(inst, h, &current_refs, beta, psi),
+    };
+    // At the (rank-one) expansion point every Taylor bound is tight, so the convexified
+    // objective there is the current worst-case sum-rate: knowing it lets the SCA stop
+    // after one solve when Stage 1 has nothing left to gain (the common case late in the
+    // AO), where it needed a second solve to see that. Phase one's margin has no such
+    // identity with a relaxed value (τ is capped), so it keeps the two-solve rule.
+    let known = match goal {
+        Stage1Goal::SumRate => current,
+        Stage1Goal::QosMargin => None,
+    };
+    let report = sca_loop_from(&settings.sca, init, known, |prev, _| {
         solves += 1;
         if !settings.reuse_setup {
             resolver = Resolver::new(settings.solver.clone());
@@ -495,11 +509,6 @@ pub fn stage1(
             best = Some((cand, score));
         }
     }
-    let current_refs: Vec<&CVec> = streams.iter().collect();
-    let current = match goal {
-        Stage1Goal::SumRate => feasible_sum_rate(inst, h, &current_refs, beta, psi),
-        Stage1Goal::QosMargin => qos_margin(inst, h, &current_refs, beta, psi),
-    };
     let (new_streams, improved) = match (best, current) {
         (Some((cand, s)), Some(c)) if s > c => (cand, true),
         (Some((cand, _)), None) => (cand, true),
