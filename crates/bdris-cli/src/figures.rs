@@ -302,10 +302,10 @@ fn run_chain(
             jobs.push((si, xi, key, rest, p));
         }
     }
-    let rank = |sc: Scheme| match sc {
-        Scheme::B1 | Scheme::Group(1) => 0,
-        _ => 1,
-    };
+    // At each point the surfaces go from the smallest architecture up (group size; the
+    // other schemes last), so each can nest the designs of those it contains.
+    let l = jobs.first().map_or(1, |j| j.4.inst.l());
+    let rank = |sc: Scheme| sc.architecture().map_or(l + 1, |a| a.group_size(l));
     jobs.sort_by(|a, b| {
         (a.2.0)
             .total_cmp(&b.2.0)
@@ -324,12 +324,20 @@ fn run_chain(
                 .filter(|(sc, k, re, ..)| *sc == p.scheme && *re == rest && inside(k))
                 .max_by(|a, b| a.3.total_cmp(&b.3))
                 .map(|x| x.4.clone());
-            if matches!(p.scheme, Scheme::Proposed | Scheme::Group(_)) {
+            if let Some(arch) = p.scheme.architecture() {
+                // The best design of a smaller architecture at this point: proposed ≥
+                // group:G ≥ Benchmark-1 per realization.
+                let l = p.inst.l();
                 st.nest_design = solved
                     .iter()
-                    .find(|(sc, k, re, ..)| {
-                        matches!(sc, Scheme::B1 | Scheme::Group(1)) && *k == key && *re == rest
+                    .filter(|(sc, k, re, ..)| {
+                        *k == key
+                            && *re == rest
+                            && sc.architecture().is_some_and(|a| {
+                                a.group_size(l) < arch.group_size(l) && arch.contains(a, l)
+                            })
                     })
+                    .max_by(|a, b| a.3.total_cmp(&b.3))
                     .map(|x| x.4.clone());
             }
         }

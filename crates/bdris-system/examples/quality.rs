@@ -41,7 +41,8 @@ fn main() {
         "Θ = I alone, fixed β",
         "single-connected design alone, fixed β",
         "random Θ alone, fixed β",
-        "default (Θ = I + single-connected design)",
+        "both starts in full (the previous default)",
+        "default (Θ = I + single-connected design, screened)",
         "thorough (default + 3 random)",
     ];
     println!(
@@ -73,6 +74,8 @@ fn main() {
                 &inst,
                 Unitary::new(inst.l()).random_point(&mut rng),
             ));
+            let mut full_starts = with(Effort::Default);
+            full_starts.screen_iterations = None;
             let (b1_thorough, ..) = timed(&inst, &single(&with(Effort::Thorough)));
             // (run, the single-connected design it is compared with, extra time).
             let runs = [
@@ -80,6 +83,7 @@ fn main() {
                 (timed(&inst, &alone), b1_fixed, 0.0),
                 (timed(&inst, &from_b1), b1_fixed, b1_ms),
                 (timed(&inst, &from_random), b1_fixed, 0.0),
+                (timed(&inst, &full_starts), b1_fixed, 0.0),
                 (timed(&inst, &with(Effort::Default)), b1_fixed, 0.0),
                 (timed(&inst, &with(Effort::Thorough)), b1_thorough, 0.0),
             ];

@@ -97,9 +97,22 @@ pub struct AoSettings {
     /// value there (figure sweeps, docs/figures.md). Used when its Θ lies on the
     /// architecture's manifold and its power within P_max; ignored otherwise.
     pub warm_start: Option<Design>,
-    /// With `nest`: the single-connected design to start from, when the caller has
-    /// solved Benchmark-1 on this instance already (a figure run); `None` solves it.
+    /// With `nest`: the design of a smaller architecture on this instance to start from
+    /// instead of solving Benchmark-1 (its Θ must lie on this architecture's manifold:
+    /// single-connected for any surface, group-connected with groups of G' for groups of
+    /// G when G' divides G or for the fully-connected surface). The result is then never
+    /// below it: a figure run passes the best design of the architectures it solved
+    /// below this one, so proposed ≥ group:G ≥ Benchmark-1 per realization. `None`
+    /// solves Benchmark-1. Ignored (with Benchmark-1 solved) when off the manifold.
     pub nest_design: Option<Design>,
+    /// Screen the starts: with several starts, run each for this many AO iterations,
+    /// then continue only the best to the end (the others' screened designs stay
+    /// candidates, so the result is still at least every start's value after
+    /// screening, and never below the nested design). `None` runs every start to the
+    /// end. Default `Some(2)` (fast and thorough: `None`): over seeds 1–30 of the
+    /// default preset the same mean sum-rate as running both starts in full (−0.05 %) in
+    /// 18 % less median and 29 % less p90 time (docs/quality.md).
+    pub screen_iterations: Option<usize>,
 }
 
 impl Default for AoSettings {
@@ -148,6 +161,7 @@ impl AoSettings {
             "initial_given": self.initial.is_some(),
             "warm_start_given": self.warm_start.is_some(),
             "nest_design_given": self.nest_design.is_some(),
+            "screen_iterations": self.screen_iterations,
         })
     }
 
@@ -205,6 +219,7 @@ impl AoSettings {
             initial: None,
             warm_start: None,
             nest_design: None,
+            screen_iterations: (effort == Effort::Default).then_some(2),
         }
     }
 }
@@ -307,9 +322,23 @@ pub fn solve(inst: &Instance, settings: &AoSettings) -> Result<Outcome, SystemEr
         && settings.architecture != Architecture::SingleConnected;
     let mut sdp_before = 0;
     if nested {
-        if let Some(d) = &settings.nest_design {
+        let given = settings.nest_design.as_ref().filter(|d| {
+            d.check(inst).is_ok()
+                && manifold
+                    .check_point(&d.theta, 1e-8 * (1.0 + l as f64))
+                    .is_ok()
+        });
+        if let Some(d) = given {
+            let off_diagonal: f64 = (0..l)
+                .flat_map(|j| (0..l).filter(move |&i| i != j).map(move |i| (i, j)))
+                .map(|ij| d.theta[ij].norm_sqr())
+                .sum();
             starts.push(Start {
-                kind: StartKind::SingleConnected,
+                kind: if off_diagonal == 0.0 {
+                    StartKind::SingleConnected
+                } else {
+                    StartKind::SmallerArchitecture
+                },
                 design: d.clone(),
             });
         } else {
@@ -325,10 +354,15 @@ pub fn solve(inst: &Instance, settings: &AoSettings) -> Result<Outcome, SystemEr
             }
         }
     }
-    let outcomes: Vec<Outcome> = starts
-        .into_par_iter()
-        .map(|s| solve_from(inst, settings, s))
-        .collect::<Result<_, _>>()?;
+    let outcomes: Vec<Outcome> = match settings.screen_iterations {
+        Some(k) if starts.len() > 1 && k < settings.max_outer => {
+            screened(inst, settings, starts, k)?
+        }
+        _ => starts
+            .into_par_iter()
+            .map(|s| solve_from(inst, settings, s))
+            .collect::<Result<_, _>>()?,
+    };
     let mut best: Option<Outcome> = None;
     let mut sdp_total = sdp_before;
     for out in outcomes {
@@ -346,6 +380,69 @@ pub fn solve(inst: &Instance, settings: &AoSettings) -> Result<Outcome, SystemEr
         s.sdp_solves_all_starts = sdp_total;
     }
     Ok(out)
+}
+
+/// Every start for `k` AO iterations (in parallel), then the best of them continued from
+/// its design for the remaining iterations, unless it had converged. Returns the
+/// continued outcome (its trace and SDP count include the screening part) beside the
+/// others' screened ones, for [`better`] to choose from.
+fn screened(
+    inst: &Instance,
+    settings: &AoSettings,
+    starts: Vec<Start>,
+    k: usize,
+) -> Result<Vec<Outcome>, SystemError> {
+    let mut short = settings.clone();
+    short.max_outer = k;
+    let mut outs: Vec<Outcome> = starts
+        .into_par_iter()
+        .map(|s| solve_from(inst, &short, s))
+        .collect::<Result<_, _>>()?;
+    let lead = outs
+        .iter()
+        .enumerate()
+        .filter_map(|(i, o)| match o {
+            Outcome::Solved(x) => Some((i, x.evaluation.sum_rate_bps_hz)),
+            Outcome::Infeasible(_) => None,
+        })
+        .fold(None, |b: Option<(usize, f64)>, c| match b {
+            Some(b) if b.1 >= c.1 => Some(b),
+            _ => Some(c),
+        });
+    let Some((i, _)) = lead else {
+        return Ok(outs);
+    };
+    let Outcome::Solved(head) = &outs[i] else {
+        unreachable!("the lead is solved")
+    };
+    // Stopped on the tolerance within the screening: nothing left to continue.
+    if head.trace.len() <= k {
+        return Ok(outs);
+    }
+    let mut rest = settings.clone();
+    rest.max_outer = settings.max_outer - k;
+    let tail = solve_from(
+        inst,
+        &rest,
+        Start {
+            kind: head.start,
+            design: head.design.clone(),
+        },
+    )?;
+    if let Outcome::Solved(mut t) = tail {
+        // One trace from the start: the screening's rows, then the continuation's
+        // (its row 0 is the screening's last state), renumbered.
+        let mut trace = head.trace.clone();
+        trace.extend(t.trace.drain(..).skip(1).map(|mut r| {
+            r.iteration += k;
+            r
+        }));
+        t.trace = trace;
+        t.sdp_solves += head.sdp_solves;
+        t.start = head.start;
+        outs[i] = Outcome::Solved(t);
+    }
+    Ok(outs)
 }
 
 /// The better of two outcomes: a design over none, the higher sum-rate, the first on ties.

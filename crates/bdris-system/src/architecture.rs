@@ -31,6 +31,34 @@ impl Architecture {
         }
     }
 
+    /// Group size on a surface of `l` elements: 1 single-connected, L fully connected.
+    pub fn group_size(self, l: usize) -> usize {
+        match self {
+            Architecture::FullyConnected => l,
+            Architecture::SingleConnected => 1,
+            Architecture::GroupConnected(g) => g,
+        }
+    }
+
+    /// Whether every scattering matrix of `other` is one of `self` on a surface of `l`
+    /// elements: groups of G' are blocks of groups of G exactly when G' divides G (the
+    /// single-connected RIS has G' = 1, the fully-connected BD-RIS G = L). The nesting
+    /// that makes a design of `other` a start for `self` (`AoSettings::nest_design`).
+    ///
+    /// ```
+    /// use bdris_system::Architecture;
+    ///
+    /// let full = Architecture::FullyConnected;
+    /// assert!(full.contains(Architecture::GroupConnected(5), 30));
+    /// assert!(Architecture::GroupConnected(6).contains(Architecture::GroupConnected(3), 30));
+    /// assert!(!Architecture::GroupConnected(6).contains(Architecture::GroupConnected(5), 30));
+    /// assert!(Architecture::GroupConnected(5).contains(Architecture::SingleConnected, 30));
+    /// ```
+    pub fn contains(self, other: Architecture, l: usize) -> bool {
+        let (g, g2) = (self.group_size(l), other.group_size(l));
+        g2 >= 1 && g % g2 == 0
+    }
+
     /// The manifold of Θ for a surface of `l` elements; an error names the group size
     /// that does not divide L.
     pub fn manifold(self, l: usize) -> Result<Box<dyn Manifold>, SystemError> {

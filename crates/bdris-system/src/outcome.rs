@@ -137,6 +137,9 @@ pub enum StartKind {
     Warm,
     /// The single-connected design of the same instance ([`AoSettings::nest`](crate::AoSettings::nest)).
     SingleConnected,
+    /// A group-connected design of the same instance given as
+    /// [`AoSettings::nest_design`](crate::AoSettings::nest_design).
+    SmallerArchitecture,
 }
 
 impl std::fmt::Display for StartKind {
@@ -147,6 +150,7 @@ impl std::fmt::Display for StartKind {
             StartKind::Random(k) => write!(f, "random {k}"),
             StartKind::SingleConnected => f.write_str("single-connected design"),
             StartKind::Warm => f.write_str("warm start"),
+            StartKind::SmallerArchitecture => f.write_str("smaller-architecture design"),
         }
     }
 }

@@ -78,6 +78,18 @@ impl std::str::FromStr for Scheme {
 }
 
 impl Scheme {
+    /// The architecture Algorithm 1 designs for this scheme, for the schemes that are
+    /// Algorithm 1 on a surface (proposed, Benchmark-1, group-connected); `None` for the
+    /// others (random parts, no surface, or another problem).
+    pub fn architecture(self) -> Option<Architecture> {
+        match self {
+            Scheme::Proposed => Some(Architecture::FullyConnected),
+            Scheme::B1 => Some(Architecture::SingleConnected),
+            Scheme::Group(g) => Some(Architecture::GroupConnected(g)),
+            _ => None,
+        }
+    }
+
     /// The instance the scheme designs against: `inst` itself, except for the non-robust
     /// design, which is made for perfect CSI (ϱ = 0) and so also splits its common rate
     /// by that instance's rates. Verifying a design against sampled errors

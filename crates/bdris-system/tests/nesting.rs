@@ -1,59 +1,93 @@
 //! Nesting of the architectures: single-connected ⊂ group-connected ⊂ fully connected, so
-//! at the default effort (which starts the larger architectures from the single-connected
-//! design too) every instance must give proposed ≥ b1 and group:5 ≥ b1 — by
+//! at the default effort every instance must give proposed ≥ group:5 ≥ b1 when each
+//! starts from the design of the architecture below it (`AoSettings::nest_design`, what a
+//! figure run passes), and proposed ≥ b1 when it solves Benchmark-1 itself — by
 //! construction, not on average. 50 seeds spanning P_max = 20–40 dBm.
 
-use bdris_channel::{Preset, ScenarioConfig};
+use bdris_channel::{Instance, Preset, ScenarioConfig};
 use bdris_system::schemes::{Scheme, solve_scheme};
-use bdris_system::{AoSettings, Outcome, StartKind};
+use bdris_system::{AoSettings, Design, Outcome, StartKind};
 
-/// Relative tolerance of the comparisons: the nested solve of b1 is b1's own solve to the
-/// bit, so the only slack needed is none; 1e-9 guards the sum of floating-point rates.
+/// Relative tolerance of the comparisons: a nested start is the smaller architecture's
+/// design to the bit and every AO stage accepts only a design that is not worse, so the
+/// only slack needed is none; 1e-9 guards the sum of floating-point rates.
 const TOL: f64 = 1e-9;
 
+fn instance(seed: u64) -> (Instance, f64) {
+    let p = 20.0 + 5.0 * (seed % 5) as f64;
+    let mut cfg = ScenarioConfig::preset(Preset::Default);
+    cfg.set("p_max_dbm", &format!("{p}")).unwrap();
+    (cfg.validate().unwrap().realize(seed, 0).instance, p)
+}
+
+fn solved(inst: &Instance, scheme: Scheme, st: &AoSettings, seed: u64) -> (f64, StartKind, Design) {
+    match solve_scheme(inst, scheme, st).unwrap() {
+        Outcome::Solved(s) => {
+            assert!(
+                s.evaluation.feasible,
+                "seed {seed} {scheme:?}: infeasible design"
+            );
+            (s.evaluation.sum_rate_bps_hz, s.start, s.design)
+        }
+        Outcome::Infeasible(why) => panic!("seed {seed} {scheme:?}: {}", why.message),
+    }
+}
+
 #[test]
-fn fully_and_group_connected_are_never_below_single_connected() {
-    let mut group_below_full = Vec::new();
+fn proposed_over_group_over_single_connected_on_every_instance() {
     for seed in 1..=50u64 {
-        let p = 20.0 + 5.0 * (seed % 5) as f64;
-        let mut cfg = ScenarioConfig::preset(Preset::Default);
-        cfg.set("p_max_dbm", &format!("{p}")).unwrap();
-        let inst = cfg.validate().unwrap().realize(seed, 0).instance;
+        let (inst, p) = instance(seed);
         let mut st = AoSettings::default();
         st.seed = seed;
-        let rate = |scheme| match solve_scheme(&inst, scheme, &st).unwrap() {
-            Outcome::Solved(s) => {
-                assert!(
-                    s.evaluation.feasible,
-                    "seed {seed} {scheme:?}: infeasible design"
-                );
-                (s.evaluation.sum_rate_bps_hz, s.start)
-            }
-            Outcome::Infeasible(why) => panic!("seed {seed} {scheme:?}: {}", why.message),
-        };
-        let (b1, b1_start) = rate(Scheme::B1);
-        let (g5, _) = rate(Scheme::Group(5));
-        let (full, full_start) = rate(Scheme::Proposed);
+        let (b1, b1_start, b1_design) = solved(&inst, Scheme::B1, &st, seed);
         assert_eq!(
             b1_start,
             StartKind::Identity,
             "b1 has nothing smaller to start from"
         );
+        st.nest_design = Some(b1_design);
+        let (g5, _, g5_design) = solved(&inst, Scheme::Group(5), &st, seed);
         assert!(
             g5 >= b1 * (1.0 - TOL),
             "seed {seed}, P = {p} dBm: group:5 {g5} < b1 {b1} although it starts from b1's design"
         );
+        st.nest_design = Some(g5_design);
+        let (full, full_start, _) = solved(&inst, Scheme::Proposed, &st, seed);
+        assert!(
+            full >= g5 * (1.0 - TOL),
+            "seed {seed}, P = {p} dBm: proposed {full} < group:5 {g5} although it starts \
+             from group:5's design (won from {full_start})"
+        );
+    }
+}
+
+#[test]
+fn proposed_solves_its_own_benchmark_one_and_stays_above_it() {
+    for seed in 1..=10u64 {
+        let (inst, p) = instance(seed);
+        let mut st = AoSettings::default();
+        st.seed = seed;
+        let (b1, ..) = solved(&inst, Scheme::B1, &st, seed);
+        let (full, full_start, _) = solved(&inst, Scheme::Proposed, &st, seed);
         assert!(
             full >= b1 * (1.0 - TOL),
             "seed {seed}, P = {p} dBm: proposed {full} < b1 {b1} (won from {full_start})"
         );
-        if full < g5 * (1.0 - TOL) {
-            group_below_full.push((seed, full, g5));
-        }
     }
-    // proposed does not start from the group-connected design (it would cost another
-    // nested solve), so proposed ≥ group:5 is not by construction; on these 50 seeds it
-    // fails on the ones listed, which docs/quality.md reports.
-    eprintln!("proposed < group:5 on {group_below_full:?}");
-    assert!(group_below_full.len() <= 5, "{group_below_full:?}");
+}
+
+#[test]
+fn a_nest_design_off_the_manifold_is_ignored() {
+    // A full-connected design offered to a group-connected solve is not a point of its
+    // manifold: the solve must fall back to solving Benchmark-1, not start from it.
+    let (inst, _) = instance(3);
+    let mut st = AoSettings::default();
+    st.seed = 3;
+    let (_, _, full_design) = solved(&inst, Scheme::Proposed, &st, 3);
+    st.nest_design = Some(full_design);
+    let mut fresh = st.clone();
+    fresh.nest_design = None;
+    let (with, _, _) = solved(&inst, Scheme::Group(5), &st, 3);
+    let (without, _, _) = solved(&inst, Scheme::Group(5), &fresh, 3);
+    assert_eq!(with.to_bits(), without.to_bits());
 }

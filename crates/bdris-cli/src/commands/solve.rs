@@ -113,6 +113,7 @@ pub fn build_report(
         "beta_mode": format!("{beta_mode:?}").to_lowercase(),
         "starts": st.starts,
         "nest": st.nest,
+        "screen_iterations": st.screen_iterations,
         "start": s.start.to_string(),
         "sdp_solves_all_starts": s.sdp_solves_all_starts,
         "sum_rate_bps_hz": ev.sum_rate_bps_hz,
