@@ -146,13 +146,108 @@ pub(crate) fn polar(a: CMat) -> CMat {
     }
 }
 
-/// ‖Aᴴ A − I‖_F for an n × p matrix.
-pub(crate) fn orthonormality_error(a: &CMat) -> f64 {
-    let mut g = a.adjoint() * a;
-    for i in 0..g.nrows() {
-        g[(i, i)] -= C64::new(1.0, 0.0);
+/// The polar retraction curve t ↦ polar(X + tξ) on U(n), for X unitary and ξ = XΩ
+/// tangent (Ω skew-Hermitian). With Ω = iH and H = Q diag(λ) Qᴴ, X + tξ = XQ (I + itΛ) Qᴴ
+/// and, XQ being unitary, its polar factor is XQ e^{iΦ(t)} Qᴴ with φ_j = atan(t λ_j). One
+/// eigendecomposition of the n × n Hermitian H serves every step; a step costs one
+/// product, computed as the correction X + (XQ)(e^{iΦ} − I)Qᴴ so the point stays smooth
+/// in t down to rounding (as [`polar`] does). The result is the polar retraction up to
+/// rounding, and unitary to rounding whatever t.
+pub(crate) struct UnitaryPolarCurve<'a> {
+    x: &'a CMat,
+    xq: faer::Mat<C64>,
+    q: faer::Mat<C64>,
+    lambda: Vec<f64>,
+}
+
+/// Largest ‖herm(Xᴴξ)‖ / ‖Xᴴξ‖ for which ξ counts as tangent at X (and X as unitary): a
+/// projected direction at a point on the manifold to rounding has ~1e-15; beyond this the
+/// identity behind [`UnitaryPolarCurve`] does not hold and the plain retraction is used.
+const TANGENT_TOL: f64 = 1e-10;
+
+impl<'a> UnitaryPolarCurve<'a> {
+    /// The curve, or `None` when ξ is not tangent at X (or X is not unitary) to
+    /// [`TANGENT_TOL`], or the eigendecomposition fails: the caller retracts plainly.
+    pub(crate) fn new(x: &'a CMat, xi: &CMat) -> Option<Self> {
+        let n = x.nrows();
+        if x.ncols() != n || xi.shape() != (n, n) {
+            return None;
+        }
+        let one = C64::new(1.0, 0.0);
+        let mut w = faer::Mat::<C64>::zeros(n, n);
+        matmul(w.as_mut(), Replace, fref(x).adjoint(), fref(xi), one, SEQ);
+        // H = −i skew(W) is Hermitian; herm(W) must vanish for a tangent ξ.
+        let mut h = faer::Mat::<C64>::zeros(n, n);
+        let (mut herm2, mut all2) = (0.0, 0.0);
+        for j in 0..n {
+            for i in 0..n {
+                let (a, b) = (w[(i, j)], w[(j, i)].conj());
+                herm2 += ((a + b) * 0.5).norm_sqr();
+                all2 += a.norm_sqr();
+                let skew = (a - b) * 0.5;
+                h[(i, j)] = C64::new(skew.im, -skew.re);
+            }
+        }
+        if !(herm2.is_finite() && all2.is_finite()) || herm2 > TANGENT_TOL * TANGENT_TOL * all2 {
+            return None;
+        }
+        let eig = h.self_adjoint_eigen(faer::Side::Lower).ok()?;
+        let lambda: Vec<f64> = (0..n).map(|i| eig.S()[i].re).collect();
+        if lambda.iter().any(|l| !l.is_finite()) {
+            return None;
+        }
+        let q = eig.U().to_owned();
+        let mut xq = faer::Mat::<C64>::zeros(n, n);
+        matmul(xq.as_mut(), Replace, fref(x), q.as_ref(), one, SEQ);
+        Some(UnitaryPolarCurve { x, xq, q, lambda })
     }
-    g.norm()
+
+    /// polar(X + tξ).
+    pub(crate) fn at(&self, t: f64) -> CMat {
+        let n = self.x.nrows();
+        let mut y = self.xq.clone();
+        for (j, l) in self.lambda.iter().enumerate() {
+            let phi = (t * l).atan();
+            // e^{iφ} − 1 without cancellation for small φ: cos φ − 1 = −2 sin²(φ/2).
+            let half = (0.5 * phi).sin();
+            let c = C64::new(-2.0 * half * half, phi.sin());
+            y.col_mut(j).iter_mut().for_each(|v| *v *= c);
+        }
+        let mut out = self.x.clone();
+        debug_assert_eq!(out.shape(), (n, n));
+        matmul(
+            fmut(&mut out),
+            Add,
+            y.as_ref(),
+            self.q.adjoint(),
+            C64::new(1.0, 0.0),
+            SEQ,
+        );
+        out
+    }
+}
+
+/// ‖Aᴴ A − I‖_F for an n × p matrix (faer's product: every solve checks its start
+/// with it, and nalgebra's n³ loop was ~9 % of a solve at n = 256).
+pub(crate) fn orthonormality_error(a: &CMat) -> f64 {
+    let p = a.ncols();
+    let mut g = faer::Mat::<C64>::zeros(p, p);
+    matmul(
+        g.as_mut(),
+        Replace,
+        fref(a).adjoint(),
+        fref(a),
+        C64::new(1.0, 0.0),
+        SEQ,
+    );
+    let mut sum = 0.0;
+    for j in 0..p {
+        for i in 0..p {
+            let e = if i == j { g[(i, j)] - 1.0 } else { g[(i, j)] };
+            sum += e.norm_sqr();
+        }
+    }
+    sum.sqrt()
 }
 
 /// Z ← Z − X herm(Xᴴ Z) written into `out`, using `s` (p × p) as scratch: the tangent
@@ -229,6 +324,63 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn the_unitary_curve_is_the_polar_retraction() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        for n in [1, 2, 5, 30] {
+            let x = qf(gaussian_matrix(&mut rng, n, n));
+            let z = gaussian_matrix(&mut rng, n, n);
+            let mut xi = CMat::zeros(n, n);
+            stiefel_project(&x, &z, &mut xi, &mut CMat::zeros(n, n));
+            let curve = UnitaryPolarCurve::new(&x, &xi).expect("a tangent at a unitary point");
+            for t in [0.0, 1e-9, 1e-3, 0.5, 3.0, 50.0] {
+                let want = polar(&x + &xi * C64::new(t, 0.0));
+                let got = curve.at(t);
+                // Both backward stable; the polar factor of X + tξ has condition ≤ 1 + t‖ξ‖.
+                let tol = 1e-13 * n as f64 * (1.0 + t * xi.norm());
+                assert!((&got - &want).norm() <= tol, "n = {n}, t = {t}");
+                assert!(orthonormality_error(&got) <= 1e-13 * n as f64);
+            }
+            assert_eq!(curve.at(0.0), x, "t = 0 is the point itself, to the bit");
+        }
+    }
+
+    #[test]
+    fn the_unitary_curve_refuses_a_direction_that_is_not_tangent() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12);
+        let x = qf(gaussian_matrix(&mut rng, 6, 6));
+        let z = gaussian_matrix(&mut rng, 6, 6);
+        assert!(UnitaryPolarCurve::new(&x, &z).is_none());
+        // Nor a point off the manifold with a direction projected there.
+        let off = &x * C64::new(1.0 + 1e-6, 0.0);
+        let mut xi = CMat::zeros(6, 6);
+        stiefel_project(&off, &z, &mut xi, &mut CMat::zeros(6, 6));
+        assert!(UnitaryPolarCurve::new(&off, &xi).is_none());
+    }
+
+    #[test]
+    fn steps_along_unitary_curves_stay_on_the_manifold() {
+        // 2000 chained steps (each from the previous point, in a fresh random tangent
+        // direction): the deviation from U(n) grows like a random walk of rounding.
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(13);
+        let n = 16;
+        let mut x = qf(gaussian_matrix(&mut rng, n, n));
+        let mut xi = CMat::zeros(n, n);
+        for _ in 0..2000 {
+            let z = gaussian_matrix(&mut rng, n, n);
+            stiefel_project(&x, &z, &mut xi, &mut CMat::zeros(n, n));
+            x = match UnitaryPolarCurve::new(&x, &xi) {
+                Some(c) => c.at(0.3),
+                None => polar(&x + &xi * C64::new(0.3, 0.0)),
+            };
+        }
+        assert!(
+            orthonormality_error(&x) <= 1e-12,
+            "{}",
+            orthonormality_error(&x)
+        );
     }
 
     #[test]

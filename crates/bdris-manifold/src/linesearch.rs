@@ -84,8 +84,9 @@ impl Armijo {
         let mut evaluations = 0;
         let mut best: Option<(f64, CMat, f64)> = None;
         if slope < 0.0 && t0.is_finite() && t0 > 0.0 {
+            let curve = manifold.curve(x, d);
             for _ in 0..self.max_trials {
-                let y = manifold.retract(x, d, t);
+                let y = curve.at(t);
                 let fy = problem.cost(&y);
                 evaluations += 1;
                 let curvature = fy - f0 - slope * t; // model: f0 + slope t + curvature (t/t)²
@@ -100,7 +101,7 @@ impl Armijo {
                     if let Some(tq) = t_model.filter(|tq| self.refine && (tq / t - 1.0).abs() > 0.1)
                     {
                         let tq = tq.clamp(0.1 * t, 4.0 * t);
-                        let yq = manifold.retract(x, d, tq);
+                        let yq = curve.at(tq);
                         let fq = problem.cost(&yq);
                         out.evaluations += 1;
                         if fq.is_finite() && fq < out.cost {

@@ -58,6 +58,18 @@ pub trait Manifold {
     /// R_x(t ξ): a point on the manifold.
     fn retract(&self, x: &CMat, xi: &CMat, t: f64) -> CMat;
 
+    /// The retraction curve t ↦ R_x(t ξ) for one point and direction, prepared once for
+    /// the several steps a line search tries. The default calls [`Manifold::retract`] at
+    /// every t; a manifold overrides it where work can be shared across steps (U(n) with
+    /// the polar retraction: one eigendecomposition per curve instead of one per step).
+    fn curve<'a>(&'a self, x: &'a CMat, xi: &'a CMat) -> Box<dyn RetractionCurve + 'a> {
+        Box::new(PlainCurve {
+            manifold: self,
+            x,
+            xi,
+        })
+    }
+
     /// Vector transport of `xi` (tangent at the old point) to the tangent space at
     /// `x_new`, by projection, into `out`.
     fn transport_into(&self, x_new: &CMat, xi: &CMat, out: &mut CMat) {
@@ -103,6 +115,26 @@ pub trait Manifold {
                 tolerance: tol,
             })
         }
+    }
+}
+
+/// A retraction curve t ↦ R_x(t ξ) ([`Manifold::curve`]).
+pub trait RetractionCurve {
+    /// The point at step t.
+    fn at(&self, t: f64) -> CMat;
+}
+
+/// The curve by [`Manifold::retract`] at every step (the default, and the fallback of
+/// the overrides).
+pub(crate) struct PlainCurve<'a, M: ?Sized> {
+    pub(crate) manifold: &'a M,
+    pub(crate) x: &'a CMat,
+    pub(crate) xi: &'a CMat,
+}
+
+impl<M: Manifold + ?Sized> RetractionCurve for PlainCurve<'_, M> {
+    fn at(&self, t: f64) -> CMat {
+        self.manifold.retract(self.x, self.xi, t)
     }
 }
 

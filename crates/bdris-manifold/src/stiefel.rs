@@ -1,8 +1,10 @@
 //! The complex Stiefel manifold St(n, p) = {X ∈ ℂ^{n×p} : Xᴴ X = I_p}.
 
 use crate::error::ManifoldError;
-use crate::linalg::{gaussian_matrix, orthonormality_error, polar, qf, stiefel_project};
-use crate::manifold::{Manifold, Retraction};
+use crate::linalg::{
+    UnitaryPolarCurve, gaussian_matrix, orthonormality_error, polar, qf, stiefel_project,
+};
+use crate::manifold::{Manifold, PlainCurve, Retraction, RetractionCurve};
 use crate::{C64, CMat};
 use rand::Rng;
 
@@ -68,6 +70,19 @@ impl Manifold for Stiefel {
         }
     }
 
+    fn curve<'a>(&'a self, x: &'a CMat, xi: &'a CMat) -> Box<dyn RetractionCurve + 'a> {
+        if self.n == self.p && self.retraction == Retraction::Polar {
+            if let Some(c) = UnitaryPolarCurve::new(x, xi) {
+                return Box::new(c);
+            }
+        }
+        Box::new(PlainCurve {
+            manifold: self,
+            x,
+            xi,
+        })
+    }
+
     fn nearest_point(&self, a: &CMat) -> CMat {
         polar(a.clone())
     }
@@ -78,5 +93,11 @@ impl Manifold for Stiefel {
 
     fn offmanifold(&self, x: &CMat) -> f64 {
         orthonormality_error(x)
+    }
+}
+
+impl RetractionCurve for UnitaryPolarCurve<'_> {
+    fn at(&self, t: f64) -> CMat {
+        UnitaryPolarCurve::at(self, t)
     }
 }

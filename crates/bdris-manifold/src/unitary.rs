@@ -53,6 +53,13 @@ impl Manifold for Unitary {
     fn retract(&self, x: &CMat, xi: &CMat, t: f64) -> CMat {
         self.inner.retract(x, xi, t)
     }
+    fn curve<'a>(
+        &'a self,
+        x: &'a CMat,
+        xi: &'a CMat,
+    ) -> Box<dyn crate::manifold::RetractionCurve + 'a> {
+        self.inner.curve(x, xi)
+    }
     fn nearest_point(&self, a: &CMat) -> CMat {
         self.inner.nearest_point(a)
     }

@@ -50,13 +50,39 @@ pub fn unitarity_error(theta: &CMat) -> f64 {
     sum.sqrt()
 }
 
-/// Equivalent channels h_m = f_m + Gᴴ Θ h_{r,m}.
+/// Equivalent channels h_m = f_m + Gᴴ Θ h_{r,m}. Θ [h_{r,1} … h_{r,M}] is one L × M
+/// product on faer's kernels (nalgebra's matrix-vector loops were ~5 % of a solve at
+/// L = 256, where Stage 3 evaluates this at every line-search trial).
 pub fn effective_channels(inst: &Instance, theta: &CMat) -> Vec<CVec> {
-    let gh = inst.g().adjoint();
-    inst.h_r()
+    use faer::linalg::matmul::matmul;
+    let one = C64::new(1.0, 0.0);
+    let (l, m) = (theta.nrows(), inst.h_r().len());
+    let hr = faer::Mat::<C64>::from_fn(l, m, |i, u| inst.h_r()[u][i]);
+    let t = faer::MatRef::from_column_major_slice(theta.as_slice(), l, theta.ncols());
+    let mut th = faer::Mat::<C64>::zeros(l, m);
+    matmul(
+        th.as_mut(),
+        faer::Accum::Replace,
+        t,
+        hr.as_ref(),
+        one,
+        faer::Par::Seq,
+    );
+    let g = inst.g();
+    let gf = faer::MatRef::from_column_major_slice(g.as_slice(), g.nrows(), g.ncols());
+    let mut h = faer::Mat::<C64>::zeros(g.ncols(), m);
+    matmul(
+        h.as_mut(),
+        faer::Accum::Replace,
+        gf.adjoint(),
+        th.as_ref(),
+        one,
+        faer::Par::Seq,
+    );
+    inst.f()
         .iter()
-        .zip(inst.f())
-        .map(|(hr, f)| f + &gh * (theta * hr))
+        .enumerate()
+        .map(|(u, f)| CVec::from_fn(f.len(), |k, _| f[k] + h[(k, u)]))
         .collect()
 }
 
