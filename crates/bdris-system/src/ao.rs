@@ -275,11 +275,23 @@ struct Start {
 /// }
 /// ```
 pub fn solve(inst: &Instance, settings: &AoSettings) -> Result<Outcome, SystemError> {
+    solve_sharing(inst, settings, false).map(|(out, _)| out)
+}
+
+/// [`solve`], and with `share_first_half` the design of the Θ = I start after its first
+/// Stages 1 and 2 (before Stage 3 moves Θ off the identity): a larger architecture's own
+/// Θ = I start would compute exactly that again (same instance, design, settings and
+/// randomization seed), so it starts from there instead.
+fn solve_sharing(
+    inst: &Instance,
+    settings: &AoSettings,
+    share_first_half: bool,
+) -> Result<(Outcome, Option<Design>), SystemError> {
     let canonical = settings.architecture.canonical(inst.l());
     if canonical != settings.architecture {
         let mut s = settings.clone();
         s.architecture = canonical;
-        return solve(inst, &s);
+        return solve_sharing(inst, &s, share_first_half);
     }
     let start = Instant::now();
     let l = inst.l();
@@ -342,10 +354,17 @@ pub fn solve(inst: &Instance, settings: &AoSettings) -> Result<Outcome, SystemEr
                 design: d.clone(),
             });
         } else {
-            // The same settings on the circle: Benchmark-1's solve, bit for bit.
+            // The same settings on the circle: Benchmark-1's solve, bit for bit. Its Θ = I
+            // start's first Stages 1–2 are this solve's too: shared.
             let mut single = settings.clone();
             single.architecture = Architecture::SingleConnected;
-            if let Outcome::Solved(b1) = solve(inst, &single)? {
+            let (b1, half) = solve_sharing(inst, &single, true)?;
+            if let (Some(half), Some(first)) = (half, starts.first_mut()) {
+                if first.kind == StartKind::Identity {
+                    first.design = half;
+                }
+            }
+            if let Outcome::Solved(b1) = b1 {
                 sdp_before = b1.sdp_solves_all_starts;
                 starts.push(Start {
                     kind: StartKind::SingleConnected,
@@ -354,14 +373,26 @@ pub fn solve(inst: &Instance, settings: &AoSettings) -> Result<Outcome, SystemEr
             }
         }
     }
+    let mut half = None;
     let outcomes: Vec<Outcome> = match settings.screen_iterations {
         Some(k) if starts.len() > 1 && k < settings.max_outer => {
             screened(inst, settings, starts, k)?
         }
-        _ => starts
-            .into_par_iter()
-            .map(|s| solve_from(inst, settings, s))
-            .collect::<Result<_, _>>()?,
+        _ => {
+            let runs: Vec<(Outcome, Option<Design>)> = starts
+                .into_par_iter()
+                .map(|s| {
+                    let keep = share_first_half && s.kind == StartKind::Identity;
+                    solve_from(inst, settings, s, keep)
+                })
+                .collect::<Result<_, _>>()?;
+            runs.into_iter()
+                .map(|(o, h)| {
+                    half = half.take().or(h);
+                    o
+                })
+                .collect()
+        }
     };
     let mut best: Option<Outcome> = None;
     let mut sdp_total = sdp_before;
@@ -379,7 +410,7 @@ pub fn solve(inst: &Instance, settings: &AoSettings) -> Result<Outcome, SystemEr
         s.elapsed = start.elapsed();
         s.sdp_solves_all_starts = sdp_total;
     }
-    Ok(out)
+    Ok((out, half))
 }
 
 /// Every start for `k` AO iterations (in parallel), then the best of them continued from
@@ -396,7 +427,7 @@ fn screened(
     short.max_outer = k;
     let mut outs: Vec<Outcome> = starts
         .into_par_iter()
-        .map(|s| solve_from(inst, &short, s))
+        .map(|s| solve_from(inst, &short, s, false).map(|(o, _)| o))
         .collect::<Result<_, _>>()?;
     let lead = outs
         .iter()
@@ -421,13 +452,14 @@ fn screened(
     }
     let mut rest = settings.clone();
     rest.max_outer = settings.max_outer - k;
-    let tail = solve_from(
+    let (tail, _) = solve_from(
         inst,
         &rest,
         Start {
             kind: head.start,
             design: head.design.clone(),
         },
+        false,
     )?;
     if let Outcome::Solved(mut t) = tail {
         // One trace from the start: the screening's rows, then the continuation's
@@ -472,12 +504,18 @@ fn drop_common_stream(inst: &Instance, d: &mut Design) {
     }
 }
 
-/// Algorithm 1 from one start.
-fn solve_from(inst: &Instance, settings: &AoSettings, s0: Start) -> Result<Outcome, SystemError> {
+/// Algorithm 1 from one start; with `keep_first_half` also the design after the first
+/// outer iteration's Stages 1 and 2.
+fn solve_from(
+    inst: &Instance,
+    settings: &AoSettings,
+    s0: Start,
+    keep_first_half: bool,
+) -> Result<(Outcome, Option<Design>), SystemError> {
     let start = Instant::now();
     let psi = eh::psi_of(&inst.params().eh)?;
     if let Err(why) = necessary_conditions(inst, psi) {
-        return Ok(Outcome::Infeasible(why));
+        return Ok((Outcome::Infeasible(why), None));
     }
     let mut rng = rand_chacha::ChaCha20Rng::seed_from_u64(settings.seed);
     let mut d = s0.design;
@@ -501,7 +539,7 @@ fn solve_from(inst: &Instance, settings: &AoSettings, s0: Start) -> Result<Outco
     let mut sdp_total = phase.sdp_solves;
     let mut ev = match phase.start {
         Ok(ev) => ev,
-        Err(why) => return Ok(Outcome::Infeasible(why)),
+        Err(why) => return Ok((Outcome::Infeasible(why), None)),
     };
     // With β held (Benchmarks 2 and 3) Stage 3 must not substitute β*(Θ).
     let beta_mode = if settings.fixed_beta.is_some() {
@@ -510,6 +548,7 @@ fn solve_from(inst: &Instance, settings: &AoSettings, s0: Start) -> Result<Outco
         settings.stage3.beta_mode
     };
     let mut trace = vec![row(0, &ev, [0.0; 3], 0, false, Default::default())];
+    let mut half = None;
     for it in 1..=settings.max_outer {
         let before = ev.sum_rate_bps_hz;
         // Stage 1.
@@ -545,6 +584,9 @@ fn solve_from(inst: &Instance, settings: &AoSettings, s0: Start) -> Result<Outco
                 accept_if_not_worse(inst, &mut d, &mut ev, cand)?;
             }
         }
+        if keep_first_half && it == 1 {
+            half = Some(d.clone());
+        }
         let t2 = Instant::now();
         // Stage 3.
         let s3 = if settings.run_stage3 {
@@ -577,7 +619,7 @@ fn solve_from(inst: &Instance, settings: &AoSettings, s0: Start) -> Result<Outco
             break;
         }
     }
-    Ok(Outcome::Solved(Box::new(Solved {
+    let out = Outcome::Solved(Box::new(Solved {
         design: d,
         evaluation: ev,
         trace,
@@ -585,5 +627,43 @@ fn solve_from(inst: &Instance, settings: &AoSettings, s0: Start) -> Result<Outco
         sdp_solves_all_starts: sdp_total,
         elapsed: start.elapsed(),
         start: s0.kind,
-    })))
+    }));
+    Ok((out, half))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use bdris_channel::{Preset, ScenarioConfig};
+
+    /// The premise of sharing Benchmark-1's first half-iteration: from Θ = I, the first
+    /// Stages 1–2 of a fully-connected solve are those of the single-connected one, to the
+    /// bit, so the larger solve may start after them.
+    #[test]
+    fn the_first_half_iteration_is_the_same_on_every_architecture() {
+        for seed in [1, 4] {
+            let inst = ScenarioConfig::preset(Preset::Default)
+                .validate()
+                .unwrap()
+                .realize(seed, 0)
+                .instance;
+            let mut st = AoSettings::with_effort(Effort::Default);
+            st.seed = seed;
+            st.max_outer = 1;
+            let l = inst.l();
+            let start = || Start {
+                kind: StartKind::Identity,
+                design: initial_design(&inst, CMat::identity(l, l)),
+            };
+            let mut halves = Vec::new();
+            for arch in [Architecture::SingleConnected, Architecture::FullyConnected] {
+                st.architecture = arch;
+                let (out, half) = solve_from(&inst, &st, start(), true).unwrap();
+                assert!(matches!(out, Outcome::Solved(_)));
+                halves.push(half.expect("kept"));
+            }
+            assert_eq!(halves[0].theta, CMat::identity(l, l));
+            assert_eq!(halves[0], halves[1], "seed {seed}");
+        }
+    }
 }
