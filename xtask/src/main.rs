@@ -111,6 +111,7 @@ const EXAMPLES: &[(&str, &str, &[&str])] = &[
     ("bdris-system", "quality", &["1"]),
     ("bdris-system", "speed_study", &["1"]),
     ("bdris-system", "trace_study", &["1"]),
+    ("bdris-system", "effort_study", &["1"]),
 ];
 
 /// A CI step, timed: its label and time are printed when it ends.

@@ -27,17 +27,16 @@ use std::time::Instant;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Effort {
-    /// The single start Θ = I with the implicit β form: the solver before the quality
-    /// work (the same designs, `examples/fingerprint`, except where that solver returned
-    /// an SDMA or Benchmark-2 design short of R_min by less than the evaluator's 1e-6
-    /// tolerance: 23 of 207 fingerprint lines; those are no longer returned); the fastest.
+    /// The single start Θ = I with the implicit β form: the strategy of the solver
+    /// before the quality work, and the fastest.
     Fast,
     /// The fixed-β Stage-3 form (2–2.5 % higher mean sum-rate than the implicit one) from
     /// Θ = I and, for a fully- or group-connected surface, also from the single-connected
-    /// design of the same instance, so that the design is never below Benchmark-1's.
+    /// design of the same instance, so that the design is never below Benchmark-1's; the
+    /// two starts screened by two AO iterations ([`AoSettings::screen_iterations`]).
     #[default]
     Default,
-    /// As `Default`, plus three seeded random starts.
+    /// As `Default` plus three seeded random starts, every start run to the end.
     Thorough,
 }
 
@@ -109,9 +108,10 @@ pub struct AoSettings {
     /// then continue only the best to the end (the others' screened designs stay
     /// candidates, so the result is still at least every start's value after
     /// screening, and never below the nested design). `None` runs every start to the
-    /// end. Default `Some(2)` (fast and thorough: `None`): over seeds 1–30 of the
-    /// default preset the same mean sum-rate as running both starts in full (−0.05 %) in
-    /// 18 % less median and 29 % less p90 time (docs/quality.md).
+    /// end. Default `Some(2)` (fast and thorough: `None`): over seeds 1–60 of the
+    /// default preset at 20–40 dBm the same mean sum-rate as running both starts in full
+    /// (−0.02 to −0.06 %) in 8–16 % less median and 21–32 % less p90 time
+    /// (docs/quality.md).
     pub screen_iterations: Option<usize>,
 }
 
