@@ -17,13 +17,8 @@ fn main() {
         e.parse().expect("fast, default or thorough")
     });
     let env = |k: &str| std::env::var(k).ok();
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build_global()
-        .expect("first pool");
-    let mut cfg = bdris_channel::ScenarioConfig::preset(bdris_channel::Preset::Default);
-    cfg.set("p_max_dbm", &format!("{p}")).expect("a field");
-    let s = cfg.validate().expect("valid");
+    common::one_thread();
+    let s = common::default_scenario_at(p);
     let (mut sum, mut sdps, mut ao) = (0.0, 0usize, 0usize);
     let mut times = Vec::new();
     for seed in 1..=n {

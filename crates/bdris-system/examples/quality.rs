@@ -32,10 +32,7 @@ fn single(st: &AoSettings) -> AoSettings {
 fn main() {
     let n: u64 = common::arg(1, 60);
     // One thread: the times are per solve, as a figure run's worker pays them.
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build_global()
-        .expect("first pool");
+    common::one_thread();
     let names = [
         "fast (before: Θ = I, implicit β)",
         "Θ = I alone, fixed β",
@@ -54,9 +51,7 @@ fn main() {
         let mut time = vec![Vec::new(); names.len()];
         let mut nested = vec![0usize; names.len()];
         for seed in 1..=n {
-            let mut cfg = bdris_channel::ScenarioConfig::preset(bdris_channel::Preset::Default);
-            cfg.set("p_max_dbm", &format!("{p}")).expect("a field");
-            let inst = cfg.validate().expect("valid").realize(seed, 0).instance;
+            let inst = common::default_scenario_at(p).realize(seed, 0).instance;
             let with = |e: Effort| {
                 let mut s = AoSettings::with_effort(e);
                 s.seed = seed;

@@ -11,13 +11,8 @@ use bdris_system::{AoSettings, Effort, Outcome, solve};
 fn main() {
     let n: u64 = common::arg(1, 20);
     let p: f64 = common::arg(2, 30.0);
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build_global()
-        .expect("first pool");
-    let mut cfg = bdris_channel::ScenarioConfig::preset(bdris_channel::Preset::Default);
-    cfg.set("p_max_dbm", &format!("{p}")).expect("a field");
-    let s = cfg.validate().expect("valid");
+    common::one_thread();
+    let s = common::default_scenario_at(p);
     let instances: Vec<_> = (1..=n).map(|seed| s.realize(seed, 0).instance).collect();
     println!(
         "| SCA cap | AO rel. tol | CG cap | mean sum-rate | mean SDPs | median / p90 / max time (ms) |"

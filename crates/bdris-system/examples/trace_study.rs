@@ -10,13 +10,8 @@ fn main() {
     let effort: Effort = std::env::args()
         .nth(2)
         .map_or(Effort::Fast, |e| e.parse().expect("fast|default|thorough"));
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build_global()
-        .expect("first pool");
-    let s = bdris_channel::ScenarioConfig::preset(bdris_channel::Preset::Default)
-        .validate()
-        .expect("valid");
+    common::one_thread();
+    let s = common::default_scenario();
     for seed in 1..=n {
         let inst = s.realize(seed, 0).instance;
         let mut st = AoSettings::with_effort(effort);

@@ -12,6 +12,24 @@ pub fn arg<T: std::str::FromStr>(i: usize, default: T) -> T {
         .unwrap_or(default)
 }
 
+/// One rayon thread for the whole process: the studies time single solves as a figure
+/// run's worker pays them.
+pub fn one_thread() {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build_global()
+        .expect("the first global pool");
+}
+
+/// The `default` preset at another P_max (dBm), validated.
+pub fn default_scenario_at(p_max_dbm: f64) -> Scenario {
+    let mut cfg = ScenarioConfig::preset(Preset::Default);
+    cfg.set("p_max_dbm", &format!("{p_max_dbm}"))
+        .expect("p_max_dbm is a field");
+    cfg.validate()
+        .expect("the default preset is valid at any power")
+}
+
 /// The `default` preset, validated.
 pub fn default_scenario() -> Scenario {
     ScenarioConfig::preset(Preset::Default)
