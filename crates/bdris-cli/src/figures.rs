@@ -256,6 +256,11 @@ fn order_key(cfg: &ScenarioConfig) -> ((f64, f64, f64), serde_json::Value) {
     rest.p_max_dbm = 0.0;
     rest.r_min_mbps = 0.0;
     rest.csi_error_ratio = 0.0;
+    if cfg.csi_error_ratio == 0.0 {
+        // Without errors both error models are the same problem (the worst case is the
+        // nominal channel): one point, solved once.
+        rest.design.error_model = Default::default();
+    }
     (
         (cfg.p_max_dbm, cfg.r_min_mbps, cfg.csi_error_ratio),
         serde_json::to_value(rest).expect("serializable"),
@@ -315,7 +320,18 @@ fn run_chain(
             .then((a.0, a.1).cmp(&(b.0, b.1)))
     });
     let mut solved: Vec<SolvedPoint> = Vec::new();
+    // Outcomes by (scheme, inclusion coordinates, rest): a point that is the same problem
+    // as one already solved (two series meeting at ϱ = 0) takes its outcome, so the
+    // curves meet there exactly instead of at two local optima.
+    let mut outcomes: Vec<(Scheme, (f64, f64, f64), serde_json::Value, Outcome, f64)> = Vec::new();
     for (si, xi, key, rest, p) in jobs {
+        if let Some((.., out, time_s)) = outcomes
+            .iter()
+            .find(|(sc, k, re, ..)| *sc == p.scheme && *k == key && *re == rest)
+        {
+            emit(point_record(s, (si, xi, r), out, *time_s))?;
+            continue;
+        }
         let mut st = p.st;
         if warm_startable(p.scheme) {
             let inside = |k: &(f64, f64, f64)| k.0 <= key.0 && k.1 >= key.1 && k.2 >= key.2;
@@ -349,13 +365,14 @@ fn run_chain(
                 solved.push((
                     p.scheme,
                     key,
-                    rest,
+                    rest.clone(),
                     x.evaluation.sum_rate_bps_hz,
                     x.design.clone(),
                 ));
             }
         }
         emit(point_record(s, (si, xi, r), &out, time_s))?;
+        outcomes.push((p.scheme, key, rest, out, time_s));
     }
     Ok(())
 }

@@ -864,3 +864,40 @@ fn a_record_resolves_with_bdris_solve() {
     assert_eq!(checked, 2);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Without errors (ϱ = 0) the covariance- and vector-robust designs solve the same
+/// problem: in a chained sweep the second series takes the first's outcome, so Fig. 15's
+/// curves meet exactly at ϱ = 0 (before, each chain ended at its own local optimum and
+/// check-trends' "covariance ≥ vector" broke there by a hair).
+#[test]
+fn fig15_series_meet_at_zero_error() {
+    let dir = tmp("fig15-meet");
+    run(&[
+        "figures",
+        "--fig",
+        "15",
+        "--quick",
+        "--realizations",
+        "2",
+        "--threads",
+        "2",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let records: Vec<serde_json::Value> = std::fs::read_to_string(dir.join("fig15/results.jsonl"))
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    for r in 0..2 {
+        let rate = |series: u64| {
+            records
+                .iter()
+                .find(|j| j["series"] == series && j["x"] == 0 && j["r"] == r)
+                .map(|j| j["sum_rate_bps_hz"].as_f64().unwrap())
+                .expect("the ϱ = 0 point of both series")
+        };
+        assert_eq!(rate(0).to_bits(), rate(1).to_bits(), "realization {r}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -36,9 +36,10 @@ pub struct SolveArgs {
     /// b2, b3, b4 (the paper's random benchmarks), no-ris, sdma, non-robust, group:G.
     #[arg(long, default_value = "proposed")]
     pub scheme: String,
-    /// Search effort: `fast` (one start Θ = I, implicit β: the solver before the effort
-    /// levels), `default` (fixed-β Stage 3 from Θ = I and from the single-connected
-    /// design: never below Benchmark-1), `thorough` (default + 3 random starts).
+    /// Search effort: `fast` (one start Θ = I, implicit β), `default` (fixed-β Stage 3
+    /// from Θ = I and from the single-connected design, the better after 2 AO
+    /// iterations continued: never below Benchmark-1), `thorough` (default + 3 random
+    /// starts, all run to the end). docs/quality.md has the numbers.
     #[arg(long, default_value = "default")]
     pub effort: String,
     /// How β enters Stage 3: `implicit` (β = β*(Θ)), `fixed` (the paper's) or `both`
