@@ -292,6 +292,10 @@ type SolvedPoint = (
     bdris_system::Design,
 );
 
+/// An outcome of a chain, by what identifies its problem: (scheme, inclusion
+/// coordinates, rest of the scenario, outcome, solve time in s).
+type SolvedOutcome = (Scheme, (f64, f64, f64), serde_json::Value, Outcome, f64);
+
 fn run_chain(
     s: &Sweep,
     r: usize,
@@ -323,7 +327,7 @@ fn run_chain(
     // Outcomes by (scheme, inclusion coordinates, rest): a point that is the same problem
     // as one already solved (two series meeting at ϱ = 0) takes its outcome, so the
     // curves meet there exactly instead of at two local optima.
-    let mut outcomes: Vec<(Scheme, (f64, f64, f64), serde_json::Value, Outcome, f64)> = Vec::new();
+    let mut outcomes: Vec<SolvedOutcome> = Vec::new();
     for (si, xi, key, rest, p) in jobs {
         if let Some((.., out, time_s)) = outcomes
             .iter()
