@@ -276,26 +276,50 @@ fn warm_startable(s: Scheme) -> bool {
     )
 }
 
+/// A solved point of a chain: what identifies its problem (scheme, inclusion
+/// coordinates, rest of the scenario), its outcome and its solve time in s.
+struct ChainPoint {
+    scheme: Scheme,
+    key: (f64, f64, f64),
+    rest: serde_json::Value,
+    outcome: Outcome,
+    time_s: f64,
+}
+
+impl ChainPoint {
+    /// Sum-rate and design, when the point has a feasible design to start others from.
+    fn feasible(&self) -> Option<(f64, &bdris_system::Design)> {
+        match &self.outcome {
+            Outcome::Solved(x) if x.evaluation.feasible => {
+                Some((x.evaluation.sum_rate_bps_hz, &x.design))
+            }
+            _ => None,
+        }
+    }
+}
+
+/// The best feasible design among `points` that pass `keep`.
+fn best_design(
+    points: &[ChainPoint],
+    keep: impl Fn(&ChainPoint) -> bool,
+) -> Option<bdris_system::Design> {
+    points
+        .iter()
+        .filter(|c| keep(c))
+        .filter_map(ChainPoint::feasible)
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, d)| d.clone())
+}
+
 /// Every point of realization `r` of a chained sweep. Points are solved in a linear
-/// extension of the inclusion order (P_max up, R_min and ϱ down; Benchmark-1 first at each
-/// point), and each starts also from the best design of the same scheme at a point whose
-/// feasible set lies inside its own, so the curves are monotone in those parameters per
-/// realization; a fully- or group-connected point nests the Benchmark-1 design of the
-/// same point when the sweep has one, so it is never below it.
-/// A solved point of a chain: (scheme, inclusion coordinates, rest of the scenario,
-/// sum-rate, design).
-type SolvedPoint = (
-    Scheme,
-    (f64, f64, f64),
-    serde_json::Value,
-    f64,
-    bdris_system::Design,
-);
-
-/// An outcome of a chain, by what identifies its problem: (scheme, inclusion
-/// coordinates, rest of the scenario, outcome, solve time in s).
-type SolvedOutcome = (Scheme, (f64, f64, f64), serde_json::Value, Outcome, f64);
-
+/// extension of the inclusion order (P_max up, R_min and ϱ down; at each point the
+/// surfaces from the smallest architecture up), and each starts also from the best design
+/// of the same scheme at a point whose feasible set lies inside its own, so the curves
+/// are monotone in those parameters per realization; a fully- or group-connected point
+/// nests the best design of the architectures it contains at the same point, so
+/// proposed ≥ group:G ≥ Benchmark-1 per realization. A point that is the same problem as
+/// one already solved (two series meeting at ϱ = 0) takes its outcome, so the curves meet
+/// there exactly instead of at two local optima.
 fn run_chain(
     s: &Sweep,
     r: usize,
@@ -311,72 +335,57 @@ fn run_chain(
             jobs.push((si, xi, key, rest, p));
         }
     }
-    // At each point the surfaces go from the smallest architecture up (group size; the
-    // other schemes last), so each can nest the designs of those it contains.
-    let l = jobs.first().map_or(1, |j| j.4.inst.l());
-    let rank = |sc: Scheme| sc.architecture().map_or(l + 1, |a| a.group_size(l));
+    // Group size orders the surfaces of a point (the other schemes last).
+    let rank = |p: &Point| {
+        p.scheme
+            .architecture()
+            .map_or(usize::MAX, |a| a.group_size(p.inst.l()))
+    };
     jobs.sort_by(|a, b| {
         (a.2.0)
             .total_cmp(&b.2.0)
             .then((b.2.1).total_cmp(&a.2.1))
             .then((b.2.2).total_cmp(&a.2.2))
-            .then(rank(a.4.scheme).cmp(&rank(b.4.scheme)))
+            .then(rank(&a.4).cmp(&rank(&b.4)))
             .then((a.0, a.1).cmp(&(b.0, b.1)))
     });
-    let mut solved: Vec<SolvedPoint> = Vec::new();
-    // Outcomes by (scheme, inclusion coordinates, rest): a point that is the same problem
-    // as one already solved (two series meeting at ϱ = 0) takes its outcome, so the
-    // curves meet there exactly instead of at two local optima.
-    let mut outcomes: Vec<SolvedOutcome> = Vec::new();
+    let mut done: Vec<ChainPoint> = Vec::new();
     for (si, xi, key, rest, p) in jobs {
-        if let Some((.., out, time_s)) = outcomes
+        if let Some(same) = done
             .iter()
-            .find(|(sc, k, re, ..)| *sc == p.scheme && *k == key && *re == rest)
+            .find(|c| c.scheme == p.scheme && c.key == key && c.rest == rest)
         {
-            emit(point_record(s, (si, xi, r), out, *time_s))?;
+            emit(point_record(s, (si, xi, r), &same.outcome, same.time_s))?;
             continue;
         }
         let mut st = p.st;
         if warm_startable(p.scheme) {
             let inside = |k: &(f64, f64, f64)| k.0 <= key.0 && k.1 >= key.1 && k.2 >= key.2;
-            st.warm_start = solved
-                .iter()
-                .filter(|(sc, k, re, ..)| *sc == p.scheme && *re == rest && inside(k))
-                .max_by(|a, b| a.3.total_cmp(&b.3))
-                .map(|x| x.4.clone());
+            st.warm_start = best_design(&done, |c| {
+                c.scheme == p.scheme && c.rest == rest && inside(&c.key)
+            });
             if let Some(arch) = p.scheme.architecture() {
-                // The best design of a smaller architecture at this point: proposed ≥
-                // group:G ≥ Benchmark-1 per realization.
                 let l = p.inst.l();
-                st.nest_design = solved
-                    .iter()
-                    .filter(|(sc, k, re, ..)| {
-                        *k == key
-                            && *re == rest
-                            && sc.architecture().is_some_and(|a| {
-                                a.group_size(l) < arch.group_size(l) && arch.contains(a, l)
-                            })
-                    })
-                    .max_by(|a, b| a.3.total_cmp(&b.3))
-                    .map(|x| x.4.clone());
+                st.nest_design = best_design(&done, |c| {
+                    c.key == key
+                        && c.rest == rest
+                        && c.scheme.architecture().is_some_and(|a| {
+                            a.group_size(l) < arch.group_size(l) && arch.contains(a, l)
+                        })
+                });
             }
         }
         let t0 = Instant::now();
-        let out = solve_scheme(&p.inst, p.scheme, &st).map_err(|e| e.to_string())?;
+        let outcome = solve_scheme(&p.inst, p.scheme, &st).map_err(|e| e.to_string())?;
         let time_s = t0.elapsed().as_secs_f64();
-        if let Outcome::Solved(x) = &out {
-            if x.evaluation.feasible {
-                solved.push((
-                    p.scheme,
-                    key,
-                    rest.clone(),
-                    x.evaluation.sum_rate_bps_hz,
-                    x.design.clone(),
-                ));
-            }
-        }
-        emit(point_record(s, (si, xi, r), &out, time_s))?;
-        outcomes.push((p.scheme, key, rest, out, time_s));
+        emit(point_record(s, (si, xi, r), &outcome, time_s))?;
+        done.push(ChainPoint {
+            scheme: p.scheme,
+            key,
+            rest,
+            outcome,
+            time_s,
+        });
     }
     Ok(())
 }

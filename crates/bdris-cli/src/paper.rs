@@ -8,7 +8,7 @@
 //! figure is also written as pgfplots (`pgf.rs`).
 
 use crate::aggregate::Point;
-use crate::sweeps::{Kind, Sweep};
+use crate::sweeps::Sweep;
 use plotters::prelude::*;
 use std::path::Path;
 use std::sync::Once;
@@ -35,16 +35,7 @@ fn chart(svg: &mut String, s: &Sweep, points: &[Point]) -> Result<(), String> {
     let e = |x: DrawingAreaErrorKind<std::io::Error>| x.to_string();
     root.fill(&WHITE).map_err(e)?;
     let (x0, x1, pad) = crate::plot::x_range(s);
-    let ymax = if matches!(s.kind, Kind::Outage(_)) {
-        1.0
-    } else {
-        points
-            .iter()
-            .map(|p| p.mean + p.stderr)
-            .fold(0.0f64, f64::max)
-            .max(1e-6)
-            * 1.25
-    };
+    let ymax = crate::plot::y_max(s, points, 1.0, 1.25);
     let font = ("serif", 8).into_font();
     let mut c = ChartBuilder::on(&root)
         .margin(4)

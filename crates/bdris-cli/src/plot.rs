@@ -68,6 +68,22 @@ pub(crate) fn x_range(s: &Sweep) -> (f64, f64, f64) {
     (x0, x1, ((x1 - x0) * 0.03).max(1e-9))
 }
 
+/// The top of the y axis: `outage_top` for an outage figure (a probability: a fixed axis
+/// keeps an all-zero curve readable), else the highest error bar times `headroom` (room
+/// for the legend).
+pub(crate) fn y_max(s: &Sweep, points: &[Point], outage_top: f64, headroom: f64) -> f64 {
+    if matches!(s.kind, crate::sweeps::Kind::Outage(_)) {
+        outage_top
+    } else {
+        points
+            .iter()
+            .map(|p| p.mean + p.stderr)
+            .fold(0.0f64, f64::max)
+            .max(1e-6)
+            * headroom
+    }
+}
+
 /// Okabe–Ito colours (distinguishable with colour-vision deficiencies).
 pub(crate) const COLORS: [RGBColor; 6] = [
     RGBColor(0, 114, 178),
@@ -89,17 +105,7 @@ where
     let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
     root.fill(&WHITE).map_err(e)?;
     let (x0, x1, pad) = x_range(s);
-    // Outage is a probability: a fixed 0–1 axis keeps an all-zero curve readable.
-    let ymax = if matches!(s.kind, crate::sweeps::Kind::Outage(_)) {
-        1.05
-    } else {
-        points
-            .iter()
-            .map(|p| p.mean + p.stderr)
-            .fold(0.0f64, f64::max)
-            .max(1e-6)
-            * 1.3
-    };
+    let ymax = y_max(s, points, 1.05, 1.3);
     let caption = subscripts(&if s.fig == 0 {
         s.title.clone()
     } else {

@@ -204,7 +204,6 @@ impl<'a> UnitaryPolarCurve<'a> {
 
     /// polar(X + tξ).
     pub(crate) fn at(&self, t: f64) -> CMat {
-        let n = self.x.nrows();
         let mut y = self.xq.clone();
         for (j, l) in self.lambda.iter().enumerate() {
             let phi = (t * l).atan();
@@ -214,7 +213,6 @@ impl<'a> UnitaryPolarCurve<'a> {
             y.col_mut(j).iter_mut().for_each(|v| *v *= c);
         }
         let mut out = self.x.clone();
-        debug_assert_eq!(out.shape(), (n, n));
         matmul(
             fmut(&mut out),
             Add,

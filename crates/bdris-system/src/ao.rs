@@ -341,12 +341,10 @@ fn solve_sharing(
                     .is_ok()
         });
         if let Some(d) = given {
-            let off_diagonal: f64 = (0..l)
-                .flat_map(|j| (0..l).filter(move |&i| i != j).map(move |i| (i, j)))
-                .map(|ij| d.theta[ij].norm_sqr())
-                .sum();
+            let diagonal =
+                (0..l).all(|j| (0..l).all(|i| i == j || d.theta[(i, j)] == C64::new(0.0, 0.0)));
             starts.push(Start {
-                kind: if off_diagonal == 0.0 {
+                kind: if diagonal {
                     StartKind::SingleConnected
                 } else {
                     StartKind::SmallerArchitecture

@@ -29,8 +29,8 @@ pub const CHECK_TOL: f64 = 1e-6;
 /// ‖ΘΘᴴ − I‖_F. The product is faer's (sequential): at L = 256 nalgebra's complex product
 /// took ~30 ms, and the evaluator runs after every stage.
 pub fn unitarity_error(theta: &CMat) -> f64 {
-    let (n, p) = theta.shape();
-    let t = faer::MatRef::from_column_major_slice(theta.as_slice(), n, p);
+    let n = theta.nrows();
+    let t = view(theta);
     let mut tt = faer::Mat::<C64>::zeros(n, n);
     faer::linalg::matmul::matmul(
         tt.as_mut(),
@@ -50,6 +50,11 @@ pub fn unitarity_error(theta: &CMat) -> f64 {
     sum.sqrt()
 }
 
+/// A faer view of a (column-major, contiguous) nalgebra matrix, for faer's products.
+fn view(a: &CMat) -> faer::MatRef<'_, C64> {
+    faer::MatRef::from_column_major_slice(a.as_slice(), a.nrows(), a.ncols())
+}
+
 /// Equivalent channels h_m = f_m + Gᴴ Θ h_{r,m}. Θ [h_{r,1} … h_{r,M}] is one L × M
 /// product on faer's kernels (nalgebra's matrix-vector loops were ~5 % of a solve at
 /// L = 256, where Stage 3 evaluates this at every line-search trial).
@@ -58,7 +63,7 @@ pub fn effective_channels(inst: &Instance, theta: &CMat) -> Vec<CVec> {
     let one = C64::new(1.0, 0.0);
     let (l, m) = (theta.nrows(), inst.h_r().len());
     let hr = faer::Mat::<C64>::from_fn(l, m, |i, u| inst.h_r()[u][i]);
-    let t = faer::MatRef::from_column_major_slice(theta.as_slice(), l, theta.ncols());
+    let t = view(theta);
     let mut th = faer::Mat::<C64>::zeros(l, m);
     matmul(
         th.as_mut(),
@@ -68,9 +73,8 @@ pub fn effective_channels(inst: &Instance, theta: &CMat) -> Vec<CVec> {
         one,
         faer::Par::Seq,
     );
-    let g = inst.g();
-    let gf = faer::MatRef::from_column_major_slice(g.as_slice(), g.nrows(), g.ncols());
-    let mut h = faer::Mat::<C64>::zeros(g.ncols(), m);
+    let gf = view(inst.g());
+    let mut h = faer::Mat::<C64>::zeros(gf.ncols(), m);
     matmul(
         h.as_mut(),
         faer::Accum::Replace,
