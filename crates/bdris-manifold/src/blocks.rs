@@ -121,6 +121,23 @@ impl Manifold for BlockDiagonalUnitary {
         }
     }
 
+    fn factored_rgrad_into(&self, x: &CMat, a: &CMat, b: &CMat, out: &mut CMat) {
+        // Only the diagonal blocks of A·Bᴴ enter the projection.
+        let one = C64::new(1.0, 0.0);
+        let mut z = CMat::zeros(self.n, self.n);
+        for (o, s) in self.blocks() {
+            let (ab, bb) = (a.rows(o, s), b.rows(o, s));
+            z.view_mut((o, o), (s, s))
+                .gemm(one, &ab, &bb.adjoint(), C64::new(0.0, 0.0));
+        }
+        self.project_into(x, &z, out);
+    }
+
+    fn inner_transported(&self, x_new: &CMat, xi: &CMat, old: &CMat) -> f64 {
+        // The transport is the orthogonal projection and ξ is tangent: ⟨ξ, P(old)⟩ = ⟨ξ, old⟩.
+        self.inner(x_new, xi, old)
+    }
+
     fn retract(&self, x: &CMat, xi: &CMat, t: f64) -> CMat {
         let mut y = CMat::zeros(self.n, self.n);
         for (o, s) in self.blocks() {

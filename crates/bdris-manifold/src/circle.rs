@@ -57,6 +57,21 @@ impl Manifold for ComplexCircle {
         }
     }
 
+    fn factored_rgrad_into(&self, x: &CMat, a: &CMat, b: &CMat, out: &mut CMat) {
+        // Only the diagonal of A·Bᴴ enters the projection: O(n r).
+        out.fill(C64::new(0.0, 0.0));
+        for l in 0..self.n {
+            let zl: C64 = (0..a.ncols()).map(|k| a[(l, k)] * b[(l, k)].conj()).sum();
+            let xl = x[(l, l)];
+            out[(l, l)] = zl - xl * (xl.conj() * zl).re;
+        }
+    }
+
+    fn inner_transported(&self, x_new: &CMat, xi: &CMat, old: &CMat) -> f64 {
+        // The transport is the orthogonal projection and ξ is tangent: ⟨ξ, P(old)⟩ = ⟨ξ, old⟩.
+        self.inner(x_new, xi, old)
+    }
+
     fn retract(&self, x: &CMat, xi: &CMat, t: f64) -> CMat {
         let mut y = CMat::zeros(self.n, self.n);
         for l in 0..self.n {

@@ -158,6 +158,8 @@ pub(crate) struct UnitaryPolarCurve<'a> {
     xq: faer::Mat<C64>,
     q: faer::Mat<C64>,
     lambda: Vec<f64>,
+    /// X·B and Qᴴ·B for a right factor B ([`UnitaryPolarCurve::prepare_product`]).
+    product: Option<(faer::Mat<C64>, faer::Mat<C64>)>,
 }
 
 /// Largest ‖herm(Xᴴξ)‖ / ‖Xᴴξ‖ for which ξ counts as tangent at X (and X as unitary): a
@@ -199,17 +201,66 @@ impl<'a> UnitaryPolarCurve<'a> {
         let q = eig.U().to_owned();
         let mut xq = faer::Mat::<C64>::zeros(n, n);
         matmul(xq.as_mut(), Replace, fref(x), q.as_ref(), one, SEQ);
-        Some(UnitaryPolarCurve { x, xq, q, lambda })
+        Some(UnitaryPolarCurve {
+            x,
+            xq,
+            q,
+            lambda,
+            product: None,
+        })
+    }
+
+    /// e^{iφ_j(t)} − 1 for every eigenvalue, without cancellation for small φ
+    /// (cos φ − 1 = −2 sin²(φ/2)).
+    fn phase_steps(&self, t: f64) -> impl Iterator<Item = C64> + '_ {
+        self.lambda.iter().map(move |l| {
+            let phi = (t * l).atan();
+            let half = (0.5 * phi).sin();
+            C64::new(-2.0 * half * half, phi.sin())
+        })
+    }
+
+    /// Keeps X·B and Qᴴ·B, so that [`UnitaryPolarCurve::product_at`] costs O(n² r).
+    pub(crate) fn prepare_product(&mut self, b: &CMat) -> bool {
+        let n = self.x.nrows();
+        if b.nrows() != n {
+            return false;
+        }
+        let one = C64::new(1.0, 0.0);
+        let mut xb = faer::Mat::<C64>::zeros(n, b.ncols());
+        matmul(xb.as_mut(), Replace, fref(self.x), fref(b), one, SEQ);
+        let mut qb = faer::Mat::<C64>::zeros(n, b.ncols());
+        matmul(qb.as_mut(), Replace, self.q.adjoint(), fref(b), one, SEQ);
+        self.product = Some((xb, qb));
+        true
+    }
+
+    /// polar(X + tξ)·B = X·B + (XQ)(e^{iΦ} − I)(Qᴴ·B), for the B of the last
+    /// [`UnitaryPolarCurve::prepare_product`].
+    pub(crate) fn product_at(&self, t: f64) -> Option<CMat> {
+        let (xb, qb) = self.product.as_ref()?;
+        let mut y = qb.clone();
+        for (j, c) in self.phase_steps(t).enumerate() {
+            for k in 0..y.ncols() {
+                y[(j, k)] *= c;
+            }
+        }
+        let mut out = CMat::from_fn(xb.nrows(), xb.ncols(), |i, k| xb[(i, k)]);
+        matmul(
+            fmut(&mut out),
+            Add,
+            self.xq.as_ref(),
+            y.as_ref(),
+            C64::new(1.0, 0.0),
+            SEQ,
+        );
+        Some(out)
     }
 
     /// polar(X + tξ).
     pub(crate) fn at(&self, t: f64) -> CMat {
         let mut y = self.xq.clone();
-        for (j, l) in self.lambda.iter().enumerate() {
-            let phi = (t * l).atan();
-            // e^{iφ} − 1 without cancellation for small φ: cos φ − 1 = −2 sin²(φ/2).
-            let half = (0.5 * phi).sin();
-            let c = C64::new(-2.0 * half * half, phi.sin());
+        for (j, c) in self.phase_steps(t).enumerate() {
             y.col_mut(j).iter_mut().for_each(|v| *v *= c);
         }
         let mut out = self.x.clone();
@@ -256,6 +307,38 @@ pub(crate) fn stiefel_project(x: &CMat, z: &CMat, out: &mut CMat, s: &mut CMat) 
     hermitian_part_in_place(s);
     out.copy_from(z);
     matmul(fmut(out), Add, fref(x), fref(s), -one, SEQ);
+}
+
+/// The tangent projection Z − X herm(Xᴴ Z) of Z = A·Bᴴ (A n × r, B p × r) on St(n, p),
+/// into `out`, without forming Z when it pays. On U(n) (p = n, X X ᴴ = I) it is
+/// ½(Z − X Zᴴ X) = ½(A Bᴴ − (XB)(XᴴA)ᴴ): three n × n × r products, no n³ one. For p < n,
+/// Xᴴ Z = (Xᴴ A) Bᴴ is p × p and the rest as [`stiefel_project`].
+pub(crate) fn factored_projection(x: &CMat, a: &CMat, b: &CMat, out: &mut CMat) {
+    let (n, p) = x.shape();
+    let r = a.ncols();
+    let one = C64::new(1.0, 0.0);
+    let mut xa = faer::Mat::<C64>::zeros(p, r);
+    matmul(xa.as_mut(), Replace, fref(x).adjoint(), fref(a), one, SEQ);
+    if n == p {
+        let mut xb = faer::Mat::<C64>::zeros(n, r);
+        matmul(xb.as_mut(), Replace, fref(x), fref(b), one, SEQ);
+        let half = C64::new(0.5, 0.0);
+        matmul(fmut(out), Replace, fref(a), fref(b).adjoint(), half, SEQ);
+        matmul(fmut(out), Add, xb.as_ref(), xa.adjoint(), -half, SEQ);
+    } else {
+        let mut s = CMat::zeros(p, p);
+        matmul(
+            fmut(&mut s),
+            Replace,
+            xa.as_ref(),
+            fref(b).adjoint(),
+            one,
+            SEQ,
+        );
+        hermitian_part_in_place(&mut s);
+        matmul(fmut(out), Replace, fref(a), fref(b).adjoint(), one, SEQ);
+        matmul(fmut(out), Add, fref(x), fref(&s), -one, SEQ);
+    }
 }
 
 #[cfg(test)]

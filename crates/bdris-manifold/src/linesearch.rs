@@ -1,7 +1,7 @@
 //! Armijo backtracking along a retraction curve.
 
 use crate::CMat;
-use crate::manifold::Manifold;
+use crate::manifold::{Manifold, RetractionCurve};
 use crate::problem::Problem;
 
 /// Armijo backtracking: accept t when f(R_x(t d)) ≤ f(x) + c₁ t ⟨grad f, d⟩.
@@ -82,38 +82,40 @@ impl Armijo {
         } = start;
         let mut t = t0;
         let mut evaluations = 0;
-        let mut best: Option<(f64, CMat, f64)> = None;
         if slope < 0.0 && t0.is_finite() && t0 > 0.0 {
-            let curve = manifold.curve(x, d);
+            let mut curve = manifold.curve(x, d);
+            let factored = problem
+                .right_factor()
+                .cloned()
+                .is_some_and(|b| curve.prepare_product(&b));
+            let curve = &*curve;
+            // The best strict decrease seen, in case Armijo is never met (at the roundoff
+            // floor the sufficient-decrease test can fail for tiny steps).
+            let mut best: Option<(f64, Option<CMat>, f64)> = None;
             for _ in 0..self.max_trials {
-                let y = curve.at(t);
-                let fy = problem.cost(&y);
+                let (fy, y) = trial(curve, factored, problem, t);
                 evaluations += 1;
                 let curvature = fy - f0 - slope * t; // model: f0 + slope t + curvature (t/t)²
                 let t_model = (curvature > 0.0).then(|| -slope * t * t / (2.0 * curvature));
                 if fy.is_finite() && fy <= f0 + self.c1 * t * slope {
-                    let mut out = LineSearchOutcome {
-                        step: t,
-                        x: y,
-                        cost: fy,
-                        evaluations,
-                    };
+                    let mut chosen = (fy, y, t);
                     if let Some(tq) = t_model.filter(|tq| self.refine && (tq / t - 1.0).abs() > 0.1)
                     {
                         let tq = tq.clamp(0.1 * t, 4.0 * t);
-                        let yq = curve.at(tq);
-                        let fq = problem.cost(&yq);
-                        out.evaluations += 1;
-                        if fq.is_finite() && fq < out.cost {
-                            out.step = tq;
-                            out.x = yq;
-                            out.cost = fq;
+                        let (fq, yq) = trial(curve, factored, problem, tq);
+                        evaluations += 1;
+                        if fq.is_finite() && fq < chosen.0 {
+                            chosen = (fq, yq, tq);
                         }
                     }
-                    return out;
+                    let (cost, y, step) = chosen;
+                    return LineSearchOutcome {
+                        step,
+                        x: y.unwrap_or_else(|| curve.at(step)),
+                        cost,
+                        evaluations,
+                    };
                 }
-                // Keep the best strict decrease seen, in case Armijo is never met (at the
-                // roundoff floor the sufficient-decrease test can fail for tiny steps).
                 if fy.is_finite() && fy < f0 && best.as_ref().is_none_or(|b| fy < b.0) {
                     best = Some((fy, y, t));
                 }
@@ -122,20 +124,41 @@ impl Armijo {
                     _ => t * self.contraction,
                 };
             }
+            if let Some((cost, y, step)) = best {
+                return LineSearchOutcome {
+                    step,
+                    x: y.unwrap_or_else(|| curve.at(step)),
+                    cost,
+                    evaluations,
+                };
+            }
         }
-        match best {
-            Some((cost, x, step)) => LineSearchOutcome {
-                step,
-                x,
-                cost,
-                evaluations,
-            },
-            None => LineSearchOutcome {
-                step: 0.0,
-                x: x.clone(),
-                cost: f0,
-                evaluations,
-            },
+        LineSearchOutcome {
+            step: 0.0,
+            x: x.clone(),
+            cost: f0,
+            evaluations,
         }
     }
+}
+
+/// f at step t of the curve, and the point when it had to be formed: through the
+/// problem's right factor ([`Problem::right_factor`]) when both the curve and the problem
+/// support it, so a trial that is not accepted never forms an n × n point.
+fn trial<P: Problem + ?Sized>(
+    curve: &dyn RetractionCurve,
+    factored: bool,
+    problem: &mut P,
+    t: f64,
+) -> (f64, Option<CMat>) {
+    if factored {
+        if let Some(f) = curve
+            .product_at(t)
+            .and_then(|xb| problem.cost_of_product(&xb))
+        {
+            return (f, None);
+        }
+    }
+    let y = curve.at(t);
+    (problem.cost(&y), Some(y))
 }

@@ -55,6 +55,26 @@ pub trait Manifold {
         self.project_into(x, egrad, out);
     }
 
+    /// The Riemannian gradient from a Euclidean gradient given by its factors, G = A·Bᴴ
+    /// (A and B n × r; [`Problem::cost_and_gradient_factor`](crate::Problem)), into
+    /// `out`. The default forms G and projects it; U(n) and the circle override it with
+    /// O(n² r) and O(n r) formulas.
+    fn factored_rgrad_into(&self, x: &CMat, a: &CMat, b: &CMat, out: &mut CMat) {
+        let g = a * b.adjoint();
+        self.egrad_to_rgrad_into(x, &g, out);
+    }
+
+    /// ⟨ξ, T(old)⟩ at `x_new` for ξ tangent at `x_new` and `old` tangent at the previous
+    /// point: what the Polak–Ribière rule needs. The default transports and takes the
+    /// inner product. Where the transport is the orthogonal projection in the metric
+    /// (every manifold of this crate) this is ⟨ξ, old⟩, with no transport: the manifolds
+    /// here override it so.
+    fn inner_transported(&self, x_new: &CMat, xi: &CMat, old: &CMat) -> f64 {
+        let mut t = old.clone();
+        self.transport_into(x_new, old, &mut t);
+        self.inner(x_new, xi, &t)
+    }
+
     /// R_x(t ξ): a point on the manifold.
     fn retract(&self, x: &CMat, xi: &CMat, t: f64) -> CMat;
 
@@ -122,6 +142,19 @@ pub trait Manifold {
 pub trait RetractionCurve {
     /// The point at step t.
     fn at(&self, t: f64) -> CMat;
+
+    /// Prepares [`RetractionCurve::product_at`] for a fixed right factor `b` (n × r);
+    /// `false` when this curve has no cheaper way to R_x(tξ)·b than forming the point
+    /// (the default).
+    fn prepare_product(&mut self, _b: &CMat) -> bool {
+        false
+    }
+
+    /// R_x(tξ)·b for the `b` of the last successful [`RetractionCurve::prepare_product`]
+    /// (`None` without one).
+    fn product_at(&self, _t: f64) -> Option<CMat> {
+        None
+    }
 }
 
 /// The curve by [`Manifold::retract`] at every step (the default, and the fallback of

@@ -316,12 +316,12 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
     let zero = || CMat::zeros(n, p);
     // Every buffer of the loop, allocated once.
     let (mut egrad, mut grad, mut dir) = (zero(), zero(), zero());
-    let (mut grad_old_t, mut dir_t) = (zero(), zero());
+    let (mut grad_old, mut dir_t) = (zero(), zero());
+    let mut grads = Gradients::new(problem, n, p);
 
     let mut x = x0;
-    let mut cost = problem.cost_and_gradient(&x, &mut egrad);
+    let mut cost = grads.at(manifold, problem, &x, &mut egrad, &mut grad);
     let (mut cost_evals, mut grad_evals, mut restarts) = (1, 1, 0);
-    manifold.egrad_to_rgrad_into(&x, &egrad, &mut grad);
     let mut gnorm2 = manifold.inner(&x, &grad, &grad);
     if !cost.is_finite() || !gnorm2.is_finite() {
         return Err(ManifoldError::NonFinite { iteration: 0 });
@@ -386,7 +386,10 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
         let step_len = ls.step * manifold.norm(&x, &dir);
         let first_trial_accepted = ls.evaluations == 1;
         let x_new = ls.x;
-        let cost_new = problem.cost_and_gradient(&x_new, &mut egrad);
+        // Keep the old gradient; transport the old direction before overwriting it.
+        std::mem::swap(&mut grad, &mut grad_old);
+        manifold.transport_into(&x_new, &dir, &mut dir_t);
+        let cost_new = grads.at(manifold, problem, &x_new, &mut egrad, &mut grad);
         cost_evals += 1;
         grad_evals += 1;
         if !cost_new.is_finite() {
@@ -394,10 +397,6 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
                 iteration: iterations + 1,
             });
         }
-        // Transport the old gradient and direction before overwriting them.
-        manifold.transport_into(&x_new, &grad, &mut grad_old_t);
-        manifold.transport_into(&x_new, &dir, &mut dir_t);
-        manifold.egrad_to_rgrad_into(&x_new, &egrad, &mut grad);
         let gnorm2_new = manifold.inner(&x_new, &grad, &grad);
         if !gnorm2_new.is_finite() {
             return Err(ManifoldError::NonFinite {
@@ -408,10 +407,12 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
             None => 0.0,
             Some(BetaRule::FletcherReeves) => gnorm2_new / gnorm2,
             Some(BetaRule::PolakRibierePlus) => {
-                let g1g0 = manifold.inner(&x_new, &grad, &grad_old_t);
+                let g1g0 = manifold.inner_transported(&x_new, &grad, &grad_old);
                 ((gnorm2_new - g1g0) / gnorm2).max(0.0)
             }
             Some(BetaRule::HestenesStiefel) => {
+                let mut grad_old_t = zero();
+                manifold.transport_into(&x_new, &grad_old, &mut grad_old_t);
                 let g1g0 = manifold.inner(&x_new, &grad, &grad_old_t);
                 let dg1 = manifold.inner(&x_new, &dir_t, &grad);
                 let dg0 = manifold.inner(&x_new, &dir_t, &grad_old_t);
@@ -454,6 +455,43 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
         restarts,
         elapsed: start.elapsed(),
     })
+}
+
+/// The cost and Riemannian gradient at a point: from the factors of the Euclidean
+/// gradient when the problem declares a right factor ([`Problem::right_factor`]) and
+/// computes them, else from the full Euclidean gradient.
+struct Gradients {
+    /// The problem's right factor B and the buffer of the gradient's left factor A.
+    factors: Option<(CMat, CMat)>,
+}
+
+impl Gradients {
+    fn new<P: Problem + ?Sized>(problem: &P, n: usize, p: usize) -> Self {
+        let factors = problem
+            .right_factor()
+            .filter(|b| b.nrows() == p)
+            .map(|b| (b.clone(), CMat::zeros(n, b.ncols())));
+        Gradients { factors }
+    }
+
+    fn at<M: Manifold + ?Sized, P: Problem + ?Sized>(
+        &mut self,
+        manifold: &M,
+        problem: &mut P,
+        x: &CMat,
+        egrad: &mut CMat,
+        grad: &mut CMat,
+    ) -> f64 {
+        if let Some((b, a)) = self.factors.as_mut() {
+            if let Some(cost) = problem.cost_and_gradient_factor(x, a) {
+                manifold.factored_rgrad_into(x, a, b, grad);
+                return cost;
+            }
+        }
+        let cost = problem.cost_and_gradient(x, egrad);
+        manifold.egrad_to_rgrad_into(x, egrad, grad);
+        cost
+    }
 }
 
 /// Initial trial step, adaptive as Manopt's `linesearch_adaptive`: reuse the length of the

@@ -2,7 +2,8 @@
 
 use crate::error::ManifoldError;
 use crate::linalg::{
-    UnitaryPolarCurve, gaussian_matrix, orthonormality_error, polar, qf, stiefel_project,
+    UnitaryPolarCurve, factored_projection, gaussian_matrix, orthonormality_error, polar, qf,
+    stiefel_project,
 };
 use crate::manifold::{Manifold, PlainCurve, Retraction, RetractionCurve};
 use crate::{C64, CMat};
@@ -62,6 +63,15 @@ impl Manifold for Stiefel {
         stiefel_project(x, z, out, &mut s);
     }
 
+    fn factored_rgrad_into(&self, x: &CMat, a: &CMat, b: &CMat, out: &mut CMat) {
+        factored_projection(x, a, b, out);
+    }
+
+    fn inner_transported(&self, _x_new: &CMat, xi: &CMat, old: &CMat) -> f64 {
+        // The transport is the orthogonal projection and ξ is tangent: ⟨ξ, P(old)⟩ = ⟨ξ, old⟩.
+        crate::linalg::inner(xi, old)
+    }
+
     fn retract(&self, x: &CMat, xi: &CMat, t: f64) -> CMat {
         let y = x + xi * C64::new(t, 0.0);
         match self.retraction {
@@ -99,5 +109,11 @@ impl Manifold for Stiefel {
 impl RetractionCurve for UnitaryPolarCurve<'_> {
     fn at(&self, t: f64) -> CMat {
         UnitaryPolarCurve::at(self, t)
+    }
+    fn prepare_product(&mut self, b: &CMat) -> bool {
+        UnitaryPolarCurve::prepare_product(self, b)
+    }
+    fn product_at(&self, t: f64) -> Option<CMat> {
+        UnitaryPolarCurve::product_at(self, t)
     }
 }

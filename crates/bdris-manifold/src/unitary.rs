@@ -50,6 +50,12 @@ impl Manifold for Unitary {
     fn project_into(&self, x: &CMat, z: &CMat, out: &mut CMat) {
         self.inner.project_into(x, z, out)
     }
+    fn factored_rgrad_into(&self, x: &CMat, a: &CMat, b: &CMat, out: &mut CMat) {
+        self.inner.factored_rgrad_into(x, a, b, out)
+    }
+    fn inner_transported(&self, x_new: &CMat, xi: &CMat, old: &CMat) -> f64 {
+        self.inner.inner_transported(x_new, xi, old)
+    }
     fn retract(&self, x: &CMat, xi: &CMat, t: f64) -> CMat {
         self.inner.retract(x, xi, t)
     }

@@ -60,27 +60,39 @@ fn view(a: &CMat) -> faer::MatRef<'_, C64> {
 /// L = 256, where Stage 3 evaluates this at every line-search trial).
 pub fn effective_channels(inst: &Instance, theta: &CMat) -> Vec<CVec> {
     use faer::linalg::matmul::matmul;
-    let one = C64::new(1.0, 0.0);
     let (l, m) = (theta.nrows(), inst.h_r().len());
     let hr = faer::Mat::<C64>::from_fn(l, m, |i, u| inst.h_r()[u][i]);
-    let t = view(theta);
-    let mut th = faer::Mat::<C64>::zeros(l, m);
+    let mut th = CMat::zeros(l, m);
     matmul(
-        th.as_mut(),
+        faer::MatMut::from_column_major_slice_mut(th.as_mut_slice(), l, m),
         faer::Accum::Replace,
-        t,
+        view(theta),
         hr.as_ref(),
-        one,
+        C64::new(1.0, 0.0),
         faer::Par::Seq,
     );
+    channels_from_product(inst, &th)
+}
+
+/// The RIS–user channels as the L × M matrix H_r = [h_{r,1} … h_{r,M}]: every cost of
+/// Θ depends on Θ only through Θ·H_r.
+pub(crate) fn reflected_channels(inst: &Instance) -> CMat {
+    let (l, m) = (inst.l(), inst.h_r().len());
+    CMat::from_fn(l, m, |i, u| inst.h_r()[u][i])
+}
+
+/// Equivalent channels h_m = f_m + Gᴴ (Θ H_r)_m from the product Θ·H_r (L × M).
+pub(crate) fn channels_from_product(inst: &Instance, th: &CMat) -> Vec<CVec> {
+    use faer::linalg::matmul::matmul;
     let gf = view(inst.g());
+    let m = th.ncols();
     let mut h = faer::Mat::<C64>::zeros(gf.ncols(), m);
     matmul(
         h.as_mut(),
         faer::Accum::Replace,
         gf.adjoint(),
-        th.as_ref(),
-        one,
+        view(th),
+        C64::new(1.0, 0.0),
         faer::Par::Seq,
     );
     inst.f()

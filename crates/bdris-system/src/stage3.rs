@@ -30,7 +30,9 @@
 use crate::architecture::Architecture;
 use crate::design::Design;
 use crate::error::SystemError;
-use crate::eval::{Evaluation, accept_if_not_worse, effective_channels, user_terms};
+use crate::eval::{
+    Evaluation, accept_if_not_worse, channels_from_product, effective_channels, user_terms,
+};
 use crate::stage2::optimal_beta;
 use crate::{C64, CMat, CVec, Instance};
 use bdris_channel::ErrorModel;
@@ -79,6 +81,15 @@ pub struct ThetaCost<'a> {
     /// Slack offset ε: constraints tight to within the evaluator's tolerance count as
     /// satisfied, so a start on the boundary has a finite cost.
     pub eps: f64,
+    /// H_r = [h_{r,1} … h_{r,M}] (L × M): J depends on Θ only through Θ·H_r.
+    hr: CMat,
+}
+
+/// Where [`ThetaCost::eval`] writes the Euclidean gradient Σ_m (G ∇_{h_m}) h_{r,m}ᴴ: as the
+/// L × L matrix, or as its left factor [G∇_{h_1} … G∇_{h_M}] (the right one is H_r).
+enum GradientOut<'g> {
+    Full(&'g mut CMat),
+    Factor(&'g mut CMat),
 }
 
 /// Value and partial derivatives of a per-user quantity with respect to the stream powers
@@ -150,6 +161,7 @@ impl<'a> ThetaCost<'a> {
             mu: 1e-3,
             tau: 1e-2,
             eps: 1e-7,
+            hr: crate::eval::reflected_channels(inst),
         }
     }
 
@@ -261,14 +273,9 @@ impl<'a> ThetaCost<'a> {
         (ro, rp, e)
     }
 
-    fn channels(&self, theta: &CMat) -> Vec<CVec> {
-        crate::eval::effective_channels(self.inst, theta)
-    }
-
-    /// J and, if asked, its Euclidean gradient.
-    fn eval(&self, theta: &CMat, grad: Option<&mut CMat>) -> f64 {
+    /// J at the equivalent channels `h` and, if asked, its Euclidean gradient.
+    fn eval(&self, h: &[CVec], grad: Option<GradientOut>) -> f64 {
         let p = self.inst.params();
-        let h = self.channels(theta);
         let m = h.len();
         let mut users = Vec::with_capacity(m);
         for (u, hu) in h.iter().enumerate() {
@@ -303,7 +310,10 @@ impl<'a> ThetaCost<'a> {
         let Some(grad) = grad else { return j };
         // dJ/dR^o_u, dJ/dR^p_u, dJ/de_u.
         let sum_inv_c: f64 = inv_c.iter().sum();
-        grad.fill(C64::new(0.0, 0.0));
+        let mut grad = grad;
+        if let GradientOut::Full(g) = &mut grad {
+            g.fill(C64::new(0.0, 0.0));
+        }
         let g = self.inst.g();
         for u in 0..m {
             let alpha_o = -wexp[u] / wsum - self.mu * inv_c[u];
@@ -325,12 +335,15 @@ impl<'a> ThetaCost<'a> {
             }
             // ∇_Θ += G ∇_h h_rᴴ.
             let ggh = g * gh;
-            grad.gerc(
-                C64::new(1.0, 0.0),
-                &ggh,
-                &self.inst.h_r()[u],
-                C64::new(1.0, 0.0),
-            );
+            match &mut grad {
+                GradientOut::Full(grad) => grad.gerc(
+                    C64::new(1.0, 0.0),
+                    &ggh,
+                    &self.inst.h_r()[u],
+                    C64::new(1.0, 0.0),
+                ),
+                GradientOut::Factor(a) => a.set_column(u, &ggh),
+            }
         }
         j
     }
@@ -338,10 +351,21 @@ impl<'a> ThetaCost<'a> {
 
 impl Problem for ThetaCost<'_> {
     fn cost(&mut self, x: &CMat) -> f64 {
-        self.eval(x, None)
+        self.eval(&effective_channels(self.inst, x), None)
     }
     fn cost_and_gradient(&mut self, x: &CMat, egrad: &mut CMat) -> f64 {
-        self.eval(x, Some(egrad))
+        let h = effective_channels(self.inst, x);
+        self.eval(&h, Some(GradientOut::Full(egrad)))
+    }
+    fn right_factor(&self) -> Option<&CMat> {
+        Some(&self.hr)
+    }
+    fn cost_of_product(&mut self, xb: &CMat) -> Option<f64> {
+        Some(self.eval(&channels_from_product(self.inst, xb), None))
+    }
+    fn cost_and_gradient_factor(&mut self, x: &CMat, a: &mut CMat) -> Option<f64> {
+        let h = effective_channels(self.inst, x);
+        Some(self.eval(&h, Some(GradientOut::Factor(a))))
     }
 }
 

@@ -2,7 +2,9 @@
 //! including δ_m²'s dependence on Θ and a QoS deficit that activates the split term.
 
 use bdris_channel::{ErrorModel, Preset, ScenarioConfig};
-use bdris_manifold::{BlockDiagonalUnitary, ComplexCircle, Manifold, Unitary, check_gradient};
+use bdris_manifold::{
+    BlockDiagonalUnitary, CMat, ComplexCircle, Manifold, Problem, Unitary, check_gradient,
+};
 use bdris_system::stage3::{BetaMode, ThetaCost};
 use bdris_system::{C64, CVec, eh};
 use rand::SeedableRng;
@@ -72,6 +74,24 @@ fn gradient_check(model: ErrorModel) {
                 chk.passed,
                 "{model} {mode:?}: slope {} (tangency {})",
                 chk.slope, chk.tangency_error
+            );
+            // The factored forms the solver uses give the same cost and gradient: J
+            // through Θ·H_r, and ∇J = A·H_rᴴ (to rounding: 1e-12 relative).
+            let hr = cost.right_factor().expect("Stage 3 declares H_r").clone();
+            let mut full = CMat::zeros(l, l);
+            let j = cost.cost_and_gradient(&x, &mut full);
+            let mut a = CMat::zeros(l, hr.ncols());
+            let ja = cost.cost_and_gradient_factor(&x, &mut a).expect("factored");
+            let jp = cost.cost_of_product(&(&x * &hr)).expect("through Θ·H_r");
+            let scale = 1e-12 * (1.0 + j.abs());
+            assert!(
+                (ja - j).abs() <= scale && (jp - j).abs() <= scale,
+                "{j} {ja} {jp}"
+            );
+            let diff = (&a * hr.adjoint() - &full).norm();
+            assert!(
+                diff <= 1e-12 * (1.0 + full.norm()),
+                "{model} {mode:?}: {diff}"
             );
         }
     }

@@ -1,0 +1,195 @@
+//! The factored paths (a cost through x·B, a gradient A·Bᴴ, the Polak–Ribière inner
+//! product without a transport) against the plain operations they replace.
+
+mod common;
+use bdris_manifold::*;
+use common::*;
+use proptest::prelude::*;
+
+/// [`SingleUser`] declaring its structure: −|f + gᴴ (Θh)|² depends on Θ only through Θ·h,
+/// and its gradient −2 s g hᴴ has the factors A = −2 s g, B = h.
+struct Factored {
+    plain: SingleUser,
+    b: CMat,
+}
+
+impl Factored {
+    fn new(plain: SingleUser) -> Self {
+        let b = CMat::from_column_slice(plain.h.len(), 1, plain.h.as_slice());
+        Factored { plain, b }
+    }
+}
+
+impl Problem for Factored {
+    fn cost(&mut self, x: &CMat) -> f64 {
+        self.plain.cost(x)
+    }
+    fn cost_and_gradient(&mut self, x: &CMat, egrad: &mut CMat) -> f64 {
+        self.plain.cost_and_gradient(x, egrad)
+    }
+    fn right_factor(&self) -> Option<&CMat> {
+        Some(&self.b)
+    }
+    fn cost_of_product(&mut self, xb: &CMat) -> Option<f64> {
+        Some(-(self.plain.f + self.plain.g.dotc(&xb.column(0))).norm_sqr())
+    }
+    fn cost_and_gradient_factor(&mut self, x: &CMat, a: &mut CMat) -> Option<f64> {
+        let s = self.plain.f + self.plain.g.dotc(&(x * &self.plain.h));
+        a.set_column(0, &(&self.plain.g * (s * -2.0)));
+        Some(-s.norm_sqr())
+    }
+}
+
+fn manifold_of(kind: u8, n: usize) -> Box<dyn Manifold> {
+    match kind {
+        0 => Box::new(Unitary::new(n)),
+        1 => Box::new(Unitary::try_new(n, Retraction::Qr).unwrap()),
+        2 => Box::new(ComplexCircle::new(n)),
+        _ => {
+            let g = (1..=4).rev().find(|g| n % g == 0).unwrap();
+            Box::new(BlockDiagonalUnitary::uniform(n, g))
+        }
+    }
+}
+
+/// A manifold that overrides nothing optional: the trait's defaults, to compare with.
+struct Defaults(Unitary);
+
+impl Manifold for Defaults {
+    fn shape(&self) -> (usize, usize) {
+        self.0.shape()
+    }
+    fn dim(&self) -> usize {
+        self.0.dim()
+    }
+    fn project_into(&self, x: &CMat, z: &CMat, out: &mut CMat) {
+        self.0.project_into(x, z, out)
+    }
+    fn retract(&self, x: &CMat, xi: &CMat, t: f64) -> CMat {
+        self.0.retract(x, xi, t)
+    }
+    fn nearest_point(&self, a: &CMat) -> CMat {
+        self.0.nearest_point(a)
+    }
+    fn random_point(&self, rng: &mut dyn rand::Rng) -> CMat {
+        self.0.random_point(rng)
+    }
+    fn offmanifold(&self, x: &CMat) -> f64 {
+        self.0.offmanifold(x)
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// The Riemannian gradient from the factors equals the projection of A·Bᴴ (1e-12
+    /// relative: both are a few products of O(1) entries), on every manifold and on
+    /// St(n, p) with p < n.
+    #[test]
+    fn factored_gradients_are_the_projection(kind in 0u8..5, n in 1usize..=24, r in 1usize..=4, pfrac in 0.0f64..1.0, seed in 0u64..1000) {
+        let mut rng = rng(seed);
+        let m: Box<dyn Manifold> = if kind == 4 {
+            let p = 1 + ((n - 1) as f64 * pfrac) as usize;
+            Box::new(Stiefel::new(n, p))
+        } else {
+            manifold_of(kind, n)
+        };
+        let (n, p) = m.shape();
+        let x = m.random_point(&mut rng);
+        let a = gaussian_matrix(&mut rng, n, r);
+        let b = gaussian_matrix(&mut rng, p, r);
+        let mut plain = CMat::zeros(n, p);
+        m.egrad_to_rgrad_into(&x, &(&a * b.adjoint()), &mut plain);
+        let mut fact = CMat::zeros(n, p);
+        m.factored_rgrad_into(&x, &a, &b, &mut fact);
+        prop_assert!((&fact - &plain).norm() <= 1e-12 * (1.0 + plain.norm()), "{}", (&fact - &plain).norm());
+    }
+
+    /// ⟨ξ, T(old)⟩ without the transport equals the transported inner product, and the
+    /// trait's default computes the latter.
+    #[test]
+    fn polak_ribiere_inner_products_need_no_transport(kind in 0u8..5, n in 1usize..=24, t in 0.0f64..2.0, seed in 0u64..1000) {
+        let mut rng = rng(seed);
+        let m: Box<dyn Manifold> = if kind == 4 { Box::new(Defaults(Unitary::new(n))) } else { manifold_of(kind, n) };
+        let x = m.random_point(&mut rng);
+        let old = m.random_tangent(&x, &mut rng);
+        let y = m.retract(&x, &m.random_tangent(&x, &mut rng), t);
+        let xi = m.random_tangent(&y, &mut rng);
+        let mut moved = CMat::zeros(n, n);
+        m.transport_into(&y, &old, &mut moved);
+        let want = m.inner(&y, &xi, &moved);
+        prop_assert!((m.inner_transported(&y, &xi, &old) - want).abs() <= 1e-12 * (1.0 + want.abs()));
+    }
+
+    /// On U(n) the curve's product R_x(tξ)·B is the formed point times B (1e-12·n).
+    #[test]
+    fn curve_products_are_the_point_times_b(n in 1usize..=40, r in 1usize..=4, t in 0.0f64..10.0, seed in 0u64..1000) {
+        let mut rng = rng(seed);
+        let m = Unitary::new(n);
+        let x = m.random_point(&mut rng);
+        let xi = m.random_tangent(&x, &mut rng);
+        let b = gaussian_matrix(&mut rng, n, r);
+        let mut curve = m.curve(&x, &xi);
+        prop_assert!(curve.prepare_product(&b));
+        let want = curve.at(t) * &b;
+        let got = curve.product_at(t).expect("prepared");
+        prop_assert!((&got - &want).norm() <= 1e-12 * n as f64 * (1.0 + want.norm()));
+    }
+
+    /// The Armijo search through the factored cost never returns a higher cost, and the
+    /// point it returns has the cost it reports.
+    #[test]
+    fn factored_armijo_never_increases_the_cost(kind in 0u8..4, n in 2usize..=16, t0 in 1e-6f64..100.0, seed in 0u64..1000) {
+        let m = manifold_of(kind, n);
+        let mut rng = rng(seed);
+        let mut p = Factored::new(SingleUser::random(&mut rng, n));
+        let x = m.random_point(&mut rng);
+        let mut eg = CMat::zeros(n, n);
+        let f0 = p.cost_and_gradient(&x, &mut eg);
+        let d = -m.project(&x, &eg);
+        let slope = m.inner(&x, &m.project(&x, &eg), &d);
+        let start = SearchStart { x: &x, direction: &d, cost: f0, slope };
+        let out = Armijo::default().search(m.as_ref(), &mut p, start, t0);
+        prop_assert!(out.cost <= f0);
+        prop_assert!((p.cost(&out.x) - out.cost).abs() <= 1e-12 * (1.0 + f0.abs()));
+        prop_assert!(m.offmanifold(&out.x) <= 1e-12 * n as f64);
+    }
+}
+
+/// CG through the factored paths reaches the single-user bound (a known answer) on every
+/// manifold, in about as many iterations as the plain problem.
+#[test]
+fn factored_cg_reaches_the_known_optimum() {
+    for (kind, n) in [(0u8, 32usize), (1, 16), (2, 32), (3, 32)] {
+        let m = manifold_of(kind, n);
+        let mut rng = rng(7);
+        let plain = SingleUser::random(&mut rng, n);
+        let bound = match kind {
+            0 | 1 => plain.unitary_bound(),
+            2 => plain.circle_bound(),
+            _ => plain.block_bound(4),
+        };
+        let x0 = m.random_point(&mut rng);
+        let settings = Settings::default().grad_tol(1e-9).max_iters(2000);
+        let cg = ConjugateGradient::new(settings, BetaRule::PolakRibierePlus);
+        let mut factored = Factored::new(plain);
+        let fast = cg.solve(m.as_ref(), &mut factored, x0.clone()).unwrap();
+        let slow = cg.solve(m.as_ref(), &mut factored.plain, x0).unwrap();
+        assert!(
+            (-fast.cost - bound).abs() <= 1e-8 * bound,
+            "kind {kind}: {} vs {bound}",
+            -fast.cost
+        );
+        assert!(
+            (-slow.cost - bound).abs() <= 1e-8 * bound,
+            "kind {kind}: {} vs {bound}",
+            -slow.cost
+        );
+        assert!(
+            fast.iterations <= 2 * slow.iterations + 10,
+            "kind {kind}: {} vs {} iterations",
+            fast.iterations,
+            slow.iterations
+        );
+    }
+}
