@@ -27,6 +27,11 @@ pub struct SolverSettings {
     /// analysis on every setup, and a decomposed problem cannot be updated in place by a
     /// [`Resolver`](crate::Resolver).
     pub chordal_decomposition: bool,
+    /// Clarabel's iterative refinement of every KKT solve (up to 10 refinement steps to a
+    /// 1e-13 relative residual). Default true (Clarabel's). Off, each interior-point
+    /// iteration is cheaper and the solve less accurate in its last digits: worth it where
+    /// the solution is only a candidate that is judged afterwards (an SCA step).
+    pub iterative_refinement: bool,
 }
 
 impl Default for SolverSettings {
@@ -40,6 +45,7 @@ impl Default for SolverSettings {
             verbose: false,
             accept_almost_solved: true,
             chordal_decomposition: true,
+            iterative_refinement: true,
         }
     }
 }

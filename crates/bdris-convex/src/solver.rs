@@ -163,7 +163,8 @@ fn clarabel_settings(settings: &SolverSettings) -> Result<DefaultSettings<f64>, 
         .tol_gap_abs(settings.tol_gap_abs)
         .tol_gap_rel(settings.tol_gap_rel)
         .tol_feas(settings.tol_feas)
-        .chordal_decomposition_enable(settings.chordal_decomposition);
+        .chordal_decomposition_enable(settings.chordal_decomposition)
+        .iterative_refinement_enable(settings.iterative_refinement);
     if let Some(t) = settings.time_limit {
         builder.time_limit(t.as_secs_f64());
     }

@@ -141,6 +141,7 @@ impl AoSettings {
                     "time_limit_s": sv.time_limit.map(|t| t.as_secs_f64()),
                     "accept_almost_solved": sv.accept_almost_solved,
                     "chordal_decomposition": sv.chordal_decomposition,
+                    "iterative_refinement": sv.iterative_refinement,
                 },
                 "randomizations": s1.randomizations,
                 "no_common": s1.no_common,

@@ -34,8 +34,8 @@ pub enum Stage1Goal {
 pub struct Stage1Settings {
     /// SCA iterations and tolerance.
     pub sca: ScaSettings,
-    /// Clarabel settings. Default: Clarabel's, with gap and feasibility tolerances 1e-6 and
-    /// no chordal decomposition.
+    /// Clarabel settings. Default: Clarabel's, with gap and feasibility tolerances 1e-6, no
+    /// chordal decomposition and no iterative refinement.
     pub solver: SolverSettings,
     /// Gaussian-randomization candidates per extraction. Default 50.
     pub randomizations: usize,
@@ -63,6 +63,11 @@ impl Default for Stage1Settings {
         // The PSD blocks (real embeddings of dense K×K Hermitian matrices) have nothing to
         // decompose; skipping the analysis saves time on every setup.
         solver.chordal_decomposition = false;
+        // An SCA step's solution is a candidate the exact evaluator judges: Clarabel's
+        // iterative refinement (to 1e-13 residuals) buys digits nothing uses. Over seeds
+        // 1–60 of the default preset at the default effort it cost 15–18 % of the median
+        // solve time for the same mean sum-rate (docs/benchmarks.md).
+        solver.iterative_refinement = false;
         Stage1Settings {
             sca,
             solver,
