@@ -58,7 +58,7 @@ pub fn check_gradient<M: Manifold + ?Sized, P: Problem + ?Sized>(
     let f0 = problem.cost_and_gradient(x, &mut egrad);
     let mut grad = CMat::zeros(n, p);
     manifold.egrad_to_rgrad_into(x, &egrad, &mut grad);
-    let tangency_error = (&grad - manifold.project(x, &grad)).norm();
+    let tangency_error = manifold.tangency_error(x, &grad);
     let xi = manifold.random_tangent(x, rng);
     let df = manifold.inner(x, &grad, &xi);
     let steps: Vec<f64> = (0..41)

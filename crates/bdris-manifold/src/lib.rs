@@ -7,6 +7,8 @@
 //!
 //! ## Manifolds
 //! - [`Unitary`]: Θ Θᴴ = I (fully-connected BD-RIS);
+//! - [`UnitaryLie`]: the same group with tangent vectors in Lie-algebra coordinates
+//!   (ξ = XΩ kept as Ω; transport is free), the faster one for large n;
 //! - [`Stiefel`]: Xᴴ X = I_p;
 //! - [`ComplexCircle`]: diagonal with unit-modulus entries (single-connected RIS);
 //! - [`BlockDiagonalUnitary`]: block-diagonal with unitary blocks (group-connected BD-RIS).
@@ -66,6 +68,7 @@ mod problem;
 mod solver;
 mod stiefel;
 mod unitary;
+mod unitary_lie;
 
 pub use blocks::BlockDiagonalUnitary;
 pub use check::{GradientCheck, check_gradient};
@@ -78,6 +81,7 @@ pub use problem::{FnProblem, Problem};
 pub use solver::{BetaRule, ConjugateGradient, Report, Settings, SteepestDescent, StopReason};
 pub use stiefel::Stiefel;
 pub use unitary::Unitary;
+pub use unitary_lie::UnitaryLie;
 
 // The versions this crate is built with, so a user's types match without guessing.
 pub use nalgebra;

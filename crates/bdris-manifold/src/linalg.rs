@@ -175,9 +175,27 @@ impl<'a> UnitaryPolarCurve<'a> {
         if x.ncols() != n || xi.shape() != (n, n) {
             return None;
         }
+        let mut w = CMat::zeros(n, n);
+        matmul(
+            fmut(&mut w),
+            Replace,
+            fref(x).adjoint(),
+            fref(xi),
+            C64::new(1.0, 0.0),
+            SEQ,
+        );
+        Self::from_algebra(x, &w)
+    }
+
+    /// The curve t ↦ polar(X + tXΩ) for the direction given by Ω = Xᴴξ (skew-Hermitian to
+    /// [`TANGENT_TOL`], else `None`), as [`UnitaryLie`](crate::UnitaryLie) keeps its
+    /// tangent vectors.
+    pub(crate) fn from_algebra(x: &'a CMat, w: &CMat) -> Option<Self> {
+        let n = x.nrows();
+        if x.ncols() != n || w.shape() != (n, n) {
+            return None;
+        }
         let one = C64::new(1.0, 0.0);
-        let mut w = faer::Mat::<C64>::zeros(n, n);
-        matmul(w.as_mut(), Replace, fref(x).adjoint(), fref(xi), one, SEQ);
         // H = −i skew(W) is Hermitian; herm(W) must vanish for a tangent ξ.
         let mut h = faer::Mat::<C64>::zeros(n, n);
         let (mut herm2, mut all2) = (0.0, 0.0);
@@ -307,6 +325,24 @@ pub(crate) fn stiefel_project(x: &CMat, z: &CMat, out: &mut CMat, s: &mut CMat) 
     hermitian_part_in_place(s);
     out.copy_from(z);
     matmul(fmut(out), Add, fref(x), fref(s), -one, SEQ);
+}
+
+/// skew(Xᴴ Z) = ½(XᴴZ − ZᴴX) of Z = A·Bᴴ (A and B n × r, X n × n) into `out`:
+/// ½((XᴴA)Bᴴ − B(XᴴA)ᴴ), three n × n × r products.
+pub(crate) fn factored_skew(x: &CMat, a: &CMat, b: &CMat, out: &mut CMat) {
+    let one = C64::new(1.0, 0.0);
+    let half = C64::new(0.5, 0.0);
+    let mut xa = faer::Mat::<C64>::zeros(x.ncols(), a.ncols());
+    matmul(xa.as_mut(), Replace, fref(x).adjoint(), fref(a), one, SEQ);
+    matmul(
+        fmut(out),
+        Replace,
+        xa.as_ref(),
+        fref(b).adjoint(),
+        half,
+        SEQ,
+    );
+    matmul(fmut(out), Add, fref(b), xa.adjoint(), -half, SEQ);
 }
 
 /// The tangent projection Z − X herm(Xᴴ Z) of Z = A·Bᴴ (A n × r, B p × r) on St(n, p),

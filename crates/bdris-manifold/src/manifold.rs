@@ -39,8 +39,23 @@ pub trait Manifold {
         self.inner(x, a, a).sqrt()
     }
 
-    /// Orthogonal projection of an ambient `z` onto the tangent space at `x`, into `out`.
+    /// Orthogonal projection of an ambient `z` onto the tangent space at `x`, into `out`,
+    /// in the manifold's representation of tangent vectors: the ambient matrix ξ itself
+    /// for every manifold here except [`UnitaryLie`](crate::UnitaryLie), which keeps the
+    /// Lie-algebra coordinates Ω of ξ = XΩ.
     fn project_into(&self, x: &CMat, z: &CMat, out: &mut CMat);
+
+    /// How far `xi` is from being a tangent vector at `x` in this manifold's
+    /// representation (0 for one): by default ‖ξ − P_x(ξ)‖_F.
+    fn tangency_error(&self, x: &CMat, xi: &CMat) -> f64 {
+        (xi - self.project(x, xi)).norm()
+    }
+
+    /// The ambient matrix of the tangent vector `xi` at `x` (an n × p matrix whose
+    /// first-order step x + tξ the retraction follows): `xi` itself by default.
+    fn ambient_tangent(&self, _x: &CMat, xi: &CMat) -> CMat {
+        xi.clone()
+    }
 
     /// Projection, allocating the result.
     fn project(&self, x: &CMat, z: &CMat) -> CMat {

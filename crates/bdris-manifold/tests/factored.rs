@@ -45,6 +45,7 @@ fn manifold_of(kind: u8, n: usize) -> Box<dyn Manifold> {
         0 => Box::new(Unitary::new(n)),
         1 => Box::new(Unitary::try_new(n, Retraction::Qr).unwrap()),
         2 => Box::new(ComplexCircle::new(n)),
+        4 => Box::new(UnitaryLie::new(n)),
         _ => {
             let g = (1..=4).rev().find(|g| n % g == 0).unwrap();
             Box::new(BlockDiagonalUnitary::uniform(n, g))
@@ -86,9 +87,9 @@ proptest! {
     /// relative: both are a few products of O(1) entries), on every manifold and on
     /// St(n, p) with p < n.
     #[test]
-    fn factored_gradients_are_the_projection(kind in 0u8..5, n in 1usize..=24, r in 1usize..=4, pfrac in 0.0f64..1.0, seed in 0u64..1000) {
+    fn factored_gradients_are_the_projection(kind in 0u8..6, n in 1usize..=24, r in 1usize..=4, pfrac in 0.0f64..1.0, seed in 0u64..1000) {
         let mut rng = rng(seed);
-        let m: Box<dyn Manifold> = if kind == 4 {
+        let m: Box<dyn Manifold> = if kind == 5 {
             let p = 1 + ((n - 1) as f64 * pfrac) as usize;
             Box::new(Stiefel::new(n, p))
         } else {
@@ -108,9 +109,9 @@ proptest! {
     /// ⟨ξ, T(old)⟩ without the transport equals the transported inner product, and the
     /// trait's default computes the latter.
     #[test]
-    fn polak_ribiere_inner_products_need_no_transport(kind in 0u8..5, n in 1usize..=24, t in 0.0f64..2.0, seed in 0u64..1000) {
+    fn polak_ribiere_inner_products_need_no_transport(kind in 0u8..6, n in 1usize..=24, t in 0.0f64..2.0, seed in 0u64..1000) {
         let mut rng = rng(seed);
-        let m: Box<dyn Manifold> = if kind == 4 { Box::new(Defaults(Unitary::new(n))) } else { manifold_of(kind, n) };
+        let m: Box<dyn Manifold> = if kind == 5 { Box::new(Defaults(Unitary::new(n))) } else { manifold_of(kind, n) };
         let x = m.random_point(&mut rng);
         let old = m.random_tangent(&x, &mut rng);
         let y = m.retract(&x, &m.random_tangent(&x, &mut rng), t);
@@ -139,7 +140,7 @@ proptest! {
     /// The Armijo search through the factored cost never returns a higher cost, and the
     /// point it returns has the cost it reports.
     #[test]
-    fn factored_armijo_never_increases_the_cost(kind in 0u8..4, n in 2usize..=16, t0 in 1e-6f64..100.0, seed in 0u64..1000) {
+    fn factored_armijo_never_increases_the_cost(kind in 0u8..5, n in 2usize..=16, t0 in 1e-6f64..100.0, seed in 0u64..1000) {
         let m = manifold_of(kind, n);
         let mut rng = rng(seed);
         let mut p = Factored::new(SingleUser::random(&mut rng, n));
@@ -160,12 +161,12 @@ proptest! {
 /// manifold, in about as many iterations as the plain problem.
 #[test]
 fn factored_cg_reaches_the_known_optimum() {
-    for (kind, n) in [(0u8, 32usize), (1, 16), (2, 32), (3, 32)] {
+    for (kind, n) in [(0u8, 32usize), (1, 16), (2, 32), (3, 32), (4, 32)] {
         let m = manifold_of(kind, n);
         let mut rng = rng(7);
         let plain = SingleUser::random(&mut rng, n);
         let bound = match kind {
-            0 | 1 => plain.unitary_bound(),
+            0 | 1 | 4 => plain.unitary_bound(),
             2 => plain.circle_bound(),
             _ => plain.block_bound(4),
         };

@@ -3,7 +3,7 @@
 //! block-diagonal unitaries for a group-connected one (paper Section II).
 
 use crate::error::SystemError;
-use bdris_manifold::{BlockDiagonalUnitary, ComplexCircle, Manifold, Retraction, Unitary};
+use bdris_manifold::{BlockDiagonalUnitary, ComplexCircle, Manifold, Retraction, UnitaryLie};
 use serde::Serialize;
 
 /// The surface's architecture.
@@ -63,7 +63,7 @@ impl Architecture {
     /// that does not divide L.
     pub fn manifold(self, l: usize) -> Result<Box<dyn Manifold>, SystemError> {
         Ok(match self {
-            Architecture::FullyConnected => Box::new(Unitary::new(l)),
+            Architecture::FullyConnected => Box::new(UnitaryLie::new(l)),
             Architecture::SingleConnected => Box::new(ComplexCircle::new(l)),
             Architecture::GroupConnected(g) if g == 0 || l % g != 0 => {
                 let valid: Vec<String> = (1..=l)

@@ -3,7 +3,8 @@
 
 use bdris_channel::{ErrorModel, Preset, ScenarioConfig};
 use bdris_manifold::{
-    BlockDiagonalUnitary, CMat, ComplexCircle, Manifold, Problem, Unitary, check_gradient,
+    BlockDiagonalUnitary, CMat, ComplexCircle, Manifold, Problem, Unitary, UnitaryLie,
+    check_gradient,
 };
 use bdris_system::stage3::{BetaMode, ThetaCost};
 use bdris_system::{C64, CVec, eh};
@@ -56,6 +57,7 @@ fn gradient_check(model: ErrorModel) {
     let l = inst.l();
     let manifolds: Vec<Box<dyn Manifold>> = vec![
         Box::new(Unitary::new(l)),
+        Box::new(UnitaryLie::new(l)),
         Box::new(ComplexCircle::new(l)),
         Box::new(BlockDiagonalUnitary::uniform(l, 5)),
     ];
