@@ -1,10 +1,12 @@
-//! One RCG iteration and a full single-user solve on U(n), n = 16 … 256.
+//! One RCG iteration and a full single-user solve on U(n), n = 16 … 256 (the full solve
+//! also with the problem's structure declared, on `UnitaryLie`).
 //!
 //! The single-user cost is −|f + gᴴ Θ h|² (its maximum (|f| + ‖g‖‖h‖)² is known), the
 //! Stage-3 shape of the paper with one user.
 
 use bdris_manifold::{
-    C64, CMat, ConjugateGradient, Manifold, Problem, Retraction, Unitary, complex_normal,
+    C64, CMat, ConjugateGradient, Manifold, Problem, Retraction, Unitary, UnitaryLie,
+    complex_normal,
 };
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use nalgebra::DVector;
@@ -18,6 +20,9 @@ struct SingleUser {
     g: DVector<C64>,
     h: DVector<C64>,
     th: DVector<C64>,
+    /// h as an n × 1 matrix when the problem declares its structure (the cost depends on
+    /// Θ only through Θh): `Problem::right_factor`.
+    factor: Option<CMat>,
 }
 
 impl Problem for SingleUser {
@@ -37,6 +42,20 @@ impl Problem for SingleUser {
         );
         c
     }
+    fn right_factor(&self) -> Option<&CMat> {
+        self.factor.as_ref()
+    }
+    fn cost_of_product(&mut self, xb: &CMat) -> Option<f64> {
+        self.factor.as_ref()?;
+        Some(-(self.f + self.g.dotc(&xb.column(0))).norm_sqr())
+    }
+    fn cost_and_gradient_factor(&mut self, x: &CMat, a: &mut CMat) -> Option<f64> {
+        self.factor.as_ref()?;
+        let c = self.cost(x);
+        let s = self.f + self.g.dotc(&self.th);
+        a.set_column(0, &(&self.g * (s * -2.0)));
+        Some(c)
+    }
 }
 
 fn problem(n: usize, seed: u64) -> (SingleUser, ChaCha8Rng) {
@@ -50,6 +69,7 @@ fn problem(n: usize, seed: u64) -> (SingleUser, ChaCha8Rng) {
             g,
             h,
             th: DVector::zeros(n),
+            factor: None,
         },
         r,
     )
@@ -96,6 +116,13 @@ fn bench(c: &mut Criterion) {
         let cg = ConjugateGradient::new(settings, Default::default());
         solve.bench_with_input(BenchmarkId::new("polar", n), &n, |b, _| {
             b.iter(|| black_box(cg.solve(&m, &mut p, x0.clone()).unwrap().cost))
+        });
+        // The same problem declaring its structure, on U(n) with Lie-algebra tangents:
+        // trials and gradients without n × n products, transport for free.
+        p.factor = Some(CMat::from_column_slice(n, 1, p.h.as_slice()));
+        let lie = UnitaryLie::new(n);
+        solve.bench_with_input(BenchmarkId::new("lie_factored", n), &n, |b, _| {
+            b.iter(|| black_box(cg.solve(&lie, &mut p, x0.clone()).unwrap().cost))
         });
     }
     solve.finish();

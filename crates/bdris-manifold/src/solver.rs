@@ -317,6 +317,11 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
     // Every buffer of the loop, allocated once.
     let (mut egrad, mut grad, mut dir) = (zero(), zero(), zero());
     let (mut grad_old, mut dir_t) = (zero(), zero());
+    // Only Hestenes–Stiefel needs the transported old gradient itself.
+    let mut grad_old_t = match beta_rule {
+        Some(BetaRule::HestenesStiefel) => zero(),
+        _ => CMat::zeros(0, 0),
+    };
     let mut grads = Gradients::new(problem, n, p);
 
     let mut x = x0;
@@ -411,7 +416,6 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
                 ((gnorm2_new - g1g0) / gnorm2).max(0.0)
             }
             Some(BetaRule::HestenesStiefel) => {
-                let mut grad_old_t = zero();
                 manifold.transport_into(&x_new, &grad_old, &mut grad_old_t);
                 let g1g0 = manifold.inner(&x_new, &grad, &grad_old_t);
                 let dg1 = manifold.inner(&x_new, &dir_t, &grad);

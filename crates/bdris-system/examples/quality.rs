@@ -8,6 +8,7 @@ mod common;
 
 use bdris_manifold::{Manifold, Unitary};
 use bdris_system::ao::initial_design;
+use bdris_system::starts::per_user_start;
 use bdris_system::{AoSettings, Architecture, Effort, Instance, Outcome, solve};
 use rand::SeedableRng;
 use std::time::Instant;
@@ -34,11 +35,12 @@ fn main() {
     // One thread: the times are per solve, as a figure run's worker pays them.
     common::one_thread();
     let names = [
-        "fast (before: Θ = I, implicit β)",
+        "fast (Θ = I, implicit β)",
         "Θ = I alone, fixed β",
         "single-connected design alone, fixed β",
         "random Θ alone, fixed β",
-        "both starts in full (the previous default)",
+        "per-user best Θ alone (weakest user's gain picks the user), fixed β",
+        "both starts run in full (no screening)",
         "default (Θ = I + single-connected design, screened)",
         "thorough (default + 3 random)",
     ];
@@ -69,6 +71,11 @@ fn main() {
                 &inst,
                 Unitary::new(inst.l()).random_point(&mut rng),
             ));
+            let mut from_user = alone.clone();
+            from_user.initial = Some(initial_design(
+                &inst,
+                per_user_start(&inst, Architecture::FullyConnected).expect("valid L"),
+            ));
             let mut full_starts = with(Effort::Default);
             full_starts.screen_iterations = None;
             let (b1_thorough, ..) = timed(&inst, &single(&with(Effort::Thorough)));
@@ -78,6 +85,7 @@ fn main() {
                 (timed(&inst, &alone), b1_fixed, 0.0),
                 (timed(&inst, &from_b1), b1_fixed, b1_ms),
                 (timed(&inst, &from_random), b1_fixed, 0.0),
+                (timed(&inst, &from_user), b1_fixed, 0.0),
                 (timed(&inst, &full_starts), b1_fixed, 0.0),
                 (timed(&inst, &with(Effort::Default)), b1_fixed, 0.0),
                 (timed(&inst, &with(Effort::Thorough)), b1_thorough, 0.0),

@@ -1,9 +1,11 @@
-//! Starting points of Algorithm 1 beside Θ = I: the scattering matrix that aligns the
-//! BS–RIS and RIS–user channels, projected onto each architecture.
+//! Starting points of Algorithm 1 beside Θ = I, measured in docs/quality.md and used by no
+//! effort: the scattering matrix that aligns the BS–RIS and RIS–user channels, and the
+//! per-user best Θ of the single-user bound, projected onto each architecture.
 
 use crate::architecture::Architecture;
 use crate::error::SystemError;
-use crate::{CMat, Instance};
+use crate::eval::effective_channels;
+use crate::{C64, CMat, CVec, Instance};
 
 /// Eigenvectors of a Hermitian matrix as columns, by decreasing eigenvalue.
 fn eigenvectors_descending(a: &CMat) -> CMat {
@@ -23,7 +25,7 @@ pub fn aligned_theta(inst: &Instance) -> CMat {
     let a = g * g.adjoint();
     let mut b = CMat::zeros(l, l);
     for hr in inst.h_r() {
-        b.gerc(crate::C64::new(1.0, 0.0), hr, hr, crate::C64::new(1.0, 0.0));
+        b.gerc(C64::new(1.0, 0.0), hr, hr, C64::new(1.0, 0.0));
     }
     eigenvectors_descending(&a) * eigenvectors_descending(&b).adjoint()
 }
@@ -34,4 +36,128 @@ pub fn aligned_theta(inst: &Instance) -> CMat {
 pub fn aligned_start(inst: &Instance, architecture: Architecture) -> Result<CMat, SystemError> {
     let theta = aligned_theta(inst);
     Ok(architecture.manifold(inst.l())?.nearest_point(&theta))
+}
+
+/// The Householder reflector P = I − 2uuᴴ/‖u‖² with P(ζe₁) = a for a unit vector `a`,
+/// ζ = a₁/|a₁| (1 when a₁ = 0), so that ζe₁ᴴ a is real as a reflection needs.
+fn reflector_to(a: &CVec) -> CMat {
+    let n = a.len();
+    let zeta = if a[0].norm() > 0.0 {
+        a[0] / a[0].norm()
+    } else {
+        C64::new(1.0, 0.0)
+    };
+    let mut u = a.clone();
+    u[0] -= zeta;
+    let nu = u.norm_squared();
+    let mut p = CMat::identity(n, n);
+    if nu > 0.0 {
+        p.gerc(C64::new(-2.0 / nu, 0.0), &u, &u, C64::new(1.0, 0.0));
+    }
+    p
+}
+
+/// User m's best Θ for the single-user bound ‖f_m‖ + σ₁(G)‖h_{r,m}‖ of the necessary QoS
+/// condition (docs/model.md): a unitary that sends h_{r,m} along the BS–RIS channel's
+/// strongest mode u₁ (G = U Σ Vᴴ), phased so that Gᴴ Θ h_{r,m} = σ₁‖h_{r,m}‖ e^{iφ} v₁ adds
+/// coherently to the direct channel f_m (φ = arg v₁ᴴ f_m). Θ = P_w D P_h with P_h, P_w
+/// the reflectors of [`reflector_to`] for ĥ = h_{r,m}/‖h_{r,m}‖ and w = e^{iφ}u₁, and D a
+/// phase on the first coordinate so that Θĥ = w.
+pub fn per_user_theta(inst: &Instance, m: usize) -> CMat {
+    let l = inst.l();
+    let hr = &inst.h_r()[m];
+    let nh = hr.norm();
+    if nh == 0.0 {
+        return CMat::identity(l, l);
+    }
+    let h_hat = hr / C64::new(nh, 0.0);
+    let svd = inst.g().clone().svd(true, true);
+    let (u, v_t) = (svd.u.expect("U"), svd.v_t.expect("Vᴴ"));
+    let top = (0..svd.singular_values.len())
+        .max_by(|&i, &j| svd.singular_values[i].total_cmp(&svd.singular_values[j]))
+        .unwrap_or(0);
+    let u1 = u.column(top).into_owned();
+    // v₁ = (row `top` of Vᴴ)ᴴ.
+    let v1 = v_t.row(top).adjoint();
+    let c = v1.dotc(&inst.f()[m]);
+    let phase = if c.norm() > 0.0 {
+        c / c.norm()
+    } else {
+        C64::new(1.0, 0.0)
+    };
+    let w = u1 * phase;
+    let (ph, pw) = (reflector_to(&h_hat), reflector_to(&w));
+    // P_h ĥ = ζ_h e₁ and P_w e₁ = ζ̄_w w: D = diag(ζ̄_h ζ_w, 1, …) maps one to the other.
+    let zeta = |a: &CVec| {
+        if a[0].norm() > 0.0 {
+            a[0] / a[0].norm()
+        } else {
+            C64::new(1.0, 0.0)
+        }
+    };
+    let mut d = CMat::identity(l, l);
+    d[(0, 0)] = zeta(&h_hat).conj() * zeta(&w);
+    pw * d * ph
+}
+
+/// Of the M per-user Θ of [`per_user_theta`] on `architecture`'s manifold (nearest
+/// point), the one whose weakest user has the strongest equivalent channel
+/// (max_Θ min_m ‖h_m(Θ)‖²): a Θ-only proxy, since the QoS of the weakest user bounds the
+/// common rate.
+pub fn per_user_start(inst: &Instance, architecture: Architecture) -> Result<CMat, SystemError> {
+    let manifold = architecture.manifold(inst.l())?;
+    let mut best: Option<(f64, CMat)> = None;
+    for m in 0..inst.m() {
+        let theta = manifold.nearest_point(&per_user_theta(inst, m));
+        let weakest = effective_channels(inst, &theta)
+            .iter()
+            .map(|h| h.norm_squared())
+            .fold(f64::INFINITY, f64::min);
+        if best.as_ref().is_none_or(|b| weakest > b.0) {
+            best = Some((weakest, theta));
+        }
+    }
+    Ok(best.map_or_else(|| CMat::identity(inst.l(), inst.l()), |b| b.1))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use bdris_channel::{Preset, ScenarioConfig};
+
+    /// Known answer: the per-user Θ is unitary and adds the reflected path coherently to
+    /// the direct one along v₁, |v₁ᴴ h_m(Θ)| = |v₁ᴴ f_m| + σ₁(G)‖h_{r,m}‖, the top of the
+    /// single-user bound ‖h_m‖ ≤ ‖f_m‖ + σ₁‖h_{r,m}‖ (1e-9 relative: one SVD and a few
+    /// products of O(1) entries).
+    #[test]
+    fn the_per_user_theta_reaches_the_coherent_single_user_gain() {
+        let s = ScenarioConfig::preset(Preset::Default).validate().unwrap();
+        for seed in 1..=5 {
+            let inst = s.realize(seed, 0).instance;
+            let svd = inst.g().clone().svd(true, true);
+            let top = (0..svd.singular_values.len())
+                .max_by(|&i, &j| svd.singular_values[i].total_cmp(&svd.singular_values[j]))
+                .unwrap();
+            let sigma1 = svd.singular_values[top];
+            let v1 = svd.v_t.as_ref().unwrap().row(top).adjoint();
+            for m in 0..inst.m() {
+                let theta = per_user_theta(&inst, m);
+                let l = inst.l();
+                let off = (&theta * theta.adjoint() - CMat::identity(l, l)).norm();
+                assert!(
+                    off < 1e-12 * l as f64,
+                    "seed {seed} user {m}: ‖ΘΘᴴ − I‖ = {off}"
+                );
+                let h = &effective_channels(&inst, &theta)[m];
+                let want = v1.dotc(&inst.f()[m]).norm() + sigma1 * inst.h_r()[m].norm();
+                let got = v1.dotc(h).norm();
+                assert!(
+                    (got - want).abs() <= 1e-9 * want,
+                    "seed {seed} user {m}: {got} vs {want}"
+                );
+                let bound = inst.f()[m].norm() + sigma1 * inst.h_r()[m].norm();
+                assert!(h.norm() <= bound * (1.0 + 1e-12));
+            }
+        }
+    }
 }
