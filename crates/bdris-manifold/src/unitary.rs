@@ -7,7 +7,10 @@ use crate::stiefel::Stiefel;
 use rand::Rng;
 
 /// U(n). Tangent space at Θ: {Θ Ω : Ω skew-Hermitian}; projection
-/// Z − Θ herm(Θᴴ Z) (paper eq. 65). It is St(n, n), with the same operations.
+/// Z − Θ herm(Θᴴ Z) (paper eq. 65). It is St(n, n), with the same operations. Tangent
+/// vectors are the ambient n × n matrices ΘΩ; [`UnitaryLie`](crate::UnitaryLie) is the
+/// same group with tangents kept as Ω, which saves conjugate gradient three n × n
+/// products per iteration (the choice for large n).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Unitary {
     inner: Stiefel,
