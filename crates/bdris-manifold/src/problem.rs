@@ -33,7 +33,7 @@ pub trait Problem {
 
     /// f(x) and the n × r factor A of its Euclidean gradient G = A·Bᴴ (B the
     /// [`Problem::right_factor`]), written into `a`. Every cost of the form f(x) = g(x·B)
-    /// has one: Df(x)[Ξ] = Dg(xB)[ΞB] gives G = ∇g(xB)·Bᴴ. Default `None`: the solver
+    /// has one: `Df(x)[Ξ] = Dg(xB)[ΞB]` gives G = ∇g(xB)·Bᴴ. Default `None`: the solver
     /// calls [`Problem::cost_and_gradient`].
     fn cost_and_gradient_factor(&mut self, _x: &CMat, _a: &mut CMat) -> Option<f64> {
         None

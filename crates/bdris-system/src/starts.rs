@@ -61,7 +61,7 @@ fn reflector_to(a: &CVec) -> CMat {
 /// condition (docs/model.md): a unitary that sends h_{r,m} along the BS–RIS channel's
 /// strongest mode u₁ (G = U Σ Vᴴ), phased so that Gᴴ Θ h_{r,m} = σ₁‖h_{r,m}‖ e^{iφ} v₁ adds
 /// coherently to the direct channel f_m (φ = arg v₁ᴴ f_m). Θ = P_w D P_h with P_h, P_w
-/// the reflectors of [`reflector_to`] for ĥ = h_{r,m}/‖h_{r,m}‖ and w = e^{iφ}u₁, and D a
+/// the Householder reflectors with P(ζe₁) = a (ζ the phase of a₁) for ĥ = h_{r,m}/‖h_{r,m}‖ and w = e^{iφ}u₁, and D a
 /// phase on the first coordinate so that Θĥ = w.
 pub fn per_user_theta(inst: &Instance, m: usize) -> CMat {
     let l = inst.l();
