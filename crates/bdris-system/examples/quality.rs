@@ -8,7 +8,7 @@ mod common;
 
 use bdris_manifold::{Manifold, Unitary};
 use bdris_system::ao::initial_design;
-use bdris_system::starts::per_user_start;
+use bdris_system::starts::{aligned_start, per_user_start};
 use bdris_system::{AoSettings, Architecture, Effort, Instance, Outcome, solve};
 use rand::SeedableRng;
 use std::time::Instant;
@@ -40,6 +40,7 @@ fn main() {
         "single-connected design alone, fixed β",
         "random Θ alone, fixed β",
         "per-user best Θ alone (weakest user's gain picks the user), fixed β",
+        "channel-aligned Θ alone, fixed β",
         "both starts run in full (no screening)",
         "default (Θ = I + single-connected design, screened)",
         "thorough (default + 3 random)",
@@ -76,6 +77,11 @@ fn main() {
                 &inst,
                 per_user_start(&inst, Architecture::FullyConnected).expect("valid L"),
             ));
+            let mut from_aligned = alone.clone();
+            from_aligned.initial = Some(initial_design(
+                &inst,
+                aligned_start(&inst, Architecture::FullyConnected).expect("valid L"),
+            ));
             let mut full_starts = with(Effort::Default);
             full_starts.screen_iterations = None;
             let (b1_thorough, ..) = timed(&inst, &single(&with(Effort::Thorough)));
@@ -86,6 +92,7 @@ fn main() {
                 (timed(&inst, &from_b1), b1_fixed, b1_ms),
                 (timed(&inst, &from_random), b1_fixed, 0.0),
                 (timed(&inst, &from_user), b1_fixed, 0.0),
+                (timed(&inst, &from_aligned), b1_fixed, 0.0),
                 (timed(&inst, &full_starts), b1_fixed, 0.0),
                 (timed(&inst, &with(Effort::Default)), b1_fixed, 0.0),
                 (timed(&inst, &with(Effort::Thorough)), b1_thorough, 0.0),
