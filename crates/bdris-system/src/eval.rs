@@ -59,15 +59,20 @@ fn view(a: &CMat) -> faer::MatRef<'_, C64> {
 /// product on faer's kernels (nalgebra's matrix-vector loops were ~5 % of a solve at
 /// L = 256, where Stage 3 evaluates this at every line-search trial).
 pub fn effective_channels(inst: &Instance, theta: &CMat) -> Vec<CVec> {
+    channels_through(inst, theta, &reflected_channels(inst))
+}
+
+/// [`effective_channels`] with H_r = [h_{r,1} … h_{r,M}] given ([`reflected_channels`]), for
+/// a caller that evaluates many Θ of one instance (Stage 3's cost).
+pub(crate) fn channels_through(inst: &Instance, theta: &CMat, hr: &CMat) -> Vec<CVec> {
     use faer::linalg::matmul::matmul;
-    let (l, m) = (theta.nrows(), inst.h_r().len());
-    let hr = faer::Mat::<C64>::from_fn(l, m, |i, u| inst.h_r()[u][i]);
+    let (l, m) = (theta.nrows(), hr.ncols());
     let mut th = CMat::zeros(l, m);
     matmul(
         faer::MatMut::from_column_major_slice_mut(th.as_mut_slice(), l, m),
         faer::Accum::Replace,
         view(theta),
-        hr.as_ref(),
+        view(hr),
         C64::new(1.0, 0.0),
         faer::Par::Seq,
     );

@@ -31,7 +31,8 @@ use crate::architecture::Architecture;
 use crate::design::Design;
 use crate::error::SystemError;
 use crate::eval::{
-    Evaluation, accept_if_not_worse, channels_from_product, effective_channels, user_terms,
+    Evaluation, accept_if_not_worse, channels_from_product, channels_through, effective_channels,
+    user_terms,
 };
 use crate::stage2::optimal_beta;
 use crate::{C64, CMat, CVec, Instance};
@@ -351,10 +352,10 @@ impl<'a> ThetaCost<'a> {
 
 impl Problem for ThetaCost<'_> {
     fn cost(&mut self, x: &CMat) -> f64 {
-        self.eval(&effective_channels(self.inst, x), None)
+        self.eval(&channels_through(self.inst, x, &self.hr), None)
     }
     fn cost_and_gradient(&mut self, x: &CMat, egrad: &mut CMat) -> f64 {
-        let h = effective_channels(self.inst, x);
+        let h = channels_through(self.inst, x, &self.hr);
         self.eval(&h, Some(GradientOut::Full(egrad)))
     }
     fn right_factor(&self) -> Option<&CMat> {
@@ -364,7 +365,7 @@ impl Problem for ThetaCost<'_> {
         Some(self.eval(&channels_from_product(self.inst, xb), None))
     }
     fn cost_and_gradient_factor(&mut self, x: &CMat, a: &mut CMat) -> Option<f64> {
-        let h = effective_channels(self.inst, x);
+        let h = channels_through(self.inst, x, &self.hr);
         Some(self.eval(&h, Some(GradientOut::Factor(a))))
     }
 }

@@ -38,15 +38,20 @@ pub fn aligned_start(inst: &Instance, architecture: Architecture) -> Result<CMat
     Ok(architecture.manifold(inst.l())?.nearest_point(&theta))
 }
 
-/// The Householder reflector P = I − 2uuᴴ/‖u‖² with P(ζe₁) = a for a unit vector `a`,
-/// ζ = a₁/|a₁| (1 when a₁ = 0), so that ζe₁ᴴ a is real as a reflection needs.
-fn reflector_to(a: &CVec) -> CMat {
-    let n = a.len();
-    let zeta = if a[0].norm() > 0.0 {
+/// The phase a₁/|a₁| of a vector's first entry (1 when a₁ = 0).
+fn first_phase(a: &CVec) -> C64 {
+    if a[0].norm() > 0.0 {
         a[0] / a[0].norm()
     } else {
         C64::new(1.0, 0.0)
-    };
+    }
+}
+
+/// The Householder reflector P = I − 2uuᴴ/‖u‖² with P(ζe₁) = a for a unit vector `a`,
+/// ζ = [`first_phase`] of a, so that ζe₁ᴴ a is real as a reflection needs.
+fn reflector_to(a: &CVec) -> CMat {
+    let n = a.len();
+    let zeta = first_phase(a);
     let mut u = a.clone();
     u[0] -= zeta;
     let nu = u.norm_squared();
@@ -88,15 +93,8 @@ pub fn per_user_theta(inst: &Instance, m: usize) -> CMat {
     let w = u1 * phase;
     let (ph, pw) = (reflector_to(&h_hat), reflector_to(&w));
     // P_h ĥ = ζ_h e₁ and P_w e₁ = ζ̄_w w: D = diag(ζ̄_h ζ_w, 1, …) maps one to the other.
-    let zeta = |a: &CVec| {
-        if a[0].norm() > 0.0 {
-            a[0] / a[0].norm()
-        } else {
-            C64::new(1.0, 0.0)
-        }
-    };
     let mut d = CMat::identity(l, l);
-    d[(0, 0)] = zeta(&h_hat).conj() * zeta(&w);
+    d[(0, 0)] = first_phase(&h_hat).conj() * first_phase(&w);
     pw * d * ph
 }
 
