@@ -152,7 +152,9 @@ pub(crate) fn polar(a: CMat) -> CMat {
 /// eigendecomposition of the n × n Hermitian H serves every step; a step costs one
 /// product, computed as the correction X + (XQ)(e^{iΦ} − I)Qᴴ so the point stays smooth
 /// in t down to rounding (as [`polar`] does). The result is the polar retraction up to
-/// rounding, and unitary to rounding whatever t.
+/// rounding, and unitary to rounding whatever t. Only the eigenvectors of nonzero
+/// eigenvalues enter the correction, so for H of low rank r Q is n × r
+/// ([`thin_eigen`]) and every step costs O(n²r) instead of O(n³).
 pub(crate) struct UnitaryPolarCurve<'a> {
     x: &'a CMat,
     xq: faer::Mat<C64>,
@@ -160,6 +162,137 @@ pub(crate) struct UnitaryPolarCurve<'a> {
     lambda: Vec<f64>,
     /// X·B and Qᴴ·B for a right factor B ([`UnitaryPolarCurve::prepare_product`]).
     product: Option<(faer::Mat<C64>, faer::Mat<C64>)>,
+}
+
+/// A direction whose coordinates have rank at most n / this is moved along through its
+/// thin eigendecomposition ([`thin_eigen`]). The gradient of a cost through an n × r
+/// factor B (an RIS cost through Θ·H_r) is ½(C Bᴴ − B Cᴴ) in Lie coordinates, of rank
+/// ≤ 2r; a CG direction adds r per iteration (B is the same), so at large n most
+/// directions qualify. The thin path costs ~4 n²·rank against ~5 n³ for the full
+/// eigendecomposition and the n × n product after it; measured on Stage 3 of the default
+/// preset, a CG iteration costs 0.13 → 0.07 ms at n = 30 and 17 → 4 ms at n = 256
+/// (docs/benchmarks.md), with n / 4 and n / 2 as the bound alike.
+const THIN_RANK_DIVISOR: usize = 2;
+
+/// The thin path's accuracy: it is taken only when the Hermitian H is reproduced by its
+/// projection on the basis found to ‖H − QQᴴH‖_F ≤ this · ‖H‖_F. A CG direction of
+/// rank r built in floating point is of rank r to ~1e-15 relative; anything not of low
+/// rank fails the check and gets the full eigendecomposition.
+const THIN_TOL: f64 = 1e-11;
+
+/// The nonzero eigenpairs of a Hermitian n × n H of rank ≤ `max_rank` (numerically, to
+/// [`THIN_TOL`]) as (Q, λ) with Q n × r orthonormal and H = Q diag(λ) Qᴴ, in O(n²·r):
+/// a basis of H's range by pivoted Gram–Schmidt on its columns (each new vector
+/// orthogonalized twice), H's projection S = Qᴴ H Q (r × r) and S's eigendecomposition.
+/// `None` when H is not of such rank (the caller takes the full eigendecomposition): the
+/// range found is checked, so the result is never a truncation beyond the tolerance.
+/// The zero matrix gives r = 0.
+fn thin_eigen(h: &faer::Mat<C64>, max_rank: usize) -> Option<(faer::Mat<C64>, Vec<f64>)> {
+    let n = h.nrows();
+    let one = C64::new(1.0, 0.0);
+    let mut nu: Vec<f64> = (0..n)
+        .map(|j| h.col(j).iter().map(|v| v.norm_sqr()).sum())
+        .collect();
+    let fro2: f64 = nu.iter().sum();
+    if !fro2.is_finite() {
+        return None;
+    }
+    let tol2 = THIN_TOL * THIN_TOL * fro2;
+    // The downdated norms lose digits below ~ε of a column's own norm²: pivots stop there,
+    // and the check below judges what is left.
+    let floor = tol2.max(1e-14 * nu.iter().cloned().fold(0.0, f64::max));
+    let mut q = faer::Mat::<C64>::zeros(n, max_rank.min(n));
+    let mut r = 0;
+    let mut c = faer::Mat::<C64>::zeros(max_rank.min(n), 1);
+    let mut hu = faer::Mat::<C64>::zeros(n, 1);
+    loop {
+        let (j, &top) =
+            nu.iter().enumerate().fold(
+                (0, &f64::NEG_INFINITY),
+                |b, a| if a.1 > b.1 { a } else { b },
+            );
+        if n == 0 || top <= floor {
+            break;
+        }
+        if r == q.ncols() {
+            return None;
+        }
+        let mut v = h.col(j).to_owned();
+        for _ in 0..2 {
+            let basis = q.as_ref().subcols(0, r);
+            matmul(
+                c.as_mut().subrows_mut(0, r),
+                Replace,
+                basis.adjoint(),
+                v.as_mat(),
+                one,
+                SEQ,
+            );
+            matmul(
+                v.as_mat_mut(),
+                Add,
+                basis,
+                c.as_ref().subrows(0, r),
+                -one,
+                SEQ,
+            );
+        }
+        let norm2: f64 = v.iter().map(|x| x.norm_sqr()).sum();
+        if norm2 <= tol2 {
+            // Already in the span (the downdated norm was stale).
+            nu[j] = 0.0;
+            continue;
+        }
+        let inv = C64::new(1.0 / norm2.sqrt(), 0.0);
+        q.col_mut(r)
+            .iter_mut()
+            .zip(v.iter())
+            .for_each(|(d, x)| *d = *x * inv);
+        // |uᴴ h_j|² = |(H u)_j|² for Hermitian H.
+        matmul(
+            hu.as_mut(),
+            Replace,
+            h.as_ref(),
+            q.as_ref().subcols(r, 1),
+            one,
+            SEQ,
+        );
+        for (nu, x) in nu.iter_mut().zip(hu.col(0).iter()) {
+            *nu = (*nu - x.norm_sqr()).max(0.0);
+        }
+        nu[j] = 0.0;
+        r += 1;
+    }
+    let basis = q.as_ref().subcols(0, r);
+    // T = Qᴴ H; the residual H − Q T must vanish to the tolerance.
+    let mut t = faer::Mat::<C64>::zeros(r, n);
+    matmul(t.as_mut(), Replace, basis.adjoint(), h.as_ref(), one, SEQ);
+    let mut res = h.to_owned();
+    matmul(res.as_mut(), Add, basis, t.as_ref(), -one, SEQ);
+    let res2: f64 = (0..n)
+        .map(|j| res.col(j).iter().map(|v| v.norm_sqr()).sum::<f64>())
+        .sum();
+    if res2.is_nan() || res2 > tol2 {
+        return None;
+    }
+    let mut sm = faer::Mat::<C64>::zeros(r, r);
+    matmul(sm.as_mut(), Replace, t.as_ref(), basis, one, SEQ);
+    for j in 0..r {
+        sm[(j, j)].im = 0.0;
+        for i in 0..j {
+            let v = (sm[(i, j)] + sm[(j, i)].conj()) * 0.5;
+            sm[(i, j)] = v;
+            sm[(j, i)] = v.conj();
+        }
+    }
+    let mut qp = faer::Mat::<C64>::zeros(n, r);
+    let mut lambda = Vec::with_capacity(r);
+    if r > 0 {
+        let eig = sm.self_adjoint_eigen(faer::Side::Lower).ok()?;
+        matmul(qp.as_mut(), Replace, basis, eig.U(), one, SEQ);
+        lambda.extend((0..r).map(|i| eig.S()[i].re));
+    }
+    Some((qp, lambda))
 }
 
 /// Largest ‖herm(Xᴴξ)‖ / ‖Xᴴξ‖ for which ξ counts as tangent at X (and X as unitary): a
@@ -211,13 +344,20 @@ impl<'a> UnitaryPolarCurve<'a> {
         if !(herm2.is_finite() && all2.is_finite()) || herm2 > TANGENT_TOL * TANGENT_TOL * all2 {
             return None;
         }
-        let eig = h.self_adjoint_eigen(faer::Side::Lower).ok()?;
-        let lambda: Vec<f64> = (0..n).map(|i| eig.S()[i].re).collect();
+        let (q, lambda) = match thin_eigen(&h, n / THIN_RANK_DIVISOR) {
+            Some(thin) => thin,
+            None => {
+                let eig = h.self_adjoint_eigen(faer::Side::Lower).ok()?;
+                (
+                    (eig.U().to_owned()),
+                    (0..n).map(|i| eig.S()[i].re).collect(),
+                )
+            }
+        };
         if lambda.iter().any(|l| !l.is_finite()) {
             return None;
         }
-        let q = eig.U().to_owned();
-        let mut xq = faer::Mat::<C64>::zeros(n, n);
+        let mut xq = faer::Mat::<C64>::zeros(n, q.ncols());
         matmul(xq.as_mut(), Replace, fref(x), q.as_ref(), one, SEQ);
         Some(UnitaryPolarCurve {
             x,
@@ -247,7 +387,7 @@ impl<'a> UnitaryPolarCurve<'a> {
         let one = C64::new(1.0, 0.0);
         let mut xb = faer::Mat::<C64>::zeros(n, b.ncols());
         matmul(xb.as_mut(), Replace, fref(self.x), fref(b), one, SEQ);
-        let mut qb = faer::Mat::<C64>::zeros(n, b.ncols());
+        let mut qb = faer::Mat::<C64>::zeros(self.q.ncols(), b.ncols());
         matmul(qb.as_mut(), Replace, self.q.adjoint(), fref(b), one, SEQ);
         self.product = Some((xb, qb));
         true
@@ -439,6 +579,77 @@ mod tests {
                         r[(i, j)]
                     );
                 }
+            }
+        }
+    }
+
+    /// Lie coordinates ½(C Bᴴ − B Cᴴ) of rank ≤ 2r, as the gradient of a cost through an
+    /// n × r factor B has.
+    fn low_rank_skew(rng: &mut impl Rng, n: usize, r: usize) -> CMat {
+        let c = gaussian_matrix(rng, n, r);
+        let b = gaussian_matrix(rng, n, r);
+        (&c * b.adjoint() - &b * c.adjoint()) * C64::new(0.5, 0.0)
+    }
+
+    fn hermitian_of_skew(w: &CMat) -> faer::Mat<C64> {
+        faer::Mat::from_fn(w.nrows(), w.ncols(), |i, j| {
+            let s = (w[(i, j)] - w[(j, i)].conj()) * 0.5;
+            C64::new(s.im, -s.re)
+        })
+    }
+
+    #[test]
+    fn the_thin_eigendecomposition_reproduces_low_rank_matrices_and_refuses_others() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(21);
+        for (n, r) in [(8, 1), (40, 4), (64, 8), (128, 3)] {
+            let h = hermitian_of_skew(&low_rank_skew(&mut rng, n, r));
+            let (q, lambda) = thin_eigen(&h, n).expect("low rank");
+            assert_eq!(q.ncols(), 2 * r, "n = {n}: rank 2r");
+            // H = Q Λ Qᴴ and QᴴQ = I, to rounding (‖H‖ ~ n r).
+            let scale = (0..n)
+                .map(|j| h.col(j).iter().map(|v| v.norm_sqr()).sum::<f64>())
+                .sum::<f64>()
+                .sqrt();
+            let qd = CMat::from_fn(n, q.ncols(), |i, j| q[(i, j)]);
+            let lam = CMat::from_diagonal(&nalgebra::DVector::from_iterator(
+                lambda.len(),
+                lambda.iter().map(|l| C64::new(*l, 0.0)),
+            ));
+            let back = &qd * lam * qd.adjoint();
+            let want = CMat::from_fn(n, n, |i, j| h[(i, j)]);
+            assert!((back - want).norm() <= 1e-13 * scale, "n = {n}");
+            assert!(orthonormality_error(&qd) <= 1e-13 * n as f64);
+            // A rank above the cap, or a full-rank matrix, is refused.
+            assert!(thin_eigen(&h, 2 * r - 1).is_none());
+            let full = hermitian_of_skew(&gaussian_matrix(&mut rng, n, n));
+            assert!(thin_eigen(&full, n / 2).is_none());
+        }
+        // The zero direction: rank 0.
+        let zero = faer::Mat::<C64>::zeros(6, 6);
+        let (q, lambda) = thin_eigen(&zero, 1).expect("rank 0");
+        assert_eq!((q.ncols(), lambda.len()), (0, 0));
+    }
+
+    #[test]
+    fn the_thin_curve_is_the_polar_retraction() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(23);
+        for (n, r) in [(40, 4), (96, 2)] {
+            let x = qf(gaussian_matrix(&mut rng, n, n));
+            let omega = low_rank_skew(&mut rng, n, r);
+            let curve = UnitaryPolarCurve::from_algebra(&x, &omega).expect("tangent");
+            assert_eq!(curve.lambda.len(), 2 * r, "the thin path is taken");
+            let b = gaussian_matrix(&mut rng, n, 3);
+            let mut curve = curve;
+            assert!(curve.prepare_product(&b));
+            for t in [0.0, 1e-6, 0.1, 2.0] {
+                let want = polar(&x + &x * &omega * C64::new(t, 0.0));
+                let tol = 1e-12 * n as f64 * (1.0 + t * omega.norm());
+                assert!((curve.at(t) - &want).norm() <= tol, "n = {n}, t = {t}");
+                let got = curve.product_at(t).expect("prepared");
+                assert!(
+                    (got - &want * &b).norm() <= tol * b.norm(),
+                    "n = {n}, t = {t}"
+                );
             }
         }
     }

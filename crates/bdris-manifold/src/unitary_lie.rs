@@ -16,7 +16,10 @@ use rand::Rng;
 /// to transport, the retraction curve gets Ω without one, and a gradient given by
 /// factors (`Problem::cost_and_gradient_factor`) costs O(n² r): per CG iteration two
 /// n × n products and one Hermitian eigendecomposition, against five products for
-/// [`Unitary`] (ambient tangents, transport by projection). The iterates of CG differ from
+/// [`Unitary`] (ambient tangents, transport by projection). Such a gradient is of rank
+/// ≤ 2r in these coordinates and a CG direction grows by r per iteration: while its
+/// rank is at most n/2 the retraction curve uses the thin eigendecomposition of its
+/// nonzero part, and an iteration costs O(n² r) in all. The iterates of CG differ from
 /// [`Unitary`]'s beyond rounding (another transport), the optimum does not.
 ///
 /// Every operation takes and returns tangent vectors as Ω: [`Manifold::project_into`]
