@@ -256,6 +256,9 @@ pub fn initial_design(inst: &Instance, theta: CMat) -> Design {
 struct Start {
     kind: StartKind,
     design: Design,
+    /// The design is the outcome of Stages 1–2 on its own Θ (the shared first half of a
+    /// nested solve): the first iteration begins at Stage 3.
+    stage1_done: bool,
 }
 
 /// Solves (P1) by Algorithm 1 from every start the settings ask for and keeps the best:
@@ -306,14 +309,17 @@ fn solve_sharing(
             (Some(d0), 0) if settings.starts <= 1 => Start {
                 kind: StartKind::Given,
                 design: d0.clone(),
+                stage1_done: false,
             },
             (_, 0) => Start {
                 kind: StartKind::Identity,
                 design: initial_design(inst, CMat::identity(l, l)),
+                stage1_done: false,
             },
             _ => Start {
                 kind: StartKind::Random(k),
                 design: initial_design(inst, manifold.random_point(&mut rng)),
+                stage1_done: false,
             },
         })
         .collect();
@@ -327,6 +333,7 @@ fn solve_sharing(
             starts.push(Start {
                 kind: StartKind::Warm,
                 design: w.clone(),
+                stage1_done: false,
             });
         }
     }
@@ -351,6 +358,7 @@ fn solve_sharing(
                     StartKind::SmallerArchitecture
                 },
                 design: d.clone(),
+                stage1_done: false,
             });
         } else {
             // The same settings on the circle: Benchmark-1's solve, bit for bit. Its Θ = I
@@ -361,6 +369,7 @@ fn solve_sharing(
             if let (Some(half), Some(first)) = (half, starts.first_mut()) {
                 if first.kind == StartKind::Identity {
                     first.design = half;
+                    first.stage1_done = true;
                 }
             }
             if let Outcome::Solved(b1) = b1 {
@@ -368,6 +377,7 @@ fn solve_sharing(
                 starts.push(Start {
                     kind: StartKind::SingleConnected,
                     design: b1.design,
+                    stage1_done: false,
                 });
             }
         }
@@ -457,6 +467,7 @@ fn screened(
         Start {
             kind: head.start,
             design: head.design.clone(),
+            stage1_done: false,
         },
         false,
     )?;
@@ -554,7 +565,9 @@ fn solve_from(
         let t0 = Instant::now();
         let h = effective_channels(inst, &d.theta);
         let (mut improved1, mut sdp) = (false, 0);
-        if settings.run_stage1 {
+        // A start after the shared first half has had this Stage 1 (same Θ, design and
+        // seed): running it again would only continue that SCA where it stopped.
+        if settings.run_stage1 && !(it == 1 && s0.stage1_done) {
             let streams = d.streams();
             let input = Stage1Input {
                 inst,
@@ -653,6 +666,7 @@ mod tests {
             let start = || Start {
                 kind: StartKind::Identity,
                 design: initial_design(&inst, CMat::identity(l, l)),
+                stage1_done: false,
             };
             let mut halves = Vec::new();
             for arch in [Architecture::SingleConnected, Architecture::FullyConnected] {
@@ -664,5 +678,56 @@ mod tests {
             assert_eq!(halves[0].theta, CMat::identity(l, l));
             assert_eq!(halves[0], halves[1], "seed {seed}");
         }
+    }
+
+    /// A start after the shared first half begins at Stage 3: no SDP in its first
+    /// iteration, the precoders and β of the half unchanged by it, only Θ moved; the
+    /// second iteration runs Stage 1 again.
+    #[test]
+    fn a_start_after_the_shared_half_skips_its_first_stage_1() {
+        let inst = ScenarioConfig::preset(Preset::Default)
+            .validate()
+            .unwrap()
+            .realize(2, 0)
+            .instance;
+        let l = inst.l();
+        let mut st = AoSettings::with_effort(Effort::Default);
+        st.max_outer = 1;
+        st.architecture = Architecture::SingleConnected;
+        let start = Start {
+            kind: StartKind::Identity,
+            design: initial_design(&inst, CMat::identity(l, l)),
+            stage1_done: false,
+        };
+        let (_, half) = solve_from(&inst, &st, start, true).unwrap();
+        let half = half.expect("kept");
+        st.architecture = Architecture::FullyConnected;
+        st.max_outer = 2;
+        st.rel_tol = 0.0;
+        let after = Start {
+            kind: StartKind::Identity,
+            design: half.clone(),
+            stage1_done: true,
+        };
+        let (out, _) = solve_from(&inst, &st, after, false).unwrap();
+        let Outcome::Solved(s) = out else {
+            panic!("the half is feasible")
+        };
+        assert_eq!(s.trace[1].sdp_solves, 0, "no Stage 1 in iteration 1");
+        assert!(s.trace[2].sdp_solves >= 1, "Stage 1 in iteration 2");
+        let mut once = st.clone();
+        once.max_outer = 1;
+        let after = Start {
+            kind: StartKind::Identity,
+            design: half.clone(),
+            stage1_done: true,
+        };
+        let (one, _) = solve_from(&inst, &once, after, false).unwrap();
+        let Outcome::Solved(one) = one else {
+            panic!("the half is feasible")
+        };
+        assert_eq!((&one.design.v0, &one.design.v), (&half.v0, &half.v));
+        assert_eq!(one.design.beta, half.beta);
+        assert_ne!(one.design.theta, half.theta, "Stage 3 moved Θ");
     }
 }
