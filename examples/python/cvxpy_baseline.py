@@ -109,9 +109,17 @@ class Stage1:
             self.plus.append(hh + d2 * np.eye(k))
             self.minus.append(hh - d2 * np.eye(k))
 
-    def solve(self, vr):
-        """Builds and solves the convexification at the expansion point `vr` (one K x K
-        matrix per stream); returns the new matrices and the optimum."""
+    def w0(self, vr, u, interferers):
+        """User u's interference plus noise at the expansion point `vr`."""
+        b = self.beta[u]
+        return self.noise_bar[u] + sum(
+            b * np.trace(self.plus[u] @ vr[i]).real for i in interferers
+        )
+
+    def build(self, taylor):
+        """The convexified problem with the Taylor bound of log2(w) given by
+        `taylor(u, interferers, w)` (an affine expression in w): its variables and
+        the cvxpy.Problem."""
         n = self.m + 1
         v = [cp.Variable((self.k, self.k), hermitian=True) for _ in range(n)]
         shares = cp.Variable(self.m, nonneg=True)
@@ -124,12 +132,8 @@ class Stage1:
         def rate_bound(u, useful, interferers):
             b = self.beta[u]
             w = self.noise_bar[u] + sum(b * tr(self.plus[u], v[i]) for i in interferers)
-            w0 = self.noise_bar[u] + sum(
-                b * np.trace(self.plus[u] @ vr[i]).real for i in interferers
-            )
             total = w + b * tr(self.minus[u], v[useful])
-            taylor = math.log2(w0) + (w - w0) / (w0 * LN2)
-            return cp.log(total) / LN2 - taylor
+            return cp.log(total) / LN2 - taylor(u, interferers, w)
 
         objective = 0
         for u in range(self.m):
@@ -141,11 +145,24 @@ class Stage1:
             rf = self.noise + sum(tr(self.minus[u], x) for x in v)
             cons.append((1.0 - b) * rf >= self.psi)
             objective = objective + shares[u] + phi
-        prob = cp.Problem(cp.Maximize(objective), cons)
+        return v, cp.Problem(cp.Maximize(objective), cons)
+
+    @staticmethod
+    def run(v, prob):
         prob.solve(solver=cp.CLARABEL, tol_gap_abs=1e-6, tol_gap_rel=1e-6, tol_feas=1e-6)
         if prob.status not in ("optimal", "optimal_inaccurate"):
             raise RuntimeError(f"CVXPY: {prob.status}")
         return [x.value for x in v], prob.value, prob.solver_stats.solve_time
+
+    def solve(self, vr):
+        """Builds and solves the convexification at the expansion point `vr` (one K x K
+        matrix per stream); returns the new matrices, the optimum and Clarabel's time."""
+
+        def taylor(u, interferers, w):
+            w0 = self.w0(vr, u, interferers)
+            return math.log2(w0) + (w - w0) / (w0 * LN2)
+
+        return self.run(*self.build(taylor))
 
 
 class Stage1Dpp(Stage1):
@@ -155,50 +172,22 @@ class Stage1Dpp(Stage1):
 
     def __init__(self, inst, h, beta):
         super().__init__(inst, h, beta)
-        n = self.m + 1
-        v = [cp.Variable((self.k, self.k), hermitian=True) for _ in range(n)]
-        self.v = v
-        shares = cp.Variable(self.m, nonneg=True)
-        cons = [x >> 0 for x in v]
-        cons.append(sum(cp.real(cp.trace(x)) for x in v) <= 1.0)
         self.taylor = []  # (user, interferers, slope, constant)
 
-        def tr(a, x):
-            return cp.real(cp.trace(a @ x))
-
-        def rate_bound(u, useful, interferers):
-            b = self.beta[u]
-            w = self.noise_bar[u] + sum(b * tr(self.plus[u], v[i]) for i in interferers)
-            total = w + b * tr(self.minus[u], v[useful])
+        def taylor(u, interferers, w):
             slope, const = cp.Parameter(nonneg=True), cp.Parameter()
             self.taylor.append((u, interferers, slope, const))
-            return cp.log(total) / LN2 - (const + slope * w)
+            return const + slope * w
 
-        objective = 0
-        for u in range(self.m):
-            b = self.beta[u]
-            phi = rate_bound(u, u + 1, [i for i in range(1, n) if i != u + 1])
-            ro = rate_bound(u, 0, list(range(1, n)))
-            cons.append(cp.sum(shares) <= ro)
-            cons.append(shares[u] + phi >= self.r_min)
-            rf = self.noise + sum(tr(self.minus[u], x) for x in v)
-            cons.append((1.0 - b) * rf >= self.psi)
-            objective = objective + shares[u] + phi
-        self.prob = cp.Problem(cp.Maximize(objective), cons)
+        self.v, self.prob = self.build(taylor)
         assert self.prob.is_dcp(dpp=True)
 
     def solve(self, vr):
         for u, interferers, slope, const in self.taylor:
-            w0 = self.noise_bar[u] + sum(
-                self.beta[u] * np.trace(self.plus[u] @ vr[i]).real for i in interferers
-            )
+            w0 = self.w0(vr, u, interferers)
             slope.value = 1.0 / (w0 * LN2)
             const.value = math.log2(w0) - 1.0 / LN2
-        prob = self.prob
-        prob.solve(solver=cp.CLARABEL, tol_gap_abs=1e-6, tol_gap_rel=1e-6, tol_feas=1e-6)
-        if prob.status not in ("optimal", "optimal_inaccurate"):
-            raise RuntimeError(f"CVXPY: {prob.status}")
-        return [x.value for x in self.v], prob.value, prob.solver_stats.solve_time
+        return self.run(self.v, self.prob)
 
 
 def cvxpy_first_stage1(inst, max_iters, rel_tol, dpp=False):

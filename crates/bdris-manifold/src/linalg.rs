@@ -275,20 +275,13 @@ fn thin_eigen(h: &faer::Mat<C64>, max_rank: usize) -> Option<(faer::Mat<C64>, Ve
     if res2.is_nan() || res2 > tol2 {
         return None;
     }
-    let mut sm = faer::Mat::<C64>::zeros(r, r);
-    matmul(sm.as_mut(), Replace, t.as_ref(), basis, one, SEQ);
-    for j in 0..r {
-        sm[(j, j)].im = 0.0;
-        for i in 0..j {
-            let v = (sm[(i, j)] + sm[(j, i)].conj()) * 0.5;
-            sm[(i, j)] = v;
-            sm[(j, i)] = v.conj();
-        }
-    }
+    let mut sm = CMat::zeros(r, r);
+    matmul(fmut(&mut sm), Replace, t.as_ref(), basis, one, SEQ);
+    hermitian_part_in_place(&mut sm);
     let mut qp = faer::Mat::<C64>::zeros(n, r);
     let mut lambda = Vec::with_capacity(r);
     if r > 0 {
-        let eig = sm.self_adjoint_eigen(faer::Side::Lower).ok()?;
+        let eig = fref(&sm).self_adjoint_eigen(faer::Side::Lower).ok()?;
         matmul(qp.as_mut(), Replace, basis, eig.U(), one, SEQ);
         lambda.extend((0..r).map(|i| eig.S()[i].re));
     }

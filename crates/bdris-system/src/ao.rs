@@ -702,30 +702,24 @@ mod tests {
         let (_, half) = solve_from(&inst, &st, start, true).unwrap();
         let half = half.expect("kept");
         st.architecture = Architecture::FullyConnected;
-        st.max_outer = 2;
         st.rel_tol = 0.0;
-        let after = Start {
-            kind: StartKind::Identity,
-            design: half.clone(),
-            stage1_done: true,
+        let after = |max_outer| {
+            let mut st = st.clone();
+            st.max_outer = max_outer;
+            let start = Start {
+                kind: StartKind::Identity,
+                design: half.clone(),
+                stage1_done: true,
+            };
+            match solve_from(&inst, &st, start, false).unwrap().0 {
+                Outcome::Solved(s) => s,
+                Outcome::Infeasible(_) => panic!("the half is feasible"),
+            }
         };
-        let (out, _) = solve_from(&inst, &st, after, false).unwrap();
-        let Outcome::Solved(s) = out else {
-            panic!("the half is feasible")
-        };
+        let s = after(2);
         assert_eq!(s.trace[1].sdp_solves, 0, "no Stage 1 in iteration 1");
         assert!(s.trace[2].sdp_solves >= 1, "Stage 1 in iteration 2");
-        let mut once = st.clone();
-        once.max_outer = 1;
-        let after = Start {
-            kind: StartKind::Identity,
-            design: half.clone(),
-            stage1_done: true,
-        };
-        let (one, _) = solve_from(&inst, &once, after, false).unwrap();
-        let Outcome::Solved(one) = one else {
-            panic!("the half is feasible")
-        };
+        let one = after(1);
         assert_eq!((&one.design.v0, &one.design.v), (&half.v0, &half.v));
         assert_eq!(one.design.beta, half.beta);
         assert_ne!(one.design.theta, half.theta, "Stage 3 moved Θ");
