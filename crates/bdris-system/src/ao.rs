@@ -110,7 +110,7 @@ pub struct AoSettings {
     /// screening, and never below the nested design). `None` runs every start to the
     /// end. Default `Some(2)` (fast and thorough: `None`): over seeds 1–60 of the
     /// default preset at 20–40 dBm the same mean sum-rate as running both starts in full
-    /// (−0.02 to −0.06 %) in 8–16 % less median and 21–32 % less p90 time
+    /// (−0.02 to −0.06 %) in 13–21 % less median and 23–27 % less p90 time
     /// (docs/quality.md).
     pub screen_iterations: Option<usize>,
 }
