@@ -211,7 +211,7 @@ fn thin_eigen(h: &faer::Mat<C64>, max_rank: usize) -> Option<(faer::Mat<C64>, Ve
                 (0, &f64::NEG_INFINITY),
                 |b, a| if a.1 > b.1 { a } else { b },
             );
-        if n == 0 || top <= floor {
+        if top <= floor {
             break;
         }
         if r == q.ncols() {
@@ -341,10 +341,7 @@ impl<'a> UnitaryPolarCurve<'a> {
             Some(thin) => thin,
             None => {
                 let eig = h.self_adjoint_eigen(faer::Side::Lower).ok()?;
-                (
-                    (eig.U().to_owned()),
-                    (0..n).map(|i| eig.S()[i].re).collect(),
-                )
+                (eig.U().to_owned(), (0..n).map(|i| eig.S()[i].re).collect())
             }
         };
         if lambda.iter().any(|l| !l.is_finite()) {
@@ -629,10 +626,9 @@ mod tests {
         for (n, r) in [(40, 4), (96, 2)] {
             let x = qf(gaussian_matrix(&mut rng, n, n));
             let omega = low_rank_skew(&mut rng, n, r);
-            let curve = UnitaryPolarCurve::from_algebra(&x, &omega).expect("tangent");
+            let mut curve = UnitaryPolarCurve::from_algebra(&x, &omega).expect("tangent");
             assert_eq!(curve.lambda.len(), 2 * r, "the thin path is taken");
             let b = gaussian_matrix(&mut rng, n, 3);
-            let mut curve = curve;
             assert!(curve.prepare_product(&b));
             for t in [0.0, 1e-6, 0.1, 2.0] {
                 let want = polar(&x + &x * &omega * C64::new(t, 0.0));

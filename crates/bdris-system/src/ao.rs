@@ -261,6 +261,17 @@ struct Start {
     stage1_done: bool,
 }
 
+impl Start {
+    /// A start whose first iteration runs every stage.
+    fn new(kind: StartKind, design: Design) -> Self {
+        Start {
+            kind,
+            design,
+            stage1_done: false,
+        }
+    }
+}
+
 /// Solves (P1) by Algorithm 1 from every start the settings ask for and keeps the best:
 /// Θ = I (or `settings.initial`), `settings.starts − 1` seeded random Θ, and, with
 /// `settings.nest`, the single-connected design. An infeasible instance is an
@@ -306,21 +317,15 @@ fn solve_sharing(
     // chosen in start order: the same result whatever the thread count.
     let mut starts: Vec<Start> = (0..settings.starts.max(1))
         .map(|k| match (&settings.initial, k) {
-            (Some(d0), 0) if settings.starts <= 1 => Start {
-                kind: StartKind::Given,
-                design: d0.clone(),
-                stage1_done: false,
-            },
-            (_, 0) => Start {
-                kind: StartKind::Identity,
-                design: initial_design(inst, CMat::identity(l, l)),
-                stage1_done: false,
-            },
-            _ => Start {
-                kind: StartKind::Random(k),
-                design: initial_design(inst, manifold.random_point(&mut rng)),
-                stage1_done: false,
-            },
+            (Some(d0), 0) if settings.starts <= 1 => Start::new(StartKind::Given, d0.clone()),
+            (_, 0) => Start::new(
+                StartKind::Identity,
+                initial_design(inst, CMat::identity(l, l)),
+            ),
+            _ => Start::new(
+                StartKind::Random(k),
+                initial_design(inst, manifold.random_point(&mut rng)),
+            ),
         })
         .collect();
     if let Some(w) = &settings.warm_start {
@@ -330,11 +335,7 @@ fn solve_sharing(
                 .is_ok()
             && w.power() <= inst.params().p_max_w * (1.0 + 1e-12);
         if on_manifold {
-            starts.push(Start {
-                kind: StartKind::Warm,
-                design: w.clone(),
-                stage1_done: false,
-            });
+            starts.push(Start::new(StartKind::Warm, w.clone()));
         }
     }
     let nested = settings.nest
@@ -351,15 +352,12 @@ fn solve_sharing(
         if let Some(d) = given {
             let diagonal =
                 (0..l).all(|j| (0..l).all(|i| i == j || d.theta[(i, j)] == C64::new(0.0, 0.0)));
-            starts.push(Start {
-                kind: if diagonal {
-                    StartKind::SingleConnected
-                } else {
-                    StartKind::SmallerArchitecture
-                },
-                design: d.clone(),
-                stage1_done: false,
-            });
+            let kind = if diagonal {
+                StartKind::SingleConnected
+            } else {
+                StartKind::SmallerArchitecture
+            };
+            starts.push(Start::new(kind, d.clone()));
         } else {
             // The same settings on the circle: Benchmark-1's solve, bit for bit. Its Θ = I
             // start's first Stages 1–2 are this solve's too: shared.
@@ -374,11 +372,7 @@ fn solve_sharing(
             }
             if let Outcome::Solved(b1) = b1 {
                 sdp_before = b1.sdp_solves_all_starts;
-                starts.push(Start {
-                    kind: StartKind::SingleConnected,
-                    design: b1.design,
-                    stage1_done: false,
-                });
+                starts.push(Start::new(StartKind::SingleConnected, b1.design));
             }
         }
     }
@@ -464,11 +458,7 @@ fn screened(
     let (tail, _) = solve_from(
         inst,
         &rest,
-        Start {
-            kind: head.start,
-            design: head.design.clone(),
-            stage1_done: false,
-        },
+        Start::new(head.start, head.design.clone()),
         false,
     )?;
     if let Outcome::Solved(mut t) = tail {
@@ -663,10 +653,11 @@ mod tests {
             st.seed = seed;
             st.max_outer = 1;
             let l = inst.l();
-            let start = || Start {
-                kind: StartKind::Identity,
-                design: initial_design(&inst, CMat::identity(l, l)),
-                stage1_done: false,
+            let start = || {
+                Start::new(
+                    StartKind::Identity,
+                    initial_design(&inst, CMat::identity(l, l)),
+                )
             };
             let mut halves = Vec::new();
             for arch in [Architecture::SingleConnected, Architecture::FullyConnected] {
@@ -694,11 +685,10 @@ mod tests {
         let mut st = AoSettings::with_effort(Effort::Default);
         st.max_outer = 1;
         st.architecture = Architecture::SingleConnected;
-        let start = Start {
-            kind: StartKind::Identity,
-            design: initial_design(&inst, CMat::identity(l, l)),
-            stage1_done: false,
-        };
+        let start = Start::new(
+            StartKind::Identity,
+            initial_design(&inst, CMat::identity(l, l)),
+        );
         let (_, half) = solve_from(&inst, &st, start, true).unwrap();
         let half = half.expect("kept");
         st.architecture = Architecture::FullyConnected;
