@@ -4,11 +4,14 @@ use crate::{C64, CMat};
 use rand::Rng;
 
 /// ⟨A, B⟩ = Re tr(Aᴴ B) = Σ Re(conj(a_ij) b_ij), without forming Aᴴ B.
+/// On the contiguous storage: nalgebra's element iterator handles general strides and
+/// made this ~13 % of a Stage-3 run at n = 256. The sum is taken in the same order.
 pub(crate) fn inner(a: &CMat, b: &CMat) -> f64 {
-    a.iter()
-        .zip(b.iter())
-        .map(|(x, y)| x.re * y.re + x.im * y.im)
-        .sum()
+    debug_assert_eq!(a.shape(), b.shape());
+    a.as_slice()
+        .iter()
+        .zip(b.as_slice())
+        .fold(-0.0, |s, (x, y)| s + (x.re * y.re + x.im * y.im))
 }
 
 /// In place: S ← (S + Sᴴ)/2 for square S.
@@ -187,7 +190,7 @@ const THIN_TOL: f64 = 1e-11;
 /// `None` when H is not of such rank (the caller takes the full eigendecomposition): the
 /// range found is checked, so the result is never a truncation beyond the tolerance.
 /// The zero matrix gives r = 0.
-fn thin_eigen(h: &faer::Mat<C64>, max_rank: usize) -> Option<(faer::Mat<C64>, Vec<f64>)> {
+fn thin_eigen(h: faer::MatRef<'_, C64>, max_rank: usize) -> Option<(faer::Mat<C64>, Vec<f64>)> {
     let n = h.nrows();
     let one = C64::new(1.0, 0.0);
     let mut nu: Vec<f64> = (0..n)
@@ -201,9 +204,12 @@ fn thin_eigen(h: &faer::Mat<C64>, max_rank: usize) -> Option<(faer::Mat<C64>, Ve
     // The downdated norms lose digits below ~ε of a column's own norm²: pivots stop there,
     // and the check below judges what is left.
     let floor = tol2.max(1e-14 * nu.iter().cloned().fold(0.0, f64::max));
-    let mut q = faer::Mat::<C64>::zeros(n, max_rank.min(n));
+    let max_rank = max_rank.min(n);
+    // The basis, column-major, grown one column at a time: the rank is typically a few
+    // (2M for an RIS gradient), and an n × max_rank buffer was most of the curve's cost.
+    let mut q: Vec<C64> = Vec::with_capacity(n * max_rank.min(16));
     let mut r = 0;
-    let mut c = faer::Mat::<C64>::zeros(max_rank.min(n), 1);
+    let mut c = faer::Mat::<C64>::zeros(max_rank, 1);
     let mut hu = faer::Mat::<C64>::zeros(n, 1);
     loop {
         let (j, &top) =
@@ -214,12 +220,12 @@ fn thin_eigen(h: &faer::Mat<C64>, max_rank: usize) -> Option<(faer::Mat<C64>, Ve
         if top <= floor {
             break;
         }
-        if r == q.ncols() {
+        if r == max_rank {
             return None;
         }
         let mut v = h.col(j).to_owned();
         for _ in 0..2 {
-            let basis = q.as_ref().subcols(0, r);
+            let basis = faer::MatRef::from_column_major_slice(&q, n, r);
             matmul(
                 c.as_mut().subrows_mut(0, r),
                 Replace,
@@ -244,16 +250,13 @@ fn thin_eigen(h: &faer::Mat<C64>, max_rank: usize) -> Option<(faer::Mat<C64>, Ve
             continue;
         }
         let inv = C64::new(1.0 / norm2.sqrt(), 0.0);
-        q.col_mut(r)
-            .iter_mut()
-            .zip(v.iter())
-            .for_each(|(d, x)| *d = *x * inv);
+        q.extend(v.iter().map(|x| *x * inv));
         // |uᴴ h_j|² = |(H u)_j|² for Hermitian H.
         matmul(
             hu.as_mut(),
             Replace,
-            h.as_ref(),
-            q.as_ref().subcols(r, 1),
+            h,
+            faer::MatRef::from_column_major_slice(&q[r * n..], n, 1),
             one,
             SEQ,
         );
@@ -263,15 +266,30 @@ fn thin_eigen(h: &faer::Mat<C64>, max_rank: usize) -> Option<(faer::Mat<C64>, Ve
         nu[j] = 0.0;
         r += 1;
     }
-    let basis = q.as_ref().subcols(0, r);
-    // T = Qᴴ H; the residual H − Q T must vanish to the tolerance.
+    let basis = faer::MatRef::from_column_major_slice(&q, n, r);
+    // T = Qᴴ H; the residual H − Q T must vanish to the tolerance. It is formed a block
+    // of columns at a time: an n × n copy per curve cost more than the products.
     let mut t = faer::Mat::<C64>::zeros(r, n);
-    matmul(t.as_mut(), Replace, basis.adjoint(), h.as_ref(), one, SEQ);
-    let mut res = h.to_owned();
-    matmul(res.as_mut(), Add, basis, t.as_ref(), -one, SEQ);
-    let res2: f64 = (0..n)
-        .map(|j| res.col(j).iter().map(|v| v.norm_sqr()).sum::<f64>())
-        .sum();
+    matmul(t.as_mut(), Replace, basis.adjoint(), h, one, SEQ);
+    const BLOCK: usize = 32;
+    let mut res = faer::Mat::<C64>::zeros(n, BLOCK.min(n));
+    let mut res2 = 0.0_f64;
+    for j0 in (0..n).step_by(BLOCK) {
+        let w = BLOCK.min(n - j0);
+        let mut block = res.as_mut().subcols_mut(0, w);
+        block.copy_from(h.subcols(j0, w));
+        matmul(
+            block.as_mut(),
+            Add,
+            basis,
+            t.as_ref().subcols(j0, w),
+            -one,
+            SEQ,
+        );
+        res2 += (0..w)
+            .map(|j| block.as_ref().col(j).iter().map(|v| v.norm_sqr()).sum::<f64>())
+            .sum::<f64>();
+    }
     if res2.is_nan() || res2 > tol2 {
         return None;
     }
@@ -322,22 +340,31 @@ impl<'a> UnitaryPolarCurve<'a> {
             return None;
         }
         let one = C64::new(1.0, 0.0);
-        // H = −i skew(W) is Hermitian; herm(W) must vanish for a tangent ξ.
-        let mut h = faer::Mat::<C64>::zeros(n, n);
+        // H = −i skew(W) is Hermitian; herm(W) must vanish for a tangent ξ. Built tile by
+        // tile, so that W's transpose is read from cache: element by element down whole
+        // columns this was a fifth of a Stage-3 run at n = 256.
+        const TILE: usize = 32;
+        let (ws, mut hm) = (w.as_slice(), CMat::zeros(n, n));
+        let hs = hm.as_mut_slice();
         let (mut herm2, mut all2) = (0.0, 0.0);
-        for j in 0..n {
-            for i in 0..n {
-                let (a, b) = (w[(i, j)], w[(j, i)].conj());
-                herm2 += ((a + b) * 0.5).norm_sqr();
-                all2 += a.norm_sqr();
-                let skew = (a - b) * 0.5;
-                h[(i, j)] = C64::new(skew.im, -skew.re);
+        for jb in (0..n).step_by(TILE) {
+            for ib in (0..n).step_by(TILE) {
+                for j in jb..(jb + TILE).min(n) {
+                    for i in ib..(ib + TILE).min(n) {
+                        let (a, b) = (ws[i + j * n], ws[j + i * n].conj());
+                        herm2 += ((a + b) * 0.5).norm_sqr();
+                        all2 += a.norm_sqr();
+                        let skew = (a - b) * 0.5;
+                        hs[i + j * n] = C64::new(skew.im, -skew.re);
+                    }
+                }
             }
         }
+        let h = fref(&hm);
         if !(herm2.is_finite() && all2.is_finite()) || herm2 > TANGENT_TOL * TANGENT_TOL * all2 {
             return None;
         }
-        let (q, lambda) = match thin_eigen(&h, n / THIN_RANK_DIVISOR) {
+        let (q, lambda) = match thin_eigen(h, n / THIN_RANK_DIVISOR) {
             Some(thin) => thin,
             None => {
                 let eig = h.self_adjoint_eigen(faer::Side::Lower).ok()?;
@@ -593,7 +620,7 @@ mod tests {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(21);
         for (n, r) in [(8, 1), (40, 4), (64, 8), (128, 3)] {
             let h = hermitian_of_skew(&low_rank_skew(&mut rng, n, r));
-            let (q, lambda) = thin_eigen(&h, n).expect("low rank");
+            let (q, lambda) = thin_eigen(h.as_ref(), n).expect("low rank");
             assert_eq!(q.ncols(), 2 * r, "n = {n}: rank 2r");
             // H = Q Λ Qᴴ and QᴴQ = I, to rounding (‖H‖ ~ n r).
             let scale = (0..n)
@@ -610,13 +637,13 @@ mod tests {
             assert!((back - want).norm() <= 1e-13 * scale, "n = {n}");
             assert!(orthonormality_error(&qd) <= 1e-13 * n as f64);
             // A rank above the cap, or a full-rank matrix, is refused.
-            assert!(thin_eigen(&h, 2 * r - 1).is_none());
+            assert!(thin_eigen(h.as_ref(), 2 * r - 1).is_none());
             let full = hermitian_of_skew(&gaussian_matrix(&mut rng, n, n));
-            assert!(thin_eigen(&full, n / 2).is_none());
+            assert!(thin_eigen(full.as_ref(), n / 2).is_none());
         }
         // The zero direction: rank 0.
         let zero = faer::Mat::<C64>::zeros(6, 6);
-        let (q, lambda) = thin_eigen(&zero, 1).expect("rank 0");
+        let (q, lambda) = thin_eigen(zero.as_ref(), 1).expect("rank 0");
         assert_eq!((q.ncols(), lambda.len()), (0, 0));
     }
 

@@ -359,7 +359,7 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
             slope = -gnorm2;
             restarts += 1;
         }
-        let dir_norm = manifold.norm(&x, &dir);
+        let mut dir_norm = manifold.norm(&x, &dir);
         let t0 = initial_step(dir_norm, prev_step);
         let start = SearchStart {
             x: &x,
@@ -375,6 +375,7 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
             dir.neg_mut();
             slope = -gnorm2;
             restarts += 1;
+            dir_norm = manifold.norm(&x, &dir);
             let t0 = initial_step(gnorm2.sqrt(), prev_step);
             let start = SearchStart {
                 x: &x,
@@ -388,7 +389,7 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
         if ls.step == 0.0 {
             break StopReason::LineSearchFailed;
         }
-        let step_len = ls.step * manifold.norm(&x, &dir);
+        let step_len = ls.step * dir_norm;
         let first_trial_accepted = ls.evaluations == 1;
         let x_new = ls.x;
         // Keep the old gradient; transport the old direction before overwriting it.
@@ -428,10 +429,9 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
                 }
             }
         };
-        // d ← −g + β T(d)
-        dir.copy_from(&dir_t);
-        dir *= C64::new(beta, 0.0);
-        dir -= &grad;
+        // d ← −g + β T(d), in one pass (the same arithmetic as (T(d)·β) − g).
+        let beta = C64::new(beta, 0.0);
+        dir.zip_zip_apply(&dir_t, &grad, |d, t, g| *d = t * beta - g);
         prev_step = Some((step_len, first_trial_accepted));
         let change = (cost - cost_new).abs();
         x = x_new;
