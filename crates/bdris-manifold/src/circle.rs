@@ -2,7 +2,7 @@
 
 use crate::error::ManifoldError;
 use crate::linalg::complex_normal;
-use crate::manifold::Manifold;
+use crate::manifold::{Manifold, RetractionCurve};
 use crate::{C64, CMat};
 use rand::Rng;
 
@@ -75,12 +75,18 @@ impl Manifold for ComplexCircle {
     fn retract(&self, x: &CMat, xi: &CMat, t: f64) -> CMat {
         let mut y = CMat::zeros(self.n, self.n);
         for l in 0..self.n {
-            let v = x[(l, l)] + xi[(l, l)] * t;
-            let m = v.norm();
-            // A zero entry has no phase: keep the old one (probability zero in practice).
-            y[(l, l)] = if m > 0.0 { v / m } else { x[(l, l)] };
+            y[(l, l)] = retracted_entry(x[(l, l)], xi[(l, l)], t);
         }
         y
+    }
+
+    fn curve<'a>(&'a self, x: &'a CMat, xi: &'a CMat) -> Box<dyn RetractionCurve + 'a> {
+        Box::new(CircleCurve {
+            manifold: self,
+            x,
+            xi,
+            b: None,
+        })
     }
 
     fn nearest_point(&self, a: &CMat) -> CMat {
@@ -115,5 +121,45 @@ impl Manifold for ComplexCircle {
             }
         }
         s.sqrt()
+    }
+}
+
+/// One entry of the retraction: (x + tξ)/|x + tξ|. A zero entry has no phase: it keeps
+/// the old one (probability zero in practice).
+fn retracted_entry(x: C64, xi: C64, t: f64) -> C64 {
+    let v = x + xi * t;
+    let m = v.norm();
+    if m > 0.0 { v / m } else { x }
+}
+
+/// The retraction curve of [`ComplexCircle`], with R(t)·B = diag(θ(t))·B in O(n r): a
+/// line-search trial of a cost through Θ·B never forms the n × n diagonal matrix nor
+/// multiplies by it (at n = 256 that was a fifth of a single-connected Stage 3).
+struct CircleCurve<'a> {
+    manifold: &'a ComplexCircle,
+    x: &'a CMat,
+    xi: &'a CMat,
+    b: Option<CMat>,
+}
+
+impl RetractionCurve for CircleCurve<'_> {
+    fn at(&self, t: f64) -> CMat {
+        self.manifold.retract(self.x, self.xi, t)
+    }
+
+    fn prepare_product(&mut self, b: &CMat) -> bool {
+        if b.nrows() != self.manifold.n {
+            return false;
+        }
+        self.b = Some(b.clone());
+        true
+    }
+
+    fn product_at(&self, t: f64) -> Option<CMat> {
+        let b = self.b.as_ref()?;
+        let theta: Vec<C64> = (0..self.manifold.n)
+            .map(|l| retracted_entry(self.x[(l, l)], self.xi[(l, l)], t))
+            .collect();
+        Some(CMat::from_fn(b.nrows(), b.ncols(), |l, k| theta[l] * b[(l, k)]))
     }
 }

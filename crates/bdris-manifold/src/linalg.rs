@@ -190,6 +190,12 @@ const THIN_TOL: f64 = 1e-11;
 /// `None` when H is not of such rank (the caller takes the full eigendecomposition): the
 /// range found is checked, so the result is never a truncation beyond the tolerance.
 /// The zero matrix gives r = 0.
+///
+/// The pivots stop where the downdated column norms reach their rounding floor (~1e-7 of
+/// a column's norm); a direction of the range smaller than that but above the tolerance
+/// (CG directions after long runs without restart have one at 1e-10–1e-7) fails the
+/// check, and the search resumes from the exact norms of the residual's columns: before,
+/// such a direction took the O(n³) path, 7 % of the curves of a long L = 256 run.
 fn thin_eigen(h: faer::MatRef<'_, C64>, max_rank: usize) -> Option<(faer::Mat<C64>, Vec<f64>)> {
     let n = h.nrows();
     let one = C64::new(1.0, 0.0);
@@ -201,9 +207,6 @@ fn thin_eigen(h: faer::MatRef<'_, C64>, max_rank: usize) -> Option<(faer::Mat<C6
         return None;
     }
     let tol2 = THIN_TOL * THIN_TOL * fro2;
-    // The downdated norms lose digits below ~ε of a column's own norm²: pivots stop there,
-    // and the check below judges what is left.
-    let floor = tol2.max(1e-14 * nu.iter().cloned().fold(0.0, f64::max));
     let max_rank = max_rank.min(n);
     // The basis, column-major, grown one column at a time: the rank is typically a few
     // (2M for an RIS gradient), and an n × max_rank buffer was most of the curve's cost.
@@ -211,88 +214,105 @@ fn thin_eigen(h: faer::MatRef<'_, C64>, max_rank: usize) -> Option<(faer::Mat<C6
     let mut r = 0;
     let mut c = faer::Mat::<C64>::zeros(max_rank, 1);
     let mut hu = faer::Mat::<C64>::zeros(n, 1);
+    let mut t;
+    // A resumed search starts from exact norms, so a few rounds always suffice.
+    let mut rounds = 0;
     loop {
-        let (j, &top) =
-            nu.iter().enumerate().fold(
-                (0, &f64::NEG_INFINITY),
-                |b, a| if a.1 > b.1 { a } else { b },
-            );
-        if top <= floor {
-            break;
-        }
-        if r == max_rank {
-            return None;
-        }
-        let mut v = h.col(j).to_owned();
-        for _ in 0..2 {
-            let basis = faer::MatRef::from_column_major_slice(&q, n, r);
+        // The downdated norms lose digits below ~ε of a column's own norm²: pivots stop
+        // there, and the check below judges what is left.
+        let floor = tol2.max(1e-14 * nu.iter().cloned().fold(0.0, f64::max));
+        loop {
+            let (j, &top) =
+                nu.iter().enumerate().fold(
+                    (0, &f64::NEG_INFINITY),
+                    |b, a| if a.1 > b.1 { a } else { b },
+                );
+            if top <= floor {
+                break;
+            }
+            if r == max_rank {
+                return None;
+            }
+            let mut v = h.col(j).to_owned();
+            for _ in 0..2 {
+                let basis = faer::MatRef::from_column_major_slice(&q, n, r);
+                matmul(
+                    c.as_mut().subrows_mut(0, r),
+                    Replace,
+                    basis.adjoint(),
+                    v.as_mat(),
+                    one,
+                    SEQ,
+                );
+                matmul(
+                    v.as_mat_mut(),
+                    Add,
+                    basis,
+                    c.as_ref().subrows(0, r),
+                    -one,
+                    SEQ,
+                );
+            }
+            let norm2: f64 = v.iter().map(|x| x.norm_sqr()).sum();
+            if norm2 <= tol2 {
+                // Already in the span (the downdated norm was stale).
+                nu[j] = 0.0;
+                continue;
+            }
+            let inv = C64::new(1.0 / norm2.sqrt(), 0.0);
+            q.extend(v.iter().map(|x| *x * inv));
+            // |uᴴ h_j|² = |(H u)_j|² for Hermitian H.
             matmul(
-                c.as_mut().subrows_mut(0, r),
+                hu.as_mut(),
                 Replace,
-                basis.adjoint(),
-                v.as_mat(),
+                h,
+                faer::MatRef::from_column_major_slice(&q[r * n..], n, 1),
                 one,
                 SEQ,
             );
+            for (nu, x) in nu.iter_mut().zip(hu.col(0).iter()) {
+                *nu = (*nu - x.norm_sqr()).max(0.0);
+            }
+            nu[j] = 0.0;
+            r += 1;
+        }
+        let basis = faer::MatRef::from_column_major_slice(&q, n, r);
+        // T = Qᴴ H; the residual H − Q T must vanish to the tolerance. It is formed a
+        // block of columns at a time (an n × n copy per curve cost more than the
+        // products), keeping its columns' norms for a resumed search.
+        t = faer::Mat::<C64>::zeros(r, n);
+        matmul(t.as_mut(), Replace, basis.adjoint(), h, one, SEQ);
+        const BLOCK: usize = 32;
+        let mut res = faer::Mat::<C64>::zeros(n, BLOCK.min(n));
+        for j0 in (0..n).step_by(BLOCK) {
+            let w = BLOCK.min(n - j0);
+            let mut block = res.as_mut().subcols_mut(0, w);
+            block.copy_from(h.subcols(j0, w));
             matmul(
-                v.as_mat_mut(),
+                block.as_mut(),
                 Add,
                 basis,
-                c.as_ref().subrows(0, r),
+                t.as_ref().subcols(j0, w),
                 -one,
                 SEQ,
             );
+            for (j, nu) in nu[j0..j0 + w].iter_mut().enumerate() {
+                *nu = block.as_ref().col(j).iter().map(|v| v.norm_sqr()).sum();
+            }
         }
-        let norm2: f64 = v.iter().map(|x| x.norm_sqr()).sum();
-        if norm2 <= tol2 {
-            // Already in the span (the downdated norm was stale).
-            nu[j] = 0.0;
-            continue;
+        let res2: f64 = nu.iter().sum();
+        if res2.is_nan() {
+            return None;
         }
-        let inv = C64::new(1.0 / norm2.sqrt(), 0.0);
-        q.extend(v.iter().map(|x| *x * inv));
-        // |uᴴ h_j|² = |(H u)_j|² for Hermitian H.
-        matmul(
-            hu.as_mut(),
-            Replace,
-            h,
-            faer::MatRef::from_column_major_slice(&q[r * n..], n, 1),
-            one,
-            SEQ,
-        );
-        for (nu, x) in nu.iter_mut().zip(hu.col(0).iter()) {
-            *nu = (*nu - x.norm_sqr()).max(0.0);
+        if res2 <= tol2 {
+            break;
         }
-        nu[j] = 0.0;
-        r += 1;
+        rounds += 1;
+        if rounds == 3 || r == max_rank {
+            return None;
+        }
     }
     let basis = faer::MatRef::from_column_major_slice(&q, n, r);
-    // T = Qᴴ H; the residual H − Q T must vanish to the tolerance. It is formed a block
-    // of columns at a time: an n × n copy per curve cost more than the products.
-    let mut t = faer::Mat::<C64>::zeros(r, n);
-    matmul(t.as_mut(), Replace, basis.adjoint(), h, one, SEQ);
-    const BLOCK: usize = 32;
-    let mut res = faer::Mat::<C64>::zeros(n, BLOCK.min(n));
-    let mut res2 = 0.0_f64;
-    for j0 in (0..n).step_by(BLOCK) {
-        let w = BLOCK.min(n - j0);
-        let mut block = res.as_mut().subcols_mut(0, w);
-        block.copy_from(h.subcols(j0, w));
-        matmul(
-            block.as_mut(),
-            Add,
-            basis,
-            t.as_ref().subcols(j0, w),
-            -one,
-            SEQ,
-        );
-        res2 += (0..w)
-            .map(|j| block.as_ref().col(j).iter().map(|v| v.norm_sqr()).sum::<f64>())
-            .sum::<f64>();
-    }
-    if res2.is_nan() || res2 > tol2 {
-        return None;
-    }
     let mut sm = CMat::zeros(r, r);
     matmul(fmut(&mut sm), Replace, t.as_ref(), basis, one, SEQ);
     hermitian_part_in_place(&mut sm);
@@ -645,6 +665,28 @@ mod tests {
         let zero = faer::Mat::<C64>::zeros(6, 6);
         let (q, lambda) = thin_eigen(zero.as_ref(), 1).expect("rank 0");
         assert_eq!((q.ncols(), lambda.len()), (0, 0));
+    }
+
+    /// A range direction far below the others (1e-9 … 1e-7 of them, as CG directions
+    /// carry after long runs) lies under the pivots' rounding floor but above the
+    /// tolerance: the search resumes and finds it, instead of refusing the matrix.
+    #[test]
+    fn a_small_direction_of_the_range_is_found_not_refused() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(22);
+        for (n, small) in [(64, 1e-9), (256, 1e-8), (128, 1e-7)] {
+            let basis = qf(gaussian_matrix(&mut rng, n, n));
+            let lambda = [3.0, -2.0, 1.5, -1.0, 0.7, small];
+            let h = faer::Mat::<C64>::from_fn(n, n, |i, j| {
+                (0..lambda.len())
+                    .map(|k| basis[(i, k)] * basis[(j, k)].conj() * lambda[k])
+                    .sum::<C64>()
+            });
+            let (q, got) = thin_eigen(h.as_ref(), n / 2).expect("rank 6");
+            assert_eq!(q.ncols(), 6, "n = {n}, small = {small}");
+            let mut got = got.clone();
+            got.sort_by(|a, b| a.abs().total_cmp(&b.abs()));
+            assert!((got[0] - small).abs() <= 1e-13, "{got:?}");
+        }
     }
 
     #[test]

@@ -122,15 +122,18 @@ proptest! {
         prop_assert!((m.inner_transported(&y, &xi, &old) - want).abs() <= 1e-12 * (1.0 + want.abs()));
     }
 
-    /// On U(n) the curve's product R_x(tξ)·B is the formed point times B (1e-12·n).
+    /// Where a curve offers the product R_x(tξ)·B (U(n) in both tangent conventions, the
+    /// complex circle), it is the formed point times B (1e-12·n).
     #[test]
-    fn curve_products_are_the_point_times_b(n in 1usize..=40, r in 1usize..=4, t in 0.0f64..10.0, seed in 0u64..1000) {
+    fn curve_products_are_the_point_times_b(kind in prop::sample::select(vec![0u8, 2, 4]), n in 1usize..=40, r in 1usize..=4, t in 0.0f64..10.0, seed in 0u64..1000) {
         let mut rng = rng(seed);
-        let m = Unitary::new(n);
+        let m = manifold_of(kind, n);
         let x = m.random_point(&mut rng);
         let xi = m.random_tangent(&x, &mut rng);
         let b = gaussian_matrix(&mut rng, n, r);
         let mut curve = m.curve(&x, &xi);
+        prop_assert!(curve.prepare_product(&b));
+        prop_assert!(!curve.prepare_product(&gaussian_matrix(&mut rng, n + 1, r)), "a B of another height is refused");
         prop_assert!(curve.prepare_product(&b));
         let want = curve.at(t) * &b;
         let got = curve.product_at(t).expect("prepared");
