@@ -160,6 +160,8 @@ impl RetractionCurve for CircleCurve<'_> {
         let theta: Vec<C64> = (0..self.manifold.n)
             .map(|l| retracted_entry(self.x[(l, l)], self.xi[(l, l)], t))
             .collect();
-        Some(CMat::from_fn(b.nrows(), b.ncols(), |l, k| theta[l] * b[(l, k)]))
+        Some(CMat::from_fn(b.nrows(), b.ncols(), |l, k| {
+            theta[l] * b[(l, k)]
+        }))
     }
 }
