@@ -151,6 +151,7 @@ impl AoSettings {
                 "beta_mode": format!("{:?}", self.stage3.beta_mode).to_lowercase(),
                 "max_iters": self.stage3.max_iters,
                 "rel_tol": self.stage3.rel_tol,
+                "skip_after_rejection": self.stage3.skip_after_rejection,
             },
             "phase_one_rounds": self.phase_one_rounds,
             "seed": self.seed,
@@ -549,6 +550,7 @@ fn solve_from(
     };
     let mut trace = vec![row(0, &ev, [0.0; 3], 0, false, Default::default())];
     let mut half = None;
+    let mut skip_stage3 = false;
     for it in 1..=settings.max_outer {
         let before = ev.sum_rate_bps_hz;
         // Stage 1.
@@ -591,7 +593,7 @@ fn solve_from(
         }
         let t2 = Instant::now();
         // Stage 3.
-        let s3 = if settings.run_stage3 {
+        let s3 = if settings.run_stage3 && !skip_stage3 {
             stage3::step(
                 inst,
                 &mut d,
@@ -604,6 +606,12 @@ fn solve_from(
         } else {
             stage3::Stage3Outcome::default()
         };
+        // A Stage 3 the exact evaluation rejected is, after the small change Stage 1
+        // makes near convergence, rejected again from the same Θ: skip the next one.
+        skip_stage3 = settings.stage3.skip_after_rejection
+            && settings.run_stage3
+            && !skip_stage3
+            && !s3.accepted;
         let t3 = Instant::now();
         trace.push(row(
             it,
@@ -713,5 +721,53 @@ mod tests {
         assert_eq!((&one.design.v0, &one.design.v), (&half.v0, &half.v));
         assert_eq!(one.design.beta, half.beta);
         assert_ne!(one.design.theta, half.theta, "Stage 3 moved Θ");
+    }
+
+    /// After a rejected Stage 3 the next iteration runs none (and the one after runs it
+    /// again); with the setting off every iteration runs Stage 3. Seeds 1–6 of the fast
+    /// effort reject a Stage 3 before their last iteration (checked: the test counts it).
+    #[test]
+    fn a_rejected_stage_3_is_skipped_once() {
+        let mut seen = 0;
+        for seed in 1..=6 {
+            let inst = ScenarioConfig::preset(Preset::Default)
+                .validate()
+                .unwrap()
+                .realize(seed, 0)
+                .instance;
+            let l = inst.l();
+            let mut st = AoSettings::with_effort(Effort::Fast);
+            st.seed = seed;
+            // Run on past the usual stop, so that a skipped iteration has a successor.
+            st.rel_tol = 0.0;
+            st.max_outer = 12;
+            let trace = |skip: bool| {
+                let mut st = st.clone();
+                st.stage3.skip_after_rejection = skip;
+                let start = Start::new(
+                    StartKind::Identity,
+                    initial_design(&inst, CMat::identity(l, l)),
+                );
+                match solve_from(&inst, &st, start, false).unwrap().0 {
+                    Outcome::Solved(s) => s.trace,
+                    Outcome::Infeasible(_) => panic!("seed {seed} is feasible"),
+                }
+            };
+            let on = trace(true);
+            for w in on[1..].windows(3) {
+                let rejected = w[0].stage3_iterations > 0 && !w[0].stage3_accepted;
+                if rejected {
+                    seen += 1;
+                    assert_eq!(w[1].stage3_iterations, 0, "seed {seed}: skipped once");
+                    assert!(w[2].stage3_iterations > 0, "seed {seed}: then run again");
+                }
+            }
+            let off = trace(false);
+            assert!(
+                off[1..].iter().all(|r| r.stage3_iterations > 0),
+                "seed {seed}: every iteration runs Stage 3"
+            );
+        }
+        assert!(seen > 0, "no rejection to check");
     }
 }

@@ -384,6 +384,11 @@ pub struct Stage3Settings {
     /// AO alternation instead of polishing Θ against fixed precoders) in half the time;
     /// 1e-5 and 1e-4 were lower (docs/model.md).
     pub rel_tol: f64,
+    /// After an outer iteration whose Stage 3 the exact evaluation rejected, skip Stage 3
+    /// in the next one (one only). Default true: near convergence CG trades sum-rate for
+    /// constraint slack (the barrier is worth more than what is left to gain), and after
+    /// Stage 1's small change from the same Θ it is rejected again (docs/benchmarks.md).
+    pub skip_after_rejection: bool,
 }
 
 impl Default for Stage3Settings {
@@ -392,6 +397,7 @@ impl Default for Stage3Settings {
             beta_mode: BetaMode::Fixed,
             max_iters: 100,
             rel_tol: 1e-6,
+            skip_after_rejection: true,
         }
     }
 }
