@@ -405,6 +405,85 @@ impl<'a> UnitaryPolarCurve<'a> {
         })
     }
 
+    /// The curve t ↦ polar(X + tXΩ) for Ω = skew(D Bᴴ) given by its n × r factors (the
+    /// CG direction of a cost through X·B, [`Manifold::curve_from_factor`]): H = −iΩ has
+    /// its range in span[D, B], so an orthonormal basis Q₀ of that span (Gram–Schmidt,
+    /// twice, on the 2r columns) and the 2r × 2r projection Q₀ᴴ H Q₀, formed from the
+    /// factors, give the nonzero eigenpairs in O(n r²): no n × n matrix is formed or
+    /// searched ([`UnitaryPolarCurve::from_algebra`] needs O(n² r) for that). A column
+    /// within 1e-14 of the span of the previous ones (relative to its norm) is left out:
+    /// below the rounding of D itself.
+    ///
+    /// [`Manifold::curve_from_factor`]: crate::Manifold::curve_from_factor
+    pub(crate) fn from_factor(x: &'a CMat, d: &CMat, b: &CMat) -> Option<Self> {
+        let (n, r) = (x.nrows(), d.ncols());
+        if x.ncols() != n || d.nrows() != n || b.shape() != (n, r) {
+            return None;
+        }
+        let one = C64::new(1.0, 0.0);
+        let mut q: Vec<C64> = Vec::with_capacity(2 * n * r);
+        let mut k = 0;
+        let mut c = faer::Mat::<C64>::zeros(2 * r, 1);
+        for col in (0..r).map(|j| d.column(j)).chain((0..r).map(|j| b.column(j))) {
+            let norm0: f64 = col.norm_squared();
+            if !norm0.is_finite() {
+                return None;
+            }
+            let mut v = faer::Mat::<C64>::from_fn(n, 1, |i, _| col[i]);
+            for _ in 0..2 {
+                let basis = faer::MatRef::from_column_major_slice(&q, n, k);
+                matmul(
+                    c.as_mut().subrows_mut(0, k),
+                    Replace,
+                    basis.adjoint(),
+                    v.as_ref(),
+                    one,
+                    SEQ,
+                );
+                matmul(v.as_mut(), Add, basis, c.as_ref().subrows(0, k), -one, SEQ);
+            }
+            let norm2: f64 = v.col(0).iter().map(|x| x.norm_sqr()).sum();
+            if norm2 <= 1e-28 * norm0 || norm2 == 0.0 {
+                continue;
+            }
+            let inv = C64::new(1.0 / norm2.sqrt(), 0.0);
+            q.extend(v.col(0).iter().map(|x| *x * inv));
+            k += 1;
+        }
+        let q0 = faer::MatRef::from_column_major_slice(&q, n, k);
+        // H Q₀ = −(i/2)(D (BᴴQ₀) − B (DᴴQ₀)); S = Q₀ᴴ H Q₀.
+        let mut bq = faer::Mat::<C64>::zeros(r, k);
+        matmul(bq.as_mut(), Replace, fref(b).adjoint(), q0, one, SEQ);
+        let mut dq = faer::Mat::<C64>::zeros(r, k);
+        matmul(dq.as_mut(), Replace, fref(d).adjoint(), q0, one, SEQ);
+        let mut hq = faer::Mat::<C64>::zeros(n, k);
+        let mi2 = C64::new(0.0, -0.5);
+        matmul(hq.as_mut(), Replace, fref(d), bq.as_ref(), mi2, SEQ);
+        matmul(hq.as_mut(), Add, fref(b), dq.as_ref(), -mi2, SEQ);
+        let mut sm = CMat::zeros(k, k);
+        matmul(fmut(&mut sm), Replace, q0.adjoint(), hq.as_ref(), one, SEQ);
+        hermitian_part_in_place(&mut sm);
+        let mut qq = faer::Mat::<C64>::zeros(n, k);
+        let mut lambda = Vec::with_capacity(k);
+        if k > 0 {
+            let eig = fref(&sm).self_adjoint_eigen(faer::Side::Lower).ok()?;
+            matmul(qq.as_mut(), Replace, q0, eig.U(), one, SEQ);
+            lambda.extend((0..k).map(|i| eig.S()[i].re));
+        }
+        if lambda.iter().any(|l| !l.is_finite()) {
+            return None;
+        }
+        let mut xq = faer::Mat::<C64>::zeros(n, k);
+        matmul(xq.as_mut(), Replace, fref(x), qq.as_ref(), one, SEQ);
+        Some(UnitaryPolarCurve {
+            x,
+            xq,
+            q: qq,
+            lambda,
+            product: None,
+        })
+    }
+
     /// e^{iφ_j(t)} − 1 for every eigenvalue, without cancellation for small φ
     /// (cos φ − 1 = −2 sin²(φ/2)).
     fn phase_steps(&self, t: f64) -> impl Iterator<Item = C64> + '_ {
@@ -507,19 +586,22 @@ pub(crate) fn stiefel_project(x: &CMat, z: &CMat, out: &mut CMat, s: &mut CMat) 
 /// skew(Xᴴ Z) = ½(XᴴZ − ZᴴX) of Z = A·Bᴴ (A and B n × r, X n × n) into `out`:
 /// ½((XᴴA)Bᴴ − B(XᴴA)ᴴ), three n × n × r products.
 pub(crate) fn factored_skew(x: &CMat, a: &CMat, b: &CMat, out: &mut CMat) {
+    let mut xa = CMat::zeros(x.ncols(), a.ncols());
+    adjoint_times(x, a, &mut xa);
+    skew_of_factors(&xa, b, out);
+}
+
+/// `out` ← Xᴴ A.
+pub(crate) fn adjoint_times(x: &CMat, a: &CMat, out: &mut CMat) {
     let one = C64::new(1.0, 0.0);
+    matmul(fmut(out), Replace, fref(x).adjoint(), fref(a), one, SEQ);
+}
+
+/// `out` ← skew(C Bᴴ) = ½(C Bᴴ − B Cᴴ) for n × r factors: two n × n × r products.
+pub(crate) fn skew_of_factors(c: &CMat, b: &CMat, out: &mut CMat) {
     let half = C64::new(0.5, 0.0);
-    let mut xa = faer::Mat::<C64>::zeros(x.ncols(), a.ncols());
-    matmul(xa.as_mut(), Replace, fref(x).adjoint(), fref(a), one, SEQ);
-    matmul(
-        fmut(out),
-        Replace,
-        xa.as_ref(),
-        fref(b).adjoint(),
-        half,
-        SEQ,
-    );
-    matmul(fmut(out), Add, fref(b), xa.adjoint(), -half, SEQ);
+    matmul(fmut(out), Replace, fref(c), fref(b).adjoint(), half, SEQ);
+    matmul(fmut(out), Add, fref(b), fref(c).adjoint(), -half, SEQ);
 }
 
 /// The tangent projection Z − X herm(Xᴴ Z) of Z = A·Bᴴ (A n × r, B p × r) on St(n, p),
@@ -687,6 +769,36 @@ mod tests {
             got.sort_by(|a, b| a.abs().total_cmp(&b.abs()));
             assert!((got[0] - small).abs() <= 1e-13, "{got:?}");
         }
+    }
+
+    /// The curve from the factors of Ω = skew(D Bᴴ) is the polar retraction, also where
+    /// D lies almost in B's Hermitian directions (D = B S + εE, S Hermitian: Ω is then
+    /// small against D and B, as a CG direction near a critical point).
+    #[test]
+    fn the_curve_from_factors_is_the_polar_retraction() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(24);
+        for (n, r, eps) in [(16, 1, 1.0), (40, 3, 1.0), (64, 3, 1e-6), (30, 2, 1e-9)] {
+            let x = qf(gaussian_matrix(&mut rng, n, n));
+            let b = gaussian_matrix(&mut rng, n, r);
+            let g = gaussian_matrix(&mut rng, r, r);
+            let s = (&g + g.adjoint()) * C64::new(0.5, 0.0);
+            let d = &b * s + gaussian_matrix(&mut rng, n, r) * C64::new(eps, 0.0);
+            let omega = (&d * b.adjoint() - &b * d.adjoint()) * C64::new(0.5, 0.0);
+            let curve = UnitaryPolarCurve::from_factor(&x, &d, &b).expect("finite");
+            assert!(curve.lambda.len() <= 2 * r);
+            for t in [0.0, 1e-6, 0.1, 2.0, 1.0 / (eps * n as f64)] {
+                let want = polar(&x + &x * &omega * C64::new(t, 0.0));
+                // The formed Ω (the reference's input) carries ~ε‖D‖‖B‖ of rounding,
+                // which the reference's step multiplies by t.
+                let tol = 1e-12 * n as f64 * (1.0 + t * d.norm() * b.norm());
+                let err = (curve.at(t) - &want).norm();
+                assert!(err <= tol, "n = {n}, eps = {eps}, t = {t}: {err:e}");
+            }
+        }
+        // Factors of the wrong shape are refused.
+        let x = qf(gaussian_matrix(&mut rng, 6, 6));
+        let (d, b) = (gaussian_matrix(&mut rng, 6, 2), gaussian_matrix(&mut rng, 6, 3));
+        assert!(UnitaryPolarCurve::from_factor(&x, &d, &b).is_none());
     }
 
     #[test]

@@ -74,16 +74,29 @@ impl Armijo {
         start: SearchStart<'_>,
         t0: f64,
     ) -> LineSearchOutcome {
+        if start.slope < 0.0 && t0.is_finite() && t0 > 0.0 {
+            let curve = manifold.curve(start.x, start.direction);
+            return self.search_curve(curve, problem, start, t0);
+        }
+        no_step(start)
+    }
+
+    /// [`Armijo::search`] along a curve the caller built for `start`'s point and
+    /// direction (the CG solver builds it from the direction's factors where the
+    /// manifold can).
+    pub(crate) fn search_curve<P: Problem + ?Sized>(
+        &self,
+        mut curve: Box<dyn RetractionCurve + '_>,
+        problem: &mut P,
+        start: SearchStart<'_>,
+        t0: f64,
+    ) -> LineSearchOutcome {
         let SearchStart {
-            x,
-            direction: d,
-            cost: f0,
-            slope,
+            cost: f0, slope, ..
         } = start;
         let mut t = t0;
         let mut evaluations = 0;
         if slope < 0.0 && t0.is_finite() && t0 > 0.0 {
-            let mut curve = manifold.curve(x, d);
             let factored = problem
                 .right_factor()
                 .cloned()
@@ -134,11 +147,19 @@ impl Armijo {
             }
         }
         LineSearchOutcome {
-            step: 0.0,
-            x: x.clone(),
-            cost: f0,
             evaluations,
+            ..no_step(start)
         }
+    }
+}
+
+/// The outcome of a search that found no step: the starting point.
+fn no_step(start: SearchStart<'_>) -> LineSearchOutcome {
+    LineSearchOutcome {
+        step: 0.0,
+        x: start.x.clone(),
+        cost: start.cost,
+        evaluations: 0,
     }
 }
 

@@ -79,6 +79,29 @@ pub trait Manifold {
         self.egrad_to_rgrad_into(x, &g, out);
     }
 
+    /// For a Euclidean gradient given by factors G = A·Bᴴ: whether this manifold keeps
+    /// tangent vectors as coordinates of the form skew(C·Bᴴ) with the identity as vector
+    /// transport (U(n) in Lie coordinates, [`UnitaryLie`](crate::UnitaryLie): C = XᴴA);
+    /// if so, C is written into `c` (n × r) and the Riemannian gradient is skew(C·Bᴴ).
+    /// Conjugate gradient then carries the factor of its direction along (D ← βD − C)
+    /// and builds each curve from it ([`Manifold::curve_from_factor`]). Default `false`.
+    fn rgrad_factor_into(&self, _x: &CMat, _a: &CMat, _c: &mut CMat) -> bool {
+        false
+    }
+
+    /// The retraction curve along the tangent vector ξ = skew(D·Bᴴ) given also by its
+    /// factors, where they make it cheaper than [`Manifold::curve`] (only for manifolds
+    /// whose [`Manifold::rgrad_factor_into`] is `true`). Default `None`: the caller uses
+    /// [`Manifold::curve`].
+    fn curve_from_factor<'a>(
+        &'a self,
+        _x: &'a CMat,
+        _d: &CMat,
+        _b: &CMat,
+    ) -> Option<Box<dyn RetractionCurve + 'a>> {
+        None
+    }
+
     /// ⟨ξ, T(old)⟩ at `x_new` for ξ tangent at `x_new` and `old` tangent at the previous
     /// point: what the Polak–Ribière rule needs. The default transports and takes the
     /// inner product. Where the transport is the orthogonal projection in the metric

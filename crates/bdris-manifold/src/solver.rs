@@ -333,6 +333,8 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
     }
     dir.copy_from(&grad);
     dir.neg_mut();
+    // The direction's factor D (dir = skew(D Bᴴ)) where the manifold keeps that form.
+    let mut dfac = grads.neg_factor();
     let mut cost_history = Vec::new();
     let mut grad_history = Vec::new();
     if settings.record_history {
@@ -356,6 +358,7 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
         if slope >= 0.0 {
             dir.copy_from(&grad);
             dir.neg_mut();
+            dfac = grads.neg_factor();
             slope = -gnorm2;
             restarts += 1;
         }
@@ -367,12 +370,13 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
             cost,
             slope,
         };
-        let mut ls = settings.line_search.search(manifold, problem, start, t0);
+        let mut ls = search(settings, manifold, problem, start, t0, dfac.as_ref(), &grads);
         cost_evals += ls.evaluations;
         if ls.step == 0.0 && beta_rule.is_some() && slope != -gnorm2 {
             // The CG direction failed: retry once along −grad before giving up.
             dir.copy_from(&grad);
             dir.neg_mut();
+            dfac = grads.neg_factor();
             slope = -gnorm2;
             restarts += 1;
             dir_norm = manifold.norm(&x, &dir);
@@ -383,7 +387,7 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
                 cost,
                 slope,
             };
-            ls = settings.line_search.search(manifold, problem, start, t0);
+            ls = search(settings, manifold, problem, start, t0, dfac.as_ref(), &grads);
             cost_evals += ls.evaluations;
         }
         if ls.step == 0.0 {
@@ -432,6 +436,13 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
         // d ← −g + β T(d), in one pass (the same arithmetic as (T(d)·β) − g).
         let beta = C64::new(beta, 0.0);
         dir.zip_zip_apply(&dir_t, &grad, |d, t, g| *d = t * beta - g);
+        dfac = match (dfac, grads.factor()) {
+            (Some(mut d), Some(c)) => {
+                d.zip_apply(c, |d, c| *d = *d * beta - c);
+                Some(d)
+            }
+            _ => None,
+        };
         prev_step = Some((step_len, first_trial_accepted));
         let change = (cost - cost_new).abs();
         x = x_new;
@@ -467,6 +478,10 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
 struct Gradients {
     /// The problem's right factor B and the buffer of the gradient's left factor A.
     factors: Option<(CMat, CMat)>,
+    /// The Riemannian gradient's factor C (grad = skew(C Bᴴ)) of the last point, where
+    /// the manifold keeps that form ([`Manifold::rgrad_factor_into`]).
+    c: CMat,
+    has_c: bool,
 }
 
 impl Gradients {
@@ -475,7 +490,22 @@ impl Gradients {
             .right_factor()
             .filter(|b| b.nrows() == p)
             .map(|b| (b.clone(), CMat::zeros(n, b.ncols())));
-        Gradients { factors }
+        let r = factors.as_ref().map_or(0, |(b, _)| b.ncols());
+        Gradients {
+            factors,
+            c: CMat::zeros(n, r),
+            has_c: false,
+        }
+    }
+
+    /// C of the last point, if the manifold gave one.
+    fn factor(&self) -> Option<&CMat> {
+        self.has_c.then_some(&self.c)
+    }
+
+    /// −C: the factor of the direction −grad.
+    fn neg_factor(&self) -> Option<CMat> {
+        self.factor().map(|c| -c)
     }
 
     fn at<M: Manifold + ?Sized, P: Problem + ?Sized>(
@@ -486,9 +516,15 @@ impl Gradients {
         egrad: &mut CMat,
         grad: &mut CMat,
     ) -> f64 {
+        self.has_c = false;
         if let Some((b, a)) = self.factors.as_mut() {
             if let Some(cost) = problem.cost_and_gradient_factor(x, a) {
-                manifold.factored_rgrad_into(x, a, b, grad);
+                if manifold.rgrad_factor_into(x, a, &mut self.c) {
+                    crate::linalg::skew_of_factors(&self.c, b, grad);
+                    self.has_c = true;
+                } else {
+                    manifold.factored_rgrad_into(x, a, b, grad);
+                }
                 return cost;
             }
         }
@@ -496,6 +532,25 @@ impl Gradients {
         manifold.egrad_to_rgrad_into(x, egrad, grad);
         cost
     }
+}
+
+/// The line search from `start`: along the curve built from the direction's factor D
+/// (dir = skew(D Bᴴ)) where the manifold offers one, else along [`Manifold::curve`].
+fn search<M: Manifold + ?Sized, P: Problem + ?Sized>(
+    settings: &Settings,
+    manifold: &M,
+    problem: &mut P,
+    start: SearchStart<'_>,
+    t0: f64,
+    dfac: Option<&CMat>,
+    grads: &Gradients,
+) -> crate::linesearch::LineSearchOutcome {
+    if let (Some(d), Some((b, _))) = (dfac, grads.factors.as_ref()) {
+        if let Some(curve) = manifold.curve_from_factor(start.x, d, b) {
+            return settings.line_search.search_curve(curve, problem, start, t0);
+        }
+    }
+    settings.line_search.search(manifold, problem, start, t0)
 }
 
 /// Initial trial step, adaptive as Manopt's `linesearch_adaptive`: reuse the length of the

@@ -94,6 +94,22 @@ impl Manifold for UnitaryLie {
         factored_skew(x, a, b, out);
     }
 
+    fn rgrad_factor_into(&self, x: &CMat, a: &CMat, c: &mut CMat) -> bool {
+        // grad = skew(Xᴴ A Bᴴ) = skew(C Bᴴ) with C = XᴴA, and the transport is the
+        // identity on Ω: a CG direction is skew(D Bᴴ) for an n × r D.
+        crate::linalg::adjoint_times(x, a, c);
+        true
+    }
+
+    fn curve_from_factor<'a>(
+        &'a self,
+        x: &'a CMat,
+        d: &CMat,
+        b: &CMat,
+    ) -> Option<Box<dyn RetractionCurve + 'a>> {
+        UnitaryPolarCurve::from_factor(x, d, b).map(|c| Box::new(c) as Box<dyn RetractionCurve + 'a>)
+    }
+
     fn inner_transported(&self, _x_new: &CMat, xi: &CMat, old: &CMat) -> f64 {
         // The transport is the identity on Ω.
         crate::linalg::inner(xi, old)

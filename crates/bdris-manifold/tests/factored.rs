@@ -80,6 +80,79 @@ impl Manifold for Defaults {
     }
 }
 
+/// U(n) in Lie coordinates without the factored CG direction: the trait's defaults for
+/// `rgrad_factor_into` and `curve_from_factor`, everything else delegated.
+struct LieWithoutFactors(UnitaryLie);
+
+impl Manifold for LieWithoutFactors {
+    fn shape(&self) -> (usize, usize) {
+        self.0.shape()
+    }
+    fn dim(&self) -> usize {
+        self.0.dim()
+    }
+    fn project_into(&self, x: &CMat, z: &CMat, out: &mut CMat) {
+        self.0.project_into(x, z, out)
+    }
+    fn tangency_error(&self, x: &CMat, xi: &CMat) -> f64 {
+        self.0.tangency_error(x, xi)
+    }
+    fn ambient_tangent(&self, x: &CMat, xi: &CMat) -> CMat {
+        self.0.ambient_tangent(x, xi)
+    }
+    fn factored_rgrad_into(&self, x: &CMat, a: &CMat, b: &CMat, out: &mut CMat) {
+        self.0.factored_rgrad_into(x, a, b, out)
+    }
+    fn inner_transported(&self, x_new: &CMat, xi: &CMat, old: &CMat) -> f64 {
+        self.0.inner_transported(x_new, xi, old)
+    }
+    fn transport_into(&self, x_new: &CMat, xi: &CMat, out: &mut CMat) {
+        self.0.transport_into(x_new, xi, out)
+    }
+    fn retract(&self, x: &CMat, xi: &CMat, t: f64) -> CMat {
+        self.0.retract(x, xi, t)
+    }
+    fn curve<'a>(&'a self, x: &'a CMat, xi: &'a CMat) -> Box<dyn RetractionCurve + 'a> {
+        self.0.curve(x, xi)
+    }
+    fn nearest_point(&self, a: &CMat) -> CMat {
+        self.0.nearest_point(a)
+    }
+    fn random_point(&self, rng: &mut dyn rand::Rng) -> CMat {
+        self.0.random_point(rng)
+    }
+    fn offmanifold(&self, x: &CMat) -> f64 {
+        self.0.offmanifold(x)
+    }
+}
+
+/// CG on U(n) in Lie coordinates carrying its direction as the factor D (dir =
+/// skew(D Bᴴ), curves from span[D, B]) takes the same steps as CG on the n × n
+/// direction: the same iterates to rounding after 8 iterations (1e-9: the two differ
+/// only in the order of floating-point operations), and the same optimum.
+#[test]
+fn the_factored_cg_direction_takes_the_same_steps() {
+    for (n, seed) in [(12usize, 3u64), (40, 5), (64, 8)] {
+        let mut rng = rng(seed);
+        let fast_m = UnitaryLie::new(n);
+        let slow_m = LieWithoutFactors(UnitaryLie::new(n));
+        let mut p = Factored::new(SingleUser::random(&mut rng, n));
+        let x0 = fast_m.random_point(&mut rng);
+        let few = Settings::default().max_iters(8).rel_cost_tol(0.0).grad_tol(0.0);
+        let cg = ConjugateGradient::new(few, BetaRule::PolakRibierePlus);
+        let a = cg.solve(&fast_m, &mut p, x0.clone()).unwrap();
+        let b = cg.solve(&slow_m, &mut p, x0.clone()).unwrap();
+        assert_eq!(a.iterations, b.iterations);
+        assert!((&a.x - &b.x).norm() <= 1e-9 * n as f64, "n = {n}: {}", (&a.x - &b.x).norm());
+        assert!((a.cost - b.cost).abs() <= 1e-12 * (1.0 + b.cost.abs()));
+        let bound = p.plain.unitary_bound();
+        let tight = Settings::default().grad_tol(1e-9).max_iters(2000);
+        let cg = ConjugateGradient::new(tight, BetaRule::PolakRibierePlus);
+        let a = cg.solve(&fast_m, &mut p, x0).unwrap();
+        assert!((-a.cost - bound).abs() <= 1e-8 * bound, "n = {n}: {} vs {bound}", -a.cost);
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(200))]
 
