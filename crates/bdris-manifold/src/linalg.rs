@@ -424,7 +424,10 @@ impl<'a> UnitaryPolarCurve<'a> {
         let mut q: Vec<C64> = Vec::with_capacity(2 * n * r);
         let mut k = 0;
         let mut c = faer::Mat::<C64>::zeros(2 * r, 1);
-        for col in (0..r).map(|j| d.column(j)).chain((0..r).map(|j| b.column(j))) {
+        for col in (0..r)
+            .map(|j| d.column(j))
+            .chain((0..r).map(|j| b.column(j)))
+        {
             let norm0: f64 = col.norm_squared();
             if !norm0.is_finite() {
                 return None;
@@ -797,7 +800,10 @@ mod tests {
         }
         // Factors of the wrong shape are refused.
         let x = qf(gaussian_matrix(&mut rng, 6, 6));
-        let (d, b) = (gaussian_matrix(&mut rng, 6, 2), gaussian_matrix(&mut rng, 6, 3));
+        let (d, b) = (
+            gaussian_matrix(&mut rng, 6, 2),
+            gaussian_matrix(&mut rng, 6, 3),
+        );
         assert!(UnitaryPolarCurve::from_factor(&x, &d, &b).is_none());
     }
 

@@ -370,7 +370,15 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
             cost,
             slope,
         };
-        let mut ls = search(settings, manifold, problem, start, t0, dfac.as_ref(), &grads);
+        let mut ls = search(
+            settings,
+            manifold,
+            problem,
+            start,
+            t0,
+            dfac.as_ref(),
+            &grads,
+        );
         cost_evals += ls.evaluations;
         if ls.step == 0.0 && beta_rule.is_some() && slope != -gnorm2 {
             // The CG direction failed: retry once along −grad before giving up.
@@ -387,7 +395,15 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
                 cost,
                 slope,
             };
-            ls = search(settings, manifold, problem, start, t0, dfac.as_ref(), &grads);
+            ls = search(
+                settings,
+                manifold,
+                problem,
+                start,
+                t0,
+                dfac.as_ref(),
+                &grads,
+            );
             cost_evals += ls.evaluations;
         }
         if ls.step == 0.0 {

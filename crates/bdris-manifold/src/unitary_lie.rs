@@ -107,7 +107,8 @@ impl Manifold for UnitaryLie {
         d: &CMat,
         b: &CMat,
     ) -> Option<Box<dyn RetractionCurve + 'a>> {
-        UnitaryPolarCurve::from_factor(x, d, b).map(|c| Box::new(c) as Box<dyn RetractionCurve + 'a>)
+        UnitaryPolarCurve::from_factor(x, d, b)
+            .map(|c| Box::new(c) as Box<dyn RetractionCurve + 'a>)
     }
 
     fn inner_transported(&self, _x_new: &CMat, xi: &CMat, old: &CMat) -> f64 {
