@@ -234,25 +234,11 @@ fn thin_eigen(h: faer::MatRef<'_, C64>, max_rank: usize) -> Option<(faer::Mat<C6
                 return None;
             }
             let mut v = h.col(j).to_owned();
-            for _ in 0..2 {
-                let basis = faer::MatRef::from_column_major_slice(&q, n, r);
-                matmul(
-                    c.as_mut().subrows_mut(0, r),
-                    Replace,
-                    basis.adjoint(),
-                    v.as_mat(),
-                    one,
-                    SEQ,
-                );
-                matmul(
-                    v.as_mat_mut(),
-                    Add,
-                    basis,
-                    c.as_ref().subrows(0, r),
-                    -one,
-                    SEQ,
-                );
-            }
+            orthogonalize_twice(
+                faer::MatRef::from_column_major_slice(&q, n, r),
+                v.as_mat_mut(),
+                &mut c,
+            );
             let norm2: f64 = v.iter().map(|x| x.norm_sqr()).sum();
             if norm2 <= tol2 {
                 // Already in the span (the downdated norm was stale).
@@ -324,6 +310,28 @@ fn thin_eigen(h: faer::MatRef<'_, C64>, max_rank: usize) -> Option<(faer::Mat<C6
         lambda.extend((0..r).map(|i| eig.S()[i].re));
     }
     Some((qp, lambda))
+}
+
+/// v ← v − Q(Qᴴv) for an orthonormal n × k basis Q, twice: once loses orthogonality when
+/// v lies nearly in the span (classical Gram–Schmidt's "twice is enough"). `c` (at least
+/// k × 1) is scratch.
+fn orthogonalize_twice(
+    basis: faer::MatRef<'_, C64>,
+    mut v: faer::MatMut<'_, C64>,
+    c: &mut faer::Mat<C64>,
+) {
+    let (one, k) = (C64::new(1.0, 0.0), basis.ncols());
+    for _ in 0..2 {
+        matmul(
+            c.as_mut().subrows_mut(0, k),
+            Replace,
+            basis.adjoint(),
+            v.as_ref(),
+            one,
+            SEQ,
+        );
+        matmul(v.as_mut(), Add, basis, c.as_ref().subrows(0, k), -one, SEQ);
+    }
 }
 
 /// Largest ‖herm(Xᴴξ)‖ / ‖Xᴴξ‖ for which ξ counts as tangent at X (and X as unitary): a
@@ -433,18 +441,11 @@ impl<'a> UnitaryPolarCurve<'a> {
                 return None;
             }
             let mut v = faer::Mat::<C64>::from_fn(n, 1, |i, _| col[i]);
-            for _ in 0..2 {
-                let basis = faer::MatRef::from_column_major_slice(&q, n, k);
-                matmul(
-                    c.as_mut().subrows_mut(0, k),
-                    Replace,
-                    basis.adjoint(),
-                    v.as_ref(),
-                    one,
-                    SEQ,
-                );
-                matmul(v.as_mut(), Add, basis, c.as_ref().subrows(0, k), -one, SEQ);
-            }
+            orthogonalize_twice(
+                faer::MatRef::from_column_major_slice(&q, n, k),
+                v.as_mut(),
+                &mut c,
+            );
             let norm2: f64 = v.col(0).iter().map(|x| x.norm_sqr()).sum();
             if norm2 <= 1e-28 * norm0 || norm2 == 0.0 {
                 continue;
