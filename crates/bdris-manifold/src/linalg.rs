@@ -301,13 +301,25 @@ fn thin_eigen(h: faer::MatRef<'_, C64>, max_rank: usize) -> Option<(faer::Mat<C6
     let basis = faer::MatRef::from_column_major_slice(&q, n, r);
     let mut sm = CMat::zeros(r, r);
     matmul(fmut(&mut sm), Replace, t.as_ref(), basis, one, SEQ);
+    eigenpairs_in_basis(basis, sm)
+}
+
+/// The eigenpairs (Q₀U, λ) of a Hermitian H from an orthonormal basis Q₀ (n × k) of its
+/// range and its projection S = Q₀ᴴ H Q₀ (k × k, Hermitian to rounding: its Hermitian
+/// part is taken), S = U diag(λ) Uᴴ.
+fn eigenpairs_in_basis(
+    basis: faer::MatRef<'_, C64>,
+    mut sm: CMat,
+) -> Option<(faer::Mat<C64>, Vec<f64>)> {
+    let (n, k) = (basis.nrows(), basis.ncols());
     hermitian_part_in_place(&mut sm);
-    let mut qp = faer::Mat::<C64>::zeros(n, r);
-    let mut lambda = Vec::with_capacity(r);
-    if r > 0 {
+    let mut qp = faer::Mat::<C64>::zeros(n, k);
+    let mut lambda = Vec::with_capacity(k);
+    if k > 0 {
         let eig = fref(&sm).self_adjoint_eigen(faer::Side::Lower).ok()?;
+        let one = C64::new(1.0, 0.0);
         matmul(qp.as_mut(), Replace, basis, eig.U(), one, SEQ);
-        lambda.extend((0..r).map(|i| eig.S()[i].re));
+        lambda.extend((0..k).map(|i| eig.S()[i].re));
     }
     Some((qp, lambda))
 }
@@ -367,7 +379,6 @@ impl<'a> UnitaryPolarCurve<'a> {
         if x.ncols() != n || w.shape() != (n, n) {
             return None;
         }
-        let one = C64::new(1.0, 0.0);
         // H = −i skew(W) is Hermitian; herm(W) must vanish for a tangent ξ. Built tile by
         // tile, so that W's transpose is read from cache: element by element down whole
         // columns this was a fifth of a Stage-3 run at n = 256.
@@ -399,18 +410,7 @@ impl<'a> UnitaryPolarCurve<'a> {
                 (eig.U().to_owned(), (0..n).map(|i| eig.S()[i].re).collect())
             }
         };
-        if lambda.iter().any(|l| !l.is_finite()) {
-            return None;
-        }
-        let mut xq = faer::Mat::<C64>::zeros(n, q.ncols());
-        matmul(xq.as_mut(), Replace, fref(x), q.as_ref(), one, SEQ);
-        Some(UnitaryPolarCurve {
-            x,
-            xq,
-            q,
-            lambda,
-            product: None,
-        })
+        Self::with_eigenpairs(x, q, lambda)
     }
 
     /// The curve t ↦ polar(X + tXΩ) for Ω = skew(D Bᴴ) given by its n × r factors (the
@@ -447,7 +447,7 @@ impl<'a> UnitaryPolarCurve<'a> {
                 &mut c,
             );
             let norm2: f64 = v.col(0).iter().map(|x| x.norm_sqr()).sum();
-            if norm2 <= 1e-28 * norm0 || norm2 == 0.0 {
+            if norm2 <= 1e-28 * norm0 {
                 continue;
             }
             let inv = C64::new(1.0 / norm2.sqrt(), 0.0);
@@ -466,23 +466,28 @@ impl<'a> UnitaryPolarCurve<'a> {
         matmul(hq.as_mut(), Add, fref(b), dq.as_ref(), -mi2, SEQ);
         let mut sm = CMat::zeros(k, k);
         matmul(fmut(&mut sm), Replace, q0.adjoint(), hq.as_ref(), one, SEQ);
-        hermitian_part_in_place(&mut sm);
-        let mut qq = faer::Mat::<C64>::zeros(n, k);
-        let mut lambda = Vec::with_capacity(k);
-        if k > 0 {
-            let eig = fref(&sm).self_adjoint_eigen(faer::Side::Lower).ok()?;
-            matmul(qq.as_mut(), Replace, q0, eig.U(), one, SEQ);
-            lambda.extend((0..k).map(|i| eig.S()[i].re));
-        }
+        let (q, lambda) = eigenpairs_in_basis(q0, sm)?;
+        Self::with_eigenpairs(x, q, lambda)
+    }
+
+    /// The curve at X from the nonzero eigenpairs (Q, λ) of H; `None` for a non-finite λ.
+    fn with_eigenpairs(x: &'a CMat, q: faer::Mat<C64>, lambda: Vec<f64>) -> Option<Self> {
         if lambda.iter().any(|l| !l.is_finite()) {
             return None;
         }
-        let mut xq = faer::Mat::<C64>::zeros(n, k);
-        matmul(xq.as_mut(), Replace, fref(x), qq.as_ref(), one, SEQ);
+        let mut xq = faer::Mat::<C64>::zeros(x.nrows(), q.ncols());
+        matmul(
+            xq.as_mut(),
+            Replace,
+            fref(x),
+            q.as_ref(),
+            C64::new(1.0, 0.0),
+            SEQ,
+        );
         Some(UnitaryPolarCurve {
             x,
             xq,
-            q: qq,
+            q,
             lambda,
             product: None,
         })
@@ -790,7 +795,8 @@ mod tests {
             let omega = (&d * b.adjoint() - &b * d.adjoint()) * C64::new(0.5, 0.0);
             let curve = UnitaryPolarCurve::from_factor(&x, &d, &b).expect("finite");
             assert!(curve.lambda.len() <= 2 * r);
-            for t in [0.0, 1e-6, 0.1, 2.0, 1.0 / (eps * n as f64)] {
+            // (Steps far beyond 2 would compare against the reference's own rounding.)
+            for t in [0.0, 1e-6, 0.1, 2.0] {
                 let want = polar(&x + &x * &omega * C64::new(t, 0.0));
                 // The formed Ω (the reference's input) carries ~ε‖D‖‖B‖ of rounding,
                 // which the reference's step multiplies by t.
