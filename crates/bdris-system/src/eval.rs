@@ -27,9 +27,17 @@ use serde::Serialize;
 pub const CHECK_TOL: f64 = 1e-6;
 
 /// ‖ΘΘᴴ − I‖_F. The product is faer's (sequential): at L = 256 nalgebra's complex product
-/// took ~30 ms, and the evaluator runs after every stage.
+/// took ~30 ms, and the evaluator runs after every stage. A diagonal Θ (a single-connected
+/// RIS) skips the O(L³) product: ΘΘᴴ is then diag(|θ_l|²), and the O(L²) test for zero
+/// off-diagonals is what it costs.
 pub fn unitarity_error(theta: &CMat) -> f64 {
     let n = theta.nrows();
+    if n == theta.ncols() && is_diagonal(theta) {
+        let sum: f64 = (0..n)
+            .map(|l| (theta[(l, l)].norm_sqr() - 1.0).powi(2))
+            .sum();
+        return sum.sqrt();
+    }
     let t = view(theta);
     let mut tt = faer::Mat::<C64>::zeros(n, n);
     faer::linalg::matmul::matmul(
@@ -48,6 +56,16 @@ pub fn unitarity_error(theta: &CMat) -> f64 {
         }
     }
     sum.sqrt()
+}
+
+/// Every off-diagonal entry of the square `a` is exactly zero.
+fn is_diagonal(a: &CMat) -> bool {
+    let n = a.nrows();
+    let zero = C64::new(0.0, 0.0);
+    a.as_slice()
+        .iter()
+        .enumerate()
+        .all(|(k, z)| k % n == k / n || *z == zero)
 }
 
 /// A faer view of a (column-major, contiguous) nalgebra matrix, for faer's products.
@@ -307,6 +325,16 @@ pub fn split_common(r_common: &[f64], r_private: &[f64], r_min: f64) -> (Vec<f64
 /// assert!(ev.checks.power && ev.checks.unitary);
 /// ```
 pub fn evaluate(inst: &Instance, d: &Design) -> Result<Evaluation, SystemError> {
+    evaluate_with(inst, d, None)
+}
+
+/// [`evaluate`], with ‖ΘΘᴴ − I‖_F given when the caller knows it (the same Θ as an
+/// evaluated design: at L = 256 the product is ~5 ms, and Stages 1 and 2 leave Θ alone).
+fn evaluate_with(
+    inst: &Instance,
+    d: &Design,
+    unitarity: Option<f64>,
+) -> Result<Evaluation, SystemError> {
     d.check(inst)?;
     let p = inst.params();
     let psi = eh::psi_of(&p.eh)?;
@@ -351,7 +379,7 @@ pub fn evaluate(inst: &Instance, d: &Design) -> Result<Evaluation, SystemError> 
     }
     let min_o = ro.iter().copied().fold(f64::INFINITY, f64::min);
     let sum_rate = min_o + rp.iter().sum::<f64>();
-    let unitarity_err_fro = unitarity_error(&d.theta);
+    let unitarity_err_fro = unitarity.unwrap_or_else(|| unitarity_error(&d.theta));
     let slack = Slacks {
         qos: users.iter().map(|x| x.rate - p.r_min_bps_hz).collect(),
         common_rate: ro.iter().map(|r| r - total_shares).collect(),
@@ -497,7 +525,9 @@ pub fn accept_if_not_worse(
     ev: &mut Evaluation,
     cand: Design,
 ) -> Result<bool, SystemError> {
-    let e = evaluate(inst, &cand)?;
+    // Stages 1 and 2 keep Θ: its unitarity error is the current design's, bit for bit.
+    let known = (cand.theta == d.theta).then_some(ev.slack.unitarity_err_fro);
+    let e = evaluate_with(inst, &cand, known)?;
     let theta_tol = ACCEPT_UNITARITY_TOL.max(ev.slack.unitarity_err_fro);
     let r_private: Vec<f64> = e.users.iter().map(|u| u.r_private).collect();
     if e.feasible
@@ -533,5 +563,16 @@ mod tests {
         r[(0, 0)] = C64::new(1.0, 0.0);
         r[(1, 1)] = C64::new(0.0, 1.0);
         assert!(unitarity_error(&r) < 1e-15);
+        // A diagonal Θ takes the O(L²) path, one off-diagonal entry the product: both give
+        // ‖ΘΘᴴ − I‖_F (moduli 1, 2, 0.5: √(0 + 9 + 0.75²); the entry ε = 1e-7 puts
+        // ε·|θ₃| into two entries of ΘΘᴴ and ε² into one: the norm moves by O(ε²)).
+        let mut t = CMat::zeros(3, 3);
+        t[(0, 0)] = C64::from_polar(1.0, 0.7);
+        t[(1, 1)] = C64::from_polar(2.0, -2.0);
+        t[(2, 2)] = C64::from_polar(0.5, 3.0);
+        let exact = (9.0f64 + 0.5625).sqrt();
+        assert!((unitarity_error(&t) - exact).abs() < 1e-14);
+        t[(0, 2)] = C64::new(1e-7, 0.0);
+        assert!((unitarity_error(&t) - exact).abs() < 1e-9);
     }
 }
