@@ -1,4 +1,5 @@
-//! The complex circle: diagonal matrices with unit-modulus entries (single-connected RIS).
+//! The complex circle: unit-modulus entries (single-connected RIS), as diagonal matrices
+//! or as columns.
 
 use crate::error::ManifoldError;
 use crate::linalg::complex_normal;
@@ -6,16 +7,30 @@ use crate::manifold::{Manifold, RetractionCurve};
 use crate::{C64, CMat};
 use rand::Rng;
 
-/// {diag(e^{jθ₁}, …, e^{jθₙ})}, stored as full n×n matrices with zero off-diagonals.
-/// Tangent space at Θ: diagonal ξ with Re(conj(θ_l) ξ_l) = 0; the projection keeps the
-/// diagonal of Z and removes its radial part. All operations touch only the diagonal.
+/// {diag(e^{jθ₁}, …, e^{jθₙ})}: n unit-modulus entries. Stored by default as full n × n
+/// matrices with zero off-diagonals (a single-connected RIS's Θ, usable wherever a Θ is);
+/// [`ComplexCircle::column`] stores them as n × 1 columns instead (Manopt's
+/// `complexcirclefactory` form), where every operation is O(n) and a cost is written in
+/// θ directly. Tangent space at θ: ξ with Re(conj(θ_l) ξ_l) = 0; the projection keeps the
+/// entries of Z (the diagonal, in the matrix form) and removes their radial part.
+///
+/// ```
+/// use bdris_manifold::{C64, CMat, ComplexCircle, Manifold};
+///
+/// let (diagonal, column) = (ComplexCircle::new(3), ComplexCircle::column(3));
+/// assert_eq!((diagonal.shape(), column.shape()), ((3, 3), (3, 1)));
+/// let theta = CMat::from_fn(3, 1, |l, _| C64::from_polar(1.0, l as f64));
+/// assert!(column.check_point(&theta, 1e-15).is_ok());
+/// assert!(diagonal.check_point(&CMat::from_diagonal(&theta.column(0)), 1e-15).is_ok());
+/// ```
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ComplexCircle {
     n: usize,
+    column: bool,
 }
 
 impl ComplexCircle {
-    /// The circle manifold of n entries.
+    /// The circle manifold of n entries, as n × n diagonal matrices.
     ///
     /// # Panics
     /// If n = 0; see [`ComplexCircle::try_new`].
@@ -23,10 +38,10 @@ impl ComplexCircle {
         Self::try_new(n).expect("ComplexCircle::new: need n ≥ 1")
     }
 
-    /// The circle manifold of n entries; an error if n = 0.
+    /// The circle manifold of n entries, as n × n diagonal matrices; an error if n = 0.
     pub fn try_new(n: usize) -> Result<Self, ManifoldError> {
         if n >= 1 {
-            Ok(ComplexCircle { n })
+            Ok(ComplexCircle { n, column: false })
         } else {
             Err(ManifoldError::Invalid {
                 field: "n",
@@ -34,11 +49,37 @@ impl ComplexCircle {
             })
         }
     }
+
+    /// The circle manifold of n entries, as n × 1 columns: O(n) per operation where the
+    /// matrix form passes over n × n buffers (at n = 256 those passes were most of a
+    /// single-connected CG iteration).
+    ///
+    /// # Panics
+    /// If n = 0; see [`ComplexCircle::try_column`].
+    pub fn column(n: usize) -> Self {
+        Self::try_column(n).expect("ComplexCircle::column: need n ≥ 1")
+    }
+
+    /// [`ComplexCircle::column`]; an error if n = 0.
+    pub fn try_column(n: usize) -> Result<Self, ManifoldError> {
+        Self::try_new(n).map(|c| ComplexCircle { column: true, ..c })
+    }
+
+    /// Entry l's position in a point's or tangent's column-major storage.
+    fn at(&self, l: usize) -> usize {
+        if self.column { l } else { l * (self.n + 1) }
+    }
+
+    /// A zero point or tangent of this layout.
+    fn zeros(&self) -> CMat {
+        let (r, c) = self.shape();
+        CMat::zeros(r, c)
+    }
 }
 
 impl Manifold for ComplexCircle {
     fn shape(&self) -> (usize, usize) {
-        (self.n, self.n)
+        (self.n, if self.column { 1 } else { self.n })
     }
 
     fn dim(&self) -> usize {
@@ -46,24 +87,35 @@ impl Manifold for ComplexCircle {
     }
 
     fn inner(&self, _x: &CMat, a: &CMat, b: &CMat) -> f64 {
-        (0..self.n).map(|l| (a[(l, l)].conj() * b[(l, l)]).re).sum()
+        let (a, b) = (a.as_slice(), b.as_slice());
+        (0..self.n)
+            .map(|l| (a[self.at(l)].conj() * b[self.at(l)]).re)
+            .sum()
     }
 
     fn project_into(&self, x: &CMat, z: &CMat, out: &mut CMat) {
-        out.fill(C64::new(0.0, 0.0));
+        if !self.column {
+            out.fill(C64::new(0.0, 0.0));
+        }
+        let (x, z, o) = (x.as_slice(), z.as_slice(), out.as_mut_slice());
         for l in 0..self.n {
-            let (xl, zl) = (x[(l, l)], z[(l, l)]);
-            out[(l, l)] = zl - xl * (xl.conj() * zl).re;
+            let k = self.at(l);
+            let (xl, zl) = (x[k], z[k]);
+            o[k] = zl - xl * (xl.conj() * zl).re;
         }
     }
 
     fn factored_rgrad_into(&self, x: &CMat, a: &CMat, b: &CMat, out: &mut CMat) {
-        // Only the diagonal of A·Bᴴ enters the projection: O(n r).
-        out.fill(C64::new(0.0, 0.0));
+        // Only the diagonal of A·Bᴴ enters the projection: O(n r). (In the column form
+        // the same diagonal is the gradient's column.)
+        if !self.column {
+            out.fill(C64::new(0.0, 0.0));
+        }
         for l in 0..self.n {
             let zl: C64 = (0..a.ncols()).map(|k| a[(l, k)] * b[(l, k)].conj()).sum();
-            let xl = x[(l, l)];
-            out[(l, l)] = zl - xl * (xl.conj() * zl).re;
+            let k = self.at(l);
+            let xl = x.as_slice()[k];
+            out.as_mut_slice()[k] = zl - xl * (xl.conj() * zl).re;
         }
     }
 
@@ -73,9 +125,11 @@ impl Manifold for ComplexCircle {
     }
 
     fn retract(&self, x: &CMat, xi: &CMat, t: f64) -> CMat {
-        let mut y = CMat::zeros(self.n, self.n);
+        let mut y = self.zeros();
+        let (x, xi) = (x.as_slice(), xi.as_slice());
         for l in 0..self.n {
-            y[(l, l)] = retracted_entry(x[(l, l)], xi[(l, l)], t);
+            let k = self.at(l);
+            y.as_mut_slice()[k] = retracted_entry(x[k], xi[k], t);
         }
         y
     }
@@ -90,35 +144,39 @@ impl Manifold for ComplexCircle {
     }
 
     fn nearest_point(&self, a: &CMat) -> CMat {
-        let mut y = CMat::zeros(self.n, self.n);
+        let mut y = self.zeros();
         for l in 0..self.n {
-            let v = a[(l, l)];
+            let k = self.at(l);
+            let v = a.as_slice()[k];
             let m = v.norm();
             // A zero entry is equally near every phase: take 1.
-            y[(l, l)] = if m > 0.0 { v / m } else { C64::new(1.0, 0.0) };
+            y.as_mut_slice()[k] = if m > 0.0 { v / m } else { C64::new(1.0, 0.0) };
         }
         y
     }
 
     fn random_point(&self, rng: &mut dyn Rng) -> CMat {
-        let mut y = CMat::zeros(self.n, self.n);
+        let mut y = self.zeros();
         for l in 0..self.n {
             let z = complex_normal(rng);
-            y[(l, l)] = z / z.norm();
+            y.as_mut_slice()[self.at(l)] = z / z.norm();
         }
         y
     }
 
     fn offmanifold(&self, x: &CMat) -> f64 {
         let mut s = 0.0;
-        for j in 0..x.ncols() {
-            for i in 0..x.nrows() {
-                s += if i == j {
-                    (x[(i, i)].norm() - 1.0).powi(2)
-                } else {
-                    x[(i, j)].norm_sqr()
-                };
-            }
+        for (k, z) in x.as_slice().iter().enumerate() {
+            let on_diagonal = if self.column {
+                k < self.n
+            } else {
+                k % x.nrows() == k / x.nrows()
+            };
+            s += if on_diagonal {
+                (z.norm() - 1.0).powi(2)
+            } else {
+                z.norm_sqr()
+            };
         }
         s.sqrt()
     }
@@ -148,7 +206,8 @@ impl RetractionCurve for CircleCurve<'_> {
     }
 
     fn prepare_product(&mut self, b: &CMat) -> bool {
-        if b.nrows() != self.manifold.n {
+        // A column θ has no product θ·B: a cost in the column form is written in θ.
+        if self.manifold.column || b.nrows() != self.manifold.n {
             return false;
         }
         self.b = Some(b.clone());
@@ -157,8 +216,12 @@ impl RetractionCurve for CircleCurve<'_> {
 
     fn product_at(&self, t: f64) -> Option<CMat> {
         let b = self.b.as_ref()?;
+        let (x, xi) = (self.x.as_slice(), self.xi.as_slice());
         let theta: Vec<C64> = (0..self.manifold.n)
-            .map(|l| retracted_entry(self.x[(l, l)], self.xi[(l, l)], t))
+            .map(|l| {
+                let k = self.manifold.at(l);
+                retracted_entry(x[k], xi[k], t)
+            })
             .collect();
         Some(CMat::from_fn(b.nrows(), b.ncols(), |l, k| {
             theta[l] * b[(l, k)]

@@ -10,12 +10,13 @@
 //! - [`UnitaryLie`]: the same group with tangent vectors in Lie-algebra coordinates
 //!   (ξ = XΩ kept as Ω; transport is free), the faster one for large n;
 //! - [`Stiefel`]: Xᴴ X = I_p;
-//! - [`ComplexCircle`]: diagonal with unit-modulus entries (single-connected RIS);
+//! - [`ComplexCircle`]: diagonal with unit-modulus entries (single-connected RIS), or
+//!   the same entries as an n × 1 column ([`ComplexCircle::column`], O(n) per operation);
 //! - [`BlockDiagonalUnitary`]: block-diagonal with unitary blocks (group-connected BD-RIS).
 //!
 //! All points are `n × p` (square for the RIS manifolds) `DMatrix<Complex<f64>>`; the
-//! circle and block manifolds keep their points as full matrices with zeros off the
-//! (block) diagonal, so a cost can be written once for every architecture.
+//! circle (by default) and block manifolds keep their points as full matrices with zeros
+//! off the (block) diagonal, so a cost can be written once for every architecture.
 //!
 //! ## Gradient convention
 //! The inner product is ⟨A, B⟩ = Re tr(Aᴴ B). The **Euclidean gradient** of a real

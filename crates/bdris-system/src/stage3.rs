@@ -37,7 +37,7 @@ use crate::eval::{
 use crate::stage2::optimal_beta;
 use crate::{C64, CMat, CVec, Instance};
 use bdris_channel::ErrorModel;
-use bdris_manifold::{BetaRule, ConjugateGradient, Problem, Settings};
+use bdris_manifold::{BetaRule, ComplexCircle, ConjugateGradient, Manifold, Problem, Settings};
 
 /// How β enters Stage 3.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -84,6 +84,8 @@ pub struct ThetaCost<'a> {
     pub eps: f64,
     /// H_r = [h_{r,1} … h_{r,M}] (L × M): J depends on Θ only through Θ·H_r.
     hr: CMat,
+    /// Θ = diag(θ) given as the column θ ([`ThetaCost::on_columns`]).
+    column: bool,
 }
 
 /// Where [`ThetaCost::eval`] writes the Euclidean gradient Σ_m (G ∇_{h_m}) h_{r,m}ᴴ: as the
@@ -91,6 +93,8 @@ pub struct ThetaCost<'a> {
 enum GradientOut<'g> {
     Full(&'g mut CMat),
     Factor(&'g mut CMat),
+    /// The diagonal of the L × L gradient, as an L × 1 column (Θ = diag(θ)).
+    Column(&'g mut CMat),
 }
 
 /// Value and partial derivatives of a per-user quantity with respect to the stream powers
@@ -163,6 +167,48 @@ impl<'a> ThetaCost<'a> {
             tau: 1e-2,
             eps: 1e-7,
             hr: crate::eval::reflected_channels(inst),
+            column: false,
+        }
+    }
+
+    /// The same cost of a single-connected RIS written in θ, Θ = diag(θ): points and
+    /// gradients are L × 1 columns (for [`bdris_manifold::ComplexCircle::column`]), and
+    /// Θ·H_r is the row scaling diag(θ)·H_r, O(LM) where the matrix form's product is
+    /// O(L²M). The gradient is the diagonal of the matrix form's.
+    ///
+    /// ```
+    /// use bdris_channel::{Preset, ScenarioConfig};
+    /// use bdris_manifold::{CMat, Problem};
+    /// use bdris_system::stage3::{BetaMode, ThetaCost};
+    /// use bdris_system::{AoSettings, Architecture, Effort, Outcome, eh, solve};
+    ///
+    /// let inst = ScenarioConfig::preset(Preset::Default).validate().unwrap().realize(1, 0).instance;
+    /// // A feasible single-connected design, where the barrier is finite.
+    /// let mut st = AoSettings::with_effort(Effort::Fast);
+    /// st.architecture = Architecture::SingleConnected;
+    /// let Outcome::Solved(s) = solve(&inst, &st).unwrap() else { panic!("feasible preset") };
+    /// let d = s.design;
+    /// let (streams, psi) = (d.streams(), eh::psi(&inst.params().eh).unwrap());
+    /// let mut matrix = ThetaCost::new(&inst, &streams, &d.beta, psi, BetaMode::Fixed);
+    /// let mut column = ThetaCost::new(&inst, &streams, &d.beta, psi, BetaMode::Fixed).on_columns();
+    /// let theta = CMat::from_fn(inst.l(), 1, |l, _| d.theta[(l, l)]);
+    /// let (j, jc) = (matrix.cost(&d.theta), column.cost(&theta));
+    /// assert!(j.is_finite() && (j - jc).abs() <= 1e-12 * j.abs(), "{j} {jc}");
+    /// ```
+    pub fn on_columns(mut self) -> Self {
+        self.column = true;
+        self
+    }
+
+    /// The equivalent channels at the point `x` (Θ, or θ in the column form).
+    fn channels(&self, x: &CMat) -> Vec<CVec> {
+        if self.column {
+            let th = CMat::from_fn(self.hr.nrows(), self.hr.ncols(), |l, u| {
+                x[l] * self.hr[(l, u)]
+            });
+            channels_from_product(self.inst, &th)
+        } else {
+            channels_through(self.inst, x, &self.hr)
         }
     }
 
@@ -312,7 +358,7 @@ impl<'a> ThetaCost<'a> {
         // dJ/dR^o_u, dJ/dR^p_u, dJ/de_u.
         let sum_inv_c: f64 = inv_c.iter().sum();
         let mut grad = grad;
-        if let GradientOut::Full(g) = &mut grad {
+        if let GradientOut::Full(g) | GradientOut::Column(g) = &mut grad {
             g.fill(C64::new(0.0, 0.0));
         }
         let g = self.inst.g();
@@ -344,6 +390,12 @@ impl<'a> ThetaCost<'a> {
                     C64::new(1.0, 0.0),
                 ),
                 GradientOut::Factor(a) => a.set_column(u, &ggh),
+                GradientOut::Column(g) => {
+                    let hr = &self.inst.h_r()[u];
+                    for l in 0..g.nrows() {
+                        g[l] += ggh[l] * hr[l].conj();
+                    }
+                }
             }
         }
         j
@@ -352,19 +404,28 @@ impl<'a> ThetaCost<'a> {
 
 impl Problem for ThetaCost<'_> {
     fn cost(&mut self, x: &CMat) -> f64 {
-        self.eval(&channels_through(self.inst, x, &self.hr), None)
+        self.eval(&self.channels(x), None)
     }
     fn cost_and_gradient(&mut self, x: &CMat, egrad: &mut CMat) -> f64 {
-        let h = channels_through(self.inst, x, &self.hr);
-        self.eval(&h, Some(GradientOut::Full(egrad)))
+        let h = self.channels(x);
+        let out = if self.column {
+            GradientOut::Column(egrad)
+        } else {
+            GradientOut::Full(egrad)
+        };
+        self.eval(&h, Some(out))
     }
+    // The column form has no product θ·H_r: its cost is O(LM) as it is.
     fn right_factor(&self) -> Option<&CMat> {
-        Some(&self.hr)
+        (!self.column).then_some(&self.hr)
     }
     fn cost_of_product(&mut self, xb: &CMat) -> Option<f64> {
-        Some(self.eval(&channels_from_product(self.inst, xb), None))
+        (!self.column).then(|| self.eval(&channels_from_product(self.inst, xb), None))
     }
     fn cost_and_gradient_factor(&mut self, x: &CMat, a: &mut CMat) -> Option<f64> {
+        if self.column {
+            return None;
+        }
         let h = channels_through(self.inst, x, &self.hr);
         Some(self.eval(&h, Some(GradientOut::Factor(a))))
     }
@@ -487,14 +548,25 @@ fn candidate(
 ) -> Result<(Option<Design>, usize, usize), SystemError> {
     let streams = d.streams();
     let mut cost = ThetaCost::new(inst, &streams, &d.beta, psi, mode);
+    // A single-connected Θ = diag(θ) runs CG on the column θ: O(L) per operation where
+    // the diagonal matrix costs O(L²) passes (most of a CG iteration at L = 256).
+    let column = architecture == Architecture::SingleConnected;
+    if column {
+        cost = cost.on_columns();
+    }
     let mut cg_settings = Settings::default();
     cg_settings.max_iters = settings.max_iters;
     cg_settings.grad_tol = 1e-8;
     cg_settings.rel_cost_tol = settings.rel_tol;
     cg_settings.record_history = false;
     let cg = ConjugateGradient::new(cg_settings, BetaRule::PolakRibierePlus);
-    let manifold = architecture.manifold(inst.l())?;
-    let report = match cg.solve(manifold.as_ref(), &mut cost, d.theta.clone()) {
+    let (manifold, x0): (Box<dyn Manifold>, CMat) = if column {
+        let theta = CMat::from_fn(inst.l(), 1, |l, _| d.theta[(l, l)]);
+        (Box::new(ComplexCircle::try_column(inst.l())?), theta)
+    } else {
+        (architecture.manifold(inst.l())?, d.theta.clone())
+    };
+    let report = match cg.solve(manifold.as_ref(), &mut cost, x0) {
         Ok(r) => r,
         // A start with an infinite barrier (constraints tight beyond the offset) or any
         // numerical failure: keep Θ.
@@ -502,7 +574,11 @@ fn candidate(
     };
     let (iterations, evals) = (report.iterations, report.cost_evaluations);
     let mut cand = d.clone();
-    cand.theta = report.x;
+    cand.theta = if column {
+        CMat::from_diagonal(&report.x.column(0))
+    } else {
+        report.x
+    };
     let h = effective_channels(inst, &cand.theta);
     switch_off_dead_private_streams(inst, &h, &mut cand);
     if mode == BetaMode::Implicit {

@@ -96,6 +96,28 @@ fn gradient_check(model: ErrorModel) {
                 "{model} {mode:?}: {diff}"
             );
         }
+        // The single-connected cost in θ (the column form Stage 3 runs on): finite
+        // differences on the column circle, and the same cost and gradient as the matrix
+        // form at Θ = diag(θ) (the diagonal of its gradient; 1e-12 relative).
+        let circle = ComplexCircle::column(l);
+        let mut column = ThetaCost::new(&inst, &streams, &beta, psi, mode).on_columns();
+        let mut matrix = ThetaCost::new(&inst, &streams, &beta, psi, mode);
+        for c in [&mut column, &mut matrix] {
+            (c.mu, c.tau, c.eps) = (0.1, 0.5, 100.0);
+        }
+        let theta = circle.random_point(&mut rng);
+        let chk = check_gradient(&circle, &mut column, &theta, &mut rng);
+        assert!(chk.passed, "{model} {mode:?} column: slope {}", chk.slope);
+        assert!(column.right_factor().is_none());
+        let (mut gc, mut gm) = (CMat::zeros(l, 1), CMat::zeros(l, l));
+        let jc = column.cost_and_gradient(&theta, &mut gc);
+        let jm = matrix.cost_and_gradient(&CMat::from_diagonal(&theta.column(0)), &mut gm);
+        assert!((jc - jm).abs() <= 1e-12 * (1.0 + jm.abs()), "{jc} {jm}");
+        let diff = (gc.column(0) - gm.diagonal()).norm();
+        assert!(
+            diff <= 1e-12 * (1.0 + gm.norm()),
+            "{model} {mode:?}: {diff}"
+        );
     }
 }
 
