@@ -77,7 +77,7 @@ pub use circle::ComplexCircle;
 pub use error::ManifoldError;
 pub use linalg::{complex_normal, gaussian_matrix};
 pub use linesearch::{Armijo, LineSearchOutcome, SearchStart};
-pub use manifold::{Manifold, Retraction, RetractionCurve};
+pub use manifold::{FactoredInner, Manifold, Retraction, RetractionCurve};
 pub use problem::{FnProblem, Problem};
 pub use solver::{BetaRule, ConjugateGradient, Report, Settings, SteepestDescent, StopReason};
 pub use stiefel::Stiefel;

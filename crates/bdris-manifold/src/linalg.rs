@@ -613,6 +613,36 @@ pub(crate) fn skew_of_factors(c: &CMat, b: &CMat, out: &mut CMat) {
     matmul(fmut(out), Add, fref(b), fref(c).adjoint(), -half, SEQ);
 }
 
+/// ⟨skew(P Bᴴ), skew(Q Bᴴ)⟩ = ½ Re[tr((PᴴQ)(BᴴB)) − tr((PᴴB)(QᴴB))] for n × r factors,
+/// from four r × r Gram matrices (O(n r²)), and a bound on its rounding error. Each Gram
+/// entry is an n-term complex sum, off by at most γ ‖p_i‖‖q_j‖ (γ = 2(n + r + 2) ε, the
+/// product of two Gram matrices and the trace's r² terms included), so by Cauchy–Schwarz
+/// each trace is off by at most 2γ ‖P‖_F‖Q‖_F‖B‖_F²: the bound is 2γ ‖P‖‖Q‖‖B‖², a worst
+/// case (rounding errors rarely add up so), large against the value only where the two
+/// traces cancel.
+pub(crate) fn skew_factor_inner(p: &CMat, q: &CMat, b: &CMat) -> crate::FactoredInner {
+    let r = b.ncols();
+    let one = C64::new(1.0, 0.0);
+    let gram = |a: &CMat, c: &CMat| {
+        let mut g = faer::Mat::<C64>::zeros(r, r);
+        matmul(g.as_mut(), Replace, fref(a).adjoint(), fref(c), one, SEQ);
+        g
+    };
+    let (pq, bb, pb, qb) = (gram(p, q), gram(b, b), gram(p, b), gram(q, b));
+    // tr(XY) = Σ_ij X_ij Y_ji.
+    let mut t = C64::new(0.0, 0.0);
+    for i in 0..r {
+        for j in 0..r {
+            t += pq[(i, j)] * bb[(j, i)] - pb[(i, j)] * qb[(j, i)];
+        }
+    }
+    let gamma = 2.0 * (p.nrows() + r + 2) as f64 * f64::EPSILON;
+    crate::FactoredInner {
+        value: 0.5 * t.re,
+        error_bound: 2.0 * gamma * p.norm() * q.norm() * b.norm_squared(),
+    }
+}
+
 /// The tangent projection Z − X herm(Xᴴ Z) of Z = A·Bᴴ (A n × r, B p × r) on St(n, p),
 /// into `out`, without forming Z when it pays. On U(n) (p = n, X X ᴴ = I) it is
 /// ½(Z − X Zᴴ X) = ½(A Bᴴ − (XB)(XᴴA)ᴴ): three n × n × r products, no n³ one. For p < n,

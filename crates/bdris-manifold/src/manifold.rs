@@ -89,6 +89,24 @@ pub trait Manifold {
         false
     }
 
+    /// ⟨ξ_P, ξ_Q⟩ for the tangent vectors ξ_P = skew(P·Bᴴ), ξ_Q = skew(Q·Bᴴ) given by
+    /// their n × r factors (only for manifolds whose [`Manifold::rgrad_factor_into`] is
+    /// `true`), from r × r Gram matrices in O(n r²) instead of forming them (O(n² r) each
+    /// and passes over n × n matrices), with a bound on its rounding error: the formula
+    /// cancels where ξ is small against P and B (near a critical point), and a caller
+    /// forms the vectors ([`Manifold::tangent_from_factor_into`]) when the bound is too
+    /// large. Default `None`.
+    fn factored_inner(&self, _x: &CMat, _p: &CMat, _q: &CMat, _b: &CMat) -> Option<FactoredInner> {
+        None
+    }
+
+    /// Writes the tangent vector skew(P·Bᴴ) of the factor P into `out` (only for
+    /// manifolds whose [`Manifold::rgrad_factor_into`] is `true`); `false` if the manifold
+    /// keeps no such form (the default).
+    fn tangent_from_factor_into(&self, _x: &CMat, _p: &CMat, _b: &CMat, _out: &mut CMat) -> bool {
+        false
+    }
+
     /// The retraction curve along the tangent vector ξ = skew(D·Bᴴ) given also by its
     /// factors, where they make it cheaper than [`Manifold::curve`] (only for manifolds
     /// whose [`Manifold::rgrad_factor_into`] is `true`). Default `None`: the caller uses
@@ -174,6 +192,16 @@ pub trait Manifold {
             })
         }
     }
+}
+
+/// An inner product computed from factors ([`Manifold::factored_inner`]): its value and a
+/// bound on the value's rounding error.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FactoredInner {
+    /// ⟨ξ_P, ξ_Q⟩.
+    pub value: f64,
+    /// |computed − exact| ≤ this (a worst-case bound, n ε ‖P‖‖Q‖‖B‖² in size).
+    pub error_bound: f64,
 }
 
 /// A retraction curve t ↦ R_x(t ξ) ([`Manifold::curve`]).

@@ -75,6 +75,11 @@ pub struct Settings {
     pub line_search: Armijo,
     /// Record the cost and gradient-norm history. Default true.
     pub record_history: bool,
+    /// Check that the starting point is on the manifold (to 1e-8·(1 + n); an error if
+    /// not) before the first iteration. Default true. The check costs O(n³) on U(n) (at
+    /// n = 256, 3 % of an RIS design's run): a caller that has just checked its point
+    /// itself (an alternating optimization whose Θ was evaluated) may skip it.
+    pub check_start: bool,
 }
 
 impl Default for Settings {
@@ -86,6 +91,7 @@ impl Default for Settings {
             max_time: None,
             line_search: Armijo::default(),
             record_history: true,
+            check_start: true,
         }
     }
 }
@@ -120,6 +126,8 @@ impl Settings {
         line_search: Armijo => std::convert::identity;
         /// Sets [`Settings::record_history`].
         record_history: bool => std::convert::identity;
+        /// Sets [`Settings::check_start`].
+        check_start: bool => std::convert::identity;
     }
 
     /// Checks every field: tolerances ≥ 0 and not NaN, line-search constants in (0, 1).
@@ -310,7 +318,9 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
 ) -> Result<Report, ManifoldError> {
     settings.validate()?;
     check_shape(manifold.shape(), &x0, "x0")?;
-    manifold.check_point(&x0, START_TOL * (1.0 + x0.nrows() as f64))?;
+    if settings.check_start {
+        manifold.check_point(&x0, START_TOL * (1.0 + x0.nrows() as f64))?;
+    }
     let start = Instant::now();
     let (n, p) = manifold.shape();
     let zero = || CMat::zeros(n, p);
@@ -325,7 +335,7 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
     let mut grads = Gradients::new(problem, n, p);
 
     let mut x = x0;
-    let mut cost = grads.at(manifold, problem, &x, &mut egrad, &mut grad);
+    let mut cost = grads.at(manifold, problem, &x, &mut egrad, &mut grad, true);
     let (mut cost_evals, mut grad_evals, mut restarts) = (1, 1, 0);
     let mut gnorm2 = manifold.inner(&x, &grad, &grad);
     if !cost.is_finite() || !gnorm2.is_finite() {
@@ -335,6 +345,19 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
     dir.neg_mut();
     // The direction's factor D (dir = skew(D Bᴴ)) where the manifold keeps that form.
     let mut dfac = grads.neg_factor();
+    // Where the manifold also gives inner products of factors, the loop keeps only the
+    // factors (C of the gradient, D of the direction) and forms no n × n tangent vector:
+    // `factored` until an inner product's error bound is too large for its value (near a
+    // critical point), then the vectors are formed and the loop goes on with them.
+    let mut factored = grads
+        .factored_inner(manifold, &x, &grads.c, &grads.c)
+        .is_some()
+        && grads.factors.as_ref().is_some_and(|(b, _)| {
+            // `grad` is skew(C Bᴴ) already: this only checks that the manifold forms it.
+            manifold.tangent_from_factor_into(&x, &grads.c, b, &mut grad)
+        });
+    let mut c_old = grads.c.clone();
+    let mut dnorm2 = gnorm2;
     let mut cost_history = Vec::new();
     let mut grad_history = Vec::new();
     if settings.record_history {
@@ -354,27 +377,51 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
         if settings.max_time.is_some_and(|t| start.elapsed() >= t) {
             break StopReason::MaxTime;
         }
-        let mut slope = manifold.inner(&x, &grad, &dir);
+        let mut slope = f64::NAN;
+        if factored {
+            let d = dfac.as_ref().expect("a factored direction");
+            match grads.self_inner(manifold, &x, d).and_then(|dd| {
+                let s = grads.cross_inner(manifold, &x, &grads.c, d, (gnorm2 * dd).sqrt())?;
+                Some((dd, s))
+            }) {
+                Some((dd, s)) => (dnorm2, slope) = (dd, s),
+                None => {
+                    grads.form(manifold, &x, &grads.c, &mut grad);
+                    grads.form(manifold, &x, d, &mut dir);
+                    factored = false;
+                }
+            }
+        }
+        if !factored {
+            slope = manifold.inner(&x, &grad, &dir);
+        }
         if slope >= 0.0 {
-            dir.copy_from(&grad);
-            dir.neg_mut();
+            if !factored {
+                dir.copy_from(&grad);
+                dir.neg_mut();
+            }
             dfac = grads.neg_factor();
             slope = -gnorm2;
+            dnorm2 = gnorm2;
             restarts += 1;
         }
-        let mut dir_norm = manifold.norm(&x, &dir);
-        let t0 = initial_step(dir_norm, prev_step);
-        let start = SearchStart {
-            x: &x,
-            direction: &dir,
-            cost,
-            slope,
+        let mut dir_norm = if factored {
+            dnorm2.sqrt()
+        } else {
+            manifold.norm(&x, &dir)
         };
+        let t0 = initial_step(dir_norm, prev_step);
         let mut ls = search(
             settings,
             manifold,
             problem,
-            start,
+            Along {
+                x: &x,
+                cost,
+                slope,
+                dir: &mut dir,
+                formed: !factored,
+            },
             t0,
             dfac.as_ref(),
             &grads,
@@ -382,24 +429,30 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
         cost_evals += ls.evaluations;
         if ls.step == 0.0 && beta_rule.is_some() && slope != -gnorm2 {
             // The CG direction failed: retry once along −grad before giving up.
-            dir.copy_from(&grad);
-            dir.neg_mut();
+            if !factored {
+                dir.copy_from(&grad);
+                dir.neg_mut();
+            }
             dfac = grads.neg_factor();
             slope = -gnorm2;
             restarts += 1;
-            dir_norm = manifold.norm(&x, &dir);
-            let t0 = initial_step(gnorm2.sqrt(), prev_step);
-            let start = SearchStart {
-                x: &x,
-                direction: &dir,
-                cost,
-                slope,
+            dir_norm = if factored {
+                gnorm2.sqrt()
+            } else {
+                manifold.norm(&x, &dir)
             };
+            let t0 = initial_step(gnorm2.sqrt(), prev_step);
             ls = search(
                 settings,
                 manifold,
                 problem,
-                start,
+                Along {
+                    x: &x,
+                    cost,
+                    slope,
+                    dir: &mut dir,
+                    formed: !factored,
+                },
                 t0,
                 dfac.as_ref(),
                 &grads,
@@ -413,9 +466,14 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
         let first_trial_accepted = ls.evaluations == 1;
         let x_new = ls.x;
         // Keep the old gradient; transport the old direction before overwriting it.
-        std::mem::swap(&mut grad, &mut grad_old);
-        manifold.transport_into(&x_new, &dir, &mut dir_t);
-        let cost_new = grads.at(manifold, problem, &x_new, &mut egrad, &mut grad);
+        if factored {
+            // The transport is the identity on factors.
+            std::mem::swap(&mut grads.c, &mut c_old);
+        } else {
+            std::mem::swap(&mut grad, &mut grad_old);
+            manifold.transport_into(&x_new, &dir, &mut dir_t);
+        }
+        let cost_new = grads.at(manifold, problem, &x_new, &mut egrad, &mut grad, !factored);
         cost_evals += 1;
         grad_evals += 1;
         if !cost_new.is_finite() {
@@ -423,24 +481,66 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
                 iteration: iterations + 1,
             });
         }
-        let gnorm2_new = manifold.inner(&x_new, &grad, &grad);
+        // The factored quantities of this step, or None: then form the vectors (the
+        // new gradient, the old one, the transported direction) and use them.
+        let inners = factored
+            .then(|| {
+                let (c, d) = (grads.factor()?, dfac.as_ref()?);
+                let g1 = grads.self_inner(manifold, &x_new, c)?;
+                let (s10, s01) = ((g1 * gnorm2).sqrt(), (dnorm2 * g1).sqrt());
+                let g1g0 = grads.cross_inner(manifold, &x_new, c, &c_old, s10)?;
+                let hs = match beta_rule {
+                    Some(BetaRule::HestenesStiefel) => {
+                        let dg1 = grads.cross_inner(manifold, &x_new, d, c, s01)?;
+                        let s00 = (dnorm2 * gnorm2).sqrt();
+                        let dg0 = grads.cross_inner(manifold, &x_new, d, &c_old, s00)?;
+                        Some((dg1, dg0))
+                    }
+                    _ => None,
+                };
+                Some((g1, g1g0, hs))
+            })
+            .flatten();
+        if factored && inners.is_none() {
+            if grads.factor().is_some() {
+                grads.form(manifold, &x_new, &grads.c, &mut grad);
+            }
+            grads.form(manifold, &x_new, &c_old, &mut grad_old);
+            let d = dfac.as_ref().expect("a factored direction");
+            grads.form(manifold, &x_new, d, &mut dir_t);
+            factored = false;
+        }
+        let gnorm2_new = match inners {
+            Some((g1, ..)) => g1,
+            None => manifold.inner(&x_new, &grad, &grad),
+        };
         if !gnorm2_new.is_finite() {
             return Err(ManifoldError::NonFinite {
                 iteration: iterations + 1,
             });
         }
-        let beta = match beta_rule {
-            None => 0.0,
-            Some(BetaRule::FletcherReeves) => gnorm2_new / gnorm2,
-            Some(BetaRule::PolakRibierePlus) => {
+        let beta = match (beta_rule, inners) {
+            (None, _) => 0.0,
+            (Some(BetaRule::FletcherReeves), _) => gnorm2_new / gnorm2,
+            (Some(BetaRule::PolakRibierePlus), Some((_, g1g0, _))) => {
+                ((gnorm2_new - g1g0) / gnorm2).max(0.0)
+            }
+            (Some(BetaRule::PolakRibierePlus), None) => {
                 let g1g0 = manifold.inner_transported(&x_new, &grad, &grad_old);
                 ((gnorm2_new - g1g0) / gnorm2).max(0.0)
             }
-            Some(BetaRule::HestenesStiefel) => {
-                manifold.transport_into(&x_new, &grad_old, &mut grad_old_t);
-                let g1g0 = manifold.inner(&x_new, &grad, &grad_old_t);
-                let dg1 = manifold.inner(&x_new, &dir_t, &grad);
-                let dg0 = manifold.inner(&x_new, &dir_t, &grad_old_t);
+            (Some(BetaRule::HestenesStiefel), inners) => {
+                let (g1g0, dg1, dg0) = match inners {
+                    Some((_, g1g0, Some((dg1, dg0)))) => (g1g0, dg1, dg0),
+                    _ => {
+                        manifold.transport_into(&x_new, &grad_old, &mut grad_old_t);
+                        (
+                            manifold.inner(&x_new, &grad, &grad_old_t),
+                            manifold.inner(&x_new, &dir_t, &grad),
+                            manifold.inner(&x_new, &dir_t, &grad_old_t),
+                        )
+                    }
+                };
                 let denom = dg1 - dg0;
                 if denom.abs() > 0.0 {
                     ((gnorm2_new - g1g0) / denom).max(0.0)
@@ -451,7 +551,9 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
         };
         // d ← −g + β T(d), in one pass (the same arithmetic as (T(d)·β) − g).
         let beta = C64::new(beta, 0.0);
-        dir.zip_zip_apply(&dir_t, &grad, |d, t, g| *d = t * beta - g);
+        if !factored {
+            dir.zip_zip_apply(&dir_t, &grad, |d, t, g| *d = t * beta - g);
+        }
         dfac = match (dfac, grads.factor()) {
             (Some(mut d), Some(c)) => {
                 d.zip_apply(c, |d, c| *d = *d * beta - c);
@@ -524,6 +626,8 @@ impl Gradients {
         self.factor().map(|c| -c)
     }
 
+    /// The cost at `x` and its Riemannian gradient: C (where the manifold gives it) and,
+    /// unless `form` is false and C was given, the gradient itself in `grad`.
     fn at<M: Manifold + ?Sized, P: Problem + ?Sized>(
         &mut self,
         manifold: &M,
@@ -531,12 +635,15 @@ impl Gradients {
         x: &CMat,
         egrad: &mut CMat,
         grad: &mut CMat,
+        form: bool,
     ) -> f64 {
         self.has_c = false;
         if let Some((b, a)) = self.factors.as_mut() {
             if let Some(cost) = problem.cost_and_gradient_factor(x, a) {
                 if manifold.rgrad_factor_into(x, a, &mut self.c) {
-                    crate::linalg::skew_of_factors(&self.c, b, grad);
+                    if form {
+                        crate::linalg::skew_of_factors(&self.c, b, grad);
+                    }
                     self.has_c = true;
                 } else {
                     manifold.factored_rgrad_into(x, a, b, grad);
@@ -550,22 +657,103 @@ impl Gradients {
     }
 }
 
-/// The line search from `start`: along the curve built from the direction's factor D
+impl Gradients {
+    /// The manifold's factored inner product of P and Q (factors of tangent vectors at
+    /// `x`), if it has one for this problem's B.
+    fn factored_inner<M: Manifold + ?Sized>(
+        &self,
+        manifold: &M,
+        x: &CMat,
+        p: &CMat,
+        q: &CMat,
+    ) -> Option<crate::FactoredInner> {
+        let (b, _) = self.factors.as_ref()?;
+        self.has_c.then_some(())?;
+        manifold.factored_inner(x, p, q, b)
+    }
+
+    /// ‖ξ_P‖², if its factored value is accurate to [`GRAM_REL_TOL`] relative.
+    fn self_inner<M: Manifold + ?Sized>(&self, manifold: &M, x: &CMat, p: &CMat) -> Option<f64> {
+        let f = self.factored_inner(manifold, x, p, p)?;
+        (f.value > 0.0 && f.error_bound <= GRAM_REL_TOL * f.value).then_some(f.value)
+    }
+
+    /// ⟨ξ_P, ξ_Q⟩, if its factored value is accurate to [`GRAM_REL_TOL`] of `scale`
+    /// (‖ξ_P‖‖ξ_Q‖, the size of what it is compared with).
+    fn cross_inner<M: Manifold + ?Sized>(
+        &self,
+        manifold: &M,
+        x: &CMat,
+        p: &CMat,
+        q: &CMat,
+        scale: f64,
+    ) -> Option<f64> {
+        let f = self.factored_inner(manifold, x, p, q)?;
+        (f.error_bound <= GRAM_REL_TOL * scale).then_some(f.value)
+    }
+
+    /// Forms the tangent vector of the factor `p` into `out`.
+    fn form<M: Manifold + ?Sized>(&self, manifold: &M, x: &CMat, p: &CMat, out: &mut CMat) {
+        let (b, _) = self.factors.as_ref().expect("factors of a factored run");
+        let formed = manifold.tangent_from_factor_into(x, p, b, out);
+        debug_assert!(formed, "checked when the run went factored");
+    }
+}
+
+/// How accurate an inner product from factors must be (relative to the size of what it
+/// is compared with) for CG to use it: far below what moves a CG decision (β, the
+/// slope's sign, Armijo's test), far above the error of the formed vectors' product.
+const GRAM_REL_TOL: f64 = 1e-8;
+
+/// A search direction: the point, its cost and slope, and the direction's vector, which
+/// a factored run has not `formed` (the search forms it if it needs it).
+struct Along<'a> {
+    x: &'a CMat,
+    cost: f64,
+    slope: f64,
+    dir: &'a mut CMat,
+    formed: bool,
+}
+
+/// The line search along `along`: along the curve built from the direction's factor D
 /// (dir = skew(D Bᴴ)) where the manifold offers one, else along [`Manifold::curve`].
 fn search<M: Manifold + ?Sized, P: Problem + ?Sized>(
     settings: &Settings,
     manifold: &M,
     problem: &mut P,
-    start: SearchStart<'_>,
+    along: Along<'_>,
     t0: f64,
     dfac: Option<&CMat>,
     grads: &Gradients,
 ) -> crate::linesearch::LineSearchOutcome {
+    let Along {
+        x,
+        cost,
+        slope,
+        dir,
+        formed,
+    } = along;
     if let (Some(d), Some((b, _))) = (dfac, grads.factors.as_ref()) {
-        if let Some(curve) = manifold.curve_from_factor(start.x, d, b) {
+        if let Some(curve) = manifold.curve_from_factor(x, d, b) {
+            // The curve needs only the factor: an unformed `dir` is not read.
+            let start = SearchStart {
+                x,
+                direction: dir,
+                cost,
+                slope,
+            };
             return settings.line_search.search_curve(curve, problem, start, t0);
         }
     }
+    if !formed {
+        grads.form(manifold, x, dfac.expect("a factored direction"), dir);
+    }
+    let start = SearchStart {
+        x,
+        direction: dir,
+        cost,
+        slope,
+    };
     settings.line_search.search(manifold, problem, start, t0)
 }
 

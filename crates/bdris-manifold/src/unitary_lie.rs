@@ -3,7 +3,7 @@
 
 use crate::error::ManifoldError;
 use crate::linalg::{UnitaryPolarCurve, factored_skew, fmut, fref, polar};
-use crate::manifold::{Manifold, PlainCurve, RetractionCurve};
+use crate::manifold::{FactoredInner, Manifold, PlainCurve, RetractionCurve};
 use crate::unitary::Unitary;
 use crate::{C64, CMat};
 use faer::linalg::matmul::matmul;
@@ -98,6 +98,16 @@ impl Manifold for UnitaryLie {
         // grad = skew(Xᴴ A Bᴴ) = skew(C Bᴴ) with C = XᴴA, and the transport is the
         // identity on Ω: a CG direction is skew(D Bᴴ) for an n × r D.
         crate::linalg::adjoint_times(x, a, c);
+        true
+    }
+
+    fn factored_inner(&self, _x: &CMat, p: &CMat, q: &CMat, b: &CMat) -> Option<FactoredInner> {
+        // The metric is Euclidean on Ω.
+        Some(crate::linalg::skew_factor_inner(p, q, b))
+    }
+
+    fn tangent_from_factor_into(&self, _x: &CMat, p: &CMat, b: &CMat, out: &mut CMat) -> bool {
+        crate::linalg::skew_of_factors(p, b, out);
         true
     }
 

@@ -281,3 +281,159 @@ fn factored_cg_reaches_the_known_optimum() {
         );
     }
 }
+
+/// U(n) in Lie coordinates, counting how often the solver forms a tangent vector from
+/// its factor (once to check the form, then only when a factored inner product was too
+/// inexact).
+struct CountingLie {
+    inner: UnitaryLie,
+    formed: std::cell::Cell<usize>,
+}
+
+impl Manifold for CountingLie {
+    fn shape(&self) -> (usize, usize) {
+        self.inner.shape()
+    }
+    fn dim(&self) -> usize {
+        self.inner.dim()
+    }
+    fn project_into(&self, x: &CMat, z: &CMat, out: &mut CMat) {
+        self.inner.project_into(x, z, out)
+    }
+    fn factored_rgrad_into(&self, x: &CMat, a: &CMat, b: &CMat, out: &mut CMat) {
+        self.inner.factored_rgrad_into(x, a, b, out)
+    }
+    fn rgrad_factor_into(&self, x: &CMat, a: &CMat, c: &mut CMat) -> bool {
+        self.inner.rgrad_factor_into(x, a, c)
+    }
+    fn factored_inner(&self, x: &CMat, p: &CMat, q: &CMat, b: &CMat) -> Option<FactoredInner> {
+        self.inner.factored_inner(x, p, q, b)
+    }
+    fn tangent_from_factor_into(&self, x: &CMat, p: &CMat, b: &CMat, out: &mut CMat) -> bool {
+        self.formed.set(self.formed.get() + 1);
+        self.inner.tangent_from_factor_into(x, p, b, out)
+    }
+    fn curve_from_factor<'a>(
+        &'a self,
+        x: &'a CMat,
+        d: &CMat,
+        b: &CMat,
+    ) -> Option<Box<dyn RetractionCurve + 'a>> {
+        self.inner.curve_from_factor(x, d, b)
+    }
+    fn inner_transported(&self, x_new: &CMat, xi: &CMat, old: &CMat) -> f64 {
+        self.inner.inner_transported(x_new, xi, old)
+    }
+    fn transport_into(&self, x_new: &CMat, xi: &CMat, out: &mut CMat) {
+        self.inner.transport_into(x_new, xi, out)
+    }
+    fn retract(&self, x: &CMat, xi: &CMat, t: f64) -> CMat {
+        self.inner.retract(x, xi, t)
+    }
+    fn curve<'a>(&'a self, x: &'a CMat, xi: &'a CMat) -> Box<dyn RetractionCurve + 'a> {
+        self.inner.curve(x, xi)
+    }
+    fn nearest_point(&self, a: &CMat) -> CMat {
+        self.inner.nearest_point(a)
+    }
+    fn random_point(&self, rng: &mut dyn rand::Rng) -> CMat {
+        self.inner.random_point(rng)
+    }
+    fn offmanifold(&self, x: &CMat) -> f64 {
+        self.inner.offmanifold(x)
+    }
+}
+
+/// Driven to the rounding floor of the cost (the Gram formula of the factored inner
+/// products has cancelled to noise long before: it is trusted down to ‖grad‖ ≈ 1e-5
+/// ‖C‖‖B‖), CG on U(n) in Lie coordinates forms its vectors and still converges to the
+/// known optimum, as CG on the formed vectors does; before that it ran on factors only
+/// (no vector formed in the first 3 iterations, far from the optimum).
+#[test]
+fn factored_cg_forms_its_vectors_near_the_optimum_and_converges() {
+    for (n, seed) in [(16usize, 2u64), (48, 9)] {
+        let mut rng = rng(seed);
+        let mut p = Factored::new(SingleUser::random(&mut rng, n));
+        let bound = p.plain.unitary_bound();
+        let m = CountingLie {
+            inner: UnitaryLie::new(n),
+            formed: std::cell::Cell::new(0),
+        };
+        let x0 = m.random_point(&mut rng);
+        let early = Settings::default()
+            .max_iters(3)
+            .rel_cost_tol(0.0)
+            .grad_tol(0.0);
+        let cg = ConjugateGradient::new(early, BetaRule::PolakRibierePlus);
+        let r = cg.solve(&m, &mut p, x0.clone()).unwrap();
+        assert_eq!(r.iterations, 3);
+        assert_eq!(m.formed.get(), 1, "n = {n}: only the start's check");
+        m.formed.set(0);
+        let tight = Settings::default()
+            .grad_tol(1e-9)
+            .rel_cost_tol(0.0)
+            .max_iters(5000);
+        let cg = ConjugateGradient::new(tight, BetaRule::PolakRibierePlus);
+        let plain = cg
+            .solve(&LieWithoutFactors(UnitaryLie::new(n)), &mut p, x0.clone())
+            .unwrap();
+        let r = cg.solve(&m, &mut p, x0).unwrap();
+        assert!(m.formed.get() > 1, "n = {n}: never left the factors");
+        // Both end at the cost's rounding floor (the line search finds no decrease at
+        // a gradient of ~1e-6 here), at the optimum, the factored run no farther from
+        // stationarity than the formed one.
+        for run in [&plain, &r] {
+            assert!(
+                matches!(
+                    run.stop_reason,
+                    StopReason::GradientTolerance | StopReason::LineSearchFailed
+                ),
+                "n = {n}: {}",
+                run.stop_reason
+            );
+        }
+        assert!(r.grad_norm <= 10.0 * plain.grad_norm.max(1e-9), "n = {n}");
+        assert!(
+            (-r.cost - bound).abs() <= 1e-12 * bound,
+            "n = {n}: {} vs {bound}",
+            -r.cost
+        );
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// The factored inner product equals ⟨skew(P Bᴴ), skew(Q Bᴴ)⟩ of the formed vectors
+    /// to within its error bound, and the bound is small (≤ 1e-12 ‖P‖‖Q‖‖B‖²) — except
+    /// that it must be honest where the formula cancels: P = B·H + ε·E with H Hermitian
+    /// (skew(B H Bᴴ) = 0), where the value is O(ε) and the bound not below the error.
+    #[test]
+    fn factored_inner_products_are_within_their_bound(n in 1usize..=40, r in 1usize..=4, eps_exp in -14.0f64..-2.0, seed in 0u64..1000) {
+        let m = UnitaryLie::new(n);
+        let mut rg = rng(seed);
+        let x = m.random_point(&mut rg);
+        let b = gaussian_matrix(&mut rg, n, r);
+        let q = gaussian_matrix(&mut rg, n, r);
+        let h = gaussian_matrix(&mut rg, r, r);
+        let h = &h + h.adjoint();
+        let e = gaussian_matrix(&mut rg, n, r);
+        let near = &b * &h + e * C64::new(10f64.powf(eps_exp), 0.0);
+        let far = gaussian_matrix(&mut rg, n, r);
+        for p in [&far, &near] {
+            for q in [&q, p] {
+                let f = m.factored_inner(&x, p, q, &b).unwrap();
+                let (mut sp, mut sq) = (CMat::zeros(n, n), CMat::zeros(n, n));
+                prop_assert!(m.tangent_from_factor_into(&x, p, &b, &mut sp));
+                prop_assert!(m.tangent_from_factor_into(&x, q, &b, &mut sq));
+                let exact = m.inner(&x, &sp, &sq);
+                // The formed product has its own rounding (~n ε ‖ξ_P‖‖ξ_Q‖).
+                let formed_err = 4.0 * n as f64 * f64::EPSILON * sp.norm() * sq.norm();
+                prop_assert!((f.value - exact).abs() <= f.error_bound + formed_err,
+                    "{} vs {exact}, bound {}", f.value, f.error_bound);
+                let scale = p.norm() * q.norm() * b.norm_squared();
+                prop_assert!(f.error_bound <= 1e-12 * scale, "{} vs {scale}", f.error_bound);
+            }
+        }
+    }
+}

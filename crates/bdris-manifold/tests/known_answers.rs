@@ -189,6 +189,13 @@ fn bad_inputs_are_errors() {
         .solve(&m, &mut p, CMat::identity(4, 4) * C64::new(2.0, 0.0))
         .unwrap_err();
     assert!(matches!(e, ManifoldError::NotOnManifold { .. }), "{e}");
+    // Without the start check (a caller that checked its point), a start 1e-6 off U(4)
+    // runs, and the retraction brings the iterates back onto the manifold.
+    let off = CMat::identity(4, 4) * C64::new(1.0 + 1e-6, 0.0);
+    assert!(cg.solve(&m, &mut p, off.clone()).is_err());
+    let trusting = ConjugateGradient::default().settings(Settings::default().check_start(false));
+    let r = trusting.solve(&m, &mut p, off).unwrap();
+    assert!(r.iterations > 0 && m.offmanifold(&r.x) < 1e-12);
     let mut bad = ConjugateGradient::default();
     bad.settings.line_search.c1 = 1.5;
     assert!(bad.solve(&m, &mut p, CMat::identity(4, 4)).is_err());
