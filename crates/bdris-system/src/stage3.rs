@@ -559,6 +559,10 @@ fn candidate(
     cg_settings.grad_tol = 1e-8;
     cg_settings.rel_cost_tol = settings.rel_tol;
     cg_settings.record_history = false;
+    // Θ is the current design's, whose unitarity the evaluator has checked; CG's O(L³)
+    // start check is skipped (its retraction lands on the manifold to rounding from any
+    // start, and the candidate is evaluated again).
+    cg_settings.check_start = false;
     let cg = ConjugateGradient::new(cg_settings, BetaRule::PolakRibierePlus);
     let (manifold, x0): (Box<dyn Manifold>, CMat) = if column {
         let theta = CMat::from_fn(inst.l(), 1, |l, _| d.theta[(l, l)]);
