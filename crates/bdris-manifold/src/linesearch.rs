@@ -62,6 +62,10 @@ pub struct LineSearchOutcome {
     pub cost: f64,
     /// Cost evaluations used.
     pub evaluations: usize,
+    /// x·B at the new point (B the problem's [`Problem::right_factor`]) where the search
+    /// evaluated its trials through that product, for the gradient to start from
+    /// ([`Problem::cost_and_gradient_factor_from_product`]); `None` otherwise.
+    pub product: Option<CMat>,
 }
 
 impl Armijo {
@@ -104,7 +108,7 @@ impl Armijo {
             let curve = &*curve;
             // The best strict decrease seen, in case Armijo is never met (at the roundoff
             // floor the sufficient-decrease test can fail for tiny steps).
-            let mut best: Option<(f64, Option<CMat>, f64)> = None;
+            let mut best: Option<(f64, Trial, f64)> = None;
             for _ in 0..self.max_trials {
                 let (fy, y) = trial(curve, factored, problem, t);
                 evaluations += 1;
@@ -122,12 +126,7 @@ impl Armijo {
                         }
                     }
                     let (cost, y, step) = chosen;
-                    return LineSearchOutcome {
-                        step,
-                        x: y.unwrap_or_else(|| curve.at(step)),
-                        cost,
-                        evaluations,
-                    };
+                    return accepted(curve, step, cost, y, evaluations);
                 }
                 if fy.is_finite() && fy < f0 && best.as_ref().is_none_or(|b| fy < b.0) {
                     best = Some((fy, y, t));
@@ -138,12 +137,7 @@ impl Armijo {
                 };
             }
             if let Some((cost, y, step)) = best {
-                return LineSearchOutcome {
-                    step,
-                    x: y.unwrap_or_else(|| curve.at(step)),
-                    cost,
-                    evaluations,
-                };
+                return accepted(curve, step, cost, y, evaluations);
             }
         }
         LineSearchOutcome {
@@ -160,26 +154,54 @@ fn no_step(start: SearchStart<'_>) -> LineSearchOutcome {
         x: start.x.clone(),
         cost: start.cost,
         evaluations: 0,
+        product: None,
     }
 }
 
 /// f at step t of the curve, and the point when it had to be formed: through the
 /// problem's right factor ([`Problem::right_factor`]) when both the curve and the problem
 /// support it, so a trial that is not accepted never forms an n × n point.
+/// What a trial evaluated: the point on the curve, or only its product x·B.
+enum Trial {
+    Point(CMat),
+    Product(CMat),
+}
+
 fn trial<P: Problem + ?Sized>(
     curve: &dyn RetractionCurve,
     factored: bool,
     problem: &mut P,
     t: f64,
-) -> (f64, Option<CMat>) {
+) -> (f64, Trial) {
     if factored {
-        if let Some(f) = curve
-            .product_at(t)
-            .and_then(|xb| problem.cost_of_product(&xb))
-        {
-            return (f, None);
+        if let Some(xb) = curve.product_at(t) {
+            if let Some(f) = problem.cost_of_product(&xb) {
+                return (f, Trial::Product(xb));
+            }
         }
     }
     let y = curve.at(t);
-    (problem.cost(&y), Some(y))
+    (problem.cost(&y), Trial::Point(y))
+}
+
+/// The outcome of an accepted trial: its point (formed now if the trial had only the
+/// product) and product.
+fn accepted(
+    curve: &dyn RetractionCurve,
+    step: f64,
+    cost: f64,
+    trial: Trial,
+    evaluations: usize,
+) -> LineSearchOutcome {
+    let (x, product) = match trial {
+        Trial::Point(y) => (y, None),
+        Trial::Product(xb) => (curve.at(step), Some(xb)),
+    };
+    LineSearchOutcome {
+        step,
+        x,
+        cost,
+        evaluations,
+        product,
+    }
 }

@@ -38,6 +38,19 @@ pub trait Problem {
     fn cost_and_gradient_factor(&mut self, _x: &CMat, _a: &mut CMat) -> Option<f64> {
         None
     }
+
+    /// [`Problem::cost_and_gradient_factor`] with the product P = x·B already at hand
+    /// (the line search evaluated its accepted trial through it), so a cost of the form
+    /// g(x·B) need not form it again (an n × n × r product). P equals x·B to rounding.
+    /// Default: calls [`Problem::cost_and_gradient_factor`], ignoring P.
+    fn cost_and_gradient_factor_from_product(
+        &mut self,
+        x: &CMat,
+        _xb: &CMat,
+        a: &mut CMat,
+    ) -> Option<f64> {
+        self.cost_and_gradient_factor(x, a)
+    }
 }
 
 /// A problem from one closure `|x, grad: Option<&mut CMat>| -> cost` that fills the

@@ -325,7 +325,7 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
     let (n, p) = manifold.shape();
     let zero = || CMat::zeros(n, p);
     // Every buffer of the loop, allocated once.
-    let (mut egrad, mut grad, mut dir) = (zero(), zero(), zero());
+    let (mut grad, mut dir) = (zero(), zero());
     let (mut grad_old, mut dir_t) = (zero(), zero());
     // Only Hestenes–Stiefel needs the transported old gradient itself.
     let mut grad_old_t = match beta_rule {
@@ -335,7 +335,7 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
     let mut grads = Gradients::new(problem, n, p);
 
     let mut x = x0;
-    let mut cost = grads.at(manifold, problem, &x, &mut egrad, &mut grad, true);
+    let mut cost = grads.at(manifold, problem, &x, None, &mut grad, true);
     let (mut cost_evals, mut grad_evals, mut restarts) = (1, 1, 0);
     let mut gnorm2 = manifold.inner(&x, &grad, &grad);
     if !cost.is_finite() || !gnorm2.is_finite() {
@@ -464,7 +464,7 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
         }
         let step_len = ls.step * dir_norm;
         let first_trial_accepted = ls.evaluations == 1;
-        let x_new = ls.x;
+        let x_new = std::mem::take(&mut ls.x);
         // Keep the old gradient; transport the old direction before overwriting it.
         if factored {
             // The transport is the identity on factors.
@@ -473,7 +473,15 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
             std::mem::swap(&mut grad, &mut grad_old);
             manifold.transport_into(&x_new, &dir, &mut dir_t);
         }
-        let cost_new = grads.at(manifold, problem, &x_new, &mut egrad, &mut grad, !factored);
+        // The accepted trial's x·B, where the search has it, spares the gradient a product.
+        let cost_new = grads.at(
+            manifold,
+            problem,
+            &x_new,
+            ls.product.as_ref(),
+            &mut grad,
+            !factored,
+        );
         cost_evals += 1;
         grad_evals += 1;
         if !cost_new.is_finite() {
@@ -600,6 +608,8 @@ struct Gradients {
     /// the manifold keeps that form ([`Manifold::rgrad_factor_into`]).
     c: CMat,
     has_c: bool,
+    /// The Euclidean gradient's buffer, where the problem gives no factors.
+    egrad: CMat,
 }
 
 impl Gradients {
@@ -613,6 +623,7 @@ impl Gradients {
             factors,
             c: CMat::zeros(n, r),
             has_c: false,
+            egrad: CMat::zeros(n, p),
         }
     }
 
@@ -633,13 +644,17 @@ impl Gradients {
         manifold: &M,
         problem: &mut P,
         x: &CMat,
-        egrad: &mut CMat,
+        product: Option<&CMat>,
         grad: &mut CMat,
         form: bool,
     ) -> f64 {
         self.has_c = false;
         if let Some((b, a)) = self.factors.as_mut() {
-            if let Some(cost) = problem.cost_and_gradient_factor(x, a) {
+            let cost = match product {
+                Some(xb) => problem.cost_and_gradient_factor_from_product(x, xb, a),
+                None => problem.cost_and_gradient_factor(x, a),
+            };
+            if let Some(cost) = cost {
                 if manifold.rgrad_factor_into(x, a, &mut self.c) {
                     if form {
                         crate::linalg::skew_of_factors(&self.c, b, grad);
@@ -651,8 +666,8 @@ impl Gradients {
                 return cost;
             }
         }
-        let cost = problem.cost_and_gradient(x, egrad);
-        manifold.egrad_to_rgrad_into(x, egrad, grad);
+        let cost = problem.cost_and_gradient(x, &mut self.egrad);
+        manifold.egrad_to_rgrad_into(x, &self.egrad, grad);
         cost
     }
 }

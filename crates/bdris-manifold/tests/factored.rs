@@ -34,7 +34,16 @@ impl Problem for Factored {
         Some(-(self.plain.f + self.plain.g.dotc(&xb.column(0))).norm_sqr())
     }
     fn cost_and_gradient_factor(&mut self, x: &CMat, a: &mut CMat) -> Option<f64> {
-        let s = self.plain.f + self.plain.g.dotc(&(x * &self.plain.h));
+        let xb = x * &self.b;
+        self.cost_and_gradient_factor_from_product(x, &xb, a)
+    }
+    fn cost_and_gradient_factor_from_product(
+        &mut self,
+        _x: &CMat,
+        xb: &CMat,
+        a: &mut CMat,
+    ) -> Option<f64> {
+        let s = self.plain.f + self.plain.g.dotc(&xb.column(0));
         a.set_column(0, &(&self.plain.g * (s * -2.0)));
         Some(-s.norm_sqr())
     }

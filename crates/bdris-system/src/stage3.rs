@@ -429,6 +429,18 @@ impl Problem for ThetaCost<'_> {
         let h = channels_through(self.inst, x, &self.hr);
         Some(self.eval(&h, Some(GradientOut::Factor(a))))
     }
+    fn cost_and_gradient_factor_from_product(
+        &mut self,
+        _x: &CMat,
+        xb: &CMat,
+        a: &mut CMat,
+    ) -> Option<f64> {
+        // J and its factor need only the channels, which Θ·H_r gives.
+        (!self.column).then(|| {
+            let h = channels_from_product(self.inst, xb);
+            self.eval(&h, Some(GradientOut::Factor(a)))
+        })
+    }
 }
 
 /// Settings of Stage 3.

@@ -85,16 +85,21 @@ fn gradient_check(model: ErrorModel) {
             let mut a = CMat::zeros(l, hr.ncols());
             let ja = cost.cost_and_gradient_factor(&x, &mut a).expect("factored");
             let jp = cost.cost_of_product(&(&x * &hr)).expect("through Θ·H_r");
+            let mut ap = CMat::zeros(l, hr.ncols());
+            let jap = cost
+                .cost_and_gradient_factor_from_product(&x, &(&x * &hr), &mut ap)
+                .expect("factored, from the product");
             let scale = 1e-12 * (1.0 + j.abs());
             assert!(
-                (ja - j).abs() <= scale && (jp - j).abs() <= scale,
-                "{j} {ja} {jp}"
+                (ja - j).abs() <= scale && (jp - j).abs() <= scale && (jap - j).abs() <= scale,
+                "{j} {ja} {jp} {jap}"
             );
             let diff = (&a * hr.adjoint() - &full).norm();
             assert!(
                 diff <= 1e-12 * (1.0 + full.norm()),
                 "{model} {mode:?}: {diff}"
             );
+            assert!((&ap - &a).norm() <= 1e-12 * (1.0 + a.norm()));
         }
         // The single-connected cost in θ (the column form Stage 3 runs on): finite
         // differences on the column circle, and the same cost and gradient as the matrix
