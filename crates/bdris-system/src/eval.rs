@@ -39,23 +39,48 @@ pub fn unitarity_error(theta: &CMat) -> f64 {
         return sum.sqrt();
     }
     let t = view(theta);
+    if n != theta.ncols() {
+        let mut tt = faer::Mat::<C64>::zeros(n, n);
+        faer::linalg::matmul::matmul(
+            tt.as_mut(),
+            faer::Accum::Replace,
+            t,
+            t.adjoint(),
+            C64::new(1.0, 0.0),
+            faer::Par::Seq,
+        );
+        let mut sum = 0.0;
+        for j in 0..n {
+            for i in 0..n {
+                let e = if i == j { tt[(i, j)] - 1.0 } else { tt[(i, j)] };
+                sum += e.norm_sqr();
+            }
+        }
+        return sum.sqrt();
+    }
+    // ΘΘᴴ is Hermitian: its lower triangle (half the product) and the strictly lower
+    // entries counted twice.
+    use faer::linalg::matmul::triangular::{BlockStructure, matmul};
     let mut tt = faer::Mat::<C64>::zeros(n, n);
-    faer::linalg::matmul::matmul(
+    matmul(
         tt.as_mut(),
+        BlockStructure::TriangularLower,
         faer::Accum::Replace,
         t,
+        BlockStructure::Rectangular,
         t.adjoint(),
+        BlockStructure::Rectangular,
         C64::new(1.0, 0.0),
         faer::Par::Seq,
     );
-    let mut sum = 0.0;
+    let (mut diag, mut off) = (0.0, 0.0);
     for j in 0..n {
-        for i in 0..n {
-            let e = if i == j { tt[(i, j)] - 1.0 } else { tt[(i, j)] };
-            sum += e.norm_sqr();
+        diag += (tt[(j, j)].re - 1.0).powi(2) + tt[(j, j)].im.powi(2);
+        for i in j + 1..n {
+            off += tt[(i, j)].norm_sqr();
         }
     }
-    sum.sqrt()
+    (diag + 2.0 * off).sqrt()
 }
 
 /// Every off-diagonal entry of the square `a` is exactly zero.
@@ -574,5 +599,12 @@ mod tests {
         assert!((unitarity_error(&t) - exact).abs() < 1e-14);
         t[(0, 2)] = C64::new(1e-7, 0.0);
         assert!((unitarity_error(&t) - exact).abs() < 1e-9);
+        // A dense square Θ (the lower triangle of ΘΘᴴ, off-diagonal entries twice) against
+        // the whole product: the same norm to rounding.
+        let a = CMat::from_fn(7, 7, |i, j| {
+            C64::new((i * 3 + j) as f64 * 0.1, (i as f64 - j as f64) * 0.05)
+        });
+        let full = (&a * a.adjoint() - CMat::identity(7, 7)).norm();
+        assert!((unitarity_error(&a) - full).abs() <= 1e-12 * full);
     }
 }
