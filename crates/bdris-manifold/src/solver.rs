@@ -411,21 +411,17 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
             manifold.norm(&x, &dir)
         };
         let t0 = initial_step(dir_norm, prev_step);
-        let mut ls = search(
-            settings,
-            manifold,
-            problem,
-            Along {
+        let mut search_along = |dir: &mut CMat, slope: f64, t0: f64, dfac: Option<&CMat>| {
+            let along = Along {
                 x: &x,
                 cost,
                 slope,
-                dir: &mut dir,
+                dir,
                 formed: !factored,
-            },
-            t0,
-            dfac.as_ref(),
-            &grads,
-        );
+            };
+            search(settings, manifold, problem, along, t0, dfac, &grads)
+        };
+        let mut ls = search_along(&mut dir, slope, t0, dfac.as_ref());
         cost_evals += ls.evaluations;
         if ls.step == 0.0 && beta_rule.is_some() && slope != -gnorm2 {
             // The CG direction failed: retry once along −grad before giving up.
@@ -442,21 +438,7 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
                 manifold.norm(&x, &dir)
             };
             let t0 = initial_step(gnorm2.sqrt(), prev_step);
-            ls = search(
-                settings,
-                manifold,
-                problem,
-                Along {
-                    x: &x,
-                    cost,
-                    slope,
-                    dir: &mut dir,
-                    formed: !factored,
-                },
-                t0,
-                dfac.as_ref(),
-                &grads,
-            );
+            ls = search_along(&mut dir, slope, t0, dfac.as_ref());
             cost_evals += ls.evaluations;
         }
         if ls.step == 0.0 {
