@@ -396,20 +396,18 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
             slope = manifold.inner(&x, &grad, &dir);
         }
         if slope >= 0.0 {
-            if !factored {
-                dir.copy_from(&grad);
-                dir.neg_mut();
-            }
-            dfac = grads.neg_factor();
-            slope = -gnorm2;
-            dnorm2 = gnorm2;
+            dfac = steepest(factored, &grad, &mut dir, &grads);
+            (slope, dnorm2) = (-gnorm2, gnorm2);
             restarts += 1;
         }
-        let mut dir_norm = if factored {
-            dnorm2.sqrt()
-        } else {
-            manifold.norm(&x, &dir)
+        let norm_of = |dir: &CMat, dnorm2: f64| {
+            if factored {
+                dnorm2.sqrt()
+            } else {
+                manifold.norm(&x, dir)
+            }
         };
+        let mut dir_norm = norm_of(&dir, dnorm2);
         let t0 = initial_step(dir_norm, prev_step);
         let mut search_along = |dir: &mut CMat, slope: f64, t0: f64, dfac: Option<&CMat>| {
             let along = Along {
@@ -425,18 +423,10 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
         cost_evals += ls.evaluations;
         if ls.step == 0.0 && beta_rule.is_some() && slope != -gnorm2 {
             // The CG direction failed: retry once along −grad before giving up.
-            if !factored {
-                dir.copy_from(&grad);
-                dir.neg_mut();
-            }
-            dfac = grads.neg_factor();
-            slope = -gnorm2;
+            dfac = steepest(factored, &grad, &mut dir, &grads);
+            (slope, dnorm2) = (-gnorm2, gnorm2);
             restarts += 1;
-            dir_norm = if factored {
-                gnorm2.sqrt()
-            } else {
-                manifold.norm(&x, &dir)
-            };
+            dir_norm = norm_of(&dir, dnorm2);
             let t0 = initial_step(gnorm2.sqrt(), prev_step);
             ls = search_along(&mut dir, slope, t0, dfac.as_ref());
             cost_evals += ls.evaluations;
@@ -652,9 +642,7 @@ impl Gradients {
         manifold.egrad_to_rgrad_into(x, &self.egrad, grad);
         cost
     }
-}
 
-impl Gradients {
     /// The manifold's factored inner product of P and Q (factors of tangent vectors at
     /// `x`), if it has one for this problem's B.
     fn factored_inner<M: Manifold + ?Sized>(
@@ -695,6 +683,16 @@ impl Gradients {
         let formed = manifold.tangent_from_factor_into(x, p, b, out);
         debug_assert!(formed, "checked when the run went factored");
     }
+}
+
+/// Turns the search direction into −grad (the vector unless the run is `factored`) and
+/// returns its factor, where the manifold keeps one.
+fn steepest(factored: bool, grad: &CMat, dir: &mut CMat, grads: &Gradients) -> Option<CMat> {
+    if !factored {
+        dir.copy_from(grad);
+        dir.neg_mut();
+    }
+    grads.neg_factor()
 }
 
 /// How accurate an inner product from factors must be (relative to the size of what it

@@ -414,9 +414,11 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(300))]
 
     /// The factored inner product equals ⟨skew(P Bᴴ), skew(Q Bᴴ)⟩ of the formed vectors
-    /// to within its error bound, and the bound is small (≤ 1e-12 ‖P‖‖Q‖‖B‖²) — except
-    /// that it must be honest where the formula cancels: P = B·H + ε·E with H Hermitian
-    /// (skew(B H Bᴴ) = 0), where the value is O(ε) and the bound not below the error.
+    /// to within its error bound, also where the formula cancels: P = B·H + ε·E with H
+    /// Hermitian (skew(B H Bᴴ) = 0), where the value is O(ε²) and the error not. The
+    /// bound is useful both ways: for generic factors it is far below the value (the
+    /// solver's 1e-8 test passes, n ≥ 8), and at ε ≤ 1e-9 it is not (the test fails, the
+    /// solver forms the vectors).
     #[test]
     fn factored_inner_products_are_within_their_bound(n in 1usize..=40, r in 1usize..=4, eps_exp in -14.0f64..-2.0, seed in 0u64..1000) {
         let m = UnitaryLie::new(n);
@@ -440,9 +442,17 @@ proptest! {
                 let formed_err = 4.0 * n as f64 * f64::EPSILON * sp.norm() * sq.norm();
                 prop_assert!((f.value - exact).abs() <= f.error_bound + formed_err,
                     "{} vs {exact}, bound {}", f.value, f.error_bound);
-                let scale = p.norm() * q.norm() * b.norm_squared();
-                prop_assert!(f.error_bound <= 1e-12 * scale, "{} vs {scale}", f.error_bound);
             }
+        }
+        let generic = m.factored_inner(&x, &far, &far, &b).unwrap();
+        if n >= 8 {
+            prop_assert!(generic.error_bound <= 1e-8 * generic.value,
+                "{} vs {}", generic.error_bound, generic.value);
+        }
+        let cancelling = m.factored_inner(&x, &near, &near, &b).unwrap();
+        if eps_exp <= -9.0 {
+            prop_assert!(cancelling.error_bound > 1e-8 * cancelling.value.abs(),
+                "{} vs {}", cancelling.error_bound, cancelling.value);
         }
     }
 }

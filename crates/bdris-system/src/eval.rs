@@ -39,27 +39,8 @@ pub fn unitarity_error(theta: &CMat) -> f64 {
         return sum.sqrt();
     }
     let t = view(theta);
-    if n != theta.ncols() {
-        let mut tt = faer::Mat::<C64>::zeros(n, n);
-        faer::linalg::matmul::matmul(
-            tt.as_mut(),
-            faer::Accum::Replace,
-            t,
-            t.adjoint(),
-            C64::new(1.0, 0.0),
-            faer::Par::Seq,
-        );
-        let mut sum = 0.0;
-        for j in 0..n {
-            for i in 0..n {
-                let e = if i == j { tt[(i, j)] - 1.0 } else { tt[(i, j)] };
-                sum += e.norm_sqr();
-            }
-        }
-        return sum.sqrt();
-    }
-    // ΘΘᴴ is Hermitian: its lower triangle (half the product) and the strictly lower
-    // entries counted twice.
+    // ΘΘᴴ is Hermitian (for any shape of Θ): its lower triangle (half the product), the
+    // strictly lower entries counted twice.
     use faer::linalg::matmul::triangular::{BlockStructure, matmul};
     let mut tt = faer::Mat::<C64>::zeros(n, n);
     matmul(
