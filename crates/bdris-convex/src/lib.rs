@@ -3,7 +3,9 @@
 //! A thin, typed modelling layer over [Clarabel](https://clarabel.org) for the convex
 //! problems of RIS precoder design: real scalars, complex Hermitian PSD matrices, affine
 //! expressions with `Re tr(A X)` terms, linear constraints, `t ≤ log(affine)` through the
-//! exponential cone, linear matrix inequalities ([`HermExpr`]) and the S-procedure worst
+//! exponential cone, complex vector variables ([`CVar`]) with second-order cones
+//! ([`Model::constrain_soc`], [`Model::constrain_sum_squares_le`]) for rank-one
+//! precoder models, linear matrix inequalities ([`HermExpr`]) and the S-procedure worst
 //! cases of a quadratic form over a ball of channel errors ([`worst_case_quadratic_ge`],
 //! [`worst_case_quadratic_le`]); plus the tools around it: first-order Taylor bounds of `log2` for SCA,
 //! a generic SCA loop, rank-one extraction and Gaussian randomization for SDR.
@@ -46,6 +48,7 @@ mod sca;
 mod settings;
 mod solution;
 mod solver;
+mod vector;
 
 pub use affine::{Affine, Herm, HermExpr, Scalar};
 pub use error::ConvexError;
@@ -56,6 +59,7 @@ pub use sca::{Log2Taylor, ScaReport, ScaSettings, sca_loop, sca_loop_from};
 pub use settings::SolverSettings;
 pub use solution::{Solution, Status};
 pub use solver::{Resolver, single_threaded_blas};
+pub use vector::CVar;
 
 /// Complex scalar.
 pub type C64 = num_complex::Complex<f64>;

@@ -4,6 +4,7 @@
 
 use crate::affine::{Affine, Herm, HermExpr, Scalar};
 use crate::error::ConvexError;
+use crate::vector::CVar;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::SupportedConeT;
 
@@ -23,6 +24,8 @@ pub struct Model {
     eq: Vec<Affine>,
     ge: Vec<Affine>,
     exp: Vec<(Affine, Affine)>,
+    /// Second-order cones (t, x): ‖x‖ ≤ t.
+    socs: Vec<(Affine, Vec<Affine>)>,
     lmis: Vec<HermExpr>,
     objective: Option<(Sense, Affine)>,
 }
@@ -77,6 +80,16 @@ impl Model {
         self.n_vars += n * n;
         self.herms.push(h);
         h
+    }
+
+    /// A free complex vector variable of length n (2n real coordinates).
+    pub fn complex_vector(&mut self, n: usize) -> CVar {
+        let x = CVar {
+            n,
+            offset: self.n_vars,
+        };
+        self.n_vars += 2 * n;
+        x
     }
 
     /// Number of real variables.
@@ -150,6 +163,51 @@ impl Model {
         self.constrain_log(t.into() * std::f64::consts::LN_2, u)
     }
 
+    /// The second-order cone ‖x‖₂ ≤ t (Clarabel's `SecondOrderConeT`). An empty `x`
+    /// is t ≥ 0.
+    pub fn constrain_soc(
+        &mut self,
+        t: impl Into<Affine>,
+        x: Vec<Affine>,
+    ) -> Result<(), ConvexError> {
+        let t = t.into();
+        let what = format!("second-order cone {}", self.socs.len());
+        self.checked(&t, &what)?;
+        for e in &x {
+            self.checked(e, &what)?;
+        }
+        if x.is_empty() {
+            self.ge.push(t);
+        } else {
+            self.socs.push((t, x));
+        }
+        Ok(())
+    }
+
+    /// ‖x‖₂² ≤ u (implies u ≥ 0), as the rotated cone in second-order form
+    /// ‖(x, (u − 1)/2)‖ ≤ (u + 1)/2.
+    ///
+    /// ```
+    /// use bdris_convex::{Affine, Model, SolverSettings};
+    ///
+    /// // max a + b s.t. a² + b² ≤ 2: a = b = 1.
+    /// let mut m = Model::new();
+    /// let (a, b) = (m.scalar(), m.scalar());
+    /// m.constrain_sum_squares_le(vec![a.into(), b.into()], 2.0).unwrap();
+    /// m.maximize(Affine::from(a) + b).unwrap();
+    /// let sol = m.solve(&SolverSettings::default()).unwrap();
+    /// assert!((sol.value(a) - 1.0).abs() < 1e-6 && (sol.objective - 2.0).abs() < 1e-6);
+    /// ```
+    pub fn constrain_sum_squares_le(
+        &mut self,
+        mut x: Vec<Affine>,
+        u: impl Into<Affine>,
+    ) -> Result<(), ConvexError> {
+        let u = u.into();
+        x.push((u.clone() - 1.0) * 0.5);
+        self.constrain_soc((u + 1.0) * 0.5, x)
+    }
+
     /// The linear matrix inequality M ⪰ 0 for a Hermitian matrix of affine entries, in the
     /// same real embedding as the PSD variables ([`Model::hermitian_psd`]).
     pub fn constrain_psd(&mut self, m: HermExpr) -> Result<(), ConvexError> {
@@ -199,7 +257,7 @@ impl Model {
             q[j] = sign * c;
         }
 
-        // Cone blocks in order: zero, nonnegative, exponential, PSD.
+        // Cone blocks in order: zero, nonnegative, exponential, second-order, PSD.
         let mut zero = Rows::default();
         self.eq.iter().for_each(|e| zero.push(e));
         let mut nonneg = Rows::default();
@@ -215,6 +273,11 @@ impl Model {
             exp.push(t);
             exp.push(&Affine::constant(1.0));
             exp.push(u);
+        }
+        let mut soc = Rows::default();
+        for (t, x) in &self.socs {
+            soc.push(t);
+            x.iter().for_each(|e| soc.push(e));
         }
         let mut psd = Rows::default();
         for h in &self.herms {
@@ -233,6 +296,11 @@ impl Model {
         }
         cones.extend(self.exp.iter().map(|_| SupportedConeT::ExponentialConeT()));
         cones.extend(
+            self.socs
+                .iter()
+                .map(|(_, x)| SupportedConeT::SecondOrderConeT(1 + x.len())),
+        );
+        cones.extend(
             self.herms
                 .iter()
                 .map(|h| SupportedConeT::PSDTriangleConeT(2 * h.n)),
@@ -244,7 +312,7 @@ impl Model {
         );
 
         let (mut ii, mut jj, mut vv, mut b) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-        for rows in [zero, nonneg, exp, psd] {
+        for rows in [zero, nonneg, exp, soc, psd] {
             let off = b.len();
             ii.extend(rows.i.iter().map(|r| r + off));
             jj.extend(rows.j);

@@ -1,7 +1,8 @@
 //! A solved model: its status, variable values and statistics.
 
 use crate::affine::{Affine, Herm, Scalar};
-use crate::{C64, CMat};
+use crate::vector::CVar;
+use crate::{C64, CMat, CVec};
 use std::time::Duration;
 
 /// How well a returned solution was solved.
@@ -36,6 +37,13 @@ impl Solution {
     /// Value of an affine expression.
     pub fn eval(&self, e: &Affine) -> f64 {
         e.eval(&self.x)
+    }
+
+    /// Value of a complex vector variable.
+    pub fn cvec(&self, x: &CVar) -> CVec {
+        CVec::from_fn(x.n, |i, _| {
+            C64::new(self.x[x.offset + i], self.x[x.offset + x.n + i])
+        })
     }
 
     /// Value of a Hermitian variable, as an exactly Hermitian matrix.
