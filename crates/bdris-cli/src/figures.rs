@@ -17,6 +17,7 @@ use bdris_channel::ScenarioConfig;
 use bdris_channel::rng::stream_id;
 use bdris_system::robustness::verify;
 use bdris_system::schemes::{Scheme, solve_scheme};
+use bdris_system::stage1::Stage1Engine;
 use bdris_system::{AoSettings, Effort, Outcome};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -46,6 +47,24 @@ pub struct RunOptions {
     pub seed: u64,
     /// Search effort of every solve.
     pub effort: Effort,
+    /// Stage-1 engine of every solve.
+    pub stage1: Stage1Engine,
+}
+
+/// How every point of a run is solved: the search effort and the Stage-1 engine.
+#[derive(Clone, Copy, Debug)]
+struct Solver {
+    effort: Effort,
+    stage1: Stage1Engine,
+}
+
+impl RunOptions {
+    fn solver(&self) -> Solver {
+        Solver {
+            effort: self.effort,
+            stage1: self.stage1,
+        }
+    }
 }
 
 /// The sweep as written to `sweep.json` beside the results.
@@ -57,6 +76,7 @@ struct SweepFile<'a> {
     seed: u64,
     base_preset: &'a str,
     effort: Effort,
+    stage1: Stage1Engine,
 }
 
 fn figure_dir(out: &Path, s: &Sweep) -> PathBuf {
@@ -127,7 +147,7 @@ fn point(
     (si, xi, r): (usize, usize, usize),
     seed: u64,
     quick: bool,
-    effort: Effort,
+    solver: Solver,
 ) -> Result<Point, String> {
     let series = &s.series[si];
     let mut cfg = s.base_config()?;
@@ -155,7 +175,8 @@ fn point(
     let scheme: Scheme = scheme_name
         .parse()
         .map_err(|e: bdris_system::SystemError| e.to_string())?;
-    let mut st = AoSettings::with_effort(effort);
+    let mut st = AoSettings::with_effort(solver.effort);
+    st.stage1.engine = solver.stage1;
     st.seed = id;
     if s.kind == Kind::Convergence {
         st.max_outer = CONVERGENCE_ITERS;
@@ -178,7 +199,7 @@ fn run_task(
     (si, xi, r): (usize, usize, usize),
     seed: u64,
     quick: bool,
-    effort: Effort,
+    solver: Solver,
 ) -> Result<Record, String> {
     let Point {
         inst,
@@ -186,7 +207,7 @@ fn run_task(
         st,
         id,
         ..
-    } = point(s, (si, xi, r), seed, quick, effort)?;
+    } = point(s, (si, xi, r), seed, quick, solver)?;
     let t0 = Instant::now();
     let out = solve_scheme(&inst, scheme, &st).map_err(|e| e.to_string())?;
     let time_s = t0.elapsed().as_secs_f64();
@@ -323,14 +344,14 @@ fn best_design(
 fn run_chain(
     s: &Sweep,
     r: usize,
-    (seed, quick, effort): (u64, bool, Effort),
+    (seed, quick, solver): (u64, bool, Solver),
     emit: &(dyn Fn(Record) -> Result<(), String> + Sync),
 ) -> Result<(), String> {
     let points_per_series = s.x.len();
     let mut jobs = Vec::new();
     for si in 0..s.series.len() {
         for xi in 0..points_per_series {
-            let p = point(s, (si, xi, r), seed, quick, effort)?;
+            let p = point(s, (si, xi, r), seed, quick, solver)?;
             let (key, rest) = order_key(&p.cfg);
             jobs.push((si, xi, key, rest, p));
         }
@@ -481,6 +502,7 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
             // and record hashes are unchanged); a user sweep: its own base.
             base_preset: s.base.as_ref().map_or("default", |b| b.preset.as_str()),
             effort: opts.effort,
+            stage1: opts.stage1,
         };
         let definition = serde_json::to_string_pretty(&sweep_file).expect("serializable");
         let hash = definition_hash(&definition);
@@ -514,7 +536,7 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
                 .map_err(|e| format!("{}: {e}", sweep_path.display()))?;
             if old != definition {
                 return Err(format!(
-                    "{}: another sweep definition was run here (seed, realizations, --quick, --effort or the figure's points differ); --resume continues only the same sweep: use another --out",
+                    "{}: another sweep definition was run here (seed, realizations, --quick, --effort, --stage1 or the figure's points differ); --resume continues only the same sweep: use another --out",
                     sweep_path.display()
                 ));
             }
@@ -615,12 +637,12 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
         let result: Result<(), String> = pool.install(|| {
             if chained(s) {
                 chains.par_iter().try_for_each(|&r| {
-                    run_chain(s, r, (opts.seed, opts.quick, opts.effort), &write)
+                    run_chain(s, r, (opts.seed, opts.quick, opts.solver()), &write)
                 })
             } else {
                 pending
                     .par_iter()
-                    .try_for_each(|&t| write(run_task(s, t, opts.seed, opts.quick, opts.effort)?))
+                    .try_for_each(|&t| write(run_task(s, t, opts.seed, opts.quick, opts.solver())?))
             }
         });
         progress.finish();
@@ -640,7 +662,7 @@ fn resolve_command(
     task: (usize, usize, usize),
     opts: &RunOptions,
 ) -> Result<String, String> {
-    let p = point(s, task, opts.seed, opts.quick, opts.effort)?;
+    let p = point(s, task, opts.seed, opts.quick, opts.solver())?;
     let quote = |v: &str| {
         if v.chars()
             .all(|c| c.is_ascii_alphanumeric() || "._-+:=".contains(c))
@@ -671,9 +693,10 @@ fn resolve_command(
         )),
     }
     cmd.push_str(&format!(
-        " --scheme {} --effort {}",
+        " --scheme {} --effort {} --stage1 {}",
         quote(&p.scheme.name()),
-        format!("{:?}", opts.effort).to_lowercase()
+        format!("{:?}", opts.effort).to_lowercase(),
+        opts.stage1
     ));
     if p.st.max_outer != AoSettings::default().max_outer {
         cmd.push_str(&format!(" --max-outer {}", p.st.max_outer));
@@ -732,7 +755,7 @@ pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<(), String> {
                 None => definition = Some((sp, text)),
                 Some((first, t0)) if *t0 != text => {
                     return Err(format!(
-                        "{fig}: {} and {} are different sweeps (seed, realizations, --quick, --effort or points differ): shards of one sweep only",
+                        "{fig}: {} and {} are different sweeps (seed, realizations, --quick, --effort, --stage1 or points differ): shards of one sweep only",
                         first.display(),
                         sp.display()
                     ));

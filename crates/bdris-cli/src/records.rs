@@ -66,7 +66,7 @@ pub(crate) fn check_records(
 ) -> Result<(), String> {
     if let Some(r) = records.iter().find(|r| r.sweep.as_deref() != Some(hash)) {
         return Err(format!(
-            "{}: holds results of another sweep definition (record series {} x {} realization {} has sweep {}, this run is {hash}: the seed, realizations, --quick, --effort or the figure's points differ); use another --out, or remove the file",
+            "{}: holds results of another sweep definition (record series {} x {} realization {} has sweep {}, this run is {hash}: the seed, realizations, --quick, --effort, --stage1 or the figure's points differ); use another --out, or remove the file",
             path.display(),
             r.series,
             r.x,

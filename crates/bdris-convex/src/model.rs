@@ -200,12 +200,31 @@ impl Model {
     /// ```
     pub fn constrain_sum_squares_le(
         &mut self,
-        mut x: Vec<Affine>,
+        x: Vec<Affine>,
         u: impl Into<Affine>,
     ) -> Result<(), ConvexError> {
-        let u = u.into();
-        x.push((u.clone() - 1.0) * 0.5);
-        self.constrain_soc((u + 1.0) * 0.5, x)
+        self.constrain_sum_squares_le_near(x, u, 1.0)
+    }
+
+    /// [`Model::constrain_sum_squares_le`] for a u expected near `u_hint` > 0: the cone
+    /// ‖(x, (u/c − c)/2)‖ ≤ (u/c + c)/2 with c = √u_hint, whose two sides are then of one
+    /// size. With c = 1 and a large u they agree in most of their digits, which leaves
+    /// the interior-point method little room near the cone's boundary. A `u_hint` that
+    /// is not finite and positive is taken as 1.
+    pub fn constrain_sum_squares_le_near(
+        &mut self,
+        mut x: Vec<Affine>,
+        u: impl Into<Affine>,
+        u_hint: f64,
+    ) -> Result<(), ConvexError> {
+        let c = if u_hint.is_finite() && u_hint > 0.0 {
+            u_hint.sqrt()
+        } else {
+            1.0
+        };
+        let u = u.into() * (1.0 / c);
+        x.push((u.clone() - c) * 0.5);
+        self.constrain_soc((u + c) * 0.5, x)
     }
 
     /// The linear matrix inequality M ⪰ 0 for a Hermitian matrix of affine entries, in the

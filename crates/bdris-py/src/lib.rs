@@ -9,6 +9,7 @@ use bdris_channel::{
 };
 use bdris_system::robustness::verify as rs_verify;
 use bdris_system::schemes::{Scheme, solve_scheme};
+use bdris_system::stage1::Stage1Engine;
 use bdris_system::stage3::BetaMode;
 use bdris_system::{
     AoSettings, CMat, Design, Effort, Evaluation, Outcome, Solved, evaluate as rs_evaluate,
@@ -423,18 +424,22 @@ impl Solution {
 fn settings(
     scheme: &str,
     seed: u64,
-    effort: &str,
+    (effort, stage1): (&str, Option<&str>),
     beta_mode: Option<&str>,
     max_outer: usize,
     starts: Option<usize>,
 ) -> PyResult<(Scheme, AoSettings)> {
     let effort: Effort = effort.parse().map_err(value_error)?;
+    let stage1 = stage1
+        .map(str::parse::<Stage1Engine>)
+        .transpose()
+        .map_err(value_error)?;
     let scheme: Scheme = scheme.parse().map_err(value_error)?;
     let beta_mode = beta_mode
         .map(str::parse::<BetaMode>)
         .transpose()
         .map_err(value_error)?;
-    let st = AoSettings::from_options(effort, beta_mode, max_outer, starts, seed)
+    let st = AoSettings::from_options(effort, stage1, beta_mode, max_outer, starts, seed)
         .map_err(value_error)?;
     Ok((scheme, st))
 }
@@ -485,13 +490,14 @@ fn infeasible(py: Python<'_>, i: &bdris_system::Infeasibility) -> PyErr {
 
 /// Solves `inst` by `scheme` (proposed, b1, b2, b3, b4, no-ris, sdma, non-robust,
 /// group:G) with the solver's `seed`, `effort` (fast, default, thorough) and optional
-/// `error_model` (covariance, vector: overrides the instance's), `beta_mode`,
-/// `max_outer`, `starts`; the same design, bit for bit, as `bdris solve --instance …
+/// `error_model` (covariance, vector: overrides the instance's), `stage1` (the Stage-1
+/// engine: socp, the default, or sdr, the paper's), `beta_mode`, `max_outer`, `starts`;
+/// the same design, bit for bit, as `bdris solve --instance …
 /// --seed SEED` with the same options. The GIL is released while solving. Raises
 /// `bdris.Infeasible` (with the constraint, user and numbers) if the instance is
 /// infeasible, `ValueError` for bad options.
 #[pyfunction]
-#[pyo3(signature = (inst, scheme = "proposed", seed = 1, effort = "default", error_model = None, beta_mode = None, max_outer = 20, starts = None))]
+#[pyo3(signature = (inst, scheme = "proposed", seed = 1, effort = "default", error_model = None, beta_mode = None, max_outer = 20, starts = None, stage1 = None))]
 #[allow(clippy::too_many_arguments)]
 fn solve(
     py: Python<'_>,
@@ -503,8 +509,9 @@ fn solve(
     beta_mode: Option<&str>,
     max_outer: usize,
     starts: Option<usize>,
+    stage1: Option<&str>,
 ) -> PyResult<Solution> {
-    let (scheme, st) = settings(scheme, seed, effort, beta_mode, max_outer, starts)?;
+    let (scheme, st) = settings(scheme, seed, (effort, stage1), beta_mode, max_outer, starts)?;
     let inst = with_model(&inst.inner, model_option(error_model)?)?;
     let out = py.detach(|| run(&inst, scheme, &st));
     match out.map_err(value_error)? {
@@ -527,7 +534,7 @@ fn run(
 /// the options of `solve`; returns a list with a Solution or the `bdris.Infeasible`
 /// exception (not raised) per instance, in order: the same results as a loop of `solve`.
 #[pyfunction]
-#[pyo3(signature = (instances, scheme = "proposed", seed = 1, effort = "default", error_model = None, beta_mode = None, max_outer = 20, starts = None))]
+#[pyo3(signature = (instances, scheme = "proposed", seed = 1, effort = "default", error_model = None, beta_mode = None, max_outer = 20, starts = None, stage1 = None))]
 #[allow(clippy::too_many_arguments)]
 fn solve_many<'py>(
     py: Python<'py>,
@@ -539,8 +546,9 @@ fn solve_many<'py>(
     beta_mode: Option<&str>,
     max_outer: usize,
     starts: Option<usize>,
+    stage1: Option<&str>,
 ) -> PyResult<Bound<'py, PyList>> {
-    let (scheme, st) = settings(scheme, seed, effort, beta_mode, max_outer, starts)?;
+    let (scheme, st) = settings(scheme, seed, (effort, stage1), beta_mode, max_outer, starts)?;
     let model = model_option(error_model)?;
     let insts = instances
         .iter()

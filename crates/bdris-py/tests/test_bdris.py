@@ -50,6 +50,29 @@ def test_solve_equals_the_cli_bit_for_bit():
     assert np.array_equal(back.theta, sol.theta) and back.sum_rate == sol.sum_rate
 
 
+def test_the_stage1_engine_option_matches_the_cli():
+    inst = realize(4)
+    with tempfile.TemporaryDirectory() as d:
+        ip = os.path.join(d, "inst.json")
+        inst.save(ip)
+        for engine in ["sdr", "socp"]:
+            sol = bdris.solve(inst, seed=4, effort="fast", stage1=engine)
+            op = os.path.join(d, f"sol-{engine}.json")
+            subprocess.run(
+                [os.environ["BDRIS_BIN"], "solve", "--instance", ip, "--seed", "4",
+                 "--effort", "fast", "--stage1", engine, "--out", op],
+                check=True,
+                capture_output=True,
+            )
+            with open(op) as f:
+                cli = json.load(f)
+            assert cli["provenance"]["solver"]["stage1"] == engine
+            assert np.array_equal(sol.V, cplx(cli["v"])), engine
+            assert sol.sum_rate == cli["sum_rate_bps_hz"], engine
+    with pytest.raises(ValueError, match="stage1"):
+        bdris.solve(inst, stage1="cvx")
+
+
 def test_instance_from_arrays_round_trips():
     inst = realize(5, p_max_dbm=35)
     again = bdris.Instance(inst.G, inst.h_r, inst.f, p_max_dbm=35)

@@ -5,7 +5,7 @@ use bdris_channel::{Preset, ScenarioConfig};
 use bdris_manifold::{ConjugateGradient, Settings, Unitary};
 use bdris_system::ao::initial_design;
 use bdris_system::eval::effective_channels;
-use bdris_system::stage1::{Stage1Goal, Stage1Input, Stage1Settings, stage1};
+use bdris_system::stage1::{Stage1Engine, Stage1Goal, Stage1Input, Stage1Settings, stage1};
 use bdris_system::stage2::optimal_beta;
 use bdris_system::stage3::{BetaMode, ThetaCost};
 use bdris_system::{AoSettings, Effort, solve};
@@ -32,11 +32,14 @@ fn stages(c: &mut Criterion) {
     d.beta = optimal_beta(&inst, &h, &streams.iter().collect::<Vec<_>>(), psi).unwrap();
     let mut g = c.benchmark_group("stages_default");
     g.sample_size(20).measurement_time(Duration::from_secs(5));
-    g.bench_function("stage1", |b| {
-        b.iter(|| {
-            let mut rng = rand_chacha::ChaCha20Rng::seed_from_u64(1);
-            black_box(
-                stage1(
+    // One Stage-1 call from the initial design, per engine at its default settings.
+    for engine in [Stage1Engine::Socp, Stage1Engine::Sdr] {
+        let mut settings = Stage1Settings::default();
+        settings.engine = engine;
+        g.bench_function(format!("stage1_{engine}"), |b| {
+            b.iter(|| {
+                let mut rng = rand_chacha::ChaCha20Rng::seed_from_u64(1);
+                let out = stage1(
                     &Stage1Input {
                         inst: &inst,
                         h: &h,
@@ -45,14 +48,14 @@ fn stages(c: &mut Criterion) {
                         psi,
                         goal: Stage1Goal::SumRate,
                     },
-                    &Stage1Settings::default(),
+                    &settings,
                     &mut rng,
                 )
-                .unwrap()
-                .sdp_solves,
-            )
-        })
-    });
+                .unwrap();
+                black_box((out.sdp_solves, out.socp_solves))
+            })
+        });
+    }
     g.bench_function("stage2", |b| {
         b.iter(|| {
             black_box(optimal_beta(&inst, &h, &streams.iter().collect::<Vec<_>>(), psi).unwrap())

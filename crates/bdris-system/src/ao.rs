@@ -13,7 +13,7 @@ use crate::error::SystemError;
 use crate::eval::{accept_if_not_worse, effective_channels};
 use crate::feasibility::{PhaseOneSettings, necessary_conditions, phase_one};
 use crate::outcome::{Outcome, Solved, StartKind, row};
-use crate::stage1::{Stage1Goal, Stage1Input, Stage1Settings, stage1};
+use crate::stage1::{Stage1Engine, Stage1Goal, Stage1Input, Stage1Settings, stage1};
 use crate::stage2::optimal_beta;
 use crate::stage3::{self, BetaMode, Stage3Settings};
 use crate::{C64, CMat, CVec, Instance};
@@ -126,23 +126,27 @@ impl AoSettings {
     /// designs — `initial`, `warm_start`, `nest_design` — as whether they were given).
     pub fn to_json(&self) -> serde_json::Value {
         let s1 = &self.stage1;
-        let sv = &s1.solver;
+        let clarabel = |sv: &bdris_convex::SolverSettings| {
+            serde_json::json!({
+                "max_iter": sv.max_iter,
+                "tol_gap_abs": sv.tol_gap_abs,
+                "tol_gap_rel": sv.tol_gap_rel,
+                "tol_feas": sv.tol_feas,
+                "time_limit_s": sv.time_limit.map(|t| t.as_secs_f64()),
+                "accept_almost_solved": sv.accept_almost_solved,
+                "chordal_decomposition": sv.chordal_decomposition,
+                "iterative_refinement": sv.iterative_refinement,
+            })
+        };
         serde_json::json!({
             "architecture": self.architecture,
             "max_outer": self.max_outer,
             "rel_tol": self.rel_tol,
             "stage1": {
+                "engine": s1.engine,
                 "sca": {"max_iters": s1.sca.max_iters, "rel_tol": s1.sca.rel_tol},
-                "solver": {
-                    "max_iter": sv.max_iter,
-                    "tol_gap_abs": sv.tol_gap_abs,
-                    "tol_gap_rel": sv.tol_gap_rel,
-                    "tol_feas": sv.tol_feas,
-                    "time_limit_s": sv.time_limit.map(|t| t.as_secs_f64()),
-                    "accept_almost_solved": sv.accept_almost_solved,
-                    "chordal_decomposition": sv.chordal_decomposition,
-                    "iterative_refinement": sv.iterative_refinement,
-                },
+                "solver": clarabel(&s1.solver),
+                "socp_solver": clarabel(&s1.socp_solver),
                 "randomizations": s1.randomizations,
                 "no_common": s1.no_common,
                 "reuse_setup": s1.reuse_setup,
@@ -168,16 +172,20 @@ impl AoSettings {
     }
 
     /// The settings of `bdris solve` (and the Python `solve`) with these options: the
-    /// effort's, then the β form, the AO cap, the number of starts and the seed. Errors
-    /// name the option (`max-outer`, `starts`).
+    /// effort's, then the Stage-1 engine, the β form, the AO cap, the number of starts and
+    /// the seed. Errors name the option (`max-outer`, `starts`).
     pub fn from_options(
         effort: Effort,
+        stage1: Option<Stage1Engine>,
         beta_mode: Option<BetaMode>,
         max_outer: usize,
         starts: Option<usize>,
         seed: u64,
     ) -> Result<Self, SystemError> {
         let mut st = AoSettings::with_effort(effort);
+        if let Some(engine) = stage1 {
+            st.stage1.engine = engine;
+        }
         if let Some(mode) = beta_mode {
             st.stage3.beta_mode = mode;
         }
@@ -342,7 +350,7 @@ fn solve_sharing(
     let nested = settings.nest
         && settings.run_stage3
         && settings.architecture != Architecture::SingleConnected;
-    let mut sdp_before = 0;
+    let (mut sdp_before, mut socp_before) = (0, 0);
     if nested {
         let given = settings.nest_design.as_ref().filter(|d| {
             d.check(inst).is_ok()
@@ -373,6 +381,7 @@ fn solve_sharing(
             }
             if let Outcome::Solved(b1) = b1 {
                 sdp_before = b1.sdp_solves_all_starts;
+                socp_before = b1.socp_solves_all_starts;
                 starts.push(Start::new(StartKind::SingleConnected, b1.design));
             }
         }
@@ -399,10 +408,11 @@ fn solve_sharing(
         }
     };
     let mut best: Option<Outcome> = None;
-    let mut sdp_total = sdp_before;
+    let (mut sdp_total, mut socp_total) = (sdp_before, socp_before);
     for out in outcomes {
         if let Outcome::Solved(s) = &out {
             sdp_total += s.sdp_solves;
+            socp_total += s.socp_solves;
         }
         best = Some(match best {
             None => out,
@@ -413,6 +423,7 @@ fn solve_sharing(
     if let Outcome::Solved(s) = &mut out {
         s.elapsed = start.elapsed();
         s.sdp_solves_all_starts = sdp_total;
+        s.socp_solves_all_starts = socp_total;
     }
     Ok((out, half))
 }
@@ -472,6 +483,7 @@ fn screened(
         }));
         t.trace = trace;
         t.sdp_solves += head.sdp_solves;
+        t.socp_solves += head.socp_solves;
         t.start = head.start;
         outs[i] = Outcome::Solved(t);
     }
@@ -538,6 +550,7 @@ fn solve_from(
         &mut rng,
     )?;
     let mut sdp_total = phase.sdp_solves;
+    let mut socp_total = phase.socp_solves;
     let mut ev = match phase.start {
         Ok(ev) => ev,
         Err(why) => return Ok((Outcome::Infeasible(why), None)),
@@ -548,7 +561,7 @@ fn solve_from(
     } else {
         settings.stage3.beta_mode
     };
-    let mut trace = vec![row(0, &ev, [0.0; 3], 0, false, Default::default())];
+    let mut trace = vec![row(0, &ev, [0.0; 3], (0, 0), false, Default::default())];
     let mut half = None;
     let mut skip_stage3 = false;
     for it in 1..=settings.max_outer {
@@ -556,7 +569,7 @@ fn solve_from(
         // Stage 1.
         let t0 = Instant::now();
         let h = effective_channels(inst, &d.theta);
-        let (mut improved1, mut sdp) = (false, 0);
+        let (mut improved1, mut sdp, mut socp) = (false, 0, 0);
         // A start after the shared first half has had this Stage 1 (same Θ, design and
         // seed): running it again would only continue that SCA where it stopped.
         if settings.run_stage1 && !(it == 1 && s0.stage1_done) {
@@ -571,6 +584,7 @@ fn solve_from(
             };
             if let Ok(out) = stage1(&input, &settings.stage1, &mut rng) {
                 sdp = out.sdp_solves;
+                socp = out.socp_solves;
                 if out.improved {
                     let mut cand = d.clone();
                     cand.set_streams(out.streams);
@@ -579,6 +593,7 @@ fn solve_from(
             }
         }
         sdp_total += sdp;
+        socp_total += socp;
         let t1 = Instant::now();
         // Stage 2.
         if settings.fixed_beta.is_none() {
@@ -621,7 +636,7 @@ fn solve_from(
                 (t2 - t1).as_secs_f64(),
                 (t3 - t2).as_secs_f64(),
             ],
-            sdp,
+            (sdp, socp),
             improved1,
             s3,
         ));
@@ -635,6 +650,8 @@ fn solve_from(
         trace,
         sdp_solves: sdp_total,
         sdp_solves_all_starts: sdp_total,
+        socp_solves: socp_total,
+        socp_solves_all_starts: socp_total,
         elapsed: start.elapsed(),
         start: s0.kind,
     }));
@@ -644,6 +661,7 @@ fn solve_from(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::outcome::TraceRow;
     use bdris_channel::{Preset, ScenarioConfig};
 
     /// The premise of sharing Benchmark-1's first half-iteration: from Θ = I, the first
@@ -715,8 +733,9 @@ mod tests {
             }
         };
         let s = after(2);
-        assert_eq!(s.trace[1].sdp_solves, 0, "no Stage 1 in iteration 1");
-        assert!(s.trace[2].sdp_solves >= 1, "Stage 1 in iteration 2");
+        let solves = |r: &TraceRow| r.sdp_solves + r.socp_solves;
+        assert_eq!(solves(&s.trace[1]), 0, "no Stage 1 in iteration 1");
+        assert!(solves(&s.trace[2]) >= 1, "Stage 1 in iteration 2");
         let one = after(1);
         assert_eq!((&one.design.v0, &one.design.v), (&half.v0, &half.v));
         assert_eq!(one.design.beta, half.beta);

@@ -162,10 +162,11 @@ pub(crate) struct PhaseOneSettings<'a> {
 }
 
 /// The result of phase one: a feasible start with its evaluation, or the reason there is
-/// none; and the SDP solves it took.
+/// none; and the SDP and SOCP solves it took.
 pub(crate) struct PhaseOne {
     pub start: Result<Evaluation, Infeasibility>,
     pub sdp_solves: usize,
+    pub socp_solves: usize,
 }
 
 /// Makes `d` a feasible start on its own Θ: β by Stage 2 (or the fixed β), the EH phase one
@@ -180,10 +181,12 @@ pub(crate) fn phase_one(
     rng: &mut dyn Rng,
 ) -> Result<PhaseOne, SystemError> {
     let mut sdp_solves = 0;
-    let infeasible = |why, sdp_solves| {
+    let mut socp_solves = 0;
+    let infeasible = |why, (sdp_solves, socp_solves)| {
         Ok(PhaseOne {
             start: Err(why),
             sdp_solves,
+            socp_solves,
         })
     };
     let first = match settings.fixed_beta {
@@ -199,7 +202,7 @@ pub(crate) fn phase_one(
             d.set_streams(s);
             match optimal_beta(inst, h, &d.stream_refs(), psi) {
                 Ok(b) => d.beta = b,
-                Err(e) => return infeasible(eh_infeasible(&e, false), sdp_solves),
+                Err(e) => return infeasible(eh_infeasible(&e, false), (sdp_solves, socp_solves)),
             }
         }
     }
@@ -221,6 +224,7 @@ pub(crate) fn phase_one(
             break;
         };
         sdp_solves += out.sdp_solves;
+        socp_solves += out.socp_solves;
         if !out.improved {
             break;
         }
@@ -228,20 +232,21 @@ pub(crate) fn phase_one(
         if settings.fixed_beta.is_none() {
             match optimal_beta(inst, h, &d.stream_refs(), psi) {
                 Ok(b) => d.beta = b,
-                Err(e) => return infeasible(eh_infeasible(&e, false), sdp_solves),
+                Err(e) => return infeasible(eh_infeasible(&e, false), (sdp_solves, socp_solves)),
             }
         }
         ev = evaluate(inst, d)?;
     }
     if ev.split_margin_bps_hz < 0.0 || !ev.checks.qos || !ev.checks.common_rate {
-        return infeasible(qos_unmet(inst, &ev), sdp_solves);
+        return infeasible(qos_unmet(inst, &ev), (sdp_solves, socp_solves));
     }
     if !ev.feasible {
-        return infeasible(start_check_failed(&ev), sdp_solves);
+        return infeasible(start_check_failed(&ev), (sdp_solves, socp_solves));
     }
     Ok(PhaseOne {
         start: Ok(ev),
         sdp_solves,
+        socp_solves,
     })
 }
 

@@ -23,6 +23,8 @@ pub struct TraceRow {
     pub stage3_s: f64,
     /// SDP solves in Stage 1.
     pub sdp_solves: usize,
+    /// SOCP solves in Stage 1.
+    pub socp_solves: usize,
     /// Stage 1 changed the precoders.
     pub stage1_improved: bool,
     /// Stage 3 changed Θ.
@@ -50,6 +52,10 @@ pub struct Solved {
     pub sdp_solves: usize,
     /// SDP solves of every start (and of the nested single-connected solve).
     pub sdp_solves_all_starts: usize,
+    /// SOCP solves of the start that won (the SOCP Stage-1 engine).
+    pub socp_solves: usize,
+    /// SOCP solves of every start (and of the nested single-connected solve).
+    pub socp_solves_all_starts: usize,
     /// Wall-clock time of the whole solve, every start included.
     pub elapsed: Duration,
     /// The start the design came from.
@@ -67,6 +73,8 @@ impl Solved {
             "ao_iterations": self.trace.len().saturating_sub(1),
             "sdp_solves": self.sdp_solves,
             "sdp_solves_all_starts": self.sdp_solves_all_starts,
+            "socp_solves": self.socp_solves,
+            "socp_solves_all_starts": self.socp_solves_all_starts,
             "stage1_s": sum(|r| r.stage1_s),
             "stage2_s": sum(|r| r.stage2_s),
             "stage3_s": sum(|r| r.stage3_s),
@@ -90,7 +98,7 @@ pub enum Outcome {
 impl TraceRow {
     /// A one-row trace for a design that was not iterated (Benchmark-4).
     pub fn single(ev: &Evaluation) -> Self {
-        row(0, ev, [0.0; 3], 0, false, Stage3Outcome::default())
+        row(0, ev, [0.0; 3], (0, 0), false, Stage3Outcome::default())
     }
 }
 
@@ -98,7 +106,7 @@ pub(crate) fn row(
     iteration: usize,
     ev: &Evaluation,
     times: [f64; 3],
-    sdp_solves: usize,
+    (sdp_solves, socp_solves): (usize, usize),
     stage1_improved: bool,
     stage3: Stage3Outcome,
 ) -> TraceRow {
@@ -109,6 +117,7 @@ pub(crate) fn row(
         stage2_s: times[1],
         stage3_s: times[2],
         sdp_solves,
+        socp_solves,
         stage1_improved,
         stage3_accepted: stage3.accepted,
         stage3_iterations: stage3.iterations,

@@ -273,6 +273,8 @@ pub fn solve_scheme(
                         trace,
                         sdp_solves: 0,
                         sdp_solves_all_starts: 0,
+                        socp_solves: 0,
+                        socp_solves_all_starts: 0,
                         start: StartKind::Given,
                         elapsed: start.elapsed(),
                     })));

@@ -28,15 +28,58 @@ pub enum Stage1Goal {
     QosMargin,
 }
 
+/// How Stage 1 optimizes the precoders.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Stage1Engine {
+    /// SCA on the rank-one precoders themselves, one second-order-cone program per step
+    /// (`crate::stage1_socp`); a call whose expansion point has a zero stream goes to the
+    /// SDR engine, which can switch it on. The default.
+    #[default]
+    Socp,
+    /// The paper's method: SCA on the semidefinite relaxation, then rank-one extraction
+    /// and Gaussian randomization (the reference).
+    Sdr,
+}
+
+impl std::str::FromStr for Stage1Engine {
+    type Err = SystemError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "socp" => Ok(Stage1Engine::Socp),
+            "sdr" => Ok(Stage1Engine::Sdr),
+            other => Err(SystemError::invalid(
+                "stage1",
+                format!("unknown engine `{other}` (expected socp or sdr)"),
+            )),
+        }
+    }
+}
+
+impl std::fmt::Display for Stage1Engine {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Stage1Engine::Socp => "socp",
+            Stage1Engine::Sdr => "sdr",
+        })
+    }
+}
+
 /// Settings of Stage 1.
 #[derive(Clone, Debug)]
 #[non_exhaustive]
 pub struct Stage1Settings {
-    /// SCA iterations and tolerance.
+    /// The engine. Default [`Stage1Engine::Socp`].
+    pub engine: Stage1Engine,
+    /// SCA steps per call and tolerance (both engines).
     pub sca: ScaSettings,
-    /// Clarabel settings. Default: Clarabel's, with gap and feasibility tolerances 1e-6, no
-    /// chordal decomposition and no iterative refinement.
+    /// Clarabel settings of the SDR engine. Default: Clarabel's, with gap and feasibility
+    /// tolerances 1e-6, no chordal decomposition and no iterative refinement.
     pub solver: SolverSettings,
+    /// Clarabel settings of the SOCP engine. Default: as `solver` but with iterative
+    /// refinement, without which Clarabel's steps on these cones stall near the optimum
+    /// (`InsufficientProgress`) on many SCA steps.
+    pub socp_solver: SolverSettings,
     /// Gaussian-randomization candidates per extraction. Default 50.
     pub randomizations: usize,
     /// No common stream (SDMA): V₀ = 0 and r^c = 0, every user's QoS from its private
@@ -68,9 +111,13 @@ impl Default for Stage1Settings {
         // 1–60 of the default preset at the default effort it cost 15–18 % of the median
         // solve time for the same mean sum-rate (docs/benchmarks.md).
         solver.iterative_refinement = false;
+        let mut socp_solver = solver.clone();
+        socp_solver.iterative_refinement = true;
         Stage1Settings {
+            engine: Stage1Engine::default(),
             sca,
             solver,
+            socp_solver,
             randomizations: 50,
             no_common: false,
             reuse_setup: true,
@@ -85,8 +132,10 @@ pub struct Stage1Outcome {
     pub streams: Vec<CVec>,
     /// True if the precoders changed.
     pub improved: bool,
-    /// SDP solves done.
+    /// SDP solves done (the SDR engine).
     pub sdp_solves: usize,
+    /// SOCP solves done (the SOCP engine).
+    pub socp_solves: usize,
     /// Objective of the last relaxed problem (bit/s/Hz, or the QoS margin in phase one).
     pub relaxed_objective: f64,
     /// λ₂/λ₁ of each relaxed stream matrix at the end (0 = rank one).
@@ -94,21 +143,21 @@ pub struct Stage1Outcome {
 }
 
 /// Per-user data in solver units.
-struct Scaled {
+pub(crate) struct Scaled {
     /// H̃_m − δ̃_m² I and H̃_m + δ̃_m² I.
-    minus: Vec<CMat>,
-    plus: Vec<CMat>,
+    pub(crate) minus: Vec<CMat>,
+    pub(crate) plus: Vec<CMat>,
     /// σ̄_m² / σ_d² = β_m σ²/σ_d² + 1.
-    noise_bar: Vec<f64>,
+    pub(crate) noise_bar: Vec<f64>,
     /// σ² / σ_d².
-    noise: f64,
+    pub(crate) noise: f64,
     /// Ψ / σ_d².
-    psi: f64,
+    pub(crate) psi: f64,
     /// Scaled channels √κ h_m and error radii δ̃_m = √(ϱ) ‖√κ h_m‖ (vector error model).
-    hs: Vec<CVec>,
-    delta: Vec<f64>,
+    pub(crate) hs: Vec<CVec>,
+    pub(crate) delta: Vec<f64>,
     /// The vector error model: worst cases by the S-procedure instead of H̃ ∓ δ̃² I.
-    vector: bool,
+    pub(crate) vector: bool,
 }
 
 fn scale(inst: &Instance, h: &[CVec], beta: &[f64], psi: f64) -> Scaled {
@@ -379,11 +428,123 @@ pub struct Stage1Input<'a> {
     pub goal: Stage1Goal,
 }
 
+/// The score of candidate precoders `c` (watts scale): the exact worst-case sum-rate
+/// (`SumRate`) or QoS split margin (`QosMargin`), `None` if a constraint fails. With no
+/// common stream the private rates must clear R_min by [`crate::eval::NO_COMMON_QOS_MARGIN`].
+fn judge(
+    inst: &Instance,
+    h: &[CVec],
+    beta: &[f64],
+    psi: f64,
+    goal: Stage1Goal,
+    no_common: bool,
+    c: &[CVec],
+) -> Option<f64> {
+    let p = inst.params();
+    let refs: Vec<&CVec> = c.iter().collect();
+    match goal {
+        Stage1Goal::SumRate => {
+            let score = feasible_sum_rate(inst, h, &refs, beta, psi)?;
+            if no_common {
+                // No common stream covers a shortfall: keep the private rates a hair
+                // above R_min (crate::eval::NO_COMMON_QOS_MARGIN).
+                let (_, rp) = worst_case_rates(inst, h, &refs, beta, psi, true)?;
+                let floor = p.r_min_bps_hz * (1.0 + crate::eval::NO_COMMON_QOS_MARGIN);
+                if rp.iter().any(|&r| r < floor) {
+                    return None;
+                }
+            }
+            Some(score)
+        }
+        Stage1Goal::QosMargin => qos_margin(inst, h, &refs, beta, psi),
+    }
+}
+
 /// Runs Stage 1 from the current precoders `input.streams` with fixed β and channels
-/// `input.h`. Extracted candidates are judged by the true worst-case sum-rate and
-/// constraints; the best feasible one replaces the current precoders only if it is better
-/// (or, in phase one, if the current ones are infeasible).
+/// `input.h`, on the engine `settings.engine` asks for. Candidates are judged by the
+/// true worst-case sum-rate and constraints; the best feasible one replaces the current
+/// precoders only if it is better (or, in phase one, if the current ones are infeasible).
+///
+/// The SOCP engine hands a call to the SDR engine when the current precoders have a zero
+/// stream (its vector minorant cannot switch it on) or when its first step fails.
 pub fn stage1(
+    input: &Stage1Input,
+    settings: &Stage1Settings,
+    rng: &mut dyn Rng,
+) -> Result<Stage1Outcome, SystemError> {
+    if settings.engine == Stage1Engine::Socp
+        && !crate::stage1_socp::needs_relaxation(input.streams, settings.no_common)
+    {
+        if let Ok(out) = stage1_vectors(input, settings) {
+            return Ok(out);
+        }
+    }
+    stage1_sdr(input, settings, rng)
+}
+
+/// Stage 1 on the SOCP engine (`crate::stage1_socp`): SCA on the rank-one precoders
+/// from the current ones; every accepted step is feasible and better by the exact
+/// evaluator.
+fn stage1_vectors(
+    input: &Stage1Input,
+    settings: &Stage1Settings,
+) -> Result<Stage1Outcome, SystemError> {
+    let Stage1Input {
+        inst,
+        h,
+        streams,
+        beta,
+        psi,
+        goal,
+    } = *input;
+    let p = inst.params();
+    let sc = scale(inst, h, beta, psi);
+    let unit = C64::new((1.0 / p.p_max_w).sqrt(), 0.0);
+    let full = C64::new(p.p_max_w.sqrt(), 0.0);
+    let x0: Vec<CVec> = streams.iter().map(|v| v * unit).collect();
+    let current = judge(inst, h, beta, psi, goal, settings.no_common, streams);
+    let to_watts = |x: &[CVec]| -> Vec<CVec> {
+        let mut c: Vec<CVec> = x.to_vec();
+        if settings.no_common {
+            c[0].fill(C64::new(0.0, 0.0));
+        }
+        let tot: f64 = c.iter().map(|v| v.norm_squared()).sum();
+        if tot > 0.0 {
+            let k = full / C64::new(tot.sqrt(), 0.0);
+            c.iter_mut().for_each(|v| *v *= k);
+        }
+        c
+    };
+    let mut resolver = Resolver::new(settings.socp_solver.clone());
+    let sca = crate::stage1_socp::VectorSca {
+        sc: &sc,
+        beta,
+        r_min: p.r_min_bps_hz,
+        goal,
+        no_common: settings.no_common,
+        max_iters: settings.sca.max_iters,
+        rel_tol: settings.sca.rel_tol,
+    };
+    let run = sca.run(x0, current, &mut resolver, to_watts, |c| {
+        judge(inst, h, beta, psi, goal, settings.no_common, c)
+    })?;
+    let last = run.steps.last().map_or(f64::NAN, |s| s.0);
+    let (new_streams, improved) = match run.best {
+        Some((c, _)) => (c, true),
+        None => (streams.to_vec(), false),
+    };
+    Ok(Stage1Outcome {
+        streams: new_streams,
+        improved,
+        sdp_solves: 0,
+        socp_solves: run.solves,
+        relaxed_objective: last,
+        rank_ratios: vec![0.0; streams.len()],
+    })
+}
+
+/// Stage 1 on the SDR engine: the paper's method.
+fn stage1_sdr(
     input: &Stage1Input,
     settings: &Stage1Settings,
     rng: &mut dyn Rng,
@@ -485,25 +646,7 @@ pub fn stage1(
             }
         }
     };
-    let judge = |c: &[CVec]| -> Option<f64> {
-        let refs: Vec<&CVec> = c.iter().collect();
-        match goal {
-            Stage1Goal::SumRate => {
-                let score = feasible_sum_rate(inst, h, &refs, beta, psi)?;
-                if settings.no_common {
-                    // No common stream covers a shortfall: keep the private rates a
-                    // hair above R_min (crate::eval::NO_COMMON_QOS_MARGIN).
-                    let (_, rp) = worst_case_rates(inst, h, &refs, beta, psi, true)?;
-                    let floor = p.r_min_bps_hz * (1.0 + crate::eval::NO_COMMON_QOS_MARGIN);
-                    if rp.iter().any(|&r| r < floor) {
-                        return None;
-                    }
-                }
-                Some(score)
-            }
-            Stage1Goal::QosMargin => qos_margin(inst, h, &refs, beta, psi),
-        }
-    };
+    let judge = |c: &[CVec]| judge(inst, h, beta, psi, goal, settings.no_common, c);
     let mut principal: Vec<CVec> = ranks.iter().map(|r| r.v.clone()).collect();
     rescale(&mut principal);
     let mut best = judge(&principal).map(|s| (principal, s));
@@ -523,6 +666,7 @@ pub fn stage1(
         streams: new_streams,
         improved,
         sdp_solves: solves,
+        socp_solves: 0,
         relaxed_objective: relaxed_obj,
         rank_ratios,
     })

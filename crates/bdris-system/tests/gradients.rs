@@ -148,7 +148,14 @@ fn cost_against_the_evaluator(model: ErrorModel) {
     let s = cfg.validate().unwrap();
     let inst = s.realize(2, 0).instance;
     let psi = eh::psi(&inst.params().eh).unwrap();
-    let Outcome::Solved(sol) = solve(&inst, &AoSettings::with_effort(Effort::Fast)).unwrap() else {
+    // The design of the SDR engine: the SOCP engine's design of this seed keeps private
+    // streams whose worst-case useful power is barely positive (rates ~1e-6 to 1e-5
+    // bit/s/Hz), next to the kink of the rate's max(0, ·): finite differences at steps
+    // above ~1e-4 cross it, and the best-fitting window then has slope 1 whatever the
+    // gradient (below 1e-4 the errors fall as t², as they must).
+    let mut st = AoSettings::with_effort(Effort::Fast);
+    st.stage1.engine = bdris_system::stage1::Stage1Engine::Sdr;
+    let Outcome::Solved(sol) = solve(&inst, &st).unwrap() else {
         panic!("seed 2 is feasible")
     };
     let d = &sol.design;

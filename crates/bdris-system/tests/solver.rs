@@ -47,7 +47,7 @@ fn solutions_are_feasible_and_the_trace_is_monotone() {
                     "seed {seed}: trace decreased"
                 );
             }
-            assert!(s.trace.len() >= 2 && s.sdp_solves > 0);
+            assert!(s.trace.len() >= 2 && s.sdp_solves + s.socp_solves > 0);
             // The architecture is respected: off-block entries are zero.
             if let Architecture::GroupConnected(g) = arch {
                 for i in 0..inst.l() {

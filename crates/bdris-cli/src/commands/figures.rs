@@ -45,6 +45,10 @@ pub struct RunArgs {
     /// Search effort of every solve: fast, default or thorough (see `bdris solve --help`).
     #[arg(long, default_value = "default")]
     pub effort: String,
+    /// Stage-1 engine of every solve: socp (the default) or sdr (the paper's, the
+    /// reference); see `bdris solve --help`.
+    #[arg(long, default_value = "socp", value_name = "ENGINE")]
+    pub stage1: String,
 }
 
 fn parse_shard(a: &RunArgs) -> Result<Option<(usize, usize)>, String> {
@@ -133,6 +137,10 @@ pub fn run_sweeps(sweeps: Vec<crate::sweeps::Sweep>, a: &RunArgs) -> Result<(), 
         seed: a.seed,
         effort: a
             .effort
+            .parse()
+            .map_err(|e: bdris_system::SystemError| CliError::usage(format!("--{e}")))?,
+        stage1: a
+            .stage1
             .parse()
             .map_err(|e: bdris_system::SystemError| CliError::usage(format!("--{e}")))?,
     };

@@ -9,7 +9,6 @@ use bdris_channel::Instance;
 use bdris_channel::units::{bps_hz_to_mbps, w_to_dbm};
 use bdris_system::robustness::{ErrorModel, RobustnessReport, verify};
 use bdris_system::schemes::{Scheme, solve_scheme};
-use bdris_system::stage3::BetaMode;
 use bdris_system::{AoSettings, Effort, Outcome, Solved, TraceRow};
 use clap::Args;
 use serde_json::Value;
@@ -42,6 +41,12 @@ pub struct SolveArgs {
     /// starts, all run to the end). docs/quality.md has the numbers.
     #[arg(long, default_value = "default")]
     pub effort: String,
+    /// How Stage 1 optimizes the precoders: `socp` (SCA on the rank-one precoders, a
+    /// second-order-cone program per step; the default) or `sdr` (the paper's SCA on the
+    /// semidefinite relaxation with Gaussian randomization, the reference).
+    /// docs/benchmarks.md compares them.
+    #[arg(long, value_name = "ENGINE")]
+    pub stage1: Option<String>,
     /// How β enters Stage 3: `implicit` (β = β*(Θ)), `fixed` (the paper's) or `both`
     /// (each step runs both and keeps the better). Default: the effort's (fast: implicit,
     /// otherwise fixed).
@@ -49,7 +54,8 @@ pub struct SolveArgs {
     pub beta_mode: Option<String>,
     /// What the CSI error bound bounds, and so what the design is robust to:
     /// `covariance` (Lemma 1, the paper's design; the default) or `vector`
-    /// (‖Δh_m‖ ≤ δ_m, the error the paper states; S-procedure Stage 1, ~10× slower).
+    /// (‖Δh_m‖ ≤ δ_m, the error the paper states; closed-form worst cases on the SOCP
+    /// engine, S-procedure LMIs on the SDR engine, ~15× slower there).
     /// The same as `--set design.error_model=…`; works with --instance too.
     #[arg(long, value_name = "MODEL")]
     pub error_model: Option<String>,
@@ -67,7 +73,7 @@ pub struct SolveArgs {
     /// Re-solve the solution file FILE (written by `--out`): its instance and every
     /// solver option are read from the file, and the new design is compared with the
     /// file's, bit for bit. Takes the place of the instance and solver options.
-    #[arg(long, value_name = "FILE", conflicts_with_all = ["instance", "preset", "config", "overrides", "index", "scheme", "effort", "beta_mode", "starts", "error_model", "max_outer", "solver_seed"])]
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["instance", "preset", "config", "overrides", "index", "scheme", "effort", "stage1", "beta_mode", "starts", "error_model", "max_outer", "solver_seed"])]
     pub from: Option<PathBuf>,
     /// Also write the solution (design, rates and the instance solved) for numpy
     /// (`FILE.npz`, `numpy.load`) or MATLAB (`FILE.mat`, level 5, `load`); repeatable.
@@ -110,6 +116,7 @@ pub fn build_report(
         "status": "solved",
         "scheme": scheme.name(),
         "effort": effort,
+        "stage1": st.stage1.engine,
         "error_model": inst.params().error_model,
         "beta_mode": format!("{beta_mode:?}").to_lowercase(),
         "starts": st.starts,
@@ -121,6 +128,8 @@ pub fn build_report(
         "sum_rate_mbps": ev.sum_rate_mbps,
         "ao_iterations": s.trace.len() - 1,
         "sdp_solves": s.sdp_solves,
+        "socp_solves": s.socp_solves,
+        "socp_solves_all_starts": s.socp_solves_all_starts,
         "elapsed_s": s.elapsed.as_secs_f64(),
         "evaluation": ev,
         "trace": s.trace,
@@ -130,7 +139,7 @@ pub fn build_report(
     }
     json["stats"] = s.stats();
     let mut text = String::new();
-    text_report(&mut text, inst, scheme, effort, beta_mode, s, robustness)
+    text_report(&mut text, inst, (scheme, st, effort), s, robustness)
         .expect("writing to a String cannot fail");
     SolveReport { json, text }
 }
@@ -138,9 +147,7 @@ pub fn build_report(
 fn text_report(
     t: &mut String,
     inst: &Instance,
-    scheme: Scheme,
-    effort: Effort,
-    beta_mode: BetaMode,
+    (scheme, st, effort): (Scheme, &AoSettings, Effort),
     s: &Solved,
     robustness: &[RobustnessReport],
 ) -> std::fmt::Result {
@@ -148,7 +155,7 @@ fn text_report(
     let mbps = |r: f64| bps_hz_to_mbps(r, p.bandwidth_hz);
     writeln!(
         t,
-        "bdris solve: K = {}, L = {}, M = {}, P_max = {:.1} dBm, ϱ = {} ({} errors), scheme {}, effort {}, β {}",
+        "bdris solve: K = {}, L = {}, M = {}, P_max = {:.1} dBm, ϱ = {} ({} errors), scheme {}, effort {}, stage 1 {}, β {}",
         inst.k(),
         inst.l(),
         inst.m(),
@@ -157,7 +164,8 @@ fn text_report(
         p.error_model,
         scheme.name(),
         format!("{effort:?}").to_lowercase(),
-        format!("{beta_mode:?}").to_lowercase()
+        st.stage1.engine,
+        format!("{:?}", st.stage3.beta_mode).to_lowercase()
     )?;
     writeln!(
         t,
@@ -179,12 +187,14 @@ fn text_report(
     let ms = |f: fn(&TraceRow) -> f64| s.trace.iter().map(f).sum::<f64>() * 1e3;
     writeln!(
         t,
-        "  sum-rate {:.4} Mbit/s ({:.4} bit/s/Hz), {} AO iterations, {} SDP solves (from the {} start; {} SDPs over all starts)",
+        "  sum-rate {:.4} Mbit/s ({:.4} bit/s/Hz), {} AO iterations, {} SOCP + {} SDP solves (from the {} start; {} + {} over all starts)",
         s.evaluation.sum_rate_mbps,
         s.evaluation.sum_rate_bps_hz,
         s.trace.len() - 1,
+        s.socp_solves,
         s.sdp_solves,
         s.start,
+        s.socp_solves_all_starts,
         s.sdp_solves_all_starts
     )?;
     writeln!(
@@ -391,6 +401,7 @@ fn provenance(
             "scheme": scheme.name(),
             "effort": effort,
             "seed": st.seed,
+            "stage1": st.stage1.engine,
             "beta_mode": format!("{:?}", st.stage3.beta_mode).to_lowercase(),
             "max_outer": st.max_outer,
             "starts": st.starts,
@@ -444,9 +455,16 @@ fn from_file(path: &std::path::Path) -> Result<FromFile, CliError> {
             ))
         })
     };
+    // Files written before the SOCP engine have no `stage1`: they were made by the SDR
+    // engine, the only one then.
+    let stage1 = match solver.get("stage1") {
+        None => "sdr".to_string(),
+        Some(_) => text_of("stage1")?,
+    };
     let (scheme, settings, effort) = solver_settings(
         &text_of("scheme")?,
         &text_of("effort")?,
+        Some(&stage1),
         Some(&text_of("beta_mode")?),
         number("max_outer")? as usize,
         Some(number("starts")? as usize),
@@ -474,6 +492,7 @@ fn settings(a: &SolveArgs) -> Result<(Scheme, AoSettings, Effort), CliError> {
     solver_settings(
         &a.scheme,
         &a.effort,
+        a.stage1.as_deref(),
         a.beta_mode.as_deref(),
         a.max_outer,
         a.starts,
@@ -485,6 +504,7 @@ fn settings(a: &SolveArgs) -> Result<(Scheme, AoSettings, Effort), CliError> {
 fn solver_settings(
     scheme: &str,
     effort: &str,
+    stage1: Option<&str>,
     beta_mode: Option<&str>,
     max_outer: usize,
     starts: Option<usize>,
@@ -493,13 +513,15 @@ fn solver_settings(
     let usage = |e: bdris_system::SystemError| CliError::usage(format!("--{e}"));
     let effort: Effort = effort.parse().map_err(usage)?;
     let scheme: Scheme = scheme.parse().map_err(usage)?;
+    let stage1 = stage1.map(str::parse).transpose().map_err(usage)?;
     let beta_mode = beta_mode.map(str::parse).transpose().map_err(usage)?;
     if let Some(n) = starts.filter(|&n| n > 64) {
         eprintln!(
             "bdris solve: --starts {n} runs Algorithm 1 {n} times: expect ~{n}× a solve's time"
         );
     }
-    let st = AoSettings::from_options(effort, beta_mode, max_outer, starts, seed).map_err(usage)?;
+    let st = AoSettings::from_options(effort, stage1, beta_mode, max_outer, starts, seed)
+        .map_err(usage)?;
     Ok((scheme, st, effort))
 }
 

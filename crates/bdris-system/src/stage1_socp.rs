@@ -1,0 +1,414 @@
+//! Stage 1 on rank-one precoders: SCA whose every step is a second-order-cone program
+//! over the vectors v₀, v₁, …, v_M themselves (no relaxation, so no extraction and no
+//! randomization).
+//!
+//! Every reverse-convex term is replaced by a minorant that is tight at the expansion
+//! point x̄ (the current precoders in solver units), so each step's optimum is feasible
+//! for the true problem and no worse than x̄ (docs/model.md, "Stage 1 by SOCP"):
+//! - |hᴴx|² ≥ 2 Re(āᴴ hᴴx) − |ā|² with ā = hᴴx̄ (covariance model), and
+//!   |hᴴx| ≥ Re(ūᴴ hᴴx) with ū = ā/|ā| (vector model);
+//! - a rate log2(1 + β s / (β I + σ̄²)) ≥ log2(1 + y²/t) with y² ≤ β s and
+//!   t ≥ β I + σ̄², and ln(1 + y²/t), jointly convex in (y, t > 0), is bounded below by
+//!   its tangent plane at (ȳ, t̄);
+//! - the worst-case incoming power of the EH constraint by the same minorants (for the
+//!   vector model (z₊)² ≥ 2z̄₊z − z̄₊² for z = |hᴴx| − δ‖x‖).
+//!
+//! The constraint y ≥ 0 with y² ≤ β s also keeps every worst-case useful power
+//! non-negative, which the evaluator requires. A stream that is zero at x̄ has a zero
+//! minorant and stays zero; [`needs_relaxation`] tells the dispatcher to give such a call
+//! to the SDR engine, which can switch a stream on.
+
+use crate::eval::NO_COMMON_QOS_MARGIN;
+use crate::stage1::{Scaled, Stage1Goal};
+use crate::{C64, CVec};
+use bdris_convex::{Affine, CVar, ConvexError, Model, Resolver, Scalar};
+use std::f64::consts::LN_2;
+
+/// Relative margin by which each step's QoS and EH rows are tightened, so that a solution
+/// within Clarabel's feasibility tolerance still passes the exact evaluator, which
+/// accepts no QoS shortfall at all.
+const ROW_MARGIN: f64 = 1e-6;
+
+/// The expansion point's per-user values: ā_i = h̃ᴴx̄_i for every stream and ‖x̄_i‖.
+struct Point<'a> {
+    x: &'a [CVec],
+    a: Vec<Vec<C64>>,
+    norms: Vec<f64>,
+}
+
+impl<'a> Point<'a> {
+    fn new(sc: &Scaled, x: &'a [CVec]) -> Self {
+        Point {
+            x,
+            a: sc
+                .hs
+                .iter()
+                .map(|h| x.iter().map(|xi| h.dotc(xi)).collect())
+                .collect(),
+            norms: x.iter().map(|xi| xi.norm()).collect(),
+        }
+    }
+
+    /// (s̄, q̄): the worst-case useful and interfering powers of stream i at user u.
+    fn terms(&self, sc: &Scaled, u: usize, i: usize) -> (f64, f64) {
+        let (a, n, d) = (self.a[u][i].norm(), self.norms[i], sc.delta[u]);
+        if sc.vector {
+            let low = (a - d * n).max(0.0);
+            (low * low, (a + d * n) * (a + d * n))
+        } else {
+            (a * a - d * d * n * n, a * a + d * d * n * n)
+        }
+    }
+
+    /// The unit phase ū of ā (1 where ā = 0).
+    fn phase(&self, u: usize, i: usize) -> C64 {
+        let a = self.a[u][i];
+        if a.norm() > 0.0 {
+            a / a.norm()
+        } else {
+            C64::new(1.0, 0.0)
+        }
+    }
+}
+
+/// True when some stream the step would optimize is zero at the expansion point (the
+/// common one unless `no_common`): its minorant is zero, so SCA on vectors cannot switch
+/// it on, and the SDR engine should take the call.
+pub(crate) fn needs_relaxation(streams: &[CVec], no_common: bool) -> bool {
+    streams
+        .iter()
+        .enumerate()
+        .any(|(i, v)| !(i == 0 && no_common) && v.norm() == 0.0)
+}
+
+/// The variables of one step: the precoders x_i, n_i ≥ ‖x_i‖ (every norm of a precoder
+/// enters through them, which keeps each cone small) and q[u][i] ≥ the worst-case
+/// interference of private stream i at user u (through ρ[u][i] ≥ |h̃_uᴴx_i| for the vector
+/// model); w[u][i] = h̃_uᴴx_i as (Re, Im) expressions.
+struct Vars {
+    x: Vec<CVar>,
+    w: Vec<Vec<(Affine, Affine)>>,
+    norm: Vec<Scalar>,
+    q: Vec<Vec<Option<Scalar>>>,
+}
+
+/// Re(c̄ w) for w = (Re, Im): c.re·w_re + c.im·w_im.
+fn re_conj(c: C64, (wr, wi): &(Affine, Affine)) -> Affine {
+    wr.clone() * c.re + wi.clone() * c.im
+}
+
+/// Builds and solves the SOCP convexified at `pt`, with the EH rows of the users in
+/// `eh_rows`. Returns the new precoders (solver units) and the step's objective.
+#[allow(clippy::too_many_arguments)]
+fn socp_step(
+    sc: &Scaled,
+    beta: &[f64],
+    r_min: f64,
+    pt: &Point,
+    goal: Stage1Goal,
+    no_common: bool,
+    eh_rows: &[bool],
+    resolver: &mut Resolver,
+) -> Result<(Vec<CVec>, f64), ConvexError> {
+    let n_streams = pt.x.len();
+    let m_users = n_streams - 1;
+    let k = pt.x[0].len();
+    let mut model = Model::new();
+    let x: Vec<CVar> = (0..n_streams).map(|_| model.complex_vector(k)).collect();
+    if no_common {
+        for i in 0..k {
+            model.constrain_eq(x[0].re(i), 0.0)?;
+            model.constrain_eq(x[0].im(i), 0.0)?;
+        }
+    }
+    let w = sc
+        .hs
+        .iter()
+        .map(|h| x.iter().map(|xi| xi.inner(h)).collect())
+        .collect();
+    let mut norm = Vec::with_capacity(n_streams);
+    for xi in &x {
+        let n = model.scalar();
+        let mut c = Vec::with_capacity(2 * k);
+        xi.coordinates(1.0, &mut c);
+        model.constrain_soc(n, c)?;
+        norm.push(n);
+    }
+    let norms: Vec<Affine> = norm.iter().map(|&n| n.into()).collect();
+    model.constrain_sum_squares_le(norms, 1.0)?;
+    let mut vars = Vars {
+        x,
+        w,
+        norm,
+        q: Vec::with_capacity(m_users),
+    };
+    for u in 0..m_users {
+        let d = sc.delta[u];
+        let mut row = vec![None];
+        for i in 1..n_streams {
+            let q = model.scalar();
+            let q_bar = pt.terms(sc, u, i).1;
+            let (wr, wi) = &vars.w[u][i];
+            let n = Affine::term(vars.norm[i], d);
+            if sc.vector {
+                // q ≥ (ρ + δ n)² with ρ ≥ |h̃ᴴx|.
+                let rho = model.scalar();
+                model.constrain_soc(rho, vec![wr.clone(), wi.clone()])?;
+                model.constrain_sum_squares_le_near(vec![n + rho], q, q_bar)?;
+            } else {
+                // q ≥ |h̃ᴴx|² + δ² n².
+                model.constrain_sum_squares_le_near(vec![wr.clone(), wi.clone(), n], q, q_bar)?;
+            }
+            row.push(Some(q));
+        }
+        vars.q.push(row);
+    }
+    let shares: Vec<Scalar> = if no_common {
+        Vec::new()
+    } else {
+        (0..m_users).map(|_| model.nonneg()).collect()
+    };
+    let total_shares = shares
+        .iter()
+        .fold(Affine::zero(), |acc, s| acc + Affine::from(*s));
+    let tau = model.scalar();
+    let qos_floor = if no_common {
+        r_min * (1.0 + NO_COMMON_QOS_MARGIN) + ROW_MARGIN * r_min.max(1.0)
+    } else {
+        r_min + ROW_MARGIN * r_min.max(1.0)
+    };
+    let privates: Vec<usize> = (1..n_streams).collect();
+    let mut objective = total_shares.clone();
+    for u in 0..m_users {
+        let others: Vec<usize> = (1..n_streams).filter(|&i| i != u + 1).collect();
+        let rp = rate_bound(&mut model, sc, pt, &vars, beta[u], u, u + 1, &others)?;
+        let mut rate = rp.clone();
+        if !no_common {
+            let ro = rate_bound(&mut model, sc, pt, &vars, beta[u], u, 0, &privates)?;
+            model.constrain_le(total_shares.clone(), ro)?;
+            rate = rate + shares[u];
+        }
+        match goal {
+            Stage1Goal::SumRate => model.constrain_ge(rate, qos_floor)?,
+            Stage1Goal::QosMargin => model.constrain_ge(rate, Affine::from(tau) + qos_floor)?,
+        }
+        if eh_rows[u] {
+            eh_row(&mut model, sc, pt, &vars, beta[u], u)?;
+        }
+        objective = objective + rp;
+    }
+    match goal {
+        Stage1Goal::SumRate => {
+            model.constrain_eq(tau, 0.0)?;
+            model.maximize(objective)?;
+        }
+        Stage1Goal::QosMargin => {
+            // Bounded so the problem has an optimum; a margin of 1 bit/s/Hz is plenty.
+            model.constrain_le(tau, 1.0)?;
+            model.maximize(tau)?;
+        }
+    }
+    let sol = resolver.solve(&model)?;
+    Ok((
+        vars.x.iter().map(|xi| sol.cvec(xi)).collect(),
+        sol.objective,
+    ))
+}
+
+/// The concave minorant (bit/s/Hz) of user u's worst-case rate of stream `useful`
+/// against `interferers`, tight at the expansion point.
+#[allow(clippy::too_many_arguments)]
+fn rate_bound(
+    model: &mut Model,
+    sc: &Scaled,
+    pt: &Point,
+    vars: &Vars,
+    b: f64,
+    u: usize,
+    useful: usize,
+    interferers: &[usize],
+) -> Result<Affine, ConvexError> {
+    let (d, nb) = (sc.delta[u], sc.noise_bar[u]);
+    let sb = b.sqrt();
+    // y ≥ 0 with y² ≤ β s_u(x_useful), through the minorant of |hᴴx|² or |hᴴx|.
+    let y = model.nonneg();
+    let (s_bar, _) = pt.terms(sc, u, useful);
+    let n = Affine::term(vars.norm[useful], d);
+    if sc.vector {
+        let e = re_conj(pt.phase(u, useful), &vars.w[u][useful]);
+        model.constrain_le(y, (e - n) * sb)?;
+    } else {
+        let a = pt.a[u][useful];
+        let lin = re_conj(a * 2.0, &vars.w[u][useful]) - a.norm_sqr();
+        let lhs = vec![Affine::from(y), n * sb];
+        model.constrain_sum_squares_le_near(lhs, lin * b, b * a.norm_sqr())?;
+    }
+    // t = β Σ q_u(x_i) + σ̄² ≥ the worst-case interference plus noise.
+    let mut t_bar = nb;
+    let mut t = Affine::constant(nb);
+    for &i in interferers {
+        t_bar += b * pt.terms(sc, u, i).1;
+        t = t + Affine::term(vars.q[u][i].expect("private streams have q"), b);
+    }
+    // Tangent plane of ln(1 + y²/t) at (ȳ, t̄).
+    let y_bar = (b * s_bar.max(0.0)).sqrt();
+    let y2 = y_bar * y_bar;
+    let value = (y2 / t_bar).ln_1p();
+    let gy = 2.0 * y_bar / (t_bar + y2);
+    let gt = -y2 / (t_bar * (t_bar + y2));
+    let nats = (Affine::term(y, gy) + t * gt) + (value - gy * y_bar - gt * t_bar);
+    Ok(nats * (1.0 / LN_2))
+}
+
+/// True when user u's EH row can bind in a step from the expansion point: its worst-case
+/// harvested RF power there is below [`EH_ROW_SLACK`] times the target. The others are
+/// left out of the step (fewer rows); a candidate that then fails EH is solved again
+/// with every row.
+fn eh_row_needed(sc: &Scaled, pt: &Point, b: f64, u: usize) -> bool {
+    if sc.psi <= 0.0 {
+        return false;
+    }
+    let rf: f64 = (0..pt.x.len()).map(|i| pt.terms(sc, u, i).0).sum::<f64>() + sc.noise;
+    (1.0 - b) * rf < EH_ROW_SLACK * sc.psi
+}
+
+/// See [`eh_row_needed`].
+const EH_ROW_SLACK: f64 = 10.0;
+
+/// User u's EH row (1 − β)(Σ_i s_u(x_i) + σ²) ≥ Ψ through the minorants of s_u, tight at
+/// the expansion point; nothing when Ψ = 0.
+fn eh_row(
+    model: &mut Model,
+    sc: &Scaled,
+    pt: &Point,
+    vars: &Vars,
+    b: f64,
+    u: usize,
+) -> Result<(), ConvexError> {
+    if sc.psi <= 0.0 {
+        return Ok(());
+    }
+    let d = sc.delta[u];
+    // Σ_i s_u(x_i) ≥ target; with β = 1 nothing reaches the harvester.
+    let target = sc.psi * (1.0 + ROW_MARGIN) / (1.0 - b) - sc.noise;
+    let mut lower = Affine::zero();
+    if sc.vector {
+        for i in 0..vars.x.len() {
+            let z_bar = pt.terms(sc, u, i).0.sqrt();
+            if z_bar > 0.0 {
+                let e = re_conj(pt.phase(u, i), &vars.w[u][i]) - Affine::term(vars.norm[i], d);
+                lower = lower + e * (2.0 * z_bar) - z_bar * z_bar;
+            }
+        }
+        model.constrain_ge(lower, target)?;
+    } else {
+        let mut quad = Vec::new();
+        let mut at = -target;
+        for i in 0..vars.x.len() {
+            let a = pt.a[u][i];
+            at += a.norm_sqr();
+            lower = lower + re_conj(a * 2.0, &vars.w[u][i]) - a.norm_sqr();
+            quad.push(Affine::term(vars.norm[i], d));
+        }
+        model.constrain_sum_squares_le_near(quad, lower - target, at)?;
+    }
+    Ok(())
+}
+
+/// What one SCA run on vectors works on: the scaled data, the fixed β, R_min (bit/s/Hz),
+/// the goal, SDMA's missing common stream and the stopping rules.
+pub(crate) struct VectorSca<'a> {
+    pub sc: &'a Scaled,
+    pub beta: &'a [f64],
+    pub r_min: f64,
+    pub goal: Stage1Goal,
+    pub no_common: bool,
+    pub max_iters: usize,
+    pub rel_tol: f64,
+}
+
+/// The result of [`VectorSca::run`].
+pub(crate) struct VectorRun {
+    /// The best accepted precoders (watts scale) and their score.
+    pub best: Option<(Vec<CVec>, f64)>,
+    /// SOCPs solved.
+    pub solves: usize,
+    /// Per accepted step: the SOCP's objective (a lower bound of the score, from the
+    /// minorants) and the candidate's exact score.
+    pub steps: Vec<(f64, f64)>,
+}
+
+impl VectorSca<'_> {
+    /// SCA from `x0` (solver units) whose score is `current`. `judge` scores a candidate
+    /// (watts scale: the exact worst-case sum-rate or QoS margin, `None` if infeasible);
+    /// `to_watts` maps solver units back, rescaled to P_max. Stops when a step is rejected,
+    /// improves by less than `rel_tol` or `max_iters` SOCPs have been solved. An error of
+    /// the first solve is returned; a later one ends the run with what it has.
+    pub fn run(
+        &self,
+        x0: Vec<CVec>,
+        current: Option<f64>,
+        resolver: &mut Resolver,
+        to_watts: impl Fn(&[CVec]) -> Vec<CVec>,
+        judge: impl Fn(&[CVec]) -> Option<f64>,
+    ) -> Result<VectorRun, ConvexError> {
+        let sc = self.sc;
+        let mut x = x0;
+        let mut score = current;
+        let mut out = VectorRun {
+            best: None,
+            solves: 0,
+            steps: Vec::new(),
+        };
+        let mut every_eh_row = false;
+        'steps: while out.solves < self.max_iters {
+            let pt = Point::new(sc, &x);
+            let mut eh_rows: Vec<bool> = (0..self.beta.len())
+                .map(|u| every_eh_row || eh_row_needed(sc, &pt, self.beta[u], u))
+                .collect();
+            let (cand, s, obj) = loop {
+                out.solves += 1;
+                let step = socp_step(
+                    sc,
+                    self.beta,
+                    self.r_min,
+                    &pt,
+                    self.goal,
+                    self.no_common,
+                    &eh_rows,
+                    resolver,
+                );
+                let (next, obj) = match step {
+                    Ok(r) => r,
+                    Err(e) if out.solves == 1 => return Err(e),
+                    Err(_) => break 'steps,
+                };
+                let cand = to_watts(&next);
+                let omitted = eh_rows.iter().any(|&r| !r) && sc.psi > 0.0;
+                match judge(&cand) {
+                    Some(s) => break (cand, s, obj),
+                    // Perhaps an EH row that was left out: once more with every row.
+                    None if omitted && out.solves < self.max_iters => {
+                        every_eh_row = true;
+                        eh_rows.iter_mut().for_each(|r| *r = true);
+                    }
+                    None => break 'steps,
+                }
+            };
+            if score.is_some_and(|c| s <= c) {
+                break;
+            }
+            let gain = score.map_or(f64::INFINITY, |c| s - c);
+            score = Some(s);
+            // The next expansion point: the candidate in solver units (total power 1).
+            let full: f64 = cand.iter().map(|v| v.norm_squared()).sum::<f64>().sqrt();
+            x = cand.iter().map(|v| v / C64::new(full, 0.0)).collect();
+            out.steps.push((obj, s));
+            out.best = Some((cand, s));
+            if gain <= self.rel_tol * s.abs().max(1.0) {
+                break;
+            }
+        }
+        Ok(out)
+    }
+}
