@@ -2,11 +2,13 @@
 //! on the cross-check instances (`tests/data/instance-20N.json`, seed 1) and on seeds
 //! 1..=N of the default preset. Two builds that print the same lines give bit-identical
 //! designs, which is how a refactor shows that it changed nothing:
-//! `cargo run --release -p bdris-system --example fingerprint -- 20 > before.txt`.
+//! `cargo run --release -p bdris-system --example fingerprint -- 20 > before.txt`;
+//! `-- 20 sdr` fingerprints the SDR Stage-1 engine (the only engine before the SOCP one).
 
 mod common;
 
 use bdris_system::schemes::{Scheme, solve_scheme};
+use bdris_system::stage1::Stage1Engine;
 use bdris_system::{AoSettings, Effort, Outcome};
 use bdris_system::{Design, Instance};
 use std::path::PathBuf;
@@ -32,10 +34,13 @@ fn design_hash(d: &Design) -> u64 {
     h
 }
 
-fn line(label: &str, inst: &Instance, scheme: Scheme, seed: u64) {
+fn line(label: &str, inst: &Instance, scheme: Scheme, seed: u64, engine: Option<Stage1Engine>) {
     // `fast` is the solver before the effort levels: its results must not change.
     let mut st = AoSettings::with_effort(Effort::Fast);
     st.seed = seed;
+    if let Some(e) = engine {
+        st.stage1.engine = e;
+    }
     match solve_scheme(inst, scheme, &st).expect("a valid instance") {
         Outcome::Solved(s) => println!(
             "{label} {} {:016x} {:.12} {:016x}",
@@ -52,19 +57,22 @@ fn line(label: &str, inst: &Instance, scheme: Scheme, seed: u64) {
 
 fn main() {
     let n: u64 = common::arg(1, 20);
+    let engine = std::env::args()
+        .nth(2)
+        .map(|e| e.parse::<Stage1Engine>().expect("socp or sdr"));
     let schemes = common::SCHEMES;
     let data = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/data");
     for k in [201, 202, 203] {
         let inst = Instance::load(data.join(format!("instance-{k}.json"))).expect("test data");
         for scheme in schemes {
-            line(&format!("instance-{k}"), &inst, scheme, 1);
+            line(&format!("instance-{k}"), &inst, scheme, 1, engine);
         }
     }
     let s = common::default_scenario();
     for seed in 1..=n {
         let inst = s.realize(seed, 0).instance;
         for scheme in schemes {
-            line(&format!("seed-{seed}"), &inst, scheme, seed);
+            line(&format!("seed-{seed}"), &inst, scheme, seed, engine);
         }
     }
 }

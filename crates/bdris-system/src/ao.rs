@@ -146,6 +146,7 @@ impl AoSettings {
                 "engine": s1.engine,
                 "sca": {"max_iters": s1.sca.max_iters, "rel_tol": s1.sca.rel_tol},
                 "solver": clarabel(&s1.solver),
+                "optimistic_steps": s1.optimistic_steps,
                 "socp_solver": clarabel(&s1.socp_solver),
                 "randomizations": s1.randomizations,
                 "no_common": s1.no_common,

@@ -76,6 +76,13 @@ pub struct Stage1Settings {
     /// Clarabel settings of the SDR engine. Default: Clarabel's, with gap and feasibility
     /// tolerances 1e-6, no chordal decomposition and no iterative refinement.
     pub solver: SolverSettings,
+    /// SOCP engine: propose each step on the tangent-plane model of the rates (a
+    /// first-order model but no lower bound, so larger steps), judge it by the exact
+    /// evaluator, and solve the minorant step (feasible and no worse by construction)
+    /// only when the proposal is infeasible or no better. Default true: over seeds 1–60
+    /// of the default preset at 20–40 dBm the same or higher mean sum-rates in 25–35 %
+    /// fewer SOCPs than minorant steps alone (docs/benchmarks.md).
+    pub optimistic_steps: bool,
     /// Clarabel settings of the SOCP engine. Default: as `solver` but with iterative
     /// refinement, without which Clarabel's steps on these cones stall near the optimum
     /// (`InsufficientProgress`) on many SCA steps.
@@ -117,6 +124,7 @@ impl Default for Stage1Settings {
             engine: Stage1Engine::default(),
             sca,
             solver,
+            optimistic_steps: true,
             socp_solver,
             randomizations: 50,
             no_common: false,
@@ -160,7 +168,7 @@ pub(crate) struct Scaled {
     pub(crate) vector: bool,
 }
 
-fn scale(inst: &Instance, h: &[CVec], beta: &[f64], psi: f64) -> Scaled {
+pub(crate) fn scale(inst: &Instance, h: &[CVec], beta: &[f64], psi: f64) -> Scaled {
     let p = inst.params();
     let kappa = p.p_max_w / p.noise_dec_w;
     let k = inst.k();
@@ -431,7 +439,7 @@ pub struct Stage1Input<'a> {
 /// The score of candidate precoders `c` (watts scale): the exact worst-case sum-rate
 /// (`SumRate`) or QoS split margin (`QosMargin`), `None` if a constraint fails. With no
 /// common stream the private rates must clear R_min by [`crate::eval::NO_COMMON_QOS_MARGIN`].
-fn judge(
+pub(crate) fn judge(
     inst: &Instance,
     h: &[CVec],
     beta: &[f64],
@@ -472,6 +480,7 @@ pub fn stage1(
     settings: &Stage1Settings,
     rng: &mut dyn Rng,
 ) -> Result<Stage1Outcome, SystemError> {
+    check_input(input)?;
     if settings.engine == Stage1Engine::Socp
         && !crate::stage1_socp::needs_relaxation(input.streams, settings.no_common)
     {
@@ -480,6 +489,62 @@ pub fn stage1(
         }
     }
     stage1_sdr(input, settings, rng)
+}
+
+/// The sizes and values of a Stage-1 input: M channels and M + 1 precoders of K finite
+/// entries, M ratios in [0, 1], a finite Ψ ≥ 0. Errors name the field.
+fn check_input(input: &Stage1Input) -> Result<(), SystemError> {
+    let (k, m) = (input.inst.k(), input.inst.m());
+    let finite = |v: &CVec| v.iter().all(|z| z.re.is_finite() && z.im.is_finite());
+    let vectors = |field: &str, vs: &[CVec], n: usize| -> Result<(), SystemError> {
+        if vs.len() != n {
+            return Err(SystemError::invalid(
+                field,
+                format!("expected {n} vectors, got {}", vs.len()),
+            ));
+        }
+        for (i, v) in vs.iter().enumerate() {
+            if v.len() != k {
+                return Err(SystemError::invalid(
+                    format!("{field}[{i}]"),
+                    format!("expected {k} entries, got {}", v.len()),
+                ));
+            }
+            if !finite(v) {
+                return Err(SystemError::invalid(
+                    format!("{field}[{i}]"),
+                    "an entry is not finite",
+                ));
+            }
+        }
+        Ok(())
+    };
+    vectors("h", input.h, m)?;
+    vectors("streams", input.streams, m + 1)?;
+    if input.beta.len() != m {
+        return Err(SystemError::invalid(
+            "beta",
+            format!("expected {m} ratios, got {}", input.beta.len()),
+        ));
+    }
+    if let Some((u, b)) = input
+        .beta
+        .iter()
+        .enumerate()
+        .find(|(_, b)| !(0.0..=1.0).contains(*b))
+    {
+        return Err(SystemError::invalid(
+            format!("beta[{u}]"),
+            format!("must lie in [0, 1], got {b}"),
+        ));
+    }
+    if !(input.psi.is_finite() && input.psi >= 0.0) {
+        return Err(SystemError::invalid(
+            "psi",
+            format!("must be finite and ≥ 0, got {}", input.psi),
+        ));
+    }
+    Ok(())
 }
 
 /// Stage 1 on the SOCP engine (`crate::stage1_socp`): SCA on the rank-one precoders
@@ -524,6 +589,7 @@ fn stage1_vectors(
         no_common: settings.no_common,
         max_iters: settings.sca.max_iters,
         rel_tol: settings.sca.rel_tol,
+        optimistic: settings.optimistic_steps,
     };
     let run = sca.run(x0, current, &mut resolver, to_watts, |c| {
         judge(inst, h, beta, psi, goal, settings.no_common, c)

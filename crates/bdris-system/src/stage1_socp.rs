@@ -8,10 +8,17 @@
 //! - |hᴴx|² ≥ 2 Re(āᴴ hᴴx) − |ā|² with ā = hᴴx̄ (covariance model), and
 //!   |hᴴx| ≥ Re(ūᴴ hᴴx) with ū = ā/|ā| (vector model);
 //! - a rate log2(1 + β s / (β I + σ̄²)) ≥ log2(1 + y²/t) with y² ≤ β s and
-//!   t ≥ β I + σ̄², and ln(1 + y²/t), jointly convex in (y, t > 0), is bounded below by
-//!   its tangent plane at (ȳ, t̄);
+//!   t ≥ β I + σ̄², and ln(1 + y²/t) ≥ ln(1 + ȳ²/t̄) − ȳ²/t̄ + 2ȳy/t̄ − c(y² + t) with
+//!   c = ȳ²/(t̄(t̄ + ȳ²)), a concave minorant with the function's value and gradient at
+//!   (ȳ, t̄) (Tam, Tuan et al.'s bound for SCA of rates);
 //! - the worst-case incoming power of the EH constraint by the same minorants (for the
 //!   vector model (z₊)² ≥ 2z̄₊z − z̄₊² for z = |hᴴx| − δ‖x‖).
+//!
+//! Each step is first proposed on a first-order model that is no minorant (the tangent
+//! plane of ln(1 + y²/t), which takes longer steps at high SINR) and judged by the exact
+//! evaluator; only when the proposal is infeasible or no better is the minorant step
+//! solved, so every accepted step is feasible and better, and progress never depends on
+//! a proposal (`Stage1Settings::optimistic_steps`).
 //!
 //! The constraint y ≥ 0 with y² ≤ β s also keeps every worst-case useful power
 //! non-negative, which the evaluator requires. A stream that is zero at x̄ has a zero
@@ -28,6 +35,17 @@ use std::f64::consts::LN_2;
 /// within Clarabel's feasibility tolerance still passes the exact evaluator, which
 /// accepts no QoS shortfall at all.
 const ROW_MARGIN: f64 = 1e-6;
+
+/// A cone's scale hint ([`Model::constrain_sum_squares_le_near`]) from its value at the
+/// expansion point, kept in [1e-4, 1e8]: a stream with almost no power has values near
+/// zero, whose square root would put coefficients of 1e6 and more in the cone's rows.
+fn hint(at: f64) -> f64 {
+    if at.is_finite() {
+        at.clamp(1e-4, 1e8)
+    } else {
+        1.0
+    }
+}
 
 /// The expansion point's per-user values: ā_i = h̃ᴴx̄_i for every stream and ‖x̄_i‖.
 struct Point<'a> {
@@ -108,6 +126,7 @@ fn socp_step(
     goal: Stage1Goal,
     no_common: bool,
     eh_rows: &[bool],
+    optimistic: bool,
     resolver: &mut Resolver,
 ) -> Result<(Vec<CVec>, f64), ConvexError> {
     let n_streams = pt.x.len();
@@ -154,10 +173,14 @@ fn socp_step(
                 // q ≥ (ρ + δ n)² with ρ ≥ |h̃ᴴx|.
                 let rho = model.scalar();
                 model.constrain_soc(rho, vec![wr.clone(), wi.clone()])?;
-                model.constrain_sum_squares_le_near(vec![n + rho], q, q_bar)?;
+                model.constrain_sum_squares_le_near(vec![n + rho], q, hint(q_bar))?;
             } else {
                 // q ≥ |h̃ᴴx|² + δ² n².
-                model.constrain_sum_squares_le_near(vec![wr.clone(), wi.clone(), n], q, q_bar)?;
+                model.constrain_sum_squares_le_near(
+                    vec![wr.clone(), wi.clone(), n],
+                    q,
+                    hint(q_bar),
+                )?;
             }
             row.push(Some(q));
         }
@@ -181,10 +204,17 @@ fn socp_step(
     let mut objective = total_shares.clone();
     for u in 0..m_users {
         let others: Vec<usize> = (1..n_streams).filter(|&i| i != u + 1).collect();
-        let rp = rate_bound(&mut model, sc, pt, &vars, beta[u], u, u + 1, &others)?;
+        let rate_bound = |model: &mut Model, useful: usize, interferers: &[usize]| {
+            if optimistic {
+                rate_tangent(model, sc, pt, &vars, beta[u], u, useful, interferers)
+            } else {
+                rate_bound(model, sc, pt, &vars, beta[u], u, useful, interferers)
+            }
+        };
+        let rp = rate_bound(&mut model, u + 1, &others)?;
         let mut rate = rp.clone();
         if !no_common {
-            let ro = rate_bound(&mut model, sc, pt, &vars, beta[u], u, 0, &privates)?;
+            let ro = rate_bound(&mut model, 0, &privates)?;
             model.constrain_le(total_shares.clone(), ro)?;
             rate = rate + shares[u];
         }
@@ -241,7 +271,7 @@ fn rate_bound(
         let a = pt.a[u][useful];
         let lin = re_conj(a * 2.0, &vars.w[u][useful]) - a.norm_sqr();
         let lhs = vec![Affine::from(y), n * sb];
-        model.constrain_sum_squares_le_near(lhs, lin * b, b * a.norm_sqr())?;
+        model.constrain_sum_squares_le_near(lhs, lin * b, hint(b * a.norm_sqr()))?;
     }
     // t = β Σ q_u(x_i) + σ̄² ≥ the worst-case interference plus noise.
     let mut t_bar = nb;
@@ -250,7 +280,63 @@ fn rate_bound(
         t_bar += b * pt.terms(sc, u, i).1;
         t = t + Affine::term(vars.q[u][i].expect("private streams have q"), b);
     }
-    // Tangent plane of ln(1 + y²/t) at (ȳ, t̄).
+    // ln(1 + y²/t) ≥ ln(1 + ȳ²/t̄) − ȳ²/t̄ + 2ȳy/t̄ − c (y² + t), c = ȳ²/(t̄(t̄ + ȳ²)):
+    // concave in (y, t), equal to it with the same gradient at (ȳ, t̄). (Its tangent plane
+    // is no minorant: ln(1 + y²/t) is not convex where y² > t/3.)
+    let y_bar = (b * s_bar.max(0.0)).sqrt();
+    let y2 = y_bar * y_bar;
+    if y2 == 0.0 {
+        return Ok(Affine::zero());
+    }
+    let c = y2 / (t_bar * (t_bar + y2));
+    let linear = Affine::term(y, 2.0 * y_bar / t_bar) - t * c + ((y2 / t_bar).ln_1p() - y2 / t_bar);
+    // r ≤ linear − c y², as c y² ≤ linear − r.
+    let r = model.scalar();
+    model.constrain_sum_squares_le_near(
+        vec![Affine::term(y, c.sqrt())],
+        linear - Affine::from(r),
+        hint(c * y2),
+    )?;
+    Ok(Affine::term(r, 1.0 / LN_2))
+}
+
+/// The optimistic form of [`rate_bound`]: the same rows with the tangent plane of
+/// ln(1 + y²/t), a first-order model of the rate but no minorant.
+#[allow(clippy::too_many_arguments)]
+fn rate_tangent(
+    model: &mut Model,
+    sc: &Scaled,
+    pt: &Point,
+    vars: &Vars,
+    b: f64,
+    u: usize,
+    useful: usize,
+    interferers: &[usize],
+) -> Result<Affine, ConvexError> {
+    let (d, nb) = (sc.delta[u], sc.noise_bar[u]);
+    let sb = b.sqrt();
+    // y ≥ 0 with y² ≤ β s_u(x_useful), through the minorant of |hᴴx|² or |hᴴx|.
+    let y = model.nonneg();
+    let (s_bar, _) = pt.terms(sc, u, useful);
+    let n = Affine::term(vars.norm[useful], d);
+    if sc.vector {
+        let e = re_conj(pt.phase(u, useful), &vars.w[u][useful]);
+        model.constrain_le(y, (e - n) * sb)?;
+    } else {
+        let a = pt.a[u][useful];
+        let lin = re_conj(a * 2.0, &vars.w[u][useful]) - a.norm_sqr();
+        let lhs = vec![Affine::from(y), n * sb];
+        model.constrain_sum_squares_le_near(lhs, lin * b, hint(b * a.norm_sqr()))?;
+    }
+    // t = β Σ q_u(x_i) + σ̄² ≥ the worst-case interference plus noise.
+    let mut t_bar = nb;
+    let mut t = Affine::constant(nb);
+    for &i in interferers {
+        t_bar += b * pt.terms(sc, u, i).1;
+        t = t + Affine::term(vars.q[u][i].expect("private streams have q"), b);
+    }
+    // The tangent plane of ln(1 + y²/t) at (ȳ, t̄): above the function where y² > t/3,
+    // so a step on it is only a proposal, which the exact evaluator then judges.
     let y_bar = (b * s_bar.max(0.0)).sqrt();
     let y2 = y_bar * y_bar;
     let value = (y2 / t_bar).ln_1p();
@@ -310,7 +396,7 @@ fn eh_row(
             lower = lower + re_conj(a * 2.0, &vars.w[u][i]) - a.norm_sqr();
             quad.push(Affine::term(vars.norm[i], d));
         }
-        model.constrain_sum_squares_le_near(quad, lower - target, at)?;
+        model.constrain_sum_squares_le_near(quad, lower - target, hint(at))?;
     }
     Ok(())
 }
@@ -325,6 +411,9 @@ pub(crate) struct VectorSca<'a> {
     pub no_common: bool,
     pub max_iters: usize,
     pub rel_tol: f64,
+    /// Try each step on the tangent-plane model first ([`rate_tangent`]) and fall back
+    /// to the minorant step when its candidate is infeasible or no better.
+    pub optimistic: bool,
 }
 
 /// The result of [`VectorSca::run`].
@@ -333,9 +422,10 @@ pub(crate) struct VectorRun {
     pub best: Option<(Vec<CVec>, f64)>,
     /// SOCPs solved.
     pub solves: usize,
-    /// Per accepted step: the SOCP's objective (a lower bound of the score, from the
-    /// minorants) and the candidate's exact score.
-    pub steps: Vec<(f64, f64)>,
+    /// Per accepted step: the SOCP's objective, the candidate's exact score, and whether
+    /// it was an optimistic step (whose objective is no bound; a minorant step's is a
+    /// lower bound of the score).
+    pub steps: Vec<(f64, f64, bool)>,
 }
 
 impl VectorSca<'_> {
@@ -366,7 +456,8 @@ impl VectorSca<'_> {
             let mut eh_rows: Vec<bool> = (0..self.beta.len())
                 .map(|u| every_eh_row || eh_row_needed(sc, &pt, self.beta[u], u))
                 .collect();
-            let (cand, s, obj) = loop {
+            let mut optimistic = self.optimistic;
+            let (cand, s, obj, was_optimistic) = loop {
                 out.solves += 1;
                 let step = socp_step(
                     sc,
@@ -376,17 +467,24 @@ impl VectorSca<'_> {
                     self.goal,
                     self.no_common,
                     &eh_rows,
+                    optimistic,
                     resolver,
                 );
                 let (next, obj) = match step {
                     Ok(r) => r,
+                    Err(_) if optimistic => {
+                        optimistic = false;
+                        continue;
+                    }
                     Err(e) if out.solves == 1 => return Err(e),
                     Err(_) => break 'steps,
                 };
                 let cand = to_watts(&next);
                 let omitted = eh_rows.iter().any(|&r| !r) && sc.psi > 0.0;
                 match judge(&cand) {
-                    Some(s) => break (cand, s, obj),
+                    Some(s) if optimistic && score.is_some_and(|c| s <= c) => optimistic = false,
+                    Some(s) => break (cand, s, obj, optimistic),
+                    None if optimistic => optimistic = false,
                     // Perhaps an EH row that was left out: once more with every row.
                     None if omitted && out.solves < self.max_iters => {
                         every_eh_row = true;
@@ -403,12 +501,114 @@ impl VectorSca<'_> {
             // The next expansion point: the candidate in solver units (total power 1).
             let full: f64 = cand.iter().map(|v| v.norm_squared()).sum::<f64>().sqrt();
             x = cand.iter().map(|v| v / C64::new(full, 0.0)).collect();
-            out.steps.push((obj, s));
+            out.steps.push((obj, s, was_optimistic));
             out.best = Some((cand, s));
             if gain <= self.rel_tol * s.abs().max(1.0) {
                 break;
             }
         }
         Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ao::{AoSettings, Effort};
+    use crate::eval::effective_channels;
+    use crate::outcome::Outcome;
+    use crate::stage1::{judge, scale};
+    use bdris_channel::{ErrorModel, Preset, ScenarioConfig};
+    use bdris_convex::SolverSettings;
+
+    /// Every accepted SCA step under either error model, with and without optimistic
+    /// proposals: a minorant step's SOCP objective is at most the candidate's exact
+    /// worst-case sum-rate and at least the previous point's (the minorants are tight
+    /// there; up to the solver's 1e-6 and the rows' 1e-6 margin); every step's exact
+    /// sum-rate rises and its candidate is feasible.
+    #[test]
+    fn steps_are_bounded_by_the_truth_tight_at_the_expansion_point_and_monotone() {
+        let (mut bounded, mut proposals) = (0, 0);
+        for (model, optimistic) in [
+            (ErrorModel::Covariance, false),
+            (ErrorModel::Vector, false),
+            (ErrorModel::Covariance, true),
+        ] {
+            for seed in 1..=5u64 {
+                let mut cfg = ScenarioConfig::preset(Preset::Default);
+                cfg.design.error_model = model;
+                let inst = cfg.validate().unwrap().realize(seed, 0).instance;
+                let mut st = AoSettings::with_effort(Effort::Fast);
+                st.max_outer = 1;
+                st.seed = seed;
+                let Outcome::Solved(x) = crate::solve(&inst, &st).unwrap() else {
+                    panic!("seed {seed} solves");
+                };
+                let d = x.design;
+                let psi = crate::eh::psi_of(&inst.params().eh).unwrap();
+                let h = effective_channels(&inst, &d.theta);
+                let streams = d.streams();
+                let p = inst.params();
+                let sc = scale(&inst, &h, &d.beta, psi);
+                let unit = C64::new(p.p_max_w.sqrt(), 0.0);
+                let x0: Vec<CVec> = streams.iter().map(|v| v / unit).collect();
+                let score =
+                    |c: &[CVec]| judge(&inst, &h, &d.beta, psi, Stage1Goal::SumRate, false, c);
+                let start = score(&streams).expect("the AO's design is feasible");
+                let to_watts = |x: &[CVec]| {
+                    let tot: f64 = x.iter().map(|v| v.norm_squared()).sum::<f64>().sqrt();
+                    x.iter().map(|v| v * (unit / tot)).collect::<Vec<_>>()
+                };
+                let run = VectorSca {
+                    sc: &sc,
+                    beta: &d.beta,
+                    r_min: p.r_min_bps_hz,
+                    goal: Stage1Goal::SumRate,
+                    no_common: false,
+                    max_iters: 8,
+                    rel_tol: 0.0,
+                    optimistic,
+                }
+                .run(
+                    x0,
+                    Some(start),
+                    &mut Resolver::new(Stage1Settings::default().socp_solver),
+                    to_watts,
+                    score,
+                )
+                .unwrap();
+                let mut prev = start;
+                for &(obj, s, proposal) in &run.steps {
+                    assert!(optimistic || !proposal);
+                    if proposal {
+                        proposals += 1;
+                    } else {
+                        assert!(obj <= s + 1e-6, "{model} seed {seed}: bound {obj} > {s}");
+                        assert!(obj >= prev - 1e-5, "{model} seed {seed}: {obj} < {prev}");
+                        bounded += 1;
+                    }
+                    assert!(s > prev, "{model} seed {seed}: {s} ≤ {prev}");
+                    prev = s;
+                }
+                let refs: Vec<&CVec> = run
+                    .best
+                    .as_ref()
+                    .map_or(streams.iter().collect(), |b| b.0.iter().collect());
+                assert!(crate::eval::feasible_sum_rate(&inst, &h, &refs, &d.beta, psi).is_some());
+            }
+        }
+        assert!(bounded >= 10, "only {bounded} minorant steps checked");
+        assert!(proposals >= 3, "only {proposals} accepted proposals");
+    }
+
+    use crate::stage1::Stage1Settings;
+
+    /// The default SOCP solver settings are the SDR's plus iterative refinement.
+    #[test]
+    fn the_socp_solver_refines() {
+        let s = Stage1Settings::default();
+        let mut want: SolverSettings = s.solver.clone();
+        want.iterative_refinement = true;
+        assert_eq!(format!("{:?}", s.socp_solver), format!("{want:?}"));
     }
 }

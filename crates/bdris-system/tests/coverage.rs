@@ -7,7 +7,7 @@ use bdris_system::ao::initial_design;
 use bdris_system::eval::{
     effective_channels, feasible_sum_rate, qos_margin, split_common, worst_case_rates,
 };
-use bdris_system::stage1::{Stage1Goal, Stage1Input, Stage1Settings, stage1};
+use bdris_system::stage1::{Stage1Engine, Stage1Goal, Stage1Input, Stage1Settings, stage1};
 use bdris_system::{AoSettings, C64, CMat, CVec, Design, Effort, Instance, Outcome, evaluate};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -144,7 +144,8 @@ fn stage1_at_start(inst: &Instance, settings: &Stage1Settings, seed: u64) -> Sta
 
 #[test]
 fn stage1_relaxation_brackets_the_extracted_rate() {
-    let settings = Stage1Settings::default();
+    let mut settings = Stage1Settings::default();
+    settings.engine = Stage1Engine::Sdr;
     let mut tight = 0;
     for seed in 1..=6u64 {
         let inst = instance(seed);
@@ -185,8 +186,9 @@ fn stage1_relaxation_brackets_the_extracted_rate() {
 
 #[test]
 fn stage1_setup_reuse_matches_a_fresh_setup() {
-    let reuse = Stage1Settings::default();
-    let mut fresh = Stage1Settings::default();
+    let mut reuse = Stage1Settings::default();
+    reuse.engine = Stage1Engine::Sdr;
+    let mut fresh = reuse.clone();
     fresh.reuse_setup = false;
     for seed in 1..=4u64 {
         let inst = instance(seed);

@@ -1,0 +1,204 @@
+//! The two Stage-1 engines on a known answer, Stage 1's input checks, and the closed-form
+//! vector worst cases the SOCP engine builds on against sampled errors.
+
+use bdris_channel::{ErrorModel, Preset, ScenarioConfig};
+use bdris_system::eval::{feasible_sum_rate, vector_or_covariance_terms};
+use bdris_system::stage1::{Stage1Engine, Stage1Goal, Stage1Input, Stage1Settings, stage1};
+use bdris_system::{C64, CMat, CVec, Instance};
+use rand::{Rng, SeedableRng};
+
+/// A uniform draw in [0, 1).
+fn uniform(r: &mut ChaCha8Rng) -> f64 {
+    (r.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+}
+use rand_chacha::ChaCha8Rng;
+
+/// One user, K = 2, no surface (G = 0, so h = f), EH off, β = 1: the sum-rate of the
+/// common and the private stream is at most log2(1 + P s(ĥ)/σ̄²) with s(ĥ) the worst-case
+/// useful power of a unit precoder along h, (‖h‖² − δ²) (covariance) or (‖h‖ − δ)²
+/// (vector), reached with all the power on one stream along h. Both engines, from a
+/// start that splits the power between two other directions, reach it.
+#[test]
+fn one_user_reaches_the_matched_filter_bound_on_both_engines() {
+    let base = ScenarioConfig::preset(Preset::Default)
+        .validate()
+        .unwrap()
+        .realize(1, 0)
+        .instance;
+    let h = CVec::from_vec(vec![C64::new(3e-5, 1e-5), C64::new(-1e-5, 2e-5)]);
+    for model in [ErrorModel::Covariance, ErrorModel::Vector] {
+        let mut p = *base.params();
+        p.csi_error_ratio = 0.04;
+        p.eh.threshold_w = 0.0;
+        p.error_model = model;
+        let inst =
+            Instance::new(CMat::zeros(1, 2), vec![CVec::zeros(1)], vec![h.clone()], p).unwrap();
+        let g2 = h.norm_squared();
+        let d2 = p.csi_error_ratio * g2;
+        let s = match model {
+            ErrorModel::Covariance => g2 - d2,
+            ErrorModel::Vector => (g2.sqrt() - d2.sqrt()).powi(2),
+        };
+        let noise_bar = p.noise_w + p.noise_dec_w;
+        let bound = (p.p_max_w * s / noise_bar).ln_1p() / std::f64::consts::LN_2;
+        // Along the two axes, 2 % of the power on the common stream: near the corner
+        // the bound is reached at, but with the directions far from h. (Between the
+        // streams the sum-rate is nearly flat, F(p₁) varying by O(δ²/‖h‖²): SCA crosses
+        // that plateau slowly, which says nothing about the directions.)
+        let zero = C64::new(0.0, 0.0);
+        let streams = vec![
+            CVec::from_vec(vec![C64::new((0.02 * p.p_max_w).sqrt(), 0.0), zero]),
+            CVec::from_vec(vec![zero, C64::new((0.98 * p.p_max_w).sqrt(), 0.0)]),
+        ];
+        for engine in [Stage1Engine::Socp, Stage1Engine::Sdr] {
+            let mut st = Stage1Settings::default();
+            st.engine = engine;
+            st.sca.max_iters = 60;
+            st.sca.rel_tol = 1e-9;
+            let input = Stage1Input {
+                inst: &inst,
+                h: std::slice::from_ref(&h),
+                streams: &streams,
+                beta: &[1.0],
+                psi: 0.0,
+                goal: Stage1Goal::SumRate,
+            };
+            let out = stage1(&input, &st, &mut ChaCha8Rng::seed_from_u64(1)).unwrap();
+            let refs: Vec<&CVec> = out.streams.iter().collect();
+            let rate = feasible_sum_rate(&inst, std::slice::from_ref(&h), &refs, &[1.0], 0.0).unwrap();
+            // Within 1e-4 relative (seen: 6e-6 and below): SCA's stopping rule, the
+            // solvers' 1e-6 gaps and the last of the power left on the common stream.
+            assert!(
+                rate <= bound * (1.0 + 1e-12) && rate >= bound * (1.0 - 1e-4),
+                "{model} {engine}: {rate} vs the bound {bound}"
+            );
+            assert_eq!(out.socp_solves > 0, engine == Stage1Engine::Socp);
+            assert_eq!(out.sdp_solves > 0, engine == Stage1Engine::Sdr);
+        }
+    }
+}
+
+/// Malformed Stage-1 input is an error naming the field, on either engine.
+#[test]
+fn bad_input_names_the_field() {
+    let inst = ScenarioConfig::preset(Preset::Default)
+        .validate()
+        .unwrap()
+        .realize(1, 0)
+        .instance;
+    let h: Vec<CVec> = (0..inst.m())
+        .map(|_| CVec::from_element(inst.k(), C64::new(1e-5, 0.0)))
+        .collect();
+    let streams: Vec<CVec> = (0..=inst.m())
+        .map(|_| CVec::from_element(inst.k(), C64::new(0.1, 0.0)))
+        .collect();
+    let beta = vec![0.5; inst.m()];
+    let mut nan_h = h.clone();
+    nan_h[2][1] = C64::new(f64::NAN, 0.0);
+    let short: Vec<CVec> = streams[..2].to_vec();
+    let bad_beta = vec![0.5, 1.5, 0.5, 0.5];
+    let cases: Vec<(&str, Stage1Input)> = vec![
+        (
+            "h[2]",
+            Stage1Input {
+                inst: &inst,
+                h: &nan_h,
+                streams: &streams,
+                beta: &beta,
+                psi: 0.0,
+                goal: Stage1Goal::SumRate,
+            },
+        ),
+        (
+            "streams",
+            Stage1Input {
+                inst: &inst,
+                h: &h,
+                streams: &short,
+                beta: &beta,
+                psi: 0.0,
+                goal: Stage1Goal::SumRate,
+            },
+        ),
+        (
+            "beta[1]",
+            Stage1Input {
+                inst: &inst,
+                h: &h,
+                streams: &streams,
+                beta: &bad_beta,
+                psi: 0.0,
+                goal: Stage1Goal::SumRate,
+            },
+        ),
+        (
+            "psi",
+            Stage1Input {
+                inst: &inst,
+                h: &h,
+                streams: &streams,
+                beta: &beta,
+                psi: -1.0,
+                goal: Stage1Goal::QosMargin,
+            },
+        ),
+    ];
+    for engine in [Stage1Engine::Socp, Stage1Engine::Sdr] {
+        let mut st = Stage1Settings::default();
+        st.engine = engine;
+        for (field, input) in &cases {
+            let err = stage1(input, &st, &mut ChaCha8Rng::seed_from_u64(1))
+                .unwrap_err()
+                .to_string();
+            assert!(
+                err.starts_with(field),
+                "{engine}: `{err}` should name {field}"
+            );
+        }
+    }
+    // A zero power budget is refused when the instance is built.
+    let mut p = *inst.params();
+    p.p_max_w = 0.0;
+    let err = inst.with_params(p).unwrap_err().to_string();
+    assert!(err.contains("p_max"), "{err}");
+}
+
+/// The vector model's closed forms for one rank-one precoder: every sampled error in the
+/// ball ‖Δ‖ ≤ δ gives |(h + Δ)ᴴv|² within [(|hᴴv| − δ‖v‖)₊², (|hᴴv| + δ‖v‖)²], and the
+/// errors ∓δ·(hᴴv)v/(|hᴴv|‖v‖) attain both ends.
+#[test]
+fn vector_closed_forms_bound_sampled_errors_and_are_attained() {
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let cn = |r: &mut ChaCha8Rng| C64::new(uniform(r) - 0.5, uniform(r) - 0.5);
+    for case in 0..20 {
+        let h = CVec::from_fn(3, |_, _| cn(&mut rng));
+        let v = CVec::from_fn(3, |_, _| cn(&mut rng));
+        let rho = [0.01, 0.05, 0.3, 0.9][case % 4];
+        let d2 = rho * h.norm_squared();
+        let d = d2.sqrt();
+        let (s, q) = vector_or_covariance_terms(
+            h.dotc(&v).norm_sqr(),
+            v.norm_squared(),
+            d2,
+            ErrorModel::Vector,
+        );
+        let power = |e: &CVec| (&h + e).dotc(&v).norm_sqr();
+        for _ in 0..500 {
+            let dir = CVec::from_fn(3, |_, _| cn(&mut rng));
+            let radius = d * uniform(&mut rng).sqrt();
+            let e = &dir * C64::new(radius / dir.norm(), 0.0);
+            let pw = power(&e);
+            assert!(pw >= s * (1.0 - 1e-12) - 1e-15, "case {case}: {pw} < {s}");
+            assert!(pw <= q * (1.0 + 1e-12) + 1e-15, "case {case}: {pw} > {q}");
+        }
+        let a = h.dotc(&v);
+        let unit = &v * (a.conj() / C64::new(a.norm() * v.norm(), 0.0));
+        // Δᴴv = ±δ‖v‖ a/|a|: the error moves hᴴv along its own phase.
+        let up = power(&(&unit * C64::new(d, 0.0)));
+        assert!((up - q).abs() <= 1e-12 * q, "case {case}: {up} vs {q}");
+        if a.norm() >= d * v.norm() {
+            let down = power(&(&unit * C64::new(-d, 0.0)));
+            assert!((down - s).abs() <= 1e-12 * q, "case {case}: {down} vs {s}");
+        }
+    }
+}
