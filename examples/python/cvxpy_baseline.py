@@ -220,8 +220,10 @@ def cvxpy_first_stage1(inst, max_iters, rel_tol, dpp=False):
 
 def bdris_solve(binary, seed, effort, inst_out=None):
     """One `bdris solve` on one thread (the default effort's starts would otherwise run
-    on two cores); its own solve time, process start-up not counted."""
-    cmd = [binary, "solve", "--seed", str(seed), "--effort", effort, "--json"]
+    on two cores) on the SDR Stage-1 engine, the algorithm written here in CVXPY; its own
+    solve time, process start-up not counted."""
+    cmd = [binary, "solve", "--seed", str(seed), "--effort", effort, "--stage1", "sdr",
+           "--json"]
     if inst_out:
         cmd += ["--instance-out", inst_out]
     env = dict(os.environ, RAYON_NUM_THREADS="1")
