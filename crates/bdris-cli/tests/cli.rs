@@ -541,8 +541,9 @@ fn config_template_and_partial_files() {
 fn from_a_solution_file_reproduces_the_design() {
     let dir = std::env::temp_dir().join(format!("bdris-from-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let cases: [&[&str]; 3] = [
+    let cases: [&[&str]; 4] = [
         &["--seed", "4", "--set", "p_max_dbm=35"],
+        &["--seed", "5", "--effort", "fast", "--stage1", "sdr"],
         &["--seed", "2", "--scheme", "no-ris", "--effort", "fast"],
         &[
             "--seed",
@@ -580,6 +581,36 @@ fn from_a_solution_file_reproduces_the_design() {
         assert_eq!(r["sum_rate_bps_hz"], v["sum_rate_bps_hz"]);
         assert_eq!(r["design"]["theta"], v["theta"], "case {i}");
     }
+    // The engine is in the provenance; a file written before there were two engines has
+    // none and was made by the SDR engine, which --from then uses.
+    let engine_of = |i: usize| {
+        let v: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.join(format!("sol{i}.json"))).unwrap(),
+        )
+        .unwrap();
+        v["provenance"]["solver"]["stage1"].clone()
+    };
+    assert_eq!((engine_of(0), engine_of(1)), ("socp".into(), "sdr".into()));
+    let mut old: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("sol1.json")).unwrap()).unwrap();
+    old["provenance"]["solver"]
+        .as_object_mut()
+        .unwrap()
+        .remove("stage1");
+    let old_file = dir.join("old.json");
+    std::fs::write(&old_file, old.to_string()).unwrap();
+    let (code, out, err) = bdris(&["solve", "--json", "--from", old_file.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let r: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(r["reproduces"]["same_design"], true, "{out}");
+    assert_eq!(r["stage1"], "sdr");
+    // An unknown engine is a usage error naming the option.
+    let (code, _, err) = bdris(&["solve", "--stage1", "cvx"]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("--stage1") && err.contains("socp or sdr"),
+        "{err}"
+    );
     // --from takes the place of the instance and solver options.
     let file = dir.join("sol0.json");
     let (code, _, err) = bdris(&["solve", "--from", file.to_str().unwrap(), "--scheme", "b1"]);

@@ -65,7 +65,8 @@ fn one_user_reaches_the_matched_filter_bound_on_both_engines() {
             };
             let out = stage1(&input, &st, &mut ChaCha8Rng::seed_from_u64(1)).unwrap();
             let refs: Vec<&CVec> = out.streams.iter().collect();
-            let rate = feasible_sum_rate(&inst, std::slice::from_ref(&h), &refs, &[1.0], 0.0).unwrap();
+            let rate =
+                feasible_sum_rate(&inst, std::slice::from_ref(&h), &refs, &[1.0], 0.0).unwrap();
             // Within 1e-4 relative (seen: 6e-6 and below): SCA's stopping rule, the
             // solvers' 1e-6 gaps and the last of the power left on the common stream.
             assert!(
