@@ -205,11 +205,16 @@ fn socp_step(
     for u in 0..m_users {
         let others: Vec<usize> = (1..n_streams).filter(|&i| i != u + 1).collect();
         let rate_bound = |model: &mut Model, useful: usize, interferers: &[usize]| {
-            if optimistic {
-                rate_tangent(model, sc, pt, &vars, beta[u], u, useful, interferers)
-            } else {
-                rate_bound(model, sc, pt, &vars, beta[u], u, useful, interferers)
-            }
+            rate_bound(
+                model,
+                sc,
+                pt,
+                &vars,
+                beta[u],
+                u,
+                (useful, interferers),
+                optimistic,
+            )
         };
         let rp = rate_bound(&mut model, u + 1, &others)?;
         let mut rate = rp.clone();
@@ -246,7 +251,9 @@ fn socp_step(
 }
 
 /// The concave minorant (bit/s/Hz) of user u's worst-case rate of stream `useful`
-/// against `interferers`, tight at the expansion point.
+/// against `interferers`, tight at the expansion point; `optimistic`: the same rows with
+/// the tangent plane of ln(1 + y²/t) instead, a first-order model of the rate but no
+/// minorant.
 #[allow(clippy::too_many_arguments)]
 fn rate_bound(
     model: &mut Model,
@@ -255,8 +262,8 @@ fn rate_bound(
     vars: &Vars,
     b: f64,
     u: usize,
-    useful: usize,
-    interferers: &[usize],
+    (useful, interferers): (usize, &[usize]),
+    optimistic: bool,
 ) -> Result<Affine, ConvexError> {
     let (d, nb) = (sc.delta[u], sc.noise_bar[u]);
     let sb = b.sqrt();
@@ -289,6 +296,13 @@ fn rate_bound(
         return Ok(Affine::zero());
     }
     let c = y2 / (t_bar * (t_bar + y2));
+    if optimistic {
+        // The tangent plane at (ȳ, t̄): above the function where y² > t/3, so a step on
+        // it is a proposal the exact evaluator judges.
+        let gy = 2.0 * y_bar / (t_bar + y2);
+        let nats = (Affine::term(y, gy) - t * c) + ((y2 / t_bar).ln_1p() - gy * y_bar + c * t_bar);
+        return Ok(nats * (1.0 / LN_2));
+    }
     let linear = Affine::term(y, 2.0 * y_bar / t_bar) - t * c + ((y2 / t_bar).ln_1p() - y2 / t_bar);
     // r ≤ linear − c y², as c y² ≤ linear − r.
     let r = model.scalar();
@@ -298,52 +312,6 @@ fn rate_bound(
         hint(c * y2),
     )?;
     Ok(Affine::term(r, 1.0 / LN_2))
-}
-
-/// The optimistic form of [`rate_bound`]: the same rows with the tangent plane of
-/// ln(1 + y²/t), a first-order model of the rate but no minorant.
-#[allow(clippy::too_many_arguments)]
-fn rate_tangent(
-    model: &mut Model,
-    sc: &Scaled,
-    pt: &Point,
-    vars: &Vars,
-    b: f64,
-    u: usize,
-    useful: usize,
-    interferers: &[usize],
-) -> Result<Affine, ConvexError> {
-    let (d, nb) = (sc.delta[u], sc.noise_bar[u]);
-    let sb = b.sqrt();
-    // y ≥ 0 with y² ≤ β s_u(x_useful), through the minorant of |hᴴx|² or |hᴴx|.
-    let y = model.nonneg();
-    let (s_bar, _) = pt.terms(sc, u, useful);
-    let n = Affine::term(vars.norm[useful], d);
-    if sc.vector {
-        let e = re_conj(pt.phase(u, useful), &vars.w[u][useful]);
-        model.constrain_le(y, (e - n) * sb)?;
-    } else {
-        let a = pt.a[u][useful];
-        let lin = re_conj(a * 2.0, &vars.w[u][useful]) - a.norm_sqr();
-        let lhs = vec![Affine::from(y), n * sb];
-        model.constrain_sum_squares_le_near(lhs, lin * b, hint(b * a.norm_sqr()))?;
-    }
-    // t = β Σ q_u(x_i) + σ̄² ≥ the worst-case interference plus noise.
-    let mut t_bar = nb;
-    let mut t = Affine::constant(nb);
-    for &i in interferers {
-        t_bar += b * pt.terms(sc, u, i).1;
-        t = t + Affine::term(vars.q[u][i].expect("private streams have q"), b);
-    }
-    // The tangent plane of ln(1 + y²/t) at (ȳ, t̄): above the function where y² > t/3,
-    // so a step on it is only a proposal, which the exact evaluator then judges.
-    let y_bar = (b * s_bar.max(0.0)).sqrt();
-    let y2 = y_bar * y_bar;
-    let value = (y2 / t_bar).ln_1p();
-    let gy = 2.0 * y_bar / (t_bar + y2);
-    let gt = -y2 / (t_bar * (t_bar + y2));
-    let nats = (Affine::term(y, gy) + t * gt) + (value - gy * y_bar - gt * t_bar);
-    Ok(nats * (1.0 / LN_2))
 }
 
 /// True when user u's EH row can bind in a step from the expansion point: its worst-case
@@ -411,7 +379,7 @@ pub(crate) struct VectorSca<'a> {
     pub no_common: bool,
     pub max_iters: usize,
     pub rel_tol: f64,
-    /// Try each step on the tangent-plane model first ([`rate_tangent`]) and fall back
+    /// Try each step on the tangent-plane model first (`rate_bound`, optimistic) and fall back
     /// to the minorant step when its candidate is infeasible or no better.
     pub optimistic: bool,
 }
