@@ -5,7 +5,8 @@
 //! the median / p90 time of one Stage-1 call (the winning start's AO iterations), and
 //! the per-instance comparison with the SDR engine.
 //! `cargo run --release -p bdris-system --example engines -- 60 20,30,40 [vector] [2,20]`
-//! (seeds, powers in dBm, the error model, the SOCP engine's SCA caps).
+//! (seeds, powers in dBm, the error model, the SOCP engine's SCA caps; `SOCP_TOL=1e-5`
+//! sets Clarabel's tolerances on the SOCP engine).
 
 mod common;
 
@@ -62,6 +63,15 @@ fn main() {
                 st.stage1.engine = engine;
                 if let Some(c) = cap {
                     st.stage1.sca.max_iters = c;
+                }
+                // SOCP_TOL: Clarabel's gap and feasibility tolerances on the SOCP engine.
+                if let Some(t) = std::env::var("SOCP_TOL").ok().and_then(|t| t.parse().ok()) {
+                    let s = &mut st.stage1.socp_solver;
+                    (s.tol_gap_abs, s.tol_gap_rel, s.tol_feas) = (t, t, t);
+                }
+                // SOCP_IR=0: the SOCP engine without Clarabel's iterative refinement.
+                if std::env::var("SOCP_IR").is_ok_and(|v| v == "0") {
+                    st.stage1.socp_solver.iterative_refinement = false;
                 }
                 let t0 = std::time::Instant::now();
                 let out = solve(inst, &st).expect("valid");
