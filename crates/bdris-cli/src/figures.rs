@@ -176,7 +176,7 @@ fn point(
         .parse()
         .map_err(|e: bdris_system::SystemError| e.to_string())?;
     let mut st = AoSettings::with_effort(solver.effort);
-    st.stage1.engine = solver.stage1;
+    st.stage1.engine = series.stage1.unwrap_or(solver.stage1);
     st.seed = id;
     if s.kind == Kind::Convergence {
         st.max_outer = CONVERGENCE_ITERS;
@@ -301,6 +301,8 @@ fn warm_startable(s: Scheme) -> bool {
 /// coordinates, rest of the scenario), its outcome and its solve time in s.
 struct ChainPoint {
     scheme: Scheme,
+    /// The Stage-1 engine: points of two engines are two curves, never each other's start.
+    engine: Stage1Engine,
     key: (f64, f64, f64),
     rest: serde_json::Value,
     outcome: Outcome,
@@ -372,23 +374,24 @@ fn run_chain(
     });
     let mut done: Vec<ChainPoint> = Vec::new();
     for (si, xi, key, rest, p) in jobs {
-        if let Some(same) = done
-            .iter()
-            .find(|c| c.scheme == p.scheme && c.key == key && c.rest == rest)
-        {
+        if let Some(same) = done.iter().find(|c| {
+            c.scheme == p.scheme && c.engine == p.st.stage1.engine && c.key == key && c.rest == rest
+        }) {
             emit(point_record(s, (si, xi, r), &same.outcome, same.time_s))?;
             continue;
         }
+        let engine = p.st.stage1.engine;
         let mut st = p.st;
         if warm_startable(p.scheme) {
             let inside = |k: &(f64, f64, f64)| k.0 <= key.0 && k.1 >= key.1 && k.2 >= key.2;
             st.warm_start = best_design(&done, |c| {
-                c.scheme == p.scheme && c.rest == rest && inside(&c.key)
+                c.scheme == p.scheme && c.engine == engine && c.rest == rest && inside(&c.key)
             });
             if let Some(arch) = p.scheme.architecture() {
                 let l = p.inst.l();
                 st.nest_design = best_design(&done, |c| {
                     c.key == key
+                        && c.engine == engine
                         && c.rest == rest
                         && c.scheme.architecture().is_some_and(|a| {
                             a.group_size(l) < arch.group_size(l) && arch.contains(a, l)
@@ -402,6 +405,7 @@ fn run_chain(
         emit(point_record(s, (si, xi, r), &outcome, time_s))?;
         done.push(ChainPoint {
             scheme: p.scheme,
+            engine,
             key,
             rest,
             outcome,
@@ -696,7 +700,7 @@ fn resolve_command(
         " --scheme {} --effort {} --stage1 {}",
         quote(&p.scheme.name()),
         format!("{:?}", opts.effort).to_lowercase(),
-        opts.stage1
+        p.st.stage1.engine
     ));
     if p.st.max_outer != AoSettings::default().max_outer {
         cmd.push_str(&format!(" --max-outer {}", p.st.max_outer));

@@ -20,6 +20,7 @@
 //! label = "BD-RIS"
 //! scheme = "proposed"            # default proposed
 //! set = { "design.error_model" = "vector" }
+//! stage1 = "sdr"                 # optional: this curve's Stage-1 engine (socp | sdr)
 //! ```
 
 use crate::sweeps::{Base, CONVERGENCE_ITERS, GROUP_SIZE, Kind, Series, Sweep};
@@ -60,6 +61,7 @@ struct FileSeries {
     label: String,
     scheme: Option<String>,
     set: Option<toml::Table>,
+    stage1: Option<String>,
 }
 
 /// The `key=value` pairs of a TOML table, nested tables flattened to dotted keys, values
@@ -163,13 +165,17 @@ pub fn parse(text: &str, what: &str, stem: &str) -> Result<Sweep, String> {
             if let Some(t) = &s.set {
                 pairs("", t, &mut set);
             }
-            Series {
+            let stage1 = s.stage1.as_deref().map(str::parse).transpose().map_err(
+                |e: bdris_system::SystemError| err(format!("series `{}`: {e}", s.label)),
+            )?;
+            Ok(Series {
                 label: s.label,
                 scheme: s.scheme.unwrap_or_else(|| "proposed".into()),
                 set,
-            }
+                stage1,
+            })
         })
-        .collect();
+        .collect::<Result<_, String>>()?;
     let sweep = Sweep {
         fig: f.fig.unwrap_or(0),
         name: match (f.fig, f.name) {

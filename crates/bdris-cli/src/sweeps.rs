@@ -2,6 +2,7 @@
 //! sweep files shipped in `sweeps/` (ranges from model.md).
 
 use bdris_system::robustness::ErrorModel;
+use bdris_system::stage1::Stage1Engine;
 use serde::{Deserialize, Serialize};
 
 /// What a figure plots.
@@ -38,6 +39,9 @@ pub struct Series {
     pub scheme: String,
     /// Scenario overrides applied before the swept value.
     pub set: Vec<(String, String)>,
+    /// The Stage-1 engine of this curve, in place of the run's (`--stage1`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stage1: Option<Stage1Engine>,
 }
 
 /// The scenario every series of a user-defined sweep starts from.

@@ -820,7 +820,8 @@ set = { r_min_mbps = 0.5 }
 }
 
 /// A record names the `bdris solve` command of its point; on a sweep whose points are not
-/// chained (an axis that changes K) it gives the record's sum-rate exactly.
+/// chained (an axis that changes K) it gives the record's sum-rate exactly. A series may
+/// name its own Stage-1 engine (`stage1 = "sdr"`), which its records' commands carry.
 #[test]
 fn a_record_resolves_with_bdris_solve() {
     let dir = tmp("resolve");
@@ -828,7 +829,7 @@ fn a_record_resolves_with_bdris_solve() {
     let file = dir.join("antennas.toml");
     std::fs::write(
         &file,
-        "title = \"t\"\nkind = \"sum-rate\"\n[x]\nkey = \"bs_antennas\"\nvalues = [2, 4]\n[base]\nset = { ris_elements = 12 }\n[[series]]\nlabel = \"RIS\"\nscheme = \"b1\"\nset = { r_min_mbps = 0.2 }\n",
+        "title = \"t\"\nkind = \"sum-rate\"\n[x]\nkey = \"bs_antennas\"\nvalues = [2, 4]\n[base]\nset = { ris_elements = 12 }\n[[series]]\nlabel = \"RIS\"\nscheme = \"b1\"\nset = { r_min_mbps = 0.2 }\n[[series]]\nlabel = \"RIS, SDR\"\nscheme = \"b1\"\nset = { r_min_mbps = 0.2 }\nstage1 = \"sdr\"\n",
     )
     .unwrap();
     let out = dir.join("out");
@@ -859,9 +860,29 @@ fn a_record_resolves_with_bdris_solve() {
         );
         let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
         assert_eq!(v["sum_rate_bps_hz"], rec["sum_rate_bps_hz"], "{cmd}");
+        let engine = if rec["series"] == 1 { "sdr" } else { "socp" };
+        assert!(cmd.ends_with(&format!("--stage1 {engine}")), "{cmd}");
+        assert_eq!(v["stage1"], engine);
         checked += 1;
     }
-    assert_eq!(checked, 2);
+    assert_eq!(checked, 4);
+    // An unknown engine is an error naming the series, before any solve.
+    let text = std::fs::read_to_string(&file)
+        .unwrap()
+        .replace("\"sdr\"", "\"cvx\"");
+    std::fs::write(&file, text).unwrap();
+    let bad = bdris()
+        .args([
+            "sweep",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(err.contains("RIS, SDR") && err.contains("stage1"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -12,7 +12,7 @@
 //! | [`eh`] | the sigmoid energy-harvesting model and its RF threshold Ψ | eqs. 10–12, 32 |
 //! | [`eval`] | worst-case rates, the common-rate split, every constraint slack, acceptance | Lemma 1, eqs. 18–22 |
 //! | [`feasibility`] | necessary conditions, phase one (EH, QoS), infeasibility reports | model.md |
-//! | [`stage1`] | precoders by SCA + SDR, rank-one extraction, Gaussian randomization | (P4), eqs. 24–33 |
+//! | [`stage1`] | precoders by SCA: on rank-one precoders by SOCP (default), or on the SDR with rank-one extraction and Gaussian randomization | (P4), eqs. 24–33 |
 //! | [`stage2`] | power-splitting ratios in closed form | (P5) |
 //! | [`stage3`] | Θ by Riemannian CG on the architecture's manifold, and its driver | (P7) |
 //! | [`starts`] | starting points: the channel-aligned Θ on each architecture | |

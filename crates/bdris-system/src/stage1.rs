@@ -1,5 +1,7 @@
-//! Stage 1 (P4): the precoders by SCA on the semidefinite relaxation (eqs. 24–33), then
-//! rank-one extraction and Gaussian randomization.
+//! Stage 1 (P4): the precoders, on one of two engines ([`Stage1Engine`]): SCA on the
+//! rank-one precoders by SOCP (`crate::stage1_socp`, the default), or the paper's SCA on
+//! the semidefinite relaxation (eqs. 24–33), then rank-one extraction and Gaussian
+//! randomization (this module).
 //!
 //! Data are scaled before solving (model.md, numerical notes): precoder matrices in units
 //! of P_max, channels in units of √(P_max / σ_d²), so every power term is relative to σ_d²
@@ -29,7 +31,7 @@ pub enum Stage1Goal {
 }
 
 /// How Stage 1 optimizes the precoders.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Stage1Engine {
     /// SCA on the rank-one precoders themselves, one second-order-cone program per step
@@ -144,9 +146,11 @@ pub struct Stage1Outcome {
     pub sdp_solves: usize,
     /// SOCP solves done (the SOCP engine).
     pub socp_solves: usize,
-    /// Objective of the last relaxed problem (bit/s/Hz, or the QoS margin in phase one).
+    /// Objective of the last convexified problem (bit/s/Hz, or the QoS margin in phase
+    /// one): the SDR engine's last relaxation, the SOCP engine's last accepted step.
     pub relaxed_objective: f64,
-    /// λ₂/λ₁ of each relaxed stream matrix at the end (0 = rank one).
+    /// λ₂/λ₁ of each relaxed stream matrix at the end (0 = rank one; always 0 on the SOCP
+    /// engine).
     pub rank_ratios: Vec<f64>,
 }
 

@@ -4,13 +4,14 @@
 //!
 //! Every reverse-convex term is replaced by a minorant that is tight at the expansion
 //! point x̄ (the current precoders in solver units), so each step's optimum is feasible
-//! for the true problem and no worse than x̄ (docs/model.md, "Stage 1 by SOCP"):
+//! for the true problem and no worse than x̄ (docs/model.md, "Stage 1, the SOCP engine"):
 //! - |hᴴx|² ≥ 2 Re(āᴴ hᴴx) − |ā|² with ā = hᴴx̄ (covariance model), and
 //!   |hᴴx| ≥ Re(ūᴴ hᴴx) with ū = ā/|ā| (vector model);
 //! - a rate log2(1 + β s / (β I + σ̄²)) ≥ log2(1 + y²/t) with y² ≤ β s and
 //!   t ≥ β I + σ̄², and ln(1 + y²/t) ≥ ln(1 + ȳ²/t̄) − ȳ²/t̄ + 2ȳy/t̄ − c(y² + t) with
 //!   c = ȳ²/(t̄(t̄ + ȳ²)), a concave minorant with the function's value and gradient at
-//!   (ȳ, t̄) (Tam, Tuan et al.'s bound for SCA of rates);
+//!   (ȳ, t̄) (the bound of SCA rate designs in the literature; its tangent plane is no
+//!   minorant, since ln(1 + y²/t) is not convex where y² > t/3);
 //! - the worst-case incoming power of the EH constraint by the same minorants (for the
 //!   vector model (z₊)² ≥ 2z̄₊z − z̄₊² for z = |hᴴx| − δ‖x‖).
 //!

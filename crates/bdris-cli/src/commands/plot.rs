@@ -104,6 +104,7 @@ pub fn run(a: &PlotArgs) -> Result<(), CliError> {
                 label: c[0].1.trim_end_matches(": QoS outage").to_string(),
                 scheme: c[0].2.clone(),
                 set: Vec::new(),
+                stage1: None,
             })
             .collect(),
         _ => labels
@@ -112,6 +113,7 @@ pub fn run(a: &PlotArgs) -> Result<(), CliError> {
                 label: l.1.clone(),
                 scheme: l.2.clone(),
                 set: Vec::new(),
+                stage1: None,
             })
             .collect(),
     };
