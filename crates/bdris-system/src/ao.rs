@@ -12,7 +12,7 @@ use crate::eh;
 use crate::error::SystemError;
 use crate::eval::{accept_if_not_worse, effective_channels};
 use crate::feasibility::{PhaseOneSettings, necessary_conditions, phase_one};
-use crate::outcome::{Outcome, Solved, StartKind, row};
+use crate::outcome::{Outcome, Solved, StartKind, StartResult, row};
 use crate::stage1::{Stage1Engine, Stage1Goal, Stage1Input, Stage1Settings, stage1};
 use crate::stage2::optimal_beta;
 use crate::stage3::{self, BetaMode, Stage3Settings};
@@ -388,9 +388,12 @@ fn solve_sharing(
         }
     }
     let mut half = None;
-    let outcomes: Vec<Outcome> = match settings.screen_iterations {
+    let kinds: Vec<StartKind> = starts.iter().map(|s| s.kind).collect();
+    let (outcomes, continued): (Vec<Outcome>, Vec<bool>) = match settings.screen_iterations {
         Some(k) if starts.len() > 1 && k < settings.max_outer => {
-            screened(inst, settings, starts, k)?
+            let (outs, lead) = screened(inst, settings, starts, k)?;
+            let continued = (0..outs.len()).map(|i| Some(i) == lead).collect();
+            (outs, continued)
         }
         _ => {
             let runs: Vec<(Outcome, Option<Design>)> = starts
@@ -400,20 +403,36 @@ fn solve_sharing(
                     solve_from(inst, settings, s, keep)
                 })
                 .collect::<Result<_, _>>()?;
-            runs.into_iter()
+            let outs: Vec<Outcome> = runs
+                .into_iter()
                 .map(|(o, h)| {
                     half = half.take().or(h);
                     o
                 })
-                .collect()
+                .collect();
+            let continued = vec![true; outs.len()];
+            (outs, continued)
         }
     };
     let mut best: Option<Outcome> = None;
     let (mut sdp_total, mut socp_total) = (sdp_before, socp_before);
-    for out in outcomes {
-        if let Outcome::Solved(s) = &out {
-            sdp_total += s.sdp_solves;
-            socp_total += s.socp_solves;
+    let mut summary = Vec::with_capacity(outcomes.len());
+    for (i, out) in outcomes.into_iter().enumerate() {
+        match &out {
+            Outcome::Solved(s) => {
+                sdp_total += s.sdp_solves;
+                socp_total += s.socp_solves;
+                summary.push(StartResult {
+                    kind: s.start,
+                    sum_rate_bps_hz: Some(s.evaluation.sum_rate_bps_hz),
+                    continued: continued[i],
+                });
+            }
+            Outcome::Infeasible(_) => summary.push(StartResult {
+                kind: kinds[i],
+                sum_rate_bps_hz: None,
+                continued: continued[i],
+            }),
         }
         best = Some(match best {
             None => out,
@@ -425,6 +444,7 @@ fn solve_sharing(
         s.elapsed = start.elapsed();
         s.sdp_solves_all_starts = sdp_total;
         s.socp_solves_all_starts = socp_total;
+        s.starts = summary;
     }
     Ok((out, half))
 }
@@ -432,13 +452,14 @@ fn solve_sharing(
 /// Every start for `k` AO iterations (in parallel), then the best of them continued from
 /// its design for the remaining iterations, unless it had converged. Returns the
 /// continued outcome (its trace and SDP count include the screening part) beside the
-/// others' screened ones, for [`better`] to choose from.
+/// others' screened ones, for [`better`] to choose from, and the index of the best (the
+/// one that ran to the end; `None` if no start found a feasible design).
 fn screened(
     inst: &Instance,
     settings: &AoSettings,
     starts: Vec<Start>,
     k: usize,
-) -> Result<Vec<Outcome>, SystemError> {
+) -> Result<(Vec<Outcome>, Option<usize>), SystemError> {
     let mut short = settings.clone();
     short.max_outer = k;
     let mut outs: Vec<Outcome> = starts
@@ -457,14 +478,14 @@ fn screened(
             _ => Some(c),
         });
     let Some((i, _)) = lead else {
-        return Ok(outs);
+        return Ok((outs, None));
     };
     let Outcome::Solved(head) = &outs[i] else {
         unreachable!("the lead is solved")
     };
     // Stopped on the tolerance within the screening: nothing left to continue.
     if head.trace.len() <= k {
-        return Ok(outs);
+        return Ok((outs, Some(i)));
     }
     let mut rest = settings.clone();
     rest.max_outer = settings.max_outer - k;
@@ -488,7 +509,7 @@ fn screened(
         t.start = head.start;
         outs[i] = Outcome::Solved(t);
     }
-    Ok(outs)
+    Ok((outs, Some(i)))
 }
 
 /// The better of two outcomes: a design over none, the higher sum-rate, the first on ties.
@@ -655,6 +676,7 @@ fn solve_from(
         socp_solves_all_starts: socp_total,
         elapsed: start.elapsed(),
         start: s0.kind,
+        starts: Vec::new(),
     }));
     Ok((out, half))
 }

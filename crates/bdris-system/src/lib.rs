@@ -63,6 +63,6 @@ pub use design::Design;
 pub use error::SystemError;
 pub use eval::{Evaluation, UserEvaluation, evaluate};
 pub use feasibility::{Constraint, Infeasibility};
-pub use outcome::{Outcome, Solved, StartKind, TraceRow};
+pub use outcome::{Outcome, Solved, StartKind, StartResult, TraceRow};
 
 pub use bdris_channel::{C64, CMat, CVec, Instance};

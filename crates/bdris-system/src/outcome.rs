@@ -60,9 +60,41 @@ pub struct Solved {
     pub elapsed: Duration,
     /// The start the design came from.
     pub start: StartKind,
+    /// Every start of the solve (the nested Benchmark-1 solve's own starts not counted)
+    /// with the sum-rate it ended at, in start order; empty for a design that was not
+    /// iterated (Benchmark-4). With screening, a start that was not continued ends at its
+    /// screened design.
+    pub starts: Vec<StartResult>,
+}
+
+/// One start of a solve and where it ended.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct StartResult {
+    /// The start.
+    #[serde(serialize_with = "display")]
+    pub kind: StartKind,
+    /// The worst-case sum-rate it ended at (bit/s/Hz), `None` if it found no feasible
+    /// design.
+    pub sum_rate_bps_hz: Option<f64>,
+    /// It ran to the end (false: stopped after the screening iterations).
+    pub continued: bool,
+}
+
+fn display<S: serde::Serializer>(k: &StartKind, s: S) -> Result<S::Ok, S::Error> {
+    s.collect_str(k)
 }
 
 impl Solved {
+    /// The largest minus the smallest sum-rate the feasible starts ended at (0 with one
+    /// start): how much the start mattered on this instance.
+    pub fn start_spread(&self) -> f64 {
+        let rates = self.starts.iter().filter_map(|s| s.sum_rate_bps_hz);
+        let (lo, hi) = rates.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), r| {
+            (lo.min(r), hi.max(r))
+        });
+        if hi >= lo { hi - lo } else { 0.0 }
+    }
+
     /// Where the time went, for the start that won (the other starts and a nested
     /// Benchmark-1 solve are in `elapsed_s` and `sdp_solves_all_starts`): AO iterations,
     /// SDPs, stage times, CG iterations and cost evaluations, as JSON (the `stats` of
@@ -82,6 +114,9 @@ impl Solved {
             "cost_evaluations": self.trace.iter().map(|r| r.stage3_cost_evaluations).sum::<usize>(),
             "elapsed_s": self.elapsed.as_secs_f64(),
             "start": self.start.to_string(),
+            "starts": self.starts,
+            "starts_run": self.starts.len(),
+            "start_sum_rate_spread_bps_hz": self.start_spread(),
         })
     }
 }

@@ -276,6 +276,7 @@ pub fn solve_scheme(
                         socp_solves: 0,
                         socp_solves_all_starts: 0,
                         start: StartKind::Given,
+                        starts: Vec::new(),
                         elapsed: start.elapsed(),
                     })));
                 }

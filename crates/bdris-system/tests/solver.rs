@@ -336,3 +336,48 @@ fn extreme_scales_give_no_false_infeasibility() {
         }
     }
 }
+
+/// Every start of a solve is reported with where it ended: at the default effort the
+/// Θ = I start and the nested single-connected one, exactly one continued past the
+/// screening, the design's sum-rate the best of them; at the thorough effort five
+/// starts (Θ = I, three random, the nested one), all run to the end.
+#[test]
+fn the_starts_are_reported_with_their_sum_rates() {
+    use bdris_system::{AoSettings, Effort, Outcome, StartKind, solve};
+    let inst = bdris_channel::ScenarioConfig::preset(bdris_channel::Preset::Default)
+        .validate()
+        .unwrap()
+        .realize(2, 0)
+        .instance;
+    for (effort, n, all_continued) in [(Effort::Default, 2, false), (Effort::Thorough, 5, true)] {
+        let mut st = AoSettings::with_effort(effort);
+        st.seed = 2;
+        let Outcome::Solved(s) = solve(&inst, &st).unwrap() else {
+            panic!("seed 2 is feasible")
+        };
+        assert_eq!(s.starts.len(), n, "{effort:?}: {:?}", s.starts);
+        assert_eq!(s.starts[0].kind, StartKind::Identity);
+        assert!(
+            s.starts
+                .iter()
+                .any(|r| r.kind == StartKind::SingleConnected)
+        );
+        let continued = s.starts.iter().filter(|r| r.continued).count();
+        assert_eq!(continued, if all_continued { n } else { 1 }, "{effort:?}");
+        let best = s
+            .starts
+            .iter()
+            .filter_map(|r| r.sum_rate_bps_hz)
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert_eq!(best, s.evaluation.sum_rate_bps_hz, "{effort:?}");
+        let lowest = s
+            .starts
+            .iter()
+            .filter_map(|r| r.sum_rate_bps_hz)
+            .fold(f64::INFINITY, f64::min);
+        assert_eq!(s.start_spread(), best - lowest);
+        let stats = s.stats();
+        assert_eq!(stats["starts_run"], n);
+        assert_eq!(stats["starts"][0]["kind"], "identity");
+    }
+}

@@ -197,6 +197,25 @@ fn text_report(
         s.socp_solves_all_starts,
         s.sdp_solves_all_starts
     )?;
+    if s.starts.len() > 1 {
+        let list: Vec<String> = s
+            .starts
+            .iter()
+            .map(|r| {
+                let rate = r
+                    .sum_rate_bps_hz
+                    .map_or("infeasible".to_string(), |v| format!("{v:.4}"));
+                let how = if r.continued { "" } else { " (screened)" };
+                format!("{} {rate}{how}", r.kind)
+            })
+            .collect();
+        writeln!(
+            t,
+            "  starts: {}; spread {:.4} bit/s/Hz",
+            list.join(", "),
+            s.start_spread()
+        )?;
+    }
     writeln!(
         t,
         "  time {:.1} ms (stage 1 {:.1} ms, stage 2 {:.2} ms, stage 3 {:.1} ms)",
