@@ -52,6 +52,7 @@ pub mod outcome;
 pub mod robustness;
 pub mod schemes;
 pub mod stage1;
+mod stage1_sdr;
 mod stage1_socp;
 pub mod stage2;
 pub mod stage3;

@@ -26,8 +26,9 @@
 //! minorant and stays zero; [`needs_relaxation`] tells the dispatcher to give such a call
 //! to the SDR engine, which can switch a stream on.
 
+use crate::error::SystemError;
 use crate::eval::NO_COMMON_QOS_MARGIN;
-use crate::stage1::{Scaled, Stage1Goal};
+use crate::stage1::{Scaled, Stage1Goal, Stage1Input, Stage1Outcome, Stage1Settings, judge, scale};
 use crate::{C64, CVec};
 use bdris_convex::{Affine, CVar, ConvexError, Model, Resolver, Scalar};
 use std::f64::consts::LN_2;
@@ -478,6 +479,68 @@ impl VectorSca<'_> {
         }
         Ok(out)
     }
+}
+
+/// Stage 1 on the SOCP engine (`crate::stage1_socp`): SCA on the rank-one precoders
+/// from the current ones; every accepted step is feasible and better by the exact
+/// evaluator.
+pub(crate) fn stage1_vectors(
+    input: &Stage1Input,
+    settings: &Stage1Settings,
+) -> Result<Stage1Outcome, SystemError> {
+    let Stage1Input {
+        inst,
+        h,
+        streams,
+        beta,
+        psi,
+        goal,
+    } = *input;
+    let p = inst.params();
+    let sc = scale(inst, h, beta, psi);
+    let unit = C64::new((1.0 / p.p_max_w).sqrt(), 0.0);
+    let full = C64::new(p.p_max_w.sqrt(), 0.0);
+    let x0: Vec<CVec> = streams.iter().map(|v| v * unit).collect();
+    let current = judge(inst, h, beta, psi, goal, settings.no_common, streams);
+    let to_watts = |x: &[CVec]| -> Vec<CVec> {
+        let mut c: Vec<CVec> = x.to_vec();
+        if settings.no_common {
+            c[0].fill(C64::new(0.0, 0.0));
+        }
+        let tot: f64 = c.iter().map(|v| v.norm_squared()).sum();
+        if tot > 0.0 {
+            let k = full / C64::new(tot.sqrt(), 0.0);
+            c.iter_mut().for_each(|v| *v *= k);
+        }
+        c
+    };
+    let mut resolver = Resolver::new(settings.socp_solver.clone());
+    let sca = crate::stage1_socp::VectorSca {
+        sc: &sc,
+        beta,
+        r_min: p.r_min_bps_hz,
+        goal,
+        no_common: settings.no_common,
+        max_iters: settings.sca.max_iters,
+        rel_tol: settings.sca.rel_tol,
+        optimistic: settings.optimistic_steps,
+    };
+    let run = sca.run(x0, current, &mut resolver, to_watts, |c| {
+        judge(inst, h, beta, psi, goal, settings.no_common, c)
+    })?;
+    let last = run.steps.last().map_or(f64::NAN, |s| s.0);
+    let (new_streams, improved) = match run.best {
+        Some((c, _)) => (c, true),
+        None => (streams.to_vec(), false),
+    };
+    Ok(Stage1Outcome {
+        streams: new_streams,
+        improved,
+        sdp_solves: 0,
+        socp_solves: run.solves,
+        relaxed_objective: last,
+        rank_ratios: vec![0.0; streams.len()],
+    })
 }
 
 #[cfg(test)]
