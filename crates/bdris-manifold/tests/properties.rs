@@ -94,7 +94,11 @@ proptest! {
         let mut r = rng(seed);
         let x = m.random_point(&mut r);
         let xi = m.random_tangent(&x, &mut r);
-        prop_assert!(skew_error(&x, &xi) <= 1e-12);
+        // Relative to the tangent's size, as in the tests above.
+        prop_assert!(
+            skew_error(&x, &xi) <= 1e-12 * (1.0 + xi.norm()),
+            "skew error {} for ‖ξ‖ = {}", skew_error(&x, &xi), xi.norm()
+        );
         let y = m.retract(&x, &xi, t);
         prop_assert!(m.offmanifold(&y) <= 1e-12 * n as f64);
     }
@@ -118,4 +122,17 @@ proptest! {
         prop_assert!((p.cost(&out.x) - out.cost).abs() <= 1e-12 * (1.0 + f0.abs()));
         if slope >= 0.0 { prop_assert_eq!(out.step, 0.0); }
     }
+}
+
+/// n = p = 1, seed 559: a Gaussian draw almost normal to the tangent space, whose
+/// projection's rounding residual the normalization magnified to 5e-12 until
+/// `random_tangent` projected its unit vector once more.
+#[test]
+fn stiefel_one_by_one_from_seed_559() {
+    let m = Stiefel::try_new(1, 1, Retraction::Polar).unwrap();
+    let mut r = rng(559);
+    let x = m.random_point(&mut r);
+    let xi = m.random_tangent(&x, &mut r);
+    assert!(skew_error(&x, &xi) <= 1e-12 * (1.0 + xi.norm()));
+    assert!(m.offmanifold(&m.retract(&x, &xi, 0.0)) <= 1e-12);
 }
