@@ -88,10 +88,22 @@ fn run(label: &str, cmd: &mut Command) -> Step {
 fn run_tests(extra: &[String]) -> Step {
     run(
         "cargo test --workspace --release",
-        cargo()
-            .args(["test", "--workspace", "--release"])
-            .args(extra),
+        seeded(
+            cargo()
+                .args(["test", "--workspace", "--release"])
+                .args(extra),
+        ),
     )
+}
+
+/// The property tests draw the same cases on every run (proptest's `PROPTEST_RNG_SEED`,
+/// unless the caller set one): a test run is repeatable, and a failure is a regression,
+/// not a new draw. Set `PROPTEST_RNG_SEED` yourself to explore other cases.
+fn seeded(cmd: &mut Command) -> &mut Command {
+    if env::var_os("PROPTEST_RNG_SEED").is_none() {
+        cmd.env("PROPTEST_RNG_SEED", "1");
+    }
+    cmd
 }
 
 /// Every example once with small arguments, so the commands in the docs' tables keep
@@ -155,7 +167,7 @@ fn ci() -> Step {
     )?;
     timed(
         "cargo test --workspace --release --locked",
-        cargo().args(["test", "--workspace", "--release", "--locked"]),
+        seeded(cargo().args(["test", "--workspace", "--release", "--locked"])),
         t,
     )?;
     timed(
