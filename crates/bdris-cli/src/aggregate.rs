@@ -45,13 +45,14 @@ pub fn aggregate(dir: &Path, s: &Sweep) -> Result<Vec<Point>, String> {
             records.entry((r.series, r.x, r.r)).or_insert(r);
         }
     }
-    // The base scenario's bandwidth (the default's 1 MHz unless a sweep file sets it):
-    // Mbit/s = bit/s/Hz × bandwidth / 1e6.
-    let bw = s.base_config()?.bandwidth_hz / 1e6;
     let mut points = Vec::new();
     for ci in 0..s.curves().len() {
         let si = s.series_of_curve(ci);
         for (xi, &xv) in s.x.iter().enumerate() {
+            // Mbit/s = bit/s/Hz × the bandwidth of this series at this point (its
+            // overrides and the swept value included) / 1e6.
+            let at = if s.kind == Kind::Convergence { 0 } else { xi };
+            let bw = s.config_at(si, at)?.bandwidth_hz / 1e6;
             let vals: Vec<(&Record, f64)> = records
                 .values()
                 .filter(|r| {

@@ -12,7 +12,7 @@ use crate::plot;
 use crate::records::{
     OutageRecord, Record, check_records, definition_hash, read_records, results_files,
 };
-use crate::sweeps::{self, CONVERGENCE_ITERS, Kind, OUTAGE_DRAWS, Sweep};
+use crate::sweeps::{self, CONVERGENCE_ITERS, Kind, OUTAGE_DRAWS, Sweep, format_value};
 use bdris_channel::ScenarioConfig;
 use bdris_channel::rng::stream_id;
 use bdris_system::robustness::verify;
@@ -113,15 +113,6 @@ fn tasks(s: &Sweep, realizations: usize) -> Vec<(usize, usize, usize)> {
     t
 }
 
-/// The text `--set` gets for value `x` of field `key` (integers for the dimensions).
-pub(crate) fn format_value(key: &str, x: f64) -> String {
-    if ["ris_elements", "users", "bs_antennas"].contains(&key) {
-        format!("{}", x.round() as i64)
-    } else {
-        format!("{x}")
-    }
-}
-
 /// Runs one task.
 /// Whether the sweep's x-axis changes the dimensions of the channel (L or K), so that its
 /// points cannot share one channel realization.
@@ -150,17 +141,10 @@ fn point(
     solver: Solver,
 ) -> Result<Point, String> {
     let series = &s.series[si];
-    let mut cfg = s.base_config()?;
-    for (k, v) in &series.set {
-        cfg.set(k, v).map_err(|e| e.to_string())?;
-    }
+    let cfg = s.config_at(si, xi)?;
     let mut scheme_name = series.scheme.clone();
-    match s.x_key.as_deref() {
-        Some(sweeps::GROUP_SIZE) => scheme_name = format!("group:{}", s.x[xi].round() as usize),
-        Some(key) => cfg
-            .set(key, &format_value(key, s.x[xi]))
-            .map_err(|e| e.to_string())?,
-        None => {}
+    if s.x_key.as_deref() == Some(sweeps::GROUP_SIZE) {
+        scheme_name = format!("group:{}", s.x[xi].round() as usize);
     }
     let scenario = cfg.validate().map_err(|e| e.to_string())?;
     // Common random numbers: every series and x-point of realization r sees the same

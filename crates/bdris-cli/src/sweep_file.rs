@@ -230,7 +230,7 @@ fn check(s: &Sweep) -> Result<(), String> {
             match s.x_key.as_deref() {
                 Some(GROUP_SIZE) | None => {}
                 Some(key) => c
-                    .set(key, &crate::figures::format_value(key, x))
+                    .set(key, &crate::sweeps::format_value(key, x))
                     .map_err(|e| format!("x.key: {e}"))?,
             }
             c.validate()

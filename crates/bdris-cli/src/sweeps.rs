@@ -101,6 +101,24 @@ impl Sweep {
         Ok(cfg)
     }
 
+    /// The scenario of series `si` at point `xi`: the base, the series' overrides, then
+    /// the swept value (none for a group-size axis, which changes the scheme, and for a
+    /// convergence figure, whose x is the AO iteration).
+    pub fn config_at(&self, si: usize, xi: usize) -> Result<bdris_channel::ScenarioConfig, String> {
+        let mut cfg = self.base_config()?;
+        for (k, v) in &self.series[si].set {
+            cfg.set(k, v).map_err(|e| e.to_string())?;
+        }
+        match self.x_key.as_deref() {
+            Some(GROUP_SIZE) | None => {}
+            Some(_) if self.kind == Kind::Convergence => {}
+            Some(key) => cfg
+                .set(key, &format_value(key, self.x[xi]))
+                .map_err(|e| e.to_string())?,
+        }
+        Ok(cfg)
+    }
+
     /// The plotted curves' labels: the series, or for outage figures a QoS and an EH
     /// curve per series (curve 2i is series i's QoS outage, 2i + 1 its EH outage).
     pub fn curves(&self) -> Vec<String> {
@@ -161,6 +179,15 @@ pub fn all() -> Vec<Sweep> {
 
 /// The x key of the group-size sweep: it sets the scheme `group:G`, not a scenario field.
 pub const GROUP_SIZE: &str = "group_size";
+
+/// The text `--set` gets for value `x` of field `key` (integers for the dimensions).
+pub fn format_value(key: &str, x: f64) -> String {
+    if ["ris_elements", "users", "bs_antennas"].contains(&key) {
+        format!("{}", x.round() as i64)
+    } else {
+        format!("{x}")
+    }
+}
 
 /// The quick variant: the first, middle and last x (convergence: every other iteration).
 pub fn quick(mut s: Sweep) -> Sweep {

@@ -922,3 +922,77 @@ fn fig15_series_meet_at_zero_error() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The CSV's Mbit/s use each point's own bandwidth: a series that sets `bandwidth_hz`,
+/// and an x axis over `bandwidth_hz`, give records' bit/s/Hz × that bandwidth.
+#[test]
+fn csv_mbit_per_second_use_the_points_bandwidth() {
+    let dir = tmp("bandwidth");
+    std::fs::create_dir_all(&dir).unwrap();
+    let cases = [
+        (
+            "series",
+            "[x]\nkey = \"p_max_dbm\"\nvalues = [30]\n[[series]]\nlabel = \"1 MHz\"\nscheme = \"b1\"\n[[series]]\nlabel = \"2 MHz\"\nscheme = \"b1\"\nset = { bandwidth_hz = 2e6 }\n",
+        ),
+        (
+            "axis",
+            "[x]\nkey = \"bandwidth_hz\"\nvalues = [1e6, 3e6]\n[[series]]\nlabel = \"RIS\"\nscheme = \"b1\"\n",
+        ),
+    ];
+    for (name, body) in cases {
+        let file = dir.join(format!("{name}.toml"));
+        std::fs::write(
+            &file,
+            format!(
+                "title = \"t\"\nkind = \"sum-rate\"\n[base]\nset = {{ ris_elements = 8 }}\n{body}"
+            ),
+        )
+        .unwrap();
+        let out = dir.join(format!("out-{name}"));
+        run(&[
+            "sweep",
+            file.to_str().unwrap(),
+            "--realizations",
+            "2",
+            "--effort",
+            "fast",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let recs = std::fs::read_to_string(out.join(format!("{name}/results.jsonl"))).unwrap();
+        let csv = std::fs::read_to_string(out.join(format!("{name}/{name}.csv"))).unwrap();
+        let mut checked = 0;
+        for row in csv.lines().skip(1) {
+            let f: Vec<&str> = row.split(',').collect();
+            let (series, x, mean): (u64, f64, f64) = (
+                f[0].parse().unwrap(),
+                f[3].parse().unwrap(),
+                f[4].parse().unwrap(),
+            );
+            let xi = if name == "axis" {
+                usize::from(x > 1.5e6)
+            } else {
+                0
+            };
+            let bw_mhz = match name {
+                "axis" => x / 1e6,
+                _ => 1.0 + series as f64,
+            };
+            let rates: Vec<f64> = recs
+                .lines()
+                .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap())
+                .filter(|r| r["series"] == series && r["x"] == xi as u64)
+                .map(|r| r["sum_rate_bps_hz"].as_f64().unwrap())
+                .collect();
+            assert_eq!(rates.len(), 2, "{name}: {row}");
+            let want = rates.iter().sum::<f64>() / 2.0 * bw_mhz;
+            assert!(
+                (mean - want).abs() <= 1e-9 * want,
+                "{name}: {row}: {mean} vs {want}"
+            );
+            checked += 1;
+        }
+        assert_eq!(checked, 2, "{name}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
