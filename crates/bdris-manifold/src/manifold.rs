@@ -170,8 +170,8 @@ pub trait Manifold {
         if nrm > 0.0 {
             t /= num_complex::Complex::new(nrm, 0.0);
             // A draw almost normal to the tangent space leaves a normal residual at the
-            // rounding level of the draw, which the normalization magnifies (seen: 5e-12
-            // on U(1)): project the unit vector once more.
+            // rounding level of the draw, which the normalization magnifies: project the
+            // unit vector once more.
             t = self.project(x, &t);
             let nrm = self.norm(x, &t);
             if nrm > 0.0 {

@@ -125,8 +125,8 @@ proptest! {
 }
 
 /// n = p = 1, seed 559: a Gaussian draw almost normal to the tangent space, whose
-/// projection's rounding residual the normalization magnified to 5e-12 until
-/// `random_tangent` projected its unit vector once more.
+/// projection's rounding residual a single projection and normalization magnify to
+/// 5e-12; `random_tangent`'s second projection removes it.
 #[test]
 fn stiefel_one_by_one_from_seed_559() {
     let m = Stiefel::try_new(1, 1, Retraction::Polar).unwrap();

@@ -80,9 +80,8 @@ pub struct Stage1Settings {
     /// SOCP engine: propose each step on the tangent-plane model of the rates (a
     /// first-order model but no lower bound, so larger steps), judge it by the exact
     /// evaluator, and solve the minorant step (feasible and no worse by construction)
-    /// only when the proposal is infeasible or no better. Default true: over seeds 1–60
-    /// of the default preset at 20–40 dBm the same or higher mean sum-rates in 25–35 %
-    /// fewer SOCPs than minorant steps alone (docs/benchmarks.md).
+    /// only when the proposal is infeasible or no better. Default true; the minorant step
+    /// alone is the plain SCA (its measured cost: docs/benchmarks.md).
     pub optimistic_steps: bool,
     /// Clarabel settings of the SOCP engine. Default: as `solver` but with iterative
     /// refinement, without which Clarabel's steps on these cones stall near the optimum

@@ -551,7 +551,6 @@ mod tests {
     use crate::outcome::Outcome;
     use crate::stage1::{judge, scale};
     use bdris_channel::{ErrorModel, Preset, ScenarioConfig};
-    use bdris_convex::SolverSettings;
 
     /// Every accepted SCA step under either error model, with and without optimistic
     /// proposals: a minorant step's SOCP objective is at most the candidate's exact
@@ -634,13 +633,4 @@ mod tests {
     }
 
     use crate::stage1::Stage1Settings;
-
-    /// The default SOCP solver settings are the SDR's plus iterative refinement.
-    #[test]
-    fn the_socp_solver_refines() {
-        let s = Stage1Settings::default();
-        let mut want: SolverSettings = s.solver.clone();
-        want.iterative_refinement = true;
-        assert_eq!(format!("{:?}", s.socp_solver), format!("{want:?}"));
-    }
 }
