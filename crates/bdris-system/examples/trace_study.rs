@@ -23,10 +23,11 @@ fn main() {
                 .iter()
                 .map(|r| {
                     format!(
-                        "{}:{:.4}/{}sdp/{:.0}+{:.0}ms/{}cg",
+                        "{}:{:.4}/{}sdp{}socp/{:.1}+{:.1}ms/{}cg",
                         r.iteration,
                         r.sum_rate_bps_hz,
                         r.sdp_solves,
+                        r.socp_solves,
                         r.stage1_s * 1e3,
                         r.stage3_s * 1e3,
                         r.stage3_iterations

@@ -145,6 +145,7 @@ impl AoSettings {
             "stage1": {
                 "engine": s1.engine,
                 "sca": {"max_iters": s1.sca.max_iters, "rel_tol": s1.sca.rel_tol},
+                "socp_sca": {"max_iters": s1.socp_sca.max_iters, "rel_tol": s1.socp_sca.rel_tol},
                 "solver": clarabel(&s1.solver),
                 "optimistic_steps": s1.optimistic_steps,
                 "socp_solver": clarabel(&s1.socp_solver),

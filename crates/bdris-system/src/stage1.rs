@@ -72,8 +72,14 @@ impl std::fmt::Display for Stage1Engine {
 pub struct Stage1Settings {
     /// The engine. Default [`Stage1Engine::Socp`].
     pub engine: Stage1Engine,
-    /// SCA steps per call and tolerance (both engines).
+    /// SCA steps per call and tolerance of the SDR engine. Default 20 steps, 1e-4.
     pub sca: ScaSettings,
+    /// SCA steps per call and tolerance of the SOCP engine. Default 5 steps, 1e-4: a
+    /// call stops early and Stage 3 moves Θ before the precoders are fitted to the old one,
+    /// which ends at better local optima at 30 dBm and up in less time and as good ones at
+    /// 20 dBm (docs/quality.md, "The SCA cap"). The AO's stopping test still ends a solve
+    /// only when a whole iteration gains nothing.
+    pub socp_sca: ScaSettings,
     /// Clarabel settings of the SDR engine. Default: Clarabel's, with gap and feasibility
     /// tolerances 1e-6, no chordal decomposition and no iterative refinement.
     pub solver: SolverSettings,
@@ -85,7 +91,9 @@ pub struct Stage1Settings {
     pub optimistic_steps: bool,
     /// Clarabel settings of the SOCP engine. Default: as `solver` but with iterative
     /// refinement, without which Clarabel's steps on these cones stall near the optimum
-    /// (`InsufficientProgress`) on many SCA steps.
+    /// (`InsufficientProgress`) on many SCA steps, and gap and feasibility tolerances
+    /// 1e-5 (every step is judged by the exact evaluator; the QoS and EH rows keep their
+    /// own margin above the solver's tolerance).
     pub socp_solver: SolverSettings,
     /// Gaussian-randomization candidates per extraction. Default 50.
     pub randomizations: usize,
@@ -120,9 +128,15 @@ impl Default for Stage1Settings {
         solver.iterative_refinement = false;
         let mut socp_solver = solver.clone();
         socp_solver.iterative_refinement = true;
+        socp_solver.tol_gap_abs = 1e-5;
+        socp_solver.tol_gap_rel = 1e-5;
+        socp_solver.tol_feas = 1e-5;
+        let mut socp_sca = sca.clone();
+        socp_sca.max_iters = 5;
         Stage1Settings {
             engine: Stage1Engine::default(),
             sca,
+            socp_sca,
             solver,
             optimistic_steps: true,
             socp_solver,

@@ -36,7 +36,7 @@ use std::f64::consts::LN_2;
 /// Relative margin by which each step's QoS and EH rows are tightened, so that a solution
 /// within Clarabel's feasibility tolerance still passes the exact evaluator, which
 /// accepts no QoS shortfall at all.
-const ROW_MARGIN: f64 = 1e-6;
+const ROW_MARGIN: f64 = 1e-5;
 
 /// A cone's scale hint ([`Model::constrain_sum_squares_le_near`]) from its value at the
 /// expansion point, kept in [1e-4, 1e8]: a stream with almost no power has values near
@@ -521,8 +521,8 @@ pub(crate) fn stage1_vectors(
         r_min: p.r_min_bps_hz,
         goal,
         no_common: settings.no_common,
-        max_iters: settings.sca.max_iters,
-        rel_tol: settings.sca.rel_tol,
+        max_iters: settings.socp_sca.max_iters,
+        rel_tol: settings.socp_sca.rel_tol,
         optimistic: settings.optimistic_steps,
     };
     let run = sca.run(x0, current, &mut resolver, to_watts, |c| {

@@ -287,13 +287,16 @@ fn qos_targets_missed_by_the_search_are_not_claimed_proven() {
 }
 
 /// Several starts run in parallel; the design is the same to the bit with one thread or
-/// two, and no worse than the single start Θ = I.
+/// two, and, every start run to the end, no worse than the single start Θ = I (which is
+/// one of them, with the same randomization). Screened starts promise less: at least
+/// every start's value after the screening.
 #[test]
 fn parallel_starts_are_deterministic_and_no_worse() {
     let inst = default_instance(5);
     let mut st = AoSettings::default();
     st.starts = 3;
     st.max_outer = 4;
+    st.screen_iterations = None;
     let run = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)

@@ -55,6 +55,7 @@ fn one_user_reaches_the_matched_filter_bound_on_both_engines() {
             st.engine = engine;
             st.sca.max_iters = 60;
             st.sca.rel_tol = 1e-9;
+            st.socp_sca = st.sca.clone();
             let input = Stage1Input {
                 inst: &inst,
                 h: std::slice::from_ref(&h),

@@ -49,3 +49,18 @@ pub const SCHEMES: [Scheme; 9] = [
     Scheme::Sdma,
     Scheme::NonRobust,
 ];
+
+/// The `default` preset with K = 4 antennas, M = 3 users and L = 64 elements at 30 dBm,
+/// validated: the larger instance of docs/quality.md's best-known reference.
+pub fn l64_scenario() -> Scenario {
+    let mut cfg = ScenarioConfig::preset(Preset::Default);
+    for (k, v) in [
+        ("bs_antennas", "4"),
+        ("users", "3"),
+        ("ris_elements", "64"),
+        ("p_max_dbm", "30"),
+    ] {
+        cfg.set(k, v).expect("a field of the scenario");
+    }
+    cfg.validate().expect("a valid scenario")
+}
