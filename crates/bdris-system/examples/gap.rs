@@ -19,7 +19,7 @@ use std::time::Instant;
 /// changes to it: `scaN` (the SOCP engine's SCA cap per Stage-1 call), `sdrscaN` (the SDR
 /// engine's), `sdr` (the SDR engine), `startsN` (Θ = I and N − 1 random), `full` (no
 /// screening), `screenN` (screening iterations), `outerN` (AO cap), `cgN` (Stage-3 CG
-/// cap), `tolX` (AO relative tolerance), `stolX` (the SOCP solver's gap and feasibility
+/// cap), `rescueN` (rescue starts), `tolX` (AO relative tolerance), `stolX` (the SOCP solver's gap and feasibility
 /// tolerances). E.g. `default+starts2+screen3`.
 fn strategy(name: &str, seed: u64) -> AoSettings {
     let mut parts = name.split('+');
@@ -45,6 +45,7 @@ fn strategy(name: &str, seed: u64) -> AoSettings {
             "screen" => st.screen_iterations = Some(n()),
             "outer" => st.max_outer = n(),
             "cg" => st.stage3.max_iters = n(),
+            "rescue" => st.rescue_starts = n(),
             "stol" => {
                 let t: f64 = val.parse().expect("a tolerance");
                 let sv = &mut st.stage1.socp_solver;
@@ -133,6 +134,9 @@ fn main() {
                     if r < s.evaluation.sum_rate_bps_hz * (1.0 - 1e-9) {
                         below += 1;
                     }
+                }
+                if std::env::var("VERBOSE").is_ok() {
+                    eprintln!("{p} dBm seed {seed} {name}: {r:.4} / {b:.4} = {:.4}", r / b);
                 }
                 rates.push(r);
                 ratios.push(r / b);

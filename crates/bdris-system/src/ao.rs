@@ -113,6 +113,10 @@ pub struct AoSettings {
     /// (−0.02 to −0.06 %) in 13–21 % less median and 23–27 % less p90 time
     /// (docs/quality.md).
     pub screen_iterations: Option<usize>,
+    /// When every start ends without a feasible design and infeasibility is not proven,
+    /// try up to this many other starts in turn (the channel-aligned Θ, then seeded random
+    /// Θ) before reporting the instance infeasible. Default 5 (0: report at once).
+    pub rescue_starts: usize,
 }
 
 impl Default for AoSettings {
@@ -170,6 +174,7 @@ impl AoSettings {
             "warm_start_given": self.warm_start.is_some(),
             "nest_design_given": self.nest_design.is_some(),
             "screen_iterations": self.screen_iterations,
+            "rescue_starts": self.rescue_starts,
         })
     }
 
@@ -232,6 +237,7 @@ impl AoSettings {
             warm_start: None,
             nest_design: None,
             screen_iterations: (effort == Effort::Default).then_some(2),
+            rescue_starts: 5,
         }
     }
 }
@@ -441,6 +447,15 @@ fn solve_sharing(
         });
     }
     let mut out = best.expect("at least one start");
+    if let Outcome::Infeasible(why) = &out {
+        if !why.proven && settings.run_stage3 && settings.rescue_starts > 0 {
+            if let Some(found) = rescue(inst, settings, &mut summary)? {
+                sdp_total += found.sdp_solves;
+                socp_total += found.socp_solves;
+                out = Outcome::Solved(found);
+            }
+        }
+    }
     if let Outcome::Solved(s) = &mut out {
         s.elapsed = start.elapsed();
         s.sdp_solves_all_starts = sdp_total;
@@ -448,6 +463,50 @@ fn solve_sharing(
         s.starts = summary;
     }
     Ok((out, half))
+}
+
+/// When no start found a feasible design and infeasibility is not proven: Algorithm 1
+/// from other Θ, in order, until one finds a feasible design (the starts' phase one
+/// searches the precoders for their own Θ only, and some Θ admit none): the
+/// channel-aligned Θ ([`crate::starts::aligned_start`], the largest total channel
+/// gain), then [`AoSettings::rescue_starts`] − 1 seeded random Θ. Every attempt is
+/// recorded in `summary`.
+fn rescue(
+    inst: &Instance,
+    settings: &AoSettings,
+    summary: &mut Vec<StartResult>,
+) -> Result<Option<Box<Solved>>, SystemError> {
+    let manifold = settings.architecture.manifold(inst.l())?;
+    let mut rng = rand_chacha::ChaCha20Rng::seed_from_u64(settings.seed ^ 0x5245_5343_5545);
+    for k in 0..settings.rescue_starts {
+        let (kind, theta) = if k == 0 {
+            (
+                StartKind::Aligned,
+                crate::starts::aligned_start(inst, settings.architecture)?,
+            )
+        } else {
+            (StartKind::Rescue(k), manifold.random_point(&mut rng))
+        };
+        let (out, _) = solve_from(
+            inst,
+            settings,
+            Start::new(kind, initial_design(inst, theta)),
+            false,
+        )?;
+        let rate = match &out {
+            Outcome::Solved(s) => Some(s.evaluation.sum_rate_bps_hz),
+            Outcome::Infeasible(_) => None,
+        };
+        summary.push(StartResult {
+            kind,
+            sum_rate_bps_hz: rate,
+            continued: true,
+        });
+        if let Outcome::Solved(s) = out {
+            return Ok(Some(s));
+        }
+    }
+    Ok(None)
 }
 
 /// Every start for `k` AO iterations (in parallel), then the best of them continued from

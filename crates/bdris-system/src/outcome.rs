@@ -184,6 +184,11 @@ pub enum StartKind {
     /// A group-connected design of the same instance given as
     /// [`AoSettings::nest_design`](crate::AoSettings::nest_design).
     SmallerArchitecture,
+    /// The channel-aligned Θ, tried when no start found a feasible design
+    /// ([`AoSettings::rescue_starts`](crate::AoSettings::rescue_starts)).
+    Aligned,
+    /// The k-th seeded random Θ tried after the channel-aligned one (k ≥ 1).
+    Rescue(usize),
 }
 
 impl std::fmt::Display for StartKind {
@@ -195,6 +200,8 @@ impl std::fmt::Display for StartKind {
             StartKind::SingleConnected => f.write_str("single-connected design"),
             StartKind::Warm => f.write_str("warm start"),
             StartKind::SmallerArchitecture => f.write_str("smaller-architecture design"),
+            StartKind::Aligned => f.write_str("channel-aligned"),
+            StartKind::Rescue(k) => write!(f, "rescue {k}"),
         }
     }
 }

@@ -359,7 +359,7 @@ fn the_starts_are_reported_with_their_sum_rates() {
             panic!("seed 2 is feasible")
         };
         assert_eq!(s.starts.len(), n, "{effort:?}: {:?}", s.starts);
-        assert_eq!(s.starts[0].kind, StartKind::Identity);
+        assert_eq!(s.starts[0].kind, bdris_system::StartKind::Identity);
         assert!(
             s.starts
                 .iter()
@@ -382,5 +382,47 @@ fn the_starts_are_reported_with_their_sum_rates() {
         let stats = s.stats();
         assert_eq!(stats["starts_run"], n);
         assert_eq!(stats["starts"][0]["kind"], "identity");
+    }
+}
+
+/// A start whose phase one finds no feasible precoders for its Θ does not make the
+/// instance infeasible: on seeds 31 and 51 of the default preset at 20 dBm the
+/// single-connected solve finds none from Θ = I, and other Θ (the channel-aligned one,
+/// then seeded random ones: `AoSettings::rescue_starts`) are feasible. Without the
+/// rescue the outcome is an unproven infeasibility.
+#[test]
+fn a_start_without_a_feasible_point_is_rescued_by_other_theta() {
+    for seed in [31, 51] {
+        let mut cfg = ScenarioConfig::preset(Preset::Default);
+        cfg.set("p_max_dbm", "20").unwrap();
+        let inst = cfg.validate().unwrap().realize(seed, 0).instance;
+        let mut st = AoSettings::default();
+        st.seed = seed;
+        st.architecture = Architecture::SingleConnected;
+        st.rescue_starts = 0;
+        match solve(&inst, &st).unwrap() {
+            Outcome::Infeasible(why) => assert!(!why.proven, "seed {seed}: {}", why.message),
+            Outcome::Solved(s) => panic!(
+                "seed {seed}: Θ = I is feasible now ({}); the test needs another instance",
+                s.evaluation.sum_rate_bps_hz
+            ),
+        }
+        st.rescue_starts = 5;
+        let s = solved(&inst, &st);
+        assert!(s.evaluation.feasible, "seed {seed}");
+        assert_eq!(s.starts[0].kind, bdris_system::StartKind::Identity);
+        assert_eq!(s.starts[0].sum_rate_bps_hz, None, "seed {seed}");
+        assert!(
+            matches!(
+                s.start,
+                bdris_system::StartKind::Aligned | bdris_system::StartKind::Rescue(_)
+            ),
+            "seed {seed}: from {}",
+            s.start
+        );
+        assert_eq!(
+            s.starts.last().unwrap().sum_rate_bps_hz,
+            Some(s.evaluation.sum_rate_bps_hz)
+        );
     }
 }
