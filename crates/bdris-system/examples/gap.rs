@@ -46,6 +46,7 @@ fn strategy(name: &str, seed: u64) -> AoSettings {
             "outer" => st.max_outer = n(),
             "cg" => st.stage3.max_iters = n(),
             "rescue" => st.rescue_starts = n(),
+            "strong" => st.strongest_user = true,
             "stol" => {
                 let t: f64 = val.parse().expect("a tolerance");
                 let sv = &mut st.stage1.socp_solver;

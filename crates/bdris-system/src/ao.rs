@@ -10,7 +10,7 @@ use crate::architecture::Architecture;
 use crate::design::Design;
 use crate::eh;
 use crate::error::SystemError;
-use crate::eval::{accept_if_not_worse, effective_channels};
+use crate::eval::{Evaluation, accept_if_not_worse, effective_channels, evaluate};
 use crate::feasibility::{PhaseOneSettings, necessary_conditions, phase_one};
 use crate::outcome::{Outcome, Solved, StartKind, StartResult, row};
 use crate::stage1::{Stage1Engine, Stage1Goal, Stage1Input, Stage1Settings, stage1};
@@ -117,6 +117,15 @@ pub struct AoSettings {
     /// try up to this many other starts in turn (the channel-aligned Θ, then seeded random
     /// Θ) before reporting the instance infeasible. Default 5 (0: report at once).
     pub rescue_starts: usize,
+    /// Where the design below (the nested single-connected or given design) serves at
+    /// most one user with a private rate, also start from
+    /// [`crate::starts::strongest_user_start`], screened with the others; without a
+    /// design below (the single-connected solve itself), run Algorithm 1 from it after
+    /// the starts when their result serves one user, and keep the better. Default true
+    /// (fast: false): over seeds 1–60 of the default preset at 20 dBm the mean gap to the
+    /// best-known design falls from 6.5 % to 1.4 %; at 30–40 dBm, where designs serve
+    /// several users, it costs nothing (docs/quality.md).
+    pub strongest_user: bool,
 }
 
 impl Default for AoSettings {
@@ -175,6 +184,7 @@ impl AoSettings {
             "nest_design_given": self.nest_design.is_some(),
             "screen_iterations": self.screen_iterations,
             "rescue_starts": self.rescue_starts,
+            "strongest_user": self.strongest_user,
         })
     }
 
@@ -238,6 +248,7 @@ impl AoSettings {
             nest_design: None,
             screen_iterations: (effort == Effort::Default).then_some(2),
             rescue_starts: 5,
+            strongest_user: effort != Effort::Fast,
         }
     }
 }
@@ -359,6 +370,7 @@ fn solve_sharing(
         && settings.run_stage3
         && settings.architecture != Architecture::SingleConnected;
     let (mut sdp_before, mut socp_before) = (0, 0);
+    let mut one_user = false;
     if nested {
         let given = settings.nest_design.as_ref().filter(|d| {
             d.check(inst).is_ok()
@@ -374,6 +386,7 @@ fn solve_sharing(
             } else {
                 StartKind::SmallerArchitecture
             };
+            one_user = evaluate(inst, d).is_ok_and(|ev| ev.feasible && serves_one_user(&ev));
             starts.push(Start::new(kind, d.clone()));
         } else {
             // The same settings on the circle: Benchmark-1's solve, bit for bit. Its Θ = I
@@ -390,9 +403,19 @@ fn solve_sharing(
             if let Outcome::Solved(b1) = b1 {
                 sdp_before = b1.sdp_solves_all_starts;
                 socp_before = b1.socp_solves_all_starts;
+                one_user = serves_one_user(&b1.evaluation);
                 starts.push(Start::new(StartKind::SingleConnected, b1.design));
             }
         }
+    }
+    // The design below serves one user: this solve's starts include the strongest-user
+    // one, screened with the others.
+    let strongest_screened = settings.strongest_user && one_user;
+    if strongest_screened {
+        starts.push(Start::new(
+            StartKind::StrongestUser,
+            crate::starts::strongest_user_start(inst, settings.architecture)?,
+        ));
     }
     let mut half = None;
     let kinds: Vec<StartKind> = starts.iter().map(|s| s.kind).collect();
@@ -456,6 +479,37 @@ fn solve_sharing(
             }
         }
     }
+    if let Outcome::Solved(s) = &out {
+        if settings.strongest_user
+            && settings.run_stage3
+            && !strongest_screened
+            && serves_one_user(&s.evaluation)
+        {
+            let (other, _) = solve_from(
+                inst,
+                settings,
+                Start::new(
+                    StartKind::StrongestUser,
+                    crate::starts::strongest_user_start(inst, settings.architecture)?,
+                ),
+                false,
+            )?;
+            let rate = match &other {
+                Outcome::Solved(o) => {
+                    sdp_total += o.sdp_solves;
+                    socp_total += o.socp_solves;
+                    Some(o.evaluation.sum_rate_bps_hz)
+                }
+                Outcome::Infeasible(_) => None,
+            };
+            summary.push(StartResult {
+                kind: StartKind::StrongestUser,
+                sum_rate_bps_hz: rate,
+                continued: true,
+            });
+            out = better(out, other);
+        }
+    }
     if let Outcome::Solved(s) = &mut out {
         s.elapsed = start.elapsed();
         s.sdp_solves_all_starts = sdp_total;
@@ -463,6 +517,14 @@ fn solve_sharing(
         s.starts = summary;
     }
     Ok((out, half))
+}
+
+/// True when at most one user has a private rate (the others' QoS through the common
+/// stream): the low-SNR regime, where which user is served is the choice that decides
+/// the local optimum.
+fn serves_one_user(ev: &Evaluation) -> bool {
+    let floor = 1e-3 * ev.sum_rate_bps_hz;
+    ev.users.iter().filter(|u| u.r_private > floor).count() <= 1
 }
 
 /// When no start found a feasible design and infeasibility is not proven: Algorithm 1

@@ -189,6 +189,8 @@ pub enum StartKind {
     Aligned,
     /// The k-th seeded random Θ tried after the channel-aligned one (k ≥ 1).
     Rescue(usize),
+    /// [`crate::starts::strongest_user_start`].
+    StrongestUser,
 }
 
 impl std::fmt::Display for StartKind {
@@ -202,6 +204,7 @@ impl std::fmt::Display for StartKind {
             StartKind::SmallerArchitecture => f.write_str("smaller-architecture design"),
             StartKind::Aligned => f.write_str("channel-aligned"),
             StartKind::Rescue(k) => write!(f, "rescue {k}"),
+            StartKind::StrongestUser => f.write_str("strongest user"),
         }
     }
 }

@@ -1,6 +1,7 @@
-//! Starting points of Algorithm 1 beside Θ = I, measured in docs/quality.md and used by no
-//! effort: the scattering matrix that aligns the BS–RIS and RIS–user channels, and the
-//! per-user best Θ of the single-user bound, projected onto each architecture.
+//! Starting points of Algorithm 1 beside Θ = I (docs/quality.md): the scattering matrix
+//! that aligns the BS–RIS and RIS–user channels (the rescue start), the per-user best Θ
+//! of the single-user bound, and the design that serves the strongest user (the default
+//! efforts' start at low SNR), projected onto each architecture.
 
 use crate::architecture::Architecture;
 use crate::error::SystemError;
@@ -118,10 +119,83 @@ pub fn per_user_start(inst: &Instance, architecture: Architecture) -> Result<CMa
     Ok(best.map_or_else(|| CMat::identity(inst.l(), inst.l()), |b| b.1))
 }
 
+/// The user with the largest single-user bound ‖f_m‖ + σ₁(G)‖h_{r,m}‖ on its channel
+/// gain (the first on ties).
+pub fn strongest_user(inst: &Instance) -> usize {
+    let sigma1 = inst
+        .g()
+        .clone()
+        .singular_values()
+        .iter()
+        .copied()
+        .fold(0.0, f64::max);
+    (0..inst.m())
+        .map(|m| inst.f()[m].norm() + sigma1 * inst.h_r()[m].norm())
+        .enumerate()
+        .fold(
+            (0, f64::NEG_INFINITY),
+            |b, (m, g)| if g > b.1 { (m, g) } else { b },
+        )
+        .0
+}
+
+/// A start that serves the [`strongest_user`] m*: Θ = [`per_user_theta`] of m* on
+/// `architecture`'s manifold, the common precoder as in
+/// [`initial_design`](crate::ao::initial_design) with half the power, and of the private
+/// half 97 % to m*, the rest shared by the others (a stream of zero power would stay
+/// off under the SOCP engine's steps). At low SNR the best designs give one user all
+/// its private rate and the others their QoS through the common stream; which user is a
+/// choice Algorithm 1 makes early and does not undo.
+pub fn strongest_user_start(
+    inst: &Instance,
+    architecture: Architecture,
+) -> Result<crate::Design, SystemError> {
+    let m_star = strongest_user(inst);
+    let theta = architecture
+        .manifold(inst.l())?
+        .nearest_point(&per_user_theta(inst, m_star));
+    let mut d = crate::ao::initial_design(inst, theta);
+    let p = inst.params().p_max_w;
+    let others = (inst.m() as f64 - 1.0).max(1.0);
+    for (m, v) in d.v.iter_mut().enumerate() {
+        let share = if m == m_star { 0.97 } else { 0.03 / others };
+        let n = v.norm();
+        if n > 0.0 {
+            *v *= C64::new((share * p / 2.0).sqrt() / n, 0.0);
+        }
+    }
+    Ok(d)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use bdris_channel::{Preset, ScenarioConfig};
+
+    /// Known answer: the strongest user maximizes ‖f_m‖ + σ₁(G)‖h_{r,m}‖ (computed here
+    /// from a full SVD), and its start spends P_max exactly, half on the common stream,
+    /// 97 % of the private half on that user, on a unitary Θ (1e-12 relative: sums of a
+    /// few squares).
+    #[test]
+    fn the_strongest_user_start_serves_the_user_with_the_largest_bound() {
+        let s = ScenarioConfig::preset(Preset::Default).validate().unwrap();
+        for seed in 1..=5 {
+            let inst = s.realize(seed, 0).instance;
+            let sigma1 = inst.g().clone().svd(false, false).singular_values.max();
+            let bound = |m: usize| inst.f()[m].norm() + sigma1 * inst.h_r()[m].norm();
+            let m_star = strongest_user(&inst);
+            assert!((0..inst.m()).all(|m| bound(m) <= bound(m_star)));
+            let d = strongest_user_start(&inst, Architecture::FullyConnected).unwrap();
+            let p = inst.params().p_max_w;
+            let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b;
+            assert!(close(d.power(), p), "seed {seed}: {} vs {p}", d.power());
+            assert!(close(d.v0.norm_squared(), p / 2.0));
+            assert!(close(d.v[m_star].norm_squared(), 0.97 * p / 2.0));
+            let l = inst.l();
+            let off = (&d.theta * d.theta.adjoint() - CMat::identity(l, l)).norm();
+            assert!(off < 1e-12 * l as f64, "seed {seed}: ‖ΘΘᴴ − I‖ = {off}");
+        }
+    }
 
     /// Known answer: the per-user Θ is unitary and adds the reflected path coherently to
     /// the direct one along v₁, |v₁ᴴ h_m(Θ)| = |v₁ᴴ f_m| + σ₁(G)‖h_{r,m}‖, the top of the

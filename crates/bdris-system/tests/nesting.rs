@@ -40,10 +40,12 @@ fn proposed_over_group_over_single_connected_on_every_instance() {
         let mut st = AoSettings::default();
         st.seed = seed;
         let (b1, b1_start, b1_design) = solved(&inst, Scheme::B1, &st, seed);
-        assert_eq!(
-            b1_start,
-            StartKind::Identity,
-            "b1 has nothing smaller to start from"
+        assert!(
+            !matches!(
+                b1_start,
+                StartKind::SingleConnected | StartKind::SmallerArchitecture
+            ),
+            "b1 has nothing smaller to start from (won from {b1_start})"
         );
         st.nest_design = Some(b1_design);
         let (g5, _, g5_design) = solved(&inst, Scheme::Group(5), &st, seed);
