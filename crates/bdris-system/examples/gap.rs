@@ -19,8 +19,9 @@ use std::time::Instant;
 /// changes to it: `scaN` (the SOCP engine's SCA cap per Stage-1 call), `sdrscaN` (the SDR
 /// engine's), `sdr` (the SDR engine), `startsN` (Θ = I and N − 1 random), `full` (no
 /// screening), `screenN` (screening iterations), `outerN` (AO cap), `cgN` (Stage-3 CG
-/// cap), `rescueN` (rescue starts), `tolX` (AO relative tolerance), `stolX` (the SOCP solver's gap and feasibility
-/// tolerances). E.g. `default+starts2+screen3`.
+/// cap), `rescueN` (rescue starts), `nostrong` (no strongest-user start), `tolX` (AO
+/// relative tolerance), `stolX` (the SOCP solver's gap and feasibility tolerances).
+/// E.g. `default+starts2+screen3`.
 fn strategy(name: &str, seed: u64) -> AoSettings {
     let mut parts = name.split('+');
     let mut st = match parts.next().expect("an effort") {
@@ -46,7 +47,7 @@ fn strategy(name: &str, seed: u64) -> AoSettings {
             "outer" => st.max_outer = n(),
             "cg" => st.stage3.max_iters = n(),
             "rescue" => st.rescue_starts = n(),
-            "strong" => st.strongest_user = true,
+            "nostrong" => st.strongest_user = false,
             "stol" => {
                 let t: f64 = val.parse().expect("a tolerance");
                 let sv = &mut st.stage1.socp_solver;
@@ -103,9 +104,9 @@ fn main() {
         })
         .collect();
     println!(
-        "| P_max | strategy | mean sum-rate | mean / median / p10 / worst of best-known ratio | below b1 | cone programs | median / p90 / max time (ms) |"
+        "| P_max | strategy | mean sum-rate | mean / median / p10 / worst of best-known ratio | above best-known | below b1 | cone programs | median / p90 / max time (ms) |"
     );
-    println!("| --- | --- | --- | --- | --- | --- | --- |");
+    println!("| --- | --- | --- | --- | --- | --- | --- | --- |");
     let powers: Option<Vec<i64>> = std::env::args()
         .nth(4)
         .map(|a| a.split(',').map(|x| x.parse().expect("a power")).collect());
@@ -136,6 +137,19 @@ fn main() {
                         below += 1;
                     }
                 }
+                // IMPROVED=FILE: instances where this strategy beat the reference, as rows
+                // of the reference's CSV (for `best_known merge`).
+                if r > b * (1.0 + 1e-9) {
+                    if let Ok(f) = std::env::var("IMPROVED") {
+                        use std::io::Write;
+                        let mut out = std::fs::OpenOptions::new()
+                            .create(true)
+                            .append(true)
+                            .open(f)
+                            .expect("IMPROVED: a writable file");
+                        writeln!(out, "{set},{p},{seed},{r:.10},gap: {name}").expect("written");
+                    }
+                }
                 if std::env::var("VERBOSE").is_ok() {
                     eprintln!("{p} dBm seed {seed} {name}: {r:.4} / {b:.4} = {:.4}", r / b);
                 }
@@ -144,10 +158,11 @@ fn main() {
             }
             let n = rates.len() as f64;
             let mean_ratio = ratios.iter().sum::<f64>() / n;
+            let above = ratios.iter().filter(|&&q| q > 1.0 + 1e-9).count();
             ratios.sort_by(f64::total_cmp);
             times.sort_by(f64::total_cmp);
             println!(
-                "| {p} dBm | {name} | {:.4} | {:.4} / {:.4} / {:.4} / {:.4} | {below}/{} | {:.0} | {:.0} / {:.0} / {:.0} |",
+                "| {p} dBm | {name} | {:.4} | {:.4} / {:.4} / {:.4} / {:.4} | {above} | {below}/{} | {:.0} | {:.0} / {:.0} / {:.0} |",
                 rates.iter().sum::<f64>() / n,
                 mean_ratio,
                 quantile(&ratios, 0.5),

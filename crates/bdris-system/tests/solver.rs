@@ -420,8 +420,11 @@ fn a_start_without_a_feasible_point_is_rescued_by_other_theta() {
             "seed {seed}: from {}",
             s.start
         );
-        assert!(s.starts.iter().any(
-            |r| r.kind == s.start && r.sum_rate_bps_hz == Some(s.evaluation.sum_rate_bps_hz)
-        ));
+        assert!(
+            s.starts
+                .iter()
+                .any(|r| r.kind == s.start
+                    && r.sum_rate_bps_hz == Some(s.evaluation.sum_rate_bps_hz))
+        );
     }
 }
