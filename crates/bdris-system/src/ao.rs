@@ -32,11 +32,14 @@ pub enum Effort {
     Fast,
     /// The fixed-β Stage-3 form (2–2.5 % higher mean sum-rate than the implicit one) from
     /// Θ = I and, for a fully- or group-connected surface, also from the single-connected
-    /// design of the same instance, so that the design is never below Benchmark-1's; the
-    /// two starts screened by two AO iterations ([`AoSettings::screen_iterations`]).
+    /// design of the same instance, so that the design is never below Benchmark-1's; at
+    /// low SNR (a design below that serves one user privately) also from the
+    /// strongest-user design; the starts screened by two AO iterations
+    /// ([`AoSettings::screen_iterations`]).
     #[default]
     Default,
-    /// As `Default` plus three seeded random starts, every start run to the end.
+    /// As `Default` plus three seeded random starts, every start run to the end (about 5×
+    /// the default's time; docs/quality.md).
     Thorough,
 }
 
@@ -418,10 +421,22 @@ fn solve_sharing(
         ));
     }
     let mut half = None;
-    let kinds: Vec<StartKind> = starts.iter().map(|s| s.kind).collect();
+    let mut kinds: Vec<StartKind> = starts.iter().map(|s| s.kind).collect();
+    // Without a design below to tell the regime, the strongest-user start waits for the
+    // other starts' result: screened beside them if they are screened, run after them
+    // otherwise.
+    let mut late = (settings.strongest_user && settings.run_stage3 && !strongest_screened)
+        .then(|| crate::starts::strongest_user_start(inst, settings.architecture))
+        .transpose()?
+        .map(|d| Start::new(StartKind::StrongestUser, d));
     let (outcomes, continued): (Vec<Outcome>, Vec<bool>) = match settings.screen_iterations {
-        Some(k) if starts.len() > 1 && k < settings.max_outer => {
-            let (outs, lead) = screened(inst, settings, starts, k)?;
+        Some(k) if (starts.len() > 1 || late.is_some()) && k < settings.max_outer => {
+            let (outs, lead, h) =
+                screened(inst, settings, starts, late.take(), k, share_first_half)?;
+            half = h;
+            if outs.len() > kinds.len() {
+                kinds.push(StartKind::StrongestUser);
+            }
             let continued = (0..outs.len()).map(|i| Some(i) == lead).collect();
             (outs, continued)
         }
@@ -479,21 +494,9 @@ fn solve_sharing(
             }
         }
     }
-    if let Outcome::Solved(s) = &out {
-        if settings.strongest_user
-            && settings.run_stage3
-            && !strongest_screened
-            && serves_one_user(&s.evaluation)
-        {
-            let (other, _) = solve_from(
-                inst,
-                settings,
-                Start::new(
-                    StartKind::StrongestUser,
-                    crate::starts::strongest_user_start(inst, settings.architecture)?,
-                ),
-                false,
-            )?;
+    if let (Some(late), Outcome::Solved(s)) = (late, &out) {
+        if serves_one_user(&s.evaluation) {
+            let (other, _) = solve_from(inst, settings, late, false)?;
             let rate = match &other {
                 Outcome::Solved(o) => {
                     sdp_total += o.sdp_solves;
@@ -571,23 +574,53 @@ fn rescue(
     Ok(None)
 }
 
-/// Every start for `k` AO iterations (in parallel), then the best of them continued from
-/// its design for the remaining iterations, unless it had converged. Returns the
-/// continued outcome (its trace and SDP count include the screening part) beside the
-/// others' screened ones, for [`better`] to choose from, and the index of the best (the
-/// one that ran to the end; `None` if no start found a feasible design).
+/// Every start for `k` AO iterations (in parallel), and `late` for `k` iterations too if
+/// the best of them serves one user; then the best of all continued from its design for
+/// the remaining iterations, unless it had converged. Returns the continued outcome (its
+/// trace and SDP count include the screening part) beside the others' screened ones, for
+/// [`better`] to choose from, the index of the best (the one that ran to the end; `None`
+/// if no start found a feasible design), and with `share_first_half` the Θ = I start's
+/// design after its first Stages 1–2.
 fn screened(
     inst: &Instance,
     settings: &AoSettings,
     starts: Vec<Start>,
+    late: Option<Start>,
     k: usize,
-) -> Result<(Vec<Outcome>, Option<usize>), SystemError> {
+    share_first_half: bool,
+) -> Result<(Vec<Outcome>, Option<usize>, Option<Design>), SystemError> {
     let mut short = settings.clone();
     short.max_outer = k;
-    let mut outs: Vec<Outcome> = starts
+    let runs: Vec<(Outcome, Option<Design>)> = starts
         .into_par_iter()
-        .map(|s| solve_from(inst, &short, s, false).map(|(o, _)| o))
+        .map(|s| {
+            let keep = share_first_half && s.kind == StartKind::Identity;
+            solve_from(inst, &short, s, keep)
+        })
         .collect::<Result<_, _>>()?;
+    let mut half = None;
+    let mut outs: Vec<Outcome> = runs
+        .into_iter()
+        .map(|(o, h)| {
+            half = half.take().or(h);
+            o
+        })
+        .collect();
+    // The strongest-user start joins the screening when the others' best serves one user.
+    if let Some(late) = late {
+        let one = outs.iter().fold(None::<&Solved>, |b, o| match (b, o) {
+            (Some(b), Outcome::Solved(x))
+                if x.evaluation.sum_rate_bps_hz <= b.evaluation.sum_rate_bps_hz =>
+            {
+                Some(b)
+            }
+            (_, Outcome::Solved(x)) => Some(x),
+            (b, Outcome::Infeasible(_)) => b,
+        });
+        if one.is_some_and(|x| serves_one_user(&x.evaluation)) {
+            outs.push(solve_from(inst, &short, late, false)?.0);
+        }
+    }
     let lead = outs
         .iter()
         .enumerate()
@@ -600,14 +633,14 @@ fn screened(
             _ => Some(c),
         });
     let Some((i, _)) = lead else {
-        return Ok((outs, None));
+        return Ok((outs, None, half));
     };
     let Outcome::Solved(head) = &outs[i] else {
         unreachable!("the lead is solved")
     };
     // Stopped on the tolerance within the screening: nothing left to continue.
     if head.trace.len() <= k {
-        return Ok((outs, Some(i)));
+        return Ok((outs, Some(i), half));
     }
     let mut rest = settings.clone();
     rest.max_outer = settings.max_outer - k;
@@ -631,7 +664,7 @@ fn screened(
         t.start = head.start;
         outs[i] = Outcome::Solved(t);
     }
-    Ok((outs, Some(i)))
+    Ok((outs, Some(i), half))
 }
 
 /// The better of two outcomes: a design over none, the higher sum-rate, the first on ties.
