@@ -93,3 +93,49 @@ fn a_nest_design_off_the_manifold_is_ignored() {
     let (without, _, _) = solved(&inst, Scheme::Group(5), &fresh, 3);
     assert_eq!(with.to_bits(), without.to_bits());
 }
+
+/// The strongest-user start can only keep or improve a design: run after the starts (the
+/// thorough effort on a single-connected surface, which has no design below to tell the
+/// regime), its result replaces theirs only when higher, so the design is at least both
+/// the one without it and Algorithm 1 from that start alone (the same run, to the bit).
+/// Seeds 1–8 at 20 dBm, where most designs serve one user and the start runs.
+#[test]
+fn the_strongest_user_start_only_keeps_or_improves() {
+    use bdris_system::starts::strongest_user_start;
+    use bdris_system::{Architecture, Effort};
+    let mut ran = 0;
+    for seed in 1..=8u64 {
+        let mut cfg = ScenarioConfig::preset(Preset::Default);
+        cfg.set("p_max_dbm", "20").unwrap();
+        let inst = cfg.validate().unwrap().realize(seed, 0).instance;
+        let mut st = AoSettings::with_effort(Effort::Thorough);
+        st.seed = seed;
+        st.architecture = Architecture::SingleConnected;
+        let Outcome::Solved(with) = bdris_system::solve(&inst, &st).unwrap() else {
+            continue;
+        };
+        let mut off = st.clone();
+        off.strongest_user = false;
+        let mut alone = off.clone();
+        alone.starts = 1;
+        alone.initial = Some(strongest_user_start(&inst, Architecture::SingleConnected).unwrap());
+        let rate = |s: &AoSettings| match bdris_system::solve(&inst, s).unwrap() {
+            Outcome::Solved(x) => x.evaluation.sum_rate_bps_hz,
+            Outcome::Infeasible(_) => f64::NEG_INFINITY,
+        };
+        let (w, b, a) = (with.evaluation.sum_rate_bps_hz, rate(&off), rate(&alone));
+        assert!(
+            w >= b * (1.0 - TOL),
+            "seed {seed}: {w} < {b} without the start"
+        );
+        if with
+            .starts
+            .iter()
+            .any(|r| r.kind == StartKind::StrongestUser)
+        {
+            ran += 1;
+            assert!(w >= a, "seed {seed}: {w} < {a} from the start alone");
+        }
+    }
+    assert!(ran >= 4, "the start ran on {ran} of 8 seeds only");
+}
