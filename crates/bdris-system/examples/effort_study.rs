@@ -31,11 +31,16 @@ fn main() {
         if let Some(v) = env("STARTS") {
             st.starts = v.parse().expect("STARTS: a count");
         }
+        // SCA_TOL, SCA_CAP: the SCA of the engine that runs (the SOCP one by default).
+        let sca = match st.stage1.engine {
+            bdris_system::stage1::Stage1Engine::Socp => &mut st.stage1.socp_sca,
+            bdris_system::stage1::Stage1Engine::Sdr => &mut st.stage1.sca,
+        };
         if let Some(v) = env("SCA_TOL") {
-            st.stage1.sca.rel_tol = v.parse().expect("SCA_TOL: a number");
+            sca.rel_tol = v.parse().expect("SCA_TOL: a number");
         }
         if let Some(v) = env("SCA_CAP") {
-            st.stage1.sca.max_iters = v.parse().expect("SCA_CAP: a count");
+            sca.max_iters = v.parse().expect("SCA_CAP: a count");
         }
         let t0 = std::time::Instant::now();
         let out = solve(&inst, &st).expect("a valid instance");

@@ -62,7 +62,7 @@ fn main() {
                 st.seed = i as u64 + 1;
                 st.stage1.engine = engine;
                 if let Some(c) = cap {
-                    st.stage1.sca.max_iters = c;
+                    st.stage1.socp_sca.max_iters = c;
                 }
                 // SOCP_TOL: Clarabel's gap and feasibility tolerances on the SOCP engine.
                 if let Some(t) = std::env::var("SOCP_TOL").ok().and_then(|t| t.parse().ok()) {

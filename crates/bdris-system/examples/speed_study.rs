@@ -45,7 +45,7 @@ fn main() {
         for (i, inst) in instances.iter().enumerate() {
             let mut st = AoSettings::with_effort(Effort::Default);
             st.seed = i as u64 + 1;
-            st.stage1.sca.max_iters = sca_cap;
+            st.stage1.socp_sca.max_iters = sca_cap;
             st.rel_tol = ao_tol;
             st.stage3.max_iters = cg_cap;
             let t0 = std::time::Instant::now();
