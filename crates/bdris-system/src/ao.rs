@@ -431,8 +431,11 @@ fn solve_sharing(
         .map(|d| Start::new(StartKind::StrongestUser, d));
     let (outcomes, continued): (Vec<Outcome>, Vec<bool>) = match settings.screen_iterations {
         Some(k) if (starts.len() > 1 || late.is_some()) && k < settings.max_outer => {
-            let (outs, lead, h) =
-                screened(inst, settings, starts, late.take(), k, share_first_half)?;
+            let Screened {
+                outs,
+                lead,
+                half: h,
+            } = screened(inst, settings, starts, late.take(), k, share_first_half)?;
             half = h;
             if outs.len() > kinds.len() {
                 kinds.push(StartKind::StrongestUser);
@@ -574,6 +577,15 @@ fn rescue(
     Ok(None)
 }
 
+/// What [`screened`] returns: every start's outcome (the lead's continued to the end),
+/// the lead's index (`None` if no start found a feasible design), and the Θ = I start's
+/// design after its first Stages 1–2 when asked to share it.
+struct Screened {
+    outs: Vec<Outcome>,
+    lead: Option<usize>,
+    half: Option<Design>,
+}
+
 /// Every start for `k` AO iterations (in parallel), and `late` for `k` iterations too if
 /// the best of them serves one user; then the best of all continued from its design for
 /// the remaining iterations, unless it had converged. Returns the continued outcome (its
@@ -588,7 +600,7 @@ fn screened(
     late: Option<Start>,
     k: usize,
     share_first_half: bool,
-) -> Result<(Vec<Outcome>, Option<usize>, Option<Design>), SystemError> {
+) -> Result<Screened, SystemError> {
     let mut short = settings.clone();
     short.max_outer = k;
     let runs: Vec<(Outcome, Option<Design>)> = starts
@@ -633,14 +645,22 @@ fn screened(
             _ => Some(c),
         });
     let Some((i, _)) = lead else {
-        return Ok((outs, None, half));
+        return Ok(Screened {
+            outs,
+            lead: None,
+            half,
+        });
     };
     let Outcome::Solved(head) = &outs[i] else {
         unreachable!("the lead is solved")
     };
     // Stopped on the tolerance within the screening: nothing left to continue.
     if head.trace.len() <= k {
-        return Ok((outs, Some(i), half));
+        return Ok(Screened {
+            outs,
+            lead: Some(i),
+            half,
+        });
     }
     let mut rest = settings.clone();
     rest.max_outer = settings.max_outer - k;
@@ -664,7 +684,11 @@ fn screened(
         t.start = head.start;
         outs[i] = Outcome::Solved(t);
     }
-    Ok((outs, Some(i), half))
+    Ok(Screened {
+        outs,
+        lead: Some(i),
+        half,
+    })
 }
 
 /// The better of two outcomes: a design over none, the higher sum-rate, the first on ties.
