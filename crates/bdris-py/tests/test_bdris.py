@@ -144,13 +144,15 @@ def test_the_gil_is_released_while_solving():
     t = threading.Thread(target=count)
     t.start()
     t0 = time.perf_counter()
-    bdris.solve(inst, seed=2)
+    # The thorough effort: several starts, long enough (> 50 ms) on any machine to see
+    # the counter run beside it.
+    bdris.solve(inst, seed=2, effort="thorough")
     t1 = time.perf_counter()
     done.set()
     t.join()
     during = [x for x in ticks if t0 < x < t1]
     # The counter ticks about every millisecond when it can run; a solve holding the
-    # GIL would leave it at 0–1 ticks for its whole duration (> 50 ms).
+    # GIL would leave it at 0–1 ticks for its whole duration.
     assert t1 - t0 > 0.05
     assert len(during) >= 20, (len(during), t1 - t0)
 
