@@ -996,3 +996,61 @@ fn csv_mbit_per_second_use_the_points_bandwidth() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A high-SNR sweep (the DoF regime, 30–120 dBm, EH on) is a normal study (issue #30,
+/// class 1): every point is solved, and per realization the curve never falls as P_max
+/// grows (each point also starts from the design of the point below, feasible there), so
+/// a local optimum far below its neighbours (single solves at 115 dBm can end at 14
+/// bit/s/Hz where 110 dBm gives 38) never reaches the curve.
+#[test]
+fn a_high_snr_sweep_is_monotone() {
+    let dir = tmp("highsnr");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("highsnr.toml");
+    std::fs::write(
+        &file,
+        r#"title = "High SNR"
+kind = "sum-rate"
+x_label = "P_max (dBm)"
+
+[x]
+key = "p_max_dbm"
+range = [30.0, 120.0, 10.0]
+
+[[series]]
+label = "BD-RIS"
+scheme = "proposed"
+"#,
+    )
+    .unwrap();
+    let out = dir.join("out");
+    run(&[
+        "sweep",
+        file.to_str().unwrap(),
+        "--realizations",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(out.join("highsnr/results.jsonl")).unwrap();
+    let mut curves: std::collections::BTreeMap<u64, Vec<(u64, f64)>> = Default::default();
+    for line in text.lines() {
+        let j: serde_json::Value = serde_json::from_str(line).unwrap();
+        assert_eq!(j["feasible"], true, "{line}");
+        curves.entry(j["r"].as_u64().unwrap()).or_default().push((
+            j["x"].as_u64().unwrap(),
+            j["sum_rate_bps_hz"].as_f64().unwrap(),
+        ));
+    }
+    assert_eq!(curves.len(), 2);
+    for (r, mut c) in curves {
+        c.sort_by_key(|p| p.0);
+        assert_eq!(c.len(), 10, "realization {r}: {c:?}");
+        for w in c.windows(2) {
+            assert!(w[1].1 >= w[0].1, "realization {r}: {c:?}");
+        }
+        // The DoF regime: at 120 dBm far above 30 dBm (K = 3 streams' worth of log2 P).
+        assert!(c[9].1 > 2.5 * c[0].1, "realization {r}: {c:?}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -428,3 +428,48 @@ fn a_start_without_a_feasible_point_is_rescued_by_other_theta() {
         );
     }
 }
+
+/// Scaling, not physics (issue #30, class 1): with EH off the problem depends on P_max
+/// and the noise powers only through their ratios, so shifting all three by the same
+/// number of dB must give the same design. Stage 1 works in units of κ = P_max/σ_d² and
+/// every tolerance is relative, so only rounding differs between the runs, and the
+/// sum-rates differ by how far each run is from the local optimum when it stops: within
+/// the AO's stopping tolerance (1e-4 relative; 2e-4 allowed) at the default settings, and
+/// within 1e-5 when Algorithm 1 is run to convergence (SCA and AO tolerances 1e-10,
+/// Clarabel at 1e-9), where the residue (~2e-6) is SCA's slow approach to a flat optimum,
+/// the same for a shift up or down. 0, +40, +80 and −40 dB.
+#[test]
+fn shifting_power_and_noise_together_leaves_the_design_unchanged() {
+    for (converged, tol) in [(false, 2e-4), (true, 1e-5)] {
+        let mut rates = Vec::new();
+        for shift in [0.0, 40.0, 80.0, -40.0] {
+            let mut cfg = ScenarioConfig::preset(Preset::Default);
+            for (k, v) in [
+                ("eh.enabled", "false".to_string()),
+                ("p_max_dbm", format!("{}", 30.0 + shift)),
+                ("noise_dbm", format!("{}", -80.0 + shift)),
+                ("noise_dec_dbm", format!("{}", -80.0 + shift)),
+            ] {
+                cfg.set(k, &v).unwrap();
+            }
+            let inst = cfg.validate().unwrap().realize(1, 0).instance;
+            let mut st = AoSettings::default();
+            if converged {
+                st.rel_tol = 1e-10;
+                st.max_outer = 200;
+                st.stage1.socp_sca.rel_tol = 1e-10;
+                st.stage3.rel_tol = 1e-10;
+                let sv = &mut st.stage1.socp_solver;
+                (sv.tol_gap_abs, sv.tol_gap_rel, sv.tol_feas) = (1e-9, 1e-9, 1e-9);
+            }
+            rates.push((shift, solved(&inst, &st).evaluation.sum_rate_bps_hz));
+        }
+        let r0 = rates[0].1;
+        for &(shift, r) in &rates {
+            assert!(
+                (r - r0).abs() <= tol * r0,
+                "converged {converged}, {shift:+} dB: {r} against {r0} at 0 dB: {rates:?}"
+            );
+        }
+    }
+}
