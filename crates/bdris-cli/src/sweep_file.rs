@@ -83,6 +83,9 @@ fn pairs(prefix: &str, t: &toml::Table, out: &mut Vec<(String, String)>) {
     }
 }
 
+/// The x keys whose values are counts (sizes of the system, the group size).
+const INTEGER_KEYS: [&str; 4] = ["ris_elements", "users", "bs_antennas", "group_size"];
+
 /// A value of a `range`: start + k·step, rounded to 12 significant digits so that
 /// `[0, 0.1, 0.02]` gives 0.06, not 0.060000000000000005.
 fn range(start: f64, stop: f64, step: f64) -> Result<Vec<f64>, String> {
@@ -140,6 +143,18 @@ pub fn parse(text: &str, what: &str, stem: &str) -> Result<Sweep, String> {
             };
             if values.is_empty() || values.iter().any(|v| !v.is_finite()) {
                 return Err(err("x.values: need at least one finite value".into()));
+            }
+            // A count is solved as a count: 2.5 users would be rounded, silently.
+            if INTEGER_KEYS.contains(&x.key.as_str()) {
+                if let Some(v) = values
+                    .iter()
+                    .find(|v| v.fract() != 0.0 || **v < 0.0 || **v > 1e9)
+                {
+                    return Err(err(format!(
+                        "x.values: `{}` is a count, so every value must be a whole number from 0 to 1e9 (got {v:e})",
+                        x.key
+                    )));
+                }
             }
             (Some(x.key), values)
         }
@@ -337,6 +352,30 @@ mod tests {
             // The files are in the canonical form render writes.
             let file = std::fs::read_to_string(dir.join(format!("fig{}.toml", s.fig))).unwrap();
             assert_eq!(file, text, "fig {}", s.fig);
+        }
+    }
+
+    /// A count on the x axis takes whole numbers only (issue #30, class 8: `users = [2,
+    /// 2.5, 3.4]` solved 2, 3 and 3 users under the labels 2.5 and 3.4).
+    #[test]
+    fn counts_on_the_x_axis_must_be_whole_numbers() {
+        for key in INTEGER_KEYS {
+            let scheme = if key == "group_size" {
+                "group"
+            } else {
+                "proposed"
+            };
+            let series = format!("[[series]]\nlabel = \"a\"\nscheme = \"{scheme}\"\n");
+            let text = format!(
+                "title = \"t\"\nkind = \"sum-rate\"\n[x]\nkey = \"{key}\"\nvalues = [2, 2.5, 3.4]\n{series}"
+            );
+            let e = parse(&text, "f.toml", "st").unwrap_err().to_string();
+            assert!(
+                e.contains(key) && e.contains("2.5") && e.contains("whole"),
+                "{e}"
+            );
+            let ok = text.replace("2.5, 3.4", "3, 4");
+            assert_eq!(parse(&ok, "f.toml", "st").unwrap().x, vec![2.0, 3.0, 4.0]);
         }
     }
 

@@ -254,6 +254,10 @@ fn instance_options_are_applied_or_refused() {
         &["--config", "/missing.toml"],
         &["--index", "5"],
         &["--starts", "0"],
+        // A count no study can wait for (issue #30: it aborted on a 618 GB allocation,
+        // or overflowed).
+        &["--starts", "4294967296"],
+        &["--starts", "18446744073709551615"],
     ] {
         let mut args = vec!["solve", "--instance", i];
         args.extend_from_slice(bad);

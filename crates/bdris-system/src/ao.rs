@@ -58,6 +58,11 @@ impl std::str::FromStr for Effort {
     }
 }
 
+/// The most starts `AoSettings::from_options` accepts: each start holds a design and runs
+/// Algorithm 1, so a count far beyond what a study can wait for is a typo, and a count
+/// near `usize::MAX` would overflow the start list.
+pub const MAX_STARTS: usize = 10_000;
+
 /// Settings of the AO solver.
 #[derive(Clone, Debug)]
 #[non_exhaustive]
@@ -214,8 +219,11 @@ impl AoSettings {
         }
         st.max_outer = max_outer;
         if let Some(n) = starts {
-            if n == 0 {
-                return Err(SystemError::invalid("starts", "must be ≥ 1"));
+            if n == 0 || n > MAX_STARTS {
+                return Err(SystemError::invalid(
+                    "starts",
+                    format!("must be from 1 to {MAX_STARTS} (got {n})"),
+                ));
             }
             st.starts = n;
         }

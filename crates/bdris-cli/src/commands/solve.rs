@@ -534,13 +534,13 @@ fn solver_settings(
     let scheme: Scheme = scheme.parse().map_err(usage)?;
     let stage1 = stage1.map(str::parse).transpose().map_err(usage)?;
     let beta_mode = beta_mode.map(str::parse).transpose().map_err(usage)?;
+    let st = AoSettings::from_options(effort, stage1, beta_mode, max_outer, starts, seed)
+        .map_err(usage)?;
     if let Some(n) = starts.filter(|&n| n > 64) {
         eprintln!(
             "bdris solve: --starts {n} runs Algorithm 1 {n} times: expect ~{n}× a solve's time"
         );
     }
-    let st = AoSettings::from_options(effort, stage1, beta_mode, max_outer, starts, seed)
-        .map_err(usage)?;
     Ok((scheme, st, effort))
 }
 
