@@ -34,10 +34,25 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), CliError> {
     })
 }
 
-/// True if the two paths name the same file (both existing), or are equal as written.
+/// True if the two paths name the same file (resolved through the directories that
+/// exist, so one not yet written counts too), or are equal as written.
 pub fn same_file(a: &Path, b: &Path) -> bool {
-    match (a.canonicalize(), b.canonicalize()) {
-        (Ok(x), Ok(y)) => x == y,
+    match (resolved(a), resolved(b)) {
+        (Some(x), Some(y)) => x == y,
         _ => a == b,
     }
+}
+
+/// The absolute path `p` names: canonical if it exists, else its directory's canonical
+/// path joined with its name (so `a.npz` and `./a.npz` are one file before either is
+/// written).
+fn resolved(p: &Path) -> Option<std::path::PathBuf> {
+    if let Ok(c) = p.canonicalize() {
+        return Some(c);
+    }
+    let dir = p
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    Some(dir.canonicalize().ok()?.join(p.file_name()?))
 }

@@ -273,7 +273,8 @@ fn instance_options_are_applied_or_refused() {
 
 /// The files a run writes evaluate to its report (no-RIS writes the instance without the
 /// surface it was designed on); no output overwrites the input; a bad scheme writes
-/// nothing; an infeasible run leaves no older `--out` behind.
+/// nothing; no two outputs share a file; an infeasible run leaves no older `--out` or
+/// `--export` behind.
 #[test]
 fn written_files_match_the_report_and_never_clobber() {
     let d = tmp("files");
@@ -306,7 +307,26 @@ fn written_files_match_the_report_and_never_clobber() {
 
     let (code, _, err) = bdris(&["solve", "--instance", i, "--out", i]);
     assert_eq!(code, 1, "{err}");
-    assert!(err.contains("input instance"), "{err}");
+    assert!(err.contains("input file"), "{err}");
+    // Two outputs on one file (issue #30, class 5), however the path is written.
+    let npz = d.join("a.npz");
+    let dotted = d.join(".").join("a.npz");
+    for pair in [
+        ["--instance-out", "--export"],
+        ["--out", "--export"],
+        ["--export", "--export"],
+    ] {
+        let (code, _, err) = bdris(&[
+            "solve",
+            pair[0],
+            npz.to_str().unwrap(),
+            pair[1],
+            dotted.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 1, "{pair:?}: {err}");
+        assert!(err.contains("same file"), "{pair:?}: {err}");
+        assert!(!npz.exists(), "{pair:?}: nothing is written");
+    }
     let other = d.join("other.json");
     let (code, _, _) = bdris(&[
         "solve",
@@ -320,13 +340,30 @@ fn written_files_match_the_report_and_never_clobber() {
         !other.exists(),
         "an invalid scheme must not write --instance-out"
     );
-    std::fs::write(&sol, "an older result").unwrap();
-    let (code, _, _) = bdris(&["solve", "--preset", "paper", "--out", s]);
+    // An infeasible run leaves none of an older run's outputs (class 6: the exports
+    // survived).
+    let (mat, npz2) = (d.join("s.mat"), d.join("s.npz"));
+    for f in [&sol, &mat, &npz2] {
+        std::fs::write(f, "an older result").unwrap();
+    }
+    let (code, _, _) = bdris(&[
+        "solve",
+        "--preset",
+        "paper",
+        "--out",
+        s,
+        "--export",
+        mat.to_str().unwrap(),
+        "--export",
+        npz2.to_str().unwrap(),
+    ]);
     assert_eq!(code, 2);
-    assert!(
-        !sol.exists(),
-        "an infeasible run must not leave an older --out"
-    );
+    for f in [&sol, &mat, &npz2] {
+        assert!(
+            !f.exists(),
+            "an infeasible run must not leave an older {f:?}"
+        );
+    }
     std::fs::remove_dir_all(&d).ok();
 }
 

@@ -810,6 +810,25 @@ set = { r_min_mbps = 0.5 }
         tex,
         std::fs::read_to_string(d.join("exponent.tex")).unwrap()
     );
+    // A CSV named like one of its plots is refused, and stays as it was (issue #30,
+    // class 5: `plot fig6.png` replaced its input).
+    let misnamed = dir.join("copy2.png");
+    std::fs::copy(&csv_copy, &misnamed).unwrap();
+    let o = bdris()
+        .args([
+            "plot",
+            misnamed.to_str().unwrap(),
+            "--sweep",
+            file.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("over its input"));
+    assert_eq!(
+        std::fs::read(&misnamed).unwrap(),
+        std::fs::read(&csv_copy).unwrap()
+    );
     // The shipped files print as a starting point.
     let shown = bdris()
         .args(["sweep", "--show-figure", "9"])

@@ -122,6 +122,17 @@ pub fn run(a: &PlotArgs) -> Result<(), CliError> {
     xs.dedup();
     s.x = xs;
     let stem = a.csv.with_extension("");
+    // The plots are written beside the CSV under its stem: a CSV named like one of them
+    // would be overwritten by its own plot.
+    for ext in ["png", "svg", "pdf", "tex"] {
+        let target = stem.with_extension(ext);
+        if crate::output::same_file(&target, &a.csv) {
+            return Err(CliError::usage(format!(
+                "{}: the plot would be written over its input (plot writes STEM.png, .svg, .pdf and .tex); name the CSV .csv",
+                a.csv.display()
+            )));
+        }
+    }
     crate::plot::draw(&stem, &s, &points).map_err(CliError::Failed)?;
     eprintln!(
         "wrote {0}.png, {0}.svg, {0}.pdf and {0}.tex",

@@ -287,8 +287,9 @@ pub fn run(a: &SolveArgs) -> Result<(), CliError> {
     if let Some(path) = &a.instance_out {
         output::write_atomic(path, inst.to_json_string().as_bytes())?;
     }
-    // An older --out must not survive a run that writes none, as if it were its result.
-    if let Some(path) = &a.out {
+    // An older --out or --export must not survive a run that writes none, as if it were
+    // its result.
+    for path in a.out.iter().chain(a.export.iter()) {
         if path.exists() {
             std::fs::remove_file(path)
                 .map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
@@ -558,23 +559,28 @@ fn check_paths(a: &SolveArgs) -> Result<(), CliError> {
             )));
         }
     }
-    let outs = [("--out", &a.out), ("--instance-out", &a.instance_out)];
+    let mut outs: Vec<(&str, &PathBuf)> = Vec::new();
+    outs.extend(a.out.iter().map(|p| ("--out", p)));
+    outs.extend(a.instance_out.iter().map(|p| ("--instance-out", p)));
+    outs.extend(a.export.iter().map(|p| ("--export", p)));
     for input in a.instance.iter().chain(a.from.iter()) {
-        for (flag, out) in outs {
-            if out.as_ref().is_some_and(|o| output::same_file(o, input)) {
+        for (flag, out) in &outs {
+            if output::same_file(out, input) {
                 return Err(CliError::usage(format!(
-                    "{flag} {}: is the input instance; write elsewhere",
+                    "{flag} {}: is the input file; write elsewhere",
                     input.display()
                 )));
             }
         }
     }
-    if let (Some(o), Some(i)) = (&a.out, &a.instance_out) {
-        if output::same_file(o, i) {
-            return Err(CliError::usage(format!(
-                "--out and --instance-out are the same file {}",
-                o.display()
-            )));
+    for (i, (flag_a, a_path)) in outs.iter().enumerate() {
+        for (flag_b, b_path) in &outs[i + 1..] {
+            if output::same_file(a_path, b_path) {
+                return Err(CliError::usage(format!(
+                    "{flag_a} and {flag_b} are the same file {}: each output needs its own",
+                    a_path.display()
+                )));
+            }
         }
     }
     Ok(())
