@@ -102,28 +102,16 @@ pub fn aggregate(dir: &Path, s: &Sweep) -> Result<Vec<Point>, String> {
         Kind::Outage(_) => ("mean_outage", "stderr_outage"),
         _ => ("mean_sum_rate_mbps", "stderr_mbps"),
     };
-    let mut csv = format!(
-        "series,label,scheme,x,{mean_col},{stderr_col},feasible_fraction,count,mean_ao_iterations,mean_solve_time_s\n",
-    );
     let curves = s.curves();
-    for p in &points {
-        let ser = &s.series[s.series_of_curve(p.series)];
-        csv.push_str(&format!(
-            "{},\"{}\",{},{},{},{},{},{},{},{}\n",
-            p.series,
-            curves[p.series],
-            ser.scheme,
-            p.x,
-            p.mean,
-            p.stderr,
-            p.feasible,
-            p.count,
-            p.ao_iterations,
-            p.time_s
-        ));
-    }
+    let rows: Vec<crate::figure_csv::Row> = points
+        .iter()
+        .map(|p| crate::figure_csv::Row {
+            label: curves[p.series].clone(),
+            scheme: s.series[s.series_of_curve(p.series)].scheme.clone(),
+            point: p.clone(),
+        })
+        .collect();
     let stem = dir.join(s.dir_name());
-    std::fs::write(stem.with_extension("csv"), csv)
-        .map_err(|e| format!("{}: {e}", dir.display()))?;
+    crate::figure_csv::write(&stem.with_extension("csv"), mean_col, stderr_col, &rows)?;
     Ok(points)
 }

@@ -12,6 +12,7 @@ mod aggregate;
 mod commands;
 mod error;
 mod export;
+mod figure_csv;
 mod figures;
 mod output;
 mod paper;

@@ -14,36 +14,15 @@ type Table = BTreeMap<String, Vec<Row>>;
 /// never a silently skipped figure.
 fn read_csv(dir: &Path, fig: u32) -> Result<Option<Table>, String> {
     let path = dir.join(format!("fig{fig}/fig{fig}.csv"));
-    let Ok(text) = std::fs::read_to_string(&path) else {
+    if !path.exists() {
         return Ok(None);
-    };
+    }
     let mut t: Table = BTreeMap::new();
-    for (i, line) in text.lines().enumerate().skip(1) {
-        let bad = |why: &str| format!("{}: line {}: {why}: `{line}`", path.display(), i + 1);
-        // series,"label",scheme,x,mean,…
-        let (_, rest) = line
-            .split_once(",\"")
-            .ok_or_else(|| bad("no quoted label"))?;
-        let (label, rest) = rest
-            .split_once("\",")
-            .ok_or_else(|| bad("no quoted label"))?;
-        let f: Vec<&str> = rest.split(',').collect();
-        let num = |k: usize, what: &str| -> Result<f64, String> {
-            let v: f64 = f
-                .get(k)
-                .ok_or_else(|| bad(&format!("no {what} column")))?
-                .parse()
-                .map_err(|_| bad(&format!("{what} is not a number")))?;
-            if v.is_finite() {
-                Ok(v)
-            } else {
-                Err(bad(&format!("{what} is {v}")))
-            }
-        };
-        let (x, mean, feasible) = (num(1, "x")?, num(2, "mean")?, num(4, "feasible fraction")?);
-        t.entry(label.to_string())
+    for r in crate::figure_csv::read(&path)? {
+        let p = &r.point;
+        t.entry(r.label)
             .or_default()
-            .push((x, mean, feasible));
+            .push((p.x, p.mean, p.feasible));
     }
     if t.is_empty() {
         return Err(format!("{}: no data rows", path.display()));

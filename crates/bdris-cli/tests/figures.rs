@@ -536,8 +536,8 @@ fn check_trends_reports_broken_claims_and_refuses_bad_csvs() {
         "{out}"
     );
     for (rows, why) in [
-        (row(0, bd, 20, "NaN"), "mean is NaN"),
-        ("0,no quotes,x,20,5\n".to_string(), "no quoted label"),
+        (row(0, bd, 20, "NaN"), "is not a finite number"),
+        ("0,too few,x,20,5\n".to_string(), "fields"),
         (String::new(), "no data rows"),
     ] {
         write(&rows);
@@ -810,6 +810,28 @@ set = { r_min_mbps = 0.5 }
         tex,
         std::fs::read_to_string(d.join("exponent.tex")).unwrap()
     );
+    // A CSV holding a subset of the curves (series 1 only: indices not 0…n−1) draws that
+    // curve with its data (issue #30, class 4: a legend entry without data, exit 0).
+    let text = std::fs::read_to_string(&csv_copy).unwrap();
+    let subset: Vec<&str> = text
+        .lines()
+        .enumerate()
+        .filter(|(i, l)| *i == 0 || l.starts_with("1,"))
+        .map(|(_, l)| l)
+        .collect();
+    assert!(subset.len() > 1, "{text}");
+    let sub = dir.join("subset.csv");
+    std::fs::write(&sub, subset.join("\n") + "\n").unwrap();
+    run(&[
+        "plot",
+        sub.to_str().unwrap(),
+        "--sweep",
+        file.to_str().unwrap(),
+    ]);
+    let tex = std::fs::read_to_string(dir.join("subset.tex")).unwrap();
+    assert_eq!(tex.matches("\\addplot").count(), 1, "{tex}");
+    assert!(tex.contains("R_{\\min}"), "the series-1 label: {tex}");
+    assert!(tex.contains("\n2.2 "), "the curve's points: {tex}");
     // A CSV named like one of its plots is refused, and stays as it was (issue #30,
     // class 5: `plot fig6.png` replaced its input).
     let misnamed = dir.join("copy2.png");

@@ -48,52 +48,27 @@ pub fn run(a: &PlotArgs) -> Result<(), CliError> {
             crate::figures::sweep_of(n, false).map_err(CliError::Usage)?
         }
     };
-    let text = std::fs::read_to_string(&a.csv)
-        .map_err(|e| CliError::usage(format!("{}: {e}", a.csv.display())))?;
-    let bad = |i: usize, why: &str| {
-        CliError::Failed(format!("{}: line {}: {why}", a.csv.display(), i + 1))
-    };
-    let mut points = Vec::new();
+    let rows = crate::figure_csv::read(&a.csv).map_err(CliError::Failed)?;
+    // The curves as the CSV has them, numbered 0…n−1 in the order of their indices (a
+    // CSV may hold a subset of a figure's curves).
+    let mut indices: Vec<usize> = rows.iter().map(|r| r.point.series).collect();
+    indices.sort_unstable();
+    indices.dedup();
     let mut labels: Vec<(usize, String, String)> = Vec::new();
-    for (i, line) in text.lines().enumerate().skip(1) {
-        // series,"label",scheme,x,mean,stderr,feasible,count,ao_iterations,time
-        let (series, rest) = line
-            .split_once(",\"")
-            .ok_or_else(|| bad(i, "no quoted label"))?;
-        let (label, rest) = rest
-            .split_once("\",")
-            .ok_or_else(|| bad(i, "no quoted label"))?;
-        let f: Vec<&str> = rest.split(',').collect();
-        let num = |k: usize| -> Result<f64, CliError> {
-            f.get(k)
-                .and_then(|v| v.parse::<f64>().ok())
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| bad(i, &format!("column {} is not a number", k + 4)))
-        };
-        let curve: usize = series
-            .parse()
-            .map_err(|_| bad(i, "series is not an index"))?;
+    let mut points = Vec::new();
+    for r in rows {
+        let curve = indices
+            .binary_search(&r.point.series)
+            .expect("every index is in the list");
         if !labels.iter().any(|l| l.0 == curve) {
-            labels.push((
-                curve,
-                label.to_string(),
-                f.first().unwrap_or(&"").to_string(),
-            ));
+            labels.push((curve, r.label.clone(), r.scheme.clone()));
         }
         points.push(Point {
             series: curve,
-            x: num(1)?,
-            mean: num(2)?,
-            stderr: num(3)?,
-            feasible: num(4)?,
-            count: num(5)? as usize,
-            ao_iterations: num(6)?,
-            time_s: num(7)?,
+            ..r.point
         });
     }
-    if points.is_empty() {
-        return Err(bad(0, "no data rows"));
-    }
+
     // The curves as the CSV has them (an older run may have fewer series or other
     // labels than today's sweep).
     labels.sort_by_key(|l| l.0);

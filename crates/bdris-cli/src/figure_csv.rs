@@ -1,0 +1,207 @@
+//! The figure CSV (`figN.csv`, a sweep's `NAME.csv`), written and read in this one place
+//! with the csv crate, so that a label with commas, quotes or a newline reads back as it
+//! was written.
+
+use crate::aggregate::Point;
+use std::path::Path;
+
+/// The columns after the mean's and standard error's.
+const TAIL: [&str; 4] = [
+    "feasible_fraction",
+    "count",
+    "mean_ao_iterations",
+    "mean_solve_time_s",
+];
+
+/// The (mean, standard error) column names: sum-rate figures, then outage figures.
+const MEANS: [(&str, &str); 2] = [
+    ("mean_sum_rate_mbps", "stderr_mbps"),
+    ("mean_outage", "stderr_outage"),
+];
+
+/// One row: a point with the label and scheme of its curve.
+#[derive(Clone, Debug)]
+pub struct Row {
+    pub label: String,
+    pub scheme: String,
+    pub point: Point,
+}
+
+/// The header: series, label, scheme, x, the mean and standard error columns, the rest.
+fn header(mean: &str, stderr: &str) -> Vec<String> {
+    ["series", "label", "scheme", "x", mean, stderr]
+        .into_iter()
+        .chain(TAIL)
+        .map(str::to_string)
+        .collect()
+}
+
+/// Writes `rows` to `path` with the mean and standard error columns named `mean` and
+/// `stderr` (one of [`MEANS`]).
+pub fn write(path: &Path, mean: &str, stderr: &str, rows: &[Row]) -> Result<(), String> {
+    let fail = |e: csv::Error| format!("{}: {e}", path.display());
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(header(mean, stderr)).map_err(fail)?;
+    for r in rows {
+        let p = &r.point;
+        w.write_record([
+            p.series.to_string(),
+            r.label.clone(),
+            r.scheme.clone(),
+            p.x.to_string(),
+            p.mean.to_string(),
+            p.stderr.to_string(),
+            p.feasible.to_string(),
+            p.count.to_string(),
+            p.ao_iterations.to_string(),
+            p.time_s.to_string(),
+        ])
+        .map_err(fail)?;
+    }
+    let bytes = w
+        .into_inner()
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    std::fs::write(path, bytes).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Reads a figure CSV: its rows, in file order. An error names the file and line: a
+/// missing or foreign header (a CSV without one would lose its first row), a row of the
+/// wrong width, a field that is not a finite number, no data rows, bytes that are not
+/// text.
+pub fn read(path: &Path) -> Result<Vec<Row>, String> {
+    let mut r = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .from_path(path)
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut records = r.records();
+    let at = |line: u64, why: &str| format!("{}: line {line}: {why}", path.display());
+    let head = match records.next() {
+        None => return Err(at(1, "empty file")),
+        Some(h) => h.map_err(|e| at(1, &e.to_string()))?,
+    };
+    let known = MEANS
+        .iter()
+        .any(|(m, s)| head.iter().eq(header(m, s).iter().map(String::as_str)));
+    if !known {
+        return Err(at(
+            1,
+            &format!(
+                "not a figure CSV header (expected `{}` or its outage form)",
+                header(MEANS[0].0, MEANS[0].1).join(",")
+            ),
+        ));
+    }
+    let mut rows = Vec::new();
+    for rec in records {
+        let rec = rec.map_err(|e| {
+            let line = e.position().map_or(0, |p| p.line());
+            at(line, &e.to_string())
+        })?;
+        let line = rec.position().map_or(0, |p| p.line());
+        let num = |k: usize| -> Result<f64, String> {
+            rec[k]
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| {
+                    at(
+                        line,
+                        &format!("{} `{}` is not a finite number", &head[k], &rec[k]),
+                    )
+                })
+        };
+        let whole = |k: usize| -> Result<usize, String> {
+            rec[k]
+                .parse::<usize>()
+                .map_err(|_| at(line, &format!("{} `{}` is not a count", &head[k], &rec[k])))
+        };
+        rows.push(Row {
+            label: rec[1].to_string(),
+            scheme: rec[2].to_string(),
+            point: Point {
+                series: whole(0)?,
+                x: num(3)?,
+                mean: num(4)?,
+                stderr: num(5)?,
+                feasible: num(6)?,
+                count: whole(7)?,
+                ao_iterations: num(8)?,
+                time_s: num(9)?,
+            },
+        });
+    }
+    if rows.is_empty() {
+        return Err(format!("{}: no data rows", path.display()));
+    }
+    Ok(rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn point(series: usize) -> Point {
+        Point {
+            series,
+            x: 20.0,
+            mean: 6.5,
+            stderr: 0.125,
+            feasible: 1.0,
+            count: 3,
+            ao_iterations: 4.5,
+            time_s: 0.08,
+        }
+    }
+
+    /// Labels with a comma, quotes and a newline read back as written (issue #30,
+    /// class 3: they shifted the columns and `plot` could not read bdris's own CSV).
+    #[test]
+    fn awkward_labels_round_trip() {
+        let dir = std::env::temp_dir().join(format!("bdris-csv-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("f.csv");
+        let rows: Vec<Row> = ["A\",\"B, \"C", "line\nbreak", "plain"]
+            .iter()
+            .enumerate()
+            .map(|(i, l)| Row {
+                label: l.to_string(),
+                scheme: "proposed".into(),
+                point: point(i),
+            })
+            .collect();
+        write(&path, "mean_sum_rate_mbps", "stderr_mbps", &rows).unwrap();
+        let back = read(&path).unwrap();
+        assert_eq!(back.len(), 3);
+        for (a, b) in rows.iter().zip(&back) {
+            assert_eq!(a.label, b.label);
+            assert_eq!(a.point.series, b.point.series);
+            assert_eq!(a.point.stderr.to_bits(), b.point.stderr.to_bits());
+        }
+        // Without its header the first data row would be taken for one: refused.
+        let text = std::fs::read_to_string(&path).unwrap();
+        let body: String = text.lines().skip(1).collect::<Vec<_>>().join("\n");
+        std::fs::write(&path, body).unwrap();
+        assert!(
+            read(&path)
+                .unwrap_err()
+                .contains("line 1: not a figure CSV header")
+        );
+        // Binary garbage and a non-number name the line.
+        std::fs::write(&path, [0xff, 0xfe, 0x00, 0x41]).unwrap();
+        assert!(read(&path).is_err());
+        std::fs::write(
+            &path,
+            format!(
+                "{}\n0,a,proposed,20,NaN,0,1,3,4,0.1\n",
+                header(MEANS[0].0, MEANS[0].1).join(",")
+            ),
+        )
+        .unwrap();
+        let e = read(&path).unwrap_err();
+        assert!(
+            e.contains("line 2") && e.contains("mean_sum_rate_mbps"),
+            "{e}"
+        );
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}
