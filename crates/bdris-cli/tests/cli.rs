@@ -638,6 +638,11 @@ fn from_a_solution_file_reproduces_the_design() {
         .as_object_mut()
         .unwrap()
         .remove("stage1");
+    // (A file that old has no integrity hashes either.)
+    old["provenance"]
+        .as_object_mut()
+        .unwrap()
+        .remove("integrity");
     let old_file = dir.join("old.json");
     std::fs::write(&old_file, old.to_string()).unwrap();
     let (code, out, err) = bdris(&["solve", "--json", "--from", old_file.to_str().unwrap()]);
@@ -654,15 +659,72 @@ fn from_a_solution_file_reproduces_the_design() {
     );
     // --from takes the place of the instance and solver options.
     let file = dir.join("sol0.json");
-    let (code, _, err) = bdris(&["solve", "--from", file.to_str().unwrap(), "--scheme", "b1"]);
-    assert_eq!(code, 1);
-    assert!(err.contains("--scheme") && err.contains("--from"), "{err}");
+    for (flag, value) in [("--scheme", "b1"), ("--seed", "99")] {
+        let (code, _, err) = bdris(&["solve", "--from", file.to_str().unwrap(), flag, value]);
+        assert_eq!(code, 1, "{flag}");
+        assert!(err.contains(flag) && err.contains("--from"), "{err}");
+    }
     // A file without the provenance says what it lacks.
     let plain = dir.join("plain.json");
     std::fs::write(&plain, r#"{"theta": 1}"#).unwrap();
     let (code, _, err) = bdris(&["solve", "--from", plain.to_str().unwrap()]);
     assert_eq!(code, 1);
     assert!(err.contains("provenance"), "{err}");
+    // An edited file is named, not re-solved as bdris's own (issue #30, class 7): the
+    // instance, the solver options, the design, the reported result.
+    let original: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    type Edit = fn(&mut serde_json::Value);
+    let edits: [(&str, Edit, &str); 8] = [
+        (
+            "p_max_w",
+            |v| v["provenance"]["solved_instance"]["params"]["p_max_w"] = 2.0.into(),
+            "solved_instance",
+        ),
+        (
+            "csi_error_ratio",
+            |v| v["provenance"]["solved_instance"]["params"]["csi_error_ratio"] = 0.05.into(),
+            "solved_instance",
+        ),
+        (
+            "an entry of G",
+            |v| v["provenance"]["solved_instance"]["G"]["re"][0][0] = 0.5.into(),
+            "solved_instance",
+        ),
+        (
+            "the scheme",
+            |v| v["provenance"]["solver"]["scheme"] = "b1".into(),
+            "provenance.solver",
+        ),
+        (
+            "the sum-rate",
+            |v| v["sum_rate_bps_hz"] = 99.0.into(),
+            "reported result",
+        ),
+        (
+            "feasible",
+            |v| v["evaluation"]["feasible"] = false.into(),
+            "reported result",
+        ),
+        (
+            "the status",
+            |v| v["status"] = "infeasible".into(),
+            "reported result",
+        ),
+        ("beta", |v| v["beta"][0] = 0.5.into(), "design"),
+    ];
+    for (what, edit, named) in edits {
+        let mut v = original.clone();
+        edit(&mut v);
+        let edited = dir.join("edited.json");
+        std::fs::write(&edited, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+        let (code, out, err) = bdris(&["solve", "--from", edited.to_str().unwrap()]);
+        assert_eq!(code, 1, "{what}: {out}{err}");
+        assert!(
+            err.contains(named) && !out.contains("bit for bit"),
+            "{what}: {err}"
+        );
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -73,7 +73,7 @@ pub struct SolveArgs {
     /// Re-solve the solution file FILE (written by `--out`): its instance and every
     /// solver option are read from the file, and the new design is compared with the
     /// file's, bit for bit. Takes the place of the instance and solver options.
-    #[arg(long, value_name = "FILE", conflicts_with_all = ["instance", "preset", "config", "overrides", "index", "scheme", "effort", "stage1", "beta_mode", "starts", "error_model", "max_outer", "solver_seed"])]
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["instance", "preset", "config", "overrides", "seed", "index", "scheme", "effort", "stage1", "beta_mode", "starts", "error_model", "max_outer", "solver_seed"])]
     pub from: Option<PathBuf>,
     /// Also write the solution (design, rates and the instance solved) for numpy
     /// (`FILE.npz`, `numpy.load`) or MATLAB (`FILE.mat`, level 5, `load`); repeatable.
@@ -355,10 +355,9 @@ pub fn run(a: &SolveArgs) -> Result<(), CliError> {
         for (k, val) in report.json.as_object().expect("object") {
             obj.insert(k.clone(), val.clone());
         }
-        obj.insert(
-            "provenance".into(),
-            provenance(a, scheme, effort, &st, &inst)?,
-        );
+        let mut prov = provenance(a, scheme, effort, &st, &inst)?;
+        prov["integrity"] = integrity(&inst, &prov["solver"], &s.design, &report.json);
+        obj.insert("provenance".into(), prov);
         let text = serde_json::to_string_pretty(&v).expect("serializable");
         output::write_atomic(path, text.as_bytes())?;
     }
@@ -429,6 +428,34 @@ fn provenance(
     }))
 }
 
+/// FNV-1a hashes of what `--from` trusts in a solution file, each of its canonical JSON:
+/// the instance solved, the solver options, the design, and the reported result (status,
+/// sum-rate, evaluation). `--from` recomputes them from what it reads, so an edit is
+/// named instead of re-solved as if bdris had written it.
+fn integrity(
+    inst: &Instance,
+    solver: &serde_json::Value,
+    design: &bdris_system::Design,
+    file: &serde_json::Value,
+) -> serde_json::Value {
+    let h = |s: String| crate::records::fnv1a(s.as_bytes());
+    serde_json::json!({
+        "solved_instance_fnv1a": h(inst.to_json_string()),
+        "solver_fnv1a": h(solver.to_string()),
+        "design_fnv1a": h(design.to_json_value(None, None).to_string()),
+        "result_fnv1a": h(reported(file).to_string()),
+    })
+}
+
+/// The reported result of a solution file: its status, sum-rate and evaluation.
+fn reported(file: &serde_json::Value) -> serde_json::Value {
+    serde_json::json!({
+        "status": file["status"],
+        "sum_rate_bps_hz": file["sum_rate_bps_hz"],
+        "evaluation": file["evaluation"],
+    })
+}
+
 /// What `--from` reads from a solution file.
 struct FromFile {
     scheme: Scheme,
@@ -490,8 +517,47 @@ fn from_file(path: &std::path::Path) -> Result<FromFile, CliError> {
         Some(number("starts")? as usize),
         number("seed")?,
     )?;
-    let design =
-        bdris_system::Design::from_json_str(&text, &scheme.evaluation_instance(&instance)?, &what)?;
+    let eval_inst = scheme.evaluation_instance(&instance)?;
+    let design = bdris_system::Design::from_json_str(&text, &eval_inst, &what)?;
+    // An edited file is named, not re-solved as if bdris had written it.
+    match prov.get("integrity") {
+        Some(stored) => {
+            let now = integrity(&instance, &prov["solver"], &design, &v);
+            for (key, part) in [
+                ("solved_instance_fnv1a", "provenance.solved_instance"),
+                ("solver_fnv1a", "provenance.solver"),
+                ("design_fnv1a", "the design (theta, v0, V, beta)"),
+                (
+                    "result_fnv1a",
+                    "the reported result (status, sum_rate_bps_hz, evaluation)",
+                ),
+            ] {
+                if stored.get(key) != now.get(key) {
+                    return Err(bad(format!(
+                        "{part} was changed after bdris wrote the file (provenance.integrity.{key} does not match): --from re-solves only an unedited solution file"
+                    )));
+                }
+            }
+        }
+        None => eprintln!(
+            "bdris solve: --from {what}: no provenance.integrity (a file of an older bdris): its contents are taken as written"
+        ),
+    }
+    // The stored design, evaluated by this build on the stored instance, must give the
+    // stored result.
+    let ev = bdris_system::evaluate(&eval_inst, &design)?;
+    let stored_rate = v["sum_rate_bps_hz"].as_f64();
+    if stored_rate.map(f64::to_bits) != Some(ev.sum_rate_bps_hz.to_bits())
+        || v["evaluation"]["feasible"].as_bool() != Some(ev.feasible)
+    {
+        return Err(bad(format!(
+            "its design evaluates to {} bit/s/Hz (feasible: {}) on its instance here, the file says {} (feasible: {}): written by another evaluator, or edited",
+            ev.sum_rate_bps_hz,
+            ev.feasible,
+            stored_rate.map_or("nothing".to_string(), |r| r.to_string()),
+            v["evaluation"]["feasible"]
+        )));
+    }
     Ok(FromFile {
         scheme,
         settings,
