@@ -71,6 +71,17 @@ impl LinkParams {
 
     pub(crate) fn validate(&self, field: &str) -> Result<(), ChannelError> {
         positive(&format!("{field}.path_loss_ref"), self.path_loss_ref)?;
+        // A passive link loses power: ρ₀ > 1 (a gain at 1 m) is a unit slip (dB for a
+        // linear value), and ρ₀ far above it overflows the channels' products.
+        if self.path_loss_ref > 1.0 {
+            return Err(ChannelError::invalid(
+                format!("{field}.path_loss_ref"),
+                format!(
+                    "must be ≤ 1 (a linear gain at 1 m: 1e-3 is −30 dB), got {:e}",
+                    self.path_loss_ref
+                ),
+            ));
+        }
         non_negative(&format!("{field}.exponent"), self.exponent)?;
         let z = self.rician_factor;
         if z.is_nan() || z < 0.0 {

@@ -148,14 +148,23 @@ fn scenario_errors_name_the_field() {
     c.ris_shape = Some([4, 4]);
     let e = c.validate().unwrap_err();
     assert!(e.to_string().starts_with("ris_shape:"), "{e}");
-    let mut c = ScenarioConfig::preset(Preset::Default);
-    c.links.bs_user.path_loss_ref = f64::NAN;
-    assert!(
-        c.validate()
-            .unwrap_err()
-            .to_string()
-            .starts_with("links.bs_user.path_loss_ref")
-    );
+    // Not a number, and a gain at 1 m (issue #30: 1e104 panicked when the channels were
+    // drawn; 1e300 on bs_user too).
+    for (link, bad) in [
+        ("bs_user", f64::NAN),
+        ("bs_ris", 1e104),
+        ("ris_user", 1e104),
+        ("bs_user", 1e300),
+    ] {
+        let mut c = ScenarioConfig::preset(Preset::Default);
+        match link {
+            "bs_ris" => c.links.bs_ris.path_loss_ref = bad,
+            "ris_user" => c.links.ris_user.path_loss_ref = bad,
+            _ => c.links.bs_user.path_loss_ref = bad,
+        }
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.starts_with(&format!("links.{link}.path_loss_ref")), "{e}");
+    }
     let mut c = ScenarioConfig::preset(Preset::Default);
     c.users = 0;
     assert!(c.validate().unwrap_err().to_string().starts_with("users"));
