@@ -556,7 +556,7 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
             })
             .map(|(_, t)| *t)
             .collect();
-        eprintln!(
+        crate::output::note!(
             "{fig}: {} — {} series × {} points × {} realizations; {} tasks to run{}",
             s.title,
             s.series.len(),
@@ -573,7 +573,7 @@ pub fn run(opts: &RunOptions) -> Result<(), String> {
                 format!(" ({} already done)", done.len())
             }
         );
-        eprintln!(
+        crate::output::note!(
             "  x = {} ({}); series: {}",
             s.x.iter()
                 .map(|x| x.to_string())
@@ -826,7 +826,7 @@ pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<(), String> {
         }
         std::fs::write(od.join("results.jsonl"), out_text)
             .map_err(|e| format!("{}: {e}", od.display()))?;
-        eprintln!("{fig}: merged {} records", records.len());
+        crate::output::note!("{fig}: merged {} records", records.len());
         aggregate_and_plot(&od, &s)?;
         merged_any = true;
     }

@@ -26,6 +26,7 @@ mod trends;
 
 use clap::{Parser, Subcommand};
 use error::CliError;
+use std::io::Write;
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -67,10 +68,12 @@ fn main() -> ExitCode {
         Ok(c) => c,
         // --help and --version are successes; every usage error exits 1, not clap's 2,
         // which is the code for "infeasible".
+        // --help and --version that cannot be written (a full stdout) are failures, as
+        // any other output's.
         Err(e) => {
             let code = if e.use_stderr() { 1 } else { 0 };
-            let _ = e.print();
-            return ExitCode::from(code);
+            let printed = e.print().and_then(|()| std::io::stdout().flush());
+            return ExitCode::from(if printed.is_err() { 1 } else { code });
         }
     };
     let result = match &cli.command {
@@ -85,16 +88,19 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        // The message is written if it can be: a full or closed stdout or stderr must not
+        // turn the command's own exit code into a panic's.
         Err(e @ CliError::Infeasible { json, .. }) => {
+            let line = format!("infeasible: {e}\n");
             if json {
-                eprintln!("infeasible: {e}");
+                let _ = std::io::stderr().write_all(line.as_bytes());
             } else {
-                println!("infeasible: {e}");
+                let _ = output::print(&line);
             }
             ExitCode::from(e.exit_code())
         }
         Err(e) => {
-            eprintln!("error: {e}");
+            let _ = std::io::stderr().write_all(format!("error: {e}\n").as_bytes());
             ExitCode::from(e.exit_code())
         }
     }

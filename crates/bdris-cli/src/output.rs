@@ -56,3 +56,13 @@ fn resolved(p: &Path) -> Option<std::path::PathBuf> {
         .unwrap_or(Path::new("."));
     Some(dir.canonicalize().ok()?.join(p.file_name()?))
 }
+
+/// `eprintln!` that cannot panic: a message that cannot be written (a full or closed
+/// stderr) is dropped, and the command ends with its own exit code.
+macro_rules! note {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($t)*);
+    }};
+}
+pub(crate) use note;

@@ -41,7 +41,7 @@ impl Progress {
             None => {
                 let step = (self.total / 10).max(1);
                 if d % step == 0 || d == self.total {
-                    eprintln!("{}: {d}/{} tasks", self.label, self.total);
+                    crate::output::note!("{}: {d}/{} tasks", self.label, self.total);
                 }
             }
         }

@@ -111,7 +111,9 @@ pub(crate) fn read_records(path: &Path) -> Result<Vec<Record>, String> {
         // A run killed mid-write leaves a truncated last line: skip it (the task reruns).
         match serde_json::from_str::<Record>(&line) {
             Ok(r) => out.push(r),
-            Err(_) => eprintln!("{}: line {} is incomplete, ignored", path.display(), i + 1),
+            Err(_) => {
+                crate::output::note!("{}: line {} is incomplete, ignored", path.display(), i + 1)
+            }
         }
     }
     Ok(out)

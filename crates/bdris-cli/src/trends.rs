@@ -33,6 +33,8 @@ fn read_csv(dir: &Path, fig: u32) -> Result<Option<Table>, String> {
 struct Claims {
     held: usize,
     broken: usize,
+    /// The report, a line per claim, printed by the caller (which handles a failed write).
+    out: String,
 }
 
 impl Claims {
@@ -47,10 +49,10 @@ impl Claims {
         } else {
             self.broken += 1;
         }
-        println!(
-            "{} {what}: margin {margin:+.4} {unit}",
+        self.out.push_str(&format!(
+            "{} {what}: margin {margin:+.4} {unit}\n",
             if ok { "held  " } else { "BROKEN" }
-        );
+        ));
     }
 }
 
@@ -125,8 +127,12 @@ fn no_outage(c: &mut Claims, fig: u32, who: &str, what: &str, model: &str, r: &[
 }
 
 /// Prints every claim and returns the number broken.
-pub fn check(dir: &Path) -> Result<usize, String> {
-    let mut c = Claims { held: 0, broken: 0 };
+pub fn check(dir: &Path) -> Result<(usize, String), String> {
+    let mut c = Claims {
+        held: 0,
+        broken: 0,
+        out: String::new(),
+    };
     let mut found = 0;
     if let Some(t) = read_csv(dir, 5)? {
         found += 1;
@@ -271,6 +277,7 @@ pub fn check(dir: &Path) -> Result<usize, String> {
             dir.display()
         ));
     }
-    println!("{} claims held, {} broken", c.held, c.broken);
-    Ok(c.broken)
+    c.out
+        .push_str(&format!("{} claims held, {} broken\n", c.held, c.broken));
+    Ok((c.broken, c.out))
 }

@@ -403,6 +403,49 @@ fn full_stdout_is_a_reported_error() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(err.contains("stdout") && !err.contains("panicked"), "{err}");
+    // Every command's output and message, and --help (issue #30: check-trends and an error
+    // message to a full stderr panicked with 101; --help exited 0 having written nothing).
+    let dev_full = || {
+        Stdio::from(
+            std::fs::OpenOptions::new()
+                .write(true)
+                .open("/dev/full")
+                .unwrap(),
+        )
+    };
+    let dir = std::env::temp_dir().join(format!("bdris-full-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let quick = Command::new(env!("CARGO_BIN_EXE_bdris"))
+        .args([
+            "figures",
+            "--fig",
+            "6",
+            "--quick",
+            "--realizations",
+            "1",
+            "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(quick.status.success());
+    for (args, to_stderr) in [
+        (vec!["check-trends", dir.to_str().unwrap()], false),
+        (vec!["--help"], false),
+        (vec!["solve", "--set", "bogus=1"], true),
+    ] {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_bdris"));
+        cmd.args(&args);
+        let out = if to_stderr {
+            cmd.stderr(dev_full()).output().unwrap()
+        } else {
+            cmd.stdout(dev_full()).output().unwrap()
+        };
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// Sizes that cannot fit are refused up front with the field named (L = 100 000 asked

@@ -13,9 +13,10 @@ pub struct CheckArgs {
 
 /// Runs `bdris check-trends`: an error if any claim is broken.
 pub fn run(a: &CheckArgs) -> Result<(), CliError> {
-    match trends::check(&a.dir) {
-        Ok(0) => Ok(()),
-        Ok(n) => Err(CliError::ClaimsBroken(n)),
-        Err(e) => Err(CliError::Failed(e)),
+    let (broken, report) = trends::check(&a.dir).map_err(CliError::Failed)?;
+    crate::output::print(&report)?;
+    match broken {
+        0 => Ok(()),
+        n => Err(CliError::ClaimsBroken(n)),
     }
 }

@@ -122,7 +122,9 @@ pub fn run_sweeps(sweeps: Vec<crate::sweeps::Sweep>, a: &RunArgs) -> Result<(), 
     let threads = a.threads.map(|t| {
         let cap = 4 * cores;
         if t > cap {
-            eprintln!("bdris figures: --threads {t} capped at {cap} (4 × the {cores} cores)");
+            crate::output::note!(
+                "bdris figures: --threads {t} capped at {cap} (4 × the {cores} cores)"
+            );
         }
         t.clamp(1, cap)
     });

@@ -109,7 +109,7 @@ pub fn run(a: &PlotArgs) -> Result<(), CliError> {
         }
     }
     crate::plot::draw(&stem, &s, &points).map_err(CliError::Failed)?;
-    eprintln!(
+    crate::output::note!(
         "wrote {0}.png, {0}.svg, {0}.pdf and {0}.tex",
         stem.display()
     );

@@ -539,7 +539,7 @@ fn from_file(path: &std::path::Path) -> Result<FromFile, CliError> {
                 }
             }
         }
-        None => eprintln!(
+        None => crate::output::note!(
             "bdris solve: --from {what}: no provenance.integrity (a file of an older bdris): its contents are taken as written"
         ),
     }
@@ -570,7 +570,7 @@ fn from_file(path: &std::path::Path) -> Result<FromFile, CliError> {
 /// The scheme, the solver settings and the effort the options ask for.
 fn settings(a: &SolveArgs) -> Result<(Scheme, AoSettings, Effort), CliError> {
     if a.verify > 1_000_000 {
-        eprintln!(
+        crate::output::note!(
             "bdris solve: --verify {} evaluates the design that many times per error model: expect a long run",
             a.verify
         );
@@ -604,7 +604,7 @@ fn solver_settings(
     let st = AoSettings::from_options(effort, stage1, beta_mode, max_outer, starts, seed)
         .map_err(usage)?;
     if let Some(n) = starts.filter(|&n| n > 64) {
-        eprintln!(
+        crate::output::note!(
             "bdris solve: --starts {n} runs Algorithm 1 {n} times: expect ~{n}× a solve's time"
         );
     }
