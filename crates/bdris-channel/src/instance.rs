@@ -20,8 +20,9 @@ pub struct Instance {
     params: SystemParams,
 }
 
-/// The file layout. Unknown top-level fields (metadata a tool may add) are ignored;
-/// unknown fields inside `params` are rejected, since there a typo changes the problem.
+/// The file layout. Unknown top-level fields (metadata a tool may add) are ignored, except
+/// one that differs from a field only in case (`Params`, `k`): a typo, refused; unknown
+/// fields inside `params` are rejected, since there a typo changes the problem.
 #[derive(Serialize, Deserialize)]
 struct InstanceFile {
     #[serde(rename = "K")]
@@ -137,6 +138,16 @@ impl Instance {
         };
         let value: serde_json::Value =
             crate::json::parse_strict(text).map_err(|e| parse_err(e.to_string()))?;
+        const FIELDS: [&str; 7] = ["K", "L", "M", "G", "h_r", "f", "params"];
+        if let Some(obj) = value.as_object() {
+            for key in obj.keys().filter(|k| !FIELDS.contains(&k.as_str())) {
+                if let Some(field) = FIELDS.iter().find(|f| f.eq_ignore_ascii_case(key)) {
+                    return Err(parse_err(format!(
+                        "`{key}`: did you mean `{field}`? (field names are case-sensitive)"
+                    )));
+                }
+            }
+        }
         let file: InstanceFile = serde_path_to_error::deserialize(value)
             .map_err(|e| parse_err(crate::error::describe_path_error(&e)))?;
         let g = file.g.to_mat("G", file.l, file.k)?;

@@ -396,3 +396,28 @@ fn duplicate_json_keys_are_refused() {
     // The strict parser reads a normal file to the same bits.
     assert_eq!(Instance::from_json_str(&text, "ok").unwrap(), inst);
 }
+
+/// A top-level field that differs from one of the schema's only in case is a typo, named
+/// (issue #30: a file with `"Params"` beside `params` passed); other unknown top-level
+/// fields are metadata and pass.
+#[test]
+fn a_miscased_top_level_field_is_a_typo() {
+    use bdris_channel::{Instance, Preset, ScenarioConfig};
+    let inst = ScenarioConfig::preset(Preset::Default)
+        .validate()
+        .unwrap()
+        .realize(1, 0)
+        .instance;
+    let v: serde_json::Value = serde_json::from_str(&inst.to_json_string()).unwrap();
+    for (key, suggestion) in [("Params", "params"), ("k", "K"), ("H_R", "h_r")] {
+        let mut w = v.clone();
+        w[key] = v[suggestion].clone();
+        let e = Instance::from_json_str(&w.to_string(), "i.json")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(key) && e.contains(suggestion), "{e}");
+    }
+    let mut w = v.clone();
+    w["generator"] = "someone's tool".into();
+    assert!(Instance::from_json_str(&w.to_string(), "i.json").is_ok());
+}

@@ -38,12 +38,42 @@ pub fn aggregate(dir: &Path, s: &Sweep) -> Result<Vec<Point>, String> {
     let hash = std::fs::read_to_string(&sp)
         .map(|text| definition_hash(&text))
         .map_err(|e| format!("{}: {e}", sp.display()))?;
+    let mut repeated = 0;
     for p in results_files(dir) {
         let rs = read_records(&p)?;
         check_records(&p, &rs, &hash, |_| true)?;
         for r in rs {
-            records.entry((r.series, r.x, r.r)).or_insert(r);
+            let task = (r.series, r.x, r.r);
+            match records.get(&task) {
+                None => {
+                    records.insert(task, r);
+                }
+                // The same task twice (an overlapping merge): one result, if they agree
+                // on it (the solve time aside, a measurement).
+                Some(old) => {
+                    let same = Record {
+                        time_s: old.time_s,
+                        ..r.clone()
+                    } == *old;
+                    if !same {
+                        return Err(format!(
+                            "{}: task (series {}, x {}, realization {}) is recorded twice with different results: the directory mixes runs",
+                            p.display(),
+                            r.series,
+                            r.x,
+                            r.r
+                        ));
+                    }
+                    repeated += 1;
+                }
+            }
         }
+    }
+    if repeated > 0 {
+        crate::output::note!(
+            "{}: {repeated} task(s) recorded twice with the same result, counted once",
+            dir.display()
+        );
     }
     let mut points = Vec::new();
     for ci in 0..s.curves().len() {

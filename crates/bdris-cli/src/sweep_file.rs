@@ -45,7 +45,7 @@ struct File {
 struct FileX {
     key: String,
     values: Option<Vec<f64>>,
-    range: Option<[f64; 3]>,
+    range: Option<Vec<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -66,6 +66,15 @@ struct FileSeries {
 
 /// The `key=value` pairs of a TOML table, nested tables flattened to dotted keys, values
 /// written as `--set` reads them.
+/// The first key that a set gives twice (`{ eh = { enabled = false }, "eh.enabled" =
+/// true }` is one key, `eh.enabled`, twice).
+fn twice(set: &[(String, String)]) -> Option<&str> {
+    set.iter()
+        .enumerate()
+        .find(|(i, (k, _))| set[..*i].iter().any(|(j, _)| j == k))
+        .map(|(_, (k, _))| k.as_str())
+}
+
 fn pairs(prefix: &str, t: &toml::Table, out: &mut Vec<(String, String)>) {
     for (k, v) in t {
         let key = if prefix.is_empty() {
@@ -138,7 +147,15 @@ pub fn parse(text: &str, what: &str, stem: &str) -> Result<Sweep, String> {
         (_, Some(x)) => {
             let values = match (x.values, x.range) {
                 (Some(v), None) => v,
-                (None, Some([a, b, c])) => range(a, b, c).map_err(err)?,
+                (None, Some(r)) => match r[..] {
+                    [a, b, c] => range(a, b, c).map_err(err)?,
+                    _ => {
+                        return Err(err(format!(
+                            "x.range: three numbers [start, stop, step], got {}",
+                            r.len()
+                        )));
+                    }
+                },
                 _ => return Err(err("x: give exactly one of values and range".into())),
             };
             if values.is_empty() || values.iter().any(|v| !v.is_finite()) {
@@ -162,16 +179,22 @@ pub fn parse(text: &str, what: &str, stem: &str) -> Result<Sweep, String> {
     if f.series.is_empty() {
         return Err(err("series: at least one [[series]] is needed".into()));
     }
-    let base = f.base.map(|b| {
-        let mut set = Vec::new();
-        if let Some(t) = &b.set {
-            pairs("", t, &mut set);
-        }
-        Base {
-            preset: b.preset.unwrap_or_else(|| "default".into()),
-            set,
-        }
-    });
+    let base = f
+        .base
+        .map(|b| {
+            let mut set = Vec::new();
+            if let Some(t) = &b.set {
+                pairs("", t, &mut set);
+            }
+            if let Some(k) = twice(&set) {
+                return Err(err(format!("base.set: `{k}` is given twice")));
+            }
+            Ok(Base {
+                preset: b.preset.unwrap_or_else(|| "default".into()),
+                set,
+            })
+        })
+        .transpose()?;
     let series: Vec<Series> = f
         .series
         .into_iter()
@@ -179,6 +202,20 @@ pub fn parse(text: &str, what: &str, stem: &str) -> Result<Sweep, String> {
             let mut set = Vec::new();
             if let Some(t) = &s.set {
                 pairs("", t, &mut set);
+            }
+            if let Some(k) = twice(&set) {
+                return Err(err(format!(
+                    "series `{}`: set: `{k}` is given twice",
+                    s.label
+                )));
+            }
+            // The x value is set at every point: a series' own value of the x key would be
+            // overridden there.
+            if let Some((k, _)) = set.iter().find(|(k, _)| Some(k) == x_key.as_ref()) {
+                return Err(err(format!(
+                    "series `{}`: set: `{k}` is the x key, which the x values set at every point",
+                    s.label
+                )));
             }
             let stage1 = s.stage1.as_deref().map(str::parse).transpose().map_err(
                 |e: bdris_system::SystemError| err(format!("series `{}`: {e}", s.label)),
@@ -353,6 +390,43 @@ mod tests {
             let file = std::fs::read_to_string(dir.join(format!("fig{}.toml", s.fig))).unwrap();
             assert_eq!(file, text, "fig {}", s.fig);
         }
+    }
+
+    /// What a sweep file says is applied or refused, never dropped (issue #30): a range
+    /// of four numbers, a key given twice in one set (as a table and as a dotted key),
+    /// a series' own value of the x key.
+    #[test]
+    fn nothing_in_a_sweep_file_is_silently_dropped() {
+        let file = |x: &str, series: &str| {
+            format!(
+                "title = \"t\"\nkind = \"sum-rate\"\n[x]\nkey = \"p_max_dbm\"\n{x}\n[[series]]\nlabel = \"a\"\n{series}"
+            )
+        };
+        for (text, want) in [
+            (file("range = [1, 2, 1, 1]", ""), "three numbers"),
+            (
+                file(
+                    "values = [20]",
+                    "set = { eh = { enabled = false }, \"eh.enabled\" = true }",
+                ),
+                "`eh.enabled` is given twice",
+            ),
+            (
+                file("values = [20]", "set = { p_max_dbm = 30 }"),
+                "is the x key",
+            ),
+        ] {
+            let e = parse(&text, "f.toml", "st").unwrap_err().to_string();
+            assert!(e.contains(want) && e.contains("f.toml"), "{e}");
+        }
+        assert!(
+            parse(
+                &file("range = [1, 2, 1]", "set = { users = 3 }"),
+                "f.toml",
+                "st"
+            )
+            .is_ok()
+        );
     }
 
     /// A count on the x axis takes whole numbers only (issue #30, class 8: `users = [2,

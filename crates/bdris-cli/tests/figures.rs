@@ -1095,3 +1095,40 @@ scheme = "proposed"
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A task recorded twice (issue #30: dropped without a word): with the same result it is
+/// counted once and said so; with different results the directory mixes runs, an error.
+#[test]
+fn a_task_recorded_twice_is_said_or_refused() {
+    let dir = tmp("twice");
+    let d = dir.to_str().unwrap();
+    let args = [
+        "figures",
+        "--fig",
+        "6",
+        "--quick",
+        "--realizations",
+        "1",
+        "--out",
+        d,
+    ];
+    run(&args);
+    let results = dir.join("fig6/results.jsonl");
+    let text = std::fs::read_to_string(&results).unwrap();
+    let first = text.lines().next().unwrap().to_string();
+    std::fs::write(&results, format!("{text}{first}\n")).unwrap();
+    let mut resume = args.to_vec();
+    resume.push("--resume");
+    let o = bdris().args(&resume).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("recorded twice with the same result"), "{err}");
+    let mut j: serde_json::Value = serde_json::from_str(&first).unwrap();
+    j["sum_rate_bps_hz"] = (j["sum_rate_bps_hz"].as_f64().unwrap() + 1.0).into();
+    std::fs::write(&results, format!("{text}{j}\n")).unwrap();
+    let o = bdris().args(&resume).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("different results"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
