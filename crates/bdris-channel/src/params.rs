@@ -159,13 +159,30 @@ impl SystemParams {
                 .parse::<f64>()
                 .map_err(|_| ChannelError::invalid(key, format!("`{value}` is not a number")))
         };
+        // A dBm value is a power: one that is 0 W or ∞ in floating point is refused in the
+        // user's unit (an EH target of 0 W would switch EH off without a word).
+        let watts = || -> Result<f64, ChannelError> {
+            let dbm = number()?;
+            let w = dbm_to_w(dbm);
+            if w > 0.0 && w.is_finite() {
+                Ok(w)
+            } else {
+                Err(ChannelError::invalid(
+                    key,
+                    format!(
+                        "{} dBm is {w} W in floating point: give a power between about −3000 and 3000 dBm",
+                        crate::error::num(dbm)
+                    ),
+                ))
+            }
+        };
         let mut next = *self;
         match key {
-            "p_max_dbm" => next.p_max_w = dbm_to_w(number()?),
+            "p_max_dbm" => next.p_max_w = watts()?,
             "p_max_w" => next.p_max_w = number()?,
-            "noise_dbm" => next.noise_w = dbm_to_w(number()?),
+            "noise_dbm" => next.noise_w = watts()?,
             "noise_w" => next.noise_w = number()?,
-            "noise_dec_dbm" => next.noise_dec_w = dbm_to_w(number()?),
+            "noise_dec_dbm" => next.noise_dec_w = watts()?,
             "noise_dec_w" => next.noise_dec_w = number()?,
             "bandwidth_hz" => next.bandwidth_hz = number()?,
             "r_min_mbps" => next.r_min_bps_hz = mbps_to_bps_hz(number()?, self.bandwidth_hz),
@@ -180,7 +197,7 @@ impl SystemParams {
             "eh.c" => next.eh.c = number()?,
             "eh.d_w" | "eh.d" => next.eh.d = number()?,
             "eh.c_max_w" => next.eh.c_max_w = number()?,
-            "eh.threshold_dbm" => next.eh.threshold_w = dbm_to_w(number()?),
+            "eh.threshold_dbm" => next.eh.threshold_w = watts()?,
             "eh.threshold_w" => next.eh.threshold_w = number()?,
             "eh.enabled" => match value {
                 "false" => next.eh.threshold_w = 0.0,

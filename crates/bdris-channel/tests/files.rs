@@ -421,3 +421,30 @@ fn a_miscased_top_level_field_is_a_typo() {
     w["generator"] = "someone's tool".into();
     assert!(Instance::from_json_str(&w.to_string(), "i.json").is_ok());
 }
+
+/// An EH target of −1e300 dBm is 0 W in floating point: refused in dBm, in a scenario and
+/// on an instance's parameters, instead of switching EH off (issue #30); with EH off the
+/// target is not used and not checked.
+#[test]
+fn an_eh_target_of_no_power_is_refused_not_switched_off() {
+    use bdris_channel::{Preset, ScenarioConfig};
+    let mut c = ScenarioConfig::preset(Preset::Default);
+    c.set("eh.threshold_dbm", "-1e300").unwrap();
+    let e = c.validate().unwrap_err().to_string();
+    assert!(
+        e.starts_with("eh.threshold_dbm") && e.contains("0 W"),
+        "{e}"
+    );
+    c.set("eh.enabled", "false").unwrap();
+    assert!(c.validate().is_ok());
+    let inst = ScenarioConfig::preset(Preset::Default)
+        .validate()
+        .unwrap()
+        .realize(1, 0)
+        .instance;
+    for (key, bad) in [("eh.threshold_dbm", "-1e300"), ("p_max_dbm", "1e300")] {
+        let mut params = *inst.params();
+        let e = params.set(key, bad).unwrap_err().to_string();
+        assert!(e.starts_with(key) && e.contains("floating point"), "{e}");
+    }
+}

@@ -104,11 +104,18 @@ impl ScenarioConfig {
         c.links.bs_user.validate("links.bs_user")?;
         // A finite dBm value can still be no power at all in W (−1e300 dBm is 0 W, 1e300
         // dBm is ∞): say so in the user's unit.
+        // The EH target too while EH is on: 0 W would switch EH off without a word.
+        let eh_target =
+            c.eh.enabled
+                .then_some(("eh.threshold_dbm", c.eh.threshold_dbm));
         for (name, dbm) in [
             ("p_max_dbm", c.p_max_dbm),
             ("noise_dbm", c.noise_dbm),
             ("noise_dec_dbm", c.noise_dec_dbm),
-        ] {
+        ]
+        .into_iter()
+        .chain(eh_target)
+        {
             let w = dbm_to_w(dbm);
             if !(w > 0.0 && w.is_finite()) {
                 return Err(ChannelError::invalid(
