@@ -90,7 +90,7 @@ pub fn sweep_of(fig: u32, quick: bool) -> Result<Sweep, String> {
         .find(|s| s.fig == fig)
         .ok_or_else(|| {
             format!(
-                "--fig: no figure {fig} (the paper's figures are 3–11; 12 is the group-size sweep, 13 and 14 outage vs ϱ)"
+                "--fig: no figure {fig} (the paper's figures are 3–11; 12 is the group-size sweep, 13 and 14 outage vs ϱ, 15 the price of robustness)"
             )
         })?;
     Ok(if quick { sweeps::quick(s) } else { s })
@@ -464,7 +464,48 @@ fn outage_record(
 }
 
 /// Runs the figure sweeps.
+/// Every point of a sweep, checked before anything runs: its scenario validates and its
+/// scheme exists on its surface (group:7 on L = 8 failed mid-run). An error names the
+/// sweep, the series and the x value.
+fn check_points(s: &Sweep) -> Result<(), String> {
+    for (si, series) in s.series.iter().enumerate() {
+        let points = if s.kind == Kind::Convergence {
+            1
+        } else {
+            s.x.len()
+        };
+        for xi in 0..points {
+            let at = || {
+                let x = match &s.x_key {
+                    Some(k) if s.kind != Kind::Convergence => {
+                        format!(", {k} = {}", sweeps::format_value(k, s.x[xi]))
+                    }
+                    _ => String::new(),
+                };
+                format!("{}: series `{}`{x}", s.dir_name(), series.label)
+            };
+            let cfg = s.config_at(si, xi).map_err(|e| format!("{}: {e}", at()))?;
+            let scenario = cfg.validate().map_err(|e| format!("{}: {e}", at()))?;
+            let mut scheme_name = series.scheme.clone();
+            if s.x_key.as_deref() == Some(sweeps::GROUP_SIZE) {
+                scheme_name = format!("group:{}", s.x[xi].round() as usize);
+            }
+            let scheme: Scheme = scheme_name
+                .parse()
+                .map_err(|e: bdris_system::SystemError| format!("{}: {e}", at()))?;
+            if let Some(arch) = scheme.architecture() {
+                arch.manifold(scenario.config().ris_elements)
+                    .map_err(|e| format!("{}: {e}", at()))?;
+            }
+        }
+    }
+    Ok(())
+}
+
 pub fn run(opts: &RunOptions) -> Result<(), String> {
+    for s in &opts.sweeps {
+        check_points(s)?;
+    }
     let pool = {
         let mut b = rayon::ThreadPoolBuilder::new();
         if let Some(n) = opts.threads {

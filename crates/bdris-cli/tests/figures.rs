@@ -1132,3 +1132,45 @@ fn a_task_recorded_twice_is_said_or_refused() {
     assert!(err.contains("different results"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Every point is checked before anything runs, and an error names the sweep, the series
+/// and the x value (issue #30: `users = [2, 0, 3]` said only "users: must be ≥ 1", and
+/// group:7 on L = 8 failed after the run started).
+#[test]
+fn a_bad_point_is_named_before_the_run() {
+    let dir = tmp("badpoint");
+    std::fs::create_dir_all(&dir).unwrap();
+    for (values, scheme, want) in [
+        ("[2, 0, 3]", "group:4", "series `g`, users = 0: users"),
+        (
+            "[2, 3]",
+            "group:7",
+            "series `g`, users = 2: architecture: group size 7",
+        ),
+    ] {
+        let file = dir.join("bad.toml");
+        std::fs::write(
+            &file,
+            format!(
+                "title = \"t\"\nkind = \"sum-rate\"\n[x]\nkey = \"users\"\nvalues = {values}\n[base]\nset = {{ ris_elements = 8 }}\n[[series]]\nlabel = \"g\"\nscheme = \"{scheme}\"\n"
+            ),
+        )
+        .unwrap();
+        let out = dir.join("out");
+        let o = bdris()
+            .args([
+                "sweep",
+                file.to_str().unwrap(),
+                "--quick",
+                "--out",
+                out.to_str().unwrap(),
+            ])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{err}");
+        assert!(err.contains(want) && err.contains("bad"), "{err}");
+        assert!(!out.exists(), "nothing is written before the check");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
