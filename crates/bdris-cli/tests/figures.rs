@@ -13,6 +13,14 @@ fn tmp(name: &str) -> PathBuf {
     d
 }
 
+/// Runs `bdris` expecting exit status 1 (an error); returns its stderr.
+fn refused(args: &[&str]) -> String {
+    let o = bdris().args(args).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(o.status.code(), Some(1), "bdris {args:?}: {err}");
+    err
+}
+
 fn run(args: &[&str]) {
     let out = bdris().args(args).output().unwrap();
     assert!(
@@ -836,17 +844,13 @@ set = { r_min_mbps = 0.5 }
     // class 5: `plot fig6.png` replaced its input).
     let misnamed = dir.join("copy2.png");
     std::fs::copy(&csv_copy, &misnamed).unwrap();
-    let o = bdris()
-        .args([
-            "plot",
-            misnamed.to_str().unwrap(),
-            "--sweep",
-            file.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("over its input"));
+    let err = refused(&[
+        "plot",
+        misnamed.to_str().unwrap(),
+        "--sweep",
+        file.to_str().unwrap(),
+    ]);
+    assert!(err.contains("over its input"), "{err}");
     assert_eq!(
         std::fs::read(&misnamed).unwrap(),
         std::fs::read(&csv_copy).unwrap()
@@ -912,17 +916,12 @@ fn a_record_resolves_with_bdris_solve() {
         .unwrap()
         .replace("\"sdr\"", "\"cvx\"");
     std::fs::write(&file, text).unwrap();
-    let bad = bdris()
-        .args([
-            "sweep",
-            file.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    assert_eq!(bad.status.code(), Some(1));
-    let err = String::from_utf8_lossy(&bad.stderr);
+    let err = refused(&[
+        "sweep",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert!(err.contains("RIS, SDR") && err.contains("stage1"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -1126,9 +1125,7 @@ fn a_task_recorded_twice_is_said_or_refused() {
     let mut j: serde_json::Value = serde_json::from_str(&first).unwrap();
     j["sum_rate_bps_hz"] = (j["sum_rate_bps_hz"].as_f64().unwrap() + 1.0).into();
     std::fs::write(&results, format!("{text}{j}\n")).unwrap();
-    let o = bdris().args(&resume).output().unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(1), "{err}");
+    let err = refused(&resume);
     assert!(err.contains("different results"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -1157,18 +1154,13 @@ fn a_bad_point_is_named_before_the_run() {
         )
         .unwrap();
         let out = dir.join("out");
-        let o = bdris()
-            .args([
-                "sweep",
-                file.to_str().unwrap(),
-                "--quick",
-                "--out",
-                out.to_str().unwrap(),
-            ])
-            .output()
-            .unwrap();
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(1), "{err}");
+        let err = refused(&[
+            "sweep",
+            file.to_str().unwrap(),
+            "--quick",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
         assert!(err.contains(want) && err.contains("bad"), "{err}");
         assert!(!out.exists(), "nothing is written before the check");
     }
