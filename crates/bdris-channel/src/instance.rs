@@ -202,7 +202,9 @@ fn usable(z: &crate::C64) -> bool {
 fn unusable(z: &crate::C64) -> String {
     if z.re.is_finite() && z.im.is_finite() {
         format!(
-            "|{z}| = {:e} is beyond the supported {MAX_CHANNEL_ENTRY:e}",
+            "|{} + {}i| = {:e} is beyond the supported {MAX_CHANNEL_ENTRY:e}",
+            crate::error::num(z.re),
+            crate::error::num(z.im),
             z.norm()
         )
     } else {

@@ -90,7 +90,7 @@ impl CMatJson {
                 if let Some(j) = row.iter().position(|x| !x.is_finite()) {
                     return Err(ChannelError::invalid(
                         format!("{field}[{i}][{j}].{part}"),
-                        format!("must be finite, got {}", row[j]),
+                        format!("must be finite, got {}", crate::error::num(row[j])),
                     ));
                 }
             }
@@ -123,7 +123,7 @@ impl CVecJson {
             if let Some(j) = data.iter().position(|x| !x.is_finite()) {
                 return Err(ChannelError::invalid(
                     format!("{field}[{j}].{part}"),
-                    format!("must be finite, got {}", data[j]),
+                    format!("must be finite, got {}", crate::error::num(data[j])),
                 ));
             }
         }

@@ -87,7 +87,10 @@ impl LinkParams {
         if z.is_nan() || z < 0.0 {
             return Err(ChannelError::invalid(
                 format!("{field}.rician_factor"),
-                format!("must be ≥ 0 (inf for pure LoS), got {z}"),
+                format!(
+                    "must be ≥ 0 (inf for pure LoS), got {}",
+                    crate::error::num(z)
+                ),
             ));
         }
         Ok(())

@@ -259,7 +259,7 @@ impl SystemParams {
         if !(0.0..1.0).contains(&rho) {
             return Err(ChannelError::invalid(
                 f("csi_error_ratio"),
-                format!("must lie in [0, 1), got {rho}"),
+                format!("must lie in [0, 1), got {}", crate::error::num(rho)),
             ));
         }
         positive(&f("eh.c"), self.eh.c)?;
@@ -271,7 +271,8 @@ impl SystemParams {
                 f("eh.threshold_w"),
                 format!(
                     "target {} W is not below the harvester's saturation power C = {} W, so it can never be met",
-                    self.eh.threshold_w, self.eh.c_max_w
+                    crate::error::num(self.eh.threshold_w),
+                    crate::error::num(self.eh.c_max_w)
                 ),
             ));
         }

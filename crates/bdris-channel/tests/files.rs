@@ -448,3 +448,19 @@ fn an_eh_target_of_no_power_is_refused_not_switched_off() {
         assert!(e.starts_with(key) && e.contains("floating point"), "{e}");
     }
 }
+
+/// Numbers in messages are in scientific notation far from 1 (issue #30: 1e300 printed
+/// with 300 digits, 5e-324 with 324).
+#[test]
+fn messages_print_extreme_numbers_short() {
+    use bdris_channel::{Preset, ScenarioConfig};
+    for (key, value, shown) in [
+        ("csi_error_ratio", "1e300", "1e300"),
+        ("eh.c_max_w", "5e-324", "5e-324"),
+    ] {
+        let mut c = ScenarioConfig::preset(Preset::Default);
+        c.set(key, value).unwrap();
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.contains(shown) && e.len() < 200, "{e}");
+    }
+}
