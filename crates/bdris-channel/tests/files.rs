@@ -464,3 +464,20 @@ fn messages_print_extreme_numbers_short() {
         assert!(e.contains(shown) && e.len() < 200, "{e}");
     }
 }
+
+/// A value with a line break that would carry a second key is refused, not half applied
+/// (issue #30: in a sweep file's `set`, `"0.5\nusers = 9"` set r_min and dropped the rest).
+#[test]
+fn a_value_with_a_second_key_is_refused() {
+    use bdris_channel::{Preset, ScenarioConfig};
+    let mut c = ScenarioConfig::preset(Preset::Default);
+    let e = c
+        .set("r_min_mbps", "0.5\nusers = 9")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("r_min_mbps") && e.contains("one value"),
+        "{e}"
+    );
+    c.set("r_min_mbps", "0.5").unwrap();
+}

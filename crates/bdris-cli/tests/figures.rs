@@ -855,12 +855,25 @@ set = { r_min_mbps = 0.5 }
         std::fs::read(&misnamed).unwrap(),
         std::fs::read(&csv_copy).unwrap()
     );
-    // The shipped files print as a starting point.
+    // The shipped files print as a starting point; --show-figure runs nothing, so the run
+    // options are refused with it (issue #30: they were ignored).
     let shown = bdris()
         .args(["sweep", "--show-figure", "9"])
         .output()
         .unwrap();
     assert!(String::from_utf8_lossy(&shown.stdout).contains("key = \"p_max_dbm\""));
+    let err = refused(&[
+        "sweep",
+        "--show-figure",
+        "6",
+        "--realizations",
+        "5",
+        "--resume",
+    ]);
+    assert!(
+        err.contains("--show-figure") && err.contains("--realizations"),
+        "{err}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

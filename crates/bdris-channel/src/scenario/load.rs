@@ -109,9 +109,20 @@ impl ScenarioConfig {
             // A word (`vector`) is a string: no quotes needed on a command line.
             Value::String(value.to_string())
         } else {
-            toml::from_str::<toml::Table>(&format!("v = {value}"))
-                .map_err(|e| ChannelError::invalid(path, format!("cannot parse `{value}`: {e}")))
-                .map(|mut t| toml_to_json(t.remove("v").expect("the key just written")))?
+            let mut t = toml::from_str::<toml::Table>(&format!("v = {value}"))
+                .map_err(|e| ChannelError::invalid(path, format!("cannot parse `{value}`: {e}")))?;
+            // A value with a line break could carry a second key (`40\nusers = 9`) that
+            // would be dropped: one value only.
+            if t.len() != 1 {
+                return Err(ChannelError::invalid(
+                    path,
+                    format!(
+                        "`{}`: one value expected (no line breaks)",
+                        value.escape_debug()
+                    ),
+                ));
+            }
+            toml_to_json(t.remove("v").expect("the key just written"))
         };
         let mut root = serde_json::to_value(&*self).expect("scenario serialization cannot fail");
         // The design table is left out of the serialization while it has its defaults;
