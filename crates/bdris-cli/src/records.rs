@@ -2,7 +2,6 @@
 //! reading them back.
 
 use serde::{Deserialize, Serialize};
-use std::io::BufRead;
 use std::path::{Path, PathBuf};
 
 /// One finished task.
@@ -101,18 +100,30 @@ pub struct OutageRecord {
 }
 
 pub(crate) fn read_records(path: &Path) -> Result<Vec<Record>, String> {
-    let f = std::fs::File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let text = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let text = String::from_utf8_lossy(&text);
+    let lines: Vec<&str> = text.split('\n').collect();
     let mut out = Vec::new();
-    for (i, line) in std::io::BufReader::new(f).lines().enumerate() {
-        let line = line.map_err(|e| format!("{}: {e}", path.display()))?;
+    for (i, line) in lines.iter().enumerate() {
         if line.trim().is_empty() {
             continue;
         }
-        // A run killed mid-write leaves a truncated last line: skip it (the task reruns).
-        match serde_json::from_str::<Record>(&line) {
+        match serde_json::from_str::<Record>(line) {
             Ok(r) => out.push(r),
-            Err(_) => {
-                crate::output::note!("{}: line {} is incomplete, ignored", path.display(), i + 1)
+            // A run killed mid-write leaves a truncated last line, without its line
+            // break: skip it (the task reruns).
+            Err(_) if i + 1 == lines.len() => crate::output::note!(
+                "{}: line {} is incomplete (a run stopped mid-write), ignored",
+                path.display(),
+                i + 1
+            ),
+            // Anywhere else a line that is not a record is damage, not an interruption.
+            Err(e) => {
+                return Err(format!(
+                    "{}: line {}: not a record ({e}); the file is damaged",
+                    path.display(),
+                    i + 1
+                ));
             }
         }
     }

@@ -1140,6 +1140,13 @@ fn a_task_recorded_twice_is_said_or_refused() {
     std::fs::write(&results, format!("{text}{j}\n")).unwrap();
     let err = refused(&resume);
     assert!(err.contains("different results"), "{err}");
+    // A line that is not a record anywhere but at the end is damage (issue #30: it read
+    // as "incomplete, ignored").
+    let mut lines: Vec<&str> = text.lines().collect();
+    lines.insert(1, "garbage {");
+    std::fs::write(&results, lines.join("\n") + "\n").unwrap();
+    let err = refused(&resume);
+    assert!(err.contains("line 2") && err.contains("damaged"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
