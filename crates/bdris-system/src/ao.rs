@@ -130,9 +130,8 @@ pub struct AoSettings {
     /// [`crate::starts::strongest_user_start`], screened with the others; without a
     /// design below (the single-connected solve itself), run Algorithm 1 from it after
     /// the starts when their result serves one user, and keep the better. Default true
-    /// (fast: false): over seeds 1–60 of the default preset at 20 dBm the mean gap to the
-    /// best-known design falls from 6.5 % to 1.4 %; at 30–40 dBm, where designs serve
-    /// several users, it costs nothing (docs/quality.md).
+    /// (fast: false). Where designs serve several users (high SNR) it is never run; what
+    /// it gains at low SNR is measured in docs/quality.md.
     pub strongest_user: bool,
 }
 
@@ -423,27 +422,22 @@ fn solve_sharing(
     // one, screened with the others.
     let strongest_screened = settings.strongest_user && one_user;
     if strongest_screened {
-        starts.push(Start::new(
-            StartKind::StrongestUser,
-            crate::starts::strongest_user_start(inst, settings.architecture)?,
-        ));
+        starts.push(strongest_start(inst, settings)?);
     }
     let mut half = None;
     let mut kinds: Vec<StartKind> = starts.iter().map(|s| s.kind).collect();
     // Without a design below to tell the regime, the strongest-user start waits for the
     // other starts' result: screened beside them if they are screened, run after them
     // otherwise.
-    let mut late = (settings.strongest_user && settings.run_stage3 && !strongest_screened)
-        .then(|| crate::starts::strongest_user_start(inst, settings.architecture))
-        .transpose()?
-        .map(|d| Start::new(StartKind::StrongestUser, d));
+    let mut late = settings.strongest_user && settings.run_stage3 && !strongest_screened;
     let (outcomes, continued): (Vec<Outcome>, Vec<bool>) = match settings.screen_iterations {
-        Some(k) if (starts.len() > 1 || late.is_some()) && k < settings.max_outer => {
+        Some(k) if (starts.len() > 1 || late) && k < settings.max_outer => {
             let Screened {
                 outs,
                 lead,
                 half: h,
-            } = screened(inst, settings, starts, late.take(), k, share_first_half)?;
+            } = screened(inst, settings, starts, late, k, share_first_half)?;
+            late = false;
             half = h;
             if outs.len() > kinds.len() {
                 kinds.push(StartKind::StrongestUser);
@@ -505,9 +499,9 @@ fn solve_sharing(
             }
         }
     }
-    if let (Some(late), Outcome::Solved(s)) = (late, &out) {
+    if let (true, Outcome::Solved(s)) = (late, &out) {
         if serves_one_user(&s.evaluation) {
-            let (other, _) = solve_from(inst, settings, late, false)?;
+            let (other, _) = solve_from(inst, settings, strongest_start(inst, settings)?, false)?;
             let rate = match &other {
                 Outcome::Solved(o) => {
                     sdp_total += o.sdp_solves;
@@ -531,6 +525,15 @@ fn solve_sharing(
         s.starts = summary;
     }
     Ok((out, half))
+}
+
+/// The strongest-user start ([`crate::starts::strongest_user_start`]), built only when it
+/// runs.
+fn strongest_start(inst: &Instance, settings: &AoSettings) -> Result<Start, SystemError> {
+    Ok(Start::new(
+        StartKind::StrongestUser,
+        crate::starts::strongest_user_start(inst, settings.architecture)?,
+    ))
 }
 
 /// True when at most one user has a private rate (the others' QoS through the common
@@ -594,8 +597,8 @@ struct Screened {
     half: Option<Design>,
 }
 
-/// Every start for `k` AO iterations (in parallel), and `late` for `k` iterations too if
-/// the best of them serves one user; then the best of all continued from its design for
+/// Every start for `k` AO iterations (in parallel), and with `late` the strongest-user
+/// start for `k` iterations too if the best of them serves one user; then the best of all continued from its design for
 /// the remaining iterations, unless it had converged. Returns the continued outcome (its
 /// trace and SDP count include the screening part) beside the others' screened ones, for
 /// [`better`] to choose from, the index of the best (the one that ran to the end; `None`
@@ -605,7 +608,7 @@ fn screened(
     inst: &Instance,
     settings: &AoSettings,
     starts: Vec<Start>,
-    late: Option<Start>,
+    late: bool,
     k: usize,
     share_first_half: bool,
 ) -> Result<Screened, SystemError> {
@@ -627,7 +630,7 @@ fn screened(
         })
         .collect();
     // The strongest-user start joins the screening when the others' best serves one user.
-    if let Some(late) = late {
+    if late {
         let one = outs.iter().fold(None::<&Solved>, |b, o| match (b, o) {
             (Some(b), Outcome::Solved(x))
                 if x.evaluation.sum_rate_bps_hz <= b.evaluation.sum_rate_bps_hz =>
@@ -638,7 +641,7 @@ fn screened(
             (b, Outcome::Infeasible(_)) => b,
         });
         if one.is_some_and(|x| serves_one_user(&x.evaluation)) {
-            outs.push(solve_from(inst, &short, late, false)?.0);
+            outs.push(solve_from(inst, &short, strongest_start(inst, settings)?, false)?.0);
         }
     }
     let lead = outs

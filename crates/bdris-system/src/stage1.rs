@@ -147,6 +147,27 @@ impl Default for Stage1Settings {
     }
 }
 
+/// The objective of an SCA step for `goal`, on either engine: the sum-rate bound with the
+/// QoS margin τ held at 0, or τ itself (the QoS rows ask rate ≥ R_min + τ).
+pub(crate) fn set_goal(
+    model: &mut Model,
+    goal: Stage1Goal,
+    tau: bdris_convex::Scalar,
+    objective: Affine,
+) -> Result<(), bdris_convex::ConvexError> {
+    match goal {
+        Stage1Goal::SumRate => {
+            model.constrain_eq(tau, 0.0)?;
+            model.maximize(objective)
+        }
+        Stage1Goal::QosMargin => {
+            // Bounded so the problem has an optimum; a margin of 1 bit/s/Hz is plenty.
+            model.constrain_le(tau, 1.0)?;
+            model.maximize(tau)
+        }
+    }
+}
+
 /// The result of Stage 1.
 #[derive(Clone, Debug)]
 pub struct Stage1Outcome {

@@ -151,17 +151,7 @@ fn solve_convexified(
     if no_common {
         model.constrain_eq(v[0].trace_identity(), 0.0)?;
     }
-    match goal {
-        Stage1Goal::SumRate => {
-            model.constrain_eq(tau, 0.0)?;
-            model.maximize(objective)?;
-        }
-        Stage1Goal::QosMargin => {
-            // Bounded so the problem has an optimum; a margin of 1 bit/s/Hz is plenty.
-            model.constrain_le(tau, 1.0)?;
-            model.maximize(tau)?;
-        }
-    }
+    crate::stage1::set_goal(&mut model, goal, tau, objective)?;
     let sol = resolver.solve(&model)?;
     let q_values = vector
         .iter()

@@ -234,17 +234,7 @@ fn socp_step(
         }
         objective = objective + rp;
     }
-    match goal {
-        Stage1Goal::SumRate => {
-            model.constrain_eq(tau, 0.0)?;
-            model.maximize(objective)?;
-        }
-        Stage1Goal::QosMargin => {
-            // Bounded so the problem has an optimum; a margin of 1 bit/s/Hz is plenty.
-            model.constrain_le(tau, 1.0)?;
-            model.maximize(tau)?;
-        }
-    }
+    crate::stage1::set_goal(&mut model, goal, tau, objective)?;
     let sol = resolver.solve(&model)?;
     Ok((
         vars.x.iter().map(|xi| sol.cvec(xi)).collect(),

@@ -1,8 +1,7 @@
 //! The default design against the best-known reference (docs/quality.md): on a fixed
-//! small set of the instances of the workspace's tests/data/best_known.csv (seeds 1–4 of
-//! the default preset at 20, 30 and 40 dBm), the default effort's worst-case sum-rate,
-//! per instance and on average, relative to the best design that the expensive search of
-//! `examples/best_known` found there.
+//! subset of the workspace's tests/data/best_known.csv (the `default` set's first four
+//! seeds at each power), the default effort's worst-case sum-rate, per instance and on
+//! average, relative to the best design known there.
 
 use bdris_channel::{Preset, ScenarioConfig};
 use bdris_system::{AoSettings, Effort, Outcome, solve};
@@ -46,12 +45,10 @@ fn ratios(effort: Effort) -> Vec<(f64, u64, f64)> {
 }
 
 /// Above the reference means a better design is known now: the file must take it in
-/// (`best_known merge`), or it is no longer the best known. Below: on this set the
-/// default's mean ratio is 0.964 and its worst 0.889 (over seeds 1–60 docs/quality.md
-/// measures means of 0.986 / 0.958 / 0.935 at 20 / 30 / 40 dBm); the floors, a mean of
-/// 0.95 and 0.85 per instance, leave room for the ±1 % by which a change of rounding
-/// alone moves such a mean, and fail the default before the quality round (20 SCA steps
-/// per call, no strongest-user start: mean 0.939, worst 0.797 here).
+/// (`best_known merge`), or it is no longer the best known. Below: the floors (a mean of
+/// 0.95, 0.85 per instance) sit under the default's values on this set (docs/quality.md)
+/// by more than a change of rounding alone moves them, and above those of the default
+/// before the 5-step SCA calls and the strongest-user start, so losing either fails here.
 #[test]
 fn the_default_design_is_near_the_best_known_and_never_above_it() {
     let r = ratios(Effort::Default);
