@@ -34,6 +34,16 @@ pub enum CliError {
     Failed(String),
 }
 
+/// A sweep that cannot run is a usage error; a run that fails, a failure.
+impl From<bdris_study::StudyError> for CliError {
+    fn from(e: bdris_study::StudyError) -> Self {
+        match e {
+            bdris_study::StudyError::Invalid(m) => CliError::Usage(m),
+            bdris_study::StudyError::Failed(m) => CliError::Failed(m),
+        }
+    }
+}
+
 impl CliError {
     /// A usage error.
     pub fn usage(message: impl Into<String>) -> Self {

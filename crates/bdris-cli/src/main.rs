@@ -8,21 +8,11 @@
 //! report, on stderr with `--json`, whose stdout is the JSON document alone), 1 any other
 //! error, usage errors included.
 
-mod aggregate;
 mod commands;
 mod error;
 mod export;
-mod figure_csv;
-mod figures;
 mod output;
-mod paper;
-mod pgf;
-mod plot;
 mod progress;
-mod records;
-mod sweep_file;
-mod sweeps;
-mod trends;
 
 use clap::{Parser, Subcommand};
 use error::CliError;

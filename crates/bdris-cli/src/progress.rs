@@ -1,55 +1,62 @@
-//! Progress: a bar with ETA on a terminal, plain lines (every 10 %) otherwise.
+//! What a sweep run tells the user on stderr: notes, and progress as a bar with ETA on a
+//! terminal or plain lines (every 10 %) otherwise.
 
+use bdris_study::report::{Reporter, Stderr};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Mutex;
 
-/// Thread-safe progress reporting.
-pub struct Progress {
-    bar: Option<ProgressBar>,
-    total: u64,
-    done: AtomicU64,
-    label: String,
+/// The reporter of `figures`, `sweep` and `merge`.
+pub struct Terminal {
+    /// The bar of the current sweep, on a terminal.
+    bar: Mutex<Option<ProgressBar>>,
+    /// Plain lines otherwise.
+    plain: Stderr,
+    terminal: bool,
 }
 
-impl Progress {
-    /// A progress report over `total` tasks.
-    pub fn new(total: u64, label: &str) -> Self {
-        let bar = std::io::stderr().is_terminal().then(|| {
-            let b = ProgressBar::new(total);
-            b.set_style(
-                ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} ({eta} left)")
-                    .expect("valid template")
-                    .progress_chars("=> "),
-            );
-            b.set_prefix(label.to_string());
-            b
-        });
-        Progress {
-            bar,
-            total,
-            done: AtomicU64::new(0),
-            label: label.to_string(),
+impl Terminal {
+    pub fn new() -> Self {
+        Terminal {
+            bar: Mutex::new(None),
+            plain: Stderr::default(),
+            terminal: std::io::stderr().is_terminal(),
+        }
+    }
+}
+
+impl Reporter for Terminal {
+    fn note(&self, line: &str) {
+        match &*self.bar.lock().expect("bar lock") {
+            // Above the bar, which redraws below it.
+            Some(b) => b.suspend(|| self.plain.note(line)),
+            None => self.plain.note(line),
         }
     }
 
-    /// One task done.
-    pub fn inc(&self) {
-        let d = self.done.fetch_add(1, Ordering::SeqCst) + 1;
-        match &self.bar {
+    fn start(&self, label: &str, total: u64) {
+        if !self.terminal {
+            return self.plain.start(label, total);
+        }
+        let b = ProgressBar::new(total);
+        b.set_style(
+            ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} ({eta} left)")
+                .expect("valid template")
+                .progress_chars("=> "),
+        );
+        b.set_prefix(label.to_string());
+        *self.bar.lock().expect("bar lock") = Some(b);
+    }
+
+    fn task_done(&self) {
+        match &*self.bar.lock().expect("bar lock") {
             Some(b) => b.inc(1),
-            None => {
-                let step = (self.total / 10).max(1);
-                if d % step == 0 || d == self.total {
-                    crate::output::note!("{}: {d}/{} tasks", self.label, self.total);
-                }
-            }
+            None => self.plain.task_done(),
         }
     }
 
-    /// Done.
-    pub fn finish(&self) {
-        if let Some(b) = &self.bar {
+    fn finish(&self) {
+        if let Some(b) = self.bar.lock().expect("bar lock").take() {
             b.finish();
         }
     }

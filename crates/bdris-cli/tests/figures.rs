@@ -137,20 +137,27 @@ fn quick_fig6_shards_merge_and_resume() {
     assert_eq!(records(&merged), records(&full));
     assert_eq!(csv_results(&merged), csv_results(&full));
 
-    // Stopped after its second record (deterministically, by the runner's testing hook,
-    // as a kill would), then resumed: nothing lost, same results.
+    // A run killed after its second record, mid-write of the third (its results file cut
+    // there), then resumed: nothing lost, same results. (The library's runner tests stop
+    // a run by its `stop_after` hook.)
     let killed = tmp("killed");
-    let out = bdris()
-        .args([&args[..], &[killed.to_str().unwrap()]].concat())
-        .env("BDRIS_FAIL_AFTER_RECORDS", "2")
-        .env_remove("SLURM_ARRAY_TASK_ID")
-        .env_remove("SLURM_ARRAY_TASK_COUNT")
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(1), "the hook stops the run");
+    std::fs::create_dir_all(killed.join("fig6")).unwrap();
+    for f in ["sweep.json", "results.jsonl"] {
+        std::fs::copy(full.join("fig6").join(f), killed.join("fig6").join(f)).unwrap();
+    }
     let results = killed.join("fig6/results.jsonl");
-    let before = std::fs::read_to_string(&results).unwrap().lines().count();
-    assert_eq!(before, 2, "two records written before the stop");
+    let text = std::fs::read_to_string(&results).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    std::fs::write(
+        &results,
+        format!(
+            "{}\n{}\n{}",
+            lines[0],
+            lines[1],
+            &lines[2][..lines[2].len() / 2]
+        ),
+    )
+    .unwrap();
     run(&[&args[..], &[killed.to_str().unwrap(), "--resume"]].concat());
     assert_eq!(records(&killed), records(&full));
     assert_eq!(csv_results(&killed), csv_results(&full));

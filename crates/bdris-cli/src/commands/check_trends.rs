@@ -1,7 +1,6 @@
 //! `bdris check-trends`: the paper's qualitative claims on a results directory.
 
 use crate::error::CliError;
-use crate::trends;
 use clap::Args;
 use std::path::PathBuf;
 
@@ -13,7 +12,8 @@ pub struct CheckArgs {
 
 /// Runs `bdris check-trends`: an error if any claim is broken.
 pub fn run(a: &CheckArgs) -> Result<(), CliError> {
-    let (broken, report) = trends::check(&a.dir).map_err(CliError::Failed)?;
+    let (broken, report) =
+        bdris_study::trends::check(&a.dir).map_err(|e| CliError::Failed(e.to_string()))?;
     crate::output::print(&report)?;
     match broken {
         0 => Ok(()),

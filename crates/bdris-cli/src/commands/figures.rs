@@ -1,7 +1,7 @@
 //! `bdris figures`: run the figure sweeps, resumable and shardable.
 
 use crate::error::CliError;
-use crate::figures;
+use bdris_study::{RunOptions, Shard, Sweep};
 use clap::Args;
 use std::path::PathBuf;
 
@@ -51,8 +51,8 @@ pub struct RunArgs {
     pub stage1: String,
 }
 
-fn parse_shard(a: &RunArgs) -> Result<Option<(usize, usize)>, String> {
-    let parse = |i: &str, n: &str, what: &str| -> Result<(usize, usize), String> {
+fn parse_shard(a: &RunArgs) -> Result<Option<Shard>, String> {
+    let parse = |i: &str, n: &str, what: &str| -> Result<Shard, String> {
         let i: usize = i
             .trim()
             .parse()
@@ -61,10 +61,7 @@ fn parse_shard(a: &RunArgs) -> Result<Option<(usize, usize)>, String> {
             .trim()
             .parse()
             .map_err(|_| format!("{what}: `{n}` is not a count"))?;
-        if n == 0 || i >= n {
-            return Err(format!("{what}: need 0 ≤ i < n, got {i}/{n}"));
-        }
-        Ok((i, n))
+        Shard::new(i, n).ok_or_else(|| format!("{what}: need 0 ≤ i < n, got {i}/{n}"))
     };
     if let Some(s) = &a.shard {
         let (i, n) = s
@@ -91,22 +88,31 @@ const MAX_REALIZATIONS: usize = 1_000_000;
 /// Runs `bdris figures`.
 pub fn run(args: &FiguresArgs) -> Result<(), CliError> {
     let quick = args.run.quick;
-    let sweeps: Vec<crate::sweeps::Sweep> = if args.fig == "all" {
-        crate::sweeps::all()
+    let sweeps: Vec<Sweep> = if args.fig == "all" {
+        bdris_study::shipped::all()
             .into_iter()
-            .map(|s| if quick { crate::sweeps::quick(s) } else { s })
+            .map(|s| {
+                if quick {
+                    bdris_study::sweep::quick(s)
+                } else {
+                    s
+                }
+            })
             .collect()
     } else {
         let f: u32 = args.fig.parse().map_err(|_| {
             CliError::usage(format!("--fig: expected 3–15 or all, got `{}`", args.fig))
         })?;
-        vec![figures::sweep_of(f, quick).map_err(CliError::Usage)?]
+        vec![
+            bdris_study::shipped::figure(f, quick)
+                .map_err(|e| CliError::usage(format!("--fig: {e}")))?,
+        ]
     };
     run_sweeps(sweeps, &args.run)
 }
 
 /// Runs sweeps with the shared options (`figures` and `sweep`).
-pub fn run_sweeps(sweeps: Vec<crate::sweeps::Sweep>, a: &RunArgs) -> Result<(), CliError> {
+pub fn run_sweeps(sweeps: Vec<Sweep>, a: &RunArgs) -> Result<(), CliError> {
     let realizations = a.realizations.unwrap_or(if a.quick { 2 } else { 100 });
     if realizations == 0 {
         return Err(CliError::usage("--realizations: must be ≥ 1"));
@@ -128,8 +134,7 @@ pub fn run_sweeps(sweeps: Vec<crate::sweeps::Sweep>, a: &RunArgs) -> Result<(), 
         }
         t.clamp(1, cap)
     });
-    let opts = figures::RunOptions {
-        sweeps,
+    let opts = RunOptions {
         realizations,
         quick: a.quick,
         out: a.out.clone(),
@@ -145,6 +150,8 @@ pub fn run_sweeps(sweeps: Vec<crate::sweeps::Sweep>, a: &RunArgs) -> Result<(), 
             .stage1
             .parse()
             .map_err(|e: bdris_system::SystemError| CliError::usage(format!("--{e}")))?,
+        reporter: std::sync::Arc::new(crate::progress::Terminal::new()),
+        stop_after: None,
     };
-    figures::run(&opts).map_err(CliError::Failed)
+    Ok(bdris_study::run(&sweeps, &opts)?)
 }

@@ -1,7 +1,6 @@
 //! `bdris merge`: combine the shard directories of one sweep.
 
 use crate::error::CliError;
-use crate::figures;
 use clap::Args;
 use std::path::PathBuf;
 
@@ -17,5 +16,9 @@ pub struct MergeArgs {
 
 /// Runs `bdris merge`.
 pub fn run(a: &MergeArgs) -> Result<(), CliError> {
-    figures::merge(&a.out, &a.dirs).map_err(CliError::Failed)
+    Ok(bdris_study::merge(
+        &a.out,
+        &a.dirs,
+        &crate::progress::Terminal::new(),
+    )?)
 }

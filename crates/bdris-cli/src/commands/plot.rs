@@ -2,9 +2,9 @@
 //! without its records — for CSVs kept apart from their results directory (docs/figures)
 //! or written by an older bdris.
 
-use crate::aggregate::Point;
 use crate::error::CliError;
-use crate::sweeps::{Kind, Series};
+use bdris_study::CurvePoint;
+use bdris_study::sweep::{Kind, Series};
 use clap::Args;
 use std::path::PathBuf;
 
@@ -32,8 +32,7 @@ pub fn run(a: &PlotArgs) -> Result<(), CliError> {
         Some(p) => {
             let text = std::fs::read_to_string(p)
                 .map_err(|e| CliError::usage(format!("{}: {e}", p.display())))?;
-            crate::sweep_file::parse(&text, &p.display().to_string(), &stem_name)
-                .map_err(CliError::Usage)?
+            bdris_study::sweep_file::parse(&text, &p.display().to_string(), &stem_name)?
         }
         None => {
             let n: u32 = stem_name
@@ -45,10 +44,11 @@ pub fn run(a: &PlotArgs) -> Result<(), CliError> {
                         a.csv.display()
                     ))
                 })?;
-            crate::figures::sweep_of(n, false).map_err(CliError::Usage)?
+            bdris_study::shipped::figure(n, false)?
         }
     };
-    let rows = crate::figure_csv::read(&a.csv).map_err(CliError::Failed)?;
+    let rows =
+        bdris_study::figure_csv::read(&a.csv).map_err(|e| CliError::Failed(e.to_string()))?;
     // The curves as the CSV has them, numbered 0…n−1 in the order of their indices (a
     // CSV may hold a subset of a figure's curves).
     let mut indices: Vec<usize> = rows.iter().map(|r| r.point.series).collect();
@@ -63,7 +63,7 @@ pub fn run(a: &PlotArgs) -> Result<(), CliError> {
         if !labels.iter().any(|l| l.0 == curve) {
             labels.push((curve, r.label.clone(), r.scheme.clone()));
         }
-        points.push(Point {
+        points.push(CurvePoint {
             series: curve,
             ..r.point
         });
@@ -108,7 +108,7 @@ pub fn run(a: &PlotArgs) -> Result<(), CliError> {
             )));
         }
     }
-    crate::plot::draw(&stem, &s, &points).map_err(CliError::Failed)?;
+    bdris_study::plot::draw(&stem, &s, &points).map_err(|e| CliError::Failed(e.to_string()))?;
     crate::output::note!(
         "wrote {0}.png, {0}.svg, {0}.pdf and {0}.tex",
         stem.display()

@@ -388,7 +388,7 @@ fn provenance(
                 .map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
             serde_json::json!({
                 "file": path.display().to_string(),
-                "fnv1a": crate::records::fnv1a(&bytes),
+                "fnv1a": bdris_study::records::fnv1a(&bytes),
                 "set": a.scenario.overrides,
             })
         }
@@ -438,7 +438,7 @@ fn integrity(
     design: &bdris_system::Design,
     file: &serde_json::Value,
 ) -> serde_json::Value {
-    let h = |s: String| crate::records::fnv1a(s.as_bytes());
+    let h = |s: String| bdris_study::records::fnv1a(s.as_bytes());
     serde_json::json!({
         "solved_instance_fnv1a": h(inst.to_json_string()),
         "solver_fnv1a": h(solver.to_string()),

@@ -1,4 +1,4 @@
-//! `bdris sweep FILE.toml`: a user-defined sweep (format: `sweep_file.rs`, docs/figures.md)
+//! `bdris sweep FILE.toml`: a user-defined sweep (format: `bdris_study::sweep_file`, docs/figures.md)
 //! run by the engine of `figures` (resume, shards, merge, progress, common channels).
 
 use super::figures::{RunArgs, run_sweeps};
@@ -25,8 +25,9 @@ pub struct SweepArgs {
 /// Runs `bdris sweep`.
 pub fn run(a: &SweepArgs) -> Result<(), CliError> {
     if let Some(n) = a.show_figure {
-        let s = crate::figures::sweep_of(n, false).map_err(CliError::Usage)?;
-        return output::print(&crate::sweep_file::render(&s));
+        let s = bdris_study::shipped::figure(n, false)
+            .map_err(|e| CliError::usage(format!("--show-figure: {e}")))?;
+        return output::print(&bdris_study::sweep_file::render(&s));
     }
     let path = a
         .file
@@ -39,10 +40,9 @@ pub fn run(a: &SweepArgs) -> Result<(), CliError> {
         .and_then(|s| s.to_str())
         .unwrap_or("sweep")
         .to_string();
-    let s = crate::sweep_file::parse(&text, &path.display().to_string(), &stem)
-        .map_err(CliError::Usage)?;
+    let s = bdris_study::sweep_file::parse(&text, &path.display().to_string(), &stem)?;
     let s = if a.run.quick {
-        crate::sweeps::quick(s)
+        bdris_study::sweep::quick(s)
     } else {
         s
     };

@@ -1,37 +1,35 @@
 //! Aggregation of a figure's records into points of its curves (mean, standard error,
 //! feasible fraction per x and series) and the figure's CSV.
 
+use crate::curve::CurvePoint;
+use crate::error::{Msg, StudyError};
 use crate::records::{Record, check_records, definition_hash, read_records, results_files};
-use crate::sweeps::{Kind, Sweep};
+use crate::report::Reporter;
+use crate::sweep::{Kind, Sweep};
+use crate::task::TaskId;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-/// One aggregated point of a curve.
-#[derive(Clone, Debug)]
-pub struct Point {
-    /// Curve index ([`Sweep::curves`]: the series, or two curves a series in outage
-    /// figures).
-    pub series: usize,
-    /// x value.
-    pub x: f64,
-    /// Mean sum-rate, Mbit/s (infeasible counts as 0), or mean outage fraction (no design
-    /// counts as 1).
-    pub mean: f64,
-    /// Standard error of the mean, in the unit of `mean`.
-    pub stderr: f64,
-    /// Feasible fraction.
-    pub feasible: f64,
-    /// Realizations.
-    pub count: usize,
-    /// Mean AO iterations.
-    pub ao_iterations: f64,
-    /// Mean solve time, s.
-    pub time_s: f64,
+/// Aggregates a sweep directory's records into `NAME.csv` and draws its plots
+/// (`NAME.png`, `.svg`, `.pdf`, `.tex`; [`crate::plot::draw`]).
+pub fn publish(dir: &Path, s: &Sweep, report: &dyn Reporter) -> Result<(), StudyError> {
+    let points = aggregate(dir, s, report)?;
+    crate::plot::draw(&dir.join(s.dir_name()), s, &points)
 }
 
-/// Reads a figure directory's records and writes `figN.csv`; returns the points to plot.
-pub fn aggregate(dir: &Path, s: &Sweep) -> Result<Vec<Point>, String> {
-    let mut records: BTreeMap<(usize, usize, usize), Record> = BTreeMap::new();
+/// Reads a sweep directory's records and writes its CSV (`NAME.csv`, [`crate::figure_csv`]);
+/// returns the points to plot. Every record must belong to the directory's `sweep.json`;
+/// a task recorded twice counts once if both records agree (the solve time aside).
+pub fn aggregate(
+    dir: &Path,
+    s: &Sweep,
+    report: &dyn Reporter,
+) -> Result<Vec<CurvePoint>, StudyError> {
+    aggregate_msg(dir, s, report).map_err(StudyError::Failed)
+}
+
+fn aggregate_msg(dir: &Path, s: &Sweep, report: &dyn Reporter) -> Msg<Vec<CurvePoint>> {
+    let mut records: BTreeMap<TaskId, Record> = BTreeMap::new();
     // Every record must belong to the sweep this directory's sweep.json defines: no
     // mean is ever taken over records of two runs.
     let sp = dir.join("sweep.json");
@@ -40,10 +38,10 @@ pub fn aggregate(dir: &Path, s: &Sweep) -> Result<Vec<Point>, String> {
         .map_err(|e| format!("{}: {e}", sp.display()))?;
     let mut repeated = 0;
     for p in results_files(dir) {
-        let rs = read_records(&p)?;
+        let rs = read_records(&p, report)?;
         check_records(&p, &rs, &hash, |_| true)?;
         for r in rs {
-            let task = (r.series, r.x, r.r);
+            let task = r.task();
             match records.get(&task) {
                 None => {
                     records.insert(task, r);
@@ -57,11 +55,8 @@ pub fn aggregate(dir: &Path, s: &Sweep) -> Result<Vec<Point>, String> {
                     } == *old;
                     if !same {
                         return Err(format!(
-                            "{}: task (series {}, x {}, realization {}) is recorded twice with different results: the directory mixes runs",
+                            "{}: task ({task}) is recorded twice with different results: the directory mixes runs",
                             p.display(),
-                            r.series,
-                            r.x,
-                            r.r
                         ));
                     }
                     repeated += 1;
@@ -70,10 +65,10 @@ pub fn aggregate(dir: &Path, s: &Sweep) -> Result<Vec<Point>, String> {
         }
     }
     if repeated > 0 {
-        crate::output::note!(
+        report.note(&format!(
             "{}: {repeated} task(s) recorded twice with the same result, counted once",
             dir.display()
-        );
+        ));
     }
     let mut points = Vec::new();
     for ci in 0..s.curves().len() {
@@ -115,7 +110,7 @@ pub fn aggregate(dir: &Path, s: &Sweep) -> Result<Vec<Point>, String> {
             } else {
                 0.0
             };
-            points.push(Point {
+            points.push(CurvePoint {
                 series: ci,
                 x: xv,
                 mean,

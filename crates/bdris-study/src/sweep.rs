@@ -1,6 +1,7 @@
-//! What a sweep is (`Sweep`: its series, x axis and kind), and the paper's figures as the
-//! sweep files shipped in `sweeps/` (ranges from model.md).
+//! What a sweep is (`Sweep`: its series, x axis and kind) and the scenario at each of its
+//! points.
 
+use crate::error::StudyError;
 use bdris_system::robustness::ErrorModel;
 use bdris_system::stage1::Stage1Engine;
 use serde::{Deserialize, Serialize};
@@ -88,15 +89,19 @@ impl Sweep {
     }
 
     /// The scenario its series start from, before their overrides.
-    pub fn base_config(&self) -> Result<bdris_channel::ScenarioConfig, String> {
+    pub fn base_config(&self) -> Result<bdris_channel::ScenarioConfig, StudyError> {
         use bdris_channel::{Preset, ScenarioConfig};
         let Some(b) = &self.base else {
             return Ok(ScenarioConfig::preset(Preset::Default));
         };
-        let preset: Preset = b.preset.parse().map_err(|e| format!("base.{e}"))?;
+        let preset: Preset = b
+            .preset
+            .parse()
+            .map_err(|e| StudyError::invalid(format!("base.{e}")))?;
         let mut cfg = ScenarioConfig::preset(preset);
         for (k, v) in &b.set {
-            cfg.set(k, v).map_err(|e| format!("base.set: {e}"))?;
+            cfg.set(k, v)
+                .map_err(|e| StudyError::invalid(format!("base.set: {e}")))?;
         }
         Ok(cfg)
     }
@@ -104,19 +109,34 @@ impl Sweep {
     /// The scenario of series `si` at point `xi`: the base, the series' overrides, then
     /// the swept value (none for a group-size axis, which changes the scheme, and for a
     /// convergence figure, whose x is the AO iteration).
-    pub fn config_at(&self, si: usize, xi: usize) -> Result<bdris_channel::ScenarioConfig, String> {
+    pub fn config_at(
+        &self,
+        si: usize,
+        xi: usize,
+    ) -> Result<bdris_channel::ScenarioConfig, StudyError> {
+        let invalid = |e: bdris_channel::ChannelError| StudyError::invalid(e.to_string());
         let mut cfg = self.base_config()?;
         for (k, v) in &self.series[si].set {
-            cfg.set(k, v).map_err(|e| e.to_string())?;
+            cfg.set(k, v).map_err(invalid)?;
         }
         match self.x_key.as_deref() {
             Some(GROUP_SIZE) | None => {}
             Some(_) if self.kind == Kind::Convergence => {}
             Some(key) => cfg
                 .set(key, &format_value(key, self.x[xi]))
-                .map_err(|e| e.to_string())?,
+                .map_err(invalid)?,
         }
         Ok(cfg)
+    }
+
+    /// The scheme of series `si` at point `xi`: the series' scheme, made `group:G` on a
+    /// group-size axis.
+    pub fn scheme_name_at(&self, si: usize, xi: usize) -> String {
+        if self.x_key.as_deref() == Some(GROUP_SIZE) {
+            format!("group:{}", self.x[xi].round() as usize)
+        } else {
+            self.series[si].scheme.clone()
+        }
     }
 
     /// The plotted curves' labels: the series, or for outage figures a QoS and an EH
@@ -148,34 +168,6 @@ impl Sweep {
 
 /// AO iterations shown by the convergence figures (x = 0 … this).
 pub const CONVERGENCE_ITERS: usize = 10;
-
-/// The paper's figures (and ours), as shipped sweep files: `figures` runs these.
-const SHIPPED: [(&str, &str); 13] = [
-    ("fig3", include_str!("../../../sweeps/fig3.toml")),
-    ("fig4", include_str!("../../../sweeps/fig4.toml")),
-    ("fig5", include_str!("../../../sweeps/fig5.toml")),
-    ("fig6", include_str!("../../../sweeps/fig6.toml")),
-    ("fig7", include_str!("../../../sweeps/fig7.toml")),
-    ("fig8", include_str!("../../../sweeps/fig8.toml")),
-    ("fig9", include_str!("../../../sweeps/fig9.toml")),
-    ("fig10", include_str!("../../../sweeps/fig10.toml")),
-    ("fig11", include_str!("../../../sweeps/fig11.toml")),
-    ("fig12", include_str!("../../../sweeps/fig12.toml")),
-    ("fig13", include_str!("../../../sweeps/fig13.toml")),
-    ("fig14", include_str!("../../../sweeps/fig14.toml")),
-    ("fig15", include_str!("../../../sweeps/fig15.toml")),
-];
-
-/// Every figure's sweep, from the shipped files `sweeps/figN.toml` (embedded).
-pub fn all() -> Vec<Sweep> {
-    SHIPPED
-        .iter()
-        .map(|(stem, text)| {
-            crate::sweep_file::parse(text, &format!("sweeps/{stem}.toml"), stem)
-                .expect("the shipped sweep files are valid (tests/figures.rs runs each)")
-        })
-        .collect()
-}
 
 /// The x key of the group-size sweep: it sets the scheme `group:G`, not a scenario field.
 pub const GROUP_SIZE: &str = "group_size";

@@ -1,6 +1,7 @@
 //! `check-trends DIR`: the qualitative claims of the paper's Section IV, checked on the
 //! figures' CSV files.
 
+use crate::error::{Msg, StudyError};
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -126,8 +127,14 @@ fn no_outage(c: &mut Claims, fig: u32, who: &str, what: &str, model: &str, r: &[
     );
 }
 
-/// Prints every claim and returns the number broken.
-pub fn check(dir: &Path) -> Result<(usize, String), String> {
+/// Checks every claim whose figure is in the results directory `dir` (`figN/figN.csv`):
+/// returns the number broken and the report, a line per claim with its margin. An error
+/// for a directory without any figure CSV or with a malformed one.
+pub fn check(dir: &Path) -> Result<(usize, String), StudyError> {
+    check_msg(dir).map_err(StudyError::Failed)
+}
+
+fn check_msg(dir: &Path) -> Msg<(usize, String)> {
     let mut c = Claims {
         held: 0,
         broken: 0,

@@ -23,7 +23,8 @@
 //! stage1 = "sdr"                 # optional: this curve's Stage-1 engine (socp | sdr)
 //! ```
 
-use crate::sweeps::{Base, CONVERGENCE_ITERS, GROUP_SIZE, Kind, Series, Sweep};
+use crate::error::{Msg, StudyError};
+use crate::sweep::{Base, CONVERGENCE_ITERS, GROUP_SIZE, Kind, Series, Sweep};
 use bdris_system::robustness::ErrorModel;
 use serde::Deserialize;
 
@@ -122,7 +123,11 @@ fn range(start: f64, stop: f64, step: f64) -> Result<Vec<f64>, String> {
 /// Parses a sweep file; `what` names it in errors, `stem` is the default name. Every
 /// series' overrides and the x key are tried on the base scenario, so a misspelt field
 /// is an error here, not after hours of solving.
-pub fn parse(text: &str, what: &str, stem: &str) -> Result<Sweep, String> {
+pub fn parse(text: &str, what: &str, stem: &str) -> Result<Sweep, StudyError> {
+    parse_text(text, what, stem).map_err(StudyError::Invalid)
+}
+
+fn parse_text(text: &str, what: &str, stem: &str) -> Msg<Sweep> {
     let f: File = toml::from_str(text).map_err(|e| format!("{what}: {e}"))?;
     let err = |m: String| format!("{what}: {m}");
     let kind = match f.kind.as_str() {
@@ -282,7 +287,7 @@ fn check(s: &Sweep) -> Result<(), String> {
             match s.x_key.as_deref() {
                 Some(GROUP_SIZE) | None => {}
                 Some(key) => c
-                    .set(key, &crate::sweeps::format_value(key, x))
+                    .set(key, &crate::sweep::format_value(key, x))
                     .map_err(|e| format!("x.key: {e}"))?,
             }
             c.validate()
@@ -378,7 +383,7 @@ mod tests {
     #[test]
     fn every_shipped_figure_round_trips_through_render() {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../sweeps");
-        for s in crate::sweeps::all() {
+        for s in crate::shipped::all() {
             let text = render(&s);
             assert_eq!(
                 parse(&text, "mem", "unused").unwrap(),
@@ -475,7 +480,8 @@ mod tests {
             "f",
             "st",
         )
-        .unwrap_err();
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("p_max_dbmm"), "{e}");
         let e = parse(
             &text(
@@ -485,7 +491,8 @@ mod tests {
             "f",
             "st",
         )
-        .unwrap_err();
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("series 1") && e.contains("b9"), "{e}");
         let e = parse(
             &text(
@@ -495,7 +502,8 @@ mod tests {
             "f",
             "st",
         )
-        .unwrap_err();
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("users"), "{e}");
         let e = parse(
             &text(
@@ -505,21 +513,24 @@ mod tests {
             "f",
             "st",
         )
-        .unwrap_err();
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("exactly one"), "{e}");
         let e = parse(
             &text("[x]\nkey = \"p_max_dbm\"\nvalues = [20]", one).replace("sum-rate", "rates"),
             "f",
             "st",
         )
-        .unwrap_err();
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("kind"), "{e}");
         let e = parse(
             &text("[x]\nkey = \"p_max_dbm\"\nvalues = [20]\ncolour = 1", one),
             "f",
             "st",
         )
-        .unwrap_err();
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("colour"), "{e}");
     }
 }

@@ -7,19 +7,18 @@
 //! the machine and writes a small, selectable-text PDF. For LaTeX documents the same
 //! figure is also written as pgfplots (`pgf.rs`).
 
-use crate::aggregate::Point;
-use crate::sweeps::Sweep;
+use super::style::{COLORS, legend_corner, subscripts, x_label_count, x_range, x_tick_text, y_max};
+use crate::curve::CurvePoint;
+use crate::sweep::Sweep;
 use plotters::prelude::*;
 use std::path::Path;
 use std::sync::Once;
 
 static FONT: Once = Once::new();
-const SERIF: &[u8] = include_bytes!("../assets/DejaVuSerif.ttf");
+const SERIF: &[u8] = include_bytes!("../../assets/DejaVuSerif.ttf");
 
 /// 3.5 in × 2.6 in at 72 units per inch (1 SVG unit = 1 pt in the PDF).
 const SIZE: (u32, u32) = (252, 187);
-
-use crate::plot::COLORS;
 
 /// Dash patterns (on, off) in pt; (0, 0) is solid.
 const DASHES: [(u32, u32); 3] = [(0, 0), (4, 2), (1, 2)];
@@ -30,12 +29,12 @@ fn register() {
     });
 }
 
-fn chart(svg: &mut String, s: &Sweep, points: &[Point]) -> Result<(), String> {
+fn chart(svg: &mut String, s: &Sweep, points: &[CurvePoint]) -> Result<(), String> {
     let root = SVGBackend::with_string(svg, SIZE).into_drawing_area();
     let e = |x: DrawingAreaErrorKind<std::io::Error>| x.to_string();
     root.fill(&WHITE).map_err(e)?;
-    let (x0, x1, pad) = crate::plot::x_range(s);
-    let ymax = crate::plot::y_max(s, points, 1.0, 1.25);
+    let (x0, x1, pad) = x_range(s);
+    let ymax = y_max(s, points, 1.0, 1.25);
     let font = ("serif", 8).into_font();
     let mut c = ChartBuilder::on(&root)
         .margin(4)
@@ -44,14 +43,14 @@ fn chart(svg: &mut String, s: &Sweep, points: &[Point]) -> Result<(), String> {
         .build_cartesian_2d((x0 - pad)..(x1 + pad), 0.0..ymax)
         .map_err(e)?;
     c.configure_mesh()
-        .x_desc(crate::plot::subscripts(&s.x_label))
+        .x_desc(subscripts(&s.x_label))
         .y_desc(s.kind.y_label())
         .label_style(font.clone())
         .axis_desc_style(font.clone())
         .light_line_style(WHITE)
         .bold_line_style(RGBColor(225, 225, 225))
-        .x_labels(crate::plot::x_label_count(s))
-        .x_label_formatter(&|v| crate::plot::x_tick_text(s, *v))
+        .x_labels(x_label_count(s))
+        .x_label_formatter(&|v| x_tick_text(s, *v))
         .y_labels(6)
         .draw()
         .map_err(e)?;
@@ -59,7 +58,7 @@ fn chart(svg: &mut String, s: &Sweep, points: &[Point]) -> Result<(), String> {
         let color = COLORS[ci % COLORS.len()];
         let style = ShapeStyle::from(&color).stroke_width(1);
         let (on, off) = DASHES[ci % DASHES.len()];
-        let pts: Vec<&Point> = points.iter().filter(|p| p.series == ci).collect();
+        let pts: Vec<&CurvePoint> = points.iter().filter(|p| p.series == ci).collect();
         let line = pts.iter().map(|p| (p.x, p.mean));
         let anno = if on == 0 {
             c.draw_series(LineSeries::new(line, style)).map_err(e)?
@@ -67,7 +66,7 @@ fn chart(svg: &mut String, s: &Sweep, points: &[Point]) -> Result<(), String> {
             c.draw_series(DashedLineSeries::new(line, on, off, style))
                 .map_err(e)?
         };
-        let anno = anno.label(crate::plot::subscripts(label));
+        let anno = anno.label(subscripts(label));
         // Marks: circle, triangle, square, cross by curve, in the legend too.
         let seg = move |x: i32, y: i32| {
             EmptyElement::at((x, y)) + PathElement::new(vec![(0, 0), (14, 0)], style)
@@ -91,7 +90,7 @@ fn chart(svg: &mut String, s: &Sweep, points: &[Point]) -> Result<(), String> {
             ErrorBar::new_vertical(p.x, p.mean - p.stderr, p.mean, p.mean + p.stderr, style, 3)
         }))
         .map_err(e)?;
-        let at = |p: &&Point| EmptyElement::at((p.x, p.mean));
+        let at = |p: &&CurvePoint| EmptyElement::at((p.x, p.mean));
         match ci % 4 {
             0 => c
                 .draw_series(pts.iter().map(|p| at(p) + Circle::new((0, 0), 2, fill)))
@@ -114,7 +113,7 @@ fn chart(svg: &mut String, s: &Sweep, points: &[Point]) -> Result<(), String> {
         };
     }
     c.configure_series_labels()
-        .position(crate::plot::legend_corner(points, (x0, x1), ymax))
+        .position(legend_corner(points, (x0, x1), ymax))
         .background_style(WHITE.mix(0.9))
         .border_style(RGBColor(150, 150, 150))
         .label_font(("serif", 7).into_font())
@@ -127,7 +126,7 @@ fn chart(svg: &mut String, s: &Sweep, points: &[Point]) -> Result<(), String> {
 }
 
 /// Writes `stem.pdf`.
-pub fn draw_pdf(stem: &Path, s: &Sweep, points: &[Point]) -> Result<(), String> {
+pub(super) fn draw_pdf(stem: &Path, s: &Sweep, points: &[CurvePoint]) -> Result<(), String> {
     register();
     let mut svg = String::new();
     chart(&mut svg, s, points)?;
@@ -137,7 +136,7 @@ pub fn draw_pdf(stem: &Path, s: &Sweep, points: &[Point]) -> Result<(), String> 
 }
 
 /// An SVG (text in the bundled serif font) as PDF bytes.
-pub fn svg_to_pdf(svg: &str) -> Result<Vec<u8>, String> {
+fn svg_to_pdf(svg: &str) -> Result<Vec<u8>, String> {
     use svg2pdf::usvg;
     let mut db = usvg::fontdb::Database::new();
     db.load_font_data(SERIF.to_vec());

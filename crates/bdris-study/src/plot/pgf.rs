@@ -6,25 +6,23 @@
 //! carry a commented `ymode=log` line to switch on. The data are inline, so the file
 //! compiles alone with `\usepackage{pgfplots}`.
 
-use crate::aggregate::Point;
-use crate::sweeps::{Kind, Sweep};
+use super::style::{COLORS, legend_corner, x_range, y_max};
+use crate::curve::CurvePoint;
+use crate::sweep::{Kind, Sweep};
 use std::fmt::Write;
 
 /// pgfplots marks and dash patterns, cycled independently of the colours.
 const MARKS: [&str; 7] = ["o", "square", "triangle", "diamond", "x", "+", "pentagon"];
 const DASHES: [&str; 4] = ["solid", "dashed", "dotted", "dashdotted"];
-const COLORS: [&str; 6] = [
-    "{rgb,255:red,0;green,114;blue,178}",
-    "{rgb,255:red,213;green,94;blue,0}",
-    "{rgb,255:red,0;green,158;blue,115}",
-    "{rgb,255:red,204;green,121;blue,167}",
-    "{rgb,255:red,86;green,180;blue,233}",
-    "{rgb,255:red,230;green,159;blue,0}",
-];
+
+/// A colour of the shared palette as xcolor's `{rgb,255:…}`.
+fn xcolor(c: plotters::prelude::RGBColor) -> String {
+    format!("{{rgb,255:red,{};green,{};blue,{}}}", c.0, c.1, c.2)
+}
 
 /// Plain text of a label as LaTeX: the symbols of our labels in math mode, the rest
 /// escaped.
-pub fn latex(text: &str) -> String {
+pub(super) fn latex(text: &str) -> String {
     // Longest first, so that P_max is not read as P followed by _max.
     const SYMBOLS: [(&str, &str); 16] = [
         ("P_max", "$P_{\\max}$"),
@@ -71,7 +69,7 @@ pub fn latex(text: &str) -> String {
 }
 
 /// The pgfplots picture of a sweep's aggregated points.
-pub fn picture(s: &Sweep, points: &[Point]) -> String {
+pub(super) fn picture(s: &Sweep, points: &[CurvePoint]) -> String {
     let mut t = String::new();
     let integer_x = s.x.iter().all(|x| x.fract() == 0.0) && s.x.len() <= 12;
     let outage = matches!(s.kind, Kind::Outage(_));
@@ -101,22 +99,10 @@ pub fn picture(s: &Sweep, points: &[Point]) -> String {
         t.push_str("  ymin=0,\n");
     }
     // The legend where it hides the fewest points (as in the PNG and PDF).
-    let (x0, x1) =
-        s.x.iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |a, &x| {
-                (a.0.min(x), a.1.max(x))
-            });
-    let ymax = if outage {
-        1.0
-    } else {
-        points
-            .iter()
-            .map(|p| p.mean + p.stderr)
-            .fold(1e-6, f64::max)
-            * 1.1
-    };
+    let (x0, x1, _) = x_range(s);
+    let ymax = y_max(s, points, 1.0, 1.1);
     use plotters::prelude::SeriesLabelPosition as P;
-    let pos = match crate::plot::legend_corner(points, (x0, x1), ymax) {
+    let pos = match legend_corner(points, (x0, x1), ymax) {
         P::UpperLeft => "legend pos=north west",
         P::UpperRight => "legend pos=north east",
         P::LowerLeft => "legend pos=south west",
@@ -129,7 +115,7 @@ pub fn picture(s: &Sweep, points: &[Point]) -> String {
         "  grid=major, grid style={gray!25},\n  legend cell align=left, legend style={font=\\scriptsize, fill=white, fill opacity=0.85, text opacity=1},\n  error bars/y dir=both, error bars/y explicit,\n]\n",
     );
     for (ci, label) in s.curves().iter().enumerate() {
-        let color = COLORS[ci % COLORS.len()];
+        let color = xcolor(COLORS[ci % COLORS.len()]);
         let mark = MARKS[ci % MARKS.len()];
         let dash = DASHES[(ci / 2 + ci) % DASHES.len()];
         let _ = writeln!(

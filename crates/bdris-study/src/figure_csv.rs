@@ -2,7 +2,8 @@
 //! with the csv crate, so that a label with commas, quotes or a newline reads back as it
 //! was written.
 
-use crate::aggregate::Point;
+use crate::curve::CurvePoint;
+use crate::error::{Msg, StudyError};
 use std::path::Path;
 
 /// The columns after the mean's and standard error's.
@@ -22,9 +23,12 @@ const MEANS: [(&str, &str); 2] = [
 /// One row: a point with the label and scheme of its curve.
 #[derive(Clone, Debug)]
 pub struct Row {
+    /// The curve's legend label.
     pub label: String,
+    /// The scheme of the curve's series.
     pub scheme: String,
-    pub point: Point,
+    /// The point.
+    pub point: CurvePoint,
 }
 
 /// The header: series, label, scheme, x, the mean and standard error columns, the rest.
@@ -38,7 +42,7 @@ fn header(mean: &str, stderr: &str) -> Vec<String> {
 
 /// Writes `rows` to `path` with the mean and standard error columns named `mean` and
 /// `stderr` (one of [`MEANS`]).
-pub fn write(path: &Path, mean: &str, stderr: &str, rows: &[Row]) -> Result<(), String> {
+pub(crate) fn write(path: &Path, mean: &str, stderr: &str, rows: &[Row]) -> Msg<()> {
     let fail = |e: csv::Error| format!("{}: {e}", path.display());
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(header(mean, stderr)).map_err(fail)?;
@@ -68,7 +72,11 @@ pub fn write(path: &Path, mean: &str, stderr: &str, rows: &[Row]) -> Result<(), 
 /// missing or foreign header (a CSV without one would lose its first row), a row of the
 /// wrong width, a field that is not a finite number, no data rows, bytes that are not
 /// text.
-pub fn read(path: &Path) -> Result<Vec<Row>, String> {
+pub fn read(path: &Path) -> Result<Vec<Row>, StudyError> {
+    read_msg(path).map_err(StudyError::Failed)
+}
+
+fn read_msg(path: &Path) -> Msg<Vec<Row>> {
     let mut r = csv::ReaderBuilder::new()
         .has_headers(false)
         .from_path(path)
@@ -118,7 +126,7 @@ pub fn read(path: &Path) -> Result<Vec<Row>, String> {
         rows.push(Row {
             label: rec[1].to_string(),
             scheme: rec[2].to_string(),
-            point: Point {
+            point: CurvePoint {
                 series: whole(0)?,
                 x: num(3)?,
                 mean: num(4)?,
@@ -140,8 +148,8 @@ pub fn read(path: &Path) -> Result<Vec<Row>, String> {
 mod tests {
     use super::*;
 
-    fn point(series: usize) -> Point {
-        Point {
+    fn point(series: usize) -> CurvePoint {
+        CurvePoint {
             series,
             x: 20.0,
             mean: 6.5,
@@ -184,6 +192,7 @@ mod tests {
         assert!(
             read(&path)
                 .unwrap_err()
+                .to_string()
                 .contains("line 1: not a figure CSV header")
         );
         // Binary garbage and a non-number name the line.
@@ -197,7 +206,7 @@ mod tests {
             ),
         )
         .unwrap();
-        let e = read(&path).unwrap_err();
+        let e = read(&path).unwrap_err().to_string();
         assert!(
             e.contains("line 2") && e.contains("mean_sum_rate_mbps"),
             "{e}"

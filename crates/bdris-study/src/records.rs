@@ -1,6 +1,9 @@
 //! The result records of a figure run (`results*.jsonl`, one line per finished task) and
 //! reading them back.
 
+use crate::error::Msg;
+use crate::report::Reporter;
+use crate::task::TaskId;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -38,15 +41,22 @@ pub struct Record {
     pub resolve: Option<String>,
 }
 
+impl Record {
+    /// The task this record is the result of.
+    pub fn task(&self) -> TaskId {
+        TaskId::new(self.series, self.x, self.r)
+    }
+}
+
 /// FNV-1a (64 bits, hex) of a sweep definition's text as written to `sweep.json`: every
 /// setting that changes a record (the figure's points and series, realizations, quick,
 /// seed, effort) is in that text.
-pub(crate) fn definition_hash(sweep_json: &str) -> String {
+pub fn definition_hash(sweep_json: &str) -> String {
     fnv1a(sweep_json.as_bytes())
 }
 
 /// FNV-1a (64 bits) of some bytes, as 16 hex digits.
-pub(crate) fn fnv1a(bytes: &[u8]) -> String {
+pub fn fnv1a(bytes: &[u8]) -> String {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for &b in bytes {
         h ^= u64::from(b);
@@ -62,7 +72,7 @@ pub(crate) fn check_records(
     records: &[Record],
     hash: &str,
     in_range: impl Fn(&Record) -> bool,
-) -> Result<(), String> {
+) -> Msg<()> {
     if let Some(r) = records.iter().find(|r| r.sweep.as_deref() != Some(hash)) {
         return Err(format!(
             "{}: holds results of another sweep definition (record series {} x {} realization {} has sweep {}, this run is {hash}: the seed, realizations, --quick, --effort, --stage1 or the figure's points differ); use another --out, or remove the file",
@@ -99,7 +109,10 @@ pub struct OutageRecord {
     pub true_sum_rate_bps_hz: f64,
 }
 
-pub(crate) fn read_records(path: &Path) -> Result<Vec<Record>, String> {
+/// The records of a results file, in file order. A last line without its line break
+/// (a run stopped mid-write) is ignored with a note; any other line that is not a record
+/// is an error naming the file and line.
+pub fn read_records(path: &Path, report: &dyn Reporter) -> Msg<Vec<Record>> {
     let text = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let text = String::from_utf8_lossy(&text);
     let lines: Vec<&str> = text.split('\n').collect();
@@ -112,11 +125,11 @@ pub(crate) fn read_records(path: &Path) -> Result<Vec<Record>, String> {
             Ok(r) => out.push(r),
             // A run killed mid-write leaves a truncated last line, without its line
             // break: skip it (the task reruns).
-            Err(_) if i + 1 == lines.len() => crate::output::note!(
+            Err(_) if i + 1 == lines.len() => report.note(&format!(
                 "{}: line {} is incomplete (a run stopped mid-write), ignored",
                 path.display(),
                 i + 1
-            ),
+            )),
             // Anywhere else a line that is not a record is damage, not an interruption.
             Err(e) => {
                 return Err(format!(
@@ -130,7 +143,9 @@ pub(crate) fn read_records(path: &Path) -> Result<Vec<Record>, String> {
     Ok(out)
 }
 
-pub(crate) fn results_files(dir: &Path) -> Vec<PathBuf> {
+/// The results files of a sweep directory (`results.jsonl`, `results.shard-i-of-n.jsonl`),
+/// sorted by name.
+pub fn results_files(dir: &Path) -> Vec<PathBuf> {
     let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
         .into_iter()
         .flatten()

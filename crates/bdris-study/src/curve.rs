@@ -1,0 +1,24 @@
+//! An aggregated point of a figure's curve: what the CSV holds and the plots draw.
+
+/// One aggregated point of a curve.
+#[derive(Clone, Debug)]
+pub struct CurvePoint {
+    /// Curve index ([`crate::Sweep::curves`]: the series, or two curves a series in outage
+    /// figures).
+    pub series: usize,
+    /// x value.
+    pub x: f64,
+    /// Mean sum-rate, Mbit/s (infeasible counts as 0), or mean outage fraction (no design
+    /// counts as 1).
+    pub mean: f64,
+    /// Standard error of the mean, in the unit of `mean`.
+    pub stderr: f64,
+    /// Feasible fraction.
+    pub feasible: f64,
+    /// Realizations.
+    pub count: usize,
+    /// Mean AO iterations.
+    pub ao_iterations: f64,
+    /// Mean solve time, s.
+    pub time_s: f64,
+}

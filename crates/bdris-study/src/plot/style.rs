@@ -1,0 +1,112 @@
+//! The style every back end shares (screen PNG/SVG, paper PDF, pgfplots): colours,
+//! subscripts in labels, x ticks, axis ranges and where the legend goes.
+
+use crate::curve::CurvePoint;
+use crate::sweep::{Kind, Sweep};
+use plotters::prelude::{RGBColor, SeriesLabelPosition};
+
+/// A label with its subscripts as Unicode subscript letters (P_max → Pₘₐₓ, R_min → Rₘᵢₙ,
+/// ΔH_m → ΔHₘ): the plot fonts (DejaVu) have them, and plotters draws text as it is.
+pub(crate) fn subscripts(label: &str) -> String {
+    const SUBS: [(&str, &str); 6] = [
+        ("P_max", "Pₘₐₓ"),
+        ("R_min", "Rₘᵢₙ"),
+        ("ΔH_m", "ΔHₘ"),
+        ("Δh_m", "Δhₘ"),
+        ("δ_m", "δₘ"),
+        ("h_m", "hₘ"),
+    ];
+    SUBS.iter()
+        .fold(label.to_string(), |t, (from, to)| t.replace(from, to))
+}
+
+/// How many x labels to ask plotters for: every point when there are few.
+pub(crate) fn x_label_count(s: &Sweep) -> usize {
+    if s.x.len() <= 8 { s.x.len() } else { 6 }
+}
+
+/// An x tick's text: integers where the sweep's x are integers (no 2.5 antennas: such a
+/// tick is left blank), otherwise plain decimals (0.02, never 2·10⁻²).
+pub(crate) fn x_tick_text(s: &Sweep, v: f64) -> String {
+    if s.x.iter().all(|x| x.fract() == 0.0) {
+        if (v - v.round()).abs() < 1e-9 {
+            format!("{}", v.round() as i64)
+        } else {
+            String::new()
+        }
+    } else {
+        let t = format!("{v:.3}");
+        t.trim_end_matches('0').trim_end_matches('.').to_string()
+    }
+}
+
+/// The smallest and largest x of a sweep and the 3 % padding of the axis around them.
+pub(crate) fn x_range(s: &Sweep) -> (f64, f64, f64) {
+    let (x0, x1) =
+        s.x.iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |a, &x| {
+                (a.0.min(x), a.1.max(x))
+            });
+    (x0, x1, ((x1 - x0) * 0.03).max(1e-9))
+}
+
+/// The top of the y axis: `outage_top` for an outage figure (a probability: a fixed axis
+/// keeps an all-zero curve readable), else the highest error bar times `headroom` (room
+/// for the legend).
+pub(crate) fn y_max(s: &Sweep, points: &[CurvePoint], outage_top: f64, headroom: f64) -> f64 {
+    if matches!(s.kind, Kind::Outage(_)) {
+        outage_top
+    } else {
+        points
+            .iter()
+            .map(|p| p.mean + p.stderr)
+            .fold(0.0f64, f64::max)
+            .max(1e-6)
+            * headroom
+    }
+}
+
+/// Okabe–Ito colours (distinguishable with colour-vision deficiencies).
+pub(crate) const COLORS: [RGBColor; 6] = [
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(86, 180, 233),
+    RGBColor(230, 159, 0),
+];
+
+/// The legend position (a corner, or the middle of a side) whose region of the plot holds
+/// the fewest data points (error bars included), so the legend hides as little as
+/// possible; corners win ties.
+pub(crate) fn legend_corner(
+    points: &[CurvePoint],
+    (x0, x1): (f64, f64),
+    ymax: f64,
+) -> SeriesLabelPosition {
+    // (position, left half?, band of the y axis as fractions of ymax)
+    let candidates = [
+        (SeriesLabelPosition::UpperLeft, true, (0.55, 1.0)),
+        (SeriesLabelPosition::LowerRight, false, (0.0, 0.45)),
+        (SeriesLabelPosition::UpperRight, false, (0.55, 1.0)),
+        (SeriesLabelPosition::LowerLeft, true, (0.0, 0.45)),
+        (SeriesLabelPosition::MiddleRight, false, (0.3, 0.7)),
+        (SeriesLabelPosition::MiddleLeft, true, (0.3, 0.7)),
+    ];
+    let count = |left: bool, (b0, b1): (f64, f64)| {
+        points
+            .iter()
+            .filter(|p| {
+                let fx = (p.x - x0) / (x1 - x0).max(1e-12);
+                let in_x = if left { fx <= 0.5 } else { fx >= 0.5 };
+                let (lo, hi) = ((p.mean - p.stderr) / ymax, (p.mean + p.stderr) / ymax);
+                in_x && hi >= b0 && lo <= b1
+            })
+            .count()
+    };
+    candidates
+        .into_iter()
+        .min_by_key(|c| count(c.1, c.2))
+        .map(|c| c.0)
+        .unwrap_or(SeriesLabelPosition::LowerRight)
+}

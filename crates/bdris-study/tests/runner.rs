@@ -1,0 +1,148 @@
+//! The runner through the library, without the binary: a quick Fig. 6 run, the same run
+//! in two shards merged, and a run stopped after two records and resumed, give the same
+//! records (solve times aside) and the same CSV.
+
+use bdris_study::report::Quiet;
+use bdris_study::{RunOptions, Shard, StudyError, Sweep};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("bdris-study-it-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn opts(out: &Path) -> RunOptions {
+    RunOptions {
+        realizations: 2,
+        quick: true,
+        out: out.to_path_buf(),
+        threads: Some(2),
+        reporter: Arc::new(Quiet),
+        ..RunOptions::default()
+    }
+}
+
+/// The records of a run, sorted, without their solve times (a measurement).
+fn records(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = bdris_study::records::results_files(&dir.join("fig6"))
+        .iter()
+        .flat_map(|p| bdris_study::records::read_records(p, &Quiet).unwrap())
+        .map(|mut r| {
+            r.time_s = 0.0;
+            serde_json::to_string(&r).unwrap()
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+/// The CSV without its mean-solve-time column.
+fn csv(dir: &Path) -> String {
+    let text = std::fs::read_to_string(dir.join("fig6/fig6.csv")).unwrap();
+    text.lines()
+        .map(|l| l.rsplit_once(',').unwrap().0.to_string())
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+fn fig6() -> Sweep {
+    bdris_study::shipped::figure(6, true).unwrap()
+}
+
+#[test]
+fn shards_merged_and_a_resumed_run_equal_the_whole_run() {
+    let full = tmp("full");
+    bdris_study::run(&[fig6()], &opts(&full)).unwrap();
+    let want = records(&full);
+    assert_eq!(
+        want.len(),
+        2 * 3 * 2,
+        "2 series × 3 points × 2 realizations"
+    );
+    for f in [
+        "fig6.csv",
+        "fig6.png",
+        "fig6.svg",
+        "fig6.pdf",
+        "fig6.tex",
+        "sweep.json",
+    ] {
+        assert!(full.join("fig6").join(f).exists(), "{f}");
+    }
+    // Again without resume: refused, nothing touched.
+    let e = bdris_study::run(&[fig6()], &opts(&full)).unwrap_err();
+    assert!(
+        matches!(e, StudyError::Failed(_)) && e.to_string().contains("--resume"),
+        "{e}"
+    );
+
+    let (a, b, merged) = (tmp("a"), tmp("b"), tmp("merged"));
+    for (dir, i, threads) in [(&a, 0, 1), (&b, 1, 2)] {
+        let o = RunOptions {
+            shard: Shard::new(i, 2),
+            threads: Some(threads),
+            ..opts(dir)
+        };
+        bdris_study::run(&[fig6()], &o).unwrap();
+        assert!(
+            !dir.join("fig6/fig6.csv").exists(),
+            "a shard is not aggregated"
+        );
+    }
+    // One shard alone is an incomplete set.
+    let e = bdris_study::merge(&merged, std::slice::from_ref(&a), &Quiet).unwrap_err();
+    assert!(e.to_string().contains("shard 1/2 is missing"), "{e}");
+    bdris_study::merge(&merged, &[a.clone(), b.clone()], &Quiet).unwrap();
+    assert_eq!(records(&merged), want);
+    assert_eq!(csv(&merged), csv(&full));
+
+    let stopped = tmp("stopped");
+    // On one thread the stop is exact (on two, the other chain may write one more
+    // record before the error reaches it).
+    let o = RunOptions {
+        stop_after: Some(2),
+        threads: Some(1),
+        ..opts(&stopped)
+    };
+    let e = bdris_study::run(&[fig6()], &o).unwrap_err();
+    assert!(e.to_string().contains("stopped after 2 records"), "{e}");
+    assert_eq!(records(&stopped).len(), 2);
+    let o = RunOptions {
+        resume: true,
+        ..opts(&stopped)
+    };
+    bdris_study::run(&[fig6()], &o).unwrap();
+    assert_eq!(records(&stopped), want);
+    assert_eq!(csv(&stopped), csv(&full));
+    // Resuming with another seed is another sweep: refused.
+    let o = RunOptions {
+        resume: true,
+        seed: 2,
+        ..opts(&stopped)
+    };
+    let e = bdris_study::run(&[fig6()], &o).unwrap_err();
+    assert!(e.to_string().contains("another sweep definition"), "{e}");
+    for d in [full, a, b, merged, stopped] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+#[test]
+fn bad_options_and_points_are_invalid_before_anything_runs() {
+    let out = tmp("invalid");
+    let o = RunOptions {
+        realizations: 0,
+        ..opts(&out)
+    };
+    assert!(matches!(
+        bdris_study::run(&[fig6()], &o),
+        Err(StudyError::Invalid(_))
+    ));
+    let mut s = fig6();
+    s.series[0].scheme = "group:7".into();
+    let e = bdris_study::run(&[s], &opts(&out)).unwrap_err();
+    assert!(matches!(e, StudyError::Invalid(_)), "{e}");
+    assert!(!out.exists(), "nothing written");
+}
