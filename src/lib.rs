@@ -10,6 +10,7 @@
 //! | [`manifold`] | `bdris-manifold` | Riemannian CG on unitary, Stiefel, circle and block manifolds (knows nothing of RSMA) |
 //! | [`convex`] | `bdris-convex` | SDP modelling on Clarabel, SCA, rank-one extraction, Gaussian randomization |
 //! | [`system`] | `bdris-system` | the robust RSMA-SWIPT problem, its evaluator, Algorithm 1, benchmarks, outage verification |
+//! | [`study`] | `bdris-study` | sweeps and their files, the paper's figures, the resumable and shardable runner, merge, CSV, plots, trend checks |
 //!
 //! [`prelude`] holds what a study needs: scenarios and instances, the solver and its
 //! settings, the schemes, the evaluator and the robustness check.
@@ -44,6 +45,7 @@
 pub use bdris_channel as channel;
 pub use bdris_convex as convex;
 pub use bdris_manifold as manifold;
+pub use bdris_study as study;
 pub use bdris_system as system;
 
 /// The types and functions of a typical study, in one import: `use bdris::prelude::*;`.

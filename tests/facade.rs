@@ -115,3 +115,48 @@ fn cross_check_instance_through_the_facade() {
         Outcome::Infeasible(why) => panic!("{}", why.message),
     }
 }
+
+/// A user's sweep through the facade: a sweep file's text, run at one realization, read
+/// back from its CSV; the BD-RIS curve is never below Benchmark 1 (the fully-connected
+/// point nests the single-connected design of the same channel).
+#[test]
+fn a_sweep_through_the_facade() {
+    use bdris::study::{RunOptions, report::Quiet};
+    let text = r#"
+title = "BD-RIS vs single-connected"
+kind = "sum-rate"
+[x]
+key = "p_max_dbm"
+values = [20, 30]
+[[series]]
+label = "BD-RIS"
+scheme = "proposed"
+[[series]]
+label = "single-connected"
+scheme = "b1"
+"#;
+    let sweep = bdris::study::sweep_file::parse(text, "mem", "facade-sweep").unwrap();
+    let out = std::env::temp_dir().join(format!("bdris-facade-sweep-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let opts = RunOptions {
+        realizations: 1,
+        quick: true,
+        out: out.clone(),
+        threads: Some(2),
+        reporter: std::sync::Arc::new(Quiet),
+        ..RunOptions::default()
+    };
+    bdris::study::run(&[sweep], &opts).unwrap();
+    let rows = bdris::study::figure_csv::read(&out.join("facade-sweep/facade-sweep.csv")).unwrap();
+    assert_eq!(rows.len(), 4, "2 series × 2 points");
+    for x in [20.0, 30.0] {
+        let at = |label: &str| {
+            rows.iter()
+                .find(|r| r.label == label && r.point.x == x)
+                .map(|r| r.point.mean)
+                .unwrap()
+        };
+        assert!(at("BD-RIS") >= at("single-connected"), "x = {x}");
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}

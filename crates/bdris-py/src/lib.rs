@@ -1,8 +1,9 @@
-//! Python bindings of bdris: a thin layer over `bdris-channel` and `bdris-system` (no
-//! model logic here). The Python module is `bdris`; its API, docstrings and layout
+//! Python bindings of bdris: a thin layer over `bdris-channel`, `bdris-system` and
+//! `bdris-study` (no model logic here). The Python module is `bdris`; its API, docstrings and layout
 //! conventions are in crates/bdris-py/README.md.
 
 mod convert;
+mod sweep;
 
 use bdris_channel::{
     ErrorModel, Instance as RsInstance, Preset, Scenario as RsScenario, ScenarioConfig,
@@ -662,5 +663,6 @@ fn bdris_py(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(solve_many, m)?)?;
     m.add_function(wrap_pyfunction!(evaluate, m)?)?;
     m.add_function(wrap_pyfunction!(verify, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::run_sweep, m)?)?;
     Ok(())
 }

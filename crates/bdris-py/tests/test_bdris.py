@@ -218,3 +218,87 @@ def test_cli_exports_read_in_numpy_and_matlab_format():
         assert m["v0"].shape == (3, 1) and np.array_equal(m["v0"][:, 0], z["v0"])
         assert np.array_equal(m["beta"][:, 0], z["beta"])
         assert m["sum_rate_bps_hz"][0, 0] == j["sum_rate_bps_hz"]
+
+
+SWEEP = """
+title = "BD-RIS vs single-connected"
+kind = "sum-rate"
+[x]
+key = "p_max_dbm"
+values = [20, 30]
+[[series]]
+label = "BD-RIS"
+scheme = "proposed"
+[[series]]
+label = "single-connected"
+scheme = "b1"
+"""
+
+
+def records_of(path):
+    """A results file's records without their solve times, sorted."""
+    out = []
+    with open(path) as f:
+        for line in f:
+            r = json.loads(line)
+            r.pop("time_s")
+            out.append(json.dumps(r, sort_keys=True))
+    return sorted(out)
+
+
+def test_run_sweep_equals_bdris_sweep():
+    with tempfile.TemporaryDirectory() as d:
+        path = os.path.join(d, "mine.toml")
+        with open(path, "w") as f:
+            f.write(SWEEP)
+        seen = []
+        res = bdris.run_sweep(
+            path,
+            out=os.path.join(d, "py"),
+            quick=True,
+            realizations=1,
+            threads=2,
+            verbose=False,
+            progress=lambda done, total: seen.append((done, total)),
+        )
+        subprocess.run(
+            [os.environ["BDRIS_BIN"], "sweep", path, "--quick", "--realizations", "1",
+             "--threads", "2", "--out", os.path.join(d, "cli")],
+            check=True,
+            capture_output=True,
+        )
+        assert res["dir"] == os.path.join(d, "py", "mine")
+        assert records_of(os.path.join(res["dir"], "results.jsonl")) == records_of(
+            os.path.join(d, "cli", "mine", "results.jsonl")
+        )
+        rows = res["rows"]
+        assert len(rows) == 4 and {r["label"] for r in rows} == {"BD-RIS", "single-connected"}
+        for x in (20.0, 30.0):
+            at = {r["label"]: r["mean"] for r in rows if r["x"] == x}
+            assert at["BD-RIS"] >= at["single-connected"]
+        assert seen and seen[-1] == (4, 4), seen
+        # A bad file names itself; a figure that does not exist is refused.
+        with pytest.raises(ValueError, match="nope.toml"):
+            bdris.run_sweep(os.path.join(d, "nope.toml"), out=d, verbose=False)
+        with pytest.raises(ValueError, match="no figure 2"):
+            bdris.run_sweep(2, out=d, verbose=False)
+
+
+def test_run_sweep_stops_on_interrupt_and_resumes():
+    with tempfile.TemporaryDirectory() as d:
+        calls = []
+
+        def stop_after_first(done, total):
+            calls.append(done)
+            if done >= 1:
+                raise KeyboardInterrupt
+
+        kw = dict(out=d, quick=True, realizations=6, threads=1, verbose=False)
+        with pytest.raises(KeyboardInterrupt):
+            bdris.run_sweep(6, progress=stop_after_first, **kw)
+        results = os.path.join(d, "fig6", "results.jsonl")
+        kept = len(records_of(results))
+        assert 1 <= kept < 2 * 3 * 6, kept
+        res = bdris.run_sweep(6, resume=True, **kw)
+        assert len(records_of(results)) == 2 * 3 * 6
+        assert len(res["rows"]) == 2 * 3

@@ -20,6 +20,11 @@ pub trait Reporter: Sync + Send {
     fn task_done(&self) {}
     /// The current sweep's tasks are done.
     fn finish(&self) {}
+    /// Whether the run should stop (a user's interrupt): asked after every record, so
+    /// what finished is kept and `resume` continues from there.
+    fn cancelled(&self) -> bool {
+        false
+    }
 }
 
 /// Notes and progress (a line every 10 % of the tasks) on stderr. A line that cannot be

@@ -344,6 +344,12 @@ fn run_one(s: &Sweep, opts: &RunOptions, pool: &rayon::ThreadPool) -> Msg<()> {
         if opts.stop_after.is_some_and(|k| n >= k) {
             return Err(format!("stopped after {n} records (stop_after)"));
         }
+        if report.cancelled() {
+            return Err(format!(
+                "{fig}: interrupted after {n} records; they are kept in {} (resume continues)",
+                path.display()
+            ));
+        }
         Ok(())
     };
     let result: Msg<()> = pool.install(|| {

@@ -120,6 +120,14 @@ fn range(start: f64, stop: f64, step: f64) -> Result<Vec<f64>, String> {
         .collect()
 }
 
+/// Reads and parses the sweep file at `path`; its stem is the default name.
+pub fn load(path: &std::path::Path) -> Result<Sweep, StudyError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| StudyError::invalid(format!("{}: {e}", path.display())))?;
+    let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("sweep");
+    parse(&text, &path.display().to_string(), stem)
+}
+
 /// Parses a sweep file; `what` names it in errors, `stem` is the default name. Every
 /// series' overrides and the x key are tried on the base scenario, so a misspelt field
 /// is an error here, not after hours of solving.

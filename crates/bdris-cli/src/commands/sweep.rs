@@ -33,14 +33,7 @@ pub fn run(a: &SweepArgs) -> Result<(), CliError> {
         .file
         .as_ref()
         .expect("clap requires FILE without --show-figure");
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CliError::usage(format!("{}: {e}", path.display())))?;
-    let stem = path
-        .file_stem()
-        .and_then(|s| s.to_str())
-        .unwrap_or("sweep")
-        .to_string();
-    let s = bdris_study::sweep_file::parse(&text, &path.display().to_string(), &stem)?;
+    let s = bdris_study::sweep_file::load(path)?;
     let s = if a.run.quick {
         bdris_study::sweep::quick(s)
     } else {
