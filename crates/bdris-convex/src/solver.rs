@@ -217,16 +217,16 @@ unsafe extern "C" {
     // Exported by every OpenBLAS build (the library Clarabel's SDP cones link here).
     fn openblas_set_num_threads(num_threads: std::ffi::c_int);
     // Stops OpenBLAS's worker threads. They are started when the library loads and, idle,
-    // spin on sched_yield for the life of the process even with one thread set (OpenBLAS
-    // 0.3.21: 1.6 s of system time over 20 default solves, a core taken from the caller's
-    // own threads). Single-threaded calls never restart them.
+    // spin on sched_yield for the life of the process even with one thread set, taking a
+    // core from the caller's own threads (docs/benchmarks.md). Single-threaded calls
+    // never restart them.
     fn blas_thread_shutdown_() -> std::ffi::c_int;
 }
 
 /// Pins OpenBLAS to one thread, once per process. Clarabel's dense blocks here are tiny
-/// (6×6 to 16×16): threads only add overhead, fight the callers' own parallelism (the
-/// figure sweeps ran 12× slower with OpenBLAS's default threads on 2 cores), and make the
-/// floating-point results depend on the core count. With one thread a solve gives the same
+/// (6×6 to 16×16): threads only add overhead, fight the callers' own parallelism (a
+/// parallel figure sweep slows down many times over), and make the floating-point results
+/// depend on the core count. With one thread a solve gives the same
 /// bits on every run and whatever the caller's thread count.
 pub fn single_threaded_blas() {
     static ONCE: std::sync::Once = std::sync::Once::new();

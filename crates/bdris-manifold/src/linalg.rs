@@ -4,8 +4,8 @@ use crate::{C64, CMat};
 use rand::Rng;
 
 /// ⟨A, B⟩ = Re tr(Aᴴ B) = Σ Re(conj(a_ij) b_ij), without forming Aᴴ B.
-/// On the contiguous storage: nalgebra's element iterator handles general strides and
-/// made this ~13 % of a Stage-3 run at n = 256. The sum is taken in the same order.
+/// On the contiguous storage: nalgebra's element iterator handles general strides, too
+/// slow for a product taken at every CG step. The sum is taken in the same order.
 pub(crate) fn inner(a: &CMat, b: &CMat) -> f64 {
     debug_assert_eq!(a.shape(), b.shape());
     a.as_slice()
@@ -172,9 +172,8 @@ pub(crate) struct UnitaryPolarCurve<'a> {
 /// factor B (an RIS cost through Θ·H_r) is ½(C Bᴴ − B Cᴴ) in Lie coordinates, of rank
 /// ≤ 2r; a CG direction adds r per iteration (B is the same), so at large n most
 /// directions qualify. The thin path costs ~4 n²·rank against ~5 n³ for the full
-/// eigendecomposition and the n × n product after it; measured on Stage 3 of the default
-/// preset, a CG iteration costs 0.13 → 0.07 ms at n = 30 and 17 → 4 ms at n = 256
-/// (docs/benchmarks.md), with n / 4 and n / 2 as the bound alike.
+/// eigendecomposition and the n × n product after it (measured: docs/benchmarks.md; the
+/// bounds n / 4 and n / 2 measure alike).
 const THIN_RANK_DIVISOR: usize = 2;
 
 /// The thin path's accuracy: it is taken only when the Hermitian H is reproduced by its
@@ -194,8 +193,8 @@ const THIN_TOL: f64 = 1e-11;
 /// The pivots stop where the downdated column norms reach their rounding floor (~1e-7 of
 /// a column's norm); a direction of the range smaller than that but above the tolerance
 /// (CG directions after long runs without restart have one at 1e-10–1e-7) fails the
-/// check, and the search resumes from the exact norms of the residual's columns: before,
-/// such a direction took the O(n³) path, 7 % of the curves of a long L = 256 run.
+/// check, and the search resumes from the exact norms of the residual's columns, so such
+/// a direction still takes the thin path.
 fn thin_eigen(h: faer::MatRef<'_, C64>, max_rank: usize) -> Option<(faer::Mat<C64>, Vec<f64>)> {
     let n = h.nrows();
     let one = C64::new(1.0, 0.0);
@@ -209,7 +208,8 @@ fn thin_eigen(h: faer::MatRef<'_, C64>, max_rank: usize) -> Option<(faer::Mat<C6
     let tol2 = THIN_TOL * THIN_TOL * fro2;
     let max_rank = max_rank.min(n);
     // The basis, column-major, grown one column at a time: the rank is typically a few
-    // (2M for an RIS gradient), and an n × max_rank buffer was most of the curve's cost.
+    // (2M for an RIS gradient), and zeroing an n × max_rank buffer would cost more than
+    // the curve.
     let mut q: Vec<C64> = Vec::with_capacity(n * max_rank.min(16));
     let mut r = 0;
     let mut c = faer::Mat::<C64>::zeros(max_rank, 1);
@@ -380,8 +380,8 @@ impl<'a> UnitaryPolarCurve<'a> {
             return None;
         }
         // H = −i skew(W) is Hermitian; herm(W) must vanish for a tangent ξ. Built tile by
-        // tile, so that W's transpose is read from cache: element by element down whole
-        // columns this was a fifth of a Stage-3 run at n = 256.
+        // tile, so that W's transpose is read from cache (reading whole columns misses it
+        // at every element for large n).
         const TILE: usize = 32;
         let (ws, mut hm) = (w.as_slice(), CMat::zeros(n, n));
         let hs = hm.as_mut_slice();
@@ -559,8 +559,8 @@ impl<'a> UnitaryPolarCurve<'a> {
     }
 }
 
-/// ‖Aᴴ A − I‖_F for an n × p matrix (faer's product: every solve checks its start
-/// with it, and nalgebra's n³ loop was ~9 % of a solve at n = 256).
+/// ‖Aᴴ A − I‖_F for an n × p matrix (faer's product, faster than nalgebra's at large n:
+/// every solve checks its start with it).
 pub(crate) fn orthonormality_error(a: &CMat) -> f64 {
     let p = a.ncols();
     let mut g = faer::Mat::<C64>::zeros(p, p);

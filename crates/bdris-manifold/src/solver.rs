@@ -76,9 +76,9 @@ pub struct Settings {
     /// Record the cost and gradient-norm history. Default true.
     pub record_history: bool,
     /// Check that the starting point is on the manifold (to 1e-8·(1 + n); an error if
-    /// not) before the first iteration. Default true. The check costs O(n³) on U(n) (at
-    /// n = 256, 3 % of an RIS design's run): a caller that has just checked its point
-    /// itself (an alternating optimization whose Θ was evaluated) may skip it.
+    /// not) before the first iteration. Default true. The check costs O(n³) on U(n): a
+    /// caller that has just checked its point itself (an alternating optimization whose Θ
+    /// was evaluated) may skip it.
     pub check_start: bool,
 }
 

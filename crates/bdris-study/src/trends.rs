@@ -230,8 +230,8 @@ fn check_msg(dir: &Path) -> Msg<(usize, String)> {
         };
         found += 1;
         for what in ["QoS", "EH"] {
-            // The paper's (covariance-robust) design; "robust (proposed)" before the
-            // vector-robust series was added.
+            // The paper's (covariance-robust) design; results of an older sweep file name
+            // it "robust (proposed)".
             let robust = t
                 .get(&format!("covariance-robust (proposed): {what} outage"))
                 .or_else(|| t.get(&format!("robust (proposed): {what} outage")));

@@ -27,8 +27,8 @@ use std::time::Instant;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Effort {
-    /// The single start Θ = I with the implicit β form: the strategy of the solver
-    /// before the quality work, and the fastest.
+    /// The single start Θ = I with the implicit β form: the fastest, and the lowest
+    /// mean sum-rate.
     Fast,
     /// The fixed-β Stage-3 form (2–2.5 % higher mean sum-rate than the implicit one) from
     /// Θ = I and, for a fully- or group-connected surface, also from the single-connected
@@ -116,10 +116,8 @@ pub struct AoSettings {
     /// then continue only the best to the end (the others' screened designs stay
     /// candidates, so the result is still at least every start's value after
     /// screening, and never below the nested design). `None` runs every start to the
-    /// end. Default `Some(2)` (fast and thorough: `None`): over seeds 1–60 of the
-    /// default preset at 20–40 dBm the same mean sum-rate as running both starts in full
-    /// (−0.02 to −0.06 %) in 13–21 % less median and 23–27 % less p90 time
-    /// (docs/quality.md).
+    /// end. Default `Some(2)` (fast and thorough: `None`): about the mean sum-rate of
+    /// running every start in full, in less time (measured: docs/quality.md).
     pub screen_iterations: Option<usize>,
     /// When every start ends without a feasible design and infeasibility is not proven,
     /// try up to this many other starts in turn (the channel-aligned Θ, then seeded random

@@ -33,8 +33,8 @@ pub fn psi(p: &EhParams) -> Option<f64> {
         return None;
     }
     let cd = p.c * p.d;
-    // The direct product where e^{cd} is representable (the bits every earlier result was
-    // computed with), the logarithmic form beyond.
+    // The direct product where e^{cd} is representable (so results keep their bits), the
+    // logarithmic form beyond.
     let l1 = if cd < 700.0 {
         (r * cd.exp()).ln_1p()
     } else {

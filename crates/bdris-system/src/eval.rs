@@ -26,9 +26,9 @@ use serde::Serialize;
 /// Tolerance of the feasibility checks (relative where a scale exists).
 pub const CHECK_TOL: f64 = 1e-6;
 
-/// ‖ΘΘᴴ − I‖_F. The product is faer's (sequential): at L = 256 nalgebra's complex product
-/// took ~30 ms, and the evaluator runs after every stage. A diagonal Θ (a single-connected
-/// RIS) skips the O(L³) product: ΘΘᴴ is then diag(|θ_l|²), and the O(L²) test for zero
+/// ‖ΘΘᴴ − I‖_F. The product is faer's (sequential), several times faster than nalgebra's
+/// complex product at large L, and the evaluator runs after every stage. A diagonal Θ (a
+/// single-connected RIS) skips the O(L³) product: ΘΘᴴ is then diag(|θ_l|²), and the O(L²) test for zero
 /// off-diagonals is what it costs.
 pub fn unitarity_error(theta: &CMat) -> f64 {
     let n = theta.nrows();
@@ -80,8 +80,8 @@ fn view(a: &CMat) -> faer::MatRef<'_, C64> {
 }
 
 /// Equivalent channels h_m = f_m + Gᴴ Θ h_{r,m}. Θ [h_{r,1} … h_{r,M}] is one L × M
-/// product on faer's kernels (nalgebra's matrix-vector loops were ~5 % of a solve at
-/// L = 256, where Stage 3 evaluates this at every line-search trial).
+/// product on faer's kernels, faster than M matrix-vector loops at large L, where Stage 3
+/// evaluates this at every line-search trial.
 pub fn effective_channels(inst: &Instance, theta: &CMat) -> Vec<CVec> {
     channels_through(inst, theta, &reflected_channels(inst))
 }
@@ -335,7 +335,7 @@ pub fn evaluate(inst: &Instance, d: &Design) -> Result<Evaluation, SystemError> 
 }
 
 /// [`evaluate`], with ‖ΘΘᴴ − I‖_F given when the caller knows it (the same Θ as an
-/// evaluated design: at L = 256 the product is ~5 ms, and Stages 1 and 2 leave Θ alone).
+/// evaluated design: Stages 1 and 2 leave Θ alone, so they skip the O(L³) check).
 fn evaluate_with(
     inst: &Instance,
     d: &Design,

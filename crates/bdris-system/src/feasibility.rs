@@ -251,7 +251,7 @@ pub(crate) fn phase_one(
 }
 
 /// The report for a start whose QoS targets are met but another check fails: it names
-/// that check (a QoS message with a negative shortfall misled users before).
+/// that check, never a QoS shortfall that is negative.
 fn start_check_failed(ev: &Evaluation) -> Infeasibility {
     let c = &ev.checks;
     if !c.eh {

@@ -102,7 +102,7 @@ pub struct Stage1Settings {
     pub no_common: bool,
     /// Keep one Clarabel setup across the SCA iterations of a call (they share their
     /// structure; `bdris_convex::Resolver`). Default true; false sets up every SDP afresh
-    /// (same answers to the solver tolerance, ~6 % slower, docs/benchmarks.md).
+    /// (same answers to the solver tolerance, slower: docs/benchmarks.md).
     pub reuse_setup: bool,
 }
 
@@ -112,8 +112,8 @@ impl Default for Stage1Settings {
         sca.max_iters = 20;
         sca.rel_tol = 1e-4;
         // SCA steps need no 1e-8 gaps: every extracted candidate is judged by the exact
-        // evaluator. Over seeds 1–20 of the default preset 1e-6 gave the same mean
-        // sum-rate as 1e-8 (9.489 vs 9.488 bit/s/Hz) in 13 % less time.
+        // evaluator, and 1e-6 gives the same mean sum-rate in less time
+        // (docs/benchmarks.md).
         let mut solver = SolverSettings::default();
         solver.tol_gap_abs = 1e-6;
         solver.tol_gap_rel = 1e-6;
@@ -122,9 +122,8 @@ impl Default for Stage1Settings {
         // decompose; skipping the analysis saves time on every setup.
         solver.chordal_decomposition = false;
         // An SCA step's solution is a candidate the exact evaluator judges: Clarabel's
-        // iterative refinement (to 1e-13 residuals) buys digits nothing uses. Over seeds
-        // 1–60 of the default preset at the default effort it cost 15–18 % of the median
-        // solve time for the same mean sum-rate (docs/benchmarks.md).
+        // iterative refinement (to 1e-13 residuals) buys digits nothing uses, at a share
+        // of the solve time (docs/benchmarks.md).
         solver.iterative_refinement = false;
         let mut socp_solver = solver.clone();
         socp_solver.iterative_refinement = true;
