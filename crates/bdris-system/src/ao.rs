@@ -13,6 +13,8 @@ use crate::error::SystemError;
 use crate::eval::{Evaluation, accept_if_not_worse, effective_channels, evaluate};
 use crate::feasibility::{PhaseOneSettings, necessary_conditions, phase_one};
 use crate::outcome::{Outcome, Solved, StartKind, StartResult, row};
+/// Re-exported from [`crate::starts`], where the starts live.
+pub use crate::starts::initial_design;
 use crate::stage1::{Stage1Engine, Stage1Goal, Stage1Input, Stage1Settings, stage1};
 use crate::stage2::optimal_beta;
 use crate::stage3::{self, BetaMode, Stage3Settings};
@@ -258,33 +260,6 @@ impl AoSettings {
             rescue_starts: 5,
             strongest_user: effort != Effort::Fast,
         }
-    }
-}
-
-/// A starting design for a given Θ: the common precoder along the sum of normalized
-/// equivalent channels, each private one along its user's channel, half the power on the
-/// common stream.
-pub fn initial_design(inst: &Instance, theta: CMat) -> Design {
-    let h = effective_channels(inst, &theta);
-    let p = inst.params().p_max_w;
-    let m = inst.m() as f64;
-    let unit = |v: CVec| {
-        let n = v.norm();
-        if n > 0.0 { v / C64::new(n, 0.0) } else { v }
-    };
-    let v0 = unit(
-        h.iter()
-            .fold(CVec::zeros(inst.k()), |acc, x| acc + unit(x.clone())),
-    ) * C64::new((p / 2.0).sqrt(), 0.0);
-    let v = h
-        .iter()
-        .map(|x| unit(x.clone()) * C64::new((p / (2.0 * m)).sqrt(), 0.0))
-        .collect();
-    Design {
-        v0,
-        v,
-        beta: vec![1.0; inst.m()],
-        theta,
     }
 }
 

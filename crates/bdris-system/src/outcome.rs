@@ -171,7 +171,7 @@ pub(crate) fn row(
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum StartKind {
-    /// Θ = I with [`initial_design`](crate::ao::initial_design).
+    /// Θ = I with [`initial_design`](crate::starts::initial_design).
     Identity,
     /// `AoSettings::initial`.
     Given,

@@ -1,12 +1,41 @@
-//! Starting points of Algorithm 1 beside Θ = I (docs/quality.md): the scattering matrix
-//! that aligns the BS–RIS and RIS–user channels (the rescue start), the per-user best Θ
-//! of the single-user bound, and the design that serves the strongest user (the default
-//! efforts' start at low SNR), projected onto each architecture.
+//! Starting points of Algorithm 1 (docs/quality.md): the initial precoders on a given Θ,
+//! the scattering matrix that aligns the BS–RIS and RIS–user channels (the rescue
+//! start), the per-user best Θ of the single-user bound, and the design that serves the
+//! strongest user (the default efforts' start at low SNR), projected onto each
+//! architecture.
 
 use crate::architecture::Architecture;
+use crate::design::Design;
 use crate::error::SystemError;
 use crate::eval::effective_channels;
 use crate::{C64, CMat, CVec, Instance};
+
+/// A starting design for a given Θ: the common precoder along the sum of normalized
+/// equivalent channels, each private one along its user's channel, half the power on the
+/// common stream.
+pub fn initial_design(inst: &Instance, theta: CMat) -> Design {
+    let h = effective_channels(inst, &theta);
+    let p = inst.params().p_max_w;
+    let m = inst.m() as f64;
+    let unit = |v: CVec| {
+        let n = v.norm();
+        if n > 0.0 { v / C64::new(n, 0.0) } else { v }
+    };
+    let v0 = unit(
+        h.iter()
+            .fold(CVec::zeros(inst.k()), |acc, x| acc + unit(x.clone())),
+    ) * C64::new((p / 2.0).sqrt(), 0.0);
+    let v = h
+        .iter()
+        .map(|x| unit(x.clone()) * C64::new((p / (2.0 * m)).sqrt(), 0.0))
+        .collect();
+    Design {
+        v0,
+        v,
+        beta: vec![1.0; inst.m()],
+        theta,
+    }
+}
 
 /// Eigenvectors of a Hermitian matrix as columns, by decreasing eigenvalue.
 fn eigenvectors_descending(a: &CMat) -> CMat {
@@ -141,7 +170,7 @@ pub fn strongest_user(inst: &Instance) -> usize {
 
 /// A start that serves the [`strongest_user`] m*: Θ = [`per_user_theta`] of m* on
 /// `architecture`'s manifold, the common precoder as in
-/// [`initial_design`](crate::ao::initial_design) with half the power, and of the private
+/// [`initial_design`] with half the power, and of the private
 /// half 97 % to m*, the rest shared by the others (a stream of zero power would stay
 /// off under the SOCP engine's steps). At low SNR the best designs give one user all
 /// its private rate and the others their QoS through the common stream; which user is a
@@ -154,7 +183,7 @@ pub fn strongest_user_start(
     let theta = architecture
         .manifold(inst.l())?
         .nearest_point(&per_user_theta(inst, m_star));
-    let mut d = crate::ao::initial_design(inst, theta);
+    let mut d = initial_design(inst, theta);
     let p = inst.params().p_max_w;
     let others = (inst.m() as f64 - 1.0).max(1.0);
     for (m, v) in d.v.iter_mut().enumerate() {

@@ -129,7 +129,7 @@ impl ScenarioConfig {
         // put it back so that its fields can be set.
         if let Some(obj) = root.as_object_mut() {
             obj.entry("design").or_insert_with(|| {
-                serde_json::to_value(crate::scenario::DesignConfig::default())
+                serde_json::to_value(super::config::DesignConfig::default())
                     .expect("serializable")
             });
         }
@@ -170,12 +170,12 @@ impl ScenarioConfig {
                     .ok_or_else(|| parse_err("`preset` must be a string".into()))?;
                 ScenarioConfig::preset(name.parse()?)
             }
-            None => ScenarioConfig::preset(crate::scenario::Preset::Default),
+            None => ScenarioConfig::preset(super::config::Preset::Default),
         };
         let mut merged = serde_json::to_value(base).expect("scenario serialization cannot fail");
         if let Value::Object(m) = &mut merged {
             m.entry("design").or_insert_with(|| {
-                serde_json::to_value(crate::scenario::DesignConfig::default())
+                serde_json::to_value(super::config::DesignConfig::default())
                     .expect("serializable")
             });
         }
