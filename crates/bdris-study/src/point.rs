@@ -113,7 +113,7 @@ pub(crate) fn resolve_command(s: &Sweep, t: TaskId, run: TaskSettings) -> Msg<St
     cmd.push_str(&format!(
         " --scheme {} --effort {} --stage1 {}",
         quote(&p.scheme.name()),
-        format!("{:?}", run.effort).to_lowercase(),
+        run.effort,
         p.st.stage1.engine
     ));
     if p.st.max_outer != AoSettings::default().max_outer {

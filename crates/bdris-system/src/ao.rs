@@ -13,21 +13,19 @@ use crate::error::SystemError;
 use crate::eval::{Evaluation, accept_if_not_worse, effective_channels, evaluate};
 use crate::feasibility::{PhaseOneSettings, necessary_conditions, phase_one};
 use crate::outcome::{Outcome, Solved, StartKind, StartResult, row};
-/// Re-exported from [`crate::starts`], where the starts live.
-pub use crate::starts::initial_design;
 use crate::stage1::{Stage1Engine, Stage1Goal, Stage1Input, Stage1Settings, stage1};
 use crate::stage2::optimal_beta;
 use crate::stage3::{self, BetaMode, Stage3Settings};
+/// Re-exported from [`crate::starts`], where the starts live.
+pub use crate::starts::initial_design;
 use crate::{C64, CMat, CVec, Instance};
 use rand::SeedableRng;
 use rayon::prelude::*;
-use serde::Serialize;
 use std::time::Instant;
 
 /// How hard the solver looks for a good local optimum: a preset of [`AoSettings`]'s
 /// strategy fields (docs/quality.md has the numbers behind each).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Effort {
     /// The single start Θ = I with the implicit β form: the fastest, and the lowest
     /// mean sum-rate.
@@ -45,20 +43,11 @@ pub enum Effort {
     Thorough,
 }
 
-impl std::str::FromStr for Effort {
-    type Err = SystemError;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "fast" => Ok(Effort::Fast),
-            "default" => Ok(Effort::Default),
-            "thorough" => Ok(Effort::Thorough),
-            other => Err(SystemError::invalid(
-                "effort",
-                format!("unknown `{other}` (expected fast, default or thorough)"),
-            )),
-        }
-    }
-}
+crate::names::named_enum!(Effort, "effort", {
+    Fast => "fast",
+    Default => "default",
+    Thorough => "thorough",
+});
 
 /// The most starts `AoSettings::from_options` accepts: each start holds a design and runs
 /// Algorithm 1, so a count far beyond what a study can wait for is a typo, and a count
@@ -174,7 +163,7 @@ impl AoSettings {
                 "reuse_setup": s1.reuse_setup,
             },
             "stage3": {
-                "beta_mode": format!("{:?}", self.stage3.beta_mode).to_lowercase(),
+                "beta_mode": self.stage3.beta_mode.name(),
                 "max_iters": self.stage3.max_iters,
                 "rel_tol": self.stage3.rel_tol,
                 "skip_after_rejection": self.stage3.skip_after_rejection,
@@ -767,14 +756,13 @@ fn solve_from(
                 psi,
                 goal: Stage1Goal::SumRate,
             };
-            if let Ok(out) = stage1(&input, &settings.stage1, &mut rng) {
-                sdp = out.sdp_solves;
-                socp = out.socp_solves;
-                if out.improved {
-                    let mut cand = d.clone();
-                    cand.set_streams(out.streams);
-                    improved1 = accept_if_not_worse(inst, &mut d, &mut ev, cand)?;
-                }
+            let out = stage1(&input, &settings.stage1, &mut rng)?;
+            sdp = out.sdp_solves;
+            socp = out.socp_solves;
+            if out.improved {
+                let mut cand = d.clone();
+                cand.set_streams(out.streams);
+                improved1 = accept_if_not_worse(inst, &mut d, &mut ev, cand)?;
             }
         }
         sdp_total += sdp;

@@ -220,9 +220,7 @@ pub(crate) fn phase_one(
             psi,
             goal: Stage1Goal::QosMargin,
         };
-        let Ok(out) = stage1(&input, settings.stage1, rng) else {
-            break;
-        };
+        let out = stage1(&input, settings.stage1, rng)?;
         sdp_solves += out.sdp_solves;
         socp_solves += out.socp_solves;
         if !out.improved {

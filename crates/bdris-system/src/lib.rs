@@ -48,6 +48,7 @@ pub mod eh;
 mod error;
 pub mod eval;
 pub mod feasibility;
+mod names;
 pub mod outcome;
 pub mod robustness;
 pub mod schemes;

@@ -30,8 +30,7 @@ pub enum Stage1Goal {
 }
 
 /// How Stage 1 optimizes the precoders.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Stage1Engine {
     /// SCA on the rank-one precoders themselves, one second-order-cone program per step
     /// (`crate::stage1_socp`); a call whose expansion point has a zero stream goes to the
@@ -43,28 +42,10 @@ pub enum Stage1Engine {
     Sdr,
 }
 
-impl std::str::FromStr for Stage1Engine {
-    type Err = SystemError;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "socp" => Ok(Stage1Engine::Socp),
-            "sdr" => Ok(Stage1Engine::Sdr),
-            other => Err(SystemError::invalid(
-                "stage1",
-                format!("unknown engine `{other}` (expected socp or sdr)"),
-            )),
-        }
-    }
-}
-
-impl std::fmt::Display for Stage1Engine {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(match self {
-            Stage1Engine::Socp => "socp",
-            Stage1Engine::Sdr => "sdr",
-        })
-    }
-}
+crate::names::named_enum!(Stage1Engine, "stage1", {
+    Socp => "socp",
+    Sdr => "sdr",
+});
 
 /// Settings of Stage 1.
 #[derive(Clone, Debug)]
@@ -182,8 +163,33 @@ pub struct Stage1Outcome {
     /// one): the SDR engine's last relaxation, the SOCP engine's last accepted step.
     pub relaxed_objective: f64,
     /// λ₂/λ₁ of each relaxed stream matrix at the end (0 = rank one; always 0 on the SOCP
-    /// engine).
+    /// engine; empty when `stalled`).
     pub rank_ratios: Vec<f64>,
+    /// Why no step was taken, when the first convexified problem from the current
+    /// precoders could not be solved (an infeasible expansion point, which phase one
+    /// handles, or numerical trouble): the precoders are then the input ones. A normal
+    /// outcome, not an error.
+    pub stalled: Option<String>,
+}
+
+impl Stage1Outcome {
+    /// The outcome of a call whose first convexified problem failed with `why`.
+    pub(crate) fn stalled_at(
+        streams: &[CVec],
+        sdp_solves: usize,
+        socp_solves: usize,
+        why: String,
+    ) -> Self {
+        Stage1Outcome {
+            streams: streams.to_vec(),
+            improved: false,
+            sdp_solves,
+            socp_solves,
+            relaxed_objective: f64::NAN,
+            rank_ratios: Vec::new(),
+            stalled: Some(why),
+        }
+    }
 }
 
 /// Per-user data in solver units.
@@ -294,7 +300,10 @@ pub(crate) fn judge(
 /// precoders only if it is better (or, in phase one, if the current ones are infeasible).
 ///
 /// The SOCP engine hands a call to the SDR engine when the current precoders have a zero
-/// stream (its vector minorant cannot switch it on) or when its first step fails.
+/// stream (its vector minorant cannot switch it on) or when its first step fails (it
+/// stalls, or its model cannot be built). A call that stalls on the engine that runs it
+/// returns an outcome with [`Stage1Outcome::stalled`] set; errors are invalid inputs and failures beyond
+/// the convex solve.
 pub fn stage1(
     input: &Stage1Input,
     settings: &Stage1Settings,
@@ -304,8 +313,9 @@ pub fn stage1(
     if settings.engine == Stage1Engine::Socp
         && !crate::stage1_socp::needs_relaxation(input.streams, settings.no_common)
     {
-        if let Ok(out) = crate::stage1_socp::stage1_vectors(input, settings) {
-            return Ok(out);
+        match crate::stage1_socp::stage1_vectors(input, settings) {
+            Ok(out) if out.stalled.is_none() => return Ok(out),
+            _ => {}
         }
     }
     crate::stage1_sdr::stage1_sdr(input, settings, rng)

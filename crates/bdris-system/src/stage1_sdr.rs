@@ -290,12 +290,10 @@ pub(crate) fn stage1_sdr(
     });
     let (relaxed, relaxed_obj) = match report {
         Ok(r) => (r.state.v, r.state.objective),
-        Err(e) => {
-            // The convexification is feasible whenever the expansion point is; failure
-            // means the current precoders are infeasible (phase one handles that) or a
-            // numerical problem: keep the current precoders.
-            return Err(e.into());
-        }
+        // The convexification is feasible whenever the expansion point is; failure
+        // means the current precoders are infeasible (phase one handles that) or a
+        // numerical problem: keep the current precoders.
+        Err(e) => return Ok(Stage1Outcome::stalled_at(streams, solves, 0, e.to_string())),
     };
     let ranks: Vec<_> = relaxed
         .iter()
@@ -348,5 +346,6 @@ pub(crate) fn stage1_sdr(
         socp_solves: 0,
         relaxed_objective: relaxed_obj,
         rank_ratios,
+        stalled: None,
     })
 }

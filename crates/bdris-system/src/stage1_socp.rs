@@ -515,9 +515,12 @@ pub(crate) fn stage1_vectors(
         rel_tol: settings.socp_sca.rel_tol,
         optimistic: settings.optimistic_steps,
     };
-    let run = sca.run(x0, current, &mut resolver, to_watts, |c| {
+    let run = match sca.run(x0, current, &mut resolver, to_watts, |c| {
         judge(inst, h, beta, psi, goal, settings.no_common, c)
-    })?;
+    }) {
+        Ok(run) => run,
+        Err(e) => return Ok(Stage1Outcome::stalled_at(streams, 0, 1, e.to_string())),
+    };
     let last = run.steps.last().map_or(f64::NAN, |s| s.0);
     let (new_streams, improved) = match run.best {
         Some((c, _)) => (c, true),
@@ -530,6 +533,7 @@ pub(crate) fn stage1_vectors(
         socp_solves: run.solves,
         relaxed_objective: last,
         rank_ratios: vec![0.0; streams.len()],
+        stalled: None,
     })
 }
 

@@ -52,20 +52,11 @@ pub enum BetaMode {
     Both,
 }
 
-impl std::str::FromStr for BetaMode {
-    type Err = SystemError;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "implicit" => Ok(BetaMode::Implicit),
-            "fixed" => Ok(BetaMode::Fixed),
-            "both" => Ok(BetaMode::Both),
-            other => Err(SystemError::invalid(
-                "beta-mode",
-                format!("unknown `{other}` (expected implicit, fixed or both)"),
-            )),
-        }
-    }
-}
+crate::names::named_enum!(BetaMode, "beta-mode", {
+    Implicit => "implicit",
+    Fixed => "fixed",
+    Both => "both",
+});
 
 /// The Stage-3 cost for fixed precoders.
 pub struct ThetaCost<'a> {

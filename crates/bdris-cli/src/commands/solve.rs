@@ -118,7 +118,7 @@ pub fn build_report(
         "effort": effort,
         "stage1": st.stage1.engine,
         "error_model": inst.params().error_model,
-        "beta_mode": format!("{beta_mode:?}").to_lowercase(),
+        "beta_mode": beta_mode.name(),
         "starts": st.starts,
         "nest": st.nest,
         "screen_iterations": st.screen_iterations,
@@ -163,9 +163,9 @@ fn text_report(
         p.csi_error_ratio,
         p.error_model,
         scheme.name(),
-        format!("{effort:?}").to_lowercase(),
+        effort,
         st.stage1.engine,
-        format!("{:?}", st.stage3.beta_mode).to_lowercase()
+        st.stage3.beta_mode.name()
     )?;
     writeln!(
         t,
@@ -421,7 +421,7 @@ fn provenance(
             "effort": effort,
             "seed": st.seed,
             "stage1": st.stage1.engine,
-            "beta_mode": format!("{:?}", st.stage3.beta_mode).to_lowercase(),
+            "beta_mode": st.stage3.beta_mode.name(),
             "max_outer": st.max_outer,
             "starts": st.starts,
         },
