@@ -33,7 +33,7 @@ fn main() -> ExitCode {
             println!("{}", usage());
             ExitCode::SUCCESS
         }
-        "blas" => to_exit(ensure_blas()),
+        "blas" => to_exit(ensure_blas().map(|()| report_blas())),
         "test" => to_exit(ensure_blas().and_then(|()| run_tests(&args[1..]))),
         "ci" => to_exit(ensure_blas().and_then(|()| ci())),
         "python" => to_exit(ensure_blas().and_then(|()| python(&args[1..]))),
@@ -230,9 +230,7 @@ fn python(args: &[String]) -> Step {
         .parent()
         .expect("xtask lives in the workspace")
         .to_path_buf();
-    let target = env::var("CARGO_TARGET_DIR")
-        .map(std::path::PathBuf::from)
-        .unwrap_or_else(|_| root.join("target"));
+    let target = target_dir();
     let venv = target.join("py-venv");
     let _ = std::fs::remove_dir_all(&venv);
     let python = env::var("PYTHON").unwrap_or_else(|_| "python3".into());
@@ -323,27 +321,63 @@ fn python(args: &[String]) -> Step {
     run("pytest crates/bdris-py/tests", &mut pytest)
 }
 
+/// Says where the BLAS/LAPACK libraries were found (`cargo xtask blas`).
+fn report_blas() {
+    if cfg!(target_os = "macos") {
+        eprintln!("xtask: BLAS/LAPACK: Apple's Accelerate framework (always there)");
+        return;
+    }
+    for lib in ["libopenblas.so", "libgfortran.so"] {
+        match found_at(lib) {
+            Some(p) => eprintln!("xtask: {lib}: found at {p}"),
+            None => eprintln!("xtask: {lib}: on the linker's path (BDRIS_SKIP_BLAS_CHECK)"),
+        }
+    }
+}
+
+/// The target directory cargo builds into (CARGO_TARGET_DIR or the workspace's target/).
+fn target_dir() -> std::path::PathBuf {
+    env::var("CARGO_TARGET_DIR")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|_| {
+            Path::new(env!("CARGO_MANIFEST_DIR"))
+                .parent()
+                .expect("xtask lives in the workspace")
+                .join("target")
+        })
+}
+
 fn run_bdris(args: &[String]) -> Step {
-    // `--quiet` keeps cargo's own lines off the user's terminal; build errors still show.
-    let status = cargo()
-        .args([
-            "run",
-            "--release",
-            "--quiet",
-            "-p",
-            "bdris-cli",
-            "--bin",
-            "bdris",
-            "--",
-        ])
-        .args(args)
-        .status();
+    // The binary is built first, then run: a first build takes minutes, and cargo's
+    // progress (shown then) tells the user it is working. Later builds are quiet, so the
+    // binary's report is all the terminal shows; build errors show either way.
+    let bin = target_dir().join("release").join("bdris");
+    let first = !bin.exists();
+    if first {
+        eprintln!(
+            "xtask: building the bdris binary (release, first time: about 4 minutes on 2 cores; later runs start at once)"
+        );
+    }
+    let mut build = cargo();
+    build.args(["build", "--release", "-p", "bdris-cli", "--bin", "bdris"]);
+    if !first {
+        build.arg("--quiet");
+    }
+    match build.status() {
+        Ok(s) if s.success() => {}
+        Ok(s) => return Err(s.code().unwrap_or(1).clamp(1, 255) as u8),
+        Err(e) => {
+            eprintln!("xtask: could not start cargo: {e}");
+            return Err(1);
+        }
+    }
+    let status = Command::new(&bin).args(args).status();
     match status {
         Ok(s) if s.success() => Ok(()),
         // The binary's own exit codes (2 = infeasible, 1 = error) pass through unchanged.
         Ok(s) => Err(s.code().unwrap_or(1).clamp(1, 255) as u8),
         Err(e) => {
-            eprintln!("xtask: could not start cargo: {e}");
+            eprintln!("xtask: could not start {}: {e}", bin.display());
             Err(1)
         }
     }
@@ -444,21 +478,27 @@ fn missing_packages() -> Vec<String> {
 /// True if the C compiler driver (which the Rust linker goes through) resolves `lib` to a
 /// file: `cc -print-file-name=X` prints a path only when it finds X in its search dirs.
 fn linker_finds(lib: &str) -> bool {
+    found_at(lib).is_some()
+}
+
+/// Where the C compiler driver (or a standard library directory) has `lib`.
+fn found_at(lib: &str) -> Option<String> {
     let via_cc = Command::new("cc")
         .arg(format!("-print-file-name={lib}"))
         .output()
-        .map(|o| {
-            let p = String::from_utf8_lossy(&o.stdout).trim().to_string();
-            p.contains('/') && Path::new(&p).exists()
-        })
-        .unwrap_or(false);
-    via_cc
-        || [
+        .ok()
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+        .filter(|p| p.contains('/') && Path::new(p).exists());
+    via_cc.or_else(|| {
+        [
             "/usr/lib/x86_64-linux-gnu",
             "/usr/lib/aarch64-linux-gnu",
             "/usr/lib",
             "/usr/lib64",
         ]
         .iter()
-        .any(|d| Path::new(d).join(lib).exists())
+        .map(|d| Path::new(d).join(lib))
+        .find(|p| p.exists())
+        .map(|p| p.display().to_string())
+    })
 }
