@@ -129,8 +129,7 @@ impl ScenarioConfig {
         // put it back so that its fields can be set.
         if let Some(obj) = root.as_object_mut() {
             obj.entry("design").or_insert_with(|| {
-                serde_json::to_value(super::config::DesignConfig::default())
-                    .expect("serializable")
+                serde_json::to_value(super::config::DesignConfig::default()).expect("serializable")
             });
         }
         let mut slot = &mut root;
@@ -175,8 +174,7 @@ impl ScenarioConfig {
         let mut merged = serde_json::to_value(base).expect("scenario serialization cannot fail");
         if let Value::Object(m) = &mut merged {
             m.entry("design").or_insert_with(|| {
-                serde_json::to_value(super::config::DesignConfig::default())
-                    .expect("serializable")
+                serde_json::to_value(super::config::DesignConfig::default()).expect("serializable")
             });
         }
         merge(&mut merged, v);
