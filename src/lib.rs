@@ -25,7 +25,7 @@
 //!     let scenario = ScenarioConfig::preset(Preset::Default).validate()?;
 //!     let inst = scenario.realize(1, 0).instance;
 //!     let settings = AoSettings::default();
-//!     match solve_scheme(&inst, Scheme::Proposed, &settings)? {
+//!     match solve_scheme(&inst, Scheme::Proposed, &settings)?.outcome {
 //!         Outcome::Solved(s) => {
 //!             let ev = evaluate(&inst, &s.design)?;
 //!             assert!(ev.feasible);

@@ -58,7 +58,10 @@ fn solve_write_read_evaluate_verify() {
 
     let mut settings = AoSettings::default();
     settings.seed = 2;
-    let Outcome::Solved(s) = solve_scheme(&inst, Scheme::Proposed, &settings).unwrap() else {
+    let Outcome::Solved(s) = solve_scheme(&inst, Scheme::Proposed, &settings)
+        .unwrap()
+        .outcome
+    else {
         panic!("seed 2 of the default preset is feasible")
     };
     assert!(s.evaluation.feasible);

@@ -521,14 +521,14 @@ fn solve(
     }
 }
 
-/// The CLI's evaluation instance (no-RIS designs are judged without the surface).
+/// The outcome of `scheme` on `inst`, evaluated as the CLI evaluates it (no-RIS designs
+/// are judged without the surface).
 fn run(
     inst: &RsInstance,
     scheme: Scheme,
     st: &AoSettings,
 ) -> Result<Outcome, bdris_system::SystemError> {
-    let inst = scheme.evaluation_instance(inst)?;
-    solve_scheme(&inst, scheme, st)
+    Ok(solve_scheme(inst, scheme, st)?.outcome)
 }
 
 /// Solves every instance of `instances` in parallel (rayon, one task per instance) with

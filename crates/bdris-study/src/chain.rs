@@ -129,7 +129,9 @@ pub(crate) fn run_chain(
             }
         }
         let t0 = Instant::now();
-        let outcome = solve_scheme(&p.inst, p.scheme, &st).map_err(|e| e.to_string())?;
+        let outcome = solve_scheme(&p.inst, p.scheme, &st)
+            .map_err(|e| e.to_string())?
+            .outcome;
         let time_s = t0.elapsed().as_secs_f64();
         emit(point_record(s, task, &outcome, time_s))?;
         done.push(ChainPoint {

@@ -8,7 +8,7 @@ use crate::sweep::{CONVERGENCE_ITERS, Kind, OUTAGE_DRAWS, Sweep};
 use crate::task::TaskId;
 use bdris_system::Outcome;
 use bdris_system::robustness::verify;
-use bdris_system::schemes::{Scheme, solve_scheme};
+use bdris_system::schemes::{SchemeOutcome, solve_scheme};
 use std::time::Instant;
 
 /// Solves task `t` and returns its record.
@@ -21,12 +21,12 @@ pub(crate) fn run_task(s: &Sweep, t: TaskId, run: TaskSettings) -> Msg<Record> {
         ..
     } = point(s, t, run)?;
     let t0 = Instant::now();
-    let out = solve_scheme(&inst, scheme, &st).map_err(|e| e.to_string())?;
+    let res = solve_scheme(&inst, scheme, &st).map_err(|e| e.to_string())?;
     let time_s = t0.elapsed().as_secs_f64();
     if let Kind::Outage(model) = s.kind {
-        return outage_record(&inst, scheme, &out, model, t, id, run.quick, time_s);
+        return outage_record(&res, model, t, id, run.quick, time_s);
     }
-    Ok(point_record(s, t, &out, time_s))
+    Ok(point_record(s, t, &res.outcome, time_s))
 }
 
 /// The record of a solved point of a sum-rate or convergence figure.
@@ -73,11 +73,8 @@ pub(crate) fn point_record(s: &Sweep, t: TaskId, out: &Outcome, time_s: f64) -> 
 /// draws seeded by the task's stream id, so every series of a point sees the same
 /// errors). `feasible` says a design was found (for the non-robust scheme: at ϱ = 0); a
 /// realization without one counts as full outage.
-#[allow(clippy::too_many_arguments)]
 fn outage_record(
-    inst: &bdris_channel::Instance,
-    scheme: Scheme,
-    out: &Outcome,
+    res: &SchemeOutcome,
     model: bdris_system::robustness::ErrorModel,
     t: TaskId,
     id: u64,
@@ -89,11 +86,17 @@ fn outage_record(
     } else {
         OUTAGE_DRAWS
     };
-    let (feasible, sum_rate, iters, outage) = match out {
+    let (feasible, sum_rate, iters, outage) = match &res.outcome {
         Outcome::Solved(x) => {
-            let designed_for = scheme.design_instance(inst).map_err(|e| e.to_string())?;
-            let rep = verify(inst, &designed_for, &x.design, model, draws, id)
-                .map_err(|e| e.to_string())?;
+            let rep = verify(
+                &res.evaluated_on,
+                &res.designed_for,
+                &x.design,
+                model,
+                draws,
+                id,
+            )
+            .map_err(|e| e.to_string())?;
             (
                 true,
                 x.evaluation.sum_rate_bps_hz,

@@ -41,7 +41,10 @@ fn line(label: &str, inst: &Instance, scheme: Scheme, seed: u64, engine: Option<
     if let Some(e) = engine {
         st.stage1.engine = e;
     }
-    match solve_scheme(inst, scheme, &st).expect("a valid instance") {
+    match solve_scheme(inst, scheme, &st)
+        .expect("a valid instance")
+        .outcome
+    {
         Outcome::Solved(s) => println!(
             "{label} {} {:016x} {:.12} {:016x}",
             scheme.name(),

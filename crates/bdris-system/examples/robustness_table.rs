@@ -60,7 +60,8 @@ fn main() {
                     let mut st = AoSettings::with_effort(Effort::Fast);
                     st.seed = seed;
                     let t0 = std::time::Instant::now();
-                    let Outcome::Solved(sol) = solve_scheme(&inst, scheme, &st).unwrap() else {
+                    let Outcome::Solved(sol) = solve_scheme(&inst, scheme, &st).unwrap().outcome
+                    else {
                         return None;
                     };
                     let ms = t0.elapsed().as_secs_f64() * 1e3;

@@ -20,7 +20,7 @@ fn main() {
             let inst = s.realize(seed, 0).instance;
             let mut st = AoSettings::default();
             st.seed = seed;
-            if let Outcome::Solved(x) = solve_scheme(&inst, scheme, &st).unwrap() {
+            if let Outcome::Solved(x) = solve_scheme(&inst, scheme, &st).unwrap().outcome {
                 if x.evaluation.feasible {
                     sum += x.evaluation.sum_rate_bps_hz;
                     feasible += 1;

@@ -81,12 +81,8 @@ pub struct AoSettings {
     /// bit): single-connected ⊂ group-connected ⊂ fully connected, so the result is never
     /// below Benchmark-1's. Default true (fast: false).
     pub nest: bool,
-    /// Run Stage 1 (false: the precoders of `initial` stay; Benchmark-3).
-    pub run_stage1: bool,
-    /// Run Stage 3 (false: Θ stays; the no-RIS baseline).
-    pub run_stage3: bool,
-    /// β held at these values and Stage 2 skipped (Benchmarks 2 and 3).
-    pub fixed_beta: Option<Vec<f64>>,
+    /// What a scheme switches ([`crate::schemes::solve_scheme`]): not a user's setting.
+    pub(crate) plan: Plan,
     /// The starting design instead of [`initial_design`] (its Θ must lie on the
     /// architecture's manifold).
     pub initial: Option<Design>,
@@ -172,9 +168,9 @@ impl AoSettings {
             "seed": self.seed,
             "starts": self.starts,
             "nest": self.nest,
-            "run_stage1": self.run_stage1,
-            "run_stage3": self.run_stage3,
-            "fixed_beta": self.fixed_beta,
+            "run_stage1": self.plan.run_stage1,
+            "run_stage3": self.plan.run_stage3,
+            "fixed_beta": self.plan.fixed_beta,
             "initial_given": self.initial.is_some(),
             "warm_start_given": self.warm_start.is_some(),
             "nest_design_given": self.nest_design.is_some(),
@@ -239,15 +235,36 @@ impl AoSettings {
             seed: 1,
             starts: if effort == Effort::Thorough { 4 } else { 1 },
             nest: effort != Effort::Fast,
-            run_stage1: true,
-            run_stage3: true,
-            fixed_beta: None,
+            plan: Plan::default(),
             initial: None,
             warm_start: None,
             nest_design: None,
             screen_iterations: (effort == Effort::Default).then_some(2),
             rescue_starts: 5,
             strongest_user: effort != Effort::Fast,
+        }
+    }
+}
+
+/// What a scheme switches in Algorithm 1 (Benchmarks 2 and 3, no-RIS): which stages run
+/// and a fixed β. Crate-private: a user picks a scheme, not these.
+#[derive(Clone, Debug)]
+pub(crate) struct Plan {
+    /// Run Stage 1 (false: the precoders of `initial` stay; Benchmark-3).
+    pub run_stage1: bool,
+    /// Run Stage 3 (false: Θ stays; the no-RIS baseline).
+    pub run_stage3: bool,
+    /// β held at these values and Stage 2 skipped (Benchmarks 2 and 3).
+    pub fixed_beta: Option<Vec<f64>>,
+}
+
+impl Default for Plan {
+    /// Algorithm 1 as the paper has it: every stage, β free.
+    fn default() -> Self {
+        Plan {
+            run_stage1: true,
+            run_stage3: true,
+            fixed_beta: None,
         }
     }
 }
@@ -339,7 +356,7 @@ fn solve_sharing(
         }
     }
     let nested = settings.nest
-        && settings.run_stage3
+        && settings.plan.run_stage3
         && settings.architecture != Architecture::SingleConnected;
     let (mut sdp_before, mut socp_before) = (0, 0);
     let mut one_user = false;
@@ -391,7 +408,7 @@ fn solve_sharing(
     // Without a design below to tell the regime, the strongest-user start waits for the
     // other starts' result: screened beside them if they are screened, run after them
     // otherwise.
-    let mut late = settings.strongest_user && settings.run_stage3 && !strongest_screened;
+    let mut late = settings.strongest_user && settings.plan.run_stage3 && !strongest_screened;
     let (outcomes, continued): (Vec<Outcome>, Vec<bool>) = match settings.screen_iterations {
         Some(k) if (starts.len() > 1 || late) && k < settings.max_outer => {
             let Screened {
@@ -453,7 +470,7 @@ fn solve_sharing(
     }
     let mut out = best.expect("at least one start");
     if let Outcome::Infeasible(why) = &out {
-        if !why.proven && settings.run_stage3 && settings.rescue_starts > 0 {
+        if !why.proven && settings.plan.run_stage3 && settings.rescue_starts > 0 {
             if let Some(found) = rescue(inst, settings, &mut summary)? {
                 sdp_total += found.sdp_solves;
                 socp_total += found.socp_solves;
@@ -716,8 +733,8 @@ fn solve_from(
         &mut d,
         psi,
         &PhaseOneSettings {
-            fixed_beta: settings.fixed_beta.as_deref(),
-            run_stage1: settings.run_stage1,
+            fixed_beta: settings.plan.fixed_beta.as_deref(),
+            run_stage1: settings.plan.run_stage1,
             rounds: settings.phase_one_rounds,
             stage1: &settings.stage1,
         },
@@ -730,7 +747,7 @@ fn solve_from(
         Err(why) => return Ok((Outcome::Infeasible(why), None)),
     };
     // With β held (Benchmarks 2 and 3) Stage 3 must not substitute β*(Θ).
-    let beta_mode = if settings.fixed_beta.is_some() {
+    let beta_mode = if settings.plan.fixed_beta.is_some() {
         BetaMode::Fixed
     } else {
         settings.stage3.beta_mode
@@ -746,7 +763,7 @@ fn solve_from(
         let (mut improved1, mut sdp, mut socp) = (false, 0, 0);
         // A start after the shared first half has had this Stage 1 (same Θ, design and
         // seed): running it again would only continue that SCA where it stopped.
-        if settings.run_stage1 && !(it == 1 && s0.stage1_done) {
+        if settings.plan.run_stage1 && !(it == 1 && s0.stage1_done) {
             let streams = d.streams();
             let input = Stage1Input {
                 inst,
@@ -769,7 +786,7 @@ fn solve_from(
         socp_total += socp;
         let t1 = Instant::now();
         // Stage 2.
-        if settings.fixed_beta.is_none() {
+        if settings.plan.fixed_beta.is_none() {
             if let Ok(b) = optimal_beta(inst, &h, &d.stream_refs(), psi) {
                 let mut cand = d.clone();
                 cand.beta = b;
@@ -781,7 +798,7 @@ fn solve_from(
         }
         let t2 = Instant::now();
         // Stage 3.
-        let s3 = if settings.run_stage3 && !skip_stage3 {
+        let s3 = if settings.plan.run_stage3 && !skip_stage3 {
             stage3::step(
                 inst,
                 &mut d,
@@ -797,7 +814,7 @@ fn solve_from(
         // A Stage 3 the exact evaluation rejected is, after the small change Stage 1
         // makes near convergence, rejected again from the same Θ: skip the next one.
         skip_stage3 = settings.stage3.skip_after_rejection
-            && settings.run_stage3
+            && settings.plan.run_stage3
             && !skip_stage3
             && !s3.accepted;
         let t3 = Instant::now();

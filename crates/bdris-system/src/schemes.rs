@@ -192,8 +192,25 @@ fn no_feasible_draw(what: &str) -> Outcome {
     })
 }
 
+/// What a scheme designed ([`solve_scheme`]), with the two instances a caller needs
+/// beside it: the design is evaluated on `evaluated_on` (write that one beside the
+/// design, and re-evaluate on it) and was made for `designed_for` (verify sampled errors
+/// against that one, [`crate::robustness::verify`]'s `designed_for`).
+#[derive(Clone, Debug)]
+pub struct SchemeOutcome {
+    /// The design and its evaluation on `evaluated_on`, or why there is none.
+    pub outcome: Outcome,
+    /// The instance the scheme designed against ([`Scheme::design_instance`]: the input,
+    /// or for the non-robust design the same channel at ϱ = 0).
+    pub designed_for: Instance,
+    /// The instance the design is evaluated on ([`Scheme::evaluation_instance`]: the
+    /// input, or for no-RIS the same links without the surface).
+    pub evaluated_on: Instance,
+}
+
 /// Solves `inst` with `scheme`; `base` supplies the solver settings (its architecture,
-/// fixed β and initial design are overridden as the scheme requires).
+/// fixed β and initial design are overridden as the scheme requires). Returns the
+/// outcome with the instances it was designed for and evaluated on.
 ///
 /// # Examples
 /// The BD-RIS against a conventional RIS on one channel:
@@ -203,7 +220,7 @@ fn no_feasible_draw(what: &str) -> Outcome {
 /// use bdris_system::{AoSettings, Outcome};
 ///
 /// let inst = ScenarioConfig::preset(Preset::Default).validate().unwrap().realize(3, 0).instance;
-/// let rate = |scheme| match solve_scheme(&inst, scheme, &AoSettings::default()).unwrap() {
+/// let rate = |scheme| match solve_scheme(&inst, scheme, &AoSettings::default()).unwrap().outcome {
 ///     Outcome::Solved(s) => s.evaluation.sum_rate_bps_hz,
 ///     Outcome::Infeasible(why) => panic!("{}", why.message),
 /// };
@@ -215,7 +232,16 @@ pub fn solve_scheme(
     inst: &Instance,
     scheme: Scheme,
     base: &AoSettings,
-) -> Result<Outcome, SystemError> {
+) -> Result<SchemeOutcome, SystemError> {
+    Ok(SchemeOutcome {
+        outcome: design(inst, scheme, base)?,
+        designed_for: scheme.design_instance(inst)?,
+        evaluated_on: scheme.evaluation_instance(inst)?,
+    })
+}
+
+/// The outcome of `scheme` on `inst`, evaluated on its evaluation instance.
+fn design(inst: &Instance, scheme: Scheme, base: &AoSettings) -> Result<Outcome, SystemError> {
     let mut st = base.clone();
     let mut rng = rand_chacha::ChaCha20Rng::seed_from_u64(base.seed ^ 0x5343_4845_4d45);
     let psi = eh::psi_of(&inst.params().eh)?;
@@ -244,7 +270,7 @@ pub fn solve_scheme(
                 if crate::eval::worst_case_rates(inst, &h, &streams, &beta, psi, false).is_none() {
                     continue;
                 }
-                st.fixed_beta = Some(beta);
+                st.plan.fixed_beta = Some(beta);
                 if let Outcome::Solved(s) = solve(inst, &st)? {
                     return Ok(Outcome::Solved(s));
                 }
@@ -265,9 +291,9 @@ pub fn solve_scheme(
                 if !evaluate(inst, &d)?.feasible {
                     continue;
                 }
-                st.fixed_beta = Some(beta);
+                st.plan.fixed_beta = Some(beta);
                 st.initial = Some(d);
-                st.run_stage1 = false;
+                st.plan.run_stage1 = false;
                 st.starts = 1;
                 if let Outcome::Solved(s) = solve(inst, &st)? {
                     return Ok(Outcome::Solved(s));
@@ -306,7 +332,7 @@ pub fn solve_scheme(
         Scheme::NoRis => {
             // The surface removed: h_r = 0, so h_m = f_m whatever Θ is.
             let direct = scheme.evaluation_instance(inst)?;
-            st.run_stage3 = false;
+            st.plan.run_stage3 = false;
             st.starts = 1;
             solve(&direct, &st)
         }

@@ -21,7 +21,7 @@ fn instance(seed: u64) -> (Instance, f64) {
 }
 
 fn solved(inst: &Instance, scheme: Scheme, st: &AoSettings, seed: u64) -> (f64, StartKind, Design) {
-    match solve_scheme(inst, scheme, st).unwrap() {
+    match solve_scheme(inst, scheme, st).unwrap().outcome {
         Outcome::Solved(s) => {
             assert!(
                 s.evaluation.feasible,

@@ -16,7 +16,7 @@ fn mean_sum_rate(scheme: Scheme) -> (f64, usize) {
         let mut st = AoSettings::default();
         st.seed = seed;
         st.max_outer = 8;
-        if let Outcome::Solved(x) = solve_scheme(&inst, scheme, &st).unwrap() {
+        if let Outcome::Solved(x) = solve_scheme(&inst, scheme, &st).unwrap().outcome {
             if scheme != Scheme::NonRobust && scheme != Scheme::NoRis {
                 // Every scheme's solution passes the same evaluator.
                 let ev = evaluate(&inst, &x.design).unwrap();

@@ -25,7 +25,7 @@ fn returned_designs_have_non_negative_slacks() {
         ] {
             let mut st = AoSettings::with_effort(Effort::Fast);
             st.seed = seed;
-            let Outcome::Solved(x) = solve_scheme(&inst, scheme, &st).unwrap() else {
+            let Outcome::Solved(x) = solve_scheme(&inst, scheme, &st).unwrap().outcome else {
                 continue;
             };
             let ev = &x.evaluation;

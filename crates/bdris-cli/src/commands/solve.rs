@@ -281,12 +281,6 @@ pub fn run(a: &SolveArgs) -> Result<(), CliError> {
             (scheme, st, effort, inst, None)
         }
     };
-    // The design is evaluated (and so written and verified) on this instance: the input
-    // one, or for no-RIS the one without the surface.
-    let inst = scheme.evaluation_instance(&inst)?;
-    if let Some(path) = &a.instance_out {
-        output::write_atomic(path, inst.to_json_string().as_bytes())?;
-    }
     // An older --out or --export must not survive a run that writes none, as if it were
     // its result.
     for path in a.out.iter().chain(a.export.iter()) {
@@ -295,7 +289,14 @@ pub fn run(a: &SolveArgs) -> Result<(), CliError> {
                 .map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
         }
     }
-    let s = match solve_scheme(&inst, scheme, &st)? {
+    let res = solve_scheme(&inst, scheme, &st)?;
+    // The design is evaluated (and so written and verified) on this instance: the input
+    // one, or for no-RIS the one without the surface.
+    let inst = res.evaluated_on;
+    if let Some(path) = &a.instance_out {
+        output::write_atomic(path, inst.to_json_string().as_bytes())?;
+    }
+    let s = match res.outcome {
         Outcome::Solved(s) => s,
         Outcome::Infeasible(i) => {
             if a.json {
@@ -312,10 +313,9 @@ pub fn run(a: &SolveArgs) -> Result<(), CliError> {
     };
     let reproduces = earlier.map(|(path, d)| (path, d == s.design));
     let robustness = if a.verify > 0 {
-        let designed_for = scheme.design_instance(&inst)?;
         [ErrorModel::Covariance, ErrorModel::Vector]
             .into_iter()
-            .map(|m| verify(&inst, &designed_for, &s.design, m, a.verify, st.seed))
+            .map(|m| verify(&inst, &res.designed_for, &s.design, m, a.verify, st.seed))
             .collect::<Result<Vec<_>, _>>()?
     } else {
         Vec::new()
@@ -707,7 +707,9 @@ mod tests {
             .unwrap()
             .realize(5, 0)
             .instance;
-        let Outcome::Solved(s) = solve_scheme(&inst, Scheme::B1, &AoSettings::default()).unwrap()
+        let Outcome::Solved(s) = solve_scheme(&inst, Scheme::B1, &AoSettings::default())
+            .unwrap()
+            .outcome
         else {
             panic!("seed 5 is feasible")
         };
