@@ -3,6 +3,7 @@
 
 use crate::curve::CurvePoint;
 use crate::error::{Msg, StudyError};
+use crate::gain::{GainPoint, gain_point};
 use crate::records::{Record, check_records, definition_hash, read_records, results_files};
 use crate::report::Reporter;
 use crate::sweep::{Kind, Sweep};
@@ -13,22 +14,39 @@ use std::path::Path;
 /// Aggregates a sweep directory's records into `NAME.csv` and draws its plots
 /// (`NAME.png`, `.svg`, `.pdf`, `.tex`; [`crate::plot::draw`]).
 pub fn publish(dir: &Path, s: &Sweep, report: &dyn Reporter) -> Result<(), StudyError> {
-    let points = aggregate(dir, s, report)?;
-    crate::plot::draw(&dir.join(s.dir_name()), s, &points)
+    let (points, gains) = aggregate_msg(dir, s, report).map_err(StudyError::Failed)?;
+    let stem = dir.join(s.dir_name());
+    crate::plot::draw(&stem, s, &points)?;
+    if !gains.is_empty() {
+        crate::plot::draw_gains(&gain_stem(dir, s), s, &gains)?;
+    }
+    Ok(())
+}
+
+/// Where a sweep's gain panel goes: `NAME-gain` (`.csv`, `.png`, `.svg`, `.pdf`, `.tex`).
+pub fn gain_stem(dir: &Path, s: &Sweep) -> std::path::PathBuf {
+    dir.join(format!("{}-gain", s.dir_name()))
 }
 
 /// Reads a sweep directory's records and writes its CSV (`NAME.csv`, [`crate::figure_csv`]);
 /// returns the points to plot. Every record must belong to the directory's `sweep.json`;
 /// a task recorded twice counts once if both records agree (the solve time aside).
+/// With paired series it also writes `NAME-gain.csv` ([`crate::gain`]).
 pub fn aggregate(
     dir: &Path,
     s: &Sweep,
     report: &dyn Reporter,
 ) -> Result<Vec<CurvePoint>, StudyError> {
-    aggregate_msg(dir, s, report).map_err(StudyError::Failed)
+    aggregate_msg(dir, s, report)
+        .map(|(points, _)| points)
+        .map_err(StudyError::Failed)
 }
 
-fn aggregate_msg(dir: &Path, s: &Sweep, report: &dyn Reporter) -> Msg<Vec<CurvePoint>> {
+fn aggregate_msg(
+    dir: &Path,
+    s: &Sweep,
+    report: &dyn Reporter,
+) -> Msg<(Vec<CurvePoint>, Vec<GainPoint>)> {
     let mut records: BTreeMap<TaskId, Record> = BTreeMap::new();
     // Every record must belong to the sweep this directory's sweep.json defines: no
     // mean is ever taken over records of two runs.
@@ -71,6 +89,9 @@ fn aggregate_msg(dir: &Path, s: &Sweep, report: &dyn Reporter) -> Msg<Vec<CurveP
         ));
     }
     let mut points = Vec::new();
+    // Sum-rate and convergence figures: every series' value per realization, by point,
+    // for the paired gains.
+    let mut by_realization: BTreeMap<(usize, usize), BTreeMap<usize, f64>> = BTreeMap::new();
     for ci in 0..s.curves().len() {
         let si = s.series_of_curve(ci);
         for (xi, &xv) in s.x.iter().enumerate() {
@@ -102,6 +123,9 @@ fn aggregate_msg(dir: &Path, s: &Sweep, report: &dyn Reporter) -> Msg<Vec<CurveP
                 .collect();
             if vals.is_empty() {
                 continue;
+            }
+            if !matches!(s.kind, Kind::Outage(_)) {
+                by_realization.insert((si, xi), vals.iter().map(|v| (v.0.r, v.1)).collect());
             }
             let n = vals.len() as f64;
             let mean = vals.iter().map(|v| v.1).sum::<f64>() / n;
@@ -138,5 +162,40 @@ fn aggregate_msg(dir: &Path, s: &Sweep, report: &dyn Reporter) -> Msg<Vec<CurveP
         .collect();
     let stem = dir.join(s.dir_name());
     crate::figure_csv::write(&stem.with_extension("csv"), mean_col, stderr_col, &rows)?;
-    Ok(points)
+    let gains = paired_gains(s, &by_realization);
+    if !gains.is_empty() {
+        let csv = gain_stem(dir, s).with_extension("csv");
+        crate::figure_csv::write_gains(&csv, s, &gains)?;
+    }
+    Ok((points, gains))
+}
+
+/// Every paired series' gain over its reference at every x where both have records,
+/// over the realizations both have.
+fn paired_gains(
+    s: &Sweep,
+    values: &BTreeMap<(usize, usize), BTreeMap<usize, f64>>,
+) -> Vec<GainPoint> {
+    let mut gains = Vec::new();
+    for (si, series) in s.series.iter().enumerate() {
+        let Some(reference) = &series.paired else {
+            continue;
+        };
+        let Some(ri) = s.series.iter().position(|o| &o.label == reference) else {
+            continue;
+        };
+        for (xi, &x) in s.x.iter().enumerate() {
+            let (Some(a), Some(b)) = (values.get(&(si, xi)), values.get(&(ri, xi))) else {
+                continue;
+            };
+            let diffs: Vec<f64> = a
+                .iter()
+                .filter_map(|(r, va)| b.get(r).map(|vb| va - vb))
+                .collect();
+            if !diffs.is_empty() {
+                gains.push(gain_point(si, ri, x, &diffs));
+            }
+        }
+    }
+    gains
 }

@@ -4,6 +4,8 @@
 
 use crate::curve::CurvePoint;
 use crate::error::{Msg, StudyError};
+use crate::gain::GainPoint;
+use crate::sweep::Sweep;
 use std::path::Path;
 
 /// The columns after the mean's and standard error's.
@@ -135,6 +137,133 @@ fn read_msg(path: &Path) -> Msg<Vec<Row>> {
                 count: whole(7)?,
                 ao_iterations: num(8)?,
                 time_s: num(9)?,
+            },
+        });
+    }
+    if rows.is_empty() {
+        return Err(format!("{}: no data rows", path.display()));
+    }
+    Ok(rows)
+}
+
+/// The header of a gain CSV (`NAME-gain.csv`, [`crate::gain`]).
+pub const GAIN_HEADER: [&str; 9] = [
+    "series",
+    "label",
+    "reference",
+    "x",
+    "mean_gain_mbps",
+    "ci95_low_mbps",
+    "ci95_high_mbps",
+    "count",
+    "wins_fraction",
+];
+
+/// One row of a gain CSV: a gain point with its series' and reference's labels.
+#[derive(Clone, Debug)]
+pub struct GainRow {
+    /// The paired series' label.
+    pub label: String,
+    /// Its reference's label.
+    pub reference: String,
+    /// The point.
+    pub gain: GainPoint,
+}
+
+/// Writes the gain points of sweep `s` to `path` (an interval of fewer than two
+/// realizations is left empty).
+pub(crate) fn write_gains(path: &Path, s: &Sweep, gains: &[GainPoint]) -> Msg<()> {
+    let fail = |e: csv::Error| format!("{}: {e}", path.display());
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(GAIN_HEADER).map_err(fail)?;
+    for g in gains {
+        let (lo, hi) = g.ci95.map_or((String::new(), String::new()), |(a, b)| {
+            (a.to_string(), b.to_string())
+        });
+        w.write_record([
+            g.series.to_string(),
+            s.series[g.series].label.clone(),
+            s.series[g.reference].label.clone(),
+            g.x.to_string(),
+            g.mean.to_string(),
+            lo,
+            hi,
+            g.count.to_string(),
+            g.wins.to_string(),
+        ])
+        .map_err(fail)?;
+    }
+    let bytes = w
+        .into_inner()
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    std::fs::write(path, bytes).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Reads a gain CSV, rows in file order; errors name the file and line. The reference's
+/// index is not in the file: `GainRow::gain.reference` is `usize::MAX`.
+pub fn read_gains(path: &Path) -> Result<Vec<GainRow>, StudyError> {
+    read_gains_msg(path).map_err(StudyError::Failed)
+}
+
+fn read_gains_msg(path: &Path) -> Msg<Vec<GainRow>> {
+    let mut r = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .from_path(path)
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut records = r.records();
+    let at = |line: u64, why: &str| format!("{}: line {line}: {why}", path.display());
+    let head = match records.next() {
+        None => return Err(at(1, "empty file")),
+        Some(h) => h.map_err(|e| at(1, &e.to_string()))?,
+    };
+    if !head.iter().eq(GAIN_HEADER) {
+        return Err(at(
+            1,
+            &format!(
+                "not a gain CSV header (expected `{}`)",
+                GAIN_HEADER.join(",")
+            ),
+        ));
+    }
+    let mut rows = Vec::new();
+    for rec in records {
+        let rec = rec.map_err(|e| at(e.position().map_or(0, |p| p.line()), &e.to_string()))?;
+        let line = rec.position().map_or(0, |p| p.line());
+        let num = |k: usize| -> Msg<f64> {
+            rec[k]
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| {
+                    at(
+                        line,
+                        &format!("{} `{}` is not a finite number", GAIN_HEADER[k], &rec[k]),
+                    )
+                })
+        };
+        let whole = |k: usize| -> Msg<usize> {
+            rec[k].parse::<usize>().map_err(|_| {
+                at(
+                    line,
+                    &format!("{} `{}` is not a count", GAIN_HEADER[k], &rec[k]),
+                )
+            })
+        };
+        let ci95 = match (rec[5].is_empty(), rec[6].is_empty()) {
+            (true, true) => None,
+            _ => Some((num(5)?, num(6)?)),
+        };
+        rows.push(GainRow {
+            label: rec[1].to_string(),
+            reference: rec[2].to_string(),
+            gain: GainPoint {
+                series: whole(0)?,
+                reference: usize::MAX,
+                x: num(3)?,
+                mean: num(4)?,
+                ci95,
+                count: whole(7)?,
+                wins: num(8)?,
             },
         });
     }

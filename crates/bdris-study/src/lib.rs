@@ -12,6 +12,7 @@
 //! | [`run`], [`RunOptions`], [`report`] | the runner and what it tells its caller |
 //! | [`records`], [`merge()`] | the results files and merging shards |
 //! | [`aggregate`], [`figure_csv`], [`plot`] | means and standard errors, the CSV, the plots |
+//! | [`gain`] | paired gains of a series over its reference, with 95 % confidence intervals |
 //! | [`trends`] | the paper's claims checked on a results directory |
 //!
 //! Results depend on a task's identity only (its channel and solver seed come from the
@@ -34,6 +35,7 @@ mod chain;
 pub mod curve;
 mod error;
 pub mod figure_csv;
+pub mod gain;
 mod merge;
 pub mod plot;
 mod point;
@@ -49,6 +51,7 @@ pub mod trends;
 
 pub use curve::CurvePoint;
 pub use error::StudyError;
+pub use gain::GainPoint;
 pub use merge::merge;
 pub use runner::{RunOptions, run};
 pub use sweep::Sweep;

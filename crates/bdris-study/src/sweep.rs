@@ -43,6 +43,11 @@ pub struct Series {
     /// The Stage-1 engine of this curve, in place of the run's (`--stage1`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stage1: Option<Stage1Engine>,
+    /// The label of the series this one is compared with realization by realization:
+    /// the gain panel (`NAME-gain.csv` and its plots) shows this series minus that one,
+    /// with a 95 % confidence interval ([`crate::gain`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub paired: Option<String>,
 }
 
 /// The scenario every series of a user-defined sweep starts from.

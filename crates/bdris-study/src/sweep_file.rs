@@ -21,6 +21,7 @@
 //! scheme = "proposed"            # default proposed
 //! set = { "design.error_model" = "vector" }
 //! stage1 = "sdr"                 # optional: this curve's Stage-1 engine (socp | sdr)
+//! paired = "RIS"                 # optional: a gain panel of this curve minus that one
 //! ```
 
 use crate::error::{Msg, StudyError};
@@ -63,6 +64,7 @@ struct FileSeries {
     scheme: Option<String>,
     set: Option<toml::Table>,
     stage1: Option<String>,
+    paired: Option<String>,
 }
 
 /// The `key=value` pairs of a TOML table, nested tables flattened to dotted keys, values
@@ -238,6 +240,7 @@ fn parse_text(text: &str, what: &str, stem: &str) -> Msg<Sweep> {
                 scheme: s.scheme.unwrap_or_else(|| "proposed".into()),
                 set,
                 stage1,
+                paired: s.paired,
             })
         })
         .collect::<Result<_, String>>()?;
@@ -259,7 +262,39 @@ fn parse_text(text: &str, what: &str, stem: &str) -> Msg<Sweep> {
         kind,
     };
     check(&sweep).map_err(err)?;
+    check_pairs(&sweep).map_err(err)?;
     Ok(sweep)
+}
+
+/// Every `paired` names another series of a sweep whose records are sum-rates.
+fn check_pairs(s: &Sweep) -> Msg<()> {
+    for (i, series) in s.series.iter().enumerate() {
+        let Some(p) = &series.paired else { continue };
+        let what = format!("series {} (`{}`): paired", i + 1, series.label);
+        if matches!(s.kind, Kind::Outage(_)) {
+            return Err(format!(
+                "{what}: an outage sweep has no gain panel (its curves are outage fractions of one design each)"
+            ));
+        }
+        if s.series.iter().filter(|o| &o.label == p).count() > 1 {
+            return Err(format!("{what}: `{p}` labels several series"));
+        }
+        match s.series.iter().position(|o| &o.label == p) {
+            None => {
+                return Err(format!(
+                    "{what}: no series is labelled `{p}` (labels: {})",
+                    s.series
+                        .iter()
+                        .map(|o| format!("`{}`", o.label))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ));
+            }
+            Some(j) if j == i => return Err(format!("{what}: a series is not paired with itself")),
+            Some(_) => {}
+        }
+    }
+    Ok(())
 }
 
 /// Every series' scenario builds at the first and last x.
@@ -380,6 +415,12 @@ pub fn render(s: &Sweep) -> String {
         if !se.set.is_empty() {
             let _ = writeln!(t, "set = {}", table(&se.set));
         }
+        if let Some(e) = se.stage1 {
+            let _ = writeln!(t, "stage1 = {}", q(e.name()));
+        }
+        if let Some(p) = &se.paired {
+            let _ = writeln!(t, "paired = {}", q(p));
+        }
     }
     t
 }
@@ -463,6 +504,46 @@ mod tests {
             );
             let ok = text.replace("2.5, 3.4", "3, 4");
             assert_eq!(parse(&ok, "f.toml", "st").unwrap().x, vec![2.0, 3.0, 4.0]);
+        }
+    }
+
+    /// `paired` names another series of a sum-rate or convergence sweep; it and a
+    /// series' `stage1` are written back by `render`.
+    #[test]
+    fn pairs_are_checked_and_rendered() {
+        let file = |kind: &str, a: &str, b: &str| {
+            format!(
+                "title = \"t\"\nkind = \"{kind}\"\n[x]\nkey = \"csi_error_ratio\"\nvalues = [0, 0.1]\n[[series]]\nlabel = \"A\"\n{a}\n[[series]]\nlabel = \"B\"\nscheme = \"b1\"\n{b}\n"
+            )
+        };
+        let ok = parse(
+            &file("sum-rate", "paired = \"B\"\nstage1 = \"sdr\"", ""),
+            "f",
+            "st",
+        )
+        .unwrap();
+        assert_eq!(ok.series[0].paired.as_deref(), Some("B"));
+        assert_eq!(parse(&render(&ok), "f", "st").unwrap(), ok);
+        for (text, want) in [
+            (
+                file("sum-rate", "paired = \"C\"", ""),
+                "no series is labelled `C`",
+            ),
+            (
+                file("sum-rate", "paired = \"A\"", ""),
+                "not paired with itself",
+            ),
+            (
+                file("outage-covariance", "paired = \"B\"", ""),
+                "outage sweep has no gain panel",
+            ),
+            (
+                file("sum-rate", "paired = \"B\"", "").replace("label = \"A\"", "label = \"B\""),
+                "labels several series",
+            ),
+        ] {
+            let e = parse(&text, "f.toml", "st").unwrap_err().to_string();
+            assert!(e.contains(want) && e.contains("paired"), "{e}");
         }
     }
 

@@ -34,6 +34,8 @@ fn read_csv(dir: &Path, fig: u32) -> Result<Option<Table>, String> {
 struct Claims {
     held: usize,
     broken: usize,
+    /// Claims the data cannot decide (a paired interval that contains zero).
+    unshown: usize,
     /// The report, a line per claim, printed by the caller (which handles a failed write).
     out: String,
 }
@@ -127,6 +129,58 @@ fn no_outage(c: &mut Claims, fig: u32, who: &str, what: &str, model: &str, r: &[
     );
 }
 
+/// The paired claims of a figure with a gain panel (`figN/figN-gain.csv`): each paired
+/// series is above its reference at every x with 95 % confidence. Held when every
+/// interval of the mean gain lies above zero (the margin: the smallest lower end, in
+/// Mbit/s); broken when one lies below zero (significantly worse); otherwise open:
+/// some interval contains zero, or a point has fewer than two realizations and no
+/// interval. An open claim is neither held nor broken: more realizations decide it.
+fn paired_gains(c: &mut Claims, dir: &Path, fig: u32) -> Msg<()> {
+    let path = dir.join(format!("fig{fig}/fig{fig}-gain.csv"));
+    if !path.exists() {
+        return Ok(());
+    }
+    let rows = crate::figure_csv::read_gains(&path)?;
+    let mut pairs: Vec<(&str, &str)> = rows
+        .iter()
+        .map(|r| (r.label.as_str(), r.reference.as_str()))
+        .collect();
+    pairs.dedup();
+    for (a, b) in pairs {
+        let what = format!("fig {fig}: {a} > {b} at every x (paired 95 % CI)");
+        let cis: Vec<Option<(f64, f64)>> = rows
+            .iter()
+            .filter(|r| r.label == a && r.reference == b)
+            .map(|r| r.gain.ci95)
+            .collect();
+        let lowest = cis
+            .iter()
+            .map(|ci| ci.map_or(f64::NEG_INFINITY, |(lo, _)| lo))
+            .fold(f64::INFINITY, f64::min);
+        let below = cis
+            .iter()
+            .flatten()
+            .map(|(_, hi)| *hi)
+            .fold(f64::INFINITY, f64::min);
+        if lowest > 0.0 {
+            c.check(&what, lowest);
+        } else if below < 0.0 {
+            c.check(&what, below);
+        } else {
+            c.unshown += 1;
+            c.out.push_str(&format!(
+                "open   {what}: {}\n",
+                if cis.iter().any(Option::is_none) {
+                    "fewer than 2 realizations at some x".to_string()
+                } else {
+                    format!("an interval contains 0 (lowest lower end {lowest:+.4} Mbit/s)")
+                }
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Checks every claim whose figure is in the results directory `dir` (`figN/figN.csv`):
 /// returns the number broken and the report, a line per claim with its margin. An error
 /// for a directory without any figure CSV or with a malformed one.
@@ -138,6 +192,7 @@ fn check_msg(dir: &Path) -> Msg<(usize, String)> {
     let mut c = Claims {
         held: 0,
         broken: 0,
+        unshown: 0,
         out: String::new(),
     };
     let mut found = 0;
@@ -278,13 +333,60 @@ fn check_msg(dir: &Path) -> Msg<(usize, String)> {
             "vector-robust (S-procedure)",
         )?;
     }
+    for fig in 3..=15 {
+        paired_gains(&mut c, dir, fig)?;
+    }
     if found == 0 {
         return Err(format!(
             "{}: no figure CSV found (expected figN/figN.csv)",
             dir.display()
         ));
     }
-    c.out
-        .push_str(&format!("{} claims held, {} broken\n", c.held, c.broken));
+    c.out.push_str(&format!(
+        "{} claims held, {} broken{}\n",
+        c.held,
+        c.broken,
+        if c.unshown > 0 {
+            format!(", {} open (more realizations decide them)", c.unshown)
+        } else {
+            String::new()
+        }
+    ));
     Ok((c.broken, c.out))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A paired claim is held when every interval is above 0, broken when one is below,
+    /// open otherwise (an interval around 0, or no interval).
+    #[test]
+    fn paired_claims_are_held_broken_or_open() {
+        let dir = std::env::temp_dir().join(format!("bdris-trends-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("fig6")).unwrap();
+        let header = crate::figure_csv::GAIN_HEADER.join(",");
+        for (rows, want) in [
+            ("20,1,0.5,1.5,3,1\n30,2,0.1,3.9,3,1", "held   fig 6: A > B"),
+            ("20,1,0.5,1.5,3,1\n30,-2,-3,-0.1,3,0", "BROKEN fig 6: A > B"),
+            (
+                "20,1,-0.5,2.5,3,0.67\n30,2,0.1,3.9,3,1",
+                "open   fig 6: A > B",
+            ),
+            ("20,1,,,1,1", "open   fig 6: A > B"),
+        ] {
+            let body: String = rows.lines().map(|l| format!("0,A,B,{l}\n")).collect();
+            std::fs::write(dir.join("fig6/fig6-gain.csv"), format!("{header}\n{body}")).unwrap();
+            let mut c = Claims {
+                held: 0,
+                broken: 0,
+                unshown: 0,
+                out: String::new(),
+            };
+            paired_gains(&mut c, &dir, 6).unwrap();
+            assert!(c.out.starts_with(want), "{}", c.out);
+            assert_eq!(c.held + c.broken + c.unshown, 1);
+        }
+        std::fs::remove_dir_all(&dir).ok();
+    }
 }

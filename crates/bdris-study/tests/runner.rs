@@ -71,6 +71,45 @@ fn shards_merged_and_a_resumed_run_equal_the_whole_run() {
     ] {
         assert!(full.join("fig6").join(f).exists(), "{f}");
     }
+    // The gain panel: per realization BD-RIS − Benchmark-1 in Mbit/s (the same channel),
+    // its mean and 95 % interval, as bdris_study::gain::gain_point computes them.
+    let gains = bdris_study::figure_csv::read_gains(&full.join("fig6/fig6-gain.csv")).unwrap();
+    let s = fig6();
+    assert_eq!(gains.len(), s.x.len());
+    let recs: Vec<bdris_study::records::Record> =
+        bdris_study::records::read_records(&full.join("fig6/results.jsonl"), &Quiet).unwrap();
+    let bw = s.base_config().unwrap().bandwidth_hz / 1e6;
+    for (xi, row) in gains.iter().enumerate() {
+        let rate = |series: usize, r: usize| {
+            recs.iter()
+                .find(|x| x.series == series && x.x == xi && x.r == r)
+                .map(|x| x.sum_rate_bps_hz * bw)
+                .unwrap()
+        };
+        let diffs: Vec<f64> = (0..2).map(|r| rate(0, r) - rate(1, r)).collect();
+        let want = bdris_study::gain::gain_point(0, 1, s.x[xi], &diffs);
+        assert_eq!(row.label, "Opt.-BD-RIS");
+        assert_eq!(row.reference, "Benchmark-1 (single-connected)");
+        assert_eq!(
+            row.gain.mean.to_bits(),
+            want.mean.to_bits(),
+            "x = {}",
+            s.x[xi]
+        );
+        let (lo, hi) = row.gain.ci95.unwrap();
+        let (wlo, whi) = want.ci95.unwrap();
+        assert_eq!((lo.to_bits(), hi.to_bits()), (wlo.to_bits(), whi.to_bits()));
+        // The fully-connected point nests the single-connected design: no loss.
+        assert!(diffs.iter().all(|d| *d >= 0.0), "{diffs:?}");
+    }
+    for f in [
+        "fig6-gain.png",
+        "fig6-gain.svg",
+        "fig6-gain.pdf",
+        "fig6-gain.tex",
+    ] {
+        assert!(full.join("fig6").join(f).exists(), "{f}");
+    }
     // Again without resume: refused, nothing touched.
     let e = bdris_study::run(&[fig6()], &opts(&full)).unwrap_err();
     assert!(

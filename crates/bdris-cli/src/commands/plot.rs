@@ -80,6 +80,7 @@ pub fn run(a: &PlotArgs) -> Result<(), CliError> {
                 scheme: c[0].2.clone(),
                 set: Vec::new(),
                 stage1: None,
+                paired: None,
             })
             .collect(),
         _ => labels
@@ -89,6 +90,7 @@ pub fn run(a: &PlotArgs) -> Result<(), CliError> {
                 scheme: l.2.clone(),
                 set: Vec::new(),
                 stage1: None,
+                paired: None,
             })
             .collect(),
     };

@@ -9,15 +9,38 @@ mod style;
 
 use crate::curve::CurvePoint;
 use crate::error::StudyError;
+use crate::gain::GainPoint;
 use crate::sweep::Sweep;
 use std::path::Path;
 
 /// Writes `stem.svg` and `stem.png` (screen), `stem.pdf` (paper) and `stem.tex`
 /// (pgfplots). Errors name the file.
 pub fn draw(stem: &Path, s: &Sweep, points: &[CurvePoint]) -> Result<(), StudyError> {
+    draw_framed(stem, s, points, None)
+}
+
+/// The gain panel of a sweep (`NAME-gain.png`, `.svg`, `.pdf`, `.tex`): one curve per
+/// paired series, its mean gain over its reference against x with the 95 % confidence
+/// interval as the error bar, and a line at zero.
+pub fn draw_gains(stem: &Path, s: &Sweep, gains: &[GainPoint]) -> Result<(), StudyError> {
+    let (panel, points) = crate::gain::panel(s, gains);
+    let unit = match s.kind {
+        crate::sweep::Kind::Outage(_) => "",
+        _ => " (Mbit/s)",
+    };
+    let frame = style::Frame::gain(&format!("paired gain, 95 % CI{unit}"), &points, 1.3);
+    draw_framed(stem, &panel, &points, Some(&frame))
+}
+
+fn draw_framed(
+    stem: &Path,
+    s: &Sweep,
+    points: &[CurvePoint],
+    frame: Option<&style::Frame>,
+) -> Result<(), StudyError> {
     let tex = stem.with_extension("tex");
-    std::fs::write(&tex, pgf::picture(s, points))
+    std::fs::write(&tex, pgf::picture(s, points, frame))
         .map_err(|e| StudyError::failed(format!("{}: {e}", tex.display())))?;
-    paper::draw_pdf(stem, s, points).map_err(StudyError::Failed)?;
-    screen::draw(stem, s, points).map_err(StudyError::Failed)
+    paper::draw_pdf(stem, s, points, frame).map_err(StudyError::Failed)?;
+    screen::draw(stem, s, points, frame).map_err(StudyError::Failed)
 }

@@ -7,7 +7,7 @@
 //! the machine and writes a small, selectable-text PDF. For LaTeX documents the same
 //! figure is also written as pgfplots (`pgf.rs`).
 
-use super::style::{COLORS, legend_corner, subscripts, x_label_count, x_range, x_tick_text, y_max};
+use super::style::{COLORS, Frame, legend_corner, subscripts, x_label_count, x_range, x_tick_text};
 use crate::curve::CurvePoint;
 use crate::sweep::Sweep;
 use plotters::prelude::*;
@@ -29,22 +29,21 @@ fn register() {
     });
 }
 
-fn chart(svg: &mut String, s: &Sweep, points: &[CurvePoint]) -> Result<(), String> {
+fn chart(svg: &mut String, s: &Sweep, points: &[CurvePoint], frame: &Frame) -> Result<(), String> {
     let root = SVGBackend::with_string(svg, SIZE).into_drawing_area();
     let e = |x: DrawingAreaErrorKind<std::io::Error>| x.to_string();
     root.fill(&WHITE).map_err(e)?;
     let (x0, x1, pad) = x_range(s);
-    let ymax = y_max(s, points, 1.0, 1.25);
     let font = ("serif", 8).into_font();
     let mut c = ChartBuilder::on(&root)
         .margin(4)
         .x_label_area_size(24)
         .y_label_area_size(30)
-        .build_cartesian_2d((x0 - pad)..(x1 + pad), 0.0..ymax)
+        .build_cartesian_2d((x0 - pad)..(x1 + pad), frame.y0..frame.y1)
         .map_err(e)?;
     c.configure_mesh()
         .x_desc(subscripts(&s.x_label))
-        .y_desc(s.kind.y_label())
+        .y_desc(subscripts(&frame.y_label))
         .label_style(font.clone())
         .axis_desc_style(font.clone())
         .light_line_style(WHITE)
@@ -54,6 +53,13 @@ fn chart(svg: &mut String, s: &Sweep, points: &[CurvePoint]) -> Result<(), Strin
         .y_labels(6)
         .draw()
         .map_err(e)?;
+    if frame.zero_line {
+        c.draw_series(LineSeries::new(
+            [(x0 - pad, 0.0), (x1 + pad, 0.0)],
+            RGBColor(90, 90, 90).stroke_width(1),
+        ))
+        .map_err(e)?;
+    }
     for (ci, label) in s.curves().iter().enumerate() {
         let color = COLORS[ci % COLORS.len()];
         let style = ShapeStyle::from(&color).stroke_width(1);
@@ -113,7 +119,7 @@ fn chart(svg: &mut String, s: &Sweep, points: &[CurvePoint]) -> Result<(), Strin
         };
     }
     c.configure_series_labels()
-        .position(legend_corner(points, (x0, x1), ymax))
+        .position(legend_corner(points, (x0, x1), (frame.y0, frame.y1)))
         .background_style(WHITE.mix(0.9))
         .border_style(RGBColor(150, 150, 150))
         .label_font(("serif", 7).into_font())
@@ -126,10 +132,17 @@ fn chart(svg: &mut String, s: &Sweep, points: &[CurvePoint]) -> Result<(), Strin
 }
 
 /// Writes `stem.pdf`.
-pub(super) fn draw_pdf(stem: &Path, s: &Sweep, points: &[CurvePoint]) -> Result<(), String> {
+pub(super) fn draw_pdf(
+    stem: &Path,
+    s: &Sweep,
+    points: &[CurvePoint],
+    frame: Option<&Frame>,
+) -> Result<(), String> {
     register();
+    let own = Frame::of(s, points, 1.0, 1.25);
+    let frame = frame.unwrap_or(&own);
     let mut svg = String::new();
-    chart(&mut svg, s, points)?;
+    chart(&mut svg, s, points, frame)?;
     let pdf = svg_to_pdf(&svg)?;
     let path = stem.with_extension("pdf");
     std::fs::write(&path, pdf).map_err(|e| format!("{}: {e}", path.display()))

@@ -6,7 +6,7 @@
 //! carry a commented `ymode=log` line to switch on. The data are inline, so the file
 //! compiles alone with `\usepackage{pgfplots}`.
 
-use super::style::{COLORS, legend_corner, x_range, y_max};
+use super::style::{COLORS, Frame, legend_corner, x_range};
 use crate::curve::CurvePoint;
 use crate::sweep::{Kind, Sweep};
 use std::fmt::Write;
@@ -24,7 +24,7 @@ fn xcolor(c: plotters::prelude::RGBColor) -> String {
 /// escaped.
 pub(super) fn latex(text: &str) -> String {
     // Longest first, so that P_max is not read as P followed by _max.
-    const SYMBOLS: [(&str, &str); 16] = [
+    const SYMBOLS: [(&str, &str); 17] = [
         ("P_max", "$P_{\\max}$"),
         ("R_min", "$R_{\\min}$"),
         ("ΔH_m", "$\\Delta H_m$"),
@@ -38,6 +38,7 @@ pub(super) fn latex(text: &str) -> String {
         ("≥", "$\\ge$"),
         ("ϱ", "$\\varrho$"),
         ("–", "--"),
+        ("−", "$-$"),
         ("Mbit/s", "Mbit/s"),
         ("×", "$\\times$"),
         ("→", "$\\to$"),
@@ -69,7 +70,9 @@ pub(super) fn latex(text: &str) -> String {
 }
 
 /// The pgfplots picture of a sweep's aggregated points.
-pub(super) fn picture(s: &Sweep, points: &[CurvePoint]) -> String {
+pub(super) fn picture(s: &Sweep, points: &[CurvePoint], frame: Option<&Frame>) -> String {
+    let own = Frame::of(s, points, 1.0, 1.1);
+    let frame = frame.unwrap_or(&own);
     let mut t = String::new();
     let integer_x = s.x.iter().all(|x| x.fract() == 0.0) && s.x.len() <= 12;
     let outage = matches!(s.kind, Kind::Outage(_));
@@ -83,7 +86,7 @@ pub(super) fn picture(s: &Sweep, points: &[CurvePoint]) -> String {
     t.push_str("\\begin{tikzpicture}\n\\begin{axis}[\n");
     t.push_str("  width=3.5in, height=2.6in, font=\\footnotesize,\n");
     let _ = writeln!(t, "  xlabel={{{}}},", latex(&s.x_label));
-    let _ = writeln!(t, "  ylabel={{{}}},", latex(s.kind.y_label()));
+    let _ = writeln!(t, "  ylabel={{{}}},", latex(&frame.y_label));
     // Few points: tick each one (the sweep's own values); plain decimals, never 2·10⁻².
     if integer_x || s.x.len() <= 8 {
         t.push_str("  xtick=data,\n");
@@ -91,7 +94,14 @@ pub(super) fn picture(s: &Sweep, points: &[CurvePoint]) -> String {
     t.push_str(
         "  scaled ticks=false, xticklabel style={/pgf/number format/fixed}, yticklabel style={/pgf/number format/fixed},\n",
     );
-    if outage {
+    if frame.zero_line {
+        // A gain panel: its own range, and the line at zero drawn as a grid line.
+        let _ = writeln!(
+            t,
+            "  ymin={}, ymax={},\n  extra y ticks={{0}}, extra y tick style={{grid=major, grid style={{black!60}}}},",
+            frame.y0, frame.y1
+        );
+    } else if outage {
         t.push_str(
             "  ymin=0, ymax=1,\n  % ymode=log, ymin=1e-3,   % a log axis for small outage\n",
         );
@@ -100,9 +110,8 @@ pub(super) fn picture(s: &Sweep, points: &[CurvePoint]) -> String {
     }
     // The legend where it hides the fewest points (as in the PNG and PDF).
     let (x0, x1, _) = x_range(s);
-    let ymax = y_max(s, points, 1.0, 1.1);
     use plotters::prelude::SeriesLabelPosition as P;
-    let pos = match legend_corner(points, (x0, x1), ymax) {
+    let pos = match legend_corner(points, (x0, x1), (frame.y0, frame.y1)) {
         P::UpperLeft => "legend pos=north west",
         P::UpperRight => "legend pos=north east",
         P::LowerLeft => "legend pos=south west",
@@ -148,5 +157,6 @@ mod tests {
         );
         assert_eq!(latex("50% & a_b #1"), "50\\% \\& a\\_b \\#1");
         assert_eq!(latex("R_min = 1 Mbit/s"), "$R_{\\min}$ = 1 Mbit/s");
+        assert_eq!(latex("A − B"), "A $-$ B");
     }
 }

@@ -2,7 +2,7 @@
 //! units, a legend, ±1 standard-error bars, one colour and marker per series; 640×480 px,
 //! which reads well at paper column width.
 
-use super::style::{COLORS, legend_corner, subscripts, x_label_count, x_range, x_tick_text, y_max};
+use super::style::{COLORS, Frame, legend_corner, subscripts, x_label_count, x_range, x_tick_text};
 use crate::curve::CurvePoint;
 use crate::sweep::Sweep;
 use plotters::coord::Shift;
@@ -28,6 +28,7 @@ fn chart<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
     s: &Sweep,
     points: &[CurvePoint],
+    frame: &Frame,
 ) -> Result<(), String>
 where
     DB::ErrorType: 'static,
@@ -35,7 +36,6 @@ where
     let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
     root.fill(&WHITE).map_err(e)?;
     let (x0, x1, pad) = x_range(s);
-    let ymax = y_max(s, points, 1.05, 1.3);
     let caption = subscripts(&if s.fig == 0 {
         s.title.clone()
     } else {
@@ -48,17 +48,24 @@ where
         .margin(12)
         .x_label_area_size(40)
         .y_label_area_size(56)
-        .build_cartesian_2d((x0 - pad)..(x1 + pad), 0.0..ymax)
+        .build_cartesian_2d((x0 - pad)..(x1 + pad), frame.y0..frame.y1)
         .map_err(e)?;
     c.configure_mesh()
         .x_desc(subscripts(&s.x_label))
-        .y_desc(s.kind.y_label())
+        .y_desc(subscripts(&frame.y_label))
         .x_labels(x_label_count(s))
         .x_label_formatter(&|v| x_tick_text(s, *v))
         .label_style(("sans-serif", 13))
         .axis_desc_style(("sans-serif", 14))
         .draw()
         .map_err(e)?;
+    if frame.zero_line {
+        c.draw_series(LineSeries::new(
+            [(x0 - pad, 0.0), (x1 + pad, 0.0)],
+            BLACK.mix(0.6).stroke_width(1),
+        ))
+        .map_err(e)?;
+    }
     for (si, label) in s.curves().iter().enumerate() {
         let color = COLORS[si % COLORS.len()];
         let pts: Vec<&CurvePoint> = points.iter().filter(|p| p.series == si).collect();
@@ -96,7 +103,7 @@ where
         };
     }
     c.configure_series_labels()
-        .position(legend_corner(points, (x0, x1), ymax))
+        .position(legend_corner(points, (x0, x1), (frame.y0, frame.y1)))
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .label_font(("sans-serif", 12))
@@ -107,13 +114,21 @@ where
 }
 
 /// Writes `stem.svg` and `stem.png`.
-pub(super) fn draw(stem: &Path, s: &Sweep, points: &[CurvePoint]) -> Result<(), String> {
+pub(super) fn draw(
+    stem: &Path,
+    s: &Sweep,
+    points: &[CurvePoint],
+    frame: Option<&Frame>,
+) -> Result<(), String> {
     register_font();
+    let own = Frame::of(s, points, 1.05, 1.3);
+    let frame = frame.unwrap_or(&own);
     let svg = stem.with_extension("svg");
     chart(
         SVGBackend::new(&svg, (640, 480)).into_drawing_area(),
         s,
         points,
+        frame,
     )
     .map_err(|e| format!("{}: {e}", svg.display()))?;
     let png = stem.with_extension("png");
@@ -121,6 +136,7 @@ pub(super) fn draw(stem: &Path, s: &Sweep, points: &[CurvePoint]) -> Result<(), 
         BitMapBackend::new(&png, (640, 480)).into_drawing_area(),
         s,
         points,
+        frame,
     )
     .map_err(|e| format!("{}: {e}", png.display()))?;
     Ok(())

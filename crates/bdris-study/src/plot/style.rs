@@ -66,6 +66,48 @@ pub(crate) fn y_max(s: &Sweep, points: &[CurvePoint], outage_top: f64, headroom:
     }
 }
 
+/// The y axis of a panel: its label and range.
+#[derive(Clone, Debug)]
+pub(crate) struct Frame {
+    pub y_label: String,
+    pub y0: f64,
+    pub y1: f64,
+    /// Draw a line at y = 0 (a gain panel: the sign is the point).
+    pub zero_line: bool,
+}
+
+impl Frame {
+    /// A figure's own axis: from 0 to [`y_max`].
+    pub(crate) fn of(s: &Sweep, points: &[CurvePoint], outage_top: f64, headroom: f64) -> Self {
+        Frame {
+            y_label: s.kind.y_label().to_string(),
+            y0: 0.0,
+            y1: y_max(s, points, outage_top, headroom),
+            zero_line: false,
+        }
+    }
+
+    /// A gain panel's axis: 0 and every error bar inside, `headroom` above for the
+    /// legend.
+    pub(crate) fn gain(y_label: &str, points: &[CurvePoint], headroom: f64) -> Self {
+        let lo = points
+            .iter()
+            .map(|p| p.mean - p.stderr)
+            .fold(0.0f64, f64::min);
+        let hi = points
+            .iter()
+            .map(|p| p.mean + p.stderr)
+            .fold(0.0f64, f64::max);
+        let span = (hi - lo).max(1e-6);
+        Frame {
+            y_label: y_label.to_string(),
+            y0: if lo < 0.0 { lo - 0.05 * span } else { 0.0 },
+            y1: hi + (headroom - 1.0) * span,
+            zero_line: true,
+        }
+    }
+}
+
 /// Okabe–Ito colours (distinguishable with colour-vision deficiencies).
 pub(crate) const COLORS: [RGBColor; 6] = [
     RGBColor(0, 114, 178),
@@ -82,9 +124,9 @@ pub(crate) const COLORS: [RGBColor; 6] = [
 pub(crate) fn legend_corner(
     points: &[CurvePoint],
     (x0, x1): (f64, f64),
-    ymax: f64,
+    (y0, y1): (f64, f64),
 ) -> SeriesLabelPosition {
-    // (position, left half?, band of the y axis as fractions of ymax)
+    // (position, left half?, band of the y axis as fractions of its span)
     let candidates = [
         (SeriesLabelPosition::UpperLeft, true, (0.55, 1.0)),
         (SeriesLabelPosition::LowerRight, false, (0.0, 0.45)),
@@ -99,7 +141,10 @@ pub(crate) fn legend_corner(
             .filter(|p| {
                 let fx = (p.x - x0) / (x1 - x0).max(1e-12);
                 let in_x = if left { fx <= 0.5 } else { fx >= 0.5 };
-                let (lo, hi) = ((p.mean - p.stderr) / ymax, (p.mean + p.stderr) / ymax);
+                let (lo, hi) = (
+                    (p.mean - p.stderr - y0) / (y1 - y0),
+                    (p.mean + p.stderr - y0) / (y1 - y0),
+                );
                 in_x && hi >= b0 && lo <= b1
             })
             .count()
