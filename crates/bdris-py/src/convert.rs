@@ -26,30 +26,45 @@ fn dtype_of(obj: &Bound<'_, PyAny>) -> String {
         })
 }
 
-/// A 2-D complex128 array as a matrix; errors name `field`.
+/// A 2-D complex128 array as a matrix (a float64 array is taken as its real part, exactly);
+/// errors name `field`.
 pub fn matrix(field: &str, obj: &Bound<'_, PyAny>) -> PyResult<CMat> {
-    let arr = obj.cast::<PyArray2<C64>>().map_err(|_| {
-        PyValueError::new_err(format!(
-            "{field}: expected a 2-D numpy array of dtype complex128, got {} (convert with numpy.asarray(x, dtype=complex))",
-            describe(obj)
-        ))
-    })?;
-    let ro = arr.readonly();
-    let a = ro.as_array();
-    let (r, c) = a.dim();
-    Ok(CMat::from_fn(r, c, |i, j| a[(i, j)]))
+    if let Ok(arr) = obj.cast::<PyArray2<C64>>() {
+        let ro = arr.readonly();
+        let a = ro.as_array();
+        let (r, c) = a.dim();
+        return Ok(CMat::from_fn(r, c, |i, j| a[(i, j)]));
+    }
+    if let Ok(arr) = obj.cast::<PyArray2<f64>>() {
+        let ro = arr.readonly();
+        let a = ro.as_array();
+        let (r, c) = a.dim();
+        return Ok(CMat::from_fn(r, c, |i, j| C64::new(a[(i, j)], 0.0)));
+    }
+    Err(PyValueError::new_err(format!(
+        "{field}: expected a 2-D numpy array of dtype complex128 (or float64), got {} (convert with numpy.asarray(x, dtype=complex))",
+        describe(obj)
+    )))
 }
 
-/// A 1-D complex128 array as a vector; errors name `field`.
+/// A 1-D complex128 array as a vector (a float64 array is taken as its real part);
+/// errors name `field`.
 pub fn vector(field: &str, obj: &Bound<'_, PyAny>) -> PyResult<CVec> {
-    let arr = obj.cast::<PyArray1<C64>>().map_err(|_| {
-        PyValueError::new_err(format!(
-            "{field}: expected a 1-D numpy array of dtype complex128, got {} (convert with numpy.asarray(x, dtype=complex))",
-            describe(obj)
-        ))
-    })?;
-    let ro = arr.readonly();
-    Ok(CVec::from_iterator(ro.len(), ro.as_array().iter().copied()))
+    if let Ok(arr) = obj.cast::<PyArray1<C64>>() {
+        let ro = arr.readonly();
+        return Ok(CVec::from_iterator(ro.len(), ro.as_array().iter().copied()));
+    }
+    if let Ok(arr) = obj.cast::<PyArray1<f64>>() {
+        let ro = arr.readonly();
+        return Ok(CVec::from_iterator(
+            ro.len(),
+            ro.as_array().iter().map(|&x| C64::new(x, 0.0)),
+        ));
+    }
+    Err(PyValueError::new_err(format!(
+        "{field}: expected a 1-D numpy array of dtype complex128 (or float64), got {} (convert with numpy.asarray(x, dtype=complex))",
+        describe(obj)
+    )))
 }
 
 /// A 1-D float64 array or a sequence of floats; errors name `field`.
@@ -74,6 +89,32 @@ fn describe(obj: &Bound<'_, PyAny>) -> String {
         ),
         Err(_) => format!("a {}", dtype_of(obj)),
     }
+}
+
+/// G (L × K), h_r (M × L) and f (M × K) agree, or an error naming all three shapes
+/// (and the one that looks transposed): checked together, so a transposed G is not
+/// blamed on h_r.
+pub fn check_shapes(g: &CMat, h_r: &[CVec], f: &[CVec]) -> PyResult<()> {
+    let (l, k) = g.shape();
+    let m = h_r.len();
+    let hr_cols = h_r.first().map_or(l, |v| v.len());
+    let f_cols = f.first().map_or(k, |v| v.len());
+    if hr_cols == l && f.len() == m && f_cols == k {
+        return Ok(());
+    }
+    let hint = if hr_cols == k && f_cols == l {
+        " (G looks transposed: pass G.T)"
+    } else if m == l && hr_cols == f.len() && f_cols == k {
+        " (h_r looks transposed: pass h_r.T)"
+    } else if f.len() == k && f_cols == m && hr_cols == l {
+        " (f looks transposed: pass f.T)"
+    } else {
+        ""
+    };
+    Err(PyValueError::new_err(format!(
+        "G must be L × K, h_r M × L and f M × K; got G ({l}, {k}), h_r ({m}, {hr_cols}), f ({}, {f_cols}){hint}",
+        f.len()
+    )))
 }
 
 /// The rows of a 2-D array as vectors (row m of `h_r` is h_{r,m}).
@@ -150,6 +191,18 @@ pub fn overrides(
             let key: String = k
                 .extract()
                 .map_err(|_| PyValueError::new_err("override keys must be strings"))?;
+            // The names the reprs use are not fields: say which field each one is.
+            let field = match key.as_str() {
+                "K" => Some("bs_antennas"),
+                "L" => Some("ris_elements"),
+                "M" => Some("users"),
+                _ => None,
+            };
+            if let Some(f) = field {
+                return Err(PyValueError::new_err(format!(
+                    "{key}: not a scenario field; {key} is `{f}` (K, L, M are bs_antennas, ris_elements, users)"
+                )));
+            }
             out.push((key.replace("__", "."), setting_text(&v)?));
         }
     }
@@ -176,6 +229,15 @@ fn setting_text(v: &Bound<'_, PyAny>) -> PyResult<String> {
         } else {
             x.to_string()
         });
+    }
+    // A Python string stays a string (TOML-quoted): `p_max_dbm="30"` is refused as the
+    // number field it names, `design__error_model="vector"` is accepted.
+    if let Ok(s) = v.cast::<PyString>() {
+        let s = s.to_string();
+        return Ok(format!(
+            "\"{}\"",
+            s.replace('\\', "\\\\").replace('"', "\\\"")
+        ));
     }
     Ok(v.str()?.to_string())
 }

@@ -4,6 +4,7 @@
 
 mod convert;
 mod sweep;
+mod wait;
 
 use bdris_channel::{
     ErrorModel, Instance as RsInstance, Preset, Scenario as RsScenario, ScenarioConfig,
@@ -27,10 +28,14 @@ create_exception!(
     Infeasible,
     PyException,
     "The instance is infeasible (a normal outcome, not an error). Attributes: \
-     constraint ('eh', 'qos', 'random' or 'numerics'), user (0-based), required, \
+     constraint ('eh', 'qos', 'random' or 'numerics'), user (0-based; the message counts \
+     users from 1, as the CLI does), required, \
      reachable (W for EH, bit/s/Hz for QoS), proven (a necessary condition fails), \
      message."
 );
+
+/// What `__reduce__` returns: the constructor to call and its arguments.
+type Reduced<'py, A> = (Bound<'py, PyAny>, A);
 
 /// A scenario: how channels are drawn (geometry, arrays, links) and the system
 /// parameters.
@@ -83,11 +88,15 @@ impl Scenario {
 
     /// Realization `index` of seed `seed`: the same channel as `bdris solve --seed S
     /// --index I`.
+    /// Its `seed` is also the default solver seed of `solve` (as the CLI's `--seed`
+    /// seeds both the channel and the solver).
     #[pyo3(signature = (seed, index = 0))]
-    fn realize(&self, seed: u64, index: u64) -> Instance {
-        Instance {
+    fn realize(&self, seed: i128, index: u64) -> PyResult<Instance> {
+        let seed = seed_of(seed)?;
+        Ok(Instance {
             inner: self.inner.realize(seed, index).instance,
-        }
+            seed: Some(seed),
+        })
     }
 
     /// The scenario as TOML (every field), as `--config` reads it.
@@ -95,10 +104,59 @@ impl Scenario {
         self.inner.config().to_toml_string()
     }
 
+    /// A scenario from its TOML text (`to_toml()`, or a file's contents), as `--config`
+    /// reads it.
+    #[staticmethod]
+    fn from_toml(text: &str) -> PyResult<Self> {
+        let cfg = ScenarioConfig::from_toml_str(text, "scenario TOML").map_err(value_error)?;
+        Ok(Scenario {
+            inner: cfg.validate().map_err(value_error)?,
+        })
+    }
+
+    /// The same scenario with fields changed, as `Scenario.preset` takes them
+    /// (`sc.with_params(p_max_dbm=40)`, `overrides={"links.bs_ris.exponent": 2.2}`).
+    #[pyo3(signature = (overrides = None, **kwargs))]
+    fn with_params(
+        &self,
+        overrides: Option<&Bound<'_, PyDict>>,
+        kwargs: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        let mut cfg = self.inner.config().clone();
+        for (k, v) in convert::overrides(overrides, kwargs)? {
+            cfg.set(&k, &v).map_err(value_error)?;
+        }
+        Ok(Scenario {
+            inner: cfg.validate().map_err(value_error)?,
+        })
+    }
+
+    /// Every field as a dict (nested as in the TOML file).
+    #[getter]
+    fn fields<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        json_to_py(
+            py,
+            &serde_json::to_value(self.inner.config()).map_err(value_error)?,
+        )
+    }
+
+    /// Equal when every field is.
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<Scenario>()
+            .is_ok_and(|o| o.get().inner.config().to_toml_string() == self.to_toml())
+    }
+
+    /// Pickled as its TOML: `Scenario.from_toml(sc.to_toml())`.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py, (String,)>> {
+        let from_toml = slf.get_type().getattr("from_toml")?;
+        Ok((from_toml, (slf.get().to_toml(),)))
+    }
+
     fn __repr__(&self) -> String {
         let c = self.inner.config();
         format!(
-            "Scenario(K={}, L={}, M={}, p_max_dbm={}, csi_error_ratio={}, error_model={})",
+            "Scenario(K={}, L={}, M={}, p_max_dbm={}, csi_error_ratio={}, error_model='{}')",
             c.bs_antennas,
             c.ris_elements,
             c.users,
@@ -120,6 +178,10 @@ impl Scenario {
 #[derive(Clone)]
 struct Instance {
     inner: RsInstance,
+    /// The channel seed it was drawn with (`Scenario.realize`): `solve`'s default solver
+    /// seed, as `bdris solve --seed` seeds both. `None` for your own arrays and files
+    /// (solver seed 1, as `bdris solve --instance`).
+    seed: Option<u64>,
 }
 
 #[pymethods]
@@ -136,6 +198,7 @@ impl Instance {
         let g = matrix("G", G)?;
         let hr = rows("h_r", h_r)?;
         let ff = rows("f", f)?;
+        convert::check_shapes(&g, &hr, &ff)?;
         let mut p = *ScenarioConfig::preset(Preset::Default)
             .validate()
             .map_err(value_error)?
@@ -145,6 +208,7 @@ impl Instance {
         }
         Ok(Instance {
             inner: RsInstance::new(g, hr, ff, p).map_err(value_error)?,
+            seed: None,
         })
     }
 
@@ -157,6 +221,7 @@ impl Instance {
         }
         Ok(Instance {
             inner: self.inner.with_params(p).map_err(value_error)?,
+            seed: self.seed,
         })
     }
 
@@ -214,6 +279,7 @@ impl Instance {
     fn from_json(text: &str) -> PyResult<Self> {
         Ok(Instance {
             inner: RsInstance::from_json_str(text, "instance").map_err(value_error)?,
+            seed: None,
         })
     }
 
@@ -222,6 +288,7 @@ impl Instance {
     fn load(path: &str) -> PyResult<Self> {
         Ok(Instance {
             inner: RsInstance::load(path).map_err(value_error)?,
+            seed: None,
         })
     }
 
@@ -233,14 +300,44 @@ impl Instance {
     fn __repr__(&self) -> String {
         let p = self.inner.params();
         format!(
-            "Instance(K={}, L={}, M={}, p_max_w={}, csi_error_ratio={}, error_model={})",
+            "Instance(K={}, L={}, M={}, p_max_dbm={}, csi_error_ratio={}, error_model='{}')",
             self.inner.k(),
             self.inner.l(),
             self.inner.m(),
-            p.p_max_w,
+            bdris_channel::units::w_to_dbm(p.p_max_w),
             p.csi_error_ratio,
             p.error_model
         )
+    }
+
+    /// Equal when the instance files are (the same channels and parameters, bit for bit;
+    /// the default solver seed is not compared).
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<Instance>()
+            .is_ok_and(|o| o.get().inner.to_json_string() == self.inner.to_json_string())
+    }
+
+    /// The channel seed it was drawn with (`solve`'s default solver seed), or None.
+    #[getter]
+    fn seed(&self) -> Option<u64> {
+        self.seed
+    }
+
+    /// Pickled as its instance file and seed (multiprocessing, joblib): the copy solves
+    /// to the same bits.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py, (String, Option<u64>)>> {
+        let restore = slf.get_type().getattr("_restore")?;
+        Ok((restore, (slf.get().inner.to_json_string(), slf.get().seed)))
+    }
+
+    /// The unpickler's constructor.
+    #[staticmethod]
+    fn _restore(text: &str, seed: Option<u64>) -> PyResult<Self> {
+        Ok(Instance {
+            inner: RsInstance::from_json_str(text, "instance").map_err(value_error)?,
+            seed,
+        })
     }
 }
 
@@ -413,18 +510,31 @@ impl Solution {
 
     fn __repr__(&self) -> String {
         format!(
-            "Solution(scheme={}, sum_rate={:.6} bit/s/Hz, feasible={})",
+            "Solution(scheme='{}', sum_rate={:.6} bit/s/Hz, feasible={})",
             self.scheme.name(),
             self.evaluation.sum_rate_bps_hz,
-            self.evaluation.feasible
+            if self.evaluation.feasible {
+                "True"
+            } else {
+                "False"
+            }
         )
     }
 }
 
 /// The solver settings of `bdris solve` with the same options (`AoSettings::from_options`).
+/// A seed from Python: a non-negative integer below 2⁶⁴, or a ValueError naming `seed`.
+fn seed_of(seed: i128) -> PyResult<u64> {
+    u64::try_from(seed).map_err(|_| {
+        value_error(format!(
+            "seed: expected an integer from 0 to 2**64 - 1, got {seed}"
+        ))
+    })
+}
+
 fn settings(
     scheme: &str,
-    seed: u64,
+    seed: i128,
     (effort, stage1): (&str, Option<&str>),
     beta_mode: Option<&str>,
     max_outer: usize,
@@ -440,7 +550,7 @@ fn settings(
         .map(str::parse::<BetaMode>)
         .transpose()
         .map_err(value_error)?;
-    let st = AoSettings::from_options(effort, stage1, beta_mode, max_outer, starts, seed)
+    let st = AoSettings::from_options(effort, stage1, beta_mode, max_outer, starts, seed_of(seed)?)
         .map_err(value_error)?;
     Ok((scheme, st))
 }
@@ -498,13 +608,13 @@ fn infeasible(py: Python<'_>, i: &bdris_system::Infeasibility) -> PyErr {
 /// `bdris.Infeasible` (with the constraint, user and numbers) if the instance is
 /// infeasible, `ValueError` for bad options.
 #[pyfunction]
-#[pyo3(signature = (inst, scheme = "proposed", seed = 1, effort = "default", error_model = None, beta_mode = None, max_outer = 20, starts = None, stage1 = None))]
+#[pyo3(signature = (inst, scheme = "proposed", seed = None, effort = "default", error_model = None, beta_mode = None, max_outer = 20, starts = None, stage1 = None))]
 #[allow(clippy::too_many_arguments)]
 fn solve(
     py: Python<'_>,
     inst: &Instance,
     scheme: &str,
-    seed: u64,
+    seed: Option<i128>,
     effort: &str,
     error_model: Option<&str>,
     beta_mode: Option<&str>,
@@ -512,6 +622,7 @@ fn solve(
     starts: Option<usize>,
     stage1: Option<&str>,
 ) -> PyResult<Solution> {
+    let seed = seed.unwrap_or(inst.seed.unwrap_or(1).into());
     let (scheme, st) = settings(scheme, seed, (effort, stage1), beta_mode, max_outer, starts)?;
     let inst = with_model(&inst.inner, model_option(error_model)?)?;
     let out = py.detach(|| run(&inst, scheme, &st));
@@ -531,51 +642,106 @@ fn run(
     Ok(solve_scheme(inst, scheme, st)?.outcome)
 }
 
-/// Solves every instance of `instances` in parallel (rayon, one task per instance) with
-/// the options of `solve`; returns a list with a Solution or the `bdris.Infeasible`
-/// exception (not raised) per instance, in order: the same results as a loop of `solve`.
+/// Solves every instance of `instances` (a list, a generator, any iterable of Instance)
+/// in parallel (rayon, one task per instance) with the options of `solve`; returns a
+/// list with a Solution or the `bdris.Infeasible` exception (not raised) per instance, in
+/// order: the same results as a loop of `solve`. `progress(done, total)` is called as
+/// solves finish (tqdm: `progress=lambda d, t: bar.update(d - bar.n)`). Ctrl-C (or an
+/// exception from `progress`) stops after the solves in progress and raises it with
+/// `.results`: the list so far, None where an instance was not solved.
 #[pyfunction]
-#[pyo3(signature = (instances, scheme = "proposed", seed = 1, effort = "default", error_model = None, beta_mode = None, max_outer = 20, starts = None, stage1 = None))]
+#[pyo3(signature = (instances, scheme = "proposed", seed = None, effort = "default", error_model = None, beta_mode = None, max_outer = 20, starts = None, stage1 = None, progress = None))]
 #[allow(clippy::too_many_arguments)]
 fn solve_many<'py>(
     py: Python<'py>,
-    instances: Vec<Bound<'py, Instance>>,
+    instances: &Bound<'py, PyAny>,
     scheme: &str,
-    seed: u64,
+    seed: Option<i128>,
     effort: &str,
     error_model: Option<&str>,
     beta_mode: Option<&str>,
     max_outer: usize,
     starts: Option<usize>,
     stage1: Option<&str>,
+    progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyList>> {
-    let (scheme, st) = settings(scheme, seed, (effort, stage1), beta_mode, max_outer, starts)?;
+    let (scheme, st) = settings(
+        scheme,
+        seed.unwrap_or(1),
+        (effort, stage1),
+        beta_mode,
+        max_outer,
+        starts,
+    )?;
     let model = model_option(error_model)?;
-    let insts = instances
-        .iter()
-        .map(|i| with_model(&i.get().inner, model))
-        .collect::<PyResult<Vec<_>>>()?;
-    let outs = py.detach(|| {
-        insts
-            .par_iter()
-            .map(|i| run(i, scheme, &st))
-            .collect::<Vec<_>>()
-    });
-    let items = outs
-        .into_iter()
-        .zip(&insts)
-        .map(|(o, inst)| -> PyResult<Bound<'py, PyAny>> {
-            match o.map_err(value_error)? {
-                Outcome::Solved(s) => Ok(Bound::new(
+    let mut insts = Vec::new();
+    for (i, item) in instances
+        .try_iter()
+        .map_err(|_| value_error("instances: expected an iterable of bdris.Instance"))?
+        .enumerate()
+    {
+        let item = item?;
+        let inst = item.cast::<Instance>().map_err(|_| {
+            value_error(format!(
+                "instances[{i}]: expected a bdris.Instance, got {}",
+                item.get_type()
+                    .name()
+                    .map(|n| n.to_string())
+                    .unwrap_or_default()
+            ))
+        })?;
+        // Each instance's solver seed as `solve` would take it.
+        let s = match seed {
+            Some(s) => seed_of(s)?,
+            None => inst.get().seed.unwrap_or(1),
+        };
+        insts.push((with_model(&inst.get().inner, model)?, s));
+    }
+    let total = insts.len() as u64;
+    let done = std::sync::atomic::AtomicU64::new(0);
+    let cancel = std::sync::atomic::AtomicBool::new(false);
+    use std::sync::atomic::Ordering;
+    let (outs, interrupt) = wait::run_interruptible(
+        py,
+        progress.as_ref(),
+        || (done.load(Ordering::SeqCst), total),
+        &cancel,
+        || {
+            insts
+                .par_iter()
+                .map(|(i, s)| {
+                    if cancel.load(Ordering::SeqCst) {
+                        return None;
+                    }
+                    let mut st = st.clone();
+                    st.seed = *s;
+                    let out = run(i, scheme, &st);
+                    done.fetch_add(1, Ordering::SeqCst);
+                    Some(out)
+                })
+                .collect::<Vec<_>>()
+        },
+    );
+    let mut items = Vec::with_capacity(outs.len());
+    for (o, (inst, _)) in outs.into_iter().zip(&insts) {
+        items.push(match o {
+            None => py.None().into_bound(py),
+            Some(o) => match o.map_err(value_error)? {
+                Outcome::Solved(s) => Bound::new(
                     py,
                     Solution::from_solved(&s, scheme, inst.params().error_model),
                 )?
-                .into_any()),
-                Outcome::Infeasible(i) => Ok(infeasible(py, &i).value(py).clone().into_any()),
-            }
-        })
-        .collect::<PyResult<Vec<_>>>()?;
-    PyList::new(py, items)
+                .into_any(),
+                Outcome::Infeasible(i) => infeasible(py, &i).value(py).clone().into_any(),
+            },
+        });
+    }
+    let list = PyList::new(py, items)?;
+    if let Some(e) = interrupt {
+        let _ = e.value(py).setattr("results", &list);
+        return Err(e);
+    }
+    Ok(list)
 }
 
 /// A design from a Solution or a dict {"theta", "v0", "V", "beta"} of arrays, with the
@@ -620,21 +786,23 @@ fn evaluate<'py>(
 }
 
 /// Checks a design against `n` sampled CSI errors of `model` (covariance: ‖ΔH_m‖₂ ≤ δ_m²;
-/// vector: ‖Δh_m‖ ≤ δ_m) drawn with `seed`, as `bdris solve --verify`: QoS and EH outage
-/// fractions and the true sum-rate. A Solution is checked with the common-rate split it
+/// vector: ‖Δh_m‖ ≤ δ_m; default: the model the design was made robust to) drawn with
+/// `seed`, as `bdris solve --verify`: QoS and EH outage fractions and the true sum-rate. A Solution is checked with the common-rate split it
 /// was made with (its error model; ϱ = 0 for a non-robust design).
 #[pyfunction]
-#[pyo3(signature = (inst, design, n = 1000, model = "vector", seed = 1))]
+#[pyo3(signature = (inst, design, n = 1000, model = None, seed = 1))]
 fn verify<'py>(
     py: Python<'py>,
     inst: &Instance,
     design: &Bound<'py, PyAny>,
     n: usize,
-    model: &str,
-    seed: u64,
+    model: Option<&str>,
+    seed: i128,
 ) -> PyResult<Bound<'py, PyAny>> {
+    let seed = seed_of(seed)?;
     let (d, scheme, made_for) = design_of(&inst.inner, design)?;
-    let model: ErrorModel = model.parse().map_err(value_error)?;
+    // By default the errors the design was made robust to.
+    let model: ErrorModel = model_option(model)?.unwrap_or(made_for);
     // The split the design was made with: on its scheme's design instance, under the
     // error model it was made robust to.
     let designed_for = scheme

@@ -9,7 +9,6 @@ use pyo3::types::{PyDict, PyList};
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-use std::time::Duration;
 
 /// What the runner tells Python: counts the main thread reads for `progress`, notes on
 /// stderr if `verbose`, and the interrupt flag the main thread sets on Ctrl-C.
@@ -122,45 +121,22 @@ pub fn run_sweep<'py>(
         reporter: report.clone(),
         stop_after: None,
     };
-    // The run goes on a thread of its own; this thread keeps the interpreter's signal
-    // handlers and the progress callback, waking every 100 ms without the GIL.
-    let result = std::thread::scope(|scope| -> PyResult<Result<(), StudyError>> {
-        let job = scope.spawn(|| bdris_study::run(std::slice::from_ref(&s), &opts));
-        let mut shown = (u64::MAX, u64::MAX);
-        let mut interrupt: Option<PyErr> = None;
-        loop {
-            let finished = py.detach(|| {
-                std::thread::sleep(Duration::from_millis(100));
-                job.is_finished()
-            });
-            if interrupt.is_none() {
-                if let Err(e) = py.check_signals() {
-                    report.cancel.store(true, Ordering::SeqCst);
-                    interrupt = Some(e);
-                }
-            }
-            let now = (
+    let (outcome, interrupt) = crate::wait::run_interruptible(
+        py,
+        progress.as_ref(),
+        || {
+            (
                 report.done.load(Ordering::SeqCst),
                 report.total.load(Ordering::SeqCst),
-            );
-            if let (Some(cb), true) = (&progress, now != shown && interrupt.is_none()) {
-                if let Err(e) = cb.call1(now) {
-                    report.cancel.store(true, Ordering::SeqCst);
-                    interrupt = Some(e);
-                }
-                shown = now;
-            }
-            if finished {
-                break;
-            }
-        }
-        let outcome = job.join().expect("the sweep thread does not panic");
-        match interrupt {
-            Some(e) => Err(e),
-            None => Ok(outcome),
-        }
-    })?;
-    result.map_err(study_error)?;
+            )
+        },
+        &report.cancel,
+        || bdris_study::run(std::slice::from_ref(&s), &opts),
+    );
+    if let Some(e) = interrupt {
+        return Err(e);
+    }
+    outcome.map_err(study_error)?;
     let dir = out.join(s.dir_name());
     let csv = dir.join(format!("{}.csv", s.dir_name()));
     let rows = PyList::empty(py);

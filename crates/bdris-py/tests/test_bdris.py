@@ -88,14 +88,14 @@ def test_instance_from_arrays_round_trips():
 def test_bad_arrays_raise_value_error_naming_the_field():
     inst = realize(1)
     with pytest.raises(ValueError, match=r"^G: expected a 2-D numpy array of dtype complex128"):
-        bdris.Instance(inst.G.real, inst.h_r, inst.f)
+        bdris.Instance(inst.G.real.astype(np.float32), inst.h_r, inst.f)
     with pytest.raises(ValueError, match=r"^h_r"):
         bdris.Instance(inst.G, inst.h_r[0], inst.f)  # 1-D
     bad = inst.G.copy()
     bad[2, 1] = np.nan
     with pytest.raises(ValueError, match=r"G\[2\]\[1\]"):
         bdris.Instance(bad, inst.h_r, inst.f)
-    with pytest.raises(ValueError, match=r"h_r\[0\]"):
+    with pytest.raises(ValueError, match=r"G must be L × K, h_r M × L and f M × K; got G \(30, 3\), h_r \(4, 29\), f \(4, 3\)"):
         bdris.Instance(inst.G, inst.h_r[:, :29], inst.f)  # L mismatch
     with pytest.raises(ValueError, match=r"^p_max_dbm"):
         bdris.Instance(inst.G, inst.h_r, inst.f, p_max_dbm="loud")
@@ -302,3 +302,95 @@ def test_run_sweep_stops_on_interrupt_and_resumes():
         res = bdris.run_sweep(6, resume=True, **kw)
         assert len(records_of(results)) == 2 * 3 * 6
         assert len(res["rows"]) == 2 * 3
+
+
+def test_shapes_are_checked_together_and_float64_is_taken():
+    inst = realize(1)
+    with pytest.raises(ValueError, match=r"got G \(3, 30\), h_r \(4, 30\), f \(4, 3\) \(G looks transposed"):
+        bdris.Instance(inst.G.T.copy(), inst.h_r, inst.f)
+    with pytest.raises(ValueError, match=r"h_r looks transposed"):
+        bdris.Instance(inst.G, inst.h_r.T.copy(), inst.f)
+    # A real float64 channel is upcast exactly.
+    real = bdris.Instance(inst.G.real.copy(), inst.h_r.real.copy(), inst.f.real.copy())
+    assert np.array_equal(real.G, inst.G.real.astype(complex))
+
+
+def test_objects_pickle_compare_and_print_as_python():
+    import pickle
+
+    sc = bdris.Scenario.preset("default", p_max_dbm=35)
+    assert pickle.loads(pickle.dumps(sc)) == sc
+    assert bdris.Scenario.from_toml(sc.to_toml()) == sc
+    assert sc.with_params(p_max_dbm=40).fields["p_max_dbm"] == 40
+    assert sc != bdris.Scenario.preset()
+    inst = sc.realize(7)
+    back = pickle.loads(pickle.dumps(inst))
+    assert back == inst and back.seed == 7
+    assert bdris.Instance.from_json(inst.to_json()) == inst
+    assert "p_max_dbm=35" in repr(inst) and "error_model='covariance'" in repr(inst)
+    sol = bdris.solve(inst, effort="fast")
+    assert "feasible=True" in repr(sol)
+    # The copy solves to the same bits (its default solver seed came along).
+    assert bdris.solve(back, effort="fast").sum_rate == sol.sum_rate
+
+
+def test_options_that_are_no_fields_or_numbers_are_refused():
+    inst = realize(1)
+    with pytest.raises(ValueError, match=r"^K: not a scenario field; K is `bs_antennas`"):
+        bdris.Scenario.preset(K=4)
+    with pytest.raises(ValueError, match=r"p_max_dbm.*not a number"):
+        inst.with_params(p_max_dbm="30")
+    assert inst.with_params(design__error_model="vector").params["error_model"] == "vector"
+    with pytest.raises(ValueError, match=r"^seed: expected an integer from 0"):
+        bdris.solve(inst, seed=-1)
+    with pytest.raises(ValueError, match=r"^seed"):
+        bdris.Scenario.preset().realize(-3)
+
+
+def test_the_seed_rule_is_the_clis():
+    # realize(seed=7) then solve: the channel and the solver seed of `bdris solve --seed 7`.
+    inst = bdris.Scenario.preset().realize(7)
+    sol = bdris.solve(inst, scheme="b2")
+    out = subprocess.run(
+        [os.environ["BDRIS_BIN"], "solve", "--seed", "7", "--scheme", "b2", "--json"],
+        check=True,
+        capture_output=True,
+    )
+    assert json.loads(out.stdout)["sum_rate_bps_hz"] == sol.sum_rate
+    # An explicit seed wins, as --solver-seed does.
+    assert bdris.solve(inst, scheme="b2", seed=1).sum_rate == bdris.solve(
+        bdris.Instance.from_json(inst.to_json()), scheme="b2"
+    ).sum_rate
+
+
+def test_verify_defaults_to_the_designs_error_model():
+    inst = realize(2)
+    sol = bdris.solve(inst, effort="fast")
+    assert sol.error_model == "covariance"
+    assert bdris.verify(inst, sol, n=100) == bdris.verify(inst, sol, n=100, model="covariance")
+    # A covariance-robust design has no QoS outage under the errors it was made for.
+    assert bdris.verify(inst, sol, n=100)["qos_outage"] == 0.0
+
+
+def test_solve_many_takes_any_iterable_reports_progress_and_stops():
+    seen = []
+    gen = (realize(s) for s in range(1, 4))
+    many = bdris.solve_many(gen, effort="fast", progress=lambda d, t: seen.append((d, t)))
+    assert len(many) == 3 and seen[-1] == (3, 3)
+    # Each instance with its own seed, as a loop of solve.
+    for s, got in zip(range(1, 4), many):
+        assert got.sum_rate == bdris.solve(realize(s), effort="fast").sum_rate
+
+    def stop(done, total):
+        if done >= 1:
+            raise KeyboardInterrupt
+
+    insts = [realize(s) for s in range(1, 9)]
+    with pytest.raises(KeyboardInterrupt) as e:
+        bdris.solve_many(insts, effort="default", progress=stop)
+    partial = e.value.results
+    assert len(partial) == 8
+    finished = [p for p in partial if p is not None]
+    assert 1 <= len(finished) < 8
+    with pytest.raises(ValueError, match=r"instances\[1\]: expected a bdris.Instance"):
+        bdris.solve_many([insts[0], "nope"])
