@@ -110,6 +110,34 @@ fn shards_merged_and_a_resumed_run_equal_the_whole_run() {
     ] {
         assert!(full.join("fig6").join(f).exists(), "{f}");
     }
+    // The CSV's means and standard errors are the records' (Mbit/s): the sample mean and
+    // the sample standard deviation (n − 1) over √n, per series and point.
+    let rows = bdris_study::figure_csv::read(&full.join("fig6/fig6.csv")).unwrap();
+    assert_eq!(rows.len(), s.series.len() * s.x.len());
+    for row in &rows {
+        let p = &row.point;
+        let xi = s.x.iter().position(|&x| x == p.x).unwrap();
+        let v: Vec<f64> = recs
+            .iter()
+            .filter(|r| r.series == p.series && r.x == xi)
+            .map(|r| r.sum_rate_bps_hz * bw)
+            .collect();
+        let n = v.len() as f64;
+        let mean = v.iter().sum::<f64>() / n;
+        let sd = (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+        assert_eq!(p.count, v.len());
+        assert!(
+            (p.mean - mean).abs() <= 1e-12 * mean.abs(),
+            "{} vs {mean}",
+            p.mean
+        );
+        assert!(
+            (p.stderr - sd / n.sqrt()).abs() <= 1e-12 * (sd / n.sqrt()),
+            "stderr {} vs {}",
+            p.stderr,
+            sd / n.sqrt()
+        );
+    }
     // Again without resume: refused, nothing touched.
     let e = bdris_study::run(&[fig6()], &opts(&full)).unwrap_err();
     assert!(

@@ -26,6 +26,20 @@ fn close(ours: f64, theirs: f64, what: &str) {
     );
 }
 
+/// Relative agreement to 1e-9 with no absolute floor: for the watt-scale fields (Ψ, RF
+/// input, harvested RF share, δ², ‖h‖²: 1e-11 to 1e-9 W), where a 1e-12 floor would let
+/// a 10 % error through.
+fn close_relative(ours: f64, theirs: f64, what: &str) {
+    let tol = 1e-9 * theirs.abs().max(ours.abs());
+    assert!(
+        (ours - theirs).abs() <= tol,
+        "{what}: ours {ours:e}, theirs {theirs:e}"
+    );
+}
+
+/// The fields of a user's evaluation in watts (or W-scale channel gains).
+const WATT_SCALE: [&str; 5] = ["delta2", "gain_h2", "rf_in_w", "eh_rf_w", "psi_w"];
+
 #[test]
 fn evaluator_matches_the_independent_implementation() {
     let dir = testdata();
@@ -56,6 +70,11 @@ fn evaluator_matches_the_independent_implementation() {
                     Value::Bool(b) => {
                         assert_eq!(mine.as_bool(), Some(*b), "instance {n} user {u} {key}")
                     }
+                    Value::Number(x) if WATT_SCALE.contains(&key.as_str()) => close_relative(
+                        mine.as_f64().unwrap(),
+                        x.as_f64().unwrap(),
+                        &format!("instance {n} user {u} {key}"),
+                    ),
                     Value::Number(x) => close(
                         mine.as_f64().unwrap(),
                         x.as_f64().unwrap(),
