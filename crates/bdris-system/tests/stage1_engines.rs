@@ -80,6 +80,60 @@ fn one_user_reaches_the_matched_filter_bound_on_both_engines() {
     }
 }
 
+/// The SDR engine's convexified problem is tight at its expansion point: every Taylor
+/// bound of log2 is linearized at the current precoders, so the current (rank-one,
+/// feasible) point is feasible for it with its exact worst-case sum-rate as objective,
+/// and the first solve's optimum is at least that sum-rate (to the solver's 1e-6 gap).
+/// From a converged design, where nothing is left to gain, it is also no higher than the
+/// rate any rank-one point reaches by more than the relaxation gap. A bound linearized
+/// elsewhere (the expansion point's interference taken from the wrong term) is still a
+/// valid bound but not tight there, and its optimum falls below the current rate.
+///
+/// Tolerance: 5e-5 relative. Seeds 1–10 of the default preset give −1.2e-5 to +2.5e-3
+/// (Clarabel's 1e-6 gaps on the scaled problem); the bound linearized at the private
+/// instead of the interference term gives −9.6e-5 to −3.7e-2 on seeds 1–7, 9 and 10.
+#[test]
+fn the_sdr_surrogate_is_tight_at_its_expansion_point() {
+    const GAP: f64 = 5e-5;
+    use bdris_system::{AoSettings, Effort, Outcome, eh, eval::effective_channels, solve};
+    for seed in 1..=6 {
+        let inst = ScenarioConfig::preset(Preset::Default)
+            .validate()
+            .unwrap()
+            .realize(seed, 0)
+            .instance;
+        let mut st = AoSettings::with_effort(Effort::Fast);
+        st.stage1.engine = Stage1Engine::Sdr;
+        let Outcome::Solved(s) = solve(&inst, &st).unwrap() else {
+            panic!("the default preset is feasible");
+        };
+        let d = &s.design;
+        let h = effective_channels(&inst, &d.theta);
+        let psi = eh::psi(&inst.params().eh).unwrap();
+        let streams = d.streams();
+        let refs: Vec<&CVec> = streams.iter().collect();
+        let current = feasible_sum_rate(&inst, &h, &refs, &d.beta, psi).unwrap();
+        let mut s1 = Stage1Settings::default();
+        s1.engine = Stage1Engine::Sdr;
+        s1.sca.max_iters = 1;
+        let input = Stage1Input {
+            inst: &inst,
+            h: &h,
+            streams: &streams,
+            beta: &d.beta,
+            psi,
+            goal: Stage1Goal::SumRate,
+        };
+        let out = stage1(&input, &s1, &mut ChaCha8Rng::seed_from_u64(1)).unwrap();
+        assert!(out.stalled.is_none(), "seed {seed}: {:?}", out.stalled);
+        assert!(
+            out.relaxed_objective >= current * (1.0 - GAP),
+            "seed {seed}: the surrogate's optimum {} is below the current rate {current}",
+            out.relaxed_objective
+        );
+    }
+}
+
 /// Malformed Stage-1 input is an error naming the field, on either engine.
 #[test]
 fn bad_input_names_the_field() {
