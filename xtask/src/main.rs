@@ -37,6 +37,7 @@ fn main() -> ExitCode {
         "test" => to_exit(ensure_blas().and_then(|()| run_tests(&args[1..]))),
         "ci" => to_exit(ensure_blas().and_then(|()| ci())),
         "python" => to_exit(ensure_blas().and_then(|()| python(&args[1..]))),
+        "mutants" => to_exit(ensure_blas().and_then(|()| mutants(&args[1..]))),
         _ => to_exit(ensure_blas().and_then(|()| run_bdris(&args))),
     }
 }
@@ -49,6 +50,8 @@ fn usage() -> String {
        blas           check (and install if possible) the system BLAS only\n  \
        python [--wheel]  build the Python module and run its tests in a throwaway venv\n                 \
                       (--wheel: build the wheel with maturin and test the installed wheel)\n  \
+       mutants [PATH…] mutation testing (cargo-mutants) of PATH, or of every file that\n                 \
+                      computes results; judged by the tests of the file's package\n  \
        <other>        run the `bdris` binary with these arguments, e.g.\n                 \
                       `cargo xtask channel --seed 1`, `cargo xtask solve --help`"
         .to_string()
@@ -345,6 +348,104 @@ fn target_dir() -> std::path::PathBuf {
                 .expect("xtask lives in the workspace")
                 .join("target")
         })
+}
+
+/// The files that compute results, for `cargo xtask mutants` without a path.
+const MUTANTS_FILES: [&str; 29] = [
+    "crates/bdris-system/src/eval.rs",
+    "crates/bdris-system/src/eh.rs",
+    "crates/bdris-system/src/stage1.rs",
+    "crates/bdris-system/src/stage1_sdr.rs",
+    "crates/bdris-system/src/stage1_socp.rs",
+    "crates/bdris-system/src/stage2.rs",
+    "crates/bdris-system/src/stage3.rs",
+    "crates/bdris-system/src/ao.rs",
+    "crates/bdris-system/src/starts.rs",
+    "crates/bdris-system/src/schemes.rs",
+    "crates/bdris-convex/src/model.rs",
+    "crates/bdris-convex/src/sca.rs",
+    "crates/bdris-convex/src/rank_one.rs",
+    "crates/bdris-convex/src/robust.rs",
+    "crates/bdris-manifold/src/solver.rs",
+    "crates/bdris-manifold/src/linesearch.rs",
+    "crates/bdris-manifold/src/unitary.rs",
+    "crates/bdris-manifold/src/unitary_lie.rs",
+    "crates/bdris-manifold/src/stiefel.rs",
+    "crates/bdris-manifold/src/circle.rs",
+    "crates/bdris-manifold/src/blocks.rs",
+    "crates/bdris-manifold/src/linalg.rs",
+    "crates/bdris-channel/src/link.rs",
+    "crates/bdris-channel/src/array.rs",
+    "crates/bdris-channel/src/csi.rs",
+    "crates/bdris-study/src/aggregate.rs",
+    "crates/bdris-study/src/gain.rs",
+    "crates/bdris-study/src/figure_csv.rs",
+    "crates/bdris-study/src/trends.rs",
+];
+
+/// `cargo xtask mutants [PATH…]`: cargo-mutants on the given files (default:
+/// [`MUTANTS_FILES`]; settings in `.cargo/mutants.toml`), each judged by its own package's tests (a mutant of
+/// bdris-system is caught by bdris-system's tests, as a user's change would be). Results
+/// in `target/mutants/FILE/mutants.out/` (caught.txt, missed.txt, timeout.txt, unviable.txt).
+fn mutants(paths: &[String]) -> Step {
+    let have = cargo()
+        .args(["mutants", "--version"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !have {
+        eprintln!(
+            "xtask: cargo-mutants is not installed; install it once with\n\n    cargo install cargo-mutants --locked\n"
+        );
+        return Err(1);
+    }
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("xtask lives in the workspace")
+        .to_path_buf();
+    let files: Vec<String> = if paths.is_empty() {
+        MUTANTS_FILES.iter().map(|f| f.to_string()).collect()
+    } else {
+        paths.to_vec()
+    };
+    for file in files {
+        let Some(package) = file
+            .strip_prefix("crates/")
+            .and_then(|r| r.split('/').next())
+            .filter(|p| p.starts_with("bdris-"))
+        else {
+            eprintln!("xtask mutants: {file}: expected a path crates/bdris-…/src/….rs");
+            return Err(1);
+        };
+        let stem = file.trim_end_matches(".rs").replace('/', "_");
+        let out = target_dir().join("mutants").join(&stem);
+        let label = format!(
+            "cargo mutants --file {file} --test-package {package} --output {}",
+            out.display()
+        );
+        eprintln!("xtask: {label}");
+        let status = seeded(
+            cargo()
+                .current_dir(&root)
+                .args(["mutants", "--workspace", "--file", &file, "--test-package", package])
+                .arg("--output")
+                .arg(&out),
+        )
+        .status();
+        // cargo-mutants exits 2 when mutants were missed and 3 on timeouts: a result to
+        // read (OUT/mutants.out/missed.txt), not a failure of the run.
+        match status.map(|s| s.code()) {
+            Ok(Some(0 | 2 | 3)) => {}
+            Ok(code) => {
+                eprintln!("xtask: `{label}` failed (exit status {code:?})");
+                return Err(1);
+            }
+            Err(e) => {
+                eprintln!("xtask: could not start cargo mutants: {e}");
+                return Err(1);
+            }
+        }
+    }
+    Ok(())
 }
 
 fn run_bdris(args: &[String]) -> Step {
