@@ -418,6 +418,10 @@ fn mutants(paths: &[String]) -> Step {
         };
         let stem = file.trim_end_matches(".rs").replace('/', "_");
         let out = target_dir().join("mutants").join(&stem);
+        if let Err(e) = std::fs::create_dir_all(&out) {
+            eprintln!("xtask mutants: {}: {e}", out.display());
+            return Err(1);
+        }
         let label = format!(
             "cargo mutants --file {file} --test-package {package} --output {}",
             out.display()
