@@ -430,7 +430,14 @@ fn mutants(paths: &[String]) -> Step {
         let status = seeded(
             cargo()
                 .current_dir(&root)
-                .args(["mutants", "--workspace", "--file", &file, "--test-package", package])
+                .args([
+                    "mutants",
+                    "--workspace",
+                    "--file",
+                    &file,
+                    "--test-package",
+                    package,
+                ])
                 .arg("--output")
                 .arg(&out),
         )

@@ -45,29 +45,113 @@ fn header(mean: &str, stderr: &str) -> Vec<String> {
 /// Writes `rows` to `path` with the mean and standard error columns named `mean` and
 /// `stderr` (one of [`MEANS`]).
 pub(crate) fn write(path: &Path, mean: &str, stderr: &str, rows: &[Row]) -> Msg<()> {
+    write_table(
+        path,
+        &header(mean, stderr),
+        rows.iter().map(|r| {
+            let p = &r.point;
+            vec![
+                p.series.to_string(),
+                r.label.clone(),
+                r.scheme.clone(),
+                p.x.to_string(),
+                p.mean.to_string(),
+                p.stderr.to_string(),
+                p.feasible.to_string(),
+                p.count.to_string(),
+                p.ao_iterations.to_string(),
+                p.time_s.to_string(),
+            ]
+        }),
+    )
+}
+
+/// Writes a header and rows to `path` with the csv crate (fields quoted where they need
+/// it); errors name the file.
+fn write_table<H: AsRef<[u8]>>(
+    path: &Path,
+    header: &[H],
+    rows: impl IntoIterator<Item = Vec<String>>,
+) -> Msg<()> {
     let fail = |e: csv::Error| format!("{}: {e}", path.display());
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(header(mean, stderr)).map_err(fail)?;
+    w.write_record(header).map_err(fail)?;
     for r in rows {
-        let p = &r.point;
-        w.write_record([
-            p.series.to_string(),
-            r.label.clone(),
-            r.scheme.clone(),
-            p.x.to_string(),
-            p.mean.to_string(),
-            p.stderr.to_string(),
-            p.feasible.to_string(),
-            p.count.to_string(),
-            p.ao_iterations.to_string(),
-            p.time_s.to_string(),
-        ])
-        .map_err(fail)?;
+        w.write_record(&r).map_err(fail)?;
     }
     let bytes = w
         .into_inner()
         .map_err(|e| format!("{}: {e}", path.display()))?;
     std::fs::write(path, bytes).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// A CSV read back: its header and its data rows with their line numbers.
+struct Table<'a> {
+    path: &'a Path,
+    head: csv::StringRecord,
+    rows: Vec<(u64, csv::StringRecord)>,
+}
+
+impl Table<'_> {
+    fn at(&self, line: u64, why: &str) -> String {
+        format!("{}: line {line}: {why}", self.path.display())
+    }
+
+    /// Field `k` of a row as a finite number.
+    fn num(&self, (line, rec): &(u64, csv::StringRecord), k: usize) -> Msg<f64> {
+        rec[k]
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| {
+                self.at(
+                    *line,
+                    &format!("{} `{}` is not a finite number", &self.head[k], &rec[k]),
+                )
+            })
+    }
+
+    /// Field `k` of a row as a count.
+    fn whole(&self, (line, rec): &(u64, csv::StringRecord), k: usize) -> Msg<usize> {
+        rec[k].parse::<usize>().map_err(|_| {
+            self.at(
+                *line,
+                &format!("{} `{}` is not a count", &self.head[k], &rec[k]),
+            )
+        })
+    }
+}
+
+/// Reads `path`: a header `known` accepts (else the error says `expected`), then at least
+/// one data row. Errors name the file and line: an empty or binary file, a foreign header
+/// (a CSV without one would lose its first row), a row of the wrong width.
+fn read_table<'a>(
+    path: &'a Path,
+    known: impl Fn(&csv::StringRecord) -> bool,
+    expected: &str,
+) -> Msg<Table<'a>> {
+    let mut r = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .from_path(path)
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut records = r.records();
+    let at = |line: u64, why: &str| format!("{}: line {line}: {why}", path.display());
+    let head = match records.next() {
+        None => return Err(at(1, "empty file")),
+        Some(h) => h.map_err(|e| at(1, &e.to_string()))?,
+    };
+    if !known(&head) {
+        return Err(at(1, expected));
+    }
+    let mut rows = Vec::new();
+    for rec in records {
+        let rec = rec.map_err(|e| at(e.position().map_or(0, |p| p.line()), &e.to_string()))?;
+        rows.push((rec.position().map_or(0, |p| p.line()), rec));
+    }
+    if rows.is_empty() {
+        return Err(format!("{}: no data rows", path.display()));
+    }
+    Ok(Table { path, head, rows })
 }
 
 /// Reads a figure CSV: its rows, in file order. An error names the file and line: a
@@ -79,71 +163,39 @@ pub fn read(path: &Path) -> Result<Vec<Row>, StudyError> {
 }
 
 fn read_msg(path: &Path) -> Msg<Vec<Row>> {
-    let mut r = csv::ReaderBuilder::new()
-        .has_headers(false)
-        .from_path(path)
-        .map_err(|e| format!("{}: {e}", path.display()))?;
-    let mut records = r.records();
-    let at = |line: u64, why: &str| format!("{}: line {line}: {why}", path.display());
-    let head = match records.next() {
-        None => return Err(at(1, "empty file")),
-        Some(h) => h.map_err(|e| at(1, &e.to_string()))?,
-    };
-    let known = MEANS
+    let expected = format!(
+        "not a figure CSV header (expected `{}` or its outage form)",
+        header(MEANS[0].0, MEANS[0].1).join(",")
+    );
+    let table = read_table(
+        path,
+        |head| {
+            MEANS
+                .iter()
+                .any(|(m, s)| head.iter().eq(header(m, s).iter().map(String::as_str)))
+        },
+        &expected,
+    )?;
+    table
+        .rows
         .iter()
-        .any(|(m, s)| head.iter().eq(header(m, s).iter().map(String::as_str)));
-    if !known {
-        return Err(at(
-            1,
-            &format!(
-                "not a figure CSV header (expected `{}` or its outage form)",
-                header(MEANS[0].0, MEANS[0].1).join(",")
-            ),
-        ));
-    }
-    let mut rows = Vec::new();
-    for rec in records {
-        let rec = rec.map_err(|e| {
-            let line = e.position().map_or(0, |p| p.line());
-            at(line, &e.to_string())
-        })?;
-        let line = rec.position().map_or(0, |p| p.line());
-        let num = |k: usize| -> Result<f64, String> {
-            rec[k]
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| {
-                    at(
-                        line,
-                        &format!("{} `{}` is not a finite number", &head[k], &rec[k]),
-                    )
-                })
-        };
-        let whole = |k: usize| -> Result<usize, String> {
-            rec[k]
-                .parse::<usize>()
-                .map_err(|_| at(line, &format!("{} `{}` is not a count", &head[k], &rec[k])))
-        };
-        rows.push(Row {
-            label: rec[1].to_string(),
-            scheme: rec[2].to_string(),
-            point: CurvePoint {
-                series: whole(0)?,
-                x: num(3)?,
-                mean: num(4)?,
-                stderr: num(5)?,
-                feasible: num(6)?,
-                count: whole(7)?,
-                ao_iterations: num(8)?,
-                time_s: num(9)?,
-            },
-        });
-    }
-    if rows.is_empty() {
-        return Err(format!("{}: no data rows", path.display()));
-    }
-    Ok(rows)
+        .map(|row| {
+            Ok(Row {
+                label: row.1[1].to_string(),
+                scheme: row.1[2].to_string(),
+                point: CurvePoint {
+                    series: table.whole(row, 0)?,
+                    x: table.num(row, 3)?,
+                    mean: table.num(row, 4)?,
+                    stderr: table.num(row, 5)?,
+                    feasible: table.num(row, 6)?,
+                    count: table.whole(row, 7)?,
+                    ao_iterations: table.num(row, 8)?,
+                    time_s: table.num(row, 9)?,
+                },
+            })
+        })
+        .collect()
 }
 
 /// The header of a gain CSV (`NAME-gain.csv`, [`crate::gain`]).
@@ -173,30 +225,26 @@ pub struct GainRow {
 /// Writes the gain points of sweep `s` to `path` (an interval of fewer than two
 /// realizations is left empty).
 pub(crate) fn write_gains(path: &Path, s: &Sweep, gains: &[GainPoint]) -> Msg<()> {
-    let fail = |e: csv::Error| format!("{}: {e}", path.display());
-    let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(GAIN_HEADER).map_err(fail)?;
-    for g in gains {
-        let (lo, hi) = g.ci95.map_or((String::new(), String::new()), |(a, b)| {
-            (a.to_string(), b.to_string())
-        });
-        w.write_record([
-            g.series.to_string(),
-            s.series[g.series].label.clone(),
-            s.series[g.reference].label.clone(),
-            g.x.to_string(),
-            g.mean.to_string(),
-            lo,
-            hi,
-            g.count.to_string(),
-            g.wins.to_string(),
-        ])
-        .map_err(fail)?;
-    }
-    let bytes = w
-        .into_inner()
-        .map_err(|e| format!("{}: {e}", path.display()))?;
-    std::fs::write(path, bytes).map_err(|e| format!("{}: {e}", path.display()))
+    write_table(
+        path,
+        &GAIN_HEADER,
+        gains.iter().map(|g| {
+            let (lo, hi) = g.ci95.map_or((String::new(), String::new()), |(a, b)| {
+                (a.to_string(), b.to_string())
+            });
+            vec![
+                g.series.to_string(),
+                s.series[g.series].label.clone(),
+                s.series[g.reference].label.clone(),
+                g.x.to_string(),
+                g.mean.to_string(),
+                lo,
+                hi,
+                g.count.to_string(),
+                g.wins.to_string(),
+            ]
+        }),
+    )
 }
 
 /// Reads a gain CSV, rows in file order; errors name the file and line. The reference's
@@ -206,71 +254,34 @@ pub fn read_gains(path: &Path) -> Result<Vec<GainRow>, StudyError> {
 }
 
 fn read_gains_msg(path: &Path) -> Msg<Vec<GainRow>> {
-    let mut r = csv::ReaderBuilder::new()
-        .has_headers(false)
-        .from_path(path)
-        .map_err(|e| format!("{}: {e}", path.display()))?;
-    let mut records = r.records();
-    let at = |line: u64, why: &str| format!("{}: line {line}: {why}", path.display());
-    let head = match records.next() {
-        None => return Err(at(1, "empty file")),
-        Some(h) => h.map_err(|e| at(1, &e.to_string()))?,
-    };
-    if !head.iter().eq(GAIN_HEADER) {
-        return Err(at(
-            1,
-            &format!(
-                "not a gain CSV header (expected `{}`)",
-                GAIN_HEADER.join(",")
-            ),
-        ));
-    }
-    let mut rows = Vec::new();
-    for rec in records {
-        let rec = rec.map_err(|e| at(e.position().map_or(0, |p| p.line()), &e.to_string()))?;
-        let line = rec.position().map_or(0, |p| p.line());
-        let num = |k: usize| -> Msg<f64> {
-            rec[k]
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| {
-                    at(
-                        line,
-                        &format!("{} `{}` is not a finite number", GAIN_HEADER[k], &rec[k]),
-                    )
-                })
-        };
-        let whole = |k: usize| -> Msg<usize> {
-            rec[k].parse::<usize>().map_err(|_| {
-                at(
-                    line,
-                    &format!("{} `{}` is not a count", GAIN_HEADER[k], &rec[k]),
-                )
+    let expected = format!(
+        "not a gain CSV header (expected `{}`)",
+        GAIN_HEADER.join(",")
+    );
+    let table = read_table(path, |head| head.iter().eq(GAIN_HEADER), &expected)?;
+    table
+        .rows
+        .iter()
+        .map(|row| {
+            let ci95 = match (row.1[5].is_empty(), row.1[6].is_empty()) {
+                (true, true) => None,
+                _ => Some((table.num(row, 5)?, table.num(row, 6)?)),
+            };
+            Ok(GainRow {
+                label: row.1[1].to_string(),
+                reference: row.1[2].to_string(),
+                gain: GainPoint {
+                    series: table.whole(row, 0)?,
+                    reference: usize::MAX,
+                    x: table.num(row, 3)?,
+                    mean: table.num(row, 4)?,
+                    ci95,
+                    count: table.whole(row, 7)?,
+                    wins: table.num(row, 8)?,
+                },
             })
-        };
-        let ci95 = match (rec[5].is_empty(), rec[6].is_empty()) {
-            (true, true) => None,
-            _ => Some((num(5)?, num(6)?)),
-        };
-        rows.push(GainRow {
-            label: rec[1].to_string(),
-            reference: rec[2].to_string(),
-            gain: GainPoint {
-                series: whole(0)?,
-                reference: usize::MAX,
-                x: num(3)?,
-                mean: num(4)?,
-                ci95,
-                count: whole(7)?,
-                wins: num(8)?,
-            },
-        });
-    }
-    if rows.is_empty() {
-        return Err(format!("{}: no data rows", path.display()));
-    }
-    Ok(rows)
+        })
+        .collect()
 }
 
 #[cfg(test)]

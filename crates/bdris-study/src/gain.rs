@@ -30,7 +30,8 @@ pub struct GainPoint {
 
 /// The 0.975 quantile of Student's t with `dof` degrees of freedom (the 95 % two-sided
 /// interval's factor): the table to 30, then the Cornish–Fisher expansion in 1/ν to the
-/// third order (error below 1e-4 from ν = 30 on); `dof` = 0 gives infinity.
+/// third order (error below 2e-6 from ν = 31 on, falling as 1/ν⁴); `dof` = 0 gives
+/// infinity.
 pub fn t975(dof: usize) -> f64 {
     const TABLE: [f64; 30] = [
         12.706_205, 4.302_653, 3.182_446, 2.776_445, 2.570_582, 2.446_912, 2.364_624, 2.306_004,
@@ -115,23 +116,31 @@ pub(crate) fn panel(s: &Sweep, gains: &[GainPoint]) -> (Sweep, Vec<CurvePoint>) 
 mod tests {
     use super::*;
 
-    /// Known values of t₀.₉₇₅ (to 1e-3) beyond the table, and the table's ends.
+    /// Known values of t₀.₉₇₅ (R's `qt(0.975, ν)` to 10 digits): the table's exactly, and
+    /// beyond it the expansion's to its truncation error, which the first omitted term
+    /// bounds: 1.75e-6 at ν = 31, falling as 1/ν⁴ (the bound 2e-6 (31/ν)⁴ + 1e-9). Any
+    /// changed sign or coefficient of a kept term moves the value by more than that.
     #[test]
     fn t_quantiles() {
+        for (dof, t) in [(1, 12.706_205), (10, 2.228_139), (30, 2.042_272)] {
+            assert_eq!(t975(dof), t, "ν = {dof}");
+        }
         for (dof, t) in [
-            (1, 12.706),
-            (10, 2.228),
-            (30, 2.042),
-            (40, 2.021),
-            (60, 2.000),
-            (120, 1.980),
-            (1000, 1.962),
+            (31, 2.039_513_446),
+            (40, 2.021_075_390),
+            (60, 2.000_297_822),
+            (120, 1.979_930_405),
+            (1000, 1.962_339_081),
         ] {
-            assert!((t975(dof) - t).abs() < 1e-3, "ν = {dof}: {}", t975(dof));
+            let bound = 2e-6 * (31.0 / dof as f64).powi(4) + 1e-9;
+            let err = (t975(dof) - t).abs();
+            assert!(
+                err < bound,
+                "ν = {dof}: {} (error {err:e}, bound {bound:e})",
+                t975(dof)
+            );
         }
         assert!(t975(0).is_infinite());
-        // The expansion meets the table where it takes over.
-        assert!((t975(31) - 2.039_513).abs() < 2e-4, "{}", t975(31));
     }
 
     /// Differences 1, 2, 3: mean 2, s = 1, half-width t(2)·1/√3.
