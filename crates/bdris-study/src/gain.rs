@@ -143,6 +143,43 @@ mod tests {
         assert!(t975(0).is_infinite());
     }
 
+    /// The panel: one curve per pair, labelled "A − B", its error bar the interval's
+    /// half-width (none without an interval), its title the sweep's with "paired gains".
+    #[test]
+    fn the_panel_draws_the_interval_as_the_error_bar() {
+        let s = crate::shipped::figure(6, true).unwrap();
+        let gains = [
+            GainPoint {
+                series: 0,
+                reference: 1,
+                x: 20.0,
+                mean: 2.0,
+                ci95: Some((1.0, 3.5)),
+                count: 5,
+                wins: 1.0,
+            },
+            GainPoint {
+                series: 0,
+                reference: 1,
+                x: 30.0,
+                mean: 0.5,
+                ci95: None,
+                count: 1,
+                wins: 1.0,
+            },
+        ];
+        let (panel, points) = panel(&s, &gains);
+        assert_eq!(panel.series.len(), 1);
+        assert_eq!(
+            panel.series[0].label,
+            format!("{} − {}", s.series[0].label, s.series[1].label)
+        );
+        assert_eq!(panel.title, format!("{}: paired gains", s.title));
+        assert_eq!((points[0].mean, points[0].stderr), (2.0, 1.25));
+        assert_eq!((points[1].mean, points[1].stderr), (0.5, 0.0));
+        assert_eq!(points[0].count, 5);
+    }
+
     /// Differences 1, 2, 3: mean 2, s = 1, half-width t(2)·1/√3.
     #[test]
     fn a_gain_point_by_hand() {
