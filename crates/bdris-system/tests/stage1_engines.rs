@@ -83,15 +83,11 @@ fn one_user_reaches_the_matched_filter_bound_on_both_engines() {
 /// The SDR engine's convexified problem is tight at its expansion point: every Taylor
 /// bound of log2 is linearized at the current precoders, so the current (rank-one,
 /// feasible) point is feasible for it with its exact worst-case sum-rate as objective,
-/// and the first solve's optimum is at least that sum-rate (to the solver's 1e-6 gap).
-/// From a converged design, where nothing is left to gain, it is also no higher than the
-/// rate any rank-one point reaches by more than the relaxation gap. A bound linearized
-/// elsewhere (the expansion point's interference taken from the wrong term) is still a
-/// valid bound but not tight there, and its optimum falls below the current rate.
-///
-/// Tolerance: 5e-5 relative. Seeds 1–10 of the default preset give −1.2e-5 to +2.5e-3
-/// (Clarabel's 1e-6 gaps on the scaled problem); the bound linearized at the private
-/// instead of the interference term gives −9.6e-5 to −3.7e-2 on seeds 1–7, 9 and 10.
+/// and the first solve's optimum is at least that sum-rate, up to the solver's accuracy
+/// on the scaled problem (the tolerance `GAP`; measured spread and the margin to a bound
+/// linearized elsewhere: docs/testing.md). A bound linearized elsewhere (the expansion
+/// point's interference taken from the wrong term) is still a valid bound but not tight
+/// there, and its optimum falls below the current rate.
 #[test]
 fn the_sdr_surrogate_is_tight_at_its_expansion_point() {
     const GAP: f64 = 5e-5;
