@@ -89,9 +89,10 @@ fn aggregate_msg(
         ));
     }
     let mut points = Vec::new();
-    // Sum-rate and convergence figures: every series' value per realization, by point,
-    // for the paired gains.
+    // Sum-rate and convergence figures with paired series: every series' value per
+    // realization, by point, for the gains.
     let mut by_realization: BTreeMap<(usize, usize), BTreeMap<usize, f64>> = BTreeMap::new();
+    let paired = s.series.iter().any(|x| x.paired.is_some());
     for ci in 0..s.curves().len() {
         let si = s.series_of_curve(ci);
         for (xi, &xv) in s.x.iter().enumerate() {
@@ -124,7 +125,7 @@ fn aggregate_msg(
             if vals.is_empty() {
                 continue;
             }
-            if !matches!(s.kind, Kind::Outage(_)) {
+            if paired && !matches!(s.kind, Kind::Outage(_)) {
                 by_realization.insert((si, xi), vals.iter().map(|v| (v.0.r, v.1)).collect());
             }
             let n = vals.len() as f64;

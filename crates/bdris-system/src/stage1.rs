@@ -302,8 +302,8 @@ pub(crate) fn judge(
 /// The SOCP engine hands a call to the SDR engine when the current precoders have a zero
 /// stream (its vector minorant cannot switch it on) or when its first step fails (it
 /// stalls, or its model cannot be built). A call that stalls on the engine that runs it
-/// returns an outcome with [`Stage1Outcome::stalled`] set; errors are invalid inputs and failures beyond
-/// the convex solve.
+/// returns an outcome with [`Stage1Outcome::stalled`] set; errors are invalid inputs and
+/// failures beyond the convex solve.
 pub fn stage1(
     input: &Stage1Input,
     settings: &Stage1Settings,
