@@ -53,6 +53,48 @@ impl ChannelError {
     }
 }
 
+/// A message for a person: every run of more than [`CLIP_WORD`] characters without
+/// whitespace (an echoed key, value or path of a careless input: a 100 000-character key
+/// made a 200 kB message) keeps its first 100 and last 40 characters around the number
+/// left out. Shorter words, and so ordinary paths, field names and numbers, are kept.
+///
+/// ```
+/// let key = "k".repeat(100_000);
+/// let m = bdris_channel::clip_long_words(&format!("unknown field `{key}`"));
+/// assert!(m.len() < 200 && m.starts_with("unknown field `kkk") && m.ends_with("kk`"));
+/// assert!(m.contains("(99862 characters left out)"));
+/// assert_eq!(bdris_channel::clip_long_words("p_max_dbm: must be finite"), "p_max_dbm: must be finite");
+/// ```
+pub fn clip_long_words(message: &str) -> String {
+    let mut out = String::with_capacity(message.len().min(4096));
+    let mut word = String::new();
+    let flush = |word: &mut String, out: &mut String| {
+        let n = word.chars().count();
+        if n > CLIP_WORD {
+            let head: String = word.chars().take(100).collect();
+            let tail: String = word.chars().skip(n - 40).collect();
+            out.push_str(&format!("{head}…({} characters left out)…{tail}", n - 140));
+        } else {
+            out.push_str(word);
+        }
+        word.clear();
+    };
+    for c in message.chars() {
+        if c.is_whitespace() {
+            flush(&mut word, &mut out);
+            out.push(c);
+        } else {
+            word.push(c);
+        }
+    }
+    flush(&mut word, &mut out);
+    out
+}
+
+/// The longest word [`clip_long_words`] keeps whole: longer than any path or name a
+/// person writes by hand.
+pub const CLIP_WORD: usize = 300;
+
 /// A number for a message: as written for ordinary magnitudes, in scientific notation
 /// beyond (a plain `{}` prints 1e300 with 300 digits).
 pub(crate) fn num(x: f64) -> String {

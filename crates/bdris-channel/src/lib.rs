@@ -40,7 +40,7 @@ pub mod rng;
 pub mod scenario;
 pub mod units;
 
-pub use error::ChannelError;
+pub use error::{CLIP_WORD, ChannelError, clip_long_words};
 pub use instance::Instance;
 pub use params::{EhParams, ErrorModel, SystemParams};
 pub use scenario::{Preset, Realization, Scenario, ScenarioConfig};

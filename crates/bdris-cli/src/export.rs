@@ -4,7 +4,6 @@
 //! their rows (v is M × K, row m is v_m), vectors 1-D in numpy and columns in MATLAB.
 
 use crate::error::CliError;
-use crate::output;
 use bdris_channel::Instance;
 use bdris_system::{C64, CMat, CVec, Design, Evaluation};
 use std::path::Path;
@@ -97,23 +96,20 @@ pub fn variables(inst: &Instance, d: &Design, ev: &Evaluation) -> Vec<Var> {
     ]
 }
 
-/// Writes `vars` to `path` as `.npz` or `.mat` by its extension.
-pub fn write(path: &Path, vars: &[Var]) -> Result<(), CliError> {
+/// The bytes of `vars` as the file `path` names by its extension: `.npz` or `.mat`.
+pub fn encode(path: &Path, vars: &[Var]) -> Result<Vec<u8>, CliError> {
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
-    let bytes = match ext.as_deref() {
-        Some("npz") => npz(vars),
-        Some("mat") => mat5(vars),
-        _ => {
-            return Err(CliError::usage(format!(
-                "--export {}: the extension must be .npz (numpy) or .mat (MATLAB)",
-                path.display()
-            )));
-        }
-    };
-    output::write_atomic(path, &bytes)
+    match ext.as_deref() {
+        Some("npz") => Ok(npz(vars)),
+        Some("mat") => Ok(mat5(vars)),
+        _ => Err(CliError::usage(format!(
+            "--export {}: the extension must be .npz (numpy) or .mat (MATLAB)",
+            path.display()
+        ))),
+    }
 }
 
 /// A `.npy` file (format 1.0): magic, header dict padded to a multiple of 64, data in C

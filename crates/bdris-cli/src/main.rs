@@ -54,16 +54,22 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    output::fail_oversized_writes();
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         // --help and --version are successes; every usage error exits 1, not clap's 2,
         // which is the code for "infeasible".
         // --help and --version that cannot be written (a full stdout) are failures, as
         // any other output's.
+        // A usage error echoes what was typed: a runaway argument is clipped.
+        Err(e) if e.use_stderr() => {
+            let message = bdris_channel::clip_long_words(&e.render().to_string());
+            let _ = std::io::stderr().write_all(message.as_bytes());
+            return ExitCode::from(1);
+        }
         Err(e) => {
-            let code = if e.use_stderr() { 1 } else { 0 };
             let printed = e.print().and_then(|()| std::io::stdout().flush());
-            return ExitCode::from(if printed.is_err() { 1 } else { code });
+            return ExitCode::from(if printed.is_err() { 1 } else { 0 });
         }
     };
     let result = match &cli.command {
@@ -80,6 +86,7 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         // The message is written if it can be: a full or closed stdout or stderr must not
         // turn the command's own exit code into a panic's.
+        // Messages echo what the user gave; a runaway key or value is clipped.
         Err(e @ CliError::Infeasible { json, .. }) => {
             let line = format!("infeasible: {e}\n");
             if json {
@@ -90,7 +97,8 @@ fn main() -> ExitCode {
             ExitCode::from(e.exit_code())
         }
         Err(e) => {
-            let _ = std::io::stderr().write_all(format!("error: {e}\n").as_bytes());
+            let message = bdris_channel::clip_long_words(&e.to_string());
+            let _ = std::io::stderr().write_all(format!("error: {message}\n").as_bytes());
             ExitCode::from(e.exit_code())
         }
     }

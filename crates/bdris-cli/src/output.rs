@@ -17,21 +17,22 @@ pub fn print(text: &str) -> Result<(), CliError> {
 }
 
 /// Writes `contents` to `path` through a temporary file in the same directory and a
-/// rename, so a failed write (full disk, a kill) leaves the old file or none, never a
-/// truncated one. Errors name the path.
+/// rename, so a failed write (full disk, a file-size limit) leaves the old file or none,
+/// never a truncated one. Errors name the path.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), CliError> {
-    let name = path
-        .file_name()
-        .ok_or_else(|| CliError::Failed(format!("{}: not a file name", path.display())))?;
-    let mut tmp_name = std::ffi::OsString::from(".");
-    tmp_name.push(name);
-    tmp_name.push(format!(".tmp{}", std::process::id()));
-    let tmp = path.with_file_name(tmp_name);
-    let result = std::fs::write(&tmp, contents).and_then(|()| std::fs::rename(&tmp, path));
-    result.map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        CliError::Failed(format!("{}: {e}", path.display()))
-    })
+    bdris_study::files::write_atomic(path, contents).map_err(CliError::Failed)
+}
+
+/// Lets writes beyond a file-size limit (`ulimit -f`) fail with an error the command
+/// reports and cleans up after, instead of the signal that kills the process by default
+/// and leaves a temporary file behind.
+pub fn fail_oversized_writes() {
+    #[cfg(unix)]
+    // SAFETY: setting a signal's disposition to "ignore" at start-up, before any other
+    // thread exists, installs no handler code and races with nothing.
+    unsafe {
+        libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
+    }
 }
 
 /// True if the two paths name the same file (resolved through the directories that

@@ -367,6 +367,98 @@ fn written_files_match_the_report_and_never_clobber() {
     std::fs::remove_dir_all(&d).ok();
 }
 
+/// Messages echo what was typed, clipped: a 100 000-character key, value, scheme,
+/// path or option reads as its ends and the count left out, not a 200 kB message.
+#[test]
+fn runaway_inputs_are_clipped_in_messages() {
+    let long = "x".repeat(100_000);
+    let cases: [Vec<String>; 5] = [
+        vec!["solve".into(), "--set".into(), format!("{long}=1")],
+        vec!["solve".into(), "--set".into(), format!("users={long}")],
+        vec!["solve".into(), "--scheme".into(), long.clone()],
+        vec![
+            "solve".into(),
+            "--instance".into(),
+            format!("/nonexistent/{long}"),
+        ],
+        vec!["solve".into(), format!("--{long}")],
+    ];
+    for args in &cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let (code, _, err) = bdris(&args);
+        assert_eq!(code, 1, "{}", &err[..err.len().min(500)]);
+        assert!(
+            err.len() < 1000 && err.contains("characters left out"),
+            "{} bytes: {}",
+            err.len(),
+            &err[..err.len().min(500)]
+        );
+    }
+}
+
+/// A run whose outputs cannot all be written writes none of them and keeps the older
+/// files: an export into a directory that does not exist, and a file-size limit
+/// (`ulimit -f`, whose signal killed the process mid-write and left a temporary file).
+#[test]
+fn outputs_are_written_together_or_not_at_all() {
+    let d = tmp("staged");
+    let (sol, npz) = (d.join("s.json"), d.join("s.npz"));
+    for f in [&sol, &npz] {
+        std::fs::write(f, "an older result").unwrap();
+    }
+    let missing = d.join("missing").join("s.mat");
+    let (code, _, err) = bdris(&[
+        "solve",
+        "--out",
+        sol.to_str().unwrap(),
+        "--export",
+        npz.to_str().unwrap(),
+        "--export",
+        missing.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("missing/s.mat"), "{err}");
+    let listing = |d: &std::path::Path| {
+        let mut v: Vec<String> = std::fs::read_dir(d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    };
+    assert_eq!(
+        listing(&d),
+        ["s.json", "s.npz"],
+        "no temporary file is left"
+    );
+    for f in [&sol, &npz] {
+        assert_eq!(std::fs::read_to_string(f).unwrap(), "an older result");
+    }
+    #[cfg(unix)]
+    {
+        // 4 blocks of 512 bytes: the instance (tens of kB) cannot be written.
+        let out = Command::new("sh")
+            .arg("-c")
+            .arg(format!(
+                "ulimit -f 4 && exec \"$0\" solve --out s.json --instance-out i.json",
+            ))
+            .arg(env!("CARGO_BIN_EXE_bdris"))
+            .current_dir(&d)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        assert!(err.contains("i.json") && err.contains("too large"), "{err}");
+        assert_eq!(
+            listing(&d),
+            ["s.json", "s.npz"],
+            "no temporary file is left"
+        );
+        assert_eq!(std::fs::read_to_string(&sol).unwrap(), "an older result");
+    }
+    std::fs::remove_dir_all(&d).ok();
+}
+
 /// A reader that closes the pipe early (`bdris solve --json | head -1`) is no crash.
 /// Racy by nature: if the child writes before the pipe closes, the write succeeds and the
 /// test passes whatever the code does; it can only fail when the bug is there. The

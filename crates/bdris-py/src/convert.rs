@@ -8,9 +8,10 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString};
 
-/// A `ValueError` with the message of a Rust error (which starts with the field name).
+/// A `ValueError` with the message of a Rust error (which starts with the field name),
+/// a runaway echoed key or value clipped.
 pub fn value_error(e: impl std::fmt::Display) -> PyErr {
-    PyValueError::new_err(e.to_string())
+    PyValueError::new_err(bdris_channel::clip_long_words(&e.to_string()))
 }
 
 /// The dtype of an array-like, for error messages.

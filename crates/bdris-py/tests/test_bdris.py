@@ -345,6 +345,10 @@ def test_options_that_are_no_fields_or_numbers_are_refused():
         bdris.solve(inst, seed=-1)
     with pytest.raises(ValueError, match=r"^seed"):
         bdris.Scenario.preset().realize(-3)
+    # A runaway key is echoed clipped, not whole.
+    with pytest.raises(ValueError, match=r"characters left out") as e:
+        bdris.Scenario.preset(**{"x" * 100_000: 1})
+    assert len(str(e.value)) < 1000
 
 
 def test_the_seed_rule_is_the_clis():

@@ -21,10 +21,6 @@ impl StudyError {
     pub(crate) fn invalid(message: impl Into<String>) -> Self {
         StudyError::Invalid(message.into())
     }
-
-    pub(crate) fn failed(message: impl Into<String>) -> Self {
-        StudyError::Failed(message.into())
-    }
 }
 
 /// Results inside the crate: errors are messages until they reach the public API.

@@ -82,7 +82,7 @@ fn write_table<H: AsRef<[u8]>>(
     let bytes = w
         .into_inner()
         .map_err(|e| format!("{}: {e}", path.display()))?;
-    std::fs::write(path, bytes).map_err(|e| format!("{}: {e}", path.display()))
+    crate::files::write_atomic(path, &bytes)
 }
 
 /// A CSV read back: its header and its data rows with their line numbers.

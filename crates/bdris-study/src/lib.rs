@@ -35,6 +35,7 @@ mod chain;
 pub mod curve;
 mod error;
 pub mod figure_csv;
+pub mod files;
 pub mod gain;
 mod merge;
 pub mod plot;

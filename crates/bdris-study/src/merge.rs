@@ -141,20 +141,22 @@ fn merge_one(out: &Path, dirs: &[PathBuf], fig: &str, report: &dyn Reporter) -> 
     let od = out.join(fig);
     std::fs::create_dir_all(&od).map_err(|e| format!("{}: {e}", od.display()))?;
     if sweep_json != od.join("sweep.json") {
-        std::fs::write(od.join("sweep.json"), &text)
-            .map_err(|e| format!("{}: {e}", od.display()))?;
+        crate::files::write_atomic(&od.join("sweep.json"), text.as_bytes())?;
     }
     let mut out_text = String::new();
     for r in records.values() {
         out_text.push_str(&serde_json::to_string(r).expect("serializable"));
         out_text.push('\n');
     }
-    // The merged file replaces the shard files in `out`.
-    for p in results_files(&od) {
+    // The merged file replaces the shard files in `out`: it is in place before any of
+    // them is removed, so a failed write loses nothing (and a failed removal leaves
+    // records the merged file repeats, which agree).
+    let merged = od.join("results.jsonl");
+    let shards = results_files(&od);
+    crate::files::write_atomic(&merged, out_text.as_bytes())?;
+    for p in shards.into_iter().filter(|p| *p != merged) {
         std::fs::remove_file(&p).map_err(|e| format!("{}: {e}", p.display()))?;
     }
-    std::fs::write(od.join("results.jsonl"), out_text)
-        .map_err(|e| format!("{}: {e}", od.display()))?;
     report.note(&format!("{fig}: merged {} records", records.len()));
     Ok(Some(s))
 }

@@ -198,7 +198,7 @@ pub(crate) fn cut_partial_line(path: &Path) -> Msg<bool> {
     let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let keep = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
     if keep < bytes.len() {
-        std::fs::write(path, &bytes[..keep]).map_err(|e| format!("{}: {e}", path.display()))?;
+        crate::files::write_atomic(path, &bytes[..keep])?;
     }
     Ok(keep < bytes.len())
 }
@@ -287,7 +287,7 @@ fn run_one(s: &Sweep, opts: &RunOptions, pool: &rayon::ThreadPool) -> Msg<()> {
             ));
         }
     }
-    std::fs::write(&sweep_path, &definition).map_err(|e| format!("{}: {e}", dir.display()))?;
+    crate::files::write_atomic(&sweep_path, definition.as_bytes())?;
     let (pending, chains) = pending(s, &all, &done, opts.realizations, opts.shard);
     report.note(&format!(
         "{fig}: {} — {} series × {} points × {} realizations; {} tasks to run{}",

@@ -281,24 +281,40 @@ pub fn run(a: &SolveArgs) -> Result<(), CliError> {
             (scheme, st, effort, inst, None)
         }
     };
-    // An older --out or --export must not survive a run that writes none, as if it were
-    // its result.
-    for path in a.out.iter().chain(a.export.iter()) {
-        if path.exists() {
-            std::fs::remove_file(path)
-                .map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
+    // An older --out or --export must not survive a run that produces no design, as if
+    // it were its result. A run whose design cannot be written leaves them as they were:
+    // this run's files are staged and renamed into place together, or not at all.
+    let remove_stale = || -> Result<(), CliError> {
+        for path in a.out.iter().chain(a.export.iter()) {
+            if path.exists() {
+                std::fs::remove_file(path)
+                    .map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
+            }
         }
-    }
-    let res = solve_scheme(&inst, scheme, &st)?;
+        Ok(())
+    };
+    let res = match solve_scheme(&inst, scheme, &st) {
+        Ok(res) => res,
+        Err(e) => {
+            remove_stale()?;
+            return Err(e.into());
+        }
+    };
     // The design is evaluated (and so written and verified) on this instance: the input
     // one, or for no-RIS the one without the surface.
     let inst = res.evaluated_on;
+    let mut staged = bdris_study::files::Staged::new();
     if let Some(path) = &a.instance_out {
-        output::write_atomic(path, inst.to_json_string().as_bytes())?;
+        staged
+            .add(path, inst.to_json_string().as_bytes())
+            .map_err(CliError::Failed)?;
     }
     let s = match res.outcome {
         Outcome::Solved(s) => s,
         Outcome::Infeasible(i) => {
+            // The infeasible instance is written (to be inspected); no design is.
+            staged.commit().map_err(CliError::Failed)?;
+            remove_stale()?;
             if a.json {
                 output::print(&format!(
                     "{}\n",
@@ -342,7 +358,8 @@ pub fn run(a: &SolveArgs) -> Result<(), CliError> {
     if !a.export.is_empty() {
         let vars = crate::export::variables(&inst, &s.design, &s.evaluation);
         for path in &a.export {
-            crate::export::write(path, &vars)?;
+            let bytes = crate::export::encode(path, &vars)?;
+            staged.add(path, &bytes).map_err(CliError::Failed)?;
         }
     }
     if let Some(path) = &a.out {
@@ -359,8 +376,11 @@ pub fn run(a: &SolveArgs) -> Result<(), CliError> {
         prov["integrity"] = integrity(&inst, &prov["solver"], &s.design, &report.json);
         obj.insert("provenance".into(), prov);
         let text = serde_json::to_string_pretty(&v).expect("serializable");
-        output::write_atomic(path, text.as_bytes())?;
+        staged
+            .add(path, text.as_bytes())
+            .map_err(CliError::Failed)?;
     }
+    staged.commit().map_err(CliError::Failed)?;
     if a.json {
         output::print(&format!(
             "{}\n",

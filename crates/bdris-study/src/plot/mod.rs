@@ -39,8 +39,8 @@ fn draw_framed(
     frame: Option<&style::Frame>,
 ) -> Result<(), StudyError> {
     let tex = stem.with_extension("tex");
-    std::fs::write(&tex, pgf::picture(s, points, frame))
-        .map_err(|e| StudyError::failed(format!("{}: {e}", tex.display())))?;
+    crate::files::write_atomic(&tex, pgf::picture(s, points, frame).as_bytes())
+        .map_err(StudyError::Failed)?;
     paper::draw_pdf(stem, s, points, frame).map_err(StudyError::Failed)?;
     screen::draw(stem, s, points, frame).map_err(StudyError::Failed)
 }

@@ -145,7 +145,7 @@ pub(super) fn draw_pdf(
     chart(&mut svg, s, points, frame)?;
     let pdf = svg_to_pdf(&svg)?;
     let path = stem.with_extension("pdf");
-    std::fs::write(&path, pdf).map_err(|e| format!("{}: {e}", path.display()))
+    crate::files::write_atomic(&path, &pdf)
 }
 
 /// An SVG (text in the bundled serif font) as PDF bytes.

@@ -124,20 +124,25 @@ pub(super) fn draw(
     let own = Frame::of(s, points, 1.05, 1.3);
     let frame = frame.unwrap_or(&own);
     let svg = stem.with_extension("svg");
+    let mut text = String::new();
     chart(
-        SVGBackend::new(&svg, (640, 480)).into_drawing_area(),
+        SVGBackend::with_string(&mut text, (640, 480)).into_drawing_area(),
         s,
         points,
         frame,
     )
     .map_err(|e| format!("{}: {e}", svg.display()))?;
+    crate::files::write_atomic(&svg, text.as_bytes())?;
+    // The bitmap backend encodes and writes the file itself (by its extension, which the
+    // temporary name keeps).
     let png = stem.with_extension("png");
-    chart(
-        BitMapBackend::new(&png, (640, 480)).into_drawing_area(),
-        s,
-        points,
-        frame,
-    )
-    .map_err(|e| format!("{}: {e}", png.display()))?;
-    Ok(())
+    crate::files::write_with(&png, |tmp| {
+        chart(
+            BitMapBackend::new(tmp, (640, 480)).into_drawing_area(),
+            s,
+            points,
+            frame,
+        )
+        .map_err(|e| format!("{}: {e}", png.display()))
+    })
 }
