@@ -305,7 +305,7 @@ fn run_one(s: &Sweep, opts: &RunOptions, pool: &rayon::ThreadPool) -> Msg<()> {
     report.note(&format!(
         "  x = {} ({}); series: {}",
         s.x.iter()
-            .map(|x| x.to_string())
+            .map(|&x| crate::sweep::number_text(x))
             .collect::<Vec<_>>()
             .join(", "),
         s.x_label,

@@ -182,6 +182,18 @@ pub fn format_value(key: &str, x: f64) -> String {
     if ["ris_elements", "users", "bs_antennas"].contains(&key) {
         format!("{}", x.round() as i64)
     } else {
+        number_text(x)
+    }
+}
+
+/// A number as TOML and people read it: as written for ordinary magnitudes, in
+/// scientific notation at or beyond 1e15 and below 1e-5 (a plain `{}` writes 1e300 as
+/// 301 digits, which TOML reads as an integer that overflows). Exact either way: both
+/// print the shortest text that reads back as the same float.
+pub fn number_text(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-5..1e15).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
         format!("{x}")
     }
 }

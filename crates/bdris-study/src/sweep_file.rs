@@ -334,7 +334,7 @@ fn check(s: &Sweep) -> Result<(), String> {
                     .map_err(|e| format!("x.key: {e}"))?,
             }
             c.validate()
-                .map_err(|e| format!("{what} at x = {x}: {e}"))?;
+                .map_err(|e| format!("{what} at x = {}: {e}", crate::sweep::number_text(x)))?;
         }
     }
     Ok(())
@@ -348,7 +348,7 @@ pub fn render(s: &Sweep) -> String {
         if x.fract() == 0.0 && x.abs() < 1e15 {
             format!("{x:.1}")
         } else {
-            format!("{x}")
+            crate::sweep::number_text(x)
         }
     };
     // A number that reads back as the same text is written bare, anything else quoted.
@@ -481,6 +481,24 @@ mod tests {
             )
             .is_ok()
         );
+    }
+
+    /// Far-from-1 x values reach the scenario as the numbers they are (1e300 was written
+    /// as 301 digits, a TOML integer that overflows) and the error names the value as
+    /// written; every magnitude round-trips through the text.
+    #[test]
+    fn extreme_x_values_are_numbers_in_messages_and_overrides() {
+        let text = "title = \"t\"\nkind = \"sum-rate\"\n[x]\nkey = \"p_max_dbm\"\nvalues = [20, 1e300]\n[[series]]\nlabel = \"a\"\n";
+        let e = parse(text, "f.toml", "st").unwrap_err().to_string();
+        assert!(
+            e.contains("at x = 1e300: p_max_dbm") && e.len() < 300,
+            "{e}"
+        );
+        for x in [1e300, -2.5e-300, 1e15, 123456.75, 1e-5, 9.99e-6, 0.0, 20.0] {
+            let t = crate::sweep::number_text(x);
+            assert_eq!(t.parse::<f64>().unwrap().to_bits(), x.to_bits(), "{t}");
+            assert!(t.len() < 25, "{t}");
+        }
     }
 
     /// A count on the x axis takes whole numbers only (issue #30, class 8: `users = [2,
