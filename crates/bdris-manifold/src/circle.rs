@@ -192,8 +192,8 @@ fn retracted_entry(x: C64, xi: C64, t: f64) -> C64 {
 
 /// The retraction curve of [`ComplexCircle`], with R(t)·B = diag(θ(t))·B in O(n r): a
 /// line-search trial of a cost through Θ·B never forms the n × n diagonal matrix nor
-/// multiplies by it, an O(n²) step per trial that would dominate a single-connected
-/// Stage 3 at large n.
+/// multiplies by it, an O(n²) step per trial that would dominate the design of a
+/// single-connected RIS at large n.
 struct CircleCurve<'a> {
     manifold: &'a ComplexCircle,
     x: &'a CMat,

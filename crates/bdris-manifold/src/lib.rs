@@ -62,6 +62,7 @@ mod blocks;
 mod check;
 mod circle;
 mod error;
+pub mod faer_bridge;
 mod linalg;
 mod linesearch;
 mod manifold;
@@ -85,6 +86,7 @@ pub use unitary::Unitary;
 pub use unitary_lie::UnitaryLie;
 
 // The versions this crate is built with, so a user's types match without guessing.
+pub use faer;
 pub use nalgebra;
 pub use num_complex;
 pub use rand;

@@ -21,6 +21,7 @@ use crate::eh;
 use crate::error::SystemError;
 use crate::{C64, CMat, CVec, Instance};
 use bdris_channel::ErrorModel;
+use bdris_manifold::faer_bridge::{SEQ, view, view_mut};
 use serde::Serialize;
 
 /// Tolerance of the feasibility checks (relative where a scale exists).
@@ -52,7 +53,7 @@ pub fn unitarity_error(theta: &CMat) -> f64 {
         t.adjoint(),
         BlockStructure::Rectangular,
         C64::new(1.0, 0.0),
-        faer::Par::Seq,
+        SEQ,
     );
     let (mut diag, mut off) = (0.0, 0.0);
     for j in 0..n {
@@ -74,11 +75,6 @@ fn is_diagonal(a: &CMat) -> bool {
         .all(|(k, z)| k % n == k / n || *z == zero)
 }
 
-/// A faer view of a (column-major, contiguous) nalgebra matrix, for faer's products.
-fn view(a: &CMat) -> faer::MatRef<'_, C64> {
-    faer::MatRef::from_column_major_slice(a.as_slice(), a.nrows(), a.ncols())
-}
-
 /// Equivalent channels h_m = f_m + Gᴴ Θ h_{r,m}. Θ [h_{r,1} … h_{r,M}] is one L × M
 /// product on faer's kernels, faster than M matrix-vector loops at large L, where Stage 3
 /// evaluates this at every line-search trial.
@@ -93,12 +89,12 @@ pub(crate) fn channels_through(inst: &Instance, theta: &CMat, hr: &CMat) -> Vec<
     let (l, m) = (theta.nrows(), hr.ncols());
     let mut th = CMat::zeros(l, m);
     matmul(
-        faer::MatMut::from_column_major_slice_mut(th.as_mut_slice(), l, m),
+        view_mut(&mut th),
         faer::Accum::Replace,
         view(theta),
         view(hr),
         C64::new(1.0, 0.0),
-        faer::Par::Seq,
+        SEQ,
     );
     channels_from_product(inst, &th)
 }
@@ -122,7 +118,7 @@ pub(crate) fn channels_from_product(inst: &Instance, th: &CMat) -> Vec<CVec> {
         gf.adjoint(),
         view(th),
         C64::new(1.0, 0.0),
-        faer::Par::Seq,
+        SEQ,
     );
     inst.f()
         .iter()

@@ -1,0 +1,114 @@
+//! Dense algebra the manifolds share: the real inner product, Hermitian parts, the Q
+//! factor with its sign fix, the orthonormality error and the Stiefel tangent projection.
+
+use super::{SEQ, fmut, fref};
+use crate::{C64, CMat};
+use faer::Accum::{Add, Replace};
+use faer::linalg::matmul::matmul;
+
+/// ⟨A, B⟩ = Re tr(Aᴴ B) = Σ Re(conj(a_ij) b_ij), without forming Aᴴ B.
+/// On the contiguous storage: nalgebra's element iterator handles general strides, too
+/// slow for a product taken at every CG step. The sum is taken in the same order.
+pub(crate) fn inner(a: &CMat, b: &CMat) -> f64 {
+    debug_assert_eq!(a.shape(), b.shape());
+    a.as_slice()
+        .iter()
+        .zip(b.as_slice())
+        .fold(-0.0, |s, (x, y)| s + (x.re * y.re + x.im * y.im))
+}
+
+/// In place: S ← (S + Sᴴ)/2 for square S.
+pub(crate) fn hermitian_part_in_place(s: &mut CMat) {
+    let n = s.nrows();
+    for j in 0..n {
+        s[(j, j)].im = 0.0;
+        for i in 0..j {
+            let v = (s[(i, j)] + s[(j, i)].conj()) * 0.5;
+            s[(i, j)] = v;
+            s[(j, i)] = v.conj();
+        }
+    }
+}
+
+/// The Q factor of a thin QR with the sign fix (diag R real and positive), which makes it
+/// unique and, applied to a Gaussian matrix, Haar distributed. The QR is faer's
+/// (Householder, sequential): 2–4× faster than nalgebra's from n ≈ 64 on.
+pub(crate) fn qf(a: CMat) -> CMat {
+    let (n, p) = a.shape();
+    let qr = fref(&a).qr();
+    let q = qr.compute_thin_Q();
+    let r = qr.thin_R();
+    let mut out = CMat::zeros(n, p);
+    for j in 0..p {
+        let d = r[(j, j)];
+        let m = d.norm();
+        let phase = if m > 0.0 { d / m } else { C64::new(1.0, 0.0) };
+        for i in 0..n {
+            out[(i, j)] = q[(i, j)] * phase;
+        }
+    }
+    out
+}
+
+/// ‖Aᴴ A − I‖_F for an n × p matrix (faer's product, faster than nalgebra's at large n:
+/// every solve checks its start with it).
+pub(crate) fn orthonormality_error(a: &CMat) -> f64 {
+    let p = a.ncols();
+    let mut g = faer::Mat::<C64>::zeros(p, p);
+    matmul(
+        g.as_mut(),
+        Replace,
+        fref(a).adjoint(),
+        fref(a),
+        C64::new(1.0, 0.0),
+        SEQ,
+    );
+    let mut sum = 0.0;
+    for j in 0..p {
+        for i in 0..p {
+            let e = if i == j { g[(i, j)] - 1.0 } else { g[(i, j)] };
+            sum += e.norm_sqr();
+        }
+    }
+    sum.sqrt()
+}
+
+/// Z ← Z − X herm(Xᴴ Z) written into `out`, using `s` (p × p) as scratch: the tangent
+/// projection of the Stiefel manifold and of the unitary group.
+pub(crate) fn stiefel_project(x: &CMat, z: &CMat, out: &mut CMat, s: &mut CMat) {
+    let one = C64::new(1.0, 0.0);
+    matmul(fmut(s), Replace, fref(x).adjoint(), fref(z), one, SEQ);
+    hermitian_part_in_place(s);
+    out.copy_from(z);
+    matmul(fmut(out), Add, fref(x), fref(s), -one, SEQ);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linalg::gaussian_matrix;
+    use rand::SeedableRng;
+
+    #[test]
+    fn qf_is_the_unique_q_with_a_positive_r_diagonal() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        for (n, p) in [(1, 1), (6, 6), (20, 7), (64, 64)] {
+            let a = gaussian_matrix(&mut rng, n, p);
+            let q = qf(a.clone());
+            assert!(orthonormality_error(&q) <= 1e-13 * n as f64);
+            // R = Qᴴ A is upper triangular with a real positive diagonal.
+            let r = q.adjoint() * &a;
+            let scale = a.norm();
+            for j in 0..p {
+                assert!(r[(j, j)].re > 0.0 && r[(j, j)].im.abs() <= 1e-13 * scale);
+                for i in j + 1..p {
+                    assert!(
+                        r[(i, j)].norm() <= 1e-13 * scale,
+                        "R[{i},{j}] = {}",
+                        r[(i, j)]
+                    );
+                }
+            }
+        }
+    }
+}
