@@ -69,6 +69,7 @@ mod manifold;
 mod problem;
 mod solver;
 mod stiefel;
+mod tangent;
 mod unitary;
 mod unitary_lie;
 
@@ -78,7 +79,7 @@ pub use circle::ComplexCircle;
 pub use error::ManifoldError;
 pub use linalg::{complex_normal, gaussian_matrix};
 pub use linesearch::{Armijo, LineSearchOutcome, SearchStart};
-pub use manifold::{FactoredInner, Manifold, Retraction, RetractionCurve};
+pub use manifold::{FactoredInner, FactoredTangents, Manifold, Retraction, RetractionCurve};
 pub use problem::{FnProblem, Problem};
 pub use solver::{BetaRule, ConjugateGradient, Report, Settings, SteepestDescent, StopReason};
 pub use stiefel::Stiefel;

@@ -79,44 +79,11 @@ pub trait Manifold {
         self.egrad_to_rgrad_into(x, &g, out);
     }
 
-    /// For a Euclidean gradient given by factors G = A·Bᴴ: whether this manifold keeps
-    /// tangent vectors as coordinates of the form skew(C·Bᴴ) with the identity as vector
-    /// transport (U(n) in Lie coordinates, [`UnitaryLie`](crate::UnitaryLie): C = XᴴA);
-    /// if so, C is written into `c` (n × r) and the Riemannian gradient is skew(C·Bᴴ).
-    /// Conjugate gradient then carries the factor of its direction along (D ← βD − C)
-    /// and builds each curve from it ([`Manifold::curve_from_factor`]). Default `false`.
-    fn rgrad_factor_into(&self, _x: &CMat, _a: &CMat, _c: &mut CMat) -> bool {
-        false
-    }
-
-    /// ⟨ξ_P, ξ_Q⟩ for the tangent vectors ξ_P = skew(P·Bᴴ), ξ_Q = skew(Q·Bᴴ) given by
-    /// their n × r factors (only for manifolds whose [`Manifold::rgrad_factor_into`] is
-    /// `true`), from r × r Gram matrices in O(n r²) instead of forming them (O(n² r) each
-    /// and passes over n × n matrices), with a bound on its rounding error: the formula
-    /// cancels where ξ is small against P and B (near a critical point), and a caller
-    /// forms the vectors ([`Manifold::tangent_from_factor_into`]) when the bound is too
-    /// large. Default `None`.
-    fn factored_inner(&self, _x: &CMat, _p: &CMat, _q: &CMat, _b: &CMat) -> Option<FactoredInner> {
-        None
-    }
-
-    /// Writes the tangent vector skew(P·Bᴴ) of the factor P into `out` (only for
-    /// manifolds whose [`Manifold::rgrad_factor_into`] is `true`); `false` if the manifold
-    /// keeps no such form (the default).
-    fn tangent_from_factor_into(&self, _x: &CMat, _p: &CMat, _b: &CMat, _out: &mut CMat) -> bool {
-        false
-    }
-
-    /// The retraction curve along the tangent vector ξ = skew(D·Bᴴ) given also by its
-    /// factors, where they make it cheaper than [`Manifold::curve`] (only for manifolds
-    /// whose [`Manifold::rgrad_factor_into`] is `true`). Default `None`: the caller uses
-    /// [`Manifold::curve`].
-    fn curve_from_factor<'a>(
-        &'a self,
-        _x: &'a CMat,
-        _d: &CMat,
-        _b: &CMat,
-    ) -> Option<Box<dyn RetractionCurve + 'a>> {
+    /// This manifold's tangent vectors of the low-rank form skew(C·Bᴴ), where it keeps
+    /// them ([`FactoredTangents`]; U(n) in Lie coordinates, [`UnitaryLie`](crate::UnitaryLie)):
+    /// conjugate gradient then carries a problem's gradient and its direction by their
+    /// n × r factors. Default `None`: tangent vectors are always formed.
+    fn factored_tangents(&self) -> Option<&dyn FactoredTangents> {
         None
     }
 
@@ -202,7 +169,39 @@ pub trait Manifold {
     }
 }
 
-/// An inner product computed from factors ([`Manifold::factored_inner`]): its value and a
+/// Tangent vectors kept by their n × r factor C: ξ = skew(C·Bᴴ) = ½(C·Bᴴ − B·Cᴴ) for the
+/// fixed right factor B of a problem whose cost depends on x only through x·B
+/// ([`Problem::right_factor`](crate::Problem::right_factor)), with the identity as
+/// vector transport on the factors. The four operations belong together: a manifold
+/// that keeps this form implements all of them ([`Manifold::factored_tangents`]), and
+/// the solver carries a tangent vector as its factor alone while inner products from
+/// factors are accurate, forming it ([`FactoredTangents::form_from_factor`]) where they are not.
+pub trait FactoredTangents {
+    /// The factor C of the Riemannian gradient, grad = skew(C·Bᴴ), from the factor A of
+    /// the Euclidean gradient G = A·Bᴴ, into `c` (n × r).
+    fn gradient_factor_into(&self, x: &CMat, a: &CMat, c: &mut CMat);
+
+    /// ⟨skew(P·Bᴴ), skew(Q·Bᴴ)⟩ from r × r Gram matrices in O(n r²) instead of forming
+    /// the vectors, with a bound on its rounding error (the formula cancels where ξ is
+    /// small against P and B, near a critical point).
+    fn inner_of_factors(&self, x: &CMat, p: &CMat, q: &CMat, b: &CMat) -> FactoredInner;
+
+    /// The tangent vector skew(P·Bᴴ) of the factor P, in the manifold's representation,
+    /// into `out`.
+    fn form_from_factor(&self, x: &CMat, p: &CMat, b: &CMat, out: &mut CMat);
+
+    /// The retraction curve along skew(D·Bᴴ) built from the factors, where they make it
+    /// cheaper than [`Manifold::curve`] of the formed vector; `None`: the solver forms
+    /// the vector and uses that.
+    fn curve_from_factor<'a>(
+        &'a self,
+        x: &'a CMat,
+        d: &CMat,
+        b: &CMat,
+    ) -> Option<Box<dyn RetractionCurve + 'a>>;
+}
+
+/// An inner product computed from factors ([`FactoredTangents::inner_of_factors`]): its value and a
 /// bound on the value's rounding error.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FactoredInner {

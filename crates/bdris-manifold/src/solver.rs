@@ -1,10 +1,11 @@
 //! Steepest descent and nonlinear conjugate gradient on a manifold.
 
+use crate::CMat;
 use crate::error::ManifoldError;
-use crate::linesearch::{Armijo, SearchStart};
+use crate::linesearch::Armijo;
 use crate::manifold::{Manifold, check_shape};
 use crate::problem::Problem;
-use crate::{C64, CMat};
+use crate::tangent::{Tangent, TangentSpace};
 use rand::Rng;
 use std::time::{Duration, Instant};
 
@@ -322,41 +323,29 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
         manifold.check_point(&x0, START_TOL * (1.0 + x0.nrows() as f64))?;
     }
     let start = Instant::now();
-    let (n, p) = manifold.shape();
-    let zero = || CMat::zeros(n, p);
-    // Every buffer of the loop, allocated once.
-    let (mut grad, mut dir) = (zero(), zero());
-    let (mut grad_old, mut dir_t) = (zero(), zero());
+    // How tangent vectors are carried (formed, or by their factors until an inner
+    // product from factors is too inexact) is the tangent space's business.
+    let mut space = TangentSpace::new(manifold, problem);
+    // Every tangent of the loop, allocated once.
+    let (mut grad, mut dir) = (space.zero(), space.zero());
+    let (mut grad_old, mut dir_t) = (space.zero(), space.zero());
     // Only Hestenes–Stiefel needs the transported old gradient itself.
-    let mut grad_old_t = match beta_rule {
-        Some(BetaRule::HestenesStiefel) => zero(),
-        _ => CMat::zeros(0, 0),
-    };
-    let mut grads = Gradients::new(problem, n, p);
+    let mut grad_old_t = (beta_rule == Some(BetaRule::HestenesStiefel)).then(|| space.zero());
 
     let mut x = x0;
-    let mut cost = grads.at(manifold, problem, &x, None, &mut grad, true);
+    let mut cost = space.gradient(problem, &x, None, &mut grad);
+    space.start(&grad);
+    // The first gradient norm is that of the formed vector, on every run.
+    if space.factored() {
+        space.form(&x, &mut grad);
+    }
     let (mut cost_evals, mut grad_evals, mut restarts) = (1, 1, 0);
-    let mut gnorm2 = manifold.inner(&x, &grad, &grad);
+    let mut gnorm2 = space.inner(&x, &grad, &grad);
     if !cost.is_finite() || !gnorm2.is_finite() {
         return Err(ManifoldError::NonFinite { iteration: 0 });
     }
-    dir.copy_from(&grad);
-    dir.neg_mut();
-    // The direction's factor D (dir = skew(D Bᴴ)) where the manifold keeps that form.
-    let mut dfac = grads.neg_factor();
-    // Where the manifold also gives inner products of factors, the loop keeps only the
-    // factors (C of the gradient, D of the direction) and forms no n × n tangent vector:
-    // `factored` until an inner product's error bound is too large for its value (near a
-    // critical point), then the vectors are formed and the loop goes on with them.
-    let mut factored = grads
-        .factored_inner(manifold, &x, &grads.c, &grads.c)
-        .is_some()
-        && grads.factors.as_ref().is_some_and(|(b, _)| {
-            // `grad` is skew(C Bᴴ) already: this only checks that the manifold forms it.
-            manifold.tangent_from_factor_into(&x, &grads.c, b, &mut grad)
-        });
-    let mut c_old = grads.c.clone();
+    space.set_negative(&mut dir, &grad);
+    // ‖dir‖², kept where the run is factored (a formed run takes the vector's norm).
     let mut dnorm2 = gnorm2;
     let mut cost_history = Vec::new();
     let mut grad_history = Vec::new();
@@ -377,58 +366,52 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
         if settings.max_time.is_some_and(|t| start.elapsed() >= t) {
             break StopReason::MaxTime;
         }
+        // The slope ⟨grad, dir⟩ (and ‖dir‖²), from the factors where they are accurate.
         let mut slope = f64::NAN;
-        if factored {
-            let d = dfac.as_ref().expect("a factored direction");
-            match grads.self_inner(manifold, &x, d).and_then(|dd| {
-                let s = grads.cross_inner(manifold, &x, &grads.c, d, (gnorm2 * dd).sqrt())?;
+        if space.factored() {
+            let from_factors = space.factored_inner(&x, &dir, &dir, None).and_then(|dd| {
+                let s = space.factored_inner(&x, &grad, &dir, Some((gnorm2 * dd).sqrt()))?;
                 Some((dd, s))
-            }) {
+            });
+            match from_factors {
                 Some((dd, s)) => (dnorm2, slope) = (dd, s),
-                None => {
-                    grads.form(manifold, &x, &grads.c, &mut grad);
-                    grads.form(manifold, &x, d, &mut dir);
-                    factored = false;
-                }
+                None => space.fall_back(&x, &mut [&mut grad, &mut dir]),
             }
         }
-        if !factored {
-            slope = manifold.inner(&x, &grad, &dir);
+        if !space.factored() {
+            slope = space.inner(&x, &grad, &dir);
         }
         if slope >= 0.0 {
-            dfac = steepest(factored, &grad, &mut dir, &grads);
+            space.set_negative(&mut dir, &grad);
             (slope, dnorm2) = (-gnorm2, gnorm2);
             restarts += 1;
         }
-        let norm_of = |dir: &CMat, dnorm2: f64| {
-            if factored {
-                dnorm2.sqrt()
-            } else {
-                manifold.norm(&x, dir)
-            }
-        };
-        let mut dir_norm = norm_of(&dir, dnorm2);
+        let mut dir_norm = space.norm_of(&x, &dir, dnorm2);
         let t0 = initial_step(dir_norm, prev_step);
-        let mut search_along = |dir: &mut CMat, slope: f64, t0: f64, dfac: Option<&CMat>| {
-            let along = Along {
-                x: &x,
-                cost,
-                slope,
-                dir,
-                formed: !factored,
-            };
-            search(settings, manifold, problem, along, t0, dfac, &grads)
-        };
-        let mut ls = search_along(&mut dir, slope, t0, dfac.as_ref());
+        let mut ls = space.search(
+            &settings.line_search,
+            problem,
+            &x,
+            (cost, slope),
+            &mut dir,
+            t0,
+        );
         cost_evals += ls.evaluations;
         if ls.step == 0.0 && beta_rule.is_some() && slope != -gnorm2 {
             // The CG direction failed: retry once along −grad before giving up.
-            dfac = steepest(factored, &grad, &mut dir, &grads);
+            space.set_negative(&mut dir, &grad);
             (slope, dnorm2) = (-gnorm2, gnorm2);
             restarts += 1;
-            dir_norm = norm_of(&dir, dnorm2);
+            dir_norm = space.norm_of(&x, &dir, dnorm2);
             let t0 = initial_step(gnorm2.sqrt(), prev_step);
-            ls = search_along(&mut dir, slope, t0, dfac.as_ref());
+            ls = space.search(
+                &settings.line_search,
+                problem,
+                &x,
+                (cost, slope),
+                &mut dir,
+                t0,
+            );
             cost_evals += ls.evaluations;
         }
         if ls.step == 0.0 {
@@ -438,22 +421,10 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
         let first_trial_accepted = ls.evaluations == 1;
         let x_new = std::mem::take(&mut ls.x);
         // Keep the old gradient; transport the old direction before overwriting it.
-        if factored {
-            // The transport is the identity on factors.
-            std::mem::swap(&mut grads.c, &mut c_old);
-        } else {
-            std::mem::swap(&mut grad, &mut grad_old);
-            manifold.transport_into(&x_new, &dir, &mut dir_t);
-        }
+        std::mem::swap(&mut grad, &mut grad_old);
+        space.transport(&x_new, &dir, &mut dir_t);
         // The accepted trial's x·B, where the search has it, spares the gradient a product.
-        let cost_new = grads.at(
-            manifold,
-            problem,
-            &x_new,
-            ls.product.as_ref(),
-            &mut grad,
-            !factored,
-        );
+        let cost_new = space.gradient(problem, &x_new, ls.product.as_ref(), &mut grad);
         cost_evals += 1;
         grad_evals += 1;
         if !cost_new.is_finite() {
@@ -461,38 +432,33 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
                 iteration: iterations + 1,
             });
         }
-        // The factored quantities of this step, or None: then form the vectors (the
-        // new gradient, the old one, the transported direction) and use them.
-        let inners = factored
-            .then(|| {
-                let (c, d) = (grads.factor()?, dfac.as_ref()?);
-                let g1 = grads.self_inner(manifold, &x_new, c)?;
+        // The inner products of this step from the factors, or None: then the vectors
+        // (the new gradient, the old one, the transported direction) are formed and used.
+        let inners = if space.factored() {
+            let at = |a: &Tangent, b: &Tangent, scale| space.factored_inner(&x_new, a, b, scale);
+            (|| {
+                let g1 = at(&grad, &grad, None)?;
                 let (s10, s01) = ((g1 * gnorm2).sqrt(), (dnorm2 * g1).sqrt());
-                let g1g0 = grads.cross_inner(manifold, &x_new, c, &c_old, s10)?;
+                let g1g0 = at(&grad, &grad_old, Some(s10))?;
                 let hs = match beta_rule {
                     Some(BetaRule::HestenesStiefel) => {
-                        let dg1 = grads.cross_inner(manifold, &x_new, d, c, s01)?;
-                        let s00 = (dnorm2 * gnorm2).sqrt();
-                        let dg0 = grads.cross_inner(manifold, &x_new, d, &c_old, s00)?;
+                        let dg1 = at(&dir_t, &grad, Some(s01))?;
+                        let dg0 = at(&dir_t, &grad_old, Some((dnorm2 * gnorm2).sqrt()))?;
                         Some((dg1, dg0))
                     }
                     _ => None,
                 };
                 Some((g1, g1g0, hs))
-            })
-            .flatten();
-        if factored && inners.is_none() {
-            if grads.factor().is_some() {
-                grads.form(manifold, &x_new, &grads.c, &mut grad);
-            }
-            grads.form(manifold, &x_new, &c_old, &mut grad_old);
-            let d = dfac.as_ref().expect("a factored direction");
-            grads.form(manifold, &x_new, d, &mut dir_t);
-            factored = false;
+            })()
+        } else {
+            None
+        };
+        if space.factored() && inners.is_none() {
+            space.fall_back(&x_new, &mut [&mut grad, &mut grad_old, &mut dir_t]);
         }
         let gnorm2_new = match inners {
             Some((g1, ..)) => g1,
-            None => manifold.inner(&x_new, &grad, &grad),
+            None => space.inner(&x_new, &grad, &grad),
         };
         if !gnorm2_new.is_finite() {
             return Err(ManifoldError::NonFinite {
@@ -506,18 +472,19 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
                 ((gnorm2_new - g1g0) / gnorm2).max(0.0)
             }
             (Some(BetaRule::PolakRibierePlus), None) => {
-                let g1g0 = manifold.inner_transported(&x_new, &grad, &grad_old);
+                let g1g0 = space.inner_transported(&x_new, &grad, &grad_old);
                 ((gnorm2_new - g1g0) / gnorm2).max(0.0)
             }
             (Some(BetaRule::HestenesStiefel), inners) => {
                 let (g1g0, dg1, dg0) = match inners {
                     Some((_, g1g0, Some((dg1, dg0)))) => (g1g0, dg1, dg0),
                     _ => {
-                        manifold.transport_into(&x_new, &grad_old, &mut grad_old_t);
+                        let t = grad_old_t.as_mut().expect("allocated for Hestenes–Stiefel");
+                        space.transport(&x_new, &grad_old, t);
                         (
-                            manifold.inner(&x_new, &grad, &grad_old_t),
-                            manifold.inner(&x_new, &dir_t, &grad),
-                            manifold.inner(&x_new, &dir_t, &grad_old_t),
+                            space.inner(&x_new, &grad, t),
+                            space.inner(&x_new, &dir_t, &grad),
+                            space.inner(&x_new, &dir_t, t),
                         )
                     }
                 };
@@ -529,18 +496,8 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
                 }
             }
         };
-        // d ← −g + β T(d), in one pass (the same arithmetic as (T(d)·β) − g).
-        let beta = C64::new(beta, 0.0);
-        if !factored {
-            dir.zip_zip_apply(&dir_t, &grad, |d, t, g| *d = t * beta - g);
-        }
-        dfac = match (dfac, grads.factor()) {
-            (Some(mut d), Some(c)) => {
-                d.zip_apply(c, |d, c| *d = *d * beta - c);
-                Some(d)
-            }
-            _ => None,
-        };
+        // d ← −g + β T(d).
+        space.combine(beta, &mut dir, &dir_t, &grad);
         prev_step = Some((step_len, first_trial_accepted));
         let change = (cost - cost_new).abs();
         x = x_new;
@@ -568,188 +525,6 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
         restarts,
         elapsed: start.elapsed(),
     })
-}
-
-/// The cost and Riemannian gradient at a point: from the factors of the Euclidean
-/// gradient when the problem declares a right factor ([`Problem::right_factor`]) and
-/// computes them, else from the full Euclidean gradient.
-struct Gradients {
-    /// The problem's right factor B and the buffer of the gradient's left factor A.
-    factors: Option<(CMat, CMat)>,
-    /// The Riemannian gradient's factor C (grad = skew(C Bᴴ)) of the last point, where
-    /// the manifold keeps that form ([`Manifold::rgrad_factor_into`]).
-    c: CMat,
-    has_c: bool,
-    /// The Euclidean gradient's buffer, where the problem gives no factors.
-    egrad: CMat,
-}
-
-impl Gradients {
-    fn new<P: Problem + ?Sized>(problem: &P, n: usize, p: usize) -> Self {
-        let factors = problem
-            .right_factor()
-            .filter(|b| b.nrows() == p)
-            .map(|b| (b.clone(), CMat::zeros(n, b.ncols())));
-        let r = factors.as_ref().map_or(0, |(b, _)| b.ncols());
-        Gradients {
-            factors,
-            c: CMat::zeros(n, r),
-            has_c: false,
-            egrad: CMat::zeros(n, p),
-        }
-    }
-
-    /// C of the last point, if the manifold gave one.
-    fn factor(&self) -> Option<&CMat> {
-        self.has_c.then_some(&self.c)
-    }
-
-    /// −C: the factor of the direction −grad.
-    fn neg_factor(&self) -> Option<CMat> {
-        self.factor().map(|c| -c)
-    }
-
-    /// The cost at `x` and its Riemannian gradient: C (where the manifold gives it) and,
-    /// unless `form` is false and C was given, the gradient itself in `grad`.
-    fn at<M: Manifold + ?Sized, P: Problem + ?Sized>(
-        &mut self,
-        manifold: &M,
-        problem: &mut P,
-        x: &CMat,
-        product: Option<&CMat>,
-        grad: &mut CMat,
-        form: bool,
-    ) -> f64 {
-        self.has_c = false;
-        if let Some((b, a)) = self.factors.as_mut() {
-            let cost = match product {
-                Some(xb) => problem.cost_and_gradient_factor_from_product(x, xb, a),
-                None => problem.cost_and_gradient_factor(x, a),
-            };
-            if let Some(cost) = cost {
-                if manifold.rgrad_factor_into(x, a, &mut self.c) {
-                    if form {
-                        crate::linalg::skew_of_factors(&self.c, b, grad);
-                    }
-                    self.has_c = true;
-                } else {
-                    manifold.factored_rgrad_into(x, a, b, grad);
-                }
-                return cost;
-            }
-        }
-        let cost = problem.cost_and_gradient(x, &mut self.egrad);
-        manifold.egrad_to_rgrad_into(x, &self.egrad, grad);
-        cost
-    }
-
-    /// The manifold's factored inner product of P and Q (factors of tangent vectors at
-    /// `x`), if it has one for this problem's B.
-    fn factored_inner<M: Manifold + ?Sized>(
-        &self,
-        manifold: &M,
-        x: &CMat,
-        p: &CMat,
-        q: &CMat,
-    ) -> Option<crate::FactoredInner> {
-        let (b, _) = self.factors.as_ref()?;
-        self.has_c.then_some(())?;
-        manifold.factored_inner(x, p, q, b)
-    }
-
-    /// ‖ξ_P‖², if its factored value is accurate to [`GRAM_REL_TOL`] relative.
-    fn self_inner<M: Manifold + ?Sized>(&self, manifold: &M, x: &CMat, p: &CMat) -> Option<f64> {
-        let f = self.factored_inner(manifold, x, p, p)?;
-        (f.value > 0.0 && f.error_bound <= GRAM_REL_TOL * f.value).then_some(f.value)
-    }
-
-    /// ⟨ξ_P, ξ_Q⟩, if its factored value is accurate to [`GRAM_REL_TOL`] of `scale`
-    /// (‖ξ_P‖‖ξ_Q‖, the size of what it is compared with).
-    fn cross_inner<M: Manifold + ?Sized>(
-        &self,
-        manifold: &M,
-        x: &CMat,
-        p: &CMat,
-        q: &CMat,
-        scale: f64,
-    ) -> Option<f64> {
-        let f = self.factored_inner(manifold, x, p, q)?;
-        (f.error_bound <= GRAM_REL_TOL * scale).then_some(f.value)
-    }
-
-    /// Forms the tangent vector of the factor `p` into `out`.
-    fn form<M: Manifold + ?Sized>(&self, manifold: &M, x: &CMat, p: &CMat, out: &mut CMat) {
-        let (b, _) = self.factors.as_ref().expect("factors of a factored run");
-        let formed = manifold.tangent_from_factor_into(x, p, b, out);
-        debug_assert!(formed, "checked when the run went factored");
-    }
-}
-
-/// Turns the search direction into −grad (the vector unless the run is `factored`) and
-/// returns its factor, where the manifold keeps one.
-fn steepest(factored: bool, grad: &CMat, dir: &mut CMat, grads: &Gradients) -> Option<CMat> {
-    if !factored {
-        dir.copy_from(grad);
-        dir.neg_mut();
-    }
-    grads.neg_factor()
-}
-
-/// How accurate an inner product from factors must be (relative to the size of what it
-/// is compared with) for CG to use it: far below what moves a CG decision (β, the
-/// slope's sign, Armijo's test), far above the error of the formed vectors' product.
-const GRAM_REL_TOL: f64 = 1e-8;
-
-/// A search direction: the point, its cost and slope, and the direction's vector, which
-/// a factored run has not `formed` (the search forms it if it needs it).
-struct Along<'a> {
-    x: &'a CMat,
-    cost: f64,
-    slope: f64,
-    dir: &'a mut CMat,
-    formed: bool,
-}
-
-/// The line search along `along`: along the curve built from the direction's factor D
-/// (dir = skew(D Bᴴ)) where the manifold offers one, else along [`Manifold::curve`].
-fn search<M: Manifold + ?Sized, P: Problem + ?Sized>(
-    settings: &Settings,
-    manifold: &M,
-    problem: &mut P,
-    along: Along<'_>,
-    t0: f64,
-    dfac: Option<&CMat>,
-    grads: &Gradients,
-) -> crate::linesearch::LineSearchOutcome {
-    let Along {
-        x,
-        cost,
-        slope,
-        dir,
-        formed,
-    } = along;
-    if let (Some(d), Some((b, _))) = (dfac, grads.factors.as_ref()) {
-        if let Some(curve) = manifold.curve_from_factor(x, d, b) {
-            // The curve needs only the factor: an unformed `dir` is not read.
-            let start = SearchStart {
-                x,
-                direction: dir,
-                cost,
-                slope,
-            };
-            return settings.line_search.search_curve(curve, problem, start, t0);
-        }
-    }
-    if !formed {
-        grads.form(manifold, x, dfac.expect("a factored direction"), dir);
-    }
-    let start = SearchStart {
-        x,
-        direction: dir,
-        cost,
-        slope,
-    };
-    settings.line_search.search(manifold, problem, start, t0)
 }
 
 /// Initial trial step, adaptive as Manopt's `linesearch_adaptive`: reuse the length of the

@@ -3,7 +3,7 @@
 
 use crate::error::ManifoldError;
 use crate::linalg::{UnitaryPolarCurve, factored_skew, fmut, fref, polar};
-use crate::manifold::{FactoredInner, Manifold, PlainCurve, RetractionCurve};
+use crate::manifold::{FactoredInner, FactoredTangents, Manifold, PlainCurve, RetractionCurve};
 use crate::unitary::Unitary;
 use crate::{C64, CMat};
 use faer::linalg::matmul::matmul;
@@ -94,31 +94,8 @@ impl Manifold for UnitaryLie {
         factored_skew(x, a, b, out);
     }
 
-    fn rgrad_factor_into(&self, x: &CMat, a: &CMat, c: &mut CMat) -> bool {
-        // grad = skew(Xᴴ A Bᴴ) = skew(C Bᴴ) with C = XᴴA, and the transport is the
-        // identity on Ω: a CG direction is skew(D Bᴴ) for an n × r D.
-        crate::linalg::adjoint_times(x, a, c);
-        true
-    }
-
-    fn factored_inner(&self, _x: &CMat, p: &CMat, q: &CMat, b: &CMat) -> Option<FactoredInner> {
-        // The metric is Euclidean on Ω.
-        Some(crate::linalg::skew_factor_inner(p, q, b))
-    }
-
-    fn tangent_from_factor_into(&self, _x: &CMat, p: &CMat, b: &CMat, out: &mut CMat) -> bool {
-        crate::linalg::skew_of_factors(p, b, out);
-        true
-    }
-
-    fn curve_from_factor<'a>(
-        &'a self,
-        x: &'a CMat,
-        d: &CMat,
-        b: &CMat,
-    ) -> Option<Box<dyn RetractionCurve + 'a>> {
-        UnitaryPolarCurve::from_factor(x, d, b)
-            .map(|c| Box::new(c) as Box<dyn RetractionCurve + 'a>)
+    fn factored_tangents(&self) -> Option<&dyn FactoredTangents> {
+        Some(self)
     }
 
     fn inner_transported(&self, _x_new: &CMat, xi: &CMat, old: &CMat) -> f64 {
@@ -158,6 +135,33 @@ impl Manifold for UnitaryLie {
 
     fn offmanifold(&self, x: &CMat) -> f64 {
         self.points.offmanifold(x)
+    }
+}
+
+/// Lie coordinates of a gradient through x·B: grad = skew(Xᴴ A Bᴴ) = skew(C Bᴴ) with
+/// C = XᴴA, and the transport is the identity on Ω, so a CG direction is skew(D Bᴴ) for
+/// an n × r D. The metric is Euclidean on Ω.
+impl FactoredTangents for UnitaryLie {
+    fn gradient_factor_into(&self, x: &CMat, a: &CMat, c: &mut CMat) {
+        crate::linalg::adjoint_times(x, a, c);
+    }
+
+    fn inner_of_factors(&self, _x: &CMat, p: &CMat, q: &CMat, b: &CMat) -> FactoredInner {
+        crate::linalg::skew_factor_inner(p, q, b)
+    }
+
+    fn form_from_factor(&self, _x: &CMat, p: &CMat, b: &CMat, out: &mut CMat) {
+        crate::linalg::skew_of_factors(p, b, out);
+    }
+
+    fn curve_from_factor<'a>(
+        &'a self,
+        x: &'a CMat,
+        d: &CMat,
+        b: &CMat,
+    ) -> Option<Box<dyn RetractionCurve + 'a>> {
+        UnitaryPolarCurve::from_factor(x, d, b)
+            .map(|c| Box::new(c) as Box<dyn RetractionCurve + 'a>)
     }
 }
 

@@ -89,8 +89,8 @@ impl Manifold for Defaults {
     }
 }
 
-/// U(n) in Lie coordinates without the factored CG direction: the trait's defaults for
-/// `rgrad_factor_into` and `curve_from_factor`, everything else delegated.
+/// U(n) in Lie coordinates without the factored CG direction: the trait's default for
+/// `factored_tangents` (none), everything else delegated.
 struct LieWithoutFactors(UnitaryLie);
 
 impl Manifold for LieWithoutFactors {
@@ -292,8 +292,8 @@ fn factored_cg_reaches_the_known_optimum() {
 }
 
 /// U(n) in Lie coordinates, counting how often the solver forms a tangent vector from
-/// its factor (once to check the form, then only when a factored inner product was too
-/// inexact).
+/// its factor (once for the first gradient's norm, then only when a factored inner
+/// product was too inexact).
 struct CountingLie {
     inner: UnitaryLie,
     formed: std::cell::Cell<usize>,
@@ -312,23 +312,8 @@ impl Manifold for CountingLie {
     fn factored_rgrad_into(&self, x: &CMat, a: &CMat, b: &CMat, out: &mut CMat) {
         self.inner.factored_rgrad_into(x, a, b, out)
     }
-    fn rgrad_factor_into(&self, x: &CMat, a: &CMat, c: &mut CMat) -> bool {
-        self.inner.rgrad_factor_into(x, a, c)
-    }
-    fn factored_inner(&self, x: &CMat, p: &CMat, q: &CMat, b: &CMat) -> Option<FactoredInner> {
-        self.inner.factored_inner(x, p, q, b)
-    }
-    fn tangent_from_factor_into(&self, x: &CMat, p: &CMat, b: &CMat, out: &mut CMat) -> bool {
-        self.formed.set(self.formed.get() + 1);
-        self.inner.tangent_from_factor_into(x, p, b, out)
-    }
-    fn curve_from_factor<'a>(
-        &'a self,
-        x: &'a CMat,
-        d: &CMat,
-        b: &CMat,
-    ) -> Option<Box<dyn RetractionCurve + 'a>> {
-        self.inner.curve_from_factor(x, d, b)
+    fn factored_tangents(&self) -> Option<&dyn FactoredTangents> {
+        Some(self)
     }
     fn inner_transported(&self, x_new: &CMat, xi: &CMat, old: &CMat) -> f64 {
         self.inner.inner_transported(x_new, xi, old)
@@ -350,6 +335,27 @@ impl Manifold for CountingLie {
     }
     fn offmanifold(&self, x: &CMat) -> f64 {
         self.inner.offmanifold(x)
+    }
+}
+
+impl FactoredTangents for CountingLie {
+    fn gradient_factor_into(&self, x: &CMat, a: &CMat, c: &mut CMat) {
+        self.inner.gradient_factor_into(x, a, c)
+    }
+    fn inner_of_factors(&self, x: &CMat, p: &CMat, q: &CMat, b: &CMat) -> FactoredInner {
+        FactoredTangents::inner_of_factors(&self.inner, x, p, q, b)
+    }
+    fn form_from_factor(&self, x: &CMat, p: &CMat, b: &CMat, out: &mut CMat) {
+        self.formed.set(self.formed.get() + 1);
+        self.inner.form_from_factor(x, p, b, out)
+    }
+    fn curve_from_factor<'a>(
+        &'a self,
+        x: &'a CMat,
+        d: &CMat,
+        b: &CMat,
+    ) -> Option<Box<dyn RetractionCurve + 'a>> {
+        FactoredTangents::curve_from_factor(&self.inner, x, d, b)
     }
 }
 
@@ -376,7 +382,7 @@ fn factored_cg_forms_its_vectors_near_the_optimum_and_converges() {
         let cg = ConjugateGradient::new(early, BetaRule::PolakRibierePlus);
         let r = cg.solve(&m, &mut p, x0.clone()).unwrap();
         assert_eq!(r.iterations, 3);
-        assert_eq!(m.formed.get(), 1, "n = {n}: only the start's check");
+        assert_eq!(m.formed.get(), 1, "n = {n}: only the first gradient");
         m.formed.set(0);
         let tight = Settings::default()
             .grad_tol(1e-9)
@@ -422,6 +428,7 @@ proptest! {
     #[test]
     fn factored_inner_products_are_within_their_bound(n in 1usize..=40, r in 1usize..=4, eps_exp in -14.0f64..-2.0, seed in 0u64..1000) {
         let m = UnitaryLie::new(n);
+        let form = m.factored_tangents().expect("U(n) in Lie coordinates keeps factors");
         let mut rg = rng(seed);
         let x = m.random_point(&mut rg);
         let b = gaussian_matrix(&mut rg, n, r);
@@ -433,10 +440,10 @@ proptest! {
         let far = gaussian_matrix(&mut rg, n, r);
         for p in [&far, &near] {
             for q in [&q, p] {
-                let f = m.factored_inner(&x, p, q, &b).unwrap();
+                let f = form.inner_of_factors(&x, p, q, &b);
                 let (mut sp, mut sq) = (CMat::zeros(n, n), CMat::zeros(n, n));
-                prop_assert!(m.tangent_from_factor_into(&x, p, &b, &mut sp));
-                prop_assert!(m.tangent_from_factor_into(&x, q, &b, &mut sq));
+                form.form_from_factor(&x, p, &b, &mut sp);
+                form.form_from_factor(&x, q, &b, &mut sq);
                 let exact = m.inner(&x, &sp, &sq);
                 // The formed product has its own rounding (~n ε ‖ξ_P‖‖ξ_Q‖).
                 let formed_err = 4.0 * n as f64 * f64::EPSILON * sp.norm() * sq.norm();
@@ -444,12 +451,12 @@ proptest! {
                     "{} vs {exact}, bound {}", f.value, f.error_bound);
             }
         }
-        let generic = m.factored_inner(&x, &far, &far, &b).unwrap();
+        let generic = form.inner_of_factors(&x, &far, &far, &b);
         if n >= 8 {
             prop_assert!(generic.error_bound <= 1e-8 * generic.value,
                 "{} vs {}", generic.error_bound, generic.value);
         }
-        let cancelling = m.factored_inner(&x, &near, &near, &b).unwrap();
+        let cancelling = form.inner_of_factors(&x, &near, &near, &b);
         if eps_exp <= -9.0 {
             prop_assert!(cancelling.error_bound > 1e-8 * cancelling.value.abs(),
                 "{} vs {}", cancelling.error_bound, cancelling.value);

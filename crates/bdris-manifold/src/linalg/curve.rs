@@ -1,7 +1,8 @@
 //! The polar retraction curve on U(n), prepared once per direction: from the direction's
 //! Lie coordinates (full or thin eigendecomposition) or from its n × r factors.
 
-use super::{SEQ, fmut, fref, hermitian_part_in_place};
+use super::dense::hermitian_part_in_place;
+use crate::faer_bridge::{SEQ, view as fref, view_mut as fmut};
 use crate::{C64, CMat};
 use faer::Accum::{Add, Replace};
 use faer::linalg::matmul::matmul;
@@ -271,7 +272,7 @@ impl<'a> UnitaryPolarCurve<'a> {
     }
 
     /// The curve t ↦ polar(X + tXΩ) for Ω = skew(D Bᴴ) given by its n × r factors (the
-    /// CG direction of a cost through X·B, [`Manifold::curve_from_factor`]): H = −iΩ has
+    /// CG direction of a cost through X·B, [`FactoredTangents::curve_from_factor`]): H = −iΩ has
     /// its range in span[D, B], so an orthonormal basis Q₀ of that span (Gram–Schmidt,
     /// twice, on the 2r columns) and the 2r × 2r projection Q₀ᴴ H Q₀, formed from the
     /// factors, give the nonzero eigenpairs in O(n r²): no n × n matrix is formed or
@@ -279,7 +280,7 @@ impl<'a> UnitaryPolarCurve<'a> {
     /// within 1e-14 of the span of the previous ones (relative to its norm) is left out:
     /// below the rounding of D itself.
     ///
-    /// [`Manifold::curve_from_factor`]: crate::Manifold::curve_from_factor
+    /// [`FactoredTangents::curve_from_factor`]: crate::FactoredTangents::curve_from_factor
     pub(crate) fn from_factor(x: &'a CMat, d: &CMat, b: &CMat) -> Option<Self> {
         let (n, r) = (x.nrows(), d.ncols());
         if x.ncols() != n || d.nrows() != n || b.shape() != (n, r) {
@@ -418,8 +419,10 @@ impl<'a> UnitaryPolarCurve<'a> {
 
 #[cfg(test)]
 mod tests {
+    use super::super::dense::{orthonormality_error, qf, stiefel_project};
+    use super::super::polar::polar;
+    use super::super::sampling::gaussian_matrix;
     use super::*;
-    use crate::linalg::{gaussian_matrix, orthonormality_error, polar, qf, stiefel_project};
     use rand::Rng;
     use rand::SeedableRng;
 

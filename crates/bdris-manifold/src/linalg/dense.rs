@@ -1,7 +1,7 @@
 //! Dense algebra the manifolds share: the real inner product, Hermitian parts, the Q
 //! factor with its sign fix, the orthonormality error and the Stiefel tangent projection.
 
-use super::{SEQ, fmut, fref};
+use crate::faer_bridge::{SEQ, view as fref, view_mut as fmut};
 use crate::{C64, CMat};
 use faer::Accum::{Add, Replace};
 use faer::linalg::matmul::matmul;
@@ -85,8 +85,8 @@ pub(crate) fn stiefel_project(x: &CMat, z: &CMat, out: &mut CMat, s: &mut CMat) 
 
 #[cfg(test)]
 mod tests {
+    use super::super::sampling::gaussian_matrix;
     use super::*;
-    use crate::linalg::gaussian_matrix;
     use rand::SeedableRng;
 
     #[test]

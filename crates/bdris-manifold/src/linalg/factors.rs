@@ -1,7 +1,8 @@
 //! Tangent vectors of the low-rank form skew(C·Bᴴ) and Euclidean gradients A·Bᴴ given by
 //! their n × r factors: forming, projecting and inner products from r × r Gram matrices.
 
-use super::{SEQ, fmut, fref, hermitian_part_in_place};
+use super::dense::hermitian_part_in_place;
+use crate::faer_bridge::{SEQ, view as fref, view_mut as fmut};
 use crate::{C64, CMat};
 use faer::Accum::{Add, Replace};
 use faer::linalg::matmul::matmul;

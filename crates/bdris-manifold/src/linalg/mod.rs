@@ -8,7 +8,7 @@ mod factors;
 mod polar;
 mod sampling;
 
-pub(crate) use crate::faer_bridge::{SEQ, view as fref, view_mut as fmut};
+pub(crate) use crate::faer_bridge::{view as fref, view_mut as fmut};
 pub(crate) use curve::UnitaryPolarCurve;
 pub(crate) use dense::{hermitian_part_in_place, inner, orthonormality_error, qf, stiefel_project};
 pub(crate) use factors::{

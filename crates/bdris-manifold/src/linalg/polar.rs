@@ -1,7 +1,7 @@
 //! The polar factor: the nearest matrix with orthonormal columns (the polar retraction's
 //! point).
 
-use super::{SEQ, fmut, fref};
+use crate::faer_bridge::{SEQ, view as fref, view_mut as fmut};
 use crate::{C64, CMat};
 use faer::Accum::{Add, Replace};
 use faer::linalg::matmul::matmul;
@@ -76,8 +76,9 @@ pub(crate) fn polar(a: CMat) -> CMat {
 
 #[cfg(test)]
 mod tests {
+    use super::super::dense::{orthonormality_error, qf, stiefel_project};
+    use super::super::sampling::gaussian_matrix;
     use super::*;
-    use crate::linalg::{gaussian_matrix, orthonormality_error, qf, stiefel_project};
     use rand::SeedableRng;
 
     /// U Vᴴ from nalgebra's SVD: an independent reference for the polar factor.
