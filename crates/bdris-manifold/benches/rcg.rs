@@ -5,7 +5,7 @@
 //! Stage-3 shape of the paper with one user.
 
 use bdris_manifold::{
-    C64, CMat, ConjugateGradient, Manifold, Problem, Retraction, Unitary, UnitaryLie,
+    C64, CMat, ConjugateGradient, Manifold, Problem, ProductForm, Retraction, Unitary, UnitaryLie,
     complex_normal,
 };
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
@@ -42,19 +42,25 @@ impl Problem for SingleUser {
         );
         c
     }
-    fn right_factor(&self) -> Option<&CMat> {
-        self.factor.as_ref()
+    fn product_form(&mut self) -> Option<&mut dyn ProductForm> {
+        self.factor
+            .is_some()
+            .then_some(self as &mut dyn ProductForm)
     }
-    fn cost_of_product(&mut self, xb: &CMat) -> Option<f64> {
-        self.factor.as_ref()?;
-        Some(-(self.f + self.g.dotc(&xb.column(0))).norm_sqr())
+}
+
+impl ProductForm for SingleUser {
+    fn right_factor(&self) -> &CMat {
+        self.factor.as_ref().expect("declared with a factor")
     }
-    fn cost_and_gradient_factor(&mut self, x: &CMat, a: &mut CMat) -> Option<f64> {
-        self.factor.as_ref()?;
+    fn cost_of_product(&mut self, xb: &CMat) -> f64 {
+        -(self.f + self.g.dotc(&xb.column(0))).norm_sqr()
+    }
+    fn cost_and_gradient_factor(&mut self, x: &CMat, a: &mut CMat) -> f64 {
         let c = self.cost(x);
         let s = self.f + self.g.dotc(&self.th);
         a.set_column(0, &(&self.g * (s * -2.0)));
-        Some(c)
+        c
     }
 }
 

@@ -80,7 +80,7 @@ pub use error::ManifoldError;
 pub use linalg::{complex_normal, gaussian_matrix};
 pub use linesearch::{Armijo, LineSearchOutcome, SearchStart};
 pub use manifold::{FactoredInner, FactoredTangents, Manifold, Retraction, RetractionCurve};
-pub use problem::{FnProblem, Problem};
+pub use problem::{FnProblem, Problem, ProductForm};
 pub use solver::{BetaRule, ConjugateGradient, Report, Settings, SteepestDescent, StopReason};
 pub use stiefel::Stiefel;
 pub use unitary::Unitary;

@@ -62,9 +62,10 @@ pub struct LineSearchOutcome {
     pub cost: f64,
     /// Cost evaluations used.
     pub evaluations: usize,
-    /// x·B at the new point (B the problem's [`Problem::right_factor`]) where the search
+    /// x·B at the new point (B the problem's [`ProductForm::right_factor`](crate::ProductForm::right_factor)) where the search
     /// evaluated its trials through that product, for the gradient to start from
-    /// ([`Problem::cost_and_gradient_factor_from_product`]); `None` otherwise.
+    /// ([`ProductForm::cost_and_gradient_factor_from_product`](crate::ProductForm)); `None`
+    /// otherwise.
     pub product: Option<CMat>,
 }
 
@@ -102,8 +103,8 @@ impl Armijo {
         let mut evaluations = 0;
         if slope < 0.0 && t0.is_finite() && t0 > 0.0 {
             let factored = problem
-                .right_factor()
-                .cloned()
+                .product_form()
+                .map(|f| f.right_factor().clone())
                 .is_some_and(|b| curve.prepare_product(&b));
             let curve = &*curve;
             // The best strict decrease seen, in case Armijo is never met (at the roundoff
@@ -159,7 +160,7 @@ fn no_step(start: SearchStart<'_>) -> LineSearchOutcome {
 }
 
 /// f at step t of the curve, and the point when it had to be formed: through the
-/// problem's right factor ([`Problem::right_factor`]) when both the curve and the problem
+/// problem's right factor ([`ProductForm::right_factor`](crate::ProductForm::right_factor)) when both the curve and the problem
 /// support it, so a trial that is not accepted never forms an n × n point.
 /// What a trial evaluated: the point on the curve, or only its product x·B.
 enum Trial {
@@ -175,8 +176,8 @@ fn trial<P: Problem + ?Sized>(
 ) -> (f64, Trial) {
     if factored {
         if let Some(xb) = curve.product_at(t) {
-            if let Some(f) = problem.cost_of_product(&xb) {
-                return (f, Trial::Product(xb));
+            if let Some(form) = problem.product_form() {
+                return (form.cost_of_product(&xb), Trial::Product(xb));
             }
         }
     }

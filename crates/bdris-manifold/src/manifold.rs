@@ -71,7 +71,7 @@ pub trait Manifold {
     }
 
     /// The Riemannian gradient from a Euclidean gradient given by its factors, G = A·Bᴴ
-    /// (A and B n × r; [`Problem::cost_and_gradient_factor`](crate::Problem)), into
+    /// (A and B n × r; [`ProductForm::cost_and_gradient_factor`](crate::ProductForm)), into
     /// `out`. The default forms G and projects it; U(n) and the circle override it with
     /// O(n² r) and O(n r) formulas.
     fn factored_rgrad_into(&self, x: &CMat, a: &CMat, b: &CMat, out: &mut CMat) {
@@ -171,7 +171,7 @@ pub trait Manifold {
 
 /// Tangent vectors kept by their n × r factor C: ξ = skew(C·Bᴴ) = ½(C·Bᴴ − B·Cᴴ) for the
 /// fixed right factor B of a problem whose cost depends on x only through x·B
-/// ([`Problem::right_factor`](crate::Problem::right_factor)), with the identity as
+/// ([`ProductForm::right_factor`](crate::ProductForm::right_factor)), with the identity as
 /// vector transport on the factors. The four operations belong together: a manifold
 /// that keeps this form implements all of them ([`Manifold::factored_tangents`]), and
 /// the solver carries a tangent vector as its factor alone while inner products from

@@ -15,40 +15,35 @@ pub trait Problem {
     /// f(x), writing the Euclidean gradient into `egrad` (same shape as `x`).
     fn cost_and_gradient(&mut self, x: &CMat, egrad: &mut CMat) -> f64;
 
-    /// Optional structure: the cost depends on x only through the product x·B with this
-    /// fixed n × r matrix B, as an RIS cost depends on Θ only through Θ·[h_r,1 … h_r,M].
-    /// Declared together with [`Problem::cost_of_product`] and
-    /// [`Problem::cost_and_gradient_factor`], it lets the solvers skip n × n products:
-    /// on U(n) a line-search trial then costs O(n² r) instead of O(n³), and the Riemannian
-    /// gradient is formed from the factors in O(n² r). Default: none.
-    fn right_factor(&self) -> Option<&CMat> {
+    /// The cost's structure through a product x·B with a fixed n × r matrix B, if it has
+    /// one ([`ProductForm`]; an RIS cost depends on Θ only through Θ·[h_r,1 … h_r,M]).
+    /// It lets the solvers skip n × n products: on U(n) a line-search trial then costs
+    /// O(n² r) instead of O(n³), and the Riemannian gradient is formed from the factors
+    /// in O(n² r). Default `None`.
+    fn product_form(&mut self) -> Option<&mut dyn ProductForm> {
         None
     }
+}
 
-    /// f(x) from the product P = x·B (B the [`Problem::right_factor`]); it must equal
-    /// `cost(x)` to rounding. Default `None`: the solver calls [`Problem::cost`].
-    fn cost_of_product(&mut self, _xb: &CMat) -> Option<f64> {
-        None
-    }
+/// A cost of the form f(x) = g(x·B) for a fixed n × r right factor B: the four operations
+/// a solver uses in its place, declared together ([`Problem::product_form`]). Every such
+/// cost has a Euclidean gradient of the form G = A·Bᴴ: `Df(x)[Ξ] = Dg(xB)[ΞB]` gives
+/// G = ∇g(xB)·Bᴴ.
+pub trait ProductForm {
+    /// B (p × r for points n × p).
+    fn right_factor(&self) -> &CMat;
 
-    /// f(x) and the n × r factor A of its Euclidean gradient G = A·Bᴴ (B the
-    /// [`Problem::right_factor`]), written into `a`. Every cost of the form f(x) = g(x·B)
-    /// has one: `Df(x)[Ξ] = Dg(xB)[ΞB]` gives G = ∇g(xB)·Bᴴ. Default `None`: the solver
-    /// calls [`Problem::cost_and_gradient`].
-    fn cost_and_gradient_factor(&mut self, _x: &CMat, _a: &mut CMat) -> Option<f64> {
-        None
-    }
+    /// f(x) from the product P = x·B; it must equal [`Problem::cost`] to rounding.
+    fn cost_of_product(&mut self, xb: &CMat) -> f64;
 
-    /// [`Problem::cost_and_gradient_factor`] with the product P = x·B already at hand
-    /// (the line search evaluated its accepted trial through it), so a cost of the form
-    /// g(x·B) need not form it again (an n × n × r product). P equals x·B to rounding.
-    /// Default: calls [`Problem::cost_and_gradient_factor`], ignoring P.
-    fn cost_and_gradient_factor_from_product(
-        &mut self,
-        x: &CMat,
-        _xb: &CMat,
-        a: &mut CMat,
-    ) -> Option<f64> {
+    /// f(x) and the n × r factor A of its Euclidean gradient G = A·Bᴴ, written into `a`.
+    fn cost_and_gradient_factor(&mut self, x: &CMat, a: &mut CMat) -> f64;
+
+    /// [`ProductForm::cost_and_gradient_factor`] with the product P = x·B already at hand
+    /// (the line search evaluated its accepted trial through it), so the cost need not
+    /// form it again (an n × n × r product). P equals x·B to rounding. Default: calls
+    /// [`ProductForm::cost_and_gradient_factor`], ignoring P.
+    fn cost_and_gradient_factor_from_product(&mut self, x: &CMat, _xb: &CMat, a: &mut CMat) -> f64 {
         self.cost_and_gradient_factor(x, a)
     }
 }

@@ -325,7 +325,7 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
     let start = Instant::now();
     // How tangent vectors are carried (formed, or by their factors until an inner
     // product from factors is too inexact) is the tangent space's business.
-    let mut space = TangentSpace::new(manifold, problem);
+    let mut space = TangentSpace::new(manifold, &mut *problem);
     // Every tangent of the loop, allocated once.
     let (mut grad, mut dir) = (space.zero(), space.zero());
     let (mut grad_old, mut dir_t) = (space.zero(), space.zero());

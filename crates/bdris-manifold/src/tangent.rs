@@ -44,10 +44,11 @@ pub(crate) struct TangentSpace<'m, M: ?Sized> {
 
 impl<'m, M: Manifold + ?Sized> TangentSpace<'m, M> {
     /// The space for `problem` on `manifold`: factored if both can be.
-    pub(crate) fn new<P: Problem + ?Sized>(manifold: &'m M, problem: &P) -> Self {
+    pub(crate) fn new<P: Problem + ?Sized>(manifold: &'m M, problem: &mut P) -> Self {
         let (n, p) = manifold.shape();
         let factors = problem
-            .right_factor()
+            .product_form()
+            .map(|form| form.right_factor())
             .filter(|b| b.nrows() == p)
             .map(|b| (b.clone(), CMat::zeros(n, b.ncols())));
         let factored_form = factors.as_ref().and(manifold.factored_tangents());
@@ -80,7 +81,7 @@ impl<'m, M: Manifold + ?Sized> TangentSpace<'m, M> {
     /// Euclidean gradient where the problem gives them (from the product x·B when the
     /// line search has it), else from the full Euclidean gradient. The vector is formed
     /// unless the space is factored and the gradient has its factor; a gradient without
-    /// one (the problem declined the factored path here) ends the factored run.
+    /// one (the problem has no product form at this point) ends the factored run.
     pub(crate) fn gradient<P: Problem + ?Sized>(
         &mut self,
         problem: &mut P,
@@ -90,10 +91,10 @@ impl<'m, M: Manifold + ?Sized> TangentSpace<'m, M> {
     ) -> f64 {
         g.has_fac = false;
         if let Some((b, a)) = self.factors.as_mut() {
-            let cost = match product {
-                Some(xb) => problem.cost_and_gradient_factor_from_product(x, xb, a),
-                None => problem.cost_and_gradient_factor(x, a),
-            };
+            let cost = problem.product_form().map(|f| match product {
+                Some(xb) => f.cost_and_gradient_factor_from_product(x, xb, a),
+                None => f.cost_and_gradient_factor(x, a),
+            });
             if let Some(cost) = cost {
                 match self.factored_form {
                     Some(form) => {

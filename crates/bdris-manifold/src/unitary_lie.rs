@@ -14,7 +14,7 @@ use rand::Rng;
 /// coordinates Ω = Xᴴξ. Vector transport is then the identity on Ω (ξ = XΩ moves to
 /// YΩ at Y: left translation, an isometry), so conjugate gradient needs no n × n product
 /// to transport, the retraction curve gets Ω without one, and a gradient given by
-/// factors (`Problem::cost_and_gradient_factor`) costs O(n² r): per CG iteration two
+/// factors (`ProductForm::cost_and_gradient_factor`) costs O(n² r): per CG iteration two
 /// n × n products and one Hermitian eigendecomposition, against five products for
 /// [`Unitary`] (ambient tangents, transport by projection). Such a gradient is of rank
 /// ≤ 2r in these coordinates and a CG direction grows by r per iteration: while its

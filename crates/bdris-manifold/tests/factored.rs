@@ -27,25 +27,26 @@ impl Problem for Factored {
     fn cost_and_gradient(&mut self, x: &CMat, egrad: &mut CMat) -> f64 {
         self.plain.cost_and_gradient(x, egrad)
     }
-    fn right_factor(&self) -> Option<&CMat> {
-        Some(&self.b)
+    fn product_form(&mut self) -> Option<&mut dyn ProductForm> {
+        Some(self)
     }
-    fn cost_of_product(&mut self, xb: &CMat) -> Option<f64> {
-        Some(-(self.plain.f + self.plain.g.dotc(&xb.column(0))).norm_sqr())
+}
+
+impl ProductForm for Factored {
+    fn right_factor(&self) -> &CMat {
+        &self.b
     }
-    fn cost_and_gradient_factor(&mut self, x: &CMat, a: &mut CMat) -> Option<f64> {
+    fn cost_of_product(&mut self, xb: &CMat) -> f64 {
+        -(self.plain.f + self.plain.g.dotc(&xb.column(0))).norm_sqr()
+    }
+    fn cost_and_gradient_factor(&mut self, x: &CMat, a: &mut CMat) -> f64 {
         let xb = x * &self.b;
         self.cost_and_gradient_factor_from_product(x, &xb, a)
     }
-    fn cost_and_gradient_factor_from_product(
-        &mut self,
-        _x: &CMat,
-        xb: &CMat,
-        a: &mut CMat,
-    ) -> Option<f64> {
+    fn cost_and_gradient_factor_from_product(&mut self, _x: &CMat, xb: &CMat, a: &mut CMat) -> f64 {
         let s = self.plain.f + self.plain.g.dotc(&xb.column(0));
         a.set_column(0, &(&self.plain.g * (s * -2.0)));
-        Some(-s.norm_sqr())
+        -s.norm_sqr()
     }
 }
 

@@ -37,7 +37,9 @@ use crate::eval::{
 use crate::stage2::optimal_beta;
 use crate::{C64, CMat, CVec, Instance};
 use bdris_channel::ErrorModel;
-use bdris_manifold::{BetaRule, ComplexCircle, ConjugateGradient, Manifold, Problem, Settings};
+use bdris_manifold::{
+    BetaRule, ComplexCircle, ConjugateGradient, Manifold, Problem, ProductForm, Settings,
+};
 
 /// How β enters Stage 3.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -407,30 +409,26 @@ impl Problem for ThetaCost<'_> {
         self.eval(&h, Some(out))
     }
     // The column form has no product θ·H_r: its cost is O(LM) as it is.
-    fn right_factor(&self) -> Option<&CMat> {
-        (!self.column).then_some(&self.hr)
+    fn product_form(&mut self) -> Option<&mut dyn ProductForm> {
+        (!self.column).then_some(self as &mut dyn ProductForm)
     }
-    fn cost_of_product(&mut self, xb: &CMat) -> Option<f64> {
-        (!self.column).then(|| self.eval(&channels_from_product(self.inst, xb), None))
+}
+
+/// J through Θ·H_r: the channels need only the product.
+impl ProductForm for ThetaCost<'_> {
+    fn right_factor(&self) -> &CMat {
+        &self.hr
     }
-    fn cost_and_gradient_factor(&mut self, x: &CMat, a: &mut CMat) -> Option<f64> {
-        if self.column {
-            return None;
-        }
+    fn cost_of_product(&mut self, xb: &CMat) -> f64 {
+        self.eval(&channels_from_product(self.inst, xb), None)
+    }
+    fn cost_and_gradient_factor(&mut self, x: &CMat, a: &mut CMat) -> f64 {
         let h = channels_through(self.inst, x, &self.hr);
-        Some(self.eval(&h, Some(GradientOut::Factor(a))))
+        self.eval(&h, Some(GradientOut::Factor(a)))
     }
-    fn cost_and_gradient_factor_from_product(
-        &mut self,
-        _x: &CMat,
-        xb: &CMat,
-        a: &mut CMat,
-    ) -> Option<f64> {
-        // J and its factor need only the channels, which Θ·H_r gives.
-        (!self.column).then(|| {
-            let h = channels_from_product(self.inst, xb);
-            self.eval(&h, Some(GradientOut::Factor(a)))
-        })
+    fn cost_and_gradient_factor_from_product(&mut self, _x: &CMat, xb: &CMat, a: &mut CMat) -> f64 {
+        let h = channels_from_product(self.inst, xb);
+        self.eval(&h, Some(GradientOut::Factor(a)))
     }
 }
 

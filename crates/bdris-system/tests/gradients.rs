@@ -79,16 +79,15 @@ fn gradient_check(model: ErrorModel) {
             );
             // The factored forms the solver uses give the same cost and gradient: J
             // through Θ·H_r, and ∇J = A·H_rᴴ (to rounding: 1e-12 relative).
-            let hr = cost.right_factor().expect("Stage 3 declares H_r").clone();
             let mut full = CMat::zeros(l, l);
             let j = cost.cost_and_gradient(&x, &mut full);
+            let form = cost.product_form().expect("Stage 3 declares Θ·H_r");
+            let hr = form.right_factor().clone();
             let mut a = CMat::zeros(l, hr.ncols());
-            let ja = cost.cost_and_gradient_factor(&x, &mut a).expect("factored");
-            let jp = cost.cost_of_product(&(&x * &hr)).expect("through Θ·H_r");
+            let ja = form.cost_and_gradient_factor(&x, &mut a);
+            let jp = form.cost_of_product(&(&x * &hr));
             let mut ap = CMat::zeros(l, hr.ncols());
-            let jap = cost
-                .cost_and_gradient_factor_from_product(&x, &(&x * &hr), &mut ap)
-                .expect("factored, from the product");
+            let jap = form.cost_and_gradient_factor_from_product(&x, &(&x * &hr), &mut ap);
             let scale = 1e-12 * (1.0 + j.abs());
             assert!(
                 (ja - j).abs() <= scale && (jp - j).abs() <= scale && (jap - j).abs() <= scale,
@@ -113,7 +112,7 @@ fn gradient_check(model: ErrorModel) {
         let theta = circle.random_point(&mut rng);
         let chk = check_gradient(&circle, &mut column, &theta, &mut rng);
         assert!(chk.passed, "{model} {mode:?} column: slope {}", chk.slope);
-        assert!(column.right_factor().is_none());
+        assert!(column.product_form().is_none());
         let (mut gc, mut gm) = (CMat::zeros(l, 1), CMat::zeros(l, l));
         let jc = column.cost_and_gradient(&theta, &mut gc);
         let jm = matrix.cost_and_gradient(&CMat::from_diagonal(&theta.column(0)), &mut gm);
