@@ -351,7 +351,7 @@ fn target_dir() -> std::path::PathBuf {
 }
 
 /// The files that compute results, for `cargo xtask mutants` without a path.
-const MUTANTS_FILES: [&str; 29] = [
+const MUTANTS_FILES: [&str; 33] = [
     "crates/bdris-system/src/eval.rs",
     "crates/bdris-system/src/eh.rs",
     "crates/bdris-system/src/stage1.rs",
@@ -373,7 +373,11 @@ const MUTANTS_FILES: [&str; 29] = [
     "crates/bdris-manifold/src/stiefel.rs",
     "crates/bdris-manifold/src/circle.rs",
     "crates/bdris-manifold/src/blocks.rs",
-    "crates/bdris-manifold/src/linalg.rs",
+    "crates/bdris-manifold/src/tangent.rs",
+    "crates/bdris-manifold/src/linalg/dense.rs",
+    "crates/bdris-manifold/src/linalg/polar.rs",
+    "crates/bdris-manifold/src/linalg/curve.rs",
+    "crates/bdris-manifold/src/linalg/factors.rs",
     "crates/bdris-channel/src/link.rs",
     "crates/bdris-channel/src/array.rs",
     "crates/bdris-channel/src/csi.rs",
