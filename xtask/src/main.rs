@@ -351,8 +351,12 @@ fn target_dir() -> std::path::PathBuf {
 }
 
 /// The files that compute results, for `cargo xtask mutants` without a path.
-const MUTANTS_FILES: [&str; 33] = [
-    "crates/bdris-system/src/eval.rs",
+const MUTANTS_FILES: [&str; 37] = [
+    "crates/bdris-system/src/eval/channels.rs",
+    "crates/bdris-system/src/eval/terms.rs",
+    "crates/bdris-system/src/eval/evaluation.rs",
+    "crates/bdris-system/src/eval/judge.rs",
+    "crates/bdris-system/src/eval/accept.rs",
     "crates/bdris-system/src/eh.rs",
     "crates/bdris-system/src/stage1.rs",
     "crates/bdris-system/src/stage1_sdr.rs",

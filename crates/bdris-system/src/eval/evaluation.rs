@@ -1,27 +1,12 @@
-//! Evaluation of a design: worst-case rates (Lemma 1, eqs. 18–20), the optimal
-//! common-rate split, energy harvesting and every constraint slack.
-//!
-//! For user m with equivalent channel h_m = f_m + Gᴴ Θ h_{r,m} and δ_m² = ϱ ‖h_m‖²:
-//! s_m(v) = |h_mᴴ v|² − δ_m² ‖v‖² (worst-case useful power), q_m(v) = |h_mᴴ v|² + δ_m² ‖v‖²
-//! (worst-case interference), σ̄_m² = β_m σ² + σ_d²,
-//! R^o_m = log2(1 + β s_m(v₀) / (β Σ_{i≥1} q_m(v_i) + σ̄²)),
-//! R^p_m = log2(1 + β s_m(v_m) / (β Σ_{i≠m} q_m(v_i) + σ̄²)) (0 if the useful power is
-//! negative), Ê_m = (1 − β_m)(Σ_{i≥0} s_m(v_i) + σ²). The best split of the common rate
-//! gives each user its QoS deficit max(0, R_min − R^p_m) and an equal share of the rest.
-//!
-//! That is the covariance error model (Lemma 1, the default). Under the vector error
-//! model (`SystemParams::error_model`, ‖Δh_m‖ ≤ δ_m) the same formulas hold with
-//! s_m(v) = (max(0, |h_mᴴ v| − δ_m ‖v‖))² and q_m(v) = (|h_mᴴ v| + δ_m ‖v‖)²
-//! ([`user_terms`]); every stage of the solver judges candidates through these functions.
-//!
-//! Rates under a sampled (true) channel error are in [`crate::robustness`].
+//! The full evaluation of a design: rates, split, harvesting, every slack and check.
 
+use super::channels::effective_channels;
+use super::terms::{UserTerms, split_common, user_terms, wc_rate};
 use crate::design::Design;
 use crate::eh;
 use crate::error::SystemError;
 use crate::{C64, CMat, CVec, Instance};
-use bdris_channel::ErrorModel;
-use bdris_manifold::faer_bridge::{SEQ, view, view_mut};
+use bdris_manifold::faer_bridge::{SEQ, view};
 use serde::Serialize;
 
 /// Tolerance of the feasibility checks (relative where a scale exists).
@@ -73,127 +58,6 @@ fn is_diagonal(a: &CMat) -> bool {
         .iter()
         .enumerate()
         .all(|(k, z)| k % n == k / n || *z == zero)
-}
-
-/// Equivalent channels h_m = f_m + Gᴴ Θ h_{r,m}. Θ [h_{r,1} … h_{r,M}] is one L × M
-/// product on faer's kernels, faster than M matrix-vector loops at large L, where Stage 3
-/// evaluates this at every line-search trial.
-pub fn effective_channels(inst: &Instance, theta: &CMat) -> Vec<CVec> {
-    channels_through(inst, theta, &reflected_channels(inst))
-}
-
-/// [`effective_channels`] with H_r = [h_{r,1} … h_{r,M}] given ([`reflected_channels`]), for
-/// a caller that evaluates many Θ of one instance (Stage 3's cost).
-pub(crate) fn channels_through(inst: &Instance, theta: &CMat, hr: &CMat) -> Vec<CVec> {
-    use faer::linalg::matmul::matmul;
-    let (l, m) = (theta.nrows(), hr.ncols());
-    let mut th = CMat::zeros(l, m);
-    matmul(
-        view_mut(&mut th),
-        faer::Accum::Replace,
-        view(theta),
-        view(hr),
-        C64::new(1.0, 0.0),
-        SEQ,
-    );
-    channels_from_product(inst, &th)
-}
-
-/// The RIS–user channels as the L × M matrix H_r = [h_{r,1} … h_{r,M}]: every cost of
-/// Θ depends on Θ only through Θ·H_r.
-pub(crate) fn reflected_channels(inst: &Instance) -> CMat {
-    let (l, m) = (inst.l(), inst.h_r().len());
-    CMat::from_fn(l, m, |i, u| inst.h_r()[u][i])
-}
-
-/// Equivalent channels h_m = f_m + Gᴴ (Θ H_r)_m from the product Θ·H_r (L × M).
-pub(crate) fn channels_from_product(inst: &Instance, th: &CMat) -> Vec<CVec> {
-    use faer::linalg::matmul::matmul;
-    let gf = view(inst.g());
-    let m = th.ncols();
-    let mut h = faer::Mat::<C64>::zeros(gf.ncols(), m);
-    matmul(
-        h.as_mut(),
-        faer::Accum::Replace,
-        gf.adjoint(),
-        view(th),
-        C64::new(1.0, 0.0),
-        SEQ,
-    );
-    inst.f()
-        .iter()
-        .enumerate()
-        .map(|(u, f)| CVec::from_fn(f.len(), |k, _| f[k] + h[(k, u)]))
-        .collect()
-}
-
-/// Worst-case power terms of one user for every stream: s_i = |hᴴv_i|² − δ²‖v_i‖²,
-/// q_i = |hᴴv_i|² + δ²‖v_i‖², with δ² = ϱ‖h‖².
-#[derive(Clone, Debug)]
-pub struct UserTerms {
-    /// ‖h‖².
-    pub gain: f64,
-    /// δ².
-    pub delta2: f64,
-    /// Worst-case useful powers s_i (stream 0 is the common stream).
-    pub s: Vec<f64>,
-    /// Worst-case interfering powers q_i.
-    pub q: Vec<f64>,
-}
-
-/// The worst-case terms of a user with channel `h` for `streams` = [v₀, …, v_M], with
-/// δ² = ϱ‖h‖² (`csi_error_ratio` ϱ) read under `model`:
-/// covariance s_i = |hᴴv_i|² − δ²‖v_i‖², q_i = |hᴴv_i|² + δ²‖v_i‖² (Lemma 1);
-/// vector s_i = (max(0, |hᴴv_i| − δ‖v_i‖))², q_i = (|hᴴv_i| + δ‖v_i‖)² (the exact
-/// minimum and maximum of |(h + Δh)ᴴ v_i|² over ‖Δh‖ ≤ δ).
-///
-/// ```
-/// use bdris_system::eval::user_terms;
-/// use bdris_system::{C64, CVec};
-/// use bdris_channel::ErrorModel;
-///
-/// let h = CVec::from_vec(vec![C64::new(3.0, 0.0), C64::new(0.0, 4.0)]); // ‖h‖ = 5
-/// let v = CVec::from_vec(vec![C64::new(1.0, 0.0), C64::new(0.0, 0.0)]); // hᴴv = 3
-/// // ϱ = 0.04: δ² = 1, δ = 1.
-/// let cov = user_terms(&h, &[&v], 0.04, ErrorModel::Covariance);
-/// assert!((cov.s[0] - 8.0).abs() < 1e-12 && (cov.q[0] - 10.0).abs() < 1e-12);
-/// let vec = user_terms(&h, &[&v], 0.04, ErrorModel::Vector);
-/// assert!((vec.s[0] - 4.0).abs() < 1e-12 && (vec.q[0] - 16.0).abs() < 1e-12);
-/// ```
-pub fn user_terms(
-    h: &CVec,
-    streams: &[&CVec],
-    csi_error_ratio: f64,
-    model: ErrorModel,
-) -> UserTerms {
-    let gain = h.norm_squared();
-    let delta2 = csi_error_ratio * gain;
-    let (mut s, mut q) = (
-        Vec::with_capacity(streams.len()),
-        Vec::with_capacity(streams.len()),
-    );
-    for v in streams {
-        let a = h.dotc(v).norm_sqr();
-        let pw = v.norm_squared();
-        let (si, qi) = vector_or_covariance_terms(a, pw, delta2, model);
-        s.push(si);
-        q.push(qi);
-    }
-    UserTerms { gain, delta2, s, q }
-}
-
-/// The worst-case useful and interfering powers (s, q) of one stream with
-/// a = |hᴴv|², pw = ‖v‖² and δ² under `model` (see [`user_terms`]).
-#[inline]
-pub fn vector_or_covariance_terms(a: f64, pw: f64, delta2: f64, model: ErrorModel) -> (f64, f64) {
-    match model {
-        ErrorModel::Covariance => (a - delta2 * pw, a + delta2 * pw),
-        ErrorModel::Vector => {
-            let (r, e) = (a.sqrt(), (delta2 * pw).sqrt());
-            let low = (r - e).max(0.0);
-            (low * low, (r + e) * (r + e))
-        }
-    }
 }
 
 /// Per-user figures of an evaluation (the field names of the cross-check files).
@@ -289,26 +153,6 @@ pub struct Evaluation {
     pub split_margin_bps_hz: f64,
 }
 
-/// Worst-case rate log2(1 + β s / (β I + σ̄²)), 0 for s ≤ 0.
-pub fn wc_rate(beta: f64, s: f64, interference: f64, noise_bar: f64) -> f64 {
-    if s <= 0.0 {
-        0.0
-    } else {
-        (beta * s / (beta * interference + noise_bar)).ln_1p() / std::f64::consts::LN_2
-    }
-}
-
-/// The common-rate split: deficits plus an equal share of the margin. Returns the shares
-/// and the margin.
-pub fn split_common(r_common: &[f64], r_private: &[f64], r_min: f64) -> (Vec<f64>, f64) {
-    let m = r_common.len() as f64;
-    let min_o = r_common.iter().copied().fold(f64::INFINITY, f64::min);
-    let deficits: Vec<f64> = r_private.iter().map(|&rp| (r_min - rp).max(0.0)).collect();
-    let margin = min_o - deficits.iter().sum::<f64>();
-    let share = margin.max(0.0) / m;
-    (deficits.iter().map(|d| d + share).collect(), margin)
-}
-
 /// Evaluates a design: worst-case rates, split, harvesting and every constraint.
 ///
 /// # Examples
@@ -332,7 +176,7 @@ pub fn evaluate(inst: &Instance, d: &Design) -> Result<Evaluation, SystemError> 
 
 /// [`evaluate`], with ‖ΘΘᴴ − I‖_F given when the caller knows it (the same Θ as an
 /// evaluated design: Stages 1 and 2 leave Θ alone, so they skip the O(L³) check).
-fn evaluate_with(
+pub(super) fn evaluate_with(
     inst: &Instance,
     d: &Design,
     unitarity: Option<f64>,
@@ -428,122 +272,6 @@ fn evaluate_with(
         feasible,
         split_margin_bps_hz: margin,
     })
-}
-
-/// Worst-case (R^o, R^p) of every user for precoders `streams` with ratios `beta`, or
-/// `None` if some user's EH constraint fails or (with `positive_signals`) a worst-case
-/// useful power is negative. The cheap core of the candidate judges.
-pub fn worst_case_rates(
-    inst: &Instance,
-    h: &[CVec],
-    streams: &[&CVec],
-    beta: &[f64],
-    psi: f64,
-    positive_signals: bool,
-) -> Option<(Vec<f64>, Vec<f64>)> {
-    let p = inst.params();
-    let mut ro = Vec::with_capacity(h.len());
-    let mut rp = Vec::with_capacity(h.len());
-    for (u, hu) in h.iter().enumerate() {
-        let t = user_terms(hu, streams, p.csi_error_ratio, p.worst_case_model());
-        if positive_signals && (t.s[0] < 0.0 || t.s[u + 1] < 0.0) {
-            return None;
-        }
-        let b = beta[u];
-        let eh_rf = (1.0 - b) * (t.s.iter().sum::<f64>() + p.noise_w);
-        if eh_rf < psi * (1.0 - CHECK_TOL) {
-            return None;
-        }
-        let nb = b * p.noise_w + p.noise_dec_w;
-        let q_all: f64 = t.q[1..].iter().sum();
-        ro.push(wc_rate(b, t.s[0], q_all, nb));
-        rp.push(wc_rate(b, t.s[u + 1], q_all - t.q[u + 1], nb));
-    }
-    Some((ro, rp))
-}
-
-/// Sum-rate of precoders `streams` with ratios `beta` on channels `h` if every constraint
-/// but the power budget and unitarity holds (QoS split, EH, non-negative useful powers),
-/// else `None`.
-pub fn feasible_sum_rate(
-    inst: &Instance,
-    h: &[CVec],
-    streams: &[&CVec],
-    beta: &[f64],
-    psi: f64,
-) -> Option<f64> {
-    let (ro, rp) = worst_case_rates(inst, h, streams, beta, psi, true)?;
-    let (_, margin) = split_common(&ro, &rp, inst.params().r_min_bps_hz);
-    // No tolerance here: a candidate whose common rate falls short of the QoS deficits by
-    // any amount would be returned with a (tiny) negative common-rate or QoS slack, which
-    // a stricter evaluator rejects.
-    (margin >= 0.0)
-        .then(|| ro.iter().copied().fold(f64::INFINITY, f64::min) + rp.iter().sum::<f64>())
-}
-
-/// The split margin (≥ 0: every QoS target can be met) if EH holds: the phase-one score.
-pub fn qos_margin(
-    inst: &Instance,
-    h: &[CVec],
-    streams: &[&CVec],
-    beta: &[f64],
-    psi: f64,
-) -> Option<f64> {
-    let (ro, rp) = worst_case_rates(inst, h, streams, beta, psi, false)?;
-    Some(split_common(&ro, &rp, inst.params().r_min_bps_hz).1)
-}
-
-/// Relative safety margin on R_min when a design has no common stream (SDMA): the QoS
-/// targets are then met by private rates alone and nothing covers a shortfall, so a rate
-/// exactly at R_min in our arithmetic can be 1e-12 below it in another implementation's.
-pub const NO_COMMON_QOS_MARGIN: f64 = 1e-9;
-
-/// With no common stream (v₀ = 0), every private rate must exceed R_min by
-/// [`NO_COMMON_QOS_MARGIN`] relative; with one, the split margin covers the deficits.
-pub fn private_qos_margin_ok(inst: &Instance, d: &Design, r_private: &[f64]) -> bool {
-    if d.v0.iter().any(|z| z.norm() != 0.0) {
-        return true;
-    }
-    let r_min = inst.params().r_min_bps_hz;
-    r_private
-        .iter()
-        .all(|&r| r >= r_min * (1.0 + NO_COMMON_QOS_MARGIN))
-}
-
-/// How far from its manifold a new Θ may be when it is accepted: tighter than
-/// [`CHECK_TOL`], so that retraction round-off never accumulates across AO iterations up
-/// to the evaluator's limit. A candidate may also be as close as the current design.
-pub const ACCEPT_UNITARITY_TOL: f64 = 1e-9;
-
-/// The acceptance step of every AO stage: evaluates `cand` and, if it is feasible with a
-/// non-negative split margin (so the common-rate and QoS slacks are ≥ 0 exactly, not
-/// only within [`CHECK_TOL`]), not worse than `ev`'s sum-rate and no farther from the
-/// manifold than max([`ACCEPT_UNITARITY_TOL`], the current design's distance), makes it
-/// the current design `d` with evaluation `ev`. Returns whether it did, so the sum-rate never
-/// decreases along Algorithm 1.
-pub fn accept_if_not_worse(
-    inst: &Instance,
-    d: &mut Design,
-    ev: &mut Evaluation,
-    cand: Design,
-) -> Result<bool, SystemError> {
-    // Stages 1 and 2 keep Θ: its unitarity error is the current design's, bit for bit.
-    let known = (cand.theta == d.theta).then_some(ev.slack.unitarity_err_fro);
-    let e = evaluate_with(inst, &cand, known)?;
-    let theta_tol = ACCEPT_UNITARITY_TOL.max(ev.slack.unitarity_err_fro);
-    let r_private: Vec<f64> = e.users.iter().map(|u| u.r_private).collect();
-    if e.feasible
-        && e.split_margin_bps_hz >= 0.0
-        && private_qos_margin_ok(inst, &cand, &r_private)
-        && e.sum_rate_bps_hz >= ev.sum_rate_bps_hz
-        && e.slack.unitarity_err_fro <= theta_tol
-    {
-        *d = cand;
-        *ev = e;
-        Ok(true)
-    } else {
-        Ok(false)
-    }
 }
 
 #[cfg(test)]
