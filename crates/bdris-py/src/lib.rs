@@ -508,6 +508,47 @@ impl Solution {
         self.error_model.name().into()
     }
 
+    /// Equal when the designs, their evaluations, schemes and error models are, bit for
+    /// bit (the trace and stats, which hold timings, are not compared).
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other.cast::<Solution>().is_ok_and(|o| {
+            let o = o.get();
+            o.design == self.design
+                && o.evaluation == self.evaluation
+                && o.scheme == self.scheme
+                && o.error_model == self.error_model
+        })
+    }
+
+    /// Pickled as its JSON (`to_json()`: the design, evaluation, scheme, error model,
+    /// trace and stats), so a copy sent to a multiprocessing pool or cached by joblib is
+    /// the same solution, bit for bit.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py, (String,)>> {
+        let restore = slf.get_type().getattr("_restore")?;
+        Ok((restore, (slf.get().to_json(),)))
+    }
+
+    /// The unpickler's constructor.
+    #[staticmethod]
+    fn _restore(text: &str) -> PyResult<Self> {
+        let v: serde_json::Value = serde_json::from_str(text).map_err(value_error)?;
+        let field = |k: &str| v.get(k).cloned().unwrap_or(serde_json::Value::Null);
+        Ok(Solution {
+            design: Design::from_json_str_alone(text, "solution").map_err(value_error)?,
+            evaluation: serde_json::from_value(field("evaluation"))
+                .map_err(|e| value_error(format!("evaluation: {e}")))?,
+            trace: field("trace"),
+            stats: field("stats"),
+            scheme: field("scheme")
+                .as_str()
+                .unwrap_or_default()
+                .parse()
+                .map_err(value_error)?,
+            error_model: serde_json::from_value(field("error_model"))
+                .map_err(|e| value_error(format!("error_model: {e}")))?,
+        })
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "Solution(scheme='{}', sum_rate={:.6} bit/s/Hz, feasible={})",

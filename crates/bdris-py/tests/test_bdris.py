@@ -332,6 +332,14 @@ def test_objects_pickle_compare_and_print_as_python():
     assert "feasible=True" in repr(sol)
     # The copy solves to the same bits (its default solver seed came along).
     assert bdris.solve(back, effort="fast").sum_rate == sol.sum_rate
+    # A solution pickles to the same design and evaluation, bit for bit (a pool or a
+    # joblib cache hands back what it was given), trace and stats included.
+    again = pickle.loads(pickle.dumps(sol))
+    assert again == sol and again.sum_rate == sol.sum_rate and again.scheme == sol.scheme
+    assert (again.theta == sol.theta).all() and (again.V == sol.V).all()
+    assert again.stats == sol.stats and again.trace == sol.trace
+    assert again.evaluation == sol.evaluation and again.error_model == sol.error_model
+    assert bdris.solve(inst, scheme="b1", effort="fast") != sol
 
 
 def test_options_that_are_no_fields_or_numbers_are_refused():

@@ -131,6 +131,46 @@ impl Design {
         Ok(d)
     }
 
+    /// A design file read without an instance: its sizes are its own (K from v₀, M from
+    /// the rows of v, L from Θ), checked to agree with each other and every entry finite.
+    /// What [`Design::from_json_str`] adds is the check against an instance's sizes.
+    ///
+    /// ```
+    /// use bdris_system::{CMat, Design, C64};
+    /// let d = Design {
+    ///     v0: [C64::new(1.0, 0.0), C64::new(0.0, 0.5)].into_iter().collect::<Vec<_>>().into(),
+    ///     v: vec![vec![C64::new(0.25, 0.0); 2].into()],
+    ///     beta: vec![0.5],
+    ///     theta: CMat::identity(3, 3),
+    /// };
+    /// let text = d.to_json_value(None, None).to_string();
+    /// assert_eq!(Design::from_json_str_alone(&text, "mem").unwrap(), d);
+    /// ```
+    pub fn from_json_str_alone(text: &str, what: &str) -> Result<Self, SystemError> {
+        let f: DesignFile =
+            serde_json::from_str(text).map_err(|e| SystemError::invalid(what, e.to_string()))?;
+        let (k, m, l) = (f.v0.re.len(), f.v.re.len(), f.theta.re.len());
+        let d = Design {
+            v0: f.v0.to_vec("v0", k)?,
+            v: f.v.to_rows("v", m, k)?,
+            beta: f.beta,
+            theta: f.theta.to_mat("theta", l, l)?,
+        };
+        if d.beta.len() != m {
+            return Err(SystemError::invalid(
+                "beta",
+                format!(
+                    "expected {m} entries (one per row of v), found {}",
+                    d.beta.len()
+                ),
+            ));
+        }
+        if let Some(i) = d.beta.iter().position(|b| !b.is_finite()) {
+            return Err(SystemError::invalid(format!("beta[{i}]"), "must be finite"));
+        }
+        Ok(d)
+    }
+
     /// Reads a design file.
     pub fn load(path: impl AsRef<Path>, inst: &Instance) -> Result<Self, SystemError> {
         let path = path.as_ref();

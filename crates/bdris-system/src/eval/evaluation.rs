@@ -7,7 +7,7 @@ use crate::eh;
 use crate::error::SystemError;
 use crate::{C64, CMat, CVec, Instance};
 use bdris_manifold::faer_bridge::{SEQ, view};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Tolerance of the feasibility checks (relative where a scale exists).
 pub const CHECK_TOL: f64 = 1e-6;
@@ -61,7 +61,7 @@ fn is_diagonal(a: &CMat) -> bool {
 }
 
 /// Per-user figures of an evaluation (the field names of the cross-check files).
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct UserEvaluation {
     /// Worst-case common-stream rate R^o_m, bit/s/Hz.
     #[serde(rename = "R_common_bps_hz")]
@@ -96,7 +96,7 @@ pub struct UserEvaluation {
 }
 
 /// Constraint slacks (≥ 0 when satisfied).
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Slacks {
     /// rate_m − R_min.
     pub qos: Vec<f64>,
@@ -113,7 +113,7 @@ pub struct Slacks {
 }
 
 /// Which constraints hold (within [`CHECK_TOL`]).
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Checks {
     /// QoS.
     pub qos: bool,
@@ -134,7 +134,7 @@ pub struct Checks {
 }
 
 /// The full evaluation of a design on an instance.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Evaluation {
     /// Sum-rate with the optimal split, min_m R^o_m + Σ_m R^p_m (bit/s/Hz).
     pub sum_rate_bps_hz: f64,
