@@ -3,6 +3,7 @@
 //! conventions are in crates/bdris-py/README.md.
 
 mod convert;
+mod record;
 mod sweep;
 mod wait;
 
@@ -470,13 +471,12 @@ impl Solution {
         json_to_py(py, &self.stats)
     }
 
-    /// The full evaluation (per-user rates, slacks, checks), as in `bdris solve --json`.
+    /// The full evaluation (per-user rates, slacks, checks), as in `bdris solve --json`:
+    /// a record read by attribute (`sol.evaluation.users[0].rate`) or key, `to_dict()`
+    /// for a plain dict.
     #[getter]
     fn evaluation<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        json_to_py(
-            py,
-            &serde_json::to_value(&self.evaluation).map_err(value_error)?,
-        )
+        record::record(py, "Evaluation", &self.evaluation)
     }
 
     /// The solution file (JSON), readable by `bdris` (e.g. the layout of `solve --out`).
@@ -823,7 +823,7 @@ fn evaluate<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let (d, _, _) = design_of(&inst.inner, design)?;
     let ev = rs_evaluate(&inst.inner, &d).map_err(value_error)?;
-    json_to_py(py, &serde_json::to_value(&ev).map_err(value_error)?)
+    record::record(py, "Evaluation", &ev)
 }
 
 /// Checks a design against `n` sampled CSI errors of `model` (covariance: ‖ΔH_m‖₂ ≤ δ_m²;
@@ -853,7 +853,7 @@ fn verify<'py>(
     let r = py
         .detach(|| rs_verify(&inner, &designed_for, &d, model, n, seed))
         .map_err(value_error)?;
-    json_to_py(py, &serde_json::to_value(&r).map_err(value_error)?)
+    record::record(py, "Verification", &r)
 }
 
 /// bdris: BD-RIS assisted RSMA-SWIPT designs under imperfect CSI, compiled (Rust).
@@ -867,6 +867,7 @@ fn bdris_py(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Scenario>()?;
     m.add_class::<Instance>()?;
     m.add_class::<Solution>()?;
+    m.add_class::<record::Record>()?;
     m.add("Infeasible", m.py().get_type::<Infeasible>())?;
     m.add_function(wrap_pyfunction!(solve, m)?)?;
     m.add_function(wrap_pyfunction!(solve_many, m)?)?;

@@ -178,6 +178,28 @@ def test_evaluate_and_verify():
         bdris.evaluate(inst, {"theta": cov.theta, "v0": cov.v0, "V": cov.V})
 
 
+def test_results_read_as_attributes_and_as_dicts():
+    import json
+    import pickle
+
+    inst = realize(4)
+    sol = bdris.solve(inst, effort="fast")
+    ev = bdris.evaluate(inst, sol)
+    # Attributes, nested records and the dict they were, alike.
+    assert ev.sum_rate_bps_hz == ev["sum_rate_bps_hz"] == sol.sum_rate
+    assert ev.feasible and ev.checks.qos and "checks" in ev and len(ev.users) == len(sol.rates)
+    assert ev.users[1].rate_bps_hz == ev["users"][1]["rate_bps_hz"] == sol.rates[1]
+    assert type(ev.users[0]).__name__ == "Record" and repr(ev.users[0]).startswith("User(")
+    assert repr(ev).startswith("Evaluation(") and "feasible=True" in repr(ev)
+    assert set(ev.keys()) == set(json.loads(json.dumps(ev.to_dict())))
+    assert ev == ev.to_dict() and ev == sol.evaluation
+    assert pickle.loads(pickle.dumps(ev)) == ev
+    with pytest.raises(AttributeError, match=r"no field `sumrate`; fields: .*sum_rate_bps_hz"):
+        ev.sumrate
+    r = bdris.verify(inst, sol, n=50)
+    assert repr(r).startswith("Verification(") and r.qos_outage == r["qos_outage"]
+
+
 def test_solution_json_round_trip():
     inst = realize(6)
     sol = bdris.solve(inst, effort="fast", seed=6)
