@@ -12,7 +12,9 @@
 //! - [`Stiefel`]: Xᴴ X = I_p;
 //! - [`ComplexCircle`]: diagonal with unit-modulus entries (single-connected RIS), or
 //!   the same entries as an n × 1 column ([`ComplexCircle::column`], O(n) per operation);
-//! - [`BlockDiagonalUnitary`]: block-diagonal with unitary blocks (group-connected BD-RIS).
+//! - [`BlockDiagonalUnitary`]: block-diagonal with unitary blocks (group-connected BD-RIS);
+//! - [`SymmetricUnitary`]: Θ Θᴴ = I and Θ = Θᵀ (reciprocal fully-connected BD-RIS: the
+//!   scattering matrix of a lossless reciprocal network).
 //!
 //! All points are `n × p` (square for the RIS manifolds) `DMatrix<Complex<f64>>`; the
 //! circle (by default) and block manifolds keep their points as full matrices with zeros
@@ -69,6 +71,7 @@ mod manifold;
 mod problem;
 mod solver;
 mod stiefel;
+mod symmetric;
 mod tangent;
 mod unitary;
 mod unitary_lie;
@@ -83,6 +86,7 @@ pub use manifold::{FactoredInner, FactoredTangents, Manifold, Retraction, Retrac
 pub use problem::{FnProblem, Problem, ProductForm};
 pub use solver::{BetaRule, ConjugateGradient, Report, Settings, SteepestDescent, StopReason};
 pub use stiefel::Stiefel;
+pub use symmetric::SymmetricUnitary;
 pub use unitary::Unitary;
 pub use unitary_lie::UnitaryLie;
 

@@ -22,6 +22,10 @@ mod block_procrustes;
 #[path = "../examples/single_user.rs"]
 mod single_user;
 
+#[allow(dead_code)]
+#[path = "../examples/reciprocal_procrustes.rs"]
+mod reciprocal_procrustes;
+
 #[test]
 fn procrustes_on_the_unitary_group() {
     assert!(procrustes::run(6).abs() < 1e-9);
@@ -30,6 +34,13 @@ fn procrustes_on_the_unitary_group() {
 #[test]
 fn top_eigenspace_on_stiefel() {
     assert!(top_eigenspace::run(10, 3).abs() < 1e-9);
+}
+
+#[test]
+fn reciprocal_procrustes_on_the_symmetric_unitaries() {
+    for n in [1, 6, 24] {
+        assert!(reciprocal_procrustes::run(n).abs() < 1e-9, "n = {n}");
+    }
 }
 
 #[test]

@@ -45,6 +45,27 @@ fn single_user_bound_on_unitary_group() {
     }
 }
 
+/// A reciprocal surface reaches the same single-user bound (|f| + ‖g‖‖h‖)² as the
+/// non-reciprocal one (a symmetric unitary Θ can map h/‖h‖ to any unit vector with any
+/// phase; Nerini et al., arXiv 2305.05013, for the tree-connected subset), and stays
+/// symmetric to the bit.
+#[test]
+fn single_user_bound_on_symmetric_unitaries() {
+    for (i, n) in [1usize, 2, 8, 32].into_iter().enumerate() {
+        let mut p = SingleUser::random(&mut rng(300 + i as u64), n);
+        let m = SymmetricUnitary::new(n);
+        let rep = solve_single_user(&m, &mut p, 31 + i as u64, BetaRule::PolakRibierePlus);
+        let bound = p.unitary_bound();
+        assert!(
+            (-rep.cost - bound).abs() <= REL * bound,
+            "n = {n}: {} vs {bound}",
+            -rep.cost
+        );
+        assert_eq!(rep.x, rep.x.transpose(), "n = {n}");
+        assert!(m.offmanifold(&rep.x) <= 1e-12 * n as f64);
+    }
+}
+
 #[test]
 fn single_user_bound_on_unitary_group_with_qr_and_every_beta_rule() {
     let n = 16;
@@ -219,6 +240,7 @@ fn gradient_checks_pass_on_every_test_cost_and_fail_on_a_wrong_gradient() {
         Box::new(Unitary::try_new(n, Retraction::Qr).unwrap()),
         Box::new(ComplexCircle::new(n)),
         Box::new(BlockDiagonalUnitary::uniform(n, 3)),
+        Box::new(SymmetricUnitary::new(n)),
     ];
     for m in &manifolds {
         let x = m.random_point(&mut r);

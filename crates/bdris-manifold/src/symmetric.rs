@@ -1,0 +1,231 @@
+//! Symmetric unitary matrices {Θ ∈ U(n) : Θ = Θᵀ}: the scattering matrices of lossless
+//! reciprocal networks (a reciprocal fully-connected BD-RIS).
+
+use crate::error::ManifoldError;
+use crate::faer_bridge::{SEQ, view as fref, view_mut as fmut};
+use crate::linalg::{UnitaryPolarCurve, gaussian_matrix, orthonormality_error, polar, qf};
+use crate::manifold::{Manifold, PlainCurve, RetractionCurve};
+use crate::{C64, CMat};
+use faer::Accum::{Add, Replace};
+use faer::linalg::matmul::matmul;
+use rand::Rng;
+
+/// The symmetric unitary matrices of size n, a submanifold of U(n) of real dimension
+/// n(n + 1)/2 (U(n)/O(n): every point is U Uᵀ for a unitary U, Takagi's factorization).
+///
+/// Tangent space at Θ: {ξ : ξ = ξᵀ, Θᴴξ skew-Hermitian}, the intersection of the
+/// symmetric matrices with U(n)'s tangent space. The two orthogonal projections commute
+/// there (for symmetric Θ, P_U maps symmetric matrices to symmetric ones), so the
+/// projection of Z is P_U(sym Z) = ½(S − Θ Sᴴ Θ) with S = ½(Z + Zᵀ). Retraction: the polar
+/// factor of Θ + tξ, which is symmetric when Θ + tξ is (for A = W Σ Wᵀ it is W Wᵀ), made
+/// exactly symmetric; vector transport by projection. The nearest point to any A is the
+/// polar factor of sym(A) (the antisymmetric part of A is orthogonal to every symmetric Θ).
+///
+/// ```
+/// use bdris_manifold::{Manifold, SymmetricUnitary};
+/// use rand::SeedableRng;
+///
+/// let m = SymmetricUnitary::new(5);
+/// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+/// let x = m.random_point(&mut rng);
+/// assert!((&x - x.transpose()).norm() == 0.0 && m.offmanifold(&x) < 1e-13);
+/// let xi = m.random_tangent(&x, &mut rng);
+/// let y = m.retract(&x, &xi, 0.7);
+/// assert!((&y - y.transpose()).norm() == 0.0 && m.offmanifold(&y) < 1e-13);
+/// ```
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SymmetricUnitary {
+    n: usize,
+}
+
+impl SymmetricUnitary {
+    /// The symmetric unitary matrices of size n.
+    ///
+    /// # Panics
+    /// If n = 0; see [`SymmetricUnitary::try_new`].
+    pub fn new(n: usize) -> Self {
+        Self::try_new(n).expect("SymmetricUnitary::new: need n ≥ 1")
+    }
+
+    /// The symmetric unitary matrices of size n; an error if n = 0.
+    pub fn try_new(n: usize) -> Result<Self, ManifoldError> {
+        if n == 0 {
+            return Err(ManifoldError::Invalid {
+                field: "n",
+                reason: "symmetric unitary matrices need n ≥ 1".into(),
+            });
+        }
+        Ok(SymmetricUnitary { n })
+    }
+}
+
+/// ½(A + Aᵀ) in place, for square A (exactly symmetric afterwards).
+pub(crate) fn symmetrize(a: &mut CMat) {
+    let n = a.nrows();
+    for j in 0..n {
+        for i in 0..j {
+            let v = (a[(i, j)] + a[(j, i)]) * 0.5;
+            a[(i, j)] = v;
+            a[(j, i)] = v;
+        }
+    }
+}
+
+/// ‖A − Aᵀ‖_F.
+fn asymmetry(a: &CMat) -> f64 {
+    let n = a.nrows();
+    let mut s = 0.0;
+    for j in 0..n {
+        for i in 0..j {
+            s += 2.0 * (a[(i, j)] - a[(j, i)]).norm_sqr();
+        }
+    }
+    s.sqrt()
+}
+
+impl Manifold for SymmetricUnitary {
+    fn shape(&self) -> (usize, usize) {
+        (self.n, self.n)
+    }
+
+    fn dim(&self) -> usize {
+        self.n * (self.n + 1) / 2
+    }
+
+    fn project_into(&self, x: &CMat, z: &CMat, out: &mut CMat) {
+        // S = sym(Z); out = ½(S − X Sᴴ X): two n × n products.
+        let mut s = z.clone();
+        symmetrize(&mut s);
+        let mut xs = CMat::zeros(self.n, self.n);
+        let half = C64::new(0.5, 0.0);
+        matmul(
+            fmut(&mut xs),
+            Replace,
+            fref(x),
+            fref(&s).adjoint(),
+            one(),
+            SEQ,
+        );
+        out.copy_from(&s);
+        out.scale_mut(0.5);
+        matmul(fmut(out), Add, fref(&xs), fref(x), -half, SEQ);
+        // Exactly symmetric (the product is symmetric only to rounding).
+        symmetrize(out);
+    }
+
+    fn inner_transported(&self, _x_new: &CMat, xi: &CMat, old: &CMat) -> f64 {
+        // The transport is the orthogonal projection and ξ is tangent at the new point:
+        // ⟨ξ, P(old)⟩ = ⟨P(ξ), old⟩ = ⟨ξ, old⟩.
+        crate::linalg::inner(xi, old)
+    }
+
+    fn retract(&self, x: &CMat, xi: &CMat, t: f64) -> CMat {
+        let mut y = polar(x + xi * C64::new(t, 0.0));
+        symmetrize(&mut y);
+        y
+    }
+
+    fn curve<'a>(&'a self, x: &'a CMat, xi: &'a CMat) -> Box<dyn RetractionCurve + 'a> {
+        // ξ is tangent to U(n) too: U(n)'s polar curve is this manifold's retraction.
+        match UnitaryPolarCurve::new(x, xi) {
+            Some(inner) => Box::new(SymmetricCurve { inner }),
+            None => Box::new(PlainCurve {
+                manifold: self,
+                x,
+                xi,
+            }),
+        }
+    }
+
+    fn nearest_point(&self, a: &CMat) -> CMat {
+        let mut s = a.clone();
+        symmetrize(&mut s);
+        let mut y = polar(s);
+        symmetrize(&mut y);
+        y
+    }
+
+    fn random_point(&self, rng: &mut dyn Rng) -> CMat {
+        // U Uᵀ for a Haar U: the circular orthogonal ensemble.
+        let u = qf(gaussian_matrix(rng, self.n, self.n));
+        let mut y = &u * u.transpose();
+        symmetrize(&mut y);
+        y
+    }
+
+    fn offmanifold(&self, x: &CMat) -> f64 {
+        if x.nrows() != x.ncols() {
+            return f64::INFINITY;
+        }
+        orthonormality_error(x).hypot(asymmetry(x))
+    }
+}
+
+fn one() -> C64 {
+    C64::new(1.0, 0.0)
+}
+
+/// U(n)'s polar curve along a symmetric tangent, its points made exactly symmetric
+/// (products with a right factor are U(n)'s: symmetric to rounding).
+struct SymmetricCurve<'a> {
+    inner: UnitaryPolarCurve<'a>,
+}
+
+impl RetractionCurve for SymmetricCurve<'_> {
+    fn at(&self, t: f64) -> CMat {
+        let mut y = self.inner.at(t);
+        symmetrize(&mut y);
+        y
+    }
+
+    fn prepare_product(&mut self, b: &CMat) -> bool {
+        self.inner.prepare_product(b)
+    }
+
+    fn product_at(&self, t: f64) -> Option<CMat> {
+        self.inner.product_at(t)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    #[test]
+    fn the_projection_is_onto_the_intersection() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        for n in [1, 2, 5, 17] {
+            let m = SymmetricUnitary::new(n);
+            let x = m.random_point(&mut rng);
+            let z = gaussian_matrix(&mut rng, n, n);
+            let p = m.project(&x, &z);
+            // Symmetric, tangent to U(n) (XᴴP skew-Hermitian), idempotent.
+            assert_eq!(asymmetry(&p), 0.0);
+            let w = x.adjoint() * &p;
+            assert!(
+                (&w + w.adjoint()).norm() <= 1e-13 * (1.0 + p.norm()),
+                "n = {n}"
+            );
+            assert!((m.project(&x, &p) - &p).norm() <= 1e-13 * (1.0 + p.norm()));
+            // Z − P(Z) is orthogonal to the tangent space: to any projected direction.
+            let q = m.project(&x, &gaussian_matrix(&mut rng, n, n));
+            let r = crate::linalg::inner(&(&z - &p), &q);
+            assert!(r.abs() <= 1e-12 * z.norm() * q.norm(), "n = {n}: {r}");
+        }
+        // The dimension: n(n + 1)/2 independent real directions (n = 3: 6).
+        assert_eq!(SymmetricUnitary::new(3).dim(), 6);
+    }
+
+    #[test]
+    fn nearest_point_of_a_symmetric_unitary_is_itself_and_of_others_is_on_the_manifold() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+        let m = SymmetricUnitary::new(9);
+        let x = m.random_point(&mut rng);
+        assert!((m.nearest_point(&x) - &x).norm() <= 1e-13);
+        let y = m.nearest_point(&gaussian_matrix(&mut rng, 9, 9));
+        assert!(m.offmanifold(&y) <= 1e-13);
+        assert!(SymmetricUnitary::try_new(0).is_err());
+        assert_eq!(m.offmanifold(&CMat::zeros(9, 4)), f64::INFINITY);
+    }
+}
