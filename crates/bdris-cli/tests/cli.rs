@@ -891,3 +891,32 @@ fn export_formats_are_checked_first() {
     assert!(m.starts_with(b"MATLAB 5.0 MAT-file") && &m[126..128] == b"IM");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The reciprocal surface: `--json` reports its circuit complexity L(L + 1)/2 (the
+/// fully-connected L², the single-connected L) and `--with-design` a Θ symmetric to the
+/// bit.
+#[test]
+fn reciprocal_designs_are_symmetric_and_report_their_impedances() {
+    let l = 30;
+    for (scheme, count) in [
+        ("reciprocal", l * (l + 1) / 2),
+        ("proposed", l * l),
+        ("b1", l),
+    ] {
+        let (code, out, err) = bdris(&["solve", "--scheme", scheme, "--json", "--with-design"]);
+        assert_eq!(code, 0, "{scheme}: {err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(v["tunable_impedances"], count, "{scheme}");
+        if scheme == "reciprocal" {
+            let part = |p: &str| v["design"]["theta"][p].clone();
+            for p in ["re", "im"] {
+                let m: Vec<Vec<f64>> = serde_json::from_value(part(p)).unwrap();
+                for i in 0..l {
+                    for j in 0..l {
+                        assert_eq!(m[i][j].to_bits(), m[j][i].to_bits(), "{p}[{i}][{j}]");
+                    }
+                }
+            }
+        }
+    }
+}

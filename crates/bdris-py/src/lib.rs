@@ -641,7 +641,7 @@ fn infeasible(py: Python<'_>, i: &bdris_system::Infeasibility) -> PyErr {
 }
 
 /// Solves `inst` by `scheme` (proposed, b1, b2, b3, b4, no-ris, sdma, non-robust,
-/// group:G) with the solver's `seed`, `effort` (fast, default, thorough) and optional
+/// group:G, reciprocal) with the solver's `seed`, `effort` (fast, default, thorough) and optional
 /// `error_model` (covariance, vector: overrides the instance's), `stage1` (the Stage-1
 /// engine: socp, the default, or sdr, the paper's), `beta_mode`, `max_outer`, `starts`;
 /// the same design, bit for bit, as `bdris solve --instance …

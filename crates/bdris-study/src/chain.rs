@@ -123,7 +123,8 @@ pub(crate) fn run_chain(
                         && c.engine == engine
                         && c.rest == rest
                         && c.scheme.architecture().is_some_and(|a| {
-                            a.group_size(l) < arch.group_size(l) && arch.contains(a, l)
+                            a.tunable_impedances(l) < arch.tunable_impedances(l)
+                                && arch.contains(a, l)
                         })
                 });
             }
@@ -171,7 +172,7 @@ fn ordered_jobs(s: &Sweep, r: usize, run: TaskSettings) -> Msg<Vec<Job>> {
     let rank = |p: &Point| {
         p.scheme
             .architecture()
-            .map_or(usize::MAX, |a| a.group_size(p.inst.l()))
+            .map_or(usize::MAX, |a| a.tunable_impedances(p.inst.l()))
     };
     jobs.sort_by(|a, b| {
         (a.key.0)

@@ -1,9 +1,12 @@
 //! The surface's architecture and the manifold its scattering matrix lives on: U(L) for a
 //! fully-connected BD-RIS, the torus of unit-modulus diagonals for a single-connected RIS,
-//! block-diagonal unitaries for a group-connected one (paper Section II).
+//! block-diagonal unitaries for a group-connected one (paper Section II), the symmetric
+//! unitaries for a reciprocal fully-connected one.
 
 use crate::error::SystemError;
-use bdris_manifold::{BlockDiagonalUnitary, ComplexCircle, Manifold, Retraction, UnitaryLie};
+use bdris_manifold::{
+    BlockDiagonalUnitary, ComplexCircle, Manifold, Retraction, SymmetricUnitary, UnitaryLie,
+};
 use serde::Serialize;
 
 /// The surface's architecture.
@@ -16,6 +19,9 @@ pub enum Architecture {
     SingleConnected,
     /// Group-connected BD-RIS: block-diagonal with unitary g×g blocks (g divides L).
     GroupConnected(usize),
+    /// Reciprocal fully-connected BD-RIS: Θ ∈ U(L) with Θ = Θᵀ, the scattering matrix of a
+    /// lossless reciprocal impedance network (the paper's Θ need not be symmetric).
+    Reciprocal,
 }
 
 impl Architecture {
@@ -34,7 +40,7 @@ impl Architecture {
     /// Group size on a surface of `l` elements: 1 single-connected, L fully connected.
     pub fn group_size(self, l: usize) -> usize {
         match self {
-            Architecture::FullyConnected => l,
+            Architecture::FullyConnected | Architecture::Reciprocal => l,
             Architecture::SingleConnected => 1,
             Architecture::GroupConnected(g) => g,
         }
@@ -54,9 +60,52 @@ impl Architecture {
     /// assert!(!Architecture::GroupConnected(6).contains(Architecture::GroupConnected(5), 30));
     /// assert!(Architecture::GroupConnected(5).contains(Architecture::SingleConnected, 30));
     /// ```
+    ///
+    /// A reciprocal surface's Θ is symmetric: it contains the single-connected RIS (and
+    /// itself), and the fully-connected BD-RIS contains it; a group-connected one neither
+    /// contains it nor is contained in it.
+    ///
+    /// ```
+    /// use bdris_system::Architecture::*;
+    ///
+    /// assert!(Reciprocal.contains(SingleConnected, 16) && FullyConnected.contains(Reciprocal, 16));
+    /// assert!(!Reciprocal.contains(GroupConnected(4), 16) && !GroupConnected(4).contains(Reciprocal, 16));
+    /// ```
     pub fn contains(self, other: Architecture, l: usize) -> bool {
-        let (g, g2) = (self.group_size(l), other.group_size(l));
-        g2 >= 1 && g % g2 == 0
+        let (a, b) = (self.canonical(l), other.canonical(l));
+        match (a, b) {
+            (_, Architecture::SingleConnected) | (Architecture::FullyConnected, _) => true,
+            (Architecture::Reciprocal, o) | (o, Architecture::Reciprocal) => o == a && o == b,
+            _ => {
+                let (g, g2) = (a.group_size(l), b.group_size(l));
+                g2 >= 1 && g % g2 == 0
+            }
+        }
+    }
+
+    /// The circuit complexity: the number of tunable impedances of a network realizing
+    /// Θ on a surface of `l` elements. A single-connected RIS has one per element; a
+    /// group of g elements connected by a general (non-reciprocal) network g², so
+    /// group-connected L·g and fully connected L²; a reciprocal network's impedance
+    /// matrix is symmetric, L(L + 1)/2 for the fully-connected one (Shen, Clerckx et al.,
+    /// "Modeling and architecture design of reconfigurable intelligent surfaces using
+    /// scattering parameter network analysis", IEEE TWC 2022). It grows strictly along
+    /// [`Architecture::contains`], so it orders a chain of nested designs.
+    ///
+    /// ```
+    /// use bdris_system::Architecture::*;
+    ///
+    /// let counts = [SingleConnected, GroupConnected(4), Reciprocal, FullyConnected]
+    ///     .map(|a| a.tunable_impedances(16));
+    /// assert_eq!(counts, [16, 64, 136, 256]);
+    /// ```
+    pub fn tunable_impedances(self, l: usize) -> usize {
+        match self.canonical(l) {
+            Architecture::SingleConnected => l,
+            Architecture::GroupConnected(g) => l * g,
+            Architecture::FullyConnected => l * l,
+            Architecture::Reciprocal => l * (l + 1) / 2,
+        }
     }
 
     /// The manifold of Θ for a surface of `l` elements; an error names the group size
@@ -64,6 +113,7 @@ impl Architecture {
     pub fn manifold(self, l: usize) -> Result<Box<dyn Manifold>, SystemError> {
         Ok(match self {
             Architecture::FullyConnected => Box::new(UnitaryLie::new(l)),
+            Architecture::Reciprocal => Box::new(SymmetricUnitary::try_new(l)?),
             Architecture::SingleConnected => Box::new(ComplexCircle::new(l)),
             Architecture::GroupConnected(g) if g == 0 || l % g != 0 => {
                 let valid: Vec<String> = (1..=l)

@@ -39,6 +39,8 @@ pub enum Scheme {
     B4,
     /// Algorithm 1 with a group-connected BD-RIS of group size g.
     Group(usize),
+    /// Algorithm 1 with a reciprocal fully-connected BD-RIS (Θ = Θᵀ).
+    Reciprocal,
     /// No RIS: direct links only (Stages 1 and 2).
     NoRis,
     /// SDMA: no common stream (v₀ = 0, r^c = 0).
@@ -59,6 +61,7 @@ impl std::str::FromStr for Scheme {
             "no-ris" => Scheme::NoRis,
             "sdma" => Scheme::Sdma,
             "non-robust" => Scheme::NonRobust,
+            "reciprocal" => Scheme::Reciprocal,
             g if g.starts_with("group:") => Scheme::Group(g[6..].parse().map_err(|_| {
                 SystemError::invalid(
                     "scheme",
@@ -69,7 +72,7 @@ impl std::str::FromStr for Scheme {
                 return Err(SystemError::invalid(
                     "scheme",
                     format!(
-                        "unknown `{other}` (expected proposed, b1, b2, b3, b4, no-ris, sdma, non-robust or group:G)"
+                        "unknown `{other}` (expected proposed, b1, b2, b3, b4, no-ris, sdma, non-robust, reciprocal or group:G)"
                     ),
                 ));
             }
@@ -106,8 +109,25 @@ impl Scheme {
             Scheme::Proposed => Some(Architecture::FullyConnected),
             Scheme::B1 => Some(Architecture::SingleConnected),
             Scheme::Group(g) => Some(Architecture::GroupConnected(g)),
+            Scheme::Reciprocal => Some(Architecture::Reciprocal),
             _ => None,
         }
+    }
+
+    /// The surface the scheme's design has (its Θ's architecture): Algorithm 1's for the
+    /// schemes on a surface, the fully-connected BD-RIS for the benchmarks and baselines
+    /// that keep the paper's Θ (b2, b3, b4, sdma, non-robust), none without a RIS.
+    pub fn surface(self) -> Option<Architecture> {
+        match self {
+            Scheme::NoRis => None,
+            s => Some(s.architecture().unwrap_or(Architecture::FullyConnected)),
+        }
+    }
+
+    /// The circuit complexity of the scheme's surface on `l` elements
+    /// ([`Architecture::tunable_impedances`]; 0 without a RIS).
+    pub fn tunable_impedances(self, l: usize) -> usize {
+        self.surface().map_or(0, |a| a.tunable_impedances(l))
     }
 
     /// The instance the scheme designs against: `inst` itself, except for the non-robust
@@ -156,6 +176,7 @@ impl Scheme {
             Scheme::NoRis => "no-ris".into(),
             Scheme::Sdma => "sdma".into(),
             Scheme::NonRobust => "non-robust".into(),
+            Scheme::Reciprocal => "reciprocal".into(),
         }
     }
 }
@@ -256,6 +277,10 @@ fn design(inst: &Instance, scheme: Scheme, base: &AoSettings) -> Result<Outcome,
         }
         Scheme::Group(g) => {
             st.architecture = Architecture::GroupConnected(g);
+            solve(inst, &st)
+        }
+        Scheme::Reciprocal => {
+            st.architecture = Architecture::Reciprocal;
             solve(inst, &st)
         }
         Scheme::B2 => {

@@ -139,3 +139,35 @@ fn the_strongest_user_start_only_keeps_or_improves() {
     }
     assert!(ran >= 4, "the start ran on {ran} of 8 seeds only");
 }
+
+/// The reciprocal fully-connected surface (Θ = Θᵀ) nests the same way: single-connected ⊂
+/// reciprocal ⊂ fully connected, so reciprocal ≥ b1 from b1's design and proposed ≥
+/// reciprocal from the reciprocal design, on every instance; its designs are symmetric to
+/// the bit, unitary to rounding and feasible. 12 seeds over 20–40 dBm.
+#[test]
+fn reciprocal_sits_between_single_and_fully_connected() {
+    for seed in 1..=12u64 {
+        let (inst, p) = instance(seed);
+        let mut st = AoSettings::default();
+        st.seed = seed;
+        let (b1, _, b1_design) = solved(&inst, Scheme::B1, &st, seed);
+        st.nest_design = Some(b1_design);
+        let (rec, _, rec_design) = solved(&inst, Scheme::Reciprocal, &st, seed);
+        assert!(
+            rec >= b1 * (1.0 - TOL),
+            "seed {seed}, P = {p} dBm: reciprocal {rec} < b1 {b1} although it starts from b1's design"
+        );
+        assert_eq!(
+            rec_design.theta,
+            rec_design.theta.transpose(),
+            "seed {seed}"
+        );
+        assert!(bdris_system::eval::unitarity_error(&rec_design.theta) <= 1e-12);
+        st.nest_design = Some(rec_design);
+        let (full, _, _) = solved(&inst, Scheme::Proposed, &st, seed);
+        assert!(
+            full >= rec * (1.0 - TOL),
+            "seed {seed}, P = {p} dBm: proposed {full} < reciprocal {rec} although it starts from its design"
+        );
+    }
+}

@@ -32,7 +32,8 @@ pub struct SolveArgs {
     #[arg(long)]
     pub json: bool,
     /// Design scheme: proposed (fully-connected BD-RIS), b1 (single-connected RIS),
-    /// b2, b3, b4 (the paper's random benchmarks), no-ris, sdma, non-robust, group:G.
+    /// b2, b3, b4 (the paper's random benchmarks), no-ris, sdma, non-robust, group:G,
+    /// reciprocal (fully-connected with a symmetric Θ: a lossless reciprocal network).
     #[arg(long, default_value = "proposed")]
     pub scheme: String,
     /// Search effort: `fast` (one start Θ = I, implicit β), `default` (fixed-β Stage 3
@@ -115,6 +116,7 @@ pub fn build_report(
     let mut json = serde_json::json!({
         "status": "solved",
         "scheme": scheme.name(),
+        "tunable_impedances": scheme.tunable_impedances(inst.l()),
         "effort": effort,
         "stage1": st.stage1.engine,
         "error_model": inst.params().error_model,
@@ -155,7 +157,7 @@ fn text_report(
     let mbps = |r: f64| bps_hz_to_mbps(r, p.bandwidth_hz);
     writeln!(
         t,
-        "bdris solve: K = {}, L = {}, M = {}, P_max = {:.1} dBm, ϱ = {} ({} errors), scheme {}, effort {}, stage 1 {}, β {}",
+        "bdris solve: K = {}, L = {}, M = {}, P_max = {:.1} dBm, ϱ = {} ({} errors), scheme {} ({} tunable impedances), effort {}, stage 1 {}, β {}",
         inst.k(),
         inst.l(),
         inst.m(),
@@ -163,6 +165,7 @@ fn text_report(
         p.csi_error_ratio,
         p.error_model,
         scheme.name(),
+        scheme.tunable_impedances(inst.l()),
         effort,
         st.stage1.engine,
         st.stage3.beta_mode.name()
