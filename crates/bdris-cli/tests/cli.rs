@@ -439,9 +439,7 @@ fn outputs_are_written_together_or_not_at_all() {
         // 4 blocks of 512 bytes: the instance (tens of kB) cannot be written.
         let out = Command::new("sh")
             .arg("-c")
-            .arg(format!(
-                "ulimit -f 4 && exec \"$0\" solve --out s.json --instance-out i.json",
-            ))
+            .arg("ulimit -f 4 && exec \"$0\" solve --out s.json --instance-out i.json")
             .arg(env!("CARGO_BIN_EXE_bdris"))
             .current_dir(&d)
             .output()
@@ -911,9 +909,9 @@ fn reciprocal_designs_are_symmetric_and_report_their_impedances() {
             let part = |p: &str| v["design"]["theta"][p].clone();
             for p in ["re", "im"] {
                 let m: Vec<Vec<f64>> = serde_json::from_value(part(p)).unwrap();
-                for i in 0..l {
-                    for j in 0..l {
-                        assert_eq!(m[i][j].to_bits(), m[j][i].to_bits(), "{p}[{i}][{j}]");
+                for (i, row) in m.iter().enumerate() {
+                    for (j, x) in row.iter().enumerate() {
+                        assert_eq!(x.to_bits(), m[j][i].to_bits(), "{p}[{i}][{j}]");
                     }
                 }
             }
