@@ -263,3 +263,131 @@ impl<'m, M: Manifold + ?Sized> TangentSpace<'m, M> {
         line_search.search(self.manifold, problem, start, t0)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{ProductForm, UnitaryLie, gaussian_matrix};
+    use rand::SeedableRng;
+
+    /// f(x) = Re tr(Aᴴ x B): a cost through x·B whose gradient has the factor A.
+    struct Linear {
+        a: CMat,
+        b: CMat,
+    }
+
+    impl Problem for Linear {
+        fn cost(&mut self, x: &CMat) -> f64 {
+            crate::linalg::inner(&self.a, &(x * &self.b))
+        }
+        fn cost_and_gradient(&mut self, x: &CMat, egrad: &mut CMat) -> f64 {
+            egrad.copy_from(&(&self.a * self.b.adjoint()));
+            self.cost(x)
+        }
+        fn product_form(&mut self) -> Option<&mut dyn ProductForm> {
+            Some(self)
+        }
+    }
+
+    impl ProductForm for Linear {
+        fn right_factor(&self) -> &CMat {
+            &self.b
+        }
+        fn cost_of_product(&mut self, xb: &CMat) -> f64 {
+            crate::linalg::inner(&self.a, xb)
+        }
+        fn cost_and_gradient_factor(&mut self, x: &CMat, a: &mut CMat) -> f64 {
+            a.copy_from(&self.a);
+            self.cost(x)
+        }
+    }
+
+    fn setup(n: usize, r: usize) -> (UnitaryLie, Linear, CMat) {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let m = UnitaryLie::new(n);
+        let x = m.random_point(&mut rng);
+        let p = Linear {
+            a: gaussian_matrix(&mut rng, n, r),
+            b: gaussian_matrix(&mut rng, n, r),
+        };
+        (m, p, x)
+    }
+
+    /// A factored run measures ‖d‖ by its factored value, a formed one by the vector.
+    #[test]
+    fn norms_come_from_the_factors_then_from_the_vectors() {
+        let (m, mut p, x) = setup(8, 2);
+        let mut space = TangentSpace::new(&m, &mut p);
+        let (mut g, mut d) = (space.zero(), space.zero());
+        space.gradient(&mut p, &x, None, &mut g);
+        space.start(&g);
+        assert!(space.factored());
+        space.set_negative(&mut d, &g);
+        assert_eq!(space.norm_of(&x, &d, 4.0), 2.0);
+        space.fall_back(&x, &mut [&mut g, &mut d]);
+        assert!(!space.factored());
+        let formed = space.norm_of(&x, &d, 4.0);
+        assert_eq!(formed, m.norm(&x, &d.vec));
+        // The formed vector's norm is the factored one's, to rounding.
+        let dd = space.factored_inner(&x, &d, &d, None).unwrap();
+        assert!((formed * formed - dd).abs() <= 1e-12 * dd, "{formed} {dd}");
+    }
+
+    /// A gradient without its factor ends a factored run before it starts.
+    #[test]
+    fn a_first_gradient_without_a_factor_is_a_formed_run() {
+        let (m, mut p, _) = setup(6, 1);
+        let mut space = TangentSpace::new(&m, &mut p);
+        assert!(space.factored());
+        space.start(&space.zero());
+        assert!(!space.factored());
+    }
+
+    /// Inner products from factors need both factors and an error bound far below what
+    /// they are compared with: a generic ‖ξ‖² passes; one where the Gram formula cancels
+    /// (P = B·H + εE with H Hermitian, so skew(P Bᴴ) = ε skew(E Bᴴ)), positive but with a
+    /// bound of a few percent of it, does not; nor a cross product against a scale of 0.
+    #[test]
+    fn factored_inner_products_are_used_only_where_accurate() {
+        let (m, mut p, x) = setup(8, 2);
+        let space = TangentSpace::new(&m, &mut p);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(6);
+        let b = p.b.clone();
+        let with_factor = |fac: CMat| Tangent {
+            vec: CMat::zeros(8, 8),
+            fac,
+            has_fac: true,
+        };
+        let generic = with_factor(gaussian_matrix(&mut rng, 8, 2));
+        let v = space.factored_inner(&x, &generic, &generic, None).unwrap();
+        assert!(v > 0.0);
+        let h = gaussian_matrix(&mut rng, 2, 2);
+        let h = &h + h.adjoint();
+        let near = &b * h + gaussian_matrix(&mut rng, 8, 2) * C64::new(1e-6, 0.0);
+        let form = m.factored_tangents().unwrap();
+        let f = form.inner_of_factors(&x, &near, &near, &b);
+        assert!(
+            f.value > 0.0 && f.error_bound > GRAM_REL_TOL * f.value,
+            "{f:?}"
+        );
+        let near = with_factor(near);
+        assert_eq!(space.factored_inner(&x, &near, &near, None), None);
+        // Against a scale of 0 any rounding error is too much; without a factor on either
+        // side there is no factored value.
+        assert!(
+            space
+                .factored_inner(&x, &generic, &generic, Some(0.0))
+                .is_none()
+        );
+        assert!(
+            space
+                .factored_inner(&x, &generic, &space.zero(), Some(1.0))
+                .is_none()
+        );
+        assert!(
+            space
+                .factored_inner(&x, &generic, &generic, Some(v))
+                .is_some()
+        );
+    }
+}
