@@ -14,7 +14,9 @@
 //!   the same entries as an n × 1 column ([`ComplexCircle::column`], O(n) per operation);
 //! - [`BlockDiagonalUnitary`]: block-diagonal with unitary blocks (group-connected BD-RIS);
 //! - [`SymmetricUnitary`]: Θ Θᴴ = I and Θ = Θᵀ (reciprocal fully-connected BD-RIS: the
-//!   scattering matrix of a lossless reciprocal network).
+//!   scattering matrix of a lossless reciprocal network);
+//! - [`GraphConnected`]: Θ(X) = (I + jX)⁻¹(I − jX) with X real symmetric on a [`Graph`]
+//!   (tree-, forest-, band-, stem-connected reciprocal BD-RIS), optimized in X.
 //!
 //! All points are `n × p` (square for the RIS manifolds) `DMatrix<Complex<f64>>`; the
 //! circle (by default) and block manifolds keep their points as full matrices with zeros
@@ -65,6 +67,7 @@ mod check;
 mod circle;
 mod error;
 pub mod faer_bridge;
+mod graph;
 mod linalg;
 mod linesearch;
 mod manifold;
@@ -80,6 +83,7 @@ pub use blocks::BlockDiagonalUnitary;
 pub use check::{GradientCheck, check_gradient};
 pub use circle::ComplexCircle;
 pub use error::ManifoldError;
+pub use graph::{Graph, GraphConnected};
 pub use linalg::{complex_normal, gaussian_matrix};
 pub use linesearch::{Armijo, LineSearchOutcome, SearchStart};
 pub use manifold::{FactoredInner, FactoredTangents, Manifold, Retraction, RetractionCurve};

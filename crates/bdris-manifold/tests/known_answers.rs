@@ -66,6 +66,32 @@ fn single_user_bound_on_symmetric_unitaries() {
     }
 }
 
+/// The Cayley chart Θ(X) = (I + jX)⁻¹(I − jX) on the complete graph (every admittance
+/// tunable: the reciprocal fully-connected network) reaches the single-user bound
+/// (|f| + ‖g‖‖h‖)², with CG in the susceptances X. (On a tree, which reaches the same
+/// bound in theory, CG in X from a random start stalls at n ≥ 8: docs/schemes.md.)
+#[test]
+fn single_user_bound_through_the_cayley_chart() {
+    for (i, n) in [2usize, 4, 8, 16].into_iter().enumerate() {
+        let mut p = SingleUser::random(&mut rng(400 + i as u64), n);
+        let m = GraphConnected::new(Graph::complete(n).unwrap());
+        let rep = solve_single_user(&m, &mut p, 41 + i as u64, BetaRule::PolakRibierePlus);
+        let bound = p.unitary_bound();
+        assert!(
+            (-rep.cost - bound).abs() <= 1e-8 * bound,
+            "n = {n}: {} vs {bound} ({}, {} iterations)",
+            -rep.cost,
+            rep.stop_reason,
+            rep.iterations
+        );
+        assert!(
+            m.offmanifold(&rep.x) <= 1e-10,
+            "n = {n}: {}",
+            m.offmanifold(&rep.x)
+        );
+    }
+}
+
 #[test]
 fn single_user_bound_on_unitary_group_with_qr_and_every_beta_rule() {
     let n = 16;
@@ -241,6 +267,8 @@ fn gradient_checks_pass_on_every_test_cost_and_fail_on_a_wrong_gradient() {
         Box::new(ComplexCircle::new(n)),
         Box::new(BlockDiagonalUnitary::uniform(n, 3)),
         Box::new(SymmetricUnitary::new(n)),
+        Box::new(GraphConnected::new(Graph::path(n).unwrap())),
+        Box::new(GraphConnected::new(Graph::stem(n, 2).unwrap())),
     ];
     for m in &manifolds {
         let x = m.random_point(&mut r);

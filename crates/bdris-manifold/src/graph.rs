@@ -1,0 +1,366 @@
+//! Graph-connected reciprocal networks: Θ(X) = (I + jX)⁻¹(I − jX) for a real symmetric X
+//! supported on a graph (the normalized susceptances Z₀·B of the tunable admittances that
+//! connect the ports: a self-loop per port, an edge per inter-port admittance).
+
+use crate::error::ManifoldError;
+use crate::linalg::gaussian_matrix;
+use crate::manifold::Manifold;
+use crate::symmetric::symmetrize;
+use crate::{C64, CMat};
+use rand::Rng;
+
+/// The support of X: the pairs (i, j), i ≤ j, of ports joined by a tunable admittance,
+/// every port's own (i, i) included. Graph-theoretic BD-RIS families (Nerini, Shen, Li,
+/// Clerckx, arXiv 2305.05013; arXiv 2502.16509) are graphs of this kind.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Graph {
+    n: usize,
+    /// mask[i + j n]: (i, j) is an edge or a self-loop (symmetric).
+    mask: Vec<bool>,
+}
+
+impl Graph {
+    /// The graph on n ports with the given inter-port edges (and every self-loop); an
+    /// error names an edge outside 0…n−1.
+    pub fn new(n: usize, edges: &[(usize, usize)]) -> Result<Self, ManifoldError> {
+        if n == 0 {
+            return Err(ManifoldError::Invalid {
+                field: "n",
+                reason: "a graph needs n ≥ 1 ports".into(),
+            });
+        }
+        let mut mask = vec![false; n * n];
+        for i in 0..n {
+            mask[i + i * n] = true;
+        }
+        for &(i, j) in edges {
+            if i >= n || j >= n {
+                return Err(ManifoldError::Invalid {
+                    field: "edges",
+                    reason: format!("edge ({i}, {j}) outside the {n} ports"),
+                });
+            }
+            mask[i + j * n] = true;
+            mask[j + i * n] = true;
+        }
+        Ok(Graph { n, mask })
+    }
+
+    /// No inter-port edge: the single-connected RIS.
+    pub fn single(n: usize) -> Result<Self, ManifoldError> {
+        Graph::new(n, &[])
+    }
+
+    /// The path 0 – 1 – … – n−1: a tree (tridiagonal X), 2n − 1 admittances, the fewest
+    /// that connect every port.
+    pub fn path(n: usize) -> Result<Self, ManifoldError> {
+        let edges: Vec<_> = (1..n).map(|i| (i - 1, i)).collect();
+        Graph::new(n, &edges)
+    }
+
+    /// A forest: a path within each group of g consecutive ports (g divides n).
+    pub fn forest(n: usize, g: usize) -> Result<Self, ManifoldError> {
+        if g == 0 || n % g != 0 {
+            return Err(ManifoldError::Invalid {
+                field: "group size",
+                reason: format!("{g} does not divide {n}"),
+            });
+        }
+        let edges: Vec<_> = (1..n).filter(|i| i % g != 0).map(|i| (i - 1, i)).collect();
+        Graph::new(n, &edges)
+    }
+
+    /// A band: every pair of ports at most q apart (q = 1: the path; q = n − 1: the
+    /// complete graph).
+    pub fn band(n: usize, q: usize) -> Result<Self, ManifoldError> {
+        let edges: Vec<_> = (0..n)
+            .flat_map(|i| (i + 1..n.min(i + q + 1)).map(move |j| (i, j)))
+            .collect();
+        Graph::new(n, &edges)
+    }
+
+    /// A stem: the first q ports joined to every port, the others only to those (q = 1:
+    /// the star, a tree; q = n − 1: the complete graph).
+    pub fn stem(n: usize, q: usize) -> Result<Self, ManifoldError> {
+        let edges: Vec<_> = (0..q.min(n))
+            .flat_map(|i| (i + 1..n).map(move |j| (i, j)))
+            .collect();
+        Graph::new(n, &edges)
+    }
+
+    /// Every pair joined: the reciprocal fully-connected network.
+    pub fn complete(n: usize) -> Result<Self, ManifoldError> {
+        Graph::band(n, n.saturating_sub(1))
+    }
+
+    /// The number of ports.
+    pub fn ports(&self) -> usize {
+        self.n
+    }
+
+    /// Whether (i, j) is an edge or a self-loop.
+    pub fn has(&self, i: usize, j: usize) -> bool {
+        self.mask[i + j * self.n]
+    }
+
+    /// The number of tunable admittances: self-loops plus edges.
+    pub fn admittances(&self) -> usize {
+        let n = self.n;
+        (0..n)
+            .map(|j| (0..=j).filter(|&i| self.has(i, j)).count())
+            .sum()
+    }
+
+    /// The edges and self-loops (i, j), i ≤ j, column by column.
+    pub fn edges(&self) -> Vec<(usize, usize)> {
+        let n = self.n;
+        (0..n)
+            .flat_map(|j| (0..=j).map(move |i| (i, j)))
+            .filter(|&(i, j)| self.has(i, j))
+            .collect()
+    }
+
+    /// Whether every edge of `other` is one of this graph's.
+    pub fn contains(&self, other: &Graph) -> bool {
+        self.n == other.n && self.mask.iter().zip(&other.mask).all(|(a, b)| *a || !*b)
+    }
+
+    /// Z ↦ the real symmetric part of Z on the graph: the orthogonal projection (in the
+    /// Frobenius metric) onto the real symmetric matrices supported on it.
+    fn restrict_into(&self, z: &CMat, out: &mut CMat) {
+        let n = self.n;
+        for j in 0..n {
+            for i in 0..n {
+                out[(i, j)] = if self.has(i, j) {
+                    C64::new(0.5 * (z[(i, j)].re + z[(j, i)].re), 0.0)
+                } else {
+                    C64::new(0.0, 0.0)
+                };
+            }
+        }
+    }
+}
+
+/// The scattering matrices Θ(X) = (I + jX)⁻¹(I − jX) of a lossless reciprocal network
+/// whose normalized susceptance matrix X = Z₀·B (Z₀ = 50 Ω the reference impedance, B in
+/// siemens) is real symmetric and supported on a [`Graph`]: symmetric unitary matrices,
+/// a manifold of dimension [`Graph::admittances`] (the Cayley map is a diffeomorphism
+/// onto its image). On the complete graph it is the reciprocal fully-connected BD-RIS up
+/// to the measure-zero set where I + Θ is singular; on the empty graph the
+/// single-connected RIS without θ = −1.
+///
+/// Points are Θ (so a cost is written once for every architecture), tangent vectors are
+/// their coordinates dX (real symmetric on the graph, stored as complex matrices with
+/// zero imaginary parts) with the metric pulled back from X's Frobenius metric: the
+/// Riemannian gradient of f is the Euclidean gradient of X ↦ f(Θ(X)), which with
+/// W = (I + jX)⁻¹ = (I + Θ)/2 and dΘ = −2j W dX W is the graph part of ½ Im(P Ḡ P),
+/// P = I + Θ, for the Euclidean gradient G in Θ. The retraction is Θ(X + t dX) with X
+/// recovered from Θ (X = −j (I + Θ)⁻¹(I − Θ)); the transport is the identity on
+/// coordinates.
+///
+/// ```
+/// use bdris_manifold::{Graph, GraphConnected, Manifold};
+/// use rand::SeedableRng;
+///
+/// let m = GraphConnected::new(Graph::path(6).unwrap());
+/// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+/// let theta = m.random_point(&mut rng);
+/// assert_eq!(theta, theta.transpose());
+/// assert!(m.offmanifold(&theta) < 1e-12 && m.dim() == 11);
+/// let y = m.retract(&theta, &m.random_tangent(&theta, &mut rng), 0.5);
+/// assert!(m.offmanifold(&y) < 1e-12);
+/// ```
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct GraphConnected {
+    graph: Graph,
+}
+
+impl GraphConnected {
+    /// The network of `graph`.
+    pub fn new(graph: Graph) -> Self {
+        GraphConnected { graph }
+    }
+
+    /// Its graph.
+    pub fn graph(&self) -> &Graph {
+        &self.graph
+    }
+
+    /// Θ(X) = (I + jX)⁻¹(I − jX), exactly symmetric.
+    pub fn theta_of(&self, x: &CMat) -> CMat {
+        let n = self.graph.n;
+        let jx = x * C64::new(0.0, 1.0);
+        let plus = CMat::identity(n, n) + &jx;
+        let minus = CMat::identity(n, n) - &jx;
+        let mut t = plus
+            .lu()
+            .solve(&minus)
+            .unwrap_or_else(|| CMat::from_element(n, n, C64::new(f64::NAN, 0.0)));
+        symmetrize(&mut t);
+        t
+    }
+
+    /// X(Θ) = −j (I + Θ)⁻¹(I − Θ) on the graph (the real symmetric graph part of what
+    /// the formula gives: Θ's rounding leaves the rest at that level); NaN where I + Θ is
+    /// singular.
+    pub fn susceptances_of(&self, theta: &CMat) -> CMat {
+        let mut x = self.unrestricted_susceptances(theta);
+        let z = x.clone();
+        self.graph.restrict_into(&z, &mut x);
+        x
+    }
+
+    fn unrestricted_susceptances(&self, theta: &CMat) -> CMat {
+        let n = self.graph.n;
+        let plus = CMat::identity(n, n) + theta;
+        let minus = CMat::identity(n, n) - theta;
+        match plus.lu().solve(&minus) {
+            Some(y) => y * C64::new(0.0, -1.0),
+            None => CMat::from_element(n, n, C64::new(f64::NAN, 0.0)),
+        }
+    }
+}
+
+impl Manifold for GraphConnected {
+    fn shape(&self) -> (usize, usize) {
+        (self.graph.n, self.graph.n)
+    }
+
+    fn dim(&self) -> usize {
+        self.graph.admittances()
+    }
+
+    /// The coordinates dX of an ambient Z read as a direction in X: its real symmetric
+    /// part on the graph (what [`Manifold::random_tangent`] draws from).
+    fn project_into(&self, _x: &CMat, z: &CMat, out: &mut CMat) {
+        self.graph.restrict_into(z, out);
+    }
+
+    fn tangency_error(&self, _x: &CMat, xi: &CMat) -> f64 {
+        let mut p = xi.clone();
+        self.graph.restrict_into(xi, &mut p);
+        (xi - p).norm()
+    }
+
+    fn ambient_tangent(&self, x: &CMat, xi: &CMat) -> CMat {
+        // dΘ = −(j/2) P dX P.
+        let n = self.graph.n;
+        let p = CMat::identity(n, n) + x;
+        &p * xi * &p * C64::new(0.0, -0.5)
+    }
+
+    fn egrad_to_rgrad_into(&self, x: &CMat, egrad: &CMat, out: &mut CMat) {
+        // The graph part of ½ Im(P Ḡ P) (as the real part of −(j/2) P Ḡ P).
+        let n = self.graph.n;
+        let p = CMat::identity(n, n) + x;
+        let m = &p * egrad.map(|z| z.conj()) * &p * C64::new(0.0, -0.5);
+        self.graph.restrict_into(&m, out);
+    }
+
+    fn inner_transported(&self, _x_new: &CMat, xi: &CMat, old: &CMat) -> f64 {
+        // The transport is the identity on coordinates.
+        crate::linalg::inner(xi, old)
+    }
+
+    fn transport_into(&self, _x_new: &CMat, xi: &CMat, out: &mut CMat) {
+        out.copy_from(xi);
+    }
+
+    fn retract(&self, x: &CMat, xi: &CMat, t: f64) -> CMat {
+        let s = self.susceptances_of(x) + xi * C64::new(t, 0.0);
+        self.theta_of(&s)
+    }
+
+    /// The graph part of the susceptances of the nearest symmetric unitary to `a`, mapped
+    /// back: exact for a point of this network or of a network on a subgraph (a
+    /// single-connected Θ, a tree's in a band), a start elsewhere. Where I + Θ is singular
+    /// (an eigenvalue −1, infinite susceptance) Θ is moved by 1e-9 first.
+    fn nearest_point(&self, a: &CMat) -> CMat {
+        let n = self.graph.n;
+        let sym = crate::symmetric::SymmetricUnitary::new(n).nearest_point(a);
+        let mut x = self.susceptances_of(&sym);
+        if x.iter().any(|z| !z.re.is_finite()) {
+            let nudged = &sym * C64::from_polar(1.0, 1e-9);
+            x = self.susceptances_of(&nudged);
+        }
+        if x.iter().any(|z| !z.re.is_finite()) {
+            x = CMat::zeros(n, n);
+        }
+        self.theta_of(&x)
+    }
+
+    fn random_point(&self, rng: &mut dyn Rng) -> CMat {
+        let n = self.graph.n;
+        let z = gaussian_matrix(rng, n, n);
+        let mut x = CMat::zeros(n, n);
+        self.graph.restrict_into(&z, &mut x);
+        self.theta_of(&x)
+    }
+
+    /// ‖ΘΘᴴ − I‖, ‖Θ − Θᵀ‖ and the size of X(Θ) off the graph, relative to ‖X(Θ)‖ + 1
+    /// (X grows without bound as an eigenvalue of Θ nears −1), in quadrature.
+    fn offmanifold(&self, x: &CMat) -> f64 {
+        if x.nrows() != self.graph.n || x.ncols() != self.graph.n {
+            return f64::INFINITY;
+        }
+        let unitary = crate::linalg::orthonormality_error(x);
+        let asym = (x - x.transpose()).norm();
+        let s = self.unrestricted_susceptances(x);
+        let mut on = s.clone();
+        self.graph.restrict_into(&s, &mut on);
+        let off = (&s - &on).norm() / (1.0 + on.norm());
+        let d = unitary.hypot(asym).hypot(off);
+        if d.is_nan() { f64::INFINITY } else { d }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    #[test]
+    fn graphs_count_their_admittances() {
+        assert_eq!(Graph::single(5).unwrap().admittances(), 5);
+        assert_eq!(Graph::path(5).unwrap().admittances(), 9);
+        assert_eq!(Graph::forest(6, 3).unwrap().admittances(), 10);
+        assert_eq!(Graph::band(6, 2).unwrap().admittances(), 6 + 5 + 4);
+        assert_eq!(Graph::stem(6, 1).unwrap().admittances(), 11);
+        assert_eq!(Graph::stem(6, 2).unwrap().admittances(), 6 + 5 + 4);
+        assert_eq!(Graph::complete(6).unwrap().admittances(), 21);
+        assert!(
+            Graph::band(6, 2)
+                .unwrap()
+                .contains(&Graph::path(6).unwrap())
+        );
+        assert!(
+            Graph::path(6)
+                .unwrap()
+                .contains(&Graph::forest(6, 2).unwrap())
+        );
+        assert!(
+            !Graph::stem(6, 1)
+                .unwrap()
+                .contains(&Graph::path(6).unwrap())
+        );
+        assert!(Graph::forest(6, 4).is_err() && Graph::new(3, &[(0, 3)]).is_err());
+    }
+
+    #[test]
+    fn the_cayley_map_and_its_inverse_agree() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2);
+        for graph in [Graph::path(7).unwrap(), Graph::stem(7, 2).unwrap()] {
+            let m = GraphConnected::new(graph);
+            let theta = m.random_point(&mut rng);
+            let x = m.susceptances_of(&theta);
+            assert!((m.theta_of(&x) - &theta).norm() <= 1e-13);
+            assert!(m.offmanifold(&theta) <= 1e-13);
+            // The nearest point of a point is itself.
+            assert!((m.nearest_point(&theta) - &theta).norm() <= 1e-12);
+            // A full symmetric unitary is off a sparse graph's network.
+            let full = crate::SymmetricUnitary::new(7).random_point(&mut rng);
+            assert!(m.offmanifold(&full) > 1e-3);
+            assert!(m.offmanifold(&m.nearest_point(&full)) <= 1e-12);
+        }
+    }
+}
