@@ -118,6 +118,39 @@ pub struct AoSettings {
     /// (fast: false). Where designs serve several users (high SNR) it is never run; what
     /// it gains at low SNR is measured in docs/quality.md.
     pub strongest_user: bool,
+    /// At a very high SNR (a single-user SNR bound above [`CONTINUATION_SNR`]), first
+    /// solve the same channel at a P_max [`CONTINUATION_STEP_DB`] lower (itself so, down
+    /// to the bound) and start also from that design: it is feasible here (the same
+    /// precoders give the same rates and harvest the same power), so the result is never
+    /// below it, and it leads Algorithm 1 out of the interference-limited local optima
+    /// that trap its other starts there. A sweep over P_max does the same through
+    /// `warm_start`, so a solve that has one skips this. Default true (fast: false).
+    pub continuation: bool,
+}
+
+/// The single-user SNR bound above which a solve continues from a lower P_max
+/// ([`AoSettings::continuation`]): 60 dB, far above where studies of this system live
+/// (the default preset's strongest user has about 30 dB at 30 dBm) and below where the
+/// starts of a single solve begin to miss the good optima (about 80 dB: docs/reliability.md).
+pub const CONTINUATION_SNR: f64 = 1e6;
+
+/// The step in P_max of a continuation, dB.
+pub const CONTINUATION_STEP_DB: f64 = 20.0;
+
+/// The largest single-user SNR bound of the instance: P_max (1 − ϱ)(‖f_m‖ + σ₁(G)‖h_{r,m}‖)²
+/// / σ_d² over the users (the signal bound of the necessary QoS condition, all power to
+/// one user through the best Θ, against the decoder's noise).
+pub fn snr_bound(inst: &Instance) -> f64 {
+    let p = inst.params();
+    let s1 = inst.g().singular_values().max();
+    inst.f()
+        .iter()
+        .zip(inst.h_r())
+        .map(|(f, hr)| {
+            p.p_max_w * (1.0 - p.csi_error_ratio) * (f.norm() + s1 * hr.norm()).powi(2)
+                / p.noise_dec_w
+        })
+        .fold(0.0, f64::max)
 }
 
 impl Default for AoSettings {
@@ -177,6 +210,7 @@ impl AoSettings {
             "screen_iterations": self.screen_iterations,
             "rescue_starts": self.rescue_starts,
             "strongest_user": self.strongest_user,
+            "continuation": self.continuation,
         })
     }
 
@@ -242,6 +276,7 @@ impl AoSettings {
             screen_iterations: (effort == Effort::Default).then_some(2),
             rescue_starts: 5,
             strongest_user: effort != Effort::Fast,
+            continuation: effort != Effort::Fast,
         }
     }
 }
@@ -310,6 +345,27 @@ pub fn solve(inst: &Instance, settings: &AoSettings) -> Result<Outcome, SystemEr
     solve_sharing(inst, settings, false).map(|(out, _)| out)
 }
 
+/// The instance a solve continues from ([`AoSettings::continuation`]): the same channel
+/// at a P_max [`CONTINUATION_STEP_DB`] lower, where the settings ask for it (full
+/// Algorithm 1 with β free, no warm start given) and the SNR bound exceeds
+/// [`CONTINUATION_SNR`].
+fn continuation_instance(
+    inst: &Instance,
+    settings: &AoSettings,
+) -> Result<Option<Instance>, SystemError> {
+    if !settings.continuation
+        || settings.warm_start.is_some()
+        || !settings.plan.run_stage1
+        || settings.plan.fixed_beta.is_some()
+        || snr_bound(inst) <= CONTINUATION_SNR
+    {
+        return Ok(None);
+    }
+    let mut p = *inst.params();
+    p.p_max_w *= 10f64.powf(-CONTINUATION_STEP_DB / 10.0);
+    Ok(Some(inst.with_params(p)?))
+}
+
 /// [`solve`], and with `share_first_half` the design of the Θ = I start after its first
 /// Stages 1 and 2 (before Stage 3 moves Θ off the identity): a larger architecture's own
 /// Θ = I start would compute exactly that again (same instance, design, settings and
@@ -345,6 +401,18 @@ fn solve_sharing(
             ),
         })
         .collect();
+    // A continuation from a lower P_max (its design is feasible here: the same precoders
+    // and ratios give the same rates and harvested power).
+    let continuation_design = match continuation_instance(inst, settings)? {
+        Some(lower) => match solve_sharing(&lower, settings, false)?.0 {
+            Outcome::Solved(s) => Some(s.design),
+            Outcome::Infeasible(_) => None,
+        },
+        None => None,
+    };
+    if let Some(d) = continuation_design {
+        starts.push(Start::new(StartKind::Continuation, d));
+    }
     if let Some(w) = &settings.warm_start {
         let on_manifold = w.check(inst).is_ok()
             && manifold

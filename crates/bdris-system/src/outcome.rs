@@ -191,6 +191,9 @@ pub enum StartKind {
     Rescue(usize),
     /// [`crate::starts::strongest_user_start`].
     StrongestUser,
+    /// The design of the same channel at a lower P_max
+    /// ([`AoSettings::continuation`](crate::AoSettings::continuation)).
+    Continuation,
 }
 
 impl std::fmt::Display for StartKind {
@@ -205,6 +208,7 @@ impl std::fmt::Display for StartKind {
             StartKind::Aligned => f.write_str("channel-aligned"),
             StartKind::Rescue(k) => write!(f, "rescue {k}"),
             StartKind::StrongestUser => f.write_str("strongest user"),
+            StartKind::Continuation => f.write_str("lower-power design"),
         }
     }
 }

@@ -473,3 +473,41 @@ fn shifting_power_and_noise_together_leaves_the_design_unchanged() {
         }
     }
 }
+
+/// At a very high SNR a single solve continues from the same channel 20 dB lower
+/// (`AoSettings::continuation`), so it is never below that solve, and it no longer ends in
+/// the interference-limited optima its other starts fall into (115 dBm, seed 1: 14.3
+/// bit/s/Hz without it, where the best design known has 39.2). Seeds 1–3 at 115 dBm.
+#[test]
+fn a_high_snr_solve_is_at_least_the_solve_twenty_db_below() {
+    let at = |seed: u64, p: f64, continuation: bool| {
+        let mut cfg = ScenarioConfig::preset(Preset::Default);
+        cfg.set("p_max_dbm", &format!("{p}")).unwrap();
+        let inst = cfg.validate().unwrap().realize(seed, 0).instance;
+        let mut st = AoSettings::default();
+        st.seed = seed;
+        st.continuation = continuation;
+        let s = solved(&inst, &st);
+        (
+            s.evaluation.sum_rate_bps_hz,
+            s.start,
+            bdris_system::ao::snr_bound(&inst),
+        )
+    };
+    for seed in 1..=3 {
+        let (high, start, snr) = at(seed, 115.0, true);
+        let (below, _, _) = at(seed, 95.0, true);
+        assert!(snr > bdris_system::ao::CONTINUATION_SNR);
+        assert!(
+            high >= below * (1.0 - 1e-9),
+            "seed {seed}: {high} at 115 dBm < {below} at 95 dBm ({start})"
+        );
+        assert!(high > 35.0, "seed {seed}: {high} ({start})");
+    }
+    // Without it, seed 1 at 115 dBm ends far lower: the failure the continuation fixes.
+    let (without, _, _) = at(1, 115.0, false);
+    assert!(without < 20.0, "{without}");
+    // At the default preset's 30 dBm the bound is far below the threshold: no change.
+    let (_, _, snr) = at(1, 30.0, true);
+    assert!(snr < 1e-2 * bdris_system::ao::CONTINUATION_SNR, "{snr}");
+}
