@@ -38,8 +38,9 @@ pub struct SolveArgs {
     pub scheme: String,
     /// Search effort: `fast` (one start Θ = I, implicit β), `default` (fixed-β Stage 3
     /// from Θ = I and from the single-connected design, the better after 2 AO
-    /// iterations continued: never below Benchmark-1), `thorough` (default + 3 random
-    /// starts, all run to the end). docs/quality.md has the numbers.
+    /// iterations continued: never below Benchmark-1; above 60 dB of SNR also from the
+    /// design 20 dB lower), `thorough` (default + 3 random starts, all run to the end).
+    /// docs/quality.md has the numbers.
     #[arg(long, default_value = "default")]
     pub effort: String,
     /// How Stage 1 optimizes the precoders: `socp` (SCA on the rank-one precoders, a
