@@ -33,9 +33,14 @@ use rand::Rng;
 /// let y = m.retract(&x, &xi, 0.7);
 /// assert!((&y - y.transpose()).norm() == 0.0 && m.offmanifold(&y) < 1e-13);
 /// ```
+///
+/// [`SymmetricUnitary::block_diagonal`] is the same set block by block: the reciprocal
+/// group-connected BD-RIS, diag(Θ₁, …, Θ_{n/g}) with each g × g block symmetric unitary.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct SymmetricUnitary {
     n: usize,
+    /// The block size (n: one block).
+    g: usize,
 }
 
 impl SymmetricUnitary {
@@ -55,7 +60,54 @@ impl SymmetricUnitary {
                 reason: "symmetric unitary matrices need n ≥ 1".into(),
             });
         }
-        Ok(SymmetricUnitary { n })
+        Ok(SymmetricUnitary { n, g: n })
+    }
+
+    /// Block-diagonal with symmetric unitary blocks of size g (g divides n): a reciprocal
+    /// group-connected surface. g = n is [`SymmetricUnitary::try_new`], g = 1 the
+    /// unit-modulus diagonals.
+    pub fn block_diagonal(n: usize, g: usize) -> Result<Self, ManifoldError> {
+        if g == 0 || n == 0 || n % g != 0 {
+            return Err(ManifoldError::Invalid {
+                field: "group size",
+                reason: format!("{g} does not divide {n}"),
+            });
+        }
+        Ok(SymmetricUnitary { n, g })
+    }
+
+    /// The block size (n for one block).
+    pub fn group_size(&self) -> usize {
+        self.g
+    }
+
+    /// Zeros every entry outside the blocks (nothing to do for one block).
+    fn keep_blocks(&self, a: &mut CMat) {
+        if self.g == self.n {
+            return;
+        }
+        let g = self.g;
+        for j in 0..self.n {
+            for i in 0..self.n {
+                if i / g != j / g {
+                    a[(i, j)] = C64::new(0.0, 0.0);
+                }
+            }
+        }
+    }
+
+    /// ‖the entries outside the blocks‖_F.
+    fn off_blocks(&self, a: &CMat) -> f64 {
+        let g = self.g;
+        let mut s = 0.0;
+        for j in 0..self.n {
+            for i in 0..self.n {
+                if i / g != j / g {
+                    s += a[(i, j)].norm_sqr();
+                }
+            }
+        }
+        s.sqrt()
     }
 }
 
@@ -89,13 +141,14 @@ impl Manifold for SymmetricUnitary {
     }
 
     fn dim(&self) -> usize {
-        self.n * (self.n + 1) / 2
+        (self.n / self.g) * self.g * (self.g + 1) / 2
     }
 
     fn project_into(&self, x: &CMat, z: &CMat, out: &mut CMat) {
         // S = sym(Z); out = ½(S − X Sᴴ X): two n × n products.
         let mut s = z.clone();
         symmetrize(&mut s);
+        self.keep_blocks(&mut s);
         let mut xs = CMat::zeros(self.n, self.n);
         let half = C64::new(0.5, 0.0);
         matmul(
@@ -109,8 +162,10 @@ impl Manifold for SymmetricUnitary {
         out.copy_from(&s);
         out.scale_mut(0.5);
         matmul(fmut(out), Add, fref(&xs), fref(x), -half, SEQ);
-        // Exactly symmetric (the product is symmetric only to rounding).
+        // Exactly symmetric (the product is symmetric only to rounding), and block
+        // diagonal (a product of block-diagonal matrices).
         symmetrize(out);
+        self.keep_blocks(out);
     }
 
     fn inner_transported(&self, _x_new: &CMat, xi: &CMat, old: &CMat) -> f64 {
@@ -120,15 +175,20 @@ impl Manifold for SymmetricUnitary {
     }
 
     fn retract(&self, x: &CMat, xi: &CMat, t: f64) -> CMat {
+        // The polar factor of a block-diagonal matrix is block diagonal.
         let mut y = polar(x + xi * C64::new(t, 0.0));
         symmetrize(&mut y);
+        self.keep_blocks(&mut y);
         y
     }
 
     fn curve<'a>(&'a self, x: &'a CMat, xi: &'a CMat) -> Box<dyn RetractionCurve + 'a> {
         // ξ is tangent to U(n) too: U(n)'s polar curve is this manifold's retraction.
         match UnitaryPolarCurve::new(x, xi) {
-            Some(inner) => Box::new(SymmetricCurve { inner }),
+            Some(inner) => Box::new(SymmetricCurve {
+                inner,
+                manifold: self,
+            }),
             None => Box::new(PlainCurve {
                 manifold: self,
                 x,
@@ -138,18 +198,27 @@ impl Manifold for SymmetricUnitary {
     }
 
     fn nearest_point(&self, a: &CMat) -> CMat {
+        // The entries outside the blocks and the antisymmetric part are orthogonal to
+        // every point: the nearest is the polar factor of what is left.
         let mut s = a.clone();
         symmetrize(&mut s);
+        self.keep_blocks(&mut s);
         let mut y = polar(s);
         symmetrize(&mut y);
+        self.keep_blocks(&mut y);
         y
     }
 
     fn random_point(&self, rng: &mut dyn Rng) -> CMat {
-        // U Uᵀ for a Haar U: the circular orthogonal ensemble.
-        let u = qf(gaussian_matrix(rng, self.n, self.n));
+        // U Uᵀ for a Haar U: the circular orthogonal ensemble (block by block).
+        let mut u = CMat::zeros(self.n, self.n);
+        for b in (0..self.n).step_by(self.g) {
+            let q = qf(gaussian_matrix(rng, self.g, self.g));
+            u.view_mut((b, b), (self.g, self.g)).copy_from(&q);
+        }
         let mut y = &u * u.transpose();
         symmetrize(&mut y);
+        self.keep_blocks(&mut y);
         y
     }
 
@@ -157,7 +226,9 @@ impl Manifold for SymmetricUnitary {
         if x.nrows() != x.ncols() {
             return f64::INFINITY;
         }
-        orthonormality_error(x).hypot(asymmetry(x))
+        orthonormality_error(x)
+            .hypot(asymmetry(x))
+            .hypot(self.off_blocks(x))
     }
 }
 
@@ -169,12 +240,14 @@ fn one() -> C64 {
 /// (products with a right factor are U(n)'s: symmetric to rounding).
 struct SymmetricCurve<'a> {
     inner: UnitaryPolarCurve<'a>,
+    manifold: &'a SymmetricUnitary,
 }
 
 impl RetractionCurve for SymmetricCurve<'_> {
     fn at(&self, t: f64) -> CMat {
         let mut y = self.inner.at(t);
         symmetrize(&mut y);
+        self.manifold.keep_blocks(&mut y);
         y
     }
 

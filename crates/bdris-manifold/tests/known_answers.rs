@@ -64,6 +64,20 @@ fn single_user_bound_on_symmetric_unitaries() {
         assert_eq!(rep.x, rep.x.transpose(), "n = {n}");
         assert!(m.offmanifold(&rep.x) <= 1e-12 * n as f64);
     }
+    // Block by block (reciprocal group-connected, groups of 4): the block bound
+    // (|f| + Σ_b ‖g_b‖‖h_b‖)², as for unitary blocks.
+    for (i, n) in [8usize, 32].into_iter().enumerate() {
+        let mut p = SingleUser::random(&mut rng(310 + i as u64), n);
+        let m = SymmetricUnitary::block_diagonal(n, 4).unwrap();
+        let rep = solve_single_user(&m, &mut p, 51 + i as u64, BetaRule::PolakRibierePlus);
+        let bound = p.block_bound(4);
+        assert!(
+            (-rep.cost - bound).abs() <= REL * bound,
+            "n = {n}: {} vs {bound}",
+            -rep.cost
+        );
+        assert!(m.offmanifold(&rep.x) <= 1e-12 * n as f64);
+    }
 }
 
 /// The Cayley chart Θ(X) = (I + jX)⁻¹(I − jX) on the complete graph (every admittance

@@ -36,7 +36,11 @@ fn manifold_of(kind: u8, n: usize, seed: u64) -> Box<dyn Manifold> {
             Box::new(BlockDiagonalUnitary::uniform(n, g))
         }
         4 => Box::new(BlockDiagonalUnitary::new(mixed_sizes(n, seed))),
-        _ => Box::new(SymmetricUnitary::new(n)),
+        5 => Box::new(SymmetricUnitary::new(n)),
+        _ => {
+            let g = (1..=4).rev().find(|g| n % g == 0).unwrap();
+            Box::new(SymmetricUnitary::block_diagonal(n, g).unwrap())
+        }
     }
 }
 
@@ -45,7 +49,7 @@ proptest! {
 
     /// ‖ΘΘᴴ − I‖_F ≤ 1e-12·n after a tangent step of any size up to 10.
     #[test]
-    fn retractions_stay_on_the_manifold(kind in 0u8..6, n in 1usize..=64, t in 0.0f64..10.0, seed in 0u64..1000) {
+    fn retractions_stay_on_the_manifold(kind in 0u8..7, n in 1usize..=64, t in 0.0f64..10.0, seed in 0u64..1000) {
         let m = manifold_of(kind, n, seed);
         let mut r = rng(seed);
         let x = m.random_point(&mut r);
@@ -59,7 +63,7 @@ proptest! {
 
     /// Projection is idempotent and lands in the tangent space (Θᴴ ξ skew-Hermitian).
     #[test]
-    fn projection_is_idempotent_and_tangent(kind in 0u8..6, n in 1usize..=32, seed in 0u64..1000) {
+    fn projection_is_idempotent_and_tangent(kind in 0u8..7, n in 1usize..=32, seed in 0u64..1000) {
         let m = manifold_of(kind, n, seed);
         let mut r = rng(seed);
         let x = m.random_point(&mut r);
@@ -76,7 +80,7 @@ proptest! {
 
     /// Transport by projection gives tangent vectors at the new point.
     #[test]
-    fn transport_gives_tangent_vectors(kind in 0u8..6, n in 1usize..=32, t in 0.0f64..3.0, seed in 0u64..1000) {
+    fn transport_gives_tangent_vectors(kind in 0u8..7, n in 1usize..=32, t in 0.0f64..3.0, seed in 0u64..1000) {
         let m = manifold_of(kind, n, seed);
         let mut r = rng(seed);
         let x = m.random_point(&mut r);
@@ -107,7 +111,7 @@ proptest! {
     /// The Armijo search never returns a higher cost, whatever the direction (ascent
     /// directions included) and initial step.
     #[test]
-    fn armijo_never_increases_the_cost(kind in 0u8..6, n in 2usize..=16, t0 in 1e-6f64..100.0, flip in any::<bool>(), seed in 0u64..1000) {
+    fn armijo_never_increases_the_cost(kind in 0u8..7, n in 2usize..=16, t0 in 1e-6f64..100.0, flip in any::<bool>(), seed in 0u64..1000) {
         let m = manifold_of(kind, n, seed);
         let mut r = rng(seed);
         let mut p = SingleUser::random(&mut r, n);

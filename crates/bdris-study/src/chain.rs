@@ -45,7 +45,12 @@ fn order_key(cfg: &ScenarioConfig) -> ((f64, f64, f64), serde_json::Value) {
 fn warm_startable(s: Scheme) -> bool {
     matches!(
         s,
-        Scheme::Proposed | Scheme::B1 | Scheme::Group(_) | Scheme::Sdma
+        Scheme::Proposed
+            | Scheme::B1
+            | Scheme::Group(_)
+            | Scheme::Sdma
+            | Scheme::Reciprocal
+            | Scheme::GroupReciprocal(_)
     )
 }
 

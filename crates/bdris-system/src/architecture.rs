@@ -22,6 +22,8 @@ pub enum Architecture {
     /// Reciprocal fully-connected BD-RIS: Θ ∈ U(L) with Θ = Θᵀ, the scattering matrix of a
     /// lossless reciprocal impedance network (the paper's Θ need not be symmetric).
     Reciprocal,
+    /// Reciprocal group-connected BD-RIS: block-diagonal with symmetric unitary g×g blocks.
+    GroupReciprocal(usize),
 }
 
 impl Architecture {
@@ -31,8 +33,11 @@ impl Architecture {
     /// sweeps the group size must meet both ends).
     pub fn canonical(self, l: usize) -> Architecture {
         match self {
-            Architecture::GroupConnected(1) => Architecture::SingleConnected,
+            Architecture::GroupConnected(1) | Architecture::GroupReciprocal(1) => {
+                Architecture::SingleConnected
+            }
             Architecture::GroupConnected(g) if g == l => Architecture::FullyConnected,
+            Architecture::GroupReciprocal(g) if g == l => Architecture::Reciprocal,
             a => a,
         }
     }
@@ -42,8 +47,16 @@ impl Architecture {
         match self {
             Architecture::FullyConnected | Architecture::Reciprocal => l,
             Architecture::SingleConnected => 1,
-            Architecture::GroupConnected(g) => g,
+            Architecture::GroupConnected(g) | Architecture::GroupReciprocal(g) => g,
         }
+    }
+
+    /// Whether Θ must be symmetric (a reciprocal network's).
+    pub fn reciprocal(self) -> bool {
+        matches!(
+            self,
+            Architecture::Reciprocal | Architecture::GroupReciprocal(_)
+        )
     }
 
     /// Whether every scattering matrix of `other` is one of `self` on a surface of `l`
@@ -70,24 +83,25 @@ impl Architecture {
     ///
     /// assert!(Reciprocal.contains(SingleConnected, 16) && FullyConnected.contains(Reciprocal, 16));
     /// assert!(!Reciprocal.contains(GroupConnected(4), 16) && !GroupConnected(4).contains(Reciprocal, 16));
+    /// assert!(GroupConnected(4).contains(GroupReciprocal(2), 16) && Reciprocal.contains(GroupReciprocal(8), 16));
+    /// assert!(!GroupReciprocal(4).contains(GroupConnected(2), 16));
     /// ```
+    ///
+    /// In general: blocks of G' inside blocks of G (G' divides G), and a reciprocal
+    /// surface contains only reciprocal ones (the single-connected RIS is both).
     pub fn contains(self, other: Architecture, l: usize) -> bool {
         let (a, b) = (self.canonical(l), other.canonical(l));
-        match (a, b) {
-            (_, Architecture::SingleConnected) | (Architecture::FullyConnected, _) => true,
-            (Architecture::Reciprocal, o) | (o, Architecture::Reciprocal) => o == a && o == b,
-            _ => {
-                let (g, g2) = (a.group_size(l), b.group_size(l));
-                g2 >= 1 && g % g2 == 0
-            }
-        }
+        let (g, g2) = (a.group_size(l), b.group_size(l));
+        let symmetric_enough = !a.reciprocal() || b.reciprocal() || g2 == 1;
+        g2 >= 1 && g % g2 == 0 && symmetric_enough
     }
 
     /// The circuit complexity: the number of tunable impedances of a network realizing
     /// Θ on a surface of `l` elements. A single-connected RIS has one per element; a
     /// group of g elements connected by a general (non-reciprocal) network g², so
     /// group-connected L·g and fully connected L²; a reciprocal network's impedance
-    /// matrix is symmetric, L(L + 1)/2 for the fully-connected one (Shen, Clerckx et al.,
+    /// matrix is symmetric, L(G + 1)/2 for groups of G and L(L + 1)/2 for the
+    /// fully-connected one (Shen, Clerckx et al.,
     /// "Modeling and architecture design of reconfigurable intelligent surfaces using
     /// scattering parameter network analysis", IEEE TWC 2022). It grows strictly along
     /// [`Architecture::contains`], so it orders a chain of nested designs.
@@ -95,22 +109,29 @@ impl Architecture {
     /// ```
     /// use bdris_system::Architecture::*;
     ///
-    /// let counts = [SingleConnected, GroupConnected(4), Reciprocal, FullyConnected]
+    /// let counts = [SingleConnected, GroupReciprocal(4), GroupConnected(4), Reciprocal, FullyConnected]
     ///     .map(|a| a.tunable_impedances(16));
-    /// assert_eq!(counts, [16, 64, 136, 256]);
+    /// assert_eq!(counts, [16, 40, 64, 136, 256]);
     /// ```
     pub fn tunable_impedances(self, l: usize) -> usize {
-        match self.canonical(l) {
-            Architecture::SingleConnected => l,
-            Architecture::GroupConnected(g) => l * g,
-            Architecture::FullyConnected => l * l,
-            Architecture::Reciprocal => l * (l + 1) / 2,
+        let a = self.canonical(l);
+        let g = a.group_size(l);
+        if a.reciprocal() {
+            l * (g + 1) / 2
+        } else {
+            l * g
         }
     }
 
     /// The manifold of Θ for a surface of `l` elements; an error names the group size
     /// that does not divide L.
     pub fn manifold(self, l: usize) -> Result<Box<dyn Manifold>, SystemError> {
+        if let Architecture::GroupReciprocal(g) = self {
+            if g == 0 || l % g != 0 {
+                return Architecture::GroupConnected(g).manifold(l);
+            }
+            return Ok(Box::new(SymmetricUnitary::block_diagonal(l, g)?));
+        }
         Ok(match self {
             Architecture::FullyConnected => Box::new(UnitaryLie::new(l)),
             Architecture::Reciprocal => Box::new(SymmetricUnitary::try_new(l)?),
@@ -131,6 +152,7 @@ impl Architecture {
             Architecture::GroupConnected(g) => {
                 Box::new(BlockDiagonalUnitary::try_uniform(l, g, Retraction::Polar)?)
             }
+            Architecture::GroupReciprocal(_) => unreachable!("handled above"),
         })
     }
 }

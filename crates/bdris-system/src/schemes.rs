@@ -41,6 +41,8 @@ pub enum Scheme {
     Group(usize),
     /// Algorithm 1 with a reciprocal fully-connected BD-RIS (Θ = Θᵀ).
     Reciprocal,
+    /// Algorithm 1 with a reciprocal group-connected BD-RIS of group size g.
+    GroupReciprocal(usize),
     /// No RIS: direct links only (Stages 1 and 2).
     NoRis,
     /// SDMA: no common stream (v₀ = 0, r^c = 0).
@@ -62,6 +64,15 @@ impl std::str::FromStr for Scheme {
             "sdma" => Scheme::Sdma,
             "non-robust" => Scheme::NonRobust,
             "reciprocal" => Scheme::Reciprocal,
+            g if g.starts_with("group-reciprocal:") => {
+                let size = &g["group-reciprocal:".len()..];
+                Scheme::GroupReciprocal(size.parse().map_err(|_| {
+                    SystemError::invalid(
+                        "scheme",
+                        format!("group size `{size}` is not a positive integer"),
+                    )
+                })?)
+            }
             g if g.starts_with("group:") => Scheme::Group(g[6..].parse().map_err(|_| {
                 SystemError::invalid(
                     "scheme",
@@ -72,7 +83,7 @@ impl std::str::FromStr for Scheme {
                 return Err(SystemError::invalid(
                     "scheme",
                     format!(
-                        "unknown `{other}` (expected proposed, b1, b2, b3, b4, no-ris, sdma, non-robust, reciprocal or group:G)"
+                        "unknown `{other}` (expected proposed, b1, b2, b3, b4, no-ris, sdma, non-robust, reciprocal, group:G or group-reciprocal:G)"
                     ),
                 ));
             }
@@ -110,6 +121,7 @@ impl Scheme {
             Scheme::B1 => Some(Architecture::SingleConnected),
             Scheme::Group(g) => Some(Architecture::GroupConnected(g)),
             Scheme::Reciprocal => Some(Architecture::Reciprocal),
+            Scheme::GroupReciprocal(g) => Some(Architecture::GroupReciprocal(g)),
             _ => None,
         }
     }
@@ -177,6 +189,7 @@ impl Scheme {
             Scheme::Sdma => "sdma".into(),
             Scheme::NonRobust => "non-robust".into(),
             Scheme::Reciprocal => "reciprocal".into(),
+            Scheme::GroupReciprocal(g) => format!("group-reciprocal:{g}"),
         }
     }
 }
@@ -281,6 +294,10 @@ fn design(inst: &Instance, scheme: Scheme, base: &AoSettings) -> Result<Outcome,
         }
         Scheme::Reciprocal => {
             st.architecture = Architecture::Reciprocal;
+            solve(inst, &st)
+        }
+        Scheme::GroupReciprocal(g) => {
+            st.architecture = Architecture::GroupReciprocal(g);
             solve(inst, &st)
         }
         Scheme::B2 => {

@@ -140,9 +140,9 @@ fn the_strongest_user_start_only_keeps_or_improves() {
     assert!(ran >= 4, "the start ran on {ran} of 8 seeds only");
 }
 
-/// The reciprocal fully-connected surface (Θ = Θᵀ) nests the same way: single-connected ⊂
-/// reciprocal ⊂ fully connected, so reciprocal ≥ b1 from b1's design and proposed ≥
-/// reciprocal from the reciprocal design, on every instance; its designs are symmetric to
+/// The reciprocal surfaces (Θ = Θᵀ) nest the same way: single-connected ⊂
+/// group-reciprocal:5 ⊂ reciprocal ⊂ fully connected, each from the design below, on
+/// every instance; its designs are symmetric to
 /// the bit, unitary to rounding and feasible. 12 seeds over 20–40 dBm.
 #[test]
 fn reciprocal_sits_between_single_and_fully_connected() {
@@ -152,10 +152,21 @@ fn reciprocal_sits_between_single_and_fully_connected() {
         st.seed = seed;
         let (b1, _, b1_design) = solved(&inst, Scheme::B1, &st, seed);
         st.nest_design = Some(b1_design);
+        let (grec, _, grec_design) = solved(&inst, Scheme::GroupReciprocal(5), &st, seed);
+        assert!(
+            grec >= b1 * (1.0 - TOL),
+            "seed {seed}, P = {p} dBm: group-reciprocal:5 {grec} < b1 {b1}"
+        );
+        assert_eq!(
+            grec_design.theta,
+            grec_design.theta.transpose(),
+            "seed {seed}"
+        );
+        st.nest_design = Some(grec_design);
         let (rec, _, rec_design) = solved(&inst, Scheme::Reciprocal, &st, seed);
         assert!(
-            rec >= b1 * (1.0 - TOL),
-            "seed {seed}, P = {p} dBm: reciprocal {rec} < b1 {b1} although it starts from b1's design"
+            rec >= grec * (1.0 - TOL),
+            "seed {seed}, P = {p} dBm: reciprocal {rec} < group-reciprocal:5 {grec} although it starts from its design"
         );
         assert_eq!(
             rec_design.theta,

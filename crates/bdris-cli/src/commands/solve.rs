@@ -33,7 +33,8 @@ pub struct SolveArgs {
     pub json: bool,
     /// Design scheme: proposed (fully-connected BD-RIS), b1 (single-connected RIS),
     /// b2, b3, b4 (the paper's random benchmarks), no-ris, sdma, non-robust, group:G,
-    /// reciprocal (fully-connected with a symmetric Θ: a lossless reciprocal network).
+    /// reciprocal (fully-connected with a symmetric Θ: a lossless reciprocal network),
+    /// group-reciprocal:G.
     #[arg(long, default_value = "proposed")]
     pub scheme: String,
     /// Search effort: `fast` (one start Θ = I, implicit β), `default` (fixed-β Stage 3
