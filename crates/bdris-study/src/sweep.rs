@@ -134,11 +134,11 @@ impl Sweep {
         Ok(cfg)
     }
 
-    /// The scheme of series `si` at point `xi`: the series' scheme, made `group:G` on a
-    /// group-size axis.
+    /// The scheme of series `si` at point `xi`: the series' scheme, made `group:G` (or
+    /// `group-reciprocal:G`) on a group-size axis.
     pub fn scheme_name_at(&self, si: usize, xi: usize) -> String {
         if self.x_key.as_deref() == Some(GROUP_SIZE) {
-            format!("group:{}", self.x[xi].round() as usize)
+            format!("{}:{}", self.series[si].scheme, self.x[xi].round() as usize)
         } else {
             self.series[si].scheme.clone()
         }

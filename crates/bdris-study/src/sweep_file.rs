@@ -307,14 +307,15 @@ fn check(s: &Sweep) -> Result<(), String> {
     let base = s.base_config()?;
     for (i, series) in s.series.iter().enumerate() {
         let what = format!("series {} (`{}`)", i + 1, series.label);
-        // On a group-size axis the scheme is `group`, made `group:G` at each x.
+        // On a group-size axis the scheme is `group` or `group-reciprocal`, made
+        // `group:G` or `group-reciprocal:G` at each x.
         let scheme = if s.x_key.as_deref() == Some(GROUP_SIZE) {
-            if series.scheme != "group" {
+            if series.scheme != "group" && series.scheme != "group-reciprocal" {
                 return Err(format!(
-                    "{what}: x.key = \"{GROUP_SIZE}\" needs scheme = \"group\" (it becomes group:G at each x)"
+                    "{what}: x.key = \"{GROUP_SIZE}\" needs scheme = \"group\" or \"group-reciprocal\" (it becomes group:G or group-reciprocal:G at each x)"
                 ));
             }
-            format!("group:{}", s.x[0].round().max(1.0) as usize)
+            format!("{}:{}", series.scheme, s.x[0].round().max(1.0) as usize)
         } else {
             series.scheme.clone()
         };
@@ -499,6 +500,25 @@ mod tests {
             assert_eq!(t.parse::<f64>().unwrap().to_bits(), x.to_bits(), "{t}");
             assert!(t.len() < 25, "{t}");
         }
+    }
+
+    /// A group-size axis takes group and group-reciprocal series (each made `:G` at each
+    /// x) and refuses any other scheme, naming both.
+    #[test]
+    fn a_group_size_axis_takes_both_kinds_of_groups() {
+        let file = |scheme: &str| {
+            format!(
+                "title = \"t\"\nkind = \"sum-rate\"\n[x]\nkey = \"group_size\"\nvalues = [1, 2, 5]\n[[series]]\nlabel = \"a\"\nscheme = \"{scheme}\"\n"
+            )
+        };
+        for scheme in ["group", "group-reciprocal"] {
+            let s = parse(&file(scheme), "f.toml", "st").unwrap();
+            assert_eq!(s.scheme_name_at(0, 2), format!("{scheme}:5"));
+        }
+        let e = parse(&file("proposed"), "f.toml", "st")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("\"group\" or \"group-reciprocal\""), "{e}");
     }
 
     /// A count on the x axis takes whole numbers only (issue #30, class 8: `users = [2,
