@@ -428,3 +428,13 @@ def test_solve_many_takes_any_iterable_reports_progress_and_stops():
     assert 1 <= len(finished) < 8
     with pytest.raises(ValueError, match=r"instances\[1\]: expected a bdris.Instance"):
         bdris.solve_many([insts[0], "nope"])
+
+
+def test_reciprocal_surfaces_are_symmetric():
+    inst = realize(2)
+    for scheme in ["reciprocal", "group-reciprocal:5"]:
+        sol = bdris.solve(inst, scheme=scheme, effort="fast")
+        assert sol.feasible and sol.scheme == scheme
+        assert (sol.theta == sol.theta.T).all()
+    with pytest.raises(ValueError, match=r"group size 7 does not divide L = 30"):
+        bdris.solve(inst, scheme="group-reciprocal:7")
