@@ -386,16 +386,12 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
             (slope, dnorm2) = (-gnorm2, gnorm2);
             restarts += 1;
         }
+        let search = |problem: &mut P, dir: &mut Tangent, slope: f64, t0: f64| {
+            space.search(&settings.line_search, problem, &x, (cost, slope), dir, t0)
+        };
         let mut dir_norm = space.norm_of(&x, &dir, dnorm2);
         let t0 = initial_step(dir_norm, prev_step);
-        let mut ls = space.search(
-            &settings.line_search,
-            problem,
-            &x,
-            (cost, slope),
-            &mut dir,
-            t0,
-        );
+        let mut ls = search(problem, &mut dir, slope, t0);
         cost_evals += ls.evaluations;
         if ls.step == 0.0 && beta_rule.is_some() && slope != -gnorm2 {
             // The CG direction failed: retry once along −grad before giving up.
@@ -404,14 +400,7 @@ fn run<M: Manifold + ?Sized, P: Problem + ?Sized>(
             restarts += 1;
             dir_norm = space.norm_of(&x, &dir, dnorm2);
             let t0 = initial_step(gnorm2.sqrt(), prev_step);
-            ls = space.search(
-                &settings.line_search,
-                problem,
-                &x,
-                (cost, slope),
-                &mut dir,
-                t0,
-            );
+            ls = search(problem, &mut dir, slope, t0);
             cost_evals += ls.evaluations;
         }
         if ls.step == 0.0 {

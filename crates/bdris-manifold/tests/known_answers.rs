@@ -29,19 +29,45 @@ fn solve_single_user<M: Manifold>(m: &M, p: &mut SingleUser, seed: u64, beta: Be
 /// 1e-10 leaves room for another platform's round-off (it was 1e-6).
 const REL: f64 = 1e-10;
 
+/// Solves the single-user instance of `rng(instance_seed)` on `m` from a random start of
+/// `start_seed` and checks the bound `bound(p)` is reached to `rel` and the point is on
+/// the manifold to `on`; returns the report.
+fn reaches<M: Manifold>(
+    m: &M,
+    n: usize,
+    (instance_seed, start_seed): (u64, u64),
+    bound: impl Fn(&SingleUser) -> f64,
+    (rel, on): (f64, f64),
+) -> Report {
+    let mut p = SingleUser::random(&mut rng(instance_seed), n);
+    let rep = solve_single_user(m, &mut p, start_seed, BetaRule::PolakRibierePlus);
+    let b = bound(&p);
+    assert!(
+        (-rep.cost - b).abs() <= rel * b,
+        "n = {n}: {} vs {b} ({}, {} iterations)",
+        -rep.cost,
+        rep.stop_reason,
+        rep.iterations
+    );
+    assert!(
+        m.offmanifold(&rep.x) <= on,
+        "n = {n}: {}",
+        m.offmanifold(&rep.x)
+    );
+    rep
+}
+
 #[test]
 fn single_user_bound_on_unitary_group() {
     for (i, n) in [8usize, 32, 64].into_iter().enumerate() {
-        let mut p = SingleUser::random(&mut rng(100 + i as u64), n);
-        let m = Unitary::new(n);
-        let rep = solve_single_user(&m, &mut p, 7 + i as u64, BetaRule::PolakRibierePlus);
-        let bound = p.unitary_bound();
-        assert!(
-            (-rep.cost - bound).abs() <= REL * bound,
-            "n = {n}: {} vs {bound}",
-            -rep.cost
+        let seeds = (100 + i as u64, 7 + i as u64);
+        reaches(
+            &Unitary::new(n),
+            n,
+            seeds,
+            SingleUser::unitary_bound,
+            (REL, 1e-12 * n as f64),
         );
-        assert!(m.offmanifold(&rep.x) <= 1e-12 * n as f64);
     }
 }
 
@@ -52,31 +78,23 @@ fn single_user_bound_on_unitary_group() {
 #[test]
 fn single_user_bound_on_symmetric_unitaries() {
     for (i, n) in [1usize, 2, 8, 32].into_iter().enumerate() {
-        let mut p = SingleUser::random(&mut rng(300 + i as u64), n);
         let m = SymmetricUnitary::new(n);
-        let rep = solve_single_user(&m, &mut p, 31 + i as u64, BetaRule::PolakRibierePlus);
-        let bound = p.unitary_bound();
-        assert!(
-            (-rep.cost - bound).abs() <= REL * bound,
-            "n = {n}: {} vs {bound}",
-            -rep.cost
+        let seeds = (300 + i as u64, 31 + i as u64);
+        let rep = reaches(
+            &m,
+            n,
+            seeds,
+            SingleUser::unitary_bound,
+            (REL, 1e-12 * n as f64),
         );
         assert_eq!(rep.x, rep.x.transpose(), "n = {n}");
-        assert!(m.offmanifold(&rep.x) <= 1e-12 * n as f64);
     }
     // Block by block (reciprocal group-connected, groups of 4): the block bound
     // (|f| + Σ_b ‖g_b‖‖h_b‖)², as for unitary blocks.
     for (i, n) in [8usize, 32].into_iter().enumerate() {
-        let mut p = SingleUser::random(&mut rng(310 + i as u64), n);
         let m = SymmetricUnitary::block_diagonal(n, 4).unwrap();
-        let rep = solve_single_user(&m, &mut p, 51 + i as u64, BetaRule::PolakRibierePlus);
-        let bound = p.block_bound(4);
-        assert!(
-            (-rep.cost - bound).abs() <= REL * bound,
-            "n = {n}: {} vs {bound}",
-            -rep.cost
-        );
-        assert!(m.offmanifold(&rep.x) <= 1e-12 * n as f64);
+        let seeds = (310 + i as u64, 51 + i as u64);
+        reaches(&m, n, seeds, |p| p.block_bound(4), (REL, 1e-12 * n as f64));
     }
 }
 
@@ -87,22 +105,9 @@ fn single_user_bound_on_symmetric_unitaries() {
 #[test]
 fn single_user_bound_through_the_cayley_chart() {
     for (i, n) in [2usize, 4, 8, 16].into_iter().enumerate() {
-        let mut p = SingleUser::random(&mut rng(400 + i as u64), n);
         let m = GraphConnected::new(Graph::complete(n).unwrap());
-        let rep = solve_single_user(&m, &mut p, 41 + i as u64, BetaRule::PolakRibierePlus);
-        let bound = p.unitary_bound();
-        assert!(
-            (-rep.cost - bound).abs() <= 1e-8 * bound,
-            "n = {n}: {} vs {bound} ({}, {} iterations)",
-            -rep.cost,
-            rep.stop_reason,
-            rep.iterations
-        );
-        assert!(
-            m.offmanifold(&rep.x) <= 1e-10,
-            "n = {n}: {}",
-            m.offmanifold(&rep.x)
-        );
+        let seeds = (400 + i as u64, 41 + i as u64);
+        reaches(&m, n, seeds, SingleUser::unitary_bound, (1e-8, 1e-10));
     }
 }
 
