@@ -130,8 +130,9 @@ pub struct AoSettings {
 
 /// The single-user SNR bound above which a solve continues from a lower P_max
 /// ([`AoSettings::continuation`]): 60 dB, far above where studies of this system live
-/// (the default preset's strongest user has about 30 dB at 30 dBm) and below where the
-/// starts of a single solve begin to miss the good optima (about 80 dB: docs/reliability.md).
+/// (the default preset's strongest user has about 30–40 dB at 30 dBm) and well below
+/// where the starts of a single solve begin to miss the good optima (above about 100 dB:
+/// docs/reliability.md).
 pub const CONTINUATION_SNR: f64 = 1e6;
 
 /// The step in P_max of a continuation, dB.

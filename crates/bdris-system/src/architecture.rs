@@ -74,9 +74,9 @@ impl Architecture {
     /// assert!(Architecture::GroupConnected(5).contains(Architecture::SingleConnected, 30));
     /// ```
     ///
-    /// A reciprocal surface's Θ is symmetric: it contains the single-connected RIS (and
-    /// itself), and the fully-connected BD-RIS contains it; a group-connected one neither
-    /// contains it nor is contained in it.
+    /// In general: blocks of G' inside blocks of G (G' divides G), and a reciprocal
+    /// surface (its Θ symmetric) contains only reciprocal ones, the single-connected RIS
+    /// being both; the fully-connected BD-RIS contains every surface.
     ///
     /// ```
     /// use bdris_system::Architecture::*;
@@ -86,9 +86,6 @@ impl Architecture {
     /// assert!(GroupConnected(4).contains(GroupReciprocal(2), 16) && Reciprocal.contains(GroupReciprocal(8), 16));
     /// assert!(!GroupReciprocal(4).contains(GroupConnected(2), 16));
     /// ```
-    ///
-    /// In general: blocks of G' inside blocks of G (G' divides G), and a reciprocal
-    /// surface contains only reciprocal ones (the single-connected RIS is both).
     pub fn contains(self, other: Architecture, l: usize) -> bool {
         let (a, b) = (self.canonical(l), other.canonical(l));
         let (g, g2) = (a.group_size(l), b.group_size(l));
@@ -126,17 +123,13 @@ impl Architecture {
     /// The manifold of Θ for a surface of `l` elements; an error names the group size
     /// that does not divide L.
     pub fn manifold(self, l: usize) -> Result<Box<dyn Manifold>, SystemError> {
-        if let Architecture::GroupReciprocal(g) = self {
-            if g == 0 || l % g != 0 {
-                return Architecture::GroupConnected(g).manifold(l);
-            }
-            return Ok(Box::new(SymmetricUnitary::block_diagonal(l, g)?));
-        }
         Ok(match self {
             Architecture::FullyConnected => Box::new(UnitaryLie::new(l)),
             Architecture::Reciprocal => Box::new(SymmetricUnitary::try_new(l)?),
             Architecture::SingleConnected => Box::new(ComplexCircle::new(l)),
-            Architecture::GroupConnected(g) if g == 0 || l % g != 0 => {
+            Architecture::GroupConnected(g) | Architecture::GroupReciprocal(g)
+                if g == 0 || l % g != 0 =>
+            {
                 let valid: Vec<String> = (1..=l)
                     .filter(|d| l % d == 0)
                     .map(|d| d.to_string())
@@ -152,7 +145,7 @@ impl Architecture {
             Architecture::GroupConnected(g) => {
                 Box::new(BlockDiagonalUnitary::try_uniform(l, g, Retraction::Polar)?)
             }
-            Architecture::GroupReciprocal(_) => unreachable!("handled above"),
+            Architecture::GroupReciprocal(g) => Box::new(SymmetricUnitary::block_diagonal(l, g)?),
         })
     }
 }
