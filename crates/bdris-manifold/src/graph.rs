@@ -221,6 +221,82 @@ impl GraphConnected {
     }
 }
 
+/// The tree-connected (path-graph) network that maps `h` to `t`: the scattering matrix
+/// Θ(X), X tridiagonal, with Θ h = t, for ‖h‖ = ‖t‖ (a lossless network keeps the
+/// norm). Θ h = t is X u = v with u = h + t, v = −j(h − t), which the path solves row by
+/// row: row i fixes X_ii and X_{i,i+1} from two real equations, and the last row's
+/// single unknown is consistent because uᴴXu is real (Nerini, Shen, Li, Clerckx,
+/// arXiv 2305.05013: a tree reaches the fully-connected single-user optimum). An error
+/// when the norms differ (relative 1e-9) or two consecutive entries of u are parallel in
+/// the complex plane (a degenerate channel; any perturbation removes it).
+///
+/// ```
+/// use bdris_manifold::{C64, path_mapping};
+///
+/// let h = [C64::new(1.0, 0.5), C64::new(-0.3, 0.8), C64::new(0.2, -1.1)];
+/// // Any t of the same norm: here h's entries rotated.
+/// let t = [h[2] * C64::new(0.0, 1.0), h[0], -h[1]];
+/// let theta = path_mapping(&h, &t).unwrap();
+/// for i in 0..3 {
+///     let row: C64 = (0..3).map(|j| theta[(i, j)] * h[j]).sum();
+///     assert!((row - t[i]).norm() < 1e-12);
+/// }
+/// assert_eq!(theta[(0, 2)], theta[(2, 0)]);
+/// ```
+pub fn path_mapping(h: &[C64], t: &[C64]) -> Result<CMat, ManifoldError> {
+    let n = h.len();
+    let norm = |v: &[C64]| v.iter().map(|z| z.norm_sqr()).sum::<f64>();
+    let (nh, nt) = (norm(h), norm(t));
+    if n == 0 || t.len() != n || (nh - nt).abs() > 1e-9 * nh.max(nt) || !(nh > 0.0) {
+        return Err(ManifoldError::Invalid {
+            field: "t",
+            reason: format!(
+                "needs as many entries as h ({n}) and the same norm (‖h‖² = {nh:e}, ‖t‖² = {nt:e})"
+            ),
+        });
+    }
+    let u: Vec<C64> = h.iter().zip(t).map(|(a, b)| a + b).collect();
+    let v: Vec<C64> = h
+        .iter()
+        .zip(t)
+        .map(|(a, b)| (a - b) * C64::new(0.0, -1.0))
+        .collect();
+    let mut x = CMat::zeros(n, n);
+    let mut carry = C64::new(0.0, 0.0); // X_{i,i−1} u_{i−1}
+    for i in 0..n {
+        let r = v[i] - carry;
+        if i + 1 == n {
+            if u[i].norm() == 0.0 {
+                // u = h + t vanishes only where t = −h: X_ii is then free (θ_ii = −1 needs
+                // an infinite susceptance; any finite one leaves the other rows exact).
+                return Err(ManifoldError::Invalid {
+                    field: "t",
+                    reason: format!("t_{i} = −h_{i}: an infinite susceptance"),
+                });
+            }
+            x[(i, i)] = C64::new((r / u[i]).re, 0.0);
+            break;
+        }
+        // d u_i + e u_{i+1} = r in real unknowns (d, e).
+        let (a, b) = (u[i], u[i + 1]);
+        let det = a.re * b.im - b.re * a.im;
+        if det.abs() <= 1e-14 * a.norm() * b.norm() || !det.is_finite() {
+            return Err(ManifoldError::Invalid {
+                field: "h",
+                reason: format!("entries {i} and {} of h + t are parallel", i + 1),
+            });
+        }
+        let d = (r.re * b.im - b.re * r.im) / det;
+        let e = (a.re * r.im - r.re * a.im) / det;
+        x[(i, i)] = C64::new(d, 0.0);
+        x[(i, i + 1)] = C64::new(e, 0.0);
+        x[(i + 1, i)] = C64::new(e, 0.0);
+        carry = u[i] * e;
+    }
+    let m = GraphConnected::new(Graph::path(n)?);
+    Ok(m.theta_of(&x))
+}
+
 impl Manifold for GraphConnected {
     fn shape(&self) -> (usize, usize) {
         (self.graph.n, self.graph.n)

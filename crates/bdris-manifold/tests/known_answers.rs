@@ -111,6 +111,32 @@ fn single_user_bound_through_the_cayley_chart() {
     }
 }
 
+/// The tree reaches the bound in closed form (arXiv 2305.05013): the path-graph network
+/// that maps h to t = ‖h‖ e^{j arg f} g/‖g‖ makes f + gᴴΘh = (|f| + ‖g‖‖h‖) e^{j arg f};
+/// 2n − 1 admittances, n = 2…64. (CG in X from a random start does not get there:
+/// docs/schemes.md.)
+#[test]
+fn single_user_bound_of_the_tree_in_closed_form() {
+    for (i, n) in [2usize, 5, 16, 64].into_iter().enumerate() {
+        let mut p = SingleUser::random(&mut rng(500 + i as u64), n);
+        let phase = p.f / p.f.norm();
+        let t: Vec<C64> =
+            p.g.iter()
+                .map(|g| g * C64::new(p.h.norm() / p.g.norm(), 0.0) * phase)
+                .collect();
+        let theta = path_mapping(p.h.as_slice(), &t).unwrap();
+        let bound = p.unitary_bound();
+        assert!((-p.cost(&theta) - bound).abs() <= 1e-12 * bound, "n = {n}");
+        let m = GraphConnected::new(Graph::path(n).unwrap());
+        assert!(
+            m.offmanifold(&theta) <= 1e-12,
+            "n = {n}: {}",
+            m.offmanifold(&theta)
+        );
+    }
+    assert!(path_mapping(&[C64::new(1.0, 0.0)], &[C64::new(2.0, 0.0)]).is_err());
+}
+
 #[test]
 fn single_user_bound_on_unitary_group_with_qr_and_every_beta_rule() {
     let n = 16;
