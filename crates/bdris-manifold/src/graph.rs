@@ -247,7 +247,8 @@ pub fn path_mapping(h: &[C64], t: &[C64]) -> Result<CMat, ManifoldError> {
     let n = h.len();
     let norm = |v: &[C64]| v.iter().map(|z| z.norm_sqr()).sum::<f64>();
     let (nh, nt) = (norm(h), norm(t));
-    if n == 0 || t.len() != n || (nh - nt).abs() > 1e-9 * nh.max(nt) || !(nh > 0.0) {
+    let positive = nh > 0.0 && nh.is_finite();
+    if n == 0 || t.len() != n || (nh - nt).abs() > 1e-9 * nh.max(nt) || !positive {
         return Err(ManifoldError::Invalid {
             field: "t",
             reason: format!(
