@@ -159,7 +159,7 @@ fn text_report(
     let mbps = |r: f64| bps_hz_to_mbps(r, p.bandwidth_hz);
     writeln!(
         t,
-        "bdris solve: K = {}, L = {}, M = {}, P_max = {:.1} dBm, ϱ = {} ({} errors), scheme {} ({} tunable impedances), effort {}, stage 1 {}, β {}",
+        "bdris solve: K = {}, L = {}, M = {}, P_max = {:.1} dBm, ϱ = {} ({} errors), scheme {} ({} tunable impedance{}), effort {}, stage 1 {}, β {}",
         inst.k(),
         inst.l(),
         inst.m(),
@@ -168,6 +168,7 @@ fn text_report(
         p.error_model,
         scheme.name(),
         scheme.tunable_impedances(inst.l()),
+        if scheme.tunable_impedances(inst.l()) == 1 { "" } else { "s" },
         effort,
         st.stage1.engine,
         st.stage3.beta_mode.name()
