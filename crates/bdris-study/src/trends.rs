@@ -333,7 +333,35 @@ fn check_msg(dir: &Path) -> Msg<(usize, String)> {
             "vector-robust (S-procedure)",
         )?;
     }
-    for fig in 3..=15 {
+    if let Some(t) = read_csv(dir, 16)? {
+        found += 1;
+        // Reciprocal groups are groups: the non-reciprocal curve starts from them.
+        dominates(
+            &mut c,
+            16,
+            &t,
+            "group-connected BD-RIS",
+            "reciprocal group-connected BD-RIS",
+        )?;
+        // The literature's claim (Nerini et al.; Shen et al.): a reciprocal
+        // fully-connected surface is within a fraction of the non-reciprocal one; here
+        // within 1 % at G = L.
+        let last = |label: &str| {
+            t.get(label)
+                .and_then(|pts| pts.last())
+                .map(|p| p.1)
+                .ok_or_else(|| format!("fig 16: curve `{label}` missing from the CSV"))
+        };
+        let (full, rec) = (
+            last("group-connected BD-RIS")?,
+            last("reciprocal group-connected BD-RIS")?,
+        );
+        c.check(
+            "fig 16: reciprocal fully connected within 1 % of fully connected",
+            rec - 0.99 * full,
+        );
+    }
+    for fig in 3..=16 {
         paired_gains(&mut c, dir, fig)?;
     }
     if found == 0 {

@@ -168,7 +168,11 @@ fn text_report(
         p.error_model,
         scheme.name(),
         scheme.tunable_impedances(inst.l()),
-        if scheme.tunable_impedances(inst.l()) == 1 { "" } else { "s" },
+        if scheme.tunable_impedances(inst.l()) == 1 {
+            ""
+        } else {
+            "s"
+        },
         effort,
         st.stage1.engine,
         st.stage3.beta_mode.name()
