@@ -301,4 +301,29 @@ mod tests {
         assert!(SymmetricUnitary::try_new(0).is_err());
         assert_eq!(m.offmanifold(&CMat::zeros(9, 4)), f64::INFINITY);
     }
+
+    /// Blocks of g: g must divide n (n, g ≥ 1); the dimension counts each block's
+    /// g(g + 1)/2, and a point has nothing outside its blocks.
+    #[test]
+    fn block_diagonal_sizes_are_checked_and_kept() {
+        for (n, g) in [(6, 4), (6, 0), (0, 1), (0, 0), (5, 10)] {
+            assert!(
+                SymmetricUnitary::block_diagonal(n, g).is_err(),
+                "({n}, {g})"
+            );
+        }
+        let m = SymmetricUnitary::block_diagonal(6, 3).unwrap();
+        assert_eq!((m.group_size(), m.dim()), (3, 12));
+        assert_eq!(SymmetricUnitary::new(6).group_size(), 6);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        let x = m.random_point(&mut rng);
+        assert_eq!(m.off_blocks(&x), 0.0);
+        assert!(m.offmanifold(&x) <= 1e-13);
+        // A full symmetric unitary is off the block manifold.
+        let full = SymmetricUnitary::new(6).random_point(&mut rng);
+        assert!(m.offmanifold(&full) > 0.1);
+        let y = m.retract(&x, &m.random_tangent(&x, &mut rng), 0.8);
+        assert_eq!(m.off_blocks(&y), 0.0);
+        assert!(m.offmanifold(&y) <= 1e-13);
+    }
 }
