@@ -378,6 +378,8 @@ impl Solution {
             .design
             .to_json_value(Some(common), Some(ev.sum_rate_bps_hz));
         v["scheme"] = serde_json::json!(self.scheme.name());
+        v["tunable_impedances"] =
+            serde_json::json!(self.scheme.tunable_impedances(self.design.theta.nrows()));
         v["error_model"] = serde_json::json!(self.error_model);
         v["evaluation"] = serde_json::to_value(ev).unwrap_or_default();
         if !self.trace.is_null() {
@@ -457,6 +459,14 @@ impl Solution {
     #[getter]
     fn scheme(&self) -> String {
         self.scheme.name()
+    }
+
+    /// The circuit complexity of its surface: the number of tunable impedances (L for a
+    /// single-connected RIS, L·G for group:G, L(G+1)/2 reciprocal, L² fully connected, 0
+    /// without a RIS), as `bdris solve --json` reports it.
+    #[getter]
+    fn tunable_impedances(&self) -> usize {
+        self.scheme.tunable_impedances(self.design.theta.nrows())
     }
 
     /// The AO trace: one dict per iteration.

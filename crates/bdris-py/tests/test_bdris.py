@@ -436,5 +436,7 @@ def test_reciprocal_surfaces_are_symmetric():
         sol = bdris.solve(inst, scheme=scheme, effort="fast")
         assert sol.feasible and sol.scheme == scheme
         assert (sol.theta == sol.theta.T).all()
+        assert sol.tunable_impedances == {"reciprocal": 465, "group-reciprocal:5": 90}[scheme]
+        assert json.loads(sol.to_json())["tunable_impedances"] == sol.tunable_impedances
     with pytest.raises(ValueError, match=r"group size 7 does not divide L = 30"):
         bdris.solve(inst, scheme="group-reciprocal:7")
