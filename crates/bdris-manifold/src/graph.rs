@@ -88,6 +88,21 @@ impl Graph {
         Graph::new(n, &edges)
     }
 
+    /// Every pair within each group of g consecutive ports joined (g divides n): the
+    /// reciprocal group-connected network.
+    pub fn groups(n: usize, g: usize) -> Result<Self, ManifoldError> {
+        if g == 0 || n % g != 0 {
+            return Err(ManifoldError::Invalid {
+                field: "group size",
+                reason: format!("{g} does not divide {n}"),
+            });
+        }
+        let edges: Vec<_> = (0..n)
+            .flat_map(|i| (i + 1..(i / g + 1) * g).map(move |j| (i, j)))
+            .collect();
+        Graph::new(n, &edges)
+    }
+
     /// Every pair joined: the reciprocal fully-connected network.
     pub fn complete(n: usize) -> Result<Self, ManifoldError> {
         Graph::band(n, n.saturating_sub(1))
@@ -405,6 +420,18 @@ mod tests {
         assert_eq!(Graph::stem(6, 1).unwrap().admittances(), 11);
         assert_eq!(Graph::stem(6, 2).unwrap().admittances(), 6 + 5 + 4);
         assert_eq!(Graph::complete(6).unwrap().admittances(), 21);
+        assert_eq!(Graph::groups(6, 3).unwrap().admittances(), 12);
+        assert!(
+            Graph::groups(6, 3)
+                .unwrap()
+                .contains(&Graph::forest(6, 3).unwrap())
+        );
+        assert!(
+            !Graph::groups(6, 3)
+                .unwrap()
+                .contains(&Graph::path(6).unwrap())
+        );
+        assert_eq!(Graph::groups(6, 6).unwrap(), Graph::complete(6).unwrap());
         assert!(
             Graph::band(6, 2)
                 .unwrap()

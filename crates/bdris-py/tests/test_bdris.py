@@ -440,3 +440,5 @@ def test_reciprocal_surfaces_are_symmetric():
         assert json.loads(sol.to_json())["tunable_impedances"] == sol.tunable_impedances
     with pytest.raises(ValueError, match=r"group size 7 does not divide L = 30"):
         bdris.solve(inst, scheme="group-reciprocal:7")
+    tree = bdris.solve(inst, scheme="tree", effort="fast")
+    assert (tree.theta == tree.theta.T).all() and tree.tunable_impedances == 59

@@ -51,6 +51,10 @@ fn warm_startable(s: Scheme) -> bool {
             | Scheme::Sdma
             | Scheme::Reciprocal
             | Scheme::GroupReciprocal(_)
+            | Scheme::Tree
+            | Scheme::Forest(_)
+            | Scheme::Band(_)
+            | Scheme::Stem(_)
     )
 }
 

@@ -1,11 +1,13 @@
 //! The surface's architecture and the manifold its scattering matrix lives on: U(L) for a
 //! fully-connected BD-RIS, the torus of unit-modulus diagonals for a single-connected RIS,
 //! block-diagonal unitaries for a group-connected one (paper Section II), the symmetric
-//! unitaries for a reciprocal fully-connected one.
+//! unitaries for a reciprocal fully-connected one, the Cayley chart of the susceptances
+//! for the graph-connected families (tree, forest, band, stem).
 
 use crate::error::SystemError;
 use bdris_manifold::{
-    BlockDiagonalUnitary, ComplexCircle, Manifold, Retraction, SymmetricUnitary, UnitaryLie,
+    BlockDiagonalUnitary, ComplexCircle, Graph, GraphConnected, Manifold, Retraction,
+    SymmetricUnitary, UnitaryLie,
 };
 use serde::Serialize;
 
@@ -24,6 +26,15 @@ pub enum Architecture {
     Reciprocal,
     /// Reciprocal group-connected BD-RIS: block-diagonal with symmetric unitary g×g blocks.
     GroupReciprocal(usize),
+    /// Tree-connected BD-RIS: the tunable admittances on a path (each element to ground
+    /// and to the next), 2L − 1 of them ([`bdris_manifold::Graph::path`]).
+    Tree,
+    /// Forest-connected BD-RIS: a path within each group of g elements.
+    Forest(usize),
+    /// Band-connected BD-RIS: admittances between elements at most q apart.
+    Band(usize),
+    /// Stem-connected BD-RIS: the first q elements joined to every element.
+    Stem(usize),
 }
 
 impl Architecture {
@@ -38,25 +49,54 @@ impl Architecture {
             }
             Architecture::GroupConnected(g) if g == l => Architecture::FullyConnected,
             Architecture::GroupReciprocal(g) if g == l => Architecture::Reciprocal,
+            Architecture::Forest(1) | Architecture::Band(0) | Architecture::Stem(0) => {
+                Architecture::SingleConnected
+            }
+            Architecture::Forest(g) if g == l => Architecture::Tree,
+            Architecture::Band(1) => Architecture::Tree,
+            Architecture::Band(q) | Architecture::Stem(q) if q + 1 >= l => Architecture::Reciprocal,
             a => a,
         }
     }
 
-    /// Group size on a surface of `l` elements: 1 single-connected, L fully connected.
+    /// Group size on a surface of `l` elements: 1 single-connected, L fully connected (and
+    /// every connected graph family), g for groups and forests.
     pub fn group_size(self, l: usize) -> usize {
         match self {
-            Architecture::FullyConnected | Architecture::Reciprocal => l,
             Architecture::SingleConnected => 1,
-            Architecture::GroupConnected(g) | Architecture::GroupReciprocal(g) => g,
+            Architecture::GroupConnected(g)
+            | Architecture::GroupReciprocal(g)
+            | Architecture::Forest(g) => g,
+            _ => l,
         }
     }
 
-    /// Whether Θ must be symmetric (a reciprocal network's).
+    /// Whether Θ must be symmetric (a reciprocal network's); the single-connected RIS is
+    /// reciprocal too.
     pub fn reciprocal(self) -> bool {
-        matches!(
+        !matches!(
             self,
-            Architecture::Reciprocal | Architecture::GroupReciprocal(_)
+            Architecture::FullyConnected | Architecture::GroupConnected(_)
         )
+    }
+
+    /// The support of the network on `l` elements: which pairs of elements a tunable
+    /// impedance joins (a self-loop: one to ground). For a reciprocal architecture it is
+    /// the graph of its susceptance matrix B; for a non-reciprocal group-connected one the
+    /// groups, inside which Θ is free. An error names a group size that does not divide L.
+    pub fn support(self, l: usize) -> Result<Graph, SystemError> {
+        let g = match self.canonical(l) {
+            Architecture::SingleConnected => Graph::single(l),
+            Architecture::GroupConnected(g) | Architecture::GroupReciprocal(g) => {
+                Graph::groups(l, g)
+            }
+            Architecture::FullyConnected | Architecture::Reciprocal => Graph::complete(l),
+            Architecture::Tree => Graph::path(l),
+            Architecture::Forest(g) => Graph::forest(l, g),
+            Architecture::Band(q) => Graph::band(l, q),
+            Architecture::Stem(q) => Graph::stem(l, q),
+        };
+        g.map_err(|e| SystemError::invalid("architecture", e.to_string()))
     }
 
     /// Whether every scattering matrix of `other` is one of `self` on a surface of `l`
@@ -85,12 +125,21 @@ impl Architecture {
     /// assert!(!Reciprocal.contains(GroupConnected(4), 16) && !GroupConnected(4).contains(Reciprocal, 16));
     /// assert!(GroupConnected(4).contains(GroupReciprocal(2), 16) && Reciprocal.contains(GroupReciprocal(8), 16));
     /// assert!(!GroupReciprocal(4).contains(GroupConnected(2), 16));
+    /// assert!(Band(2).contains(Tree, 16) && GroupReciprocal(4).contains(Forest(4), 16));
+    /// assert!(!GroupConnected(8).contains(Tree, 16) && !Stem(1).contains(Tree, 16));
     /// ```
+    ///
+    /// For the graph families: a network contains another when its graph holds every
+    /// edge of the other's (a tree is a band of width 1; a forest of groups of g lies in
+    /// groups of g, reciprocal or not); Θ(B) of a graph is dense where the graph is
+    /// connected, so a tree is in no group-connected surface but the fully-connected one.
     pub fn contains(self, other: Architecture, l: usize) -> bool {
         let (a, b) = (self.canonical(l), other.canonical(l));
-        let (g, g2) = (a.group_size(l), b.group_size(l));
-        let symmetric_enough = !a.reciprocal() || b.reciprocal() || g2 == 1;
-        g2 >= 1 && g % g2 == 0 && symmetric_enough
+        let symmetric_enough = !a.reciprocal() || b.reciprocal();
+        match (a.support(l), b.support(l)) {
+            (Ok(sa), Ok(sb)) => symmetric_enough && sa.contains(&sb),
+            _ => false,
+        }
     }
 
     /// The circuit complexity: the number of tunable impedances of a network realizing
@@ -109,14 +158,18 @@ impl Architecture {
     /// let counts = [SingleConnected, GroupReciprocal(4), GroupConnected(4), Reciprocal, FullyConnected]
     ///     .map(|a| a.tunable_impedances(16));
     /// assert_eq!(counts, [16, 40, 64, 136, 256]);
+    /// let graphs = [Forest(4), Tree, Band(2), Stem(1)].map(|a| a.tunable_impedances(16));
+    /// assert_eq!(graphs, [28, 31, 45, 31]);
     /// ```
+    ///
+    /// For a reciprocal architecture it is the number of edges and self-loops of its
+    /// [`Architecture::support`] (a tree 2L − 1); 0 for an invalid one.
     pub fn tunable_impedances(self, l: usize) -> usize {
         let a = self.canonical(l);
-        let g = a.group_size(l);
         if a.reciprocal() {
-            l * (g + 1) / 2
+            a.support(l).map_or(0, |g| g.admittances())
         } else {
-            l * g
+            l * a.group_size(l)
         }
     }
 
@@ -127,7 +180,9 @@ impl Architecture {
             Architecture::FullyConnected => Box::new(UnitaryLie::new(l)),
             Architecture::Reciprocal => Box::new(SymmetricUnitary::try_new(l)?),
             Architecture::SingleConnected => Box::new(ComplexCircle::new(l)),
-            Architecture::GroupConnected(g) | Architecture::GroupReciprocal(g)
+            Architecture::GroupConnected(g)
+            | Architecture::GroupReciprocal(g)
+            | Architecture::Forest(g)
                 if g == 0 || l % g != 0 =>
             {
                 let valid: Vec<String> = (1..=l)
@@ -146,6 +201,10 @@ impl Architecture {
                 Box::new(BlockDiagonalUnitary::try_uniform(l, g, Retraction::Polar)?)
             }
             Architecture::GroupReciprocal(g) => Box::new(SymmetricUnitary::block_diagonal(l, g)?),
+            Architecture::Tree
+            | Architecture::Forest(_)
+            | Architecture::Band(_)
+            | Architecture::Stem(_) => Box::new(GraphConnected::new(self.canonical(l).support(l)?)),
         })
     }
 }

@@ -43,6 +43,14 @@ pub enum Scheme {
     Reciprocal,
     /// Algorithm 1 with a reciprocal group-connected BD-RIS of group size g.
     GroupReciprocal(usize),
+    /// Algorithm 1 with a tree-connected BD-RIS (a path of admittances).
+    Tree,
+    /// Algorithm 1 with a forest-connected BD-RIS (a path within each group of g).
+    Forest(usize),
+    /// Algorithm 1 with a band-connected BD-RIS (admittances up to q elements apart).
+    Band(usize),
+    /// Algorithm 1 with a stem-connected BD-RIS (q stem elements joined to all).
+    Stem(usize),
     /// No RIS: direct links only (Stages 1 and 2).
     NoRis,
     /// SDMA: no common stream (v₀ = 0, r^c = 0).
@@ -64,15 +72,13 @@ impl std::str::FromStr for Scheme {
             "sdma" => Scheme::Sdma,
             "non-robust" => Scheme::NonRobust,
             "reciprocal" => Scheme::Reciprocal,
+            "tree" => Scheme::Tree,
             g if g.starts_with("group-reciprocal:") => {
-                let size = &g["group-reciprocal:".len()..];
-                Scheme::GroupReciprocal(size.parse().map_err(|_| {
-                    SystemError::invalid(
-                        "scheme",
-                        format!("group size `{size}` is not a positive integer"),
-                    )
-                })?)
+                Scheme::GroupReciprocal(size_of(&g["group-reciprocal:".len()..], "group size")?)
             }
+            g if g.starts_with("forest:") => Scheme::Forest(size_of(&g[7..], "group size")?),
+            g if g.starts_with("band:") => Scheme::Band(size_of(&g[5..], "band width")?),
+            g if g.starts_with("stem:") => Scheme::Stem(size_of(&g[5..], "stem count")?),
             g if g.starts_with("group:") => Scheme::Group(g[6..].parse().map_err(|_| {
                 SystemError::invalid(
                     "scheme",
@@ -83,12 +89,22 @@ impl std::str::FromStr for Scheme {
                 return Err(SystemError::invalid(
                     "scheme",
                     format!(
-                        "unknown `{other}` (expected proposed, b1, b2, b3, b4, no-ris, sdma, non-robust, reciprocal, group:G or group-reciprocal:G)"
+                        "unknown `{other}` (expected proposed, b1, b2, b3, b4, no-ris, sdma, non-robust, reciprocal, group:G, group-reciprocal:G, tree, forest:G, band:Q or stem:Q)"
                     ),
                 ));
             }
         })
     }
+}
+
+/// A scheme's size parameter (`group-reciprocal:5`, `band:2`): a non-negative integer.
+fn size_of(text: &str, what: &str) -> Result<usize, SystemError> {
+    text.parse().map_err(|_| {
+        SystemError::invalid(
+            "scheme",
+            format!("{what} `{text}` is not a positive integer"),
+        )
+    })
 }
 
 impl std::fmt::Display for Scheme {
@@ -122,6 +138,10 @@ impl Scheme {
             Scheme::Group(g) => Some(Architecture::GroupConnected(g)),
             Scheme::Reciprocal => Some(Architecture::Reciprocal),
             Scheme::GroupReciprocal(g) => Some(Architecture::GroupReciprocal(g)),
+            Scheme::Tree => Some(Architecture::Tree),
+            Scheme::Forest(g) => Some(Architecture::Forest(g)),
+            Scheme::Band(q) => Some(Architecture::Band(q)),
+            Scheme::Stem(q) => Some(Architecture::Stem(q)),
             _ => None,
         }
     }
@@ -190,6 +210,10 @@ impl Scheme {
             Scheme::NonRobust => "non-robust".into(),
             Scheme::Reciprocal => "reciprocal".into(),
             Scheme::GroupReciprocal(g) => format!("group-reciprocal:{g}"),
+            Scheme::Tree => "tree".into(),
+            Scheme::Forest(g) => format!("forest:{g}"),
+            Scheme::Band(q) => format!("band:{q}"),
+            Scheme::Stem(q) => format!("stem:{q}"),
         }
     }
 }
@@ -296,8 +320,12 @@ fn design(inst: &Instance, scheme: Scheme, base: &AoSettings) -> Result<Outcome,
             st.architecture = Architecture::Reciprocal;
             solve(inst, &st)
         }
-        Scheme::GroupReciprocal(g) => {
-            st.architecture = Architecture::GroupReciprocal(g);
+        Scheme::GroupReciprocal(_)
+        | Scheme::Tree
+        | Scheme::Forest(_)
+        | Scheme::Band(_)
+        | Scheme::Stem(_) => {
+            st.architecture = scheme.architecture().expect("a surface scheme");
             solve(inst, &st)
         }
         Scheme::B2 => {

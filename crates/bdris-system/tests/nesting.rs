@@ -182,3 +182,31 @@ fn reciprocal_sits_between_single_and_fully_connected() {
         );
     }
 }
+
+/// The graph families nest by their graphs: single-connected ⊂ forest:5 ⊂ tree ⊂ band:2
+/// ⊂ reciprocal, each from the design below, never losing; Θ stays symmetric to the bit
+/// (the Cayley map of a symmetric susceptance matrix, made so). 4 seeds over 20–35 dBm.
+#[test]
+fn graph_families_nest_by_their_graphs() {
+    for seed in 1..=4u64 {
+        let (inst, p) = instance(seed);
+        let mut st = AoSettings::default();
+        st.seed = seed;
+        let (mut below, _, mut design) = solved(&inst, Scheme::B1, &st, seed);
+        for scheme in [
+            Scheme::Forest(5),
+            Scheme::Tree,
+            Scheme::Band(2),
+            Scheme::Reciprocal,
+        ] {
+            st.nest_design = Some(design);
+            let (rate, _, d) = solved(&inst, scheme, &st, seed);
+            assert!(
+                rate >= below * (1.0 - TOL),
+                "seed {seed}, P = {p} dBm: {scheme:?} {rate} < {below} although it starts from the design below"
+            );
+            assert_eq!(d.theta, d.theta.transpose(), "seed {seed} {scheme:?}");
+            (below, design) = (rate, d);
+        }
+    }
+}

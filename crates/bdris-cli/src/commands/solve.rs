@@ -34,7 +34,8 @@ pub struct SolveArgs {
     /// Design scheme: proposed (fully-connected BD-RIS), b1 (single-connected RIS),
     /// b2, b3, b4 (the paper's random benchmarks), no-ris, sdma, non-robust, group:G,
     /// reciprocal (fully-connected with a symmetric Θ: a lossless reciprocal network),
-    /// group-reciprocal:G.
+    /// group-reciprocal:G, and the graph-connected reciprocal surfaces tree, forest:G,
+    /// band:Q, stem:Q (docs/schemes.md).
     #[arg(long, default_value = "proposed")]
     pub scheme: String,
     /// Search effort: `fast` (one start Θ = I, implicit β), `default` (fixed-β Stage 3
