@@ -60,12 +60,7 @@ impl Graph {
 
     /// A forest: a path within each group of g consecutive ports (g divides n).
     pub fn forest(n: usize, g: usize) -> Result<Self, ManifoldError> {
-        if g == 0 || n % g != 0 {
-            return Err(ManifoldError::Invalid {
-                field: "group size",
-                reason: format!("{g} does not divide {n}"),
-            });
-        }
+        group_size_divides(n, g)?;
         let edges: Vec<_> = (1..n).filter(|i| i % g != 0).map(|i| (i - 1, i)).collect();
         Graph::new(n, &edges)
     }
@@ -91,12 +86,7 @@ impl Graph {
     /// Every pair within each group of g consecutive ports joined (g divides n): the
     /// reciprocal group-connected network.
     pub fn groups(n: usize, g: usize) -> Result<Self, ManifoldError> {
-        if g == 0 || n % g != 0 {
-            return Err(ManifoldError::Invalid {
-                field: "group size",
-                reason: format!("{g} does not divide {n}"),
-            });
-        }
+        group_size_divides(n, g)?;
         let edges: Vec<_> = (0..n)
             .flat_map(|i| (i + 1..(i / g + 1) * g).map(move |j| (i, j)))
             .collect();
@@ -154,6 +144,17 @@ impl Graph {
             }
         }
     }
+}
+
+/// An error unless the group size g divides n (g ≥ 1).
+fn group_size_divides(n: usize, g: usize) -> Result<(), ManifoldError> {
+    if g == 0 || n % g != 0 {
+        return Err(ManifoldError::Invalid {
+            field: "group size",
+            reason: format!("{g} does not divide {n}"),
+        });
+    }
+    Ok(())
 }
 
 /// The scattering matrices Θ(X) = (I + jX)⁻¹(I − jX) of a lossless reciprocal network
