@@ -605,7 +605,7 @@ fn every_figure_runs_in_quick_mode() {
         d.to_str().unwrap(),
     ]);
     assert_eq!(code, 0, "{err}");
-    for fig in 3..=16 {
+    for fig in 3..=17 {
         let dir = d.join(format!("fig{fig}"));
         for ext in ["csv", "svg", "png"] {
             assert!(

@@ -55,7 +55,7 @@ fn study_error(e: StudyError) -> PyErr {
 /// resume=False, seed=1, effort="default", stage1="socp", progress=None, verbose=True)
 ///
 /// Runs a sweep as `bdris sweep FILE` does: `sweep` is a sweep file's path (TOML, the
-/// format of docs/figures.md) or a paper figure's number (3–16, as `bdris figures
+/// format of docs/figures.md) or a paper figure's number (3–17, as `bdris figures
 /// --fig N`). Results go to `out/NAME/` (records, `sweep.json`, the CSV and its plots);
 /// the same options give the same records as the binary. `realizations` defaults to 100
 /// (2 with `quick`). `progress(done, total)` is called from this thread as tasks finish
@@ -88,7 +88,7 @@ pub fn run_sweep<'py>(
         bdris_study::shipped::figure(fig, false).map_err(study_error)?
     } else {
         let path: PathBuf = sweep.extract().map_err(|_| {
-            value_error("sweep: expected a sweep file's path or a figure number (3–16)")
+            value_error("sweep: expected a sweep file's path or a figure number (3–17)")
         })?;
         sweep_file::load(&path).map_err(study_error)?
     };

@@ -361,7 +361,19 @@ fn check_msg(dir: &Path) -> Msg<(usize, String)> {
             rec - 0.99 * full,
         );
     }
-    for fig in 3..=16 {
+    if let Some(t) = read_csv(dir, 17)? {
+        found += 1;
+        // The architectures nest (a chain starts each from the best design below it).
+        for (a, b) in [
+            ("fully connected (1024)", "reciprocal (528)"),
+            ("reciprocal (528)", "band:2 (93)"),
+            ("band:2 (93)", "tree (63)"),
+            ("tree (63)", "single-connected (32)"),
+        ] {
+            dominates(&mut c, 17, &t, a, b)?;
+        }
+    }
+    for fig in 3..=17 {
         paired_gains(&mut c, dir, fig)?;
     }
     if found == 0 {

@@ -101,7 +101,7 @@ pub fn run(args: &FiguresArgs) -> Result<(), CliError> {
             .collect()
     } else {
         let f: u32 = args.fig.parse().map_err(|_| {
-            CliError::usage(format!("--fig: expected 3–16 or all, got `{}`", args.fig))
+            CliError::usage(format!("--fig: expected 3–17 or all, got `{}`", args.fig))
         })?;
         vec![
             bdris_study::shipped::figure(f, quick)
