@@ -322,6 +322,10 @@ mod tests {
         // A full symmetric unitary is off the block manifold.
         let full = SymmetricUnitary::new(6).random_point(&mut rng);
         assert!(m.offmanifold(&full) > 0.1);
+        // A unitary that is not symmetric is off both: its asymmetry counts.
+        let u = crate::Unitary::new(6).random_point(&mut rng);
+        let asym = (&u - u.transpose()).norm();
+        assert!(asym > 0.1 && SymmetricUnitary::new(6).offmanifold(&u) >= asym * (1.0 - 1e-12));
         let y = m.retract(&x, &m.random_tangent(&x, &mut rng), 0.8);
         assert_eq!(m.off_blocks(&y), 0.0);
         assert!(m.offmanifold(&y) <= 1e-13);
