@@ -56,6 +56,7 @@ fn manifold_of(kind: u8, n: usize) -> Box<dyn Manifold> {
         1 => Box::new(Unitary::try_new(n, Retraction::Qr).unwrap()),
         2 => Box::new(ComplexCircle::new(n)),
         4 => Box::new(UnitaryLie::new(n)),
+        6 => Box::new(SymmetricUnitary::new(n)),
         _ => {
             let g = (1..=4).rev().find(|g| n % g == 0).unwrap();
             Box::new(BlockDiagonalUnitary::uniform(n, g))
@@ -203,7 +204,7 @@ proptest! {
     /// ⟨ξ, T(old)⟩ without the transport equals the transported inner product, and the
     /// trait's default computes the latter.
     #[test]
-    fn polak_ribiere_inner_products_need_no_transport(kind in 0u8..6, n in 1usize..=24, t in 0.0f64..2.0, seed in 0u64..1000) {
+    fn polak_ribiere_inner_products_need_no_transport(kind in 0u8..7, n in 1usize..=24, t in 0.0f64..2.0, seed in 0u64..1000) {
         let mut rng = rng(seed);
         let m: Box<dyn Manifold> = if kind == 5 { Box::new(Defaults(Unitary::new(n))) } else { manifold_of(kind, n) };
         let x = m.random_point(&mut rng);
