@@ -220,7 +220,7 @@ proptest! {
     /// Where a curve offers the product R_x(tξ)·B (U(n) in both tangent conventions, the
     /// complex circle), it is the formed point times B (1e-12·n).
     #[test]
-    fn curve_products_are_the_point_times_b(kind in prop::sample::select(vec![0u8, 2, 4]), n in 1usize..=40, r in 1usize..=4, t in 0.0f64..10.0, seed in 0u64..1000) {
+    fn curve_products_are_the_point_times_b(kind in prop::sample::select(vec![0u8, 2, 4, 6]), n in 1usize..=40, r in 1usize..=4, t in 0.0f64..10.0, seed in 0u64..1000) {
         let mut rng = rng(seed);
         let m = manifold_of(kind, n);
         let x = m.random_point(&mut rng);
