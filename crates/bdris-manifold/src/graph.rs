@@ -237,6 +237,121 @@ impl GraphConnected {
     }
 }
 
+/// What [`GraphConnected::mapping`] finds: the network and how far it is from the map
+/// asked for.
+#[derive(Clone, Debug)]
+pub struct Mapping {
+    /// The scattering matrix Θ(X), on the manifold.
+    pub theta: CMat,
+    /// Its normalized susceptances X, real symmetric on the graph.
+    pub susceptances: CMat,
+    /// ‖Θ H − T‖_F / ‖T‖_F: 0 (to rounding) when the graph can map H to T.
+    pub residual: f64,
+}
+
+impl GraphConnected {
+    /// The network on this graph closest to mapping the columns of `h` to those of `t`
+    /// (both n × D): Θ(X) H = T is X U = V with U = H + T, V = −j(H − T), linear in the
+    /// graph's real susceptances, solved in least squares (the minimum-norm X when the
+    /// graph has more admittances than the 2nD real equations fix). Since Θ H − T =
+    /// −j(I + jX)⁻¹(X U − V) and ‖(I + jX)⁻¹‖₂ ≤ 1 for real symmetric X, an exact X is
+    /// an exact map and a small residual in X a small one in Θ. A lossless reciprocal map
+    /// needs Tᴴ T = Hᴴ H and Hᵀ T symmetric (true when T = Θ₀ H for a symmetric unitary
+    /// Θ₀): these 2D² − D real equations then hold for every X, so a graph with
+    /// 2nD − 2D² + D well-placed admittances maps H to T exactly (the path for D = 1, as
+    /// [`path_mapping`]; the band of half-width 2D − 1 or 2D − 1 stems, arXiv
+    /// 2502.16509), and a sparser one gives the least-squares network. An error names a
+    /// shape that does not match or a non-finite entry.
+    ///
+    /// ```
+    /// use bdris_manifold::{C64, CMat, Graph, GraphConnected, Manifold};
+    /// use rand::SeedableRng;
+    ///
+    /// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    /// let n = 8;
+    /// // Where a band of half-width 3 sends two vectors, the band maps them.
+    /// let band = GraphConnected::new(Graph::band(n, 3).unwrap());
+    /// let h = CMat::from_fn(n, 2, |i, k| C64::new((i + k) as f64, 1.0 - i as f64));
+    /// let t = band.random_point(&mut rng) * &h;
+    /// let found = band.mapping(&h, &t).unwrap();
+    /// assert!(found.residual < 1e-10);
+    /// // A path cannot in general: the least-squares path network misses.
+    /// let path = GraphConnected::new(Graph::path(n).unwrap());
+    /// assert!(path.mapping(&h, &t).unwrap().residual > 1e-3);
+    /// ```
+    pub fn mapping(&self, h: &CMat, t: &CMat) -> Result<Mapping, ManifoldError> {
+        let n = self.graph.n;
+        for (field, m) in [("h", h), ("t", t)] {
+            if m.nrows() != n || m.ncols() != h.ncols() || m.ncols() == 0 {
+                return Err(ManifoldError::Invalid {
+                    field,
+                    reason: format!(
+                        "expected {n} × {} (h's columns, at least one), got {} × {}",
+                        h.ncols(),
+                        m.nrows(),
+                        m.ncols()
+                    ),
+                });
+            }
+            if m.iter().any(|z| !z.re.is_finite() || !z.im.is_finite()) {
+                return Err(ManifoldError::Invalid {
+                    field,
+                    reason: "has a non-finite entry".into(),
+                });
+            }
+        }
+        let d = h.ncols();
+        let u = h + t;
+        let v = (h - t) * C64::new(0.0, -1.0);
+        let edges = self.graph.edges();
+        // Row (i, k) of X U = V, real part at 2(i + k n), imaginary part next.
+        let mut a = nalgebra::DMatrix::<f64>::zeros(2 * n * d, edges.len());
+        let mut b = nalgebra::DVector::<f64>::zeros(2 * n * d);
+        for k in 0..d {
+            for i in 0..n {
+                let r = 2 * (i + k * n);
+                b[r] = v[(i, k)].re;
+                b[r + 1] = v[(i, k)].im;
+            }
+        }
+        for (e, &(i, j)) in edges.iter().enumerate() {
+            for k in 0..d {
+                let ri = 2 * (i + k * n);
+                a[(ri, e)] += u[(j, k)].re;
+                a[(ri + 1, e)] += u[(j, k)].im;
+                if i != j {
+                    let rj = 2 * (j + k * n);
+                    a[(rj, e)] += u[(i, k)].re;
+                    a[(rj + 1, e)] += u[(i, k)].im;
+                }
+            }
+        }
+        let svd = a.svd(true, true);
+        let cut = 1e-12 * svd.singular_values.max();
+        let coef = svd.solve(&b, cut).map_err(|e| ManifoldError::Invalid {
+            field: "h",
+            reason: format!("the least-squares system failed: {e}"),
+        })?;
+        let mut x = CMat::zeros(n, n);
+        for (e, &(i, j)) in edges.iter().enumerate() {
+            x[(i, j)] = C64::new(coef[e], 0.0);
+            x[(j, i)] = C64::new(coef[e], 0.0);
+        }
+        let theta = self.theta_of(&x);
+        let scale = t.norm();
+        let residual = if scale > 0.0 {
+            (&theta * h - t).norm() / scale
+        } else {
+            (&theta * h - t).norm()
+        };
+        Ok(Mapping {
+            theta,
+            susceptances: x,
+            residual,
+        })
+    }
+}
+
 /// The tree-connected (path-graph) network that maps `h` to `t`: the scattering matrix
 /// Θ(X), X tridiagonal, with Θ h = t, for ‖h‖ = ‖t‖ (a lossless network keeps the
 /// norm). Θ h = t is X u = v with u = h + t, v = −j(h − t), which the path solves row by

@@ -83,7 +83,7 @@ pub use blocks::BlockDiagonalUnitary;
 pub use check::{GradientCheck, check_gradient};
 pub use circle::ComplexCircle;
 pub use error::ManifoldError;
-pub use graph::{Graph, GraphConnected, path_mapping};
+pub use graph::{Graph, GraphConnected, Mapping, path_mapping};
 pub use linalg::{complex_normal, gaussian_matrix};
 pub use linesearch::{Armijo, LineSearchOutcome, SearchStart};
 pub use manifold::{FactoredInner, FactoredTangents, Manifold, Retraction, RetractionCurve};

@@ -409,3 +409,111 @@ fn gradient_check_skips_steps_outside_the_cost_domain() {
     assert!(ok.passed, "slope {}", ok.slope);
     assert!(!check_gradient(&m, &mut make(2.0), &x, &mut rng).passed);
 }
+
+/// n × d matrix of standard complex Gaussian columns.
+fn random_columns(r: &mut rand_chacha::ChaCha8Rng, n: usize, d: usize) -> CMat {
+    let cols: Vec<CVec> = (0..d).map(|_| random_vec(r, n)).collect();
+    CMat::from_columns(&cols)
+}
+
+/// Known answer: where a network on the graph maps H to T, `mapping` finds one that does
+/// (the least-squares system is then exact: residual at rounding, 1e-10), on the path,
+/// a forest, bands and stems, for D = 1…3 columns.
+#[test]
+fn the_mapping_recovers_what_a_network_on_its_graph_does() {
+    let graphs = [
+        Graph::path(9).unwrap(),
+        Graph::forest(12, 4).unwrap(),
+        Graph::band(10, 2).unwrap(),
+        Graph::stem(11, 3).unwrap(),
+    ];
+    for (i, graph) in graphs.into_iter().enumerate() {
+        let n = graph.ports();
+        let m = GraphConnected::new(graph);
+        for d in 1..=3 {
+            let mut r = rng(600 + 10 * i as u64 + d as u64);
+            let theta0 = m.random_point(&mut r);
+            let h = random_columns(&mut r, n, d);
+            let found = m.mapping(&h, &(&theta0 * &h)).unwrap();
+            assert!(
+                found.residual < 1e-10,
+                "graph {i}, D = {d}: {}",
+                found.residual
+            );
+            assert!(m.offmanifold(&found.theta) < 1e-12, "graph {i}, D = {d}");
+        }
+    }
+}
+
+/// Known answer: on a path with one column the least-squares network is the closed-form
+/// one of [`path_mapping`] (2n − 1 unknowns, 2n real equations of which one holds for any
+/// t with ‖t‖ = ‖h‖: a unique solution), to 1e-9.
+#[test]
+fn the_mapping_on_a_path_is_the_closed_form() {
+    for n in [3usize, 8, 20] {
+        let mut r = rng(700 + n as u64);
+        let h = random_vec(&mut r, n);
+        let t0 = random_vec(&mut r, n);
+        let scale = h.norm() / t0.norm();
+        let t = t0 * C64::new(scale, 0.0);
+        let closed = path_mapping(h.as_slice(), t.as_slice()).unwrap();
+        let m = GraphConnected::new(Graph::path(n).unwrap());
+        let found = m
+            .mapping(&CMat::from_columns(&[h]), &CMat::from_columns(&[t]))
+            .unwrap();
+        let diff = (&found.theta - &closed).norm();
+        assert!(diff < 1e-9, "n = {n}: ‖Θ − Θ_closed‖ = {diff}");
+    }
+}
+
+/// The counting rule of the mapping's documentation: a reciprocal network's action on D
+/// columns (T = Θ₀H, Θ₀ any symmetric unitary) needs 2nD − 2D² + D admittances. The
+/// band of half-width 2D − 1 = 3 on 12 ports has 42 = 2·12·2 − 8 + 2 and carries it
+/// exactly; that of half-width 2 (33) cannot and misses by more than 1e-3; and the least-squares residual
+/// in X bounds the one in Θ (‖ΘH − T‖ ≤ ‖XU − V‖, since ‖(I + jX)⁻¹‖₂ ≤ 1).
+#[test]
+fn a_band_with_enough_admittances_carries_a_reciprocal_map() {
+    let n = 12;
+    for seed in 0..4u64 {
+        let mut r = rng(800 + seed);
+        let theta0 = SymmetricUnitary::new(n).random_point(&mut r);
+        let h = random_columns(&mut r, n, 2);
+        let t = &theta0 * &h;
+        let wide = GraphConnected::new(Graph::band(n, 3).unwrap());
+        assert_eq!(wide.graph().admittances(), 42);
+        let found = wide.mapping(&h, &t).unwrap();
+        assert!(found.residual < 1e-10, "seed {seed}: {}", found.residual);
+        let narrow = GraphConnected::new(Graph::band(n, 2).unwrap());
+        let short = narrow.mapping(&h, &t).unwrap();
+        assert!(short.residual > 1e-3, "seed {seed}: {}", short.residual);
+        let u = &h + &t;
+        let v = (&h - &t) * C64::new(0.0, -1.0);
+        let in_x = (&short.susceptances * u - v).norm();
+        let in_theta = (&short.theta * &h - &t).norm();
+        assert!(
+            in_theta <= in_x * (1.0 + 1e-12),
+            "seed {seed}: {in_theta} > {in_x}"
+        );
+        assert!(narrow.offmanifold(&short.theta) < 1e-12);
+    }
+}
+
+/// Bad input to the mapping is an error naming the argument: shapes, no columns, NaN.
+#[test]
+fn the_mapping_names_bad_input() {
+    let m = GraphConnected::new(Graph::path(4).unwrap());
+    let h = CMat::from_element(4, 2, C64::new(1.0, 0.5));
+    let field = |r: Result<Mapping, ManifoldError>| match r {
+        Err(ManifoldError::Invalid { field, .. }) => field,
+        other => panic!("expected an error, got {other:?}"),
+    };
+    assert_eq!(field(m.mapping(&h, &CMat::zeros(4, 1))), "t");
+    assert_eq!(field(m.mapping(&CMat::zeros(3, 2), &h)), "h");
+    assert_eq!(
+        field(m.mapping(&CMat::zeros(4, 0), &CMat::zeros(4, 0))),
+        "h"
+    );
+    let mut bad = h.clone();
+    bad[(2, 1)] = C64::new(f64::NAN, 0.0);
+    assert_eq!(field(m.mapping(&h, &bad)), "t");
+}
