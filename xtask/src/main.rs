@@ -128,6 +128,7 @@ const EXAMPLES: &[(&str, &str, &[&str])] = &[
     ("bdris-system", "trace_study", &["1"]),
     ("bdris-system", "effort_study", &["1"]),
     ("bdris-system", "engines", &["2", "30", "cov", "20"]),
+    ("bdris-system", "graph_starts", &["1", "16"]),
 ];
 
 /// A CI step, timed: its label and time are printed when it ends.

@@ -79,7 +79,11 @@ pub struct AoSettings {
     /// For a fully- or group-connected surface, also start from the single-connected
     /// design (solved first with these settings, so it is Benchmark-1's design to the
     /// bit): single-connected ⊂ group-connected ⊂ fully connected, so the result is never
-    /// below Benchmark-1's. Default true (fast: false).
+    /// below Benchmark-1's. For a graph-connected surface (tree, forest, band, stem),
+    /// also from the reciprocal fully-connected design copied onto the graph
+    /// ([`crate::starts::mapped_start`]; the reciprocal design is solved first, from the
+    /// same design below); where the graph carries it exactly that copy is the only
+    /// start. Default true (fast: false).
     pub nest: bool,
     /// What a scheme switches ([`crate::schemes::solve_scheme`]): not a user's setting.
     pub(crate) plan: Plan,
@@ -429,6 +433,7 @@ fn solve_sharing(
         && settings.architecture != Architecture::SingleConnected;
     let (mut sdp_before, mut socp_before) = (0, 0);
     let mut one_user = false;
+    let mut below: Option<Design> = None;
     if nested {
         let given = settings.nest_design.as_ref().filter(|d| {
             d.check(inst).is_ok()
@@ -445,6 +450,7 @@ fn solve_sharing(
                 StartKind::SmallerArchitecture
             };
             one_user = evaluate(inst, d).is_ok_and(|ev| ev.feasible && serves_one_user(&ev));
+            below = Some(d.clone());
             starts.push(Start::new(kind, d.clone()));
         } else {
             // The same settings on the circle: Benchmark-1's solve, bit for bit. Its Θ = I
@@ -462,8 +468,20 @@ fn solve_sharing(
                 sdp_before = b1.sdp_solves_all_starts;
                 socp_before = b1.socp_solves_all_starts;
                 one_user = serves_one_user(&b1.evaluation);
+                below = Some(b1.design.clone());
                 starts.push(Start::new(StartKind::SingleConnected, b1.design));
             }
+        }
+        if let Some(m) = mapped_reciprocal(inst, settings, below)? {
+            sdp_before += m.sdp_solves;
+            socp_before += m.socp_solves;
+            // An exact copy has the reciprocal design's rates, which are at least every
+            // other start's guarantee (the reciprocal solve had the same warm start,
+            // continuation and design below): the graph's own starts are not run.
+            if m.residual <= MAPPED_EXACT {
+                starts.clear();
+            }
+            starts.push(m.start);
         }
     }
     // The design below serves one user: this solve's starts include the strongest-user
@@ -573,6 +591,60 @@ fn solve_sharing(
         s.starts = summary;
     }
     Ok((out, half))
+}
+
+/// The relative residual of [`crate::starts::mapped_start`] below which the graph
+/// carries the reciprocal design exactly (a least-squares solve of exact equations
+/// leaves about 1e-13; a graph that cannot carry it misses by 1e-2 or more).
+const MAPPED_EXACT: f64 = 1e-9;
+
+/// What [`mapped_reciprocal`] found: the start, how exactly it copies the reciprocal
+/// design, and the solves that design took.
+struct MappedReciprocal {
+    start: Start,
+    residual: f64,
+    sdp_solves: usize,
+    socp_solves: usize,
+}
+
+/// For a graph-family surface (tree, forest, band, stem): the reciprocal fully-connected
+/// design of the same instance, solved with these settings from `below` (the design of
+/// the architecture below, so Benchmark-1 is not solved twice), copied onto the graph
+/// ([`crate::starts::mapped_start`]), with the SDP and SOCP solves it took. The reciprocal
+/// surface contains the graph's, and where the graph can carry the reciprocal design's
+/// action on the channels the copy has its rates: Algorithm 1 from the graph's own
+/// starts stalls far below there (the Cayley chart is badly conditioned on sparse
+/// graphs). `None` for other surfaces or when the reciprocal solve finds nothing.
+fn mapped_reciprocal(
+    inst: &Instance,
+    settings: &AoSettings,
+    below: Option<Design>,
+) -> Result<Option<MappedReciprocal>, SystemError> {
+    if !matches!(
+        settings.architecture,
+        Architecture::Tree
+            | Architecture::Forest(_)
+            | Architecture::Band(_)
+            | Architecture::Stem(_)
+    ) {
+        return Ok(None);
+    }
+    let mut rec = settings.clone();
+    rec.architecture = Architecture::Reciprocal;
+    rec.nest_design = below;
+    let Outcome::Solved(r) = solve_sharing(inst, &rec, false)?.0 else {
+        return Ok(None);
+    };
+    Ok(
+        crate::starts::mapped_start(inst, settings.architecture, &r.design)?.map(
+            |(d, residual)| MappedReciprocal {
+                start: Start::new(StartKind::MappedReciprocal, d),
+                residual,
+                sdp_solves: r.sdp_solves_all_starts,
+                socp_solves: r.socp_solves_all_starts,
+            },
+        ),
+    )
 }
 
 /// The strongest-user start ([`crate::starts::strongest_user_start`]), built only when it

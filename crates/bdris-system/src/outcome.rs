@@ -194,6 +194,10 @@ pub enum StartKind {
     /// The design of the same channel at a lower P_max
     /// ([`AoSettings::continuation`](crate::AoSettings::continuation)).
     Continuation,
+    /// The reciprocal fully-connected design of the same instance copied onto a graph
+    /// family's network ([`crate::starts::mapped_start`], with
+    /// [`AoSettings::nest`](crate::AoSettings::nest)).
+    MappedReciprocal,
 }
 
 impl std::fmt::Display for StartKind {
@@ -209,6 +213,7 @@ impl std::fmt::Display for StartKind {
             StartKind::Rescue(k) => write!(f, "rescue {k}"),
             StartKind::StrongestUser => f.write_str("strongest user"),
             StartKind::Continuation => f.write_str("lower-power design"),
+            StartKind::MappedReciprocal => f.write_str("reciprocal design on the graph"),
         }
     }
 }

@@ -196,6 +196,51 @@ pub fn strongest_user_start(
     Ok(d)
 }
 
+/// A reciprocal design copied onto a graph-connected `architecture` (tree, forest, band,
+/// stem): the same precoders and ratios with the network on the graph that acts as the
+/// design's symmetric Θ_r on the channel the users see through it
+/// ([`bdris_manifold::GraphConnected::mapping`]). Users see Θ only through Gᴴ Θ H_r, and
+/// for a symmetric Θ, Gᴴ Θ = (Θ Ḡ)ᵀ, so the network maps the K columns of Ḡ, or the M of
+/// H_r if fewer, as Θ_r does: where the graph can (2LD − 2D² + D well-placed
+/// admittances, D = min(K, M): the band of half-width 2D − 1 or 2D − 1 stems, arXiv
+/// 2502.16509), the copy is the reciprocal design itself,
+/// with the same rates; elsewhere the least-squares network, a start for Algorithm 1.
+/// Returns the design and the relative residual ‖Θ H − Θ_r H‖_F / ‖Θ_r H‖_F of the copy;
+/// `None` for an architecture that is not a graph family or when `from`'s Θ is not
+/// symmetric.
+pub fn mapped_start(
+    inst: &Instance,
+    architecture: Architecture,
+    from: &crate::Design,
+) -> Result<Option<(crate::Design, f64)>, SystemError> {
+    let l = inst.l();
+    let graph = match architecture.canonical(l) {
+        Architecture::Tree
+        | Architecture::Forest(_)
+        | Architecture::Band(_)
+        | Architecture::Stem(_) => architecture.support(l)?,
+        _ => return Ok(None),
+    };
+    let theta = &from.theta;
+    if theta.shape() != (l, l) || (theta - theta.transpose()).norm() > 1e-9 * (l as f64).sqrt() {
+        return Ok(None);
+    }
+    let h = if inst.k() <= inst.m() {
+        inst.g().map(|z| z.conj())
+    } else {
+        CMat::from_columns(inst.h_r())
+    };
+    let target = theta * &h;
+    let mapped = bdris_manifold::GraphConnected::new(graph)
+        .mapping(&h, &target)
+        .map_err(|e| SystemError::invalid("architecture", e.to_string()))?;
+    let design = crate::Design {
+        theta: mapped.theta,
+        ..from.clone()
+    };
+    Ok(Some((design, mapped.residual)))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

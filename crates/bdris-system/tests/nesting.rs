@@ -210,3 +210,41 @@ fn graph_families_nest_by_their_graphs() {
         }
     }
 }
+
+/// Where the graph can carry the reciprocal design's action on the channels the users see
+/// (2LD − 2D² + D admittances, D = min(K, M) = 3: the band of half-width 5 and 5 stems),
+/// the graph's design starts from its exact copy and has at least the reciprocal design's
+/// rate (the reciprocal solve inside is the reciprocal scheme's own, from the same
+/// Benchmark-1 design). A narrower band cannot: its solve also starts from the copy,
+/// which there is only a start. 4 seeds over 20–35 dBm.
+#[test]
+fn a_graph_that_carries_the_reciprocal_design_reaches_its_rate() {
+    for seed in 1..=4u64 {
+        let (inst, p) = instance(seed);
+        let mut st = AoSettings::default();
+        st.seed = seed;
+        let (rec, _, _) = solved(&inst, Scheme::Reciprocal, &st, seed);
+        for scheme in [Scheme::Band(5), Scheme::Stem(5)] {
+            let (rate, kind, d) = solved(&inst, scheme, &st, seed);
+            assert!(
+                rate >= rec * (1.0 - TOL),
+                "seed {seed}, P = {p} dBm: {scheme:?} {rate} < reciprocal {rec}"
+            );
+            assert_eq!(kind, StartKind::MappedReciprocal, "seed {seed} {scheme:?}");
+            assert_eq!(d.theta, d.theta.transpose(), "seed {seed} {scheme:?}");
+        }
+        let Outcome::Solved(narrow) = solve_scheme(&inst, Scheme::Band(4), &st).unwrap().outcome
+        else {
+            panic!("seed {seed}: band:4 infeasible");
+        };
+        let kinds: Vec<StartKind> = narrow.starts.iter().map(|r| r.kind).collect();
+        assert!(
+            kinds.contains(&StartKind::MappedReciprocal),
+            "seed {seed}: {kinds:?}"
+        );
+        assert!(
+            kinds.contains(&StartKind::SingleConnected),
+            "seed {seed}: {kinds:?}"
+        );
+    }
+}
