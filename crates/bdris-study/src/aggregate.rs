@@ -200,3 +200,226 @@ fn paired_gains(
     }
     gains
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::records::{OutageRecord, definition_hash};
+    use crate::report::Quiet;
+    use std::sync::Mutex;
+
+    /// A reporter that keeps its notes.
+    #[derive(Default)]
+    struct Notes(Mutex<Vec<String>>);
+
+    impl Reporter for Notes {
+        fn note(&self, line: &str) {
+            self.0.lock().unwrap().push(line.to_string());
+        }
+    }
+
+    /// A fresh sweep directory holding `sweep.json` and the records as `results.jsonl`
+    /// (each stamped with that definition's hash).
+    fn dir_with(name: &str, s: &Sweep, records: &[Record]) -> std::path::PathBuf {
+        let d = std::env::temp_dir().join(format!("bdris-aggregate-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        let def = crate::sweep_file::render(s);
+        std::fs::write(d.join("sweep.json"), &def).unwrap();
+        let hash = definition_hash(&def);
+        let lines: Vec<String> = records
+            .iter()
+            .map(|r| {
+                let mut r = r.clone();
+                r.sweep = Some(hash.clone());
+                serde_json::to_string(&r).unwrap()
+            })
+            .collect();
+        std::fs::write(d.join("results.jsonl"), lines.join("\n") + "\n").unwrap();
+        d
+    }
+
+    fn record(series: usize, x: usize, r: usize, rate: f64) -> Record {
+        Record {
+            series,
+            x,
+            r,
+            feasible: rate > 0.0,
+            sum_rate_bps_hz: rate,
+            ao_iterations: 2 + r,
+            time_s: 0.5,
+            trace: None,
+            outage: None,
+            sweep: None,
+            resolve: None,
+        }
+    }
+
+    fn sweep(text: &str) -> Sweep {
+        crate::sweep_file::parse(text, "test", "t").unwrap()
+    }
+
+    fn close(a: f64, b: f64) -> bool {
+        (a - b).abs() <= 1e-12 * b.abs().max(1e-300)
+    }
+
+    /// Each point's bandwidth is its own (Mbit/s = bit/s/Hz × the bandwidth at that x,
+    /// here the swept field), the mean and standard error are the sample's, the feasible
+    /// fraction and the AO iterations the records' means (a single record: no spread);
+    /// `aggregate` returns what the CSV holds.
+    #[test]
+    fn a_point_is_its_records_at_its_own_bandwidth() {
+        let s = sweep(
+            "title = \"t\"\nkind = \"sum-rate\"\n[x]\nkey = \"bandwidth_hz\"\nvalues = [1e6, 3e6, 2e6]\n[[series]]\nlabel = \"a\"\n",
+        );
+        let rates = [[2.0, 4.0, 0.0], [1.0, 1.5, 5.0]];
+        let mut recs: Vec<Record> = (0..2)
+            .flat_map(|x| (0..3).map(move |r| record(0, x, r, rates[x][r])))
+            .collect();
+        recs.push(record(0, 2, 0, 1.25));
+        let d = dir_with("bandwidth", &s, &recs);
+        let points = aggregate(&d, &s, &Quiet).unwrap();
+        assert_eq!(points.len(), 3);
+        let single = &points[2];
+        assert!(close(single.mean, 2.5) && single.stderr == 0.0 && single.count == 1);
+        for (xi, p) in points.iter().take(2).enumerate() {
+            let bw = [1.0, 3.0][xi];
+            let v: Vec<f64> = rates[xi].iter().map(|r| r * bw).collect();
+            let mean = v.iter().sum::<f64>() / 3.0;
+            let sd = (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / 2.0).sqrt();
+            assert!(close(p.mean, mean), "x {xi}: {} vs {mean}", p.mean);
+            assert!(close(p.stderr, sd / 3f64.sqrt()), "x {xi}");
+            assert_eq!(p.count, 3);
+            let feasible = rates[xi].iter().filter(|r| **r > 0.0).count() as f64 / 3.0;
+            assert!(close(p.feasible, feasible), "x {xi}");
+            assert!(close(p.ao_iterations, 3.0) && close(p.time_s, 0.5));
+        }
+        let rows = crate::figure_csv::read(&d.join("t.csv")).unwrap();
+        assert_eq!(rows.len(), 3);
+        assert!(close(rows[1].point.mean, points[1].mean));
+        let _ = std::fs::remove_dir_all(d);
+    }
+
+    /// A convergence figure's point at iteration i is the mean of the traces' i-th
+    /// values, from the records at x = 0 (its only point), per series.
+    #[test]
+    fn convergence_points_are_the_traces_means() {
+        let s = sweep(
+            "title = \"t\"\nkind = \"convergence\"\n[base]\nset = { bandwidth_hz = 2e6 }\n[[series]]\nlabel = \"a\"\n[[series]]\nlabel = \"b\"\nscheme = \"b1\"\n",
+        );
+        let iters = s.x.len();
+        let trace = |series: usize, r: usize| -> Vec<f64> {
+            (0..iters)
+                .map(|i| (1 + series) as f64 + 0.1 * i as f64 + r as f64)
+                .collect()
+        };
+        let recs: Vec<Record> = (0..2)
+            .flat_map(|series| {
+                (0..2).map(move |r| Record {
+                    trace: Some(trace(series, r)),
+                    ..record(series, 0, r, 1.0)
+                })
+            })
+            .collect();
+        let d = dir_with("convergence", &s, &recs);
+        let points = aggregate(&d, &s, &Quiet).unwrap();
+        assert_eq!(points.len(), 2 * iters);
+        let bw = s.base_config().unwrap().bandwidth_hz / 1e6;
+        assert_eq!(bw, 2.0);
+        for p in &points {
+            let i = s.x.iter().position(|&x| x == p.x).unwrap();
+            let want = (trace(p.series, 0)[i] + trace(p.series, 1)[i]) / 2.0 * bw;
+            assert!(
+                close(p.mean, want),
+                "series {} x {}: {} vs {want}",
+                p.series,
+                p.x,
+                p.mean
+            );
+            assert_eq!(p.count, 2);
+        }
+        let _ = std::fs::remove_dir_all(d);
+    }
+
+    /// An outage figure has a QoS curve (2i) and an EH curve (2i + 1) per series, each
+    /// the mean outage fraction of its records; a record without an outage is not
+    /// counted.
+    #[test]
+    fn outage_curves_are_the_qos_and_eh_fractions() {
+        let s = sweep(
+            "title = \"t\"\nkind = \"outage-covariance\"\n[x]\nkey = \"csi_error_ratio\"\nvalues = [0.05]\n[[series]]\nlabel = \"a\"\n",
+        );
+        let outage = |qos: f64, eh: f64| {
+            Some(OutageRecord {
+                draws: 10,
+                qos,
+                eh,
+                true_sum_rate_bps_hz: 1.0,
+            })
+        };
+        let recs = vec![
+            Record {
+                outage: outage(0.1, 0.4),
+                ..record(0, 0, 0, 1.0)
+            },
+            Record {
+                outage: outage(0.3, 0.0),
+                ..record(0, 0, 1, 1.0)
+            },
+            record(0, 0, 2, 1.0),
+        ];
+        let d = dir_with("outage", &s, &recs);
+        let points = aggregate(&d, &s, &Quiet).unwrap();
+        assert_eq!(points.len(), 2);
+        assert_eq!((points[0].series, points[1].series), (0, 1));
+        assert!(close(points[0].mean, 0.2) && close(points[1].mean, 0.2));
+        assert!(close(points[0].stderr, (0.02f64).sqrt() / 2f64.sqrt()));
+        assert!(close(points[1].stderr, (0.08f64).sqrt() / 2f64.sqrt()));
+        assert!(points.iter().all(|p| p.count == 2));
+        let _ = std::fs::remove_dir_all(d);
+    }
+
+    /// A task recorded twice counts once when both records agree but for the solve time
+    /// (with a note giving the count), and is an error when they differ; without a
+    /// repeat there is no note.
+    #[test]
+    fn a_task_recorded_twice_counts_once_or_is_refused() {
+        let s = sweep(
+            "title = \"t\"\nkind = \"sum-rate\"\n[x]\nkey = \"p_max_dbm\"\nvalues = [30]\n[[series]]\nlabel = \"a\"\n",
+        );
+        let once = [record(0, 0, 0, 2.0), record(0, 0, 1, 4.0)];
+        let notes = Notes::default();
+        let d = dir_with("once", &s, &once);
+        aggregate(&d, &s, &notes).unwrap();
+        assert!(
+            notes.0.lock().unwrap().is_empty(),
+            "{:?}",
+            notes.0.lock().unwrap()
+        );
+        let _ = std::fs::remove_dir_all(d);
+
+        let mut twice = once.to_vec();
+        twice.push(Record {
+            time_s: 9.0,
+            ..record(0, 0, 1, 4.0)
+        });
+        let notes = Notes::default();
+        let d = dir_with("twice", &s, &twice);
+        let points = aggregate(&d, &s, &notes).unwrap();
+        assert_eq!(points[0].count, 2);
+        assert!(close(
+            points[0].mean,
+            3.0 * s.base_config().unwrap().bandwidth_hz / 1e6
+        ));
+        let said = notes.0.lock().unwrap().clone();
+        assert_eq!(said.len(), 1, "{said:?}");
+        assert!(said[0].contains(": 1 task(s) recorded twice"), "{said:?}");
+        let _ = std::fs::remove_dir_all(d);
+
+        twice.push(record(0, 0, 0, 2.5));
+        let d = dir_with("differ", &s, &twice);
+        let e = aggregate(&d, &s, &Quiet).unwrap_err().to_string();
+        assert!(e.contains("recorded twice with different results"), "{e}");
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
