@@ -366,12 +366,30 @@ fn check_msg(dir: &Path) -> Msg<(usize, String)> {
         // The architectures nest (a chain starts each from the best design below it).
         for (a, b) in [
             ("fully connected (1024)", "reciprocal (528)"),
-            ("reciprocal (528)", "band:2 (93)"),
+            ("reciprocal (528)", "band:5 (177)"),
+            ("band:5 (177)", "band:2 (93)"),
             ("band:2 (93)", "tree (63)"),
             ("tree (63)", "single-connected (32)"),
         ] {
             dominates(&mut c, 17, &t, a, b)?;
         }
+        // arXiv 2502.16509: the band of half-width 2D − 1 (D = min(K, M) = 3) reaches
+        // the reciprocal fully-connected optimum; here it copies the reciprocal design
+        // exactly, so within 0.1 % of the chain's reciprocal curve at every P_max.
+        let curve = |label: &str| {
+            t.get(label)
+                .ok_or_else(|| format!("fig 17: curve `{label}` missing from the CSV"))
+        };
+        let (band, rec) = (curve("band:5 (177)")?, curve("reciprocal (528)")?);
+        let margin = band
+            .iter()
+            .zip(rec)
+            .map(|(b, r)| b.1 - 0.999 * r.1)
+            .fold(f64::INFINITY, f64::min);
+        c.check(
+            "fig 17: band:5 (177 impedances) within 0.1 % of reciprocal (528)",
+            margin,
+        );
     }
     for fig in 3..=17 {
         paired_gains(&mut c, dir, fig)?;

@@ -9,7 +9,8 @@ use std::path::PathBuf;
 pub struct FiguresArgs {
     /// Figure number 3–11 (the paper's), 12 (sum-rate vs group size), 13 or 14 (QoS/EH
     /// outage vs ϱ under covariance / vector errors), 15 (sum-rate vs ϱ of the
-    /// covariance- and vector-robust designs), or `all`.
+    /// covariance- and vector-robust designs), 16 (reciprocal vs non-reciprocal groups),
+    /// 17 (every architecture with its tunable impedances), or `all`.
     #[arg(long, default_value = "all")]
     pub fig: String,
     #[command(flatten)]
