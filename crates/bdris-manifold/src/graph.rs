@@ -3,8 +3,8 @@
 //! connect the ports: a self-loop per port, an edge per inter-port admittance).
 
 use crate::error::ManifoldError;
-use crate::linalg::gaussian_matrix;
-use crate::manifold::Manifold;
+use crate::linalg::{gaussian_matrix, lu_solve, product3};
+use crate::manifold::{Manifold, RetractionCurve};
 use crate::symmetric::symmetrize;
 use crate::{C64, CMat};
 use rand::Rng;
@@ -208,10 +208,7 @@ impl GraphConnected {
         let jx = x * C64::new(0.0, 1.0);
         let plus = CMat::identity(n, n) + &jx;
         let minus = CMat::identity(n, n) - &jx;
-        let mut t = plus
-            .lu()
-            .solve(&minus)
-            .unwrap_or_else(|| CMat::from_element(n, n, C64::new(f64::NAN, 0.0)));
+        let mut t = lu_solve(&plus, minus);
         symmetrize(&mut t);
         t
     }
@@ -230,10 +227,7 @@ impl GraphConnected {
         let n = self.graph.n;
         let plus = CMat::identity(n, n) + theta;
         let minus = CMat::identity(n, n) - theta;
-        match plus.lu().solve(&minus) {
-            Some(y) => y * C64::new(0.0, -1.0),
-            None => CMat::from_element(n, n, C64::new(f64::NAN, 0.0)),
-        }
+        lu_solve(&plus, minus) * C64::new(0.0, -1.0)
     }
 }
 
@@ -454,14 +448,14 @@ impl Manifold for GraphConnected {
         // dΘ = −(j/2) P dX P.
         let n = self.graph.n;
         let p = CMat::identity(n, n) + x;
-        &p * xi * &p * C64::new(0.0, -0.5)
+        product3(&p, xi, &p) * C64::new(0.0, -0.5)
     }
 
     fn egrad_to_rgrad_into(&self, x: &CMat, egrad: &CMat, out: &mut CMat) {
         // The graph part of ½ Im(P Ḡ P) (as the real part of −(j/2) P Ḡ P).
         let n = self.graph.n;
         let p = CMat::identity(n, n) + x;
-        let m = &p * egrad.map(|z| z.conj()) * &p * C64::new(0.0, -0.5);
+        let m = product3(&p, &egrad.map(|z| z.conj()), &p) * C64::new(0.0, -0.5);
         self.graph.restrict_into(&m, out);
     }
 
@@ -477,6 +471,18 @@ impl Manifold for GraphConnected {
     fn retract(&self, x: &CMat, xi: &CMat, t: f64) -> CMat {
         let s = self.susceptances_of(x) + xi * C64::new(t, 0.0);
         self.theta_of(&s)
+    }
+
+    /// The susceptances of `x` recovered once for every step, and the product Θ(X + t ξ)·B
+    /// from one LU of I + jY and r right-hand sides ((I + jY)⁻¹(B − jY B)), not the n
+    /// of the point: a line search's trials cost O(n³/3 + n² r) each.
+    fn curve<'a>(&'a self, x: &'a CMat, xi: &'a CMat) -> Box<dyn RetractionCurve + 'a> {
+        Box::new(GraphCurve {
+            manifold: self,
+            start: self.susceptances_of(x),
+            xi,
+            b: None,
+        })
     }
 
     /// The graph part of the susceptances of the nearest symmetric unitary to `a`, mapped
@@ -519,6 +525,40 @@ impl Manifold for GraphConnected {
         let off = (&s - &on).norm() / (1.0 + on.norm());
         let d = unitary.hypot(asym).hypot(off);
         if d.is_nan() { f64::INFINITY } else { d }
+    }
+}
+
+/// [`GraphConnected`]'s retraction curve: X at the start point kept, the points and
+/// their products with a fixed B formed from it.
+struct GraphCurve<'a> {
+    manifold: &'a GraphConnected,
+    start: CMat,
+    xi: &'a CMat,
+    b: Option<CMat>,
+}
+
+impl RetractionCurve for GraphCurve<'_> {
+    /// Θ(X + t ξ): the same operations, so the same bits, as [`Manifold::retract`].
+    fn at(&self, t: f64) -> CMat {
+        let s = &self.start + self.xi * C64::new(t, 0.0);
+        self.manifold.theta_of(&s)
+    }
+
+    fn prepare_product(&mut self, b: &CMat) -> bool {
+        if b.nrows() != self.manifold.graph.n {
+            return false;
+        }
+        self.b = Some(b.clone());
+        true
+    }
+
+    fn product_at(&self, t: f64) -> Option<CMat> {
+        let b = self.b.as_ref()?;
+        let n = self.manifold.graph.n;
+        let jy = (&self.start + self.xi * C64::new(t, 0.0)) * C64::new(0.0, 1.0);
+        let rhs = b - &jy * b;
+        let plus = CMat::identity(n, n) + jy;
+        Some(lu_solve(&plus, rhs))
     }
 }
 

@@ -57,6 +57,7 @@ fn manifold_of(kind: u8, n: usize) -> Box<dyn Manifold> {
         2 => Box::new(ComplexCircle::new(n)),
         4 => Box::new(UnitaryLie::new(n)),
         6 => Box::new(SymmetricUnitary::new(n)),
+        7 => Box::new(GraphConnected::new(Graph::band(n, 2).unwrap())),
         _ => {
             let g = (1..=4).rev().find(|g| n % g == 0).unwrap();
             Box::new(BlockDiagonalUnitary::uniform(n, g))
@@ -218,9 +219,10 @@ proptest! {
     }
 
     /// Where a curve offers the product R_x(tξ)·B (U(n) in both tangent conventions, the
-    /// complex circle), it is the formed point times B (1e-12·n).
+    /// complex circle, the symmetric unitaries, a band's Cayley chart), it is the formed
+    /// point times B (1e-12·n), and the formed point is the retraction's.
     #[test]
-    fn curve_products_are_the_point_times_b(kind in prop::sample::select(vec![0u8, 2, 4, 6]), n in 1usize..=40, r in 1usize..=4, t in 0.0f64..10.0, seed in 0u64..1000) {
+    fn curve_products_are_the_point_times_b(kind in prop::sample::select(vec![0u8, 2, 4, 6, 7]), n in 1usize..=40, r in 1usize..=4, t in 0.0f64..10.0, seed in 0u64..1000) {
         let mut rng = rng(seed);
         let m = manifold_of(kind, n);
         let x = m.random_point(&mut rng);
@@ -230,7 +232,9 @@ proptest! {
         prop_assert!(curve.prepare_product(&b));
         prop_assert!(!curve.prepare_product(&gaussian_matrix(&mut rng, n + 1, r)), "a B of another height is refused");
         prop_assert!(curve.prepare_product(&b));
-        let want = curve.at(t) * &b;
+        let at = curve.at(t);
+        prop_assert!((&at - m.retract(&x, &xi, t)).norm() <= 1e-12 * n as f64);
+        let want = at * &b;
         let got = curve.product_at(t).expect("prepared");
         prop_assert!((&got - &want).norm() <= 1e-12 * n as f64 * (1.0 + want.norm()));
     }

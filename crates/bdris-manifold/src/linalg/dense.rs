@@ -112,3 +112,36 @@ mod tests {
         }
     }
 }
+
+/// A⁻¹·R by faer's partial-pivoting LU (sequential: the same bits on any thread count),
+/// written over R; a singular A leaves non-finite entries, which every caller reads as
+/// "no point here".
+pub(crate) fn lu_solve(a: &CMat, mut r: CMat) -> CMat {
+    use faer::linalg::solvers::Solve;
+    let lu = fref(a).partial_piv_lu();
+    lu.solve_in_place(fmut(&mut r));
+    r
+}
+
+/// A·B·C by faer's products (nalgebra's complex products are plain loops).
+pub(crate) fn product3(a: &CMat, b: &CMat, c: &CMat) -> CMat {
+    let mut ab = CMat::zeros(a.nrows(), b.ncols());
+    matmul(
+        fmut(&mut ab),
+        Replace,
+        fref(a),
+        fref(b),
+        C64::new(1.0, 0.0),
+        SEQ,
+    );
+    let mut out = CMat::zeros(a.nrows(), c.ncols());
+    matmul(
+        fmut(&mut out),
+        Replace,
+        fref(&ab),
+        fref(c),
+        C64::new(1.0, 0.0),
+        SEQ,
+    );
+    out
+}
