@@ -135,13 +135,20 @@ fn quick_figure_then_check_trends() {
     let mut rows = 0;
     // Rows come series by series, x in sweep order: the i-th row of a series is x index i.
     let mut seen: std::collections::BTreeMap<u64, u64> = Default::default();
+    let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| head.iter().position(|h| *h == name).unwrap();
+    let (mean_col, count_col, imp_col) =
+        (col("mean_sum_rate_mbps"), col("count"), col("impedances"));
     for line in csv.lines().skip(1) {
         let cols: Vec<&str> = line.split(',').collect();
         let (series, mean, count): (u64, f64, usize) = (
             cols[0].parse().unwrap(),
-            cols[4].parse().unwrap(),
-            cols[7].parse().unwrap(),
+            cols[mean_col].parse().unwrap(),
+            cols[count_col].parse().unwrap(),
         );
+        // L = 30: the fully-connected surface has L², the single-connected L impedances.
+        let want = if cols[2] == "proposed" { "900" } else { "30" };
+        assert_eq!(cols[imp_col], want, "{line}");
         let slot = seen.entry(series).or_insert(0);
         let x = *slot;
         *slot += 1;

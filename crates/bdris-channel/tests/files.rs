@@ -344,6 +344,22 @@ fn infinite_rician_factor_in_toml_json_and_set() {
         .unwrap_err()
         .to_string();
     assert!(err.contains("p_max_dbm"), "{err}");
+    // Only the spellings of +∞ are infinite: another string is an error naming it.
+    for (text, ok) in [
+        ("Infinity", true),
+        ("+inf", true),
+        ("-inf", false),
+        ("huge", false),
+    ] {
+        let j = json_text.replace("\"inf\"", &format!("\"{text}\""));
+        match ScenarioConfig::from_json_str(&j, "c.json") {
+            Ok(c) => assert!(
+                ok && c.links.ris_user.rician_factor == f64::INFINITY,
+                "{text}"
+            ),
+            Err(e) => assert!(!ok && e.to_string().contains(text), "{text}: {e}"),
+        }
+    }
 }
 
 /// A finite but absurd channel entry (1e308) is refused at load with its field, instead

@@ -38,7 +38,8 @@ enum Command {
     Channel(commands::channel::ChannelArgs),
     /// Run the figure sweeps: the paper's Section IV (Figs. 3–11) and ours (12: group size,
     /// 13–14: outage vs ϱ, 15: sum-rate of the covariance- and vector-robust designs vs ϱ,
-    /// 16: reciprocal vs non-reciprocal groups, 17: every architecture).
+    /// 16: reciprocal vs non-reciprocal groups, 17: every architecture, 18–19: sum-rate
+    /// against tunable impedances at L = 32 and 64).
     Figures(commands::figures::FiguresArgs),
     /// Run your own sweep from a file (base scenario, x axis, series, labels) with the
     /// figure runner: resume, shards, merge, common channels, CSV and plots.

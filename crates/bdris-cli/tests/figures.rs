@@ -605,7 +605,7 @@ fn every_figure_runs_in_quick_mode() {
         d.to_str().unwrap(),
     ]);
     assert_eq!(code, 0, "{err}");
-    for fig in 3..=17 {
+    for fig in 3..=19 {
         let dir = d.join(format!("fig{fig}"));
         for ext in ["csv", "svg", "png"] {
             assert!(
@@ -749,7 +749,8 @@ set = { r_min_mbps = 0.5 }
         let f: Vec<&str> = line.split(',').collect();
         let series: u64 = f[0].parse().unwrap();
         let n = f.len();
-        let x: f64 = f[n - 7].parse().unwrap();
+        // …, x, impedances, mean, stderr, feasible, count, iterations, time.
+        let x: f64 = f[n - 8].parse().unwrap();
         let mean: f64 = f[n - 6].parse().unwrap();
         let xi = [2.0, 2.2, 2.4]
             .iter()
@@ -1027,7 +1028,7 @@ fn csv_mbit_per_second_use_the_points_bandwidth() {
             let (series, x, mean): (u64, f64, f64) = (
                 f[0].parse().unwrap(),
                 f[3].parse().unwrap(),
-                f[4].parse().unwrap(),
+                f[5].parse().unwrap(),
             );
             let xi = if name == "axis" {
                 usize::from(x > 1.5e6)
@@ -1169,7 +1170,7 @@ fn a_bad_point_is_named_before_the_run() {
         (
             "[2, 3]",
             "group:7",
-            "series `g`, users = 2: architecture: group size 7",
+            "series 1 (`g`): `group:7` at x = 2: architecture: group size 7",
         ),
     ] {
         let file = dir.join("bad.toml");

@@ -55,7 +55,7 @@ fn study_error(e: StudyError) -> PyErr {
 /// resume=False, seed=1, effort="default", stage1="socp", progress=None, verbose=True)
 ///
 /// Runs a sweep as `bdris sweep FILE` does: `sweep` is a sweep file's path (TOML, the
-/// format of docs/figures.md) or a paper figure's number (3–17, as `bdris figures
+/// format of docs/figures.md) or a paper figure's number (3–19, as `bdris figures
 /// --fig N`). Results go to `out/NAME/` (records, `sweep.json`, the CSV and its plots);
 /// the same options give the same records as the binary. `realizations` defaults to 100
 /// (2 with `quick`). `progress(done, total)` is called from this thread as tasks finish
@@ -64,7 +64,8 @@ fn study_error(e: StudyError) -> PyErr {
 /// `resume=True` continues them.
 ///
 /// Returns {"dir": str, "csv": str, "rows": [dict]}, a
-/// row per curve point: series, label, scheme, x, mean, stderr (Mbit/s, or outage
+/// row per curve point: series, label, scheme, x, impedances (the surface's tunable
+/// impedances at that point, 0 without a RIS), mean, stderr (Mbit/s, or outage
 /// fractions for outage sweeps), feasible_fraction, count, mean_ao_iterations,
 /// mean_solve_time_s.
 #[pyfunction]
@@ -88,7 +89,7 @@ pub fn run_sweep<'py>(
         bdris_study::shipped::figure(fig, false).map_err(study_error)?
     } else {
         let path: PathBuf = sweep.extract().map_err(|_| {
-            value_error("sweep: expected a sweep file's path or a figure number (3–17)")
+            value_error("sweep: expected a sweep file's path or a figure number (3–19)")
         })?;
         sweep_file::load(&path).map_err(study_error)?
     };
@@ -147,6 +148,7 @@ pub fn run_sweep<'py>(
         d.set_item("label", &r.label)?;
         d.set_item("scheme", &r.scheme)?;
         d.set_item("x", p.x)?;
+        d.set_item("impedances", p.impedances)?;
         d.set_item("mean", p.mean)?;
         d.set_item("stderr", p.stderr)?;
         d.set_item("feasible_fraction", p.feasible)?;

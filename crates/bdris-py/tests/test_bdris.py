@@ -298,6 +298,9 @@ def test_run_sweep_equals_bdris_sweep():
         for x in (20.0, 30.0):
             at = {r["label"]: r["mean"] for r in rows if r["x"] == x}
             assert at["BD-RIS"] >= at["single-connected"]
+        # The surfaces' tunable impedances at L = 30: L² for the BD-RIS, L for the RIS.
+        assert {r["label"]: r["impedances"] for r in rows} == {
+            "BD-RIS": 900, "single-connected": 30}
         assert seen and seen[-1] == (4, 4), seen
         # A bad file names itself; a figure that does not exist is refused.
         with pytest.raises(ValueError, match="nope.toml"):

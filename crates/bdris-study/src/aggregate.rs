@@ -99,7 +99,13 @@ fn aggregate_msg(
             // Mbit/s = bit/s/Hz × the bandwidth of this series at this point (its
             // overrides and the swept value included) / 1e6.
             let at = if s.kind == Kind::Convergence { 0 } else { xi };
-            let bw = s.config_at(si, at)?.bandwidth_hz / 1e6;
+            let cfg = s.config_at(si, at)?;
+            let bw = cfg.bandwidth_hz / 1e6;
+            let impedances = s
+                .scheme_name_at(si, at)
+                .parse::<bdris_system::schemes::Scheme>()
+                .map_err(|e| e.to_string())?
+                .tunable_impedances(cfg.ris_elements);
             let vals: Vec<(&Record, f64)> = records
                 .values()
                 .filter(|r| {
@@ -138,6 +144,7 @@ fn aggregate_msg(
             points.push(CurvePoint {
                 series: ci,
                 x: xv,
+                impedances,
                 mean,
                 stderr: (var / n).sqrt(),
                 feasible: vals.iter().filter(|v| v.0.feasible).count() as f64 / n,
@@ -297,6 +304,52 @@ mod tests {
         let rows = crate::figure_csv::read(&d.join("t.csv")).unwrap();
         assert_eq!(rows.len(), 3);
         assert!(close(rows[1].point.mean, points[1].mean));
+        let _ = std::fs::remove_dir_all(d);
+    }
+
+    /// Every point carries its surface's tunable impedances at its L: on a group-size
+    /// axis each x's own scheme (band:1 is the tree, 2L − 1; band:3 has 4L − 6), and a
+    /// fixed scheme's at every x (b1: L).
+    #[test]
+    fn points_carry_their_tunable_impedances() {
+        let s = sweep(
+            "title = \"t\"\nkind = \"sum-rate\"\n[x]\nkey = \"group_size\"\nvalues = [1, 3]\n[[series]]\nlabel = \"a\"\nscheme = \"band\"\n[[series]]\nlabel = \"b\"\nscheme = \"group\"\n",
+        );
+        let recs: Vec<Record> = (0..2)
+            .flat_map(|series| (0..2).map(move |x| record(series, x, 0, 1.0)))
+            .collect();
+        let d = dir_with("impedances", &s, &recs);
+        let points = aggregate(&d, &s, &Quiet).unwrap();
+        let l = 30;
+        let got: Vec<(usize, f64, usize)> = points
+            .iter()
+            .map(|p| (p.series, p.x, p.impedances))
+            .collect();
+        assert_eq!(
+            got,
+            vec![
+                (0, 1.0, 2 * l - 1),
+                (0, 3.0, 4 * l - 6),
+                (1, 1.0, l),
+                (1, 3.0, 3 * l)
+            ]
+        );
+        let rows = crate::figure_csv::read(&d.join("t.csv")).unwrap();
+        assert_eq!(rows[1].point.impedances, 4 * l - 6);
+        let _ = std::fs::remove_dir_all(d);
+        let fixed = sweep(
+            "title = \"t\"\nkind = \"sum-rate\"\n[x]\nkey = \"ris_elements\"\nvalues = [16, 20]\n[[series]]\nlabel = \"a\"\nscheme = \"b1\"\n",
+        );
+        let d = dir_with(
+            "impedances-l",
+            &fixed,
+            &[record(0, 0, 0, 1.0), record(0, 1, 0, 1.0)],
+        );
+        let points = aggregate(&d, &fixed, &Quiet).unwrap();
+        assert_eq!(
+            points.iter().map(|p| p.impedances).collect::<Vec<_>>(),
+            vec![16, 20]
+        );
         let _ = std::fs::remove_dir_all(d);
     }
 

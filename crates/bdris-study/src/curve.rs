@@ -8,6 +8,8 @@ pub struct CurvePoint {
     pub series: usize,
     /// x value.
     pub x: f64,
+    /// Tunable impedances of the curve's surface at this point (0 without a RIS).
+    pub impedances: usize,
     /// Mean sum-rate, Mbit/s (infeasible counts as 0), or mean outage fraction (no design
     /// counts as 1).
     pub mean: f64,

@@ -33,13 +33,21 @@ pub struct Row {
     pub point: CurvePoint,
 }
 
-/// The header: series, label, scheme, x, the mean and standard error columns, the rest.
+/// The header: series, label, scheme, x, the tunable impedances, the mean and standard
+/// error columns, the rest.
 fn header(mean: &str, stderr: &str) -> Vec<String> {
-    ["series", "label", "scheme", "x", mean, stderr]
+    ["series", "label", "scheme", "x", "impedances", mean, stderr]
         .into_iter()
         .chain(TAIL)
         .map(str::to_string)
         .collect()
+}
+
+/// The header of a CSV written before the impedances column (read as 0 impedances).
+fn header_without_impedances(mean: &str, stderr: &str) -> Vec<String> {
+    let mut h = header(mean, stderr);
+    h.remove(4);
+    h
 }
 
 /// Writes `rows` to `path` with the mean and standard error columns named `mean` and
@@ -55,6 +63,7 @@ pub(crate) fn write(path: &Path, mean: &str, stderr: &str, rows: &[Row]) -> Msg<
                 r.label.clone(),
                 r.scheme.clone(),
                 p.x.to_string(),
+                p.impedances.to_string(),
                 p.mean.to_string(),
                 p.stderr.to_string(),
                 p.feasible.to_string(),
@@ -167,15 +176,19 @@ fn read_msg(path: &Path) -> Msg<Vec<Row>> {
         "not a figure CSV header (expected `{}` or its outage form)",
         header(MEANS[0].0, MEANS[0].1).join(",")
     );
+    let is =
+        |head: &csv::StringRecord, h: Vec<String>| head.iter().eq(h.iter().map(String::as_str));
     let table = read_table(
         path,
         |head| {
             MEANS
                 .iter()
-                .any(|(m, s)| head.iter().eq(header(m, s).iter().map(String::as_str)))
+                .any(|(m, s)| is(head, header(m, s)) || is(head, header_without_impedances(m, s)))
         },
         &expected,
     )?;
+    // Columns after x move by one where the impedances column is there.
+    let shift = usize::from(&table.head[4] == "impedances");
     table
         .rows
         .iter()
@@ -186,12 +199,13 @@ fn read_msg(path: &Path) -> Msg<Vec<Row>> {
                 point: CurvePoint {
                     series: table.whole(row, 0)?,
                     x: table.num(row, 3)?,
-                    mean: table.num(row, 4)?,
-                    stderr: table.num(row, 5)?,
-                    feasible: table.num(row, 6)?,
-                    count: table.whole(row, 7)?,
-                    ao_iterations: table.num(row, 8)?,
-                    time_s: table.num(row, 9)?,
+                    impedances: if shift == 1 { table.whole(row, 4)? } else { 0 },
+                    mean: table.num(row, 4 + shift)?,
+                    stderr: table.num(row, 5 + shift)?,
+                    feasible: table.num(row, 6 + shift)?,
+                    count: table.whole(row, 7 + shift)?,
+                    ao_iterations: table.num(row, 8 + shift)?,
+                    time_s: table.num(row, 9 + shift)?,
                 },
             })
         })
@@ -292,6 +306,7 @@ mod tests {
         CurvePoint {
             series,
             x: 20.0,
+            impedances: 900 + series,
             mean: 6.5,
             stderr: 0.125,
             feasible: 1.0,
@@ -323,6 +338,7 @@ mod tests {
         for (a, b) in rows.iter().zip(&back) {
             assert_eq!(a.label, b.label);
             assert_eq!(a.point.series, b.point.series);
+            assert_eq!(a.point.impedances, b.point.impedances);
             assert_eq!(a.point.stderr.to_bits(), b.point.stderr.to_bits());
         }
         // Without its header the first data row would be taken for one: refused.
@@ -341,7 +357,7 @@ mod tests {
         std::fs::write(
             &path,
             format!(
-                "{}\n0,a,proposed,20,NaN,0,1,3,4,0.1\n",
+                "{}\n0,a,proposed,20,900,NaN,0,1,3,4,0.1\n",
                 header(MEANS[0].0, MEANS[0].1).join(",")
             ),
         )
@@ -351,6 +367,39 @@ mod tests {
             e.contains("line 2") && e.contains("mean_sum_rate_mbps"),
             "{e}"
         );
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    /// A CSV written before the impedances column reads with 0 impedances and every
+    /// other column where it was; the sum-rate header with the column reads too.
+    #[test]
+    fn a_csv_without_the_impedances_column_still_reads() {
+        let dir = std::env::temp_dir().join(format!("bdris-csv-old-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("old.csv");
+        std::fs::write(
+            &path,
+            format!(
+                "{}\n1,b,b1,30,9.5,0.25,0.5,4,2.5,0.125\n",
+                header_without_impedances(MEANS[1].0, MEANS[1].1).join(",")
+            ),
+        )
+        .unwrap();
+        let rows = read(&path).unwrap();
+        let p = &rows[0].point;
+        assert_eq!((p.series, p.impedances, p.count), (1, 0, 4));
+        assert_eq!((p.x, p.mean, p.stderr, p.feasible), (30.0, 9.5, 0.25, 0.5));
+        assert_eq!((p.ao_iterations, p.time_s), (2.5, 0.125));
+        std::fs::write(
+            &path,
+            format!(
+                "{}\n1,b,b1,30,30,9.5,0.25,0.5,4,2.5,0.125\n",
+                header(MEANS[0].0, MEANS[0].1).join(",")
+            ),
+        )
+        .unwrap();
+        let p = read(&path).unwrap()[0].point.clone();
+        assert_eq!((p.impedances, p.mean, p.time_s), (30, 9.5, 0.125));
         std::fs::remove_dir_all(&dir).ok();
     }
 }

@@ -96,6 +96,7 @@ pub(crate) fn panel(s: &Sweep, gains: &[GainPoint]) -> (Sweep, Vec<CurvePoint>) 
                 .position(|&p| p == (g.series, g.reference))
                 .expect("every pair is listed"),
             x: g.x,
+            impedances: 0,
             mean: g.mean,
             stderr: g.ci95.map_or(0.0, |(lo, hi)| 0.5 * (hi - lo)),
             feasible: 1.0,
@@ -104,9 +105,17 @@ pub(crate) fn panel(s: &Sweep, gains: &[GainPoint]) -> (Sweep, Vec<CurvePoint>) 
             time_s: 0.0,
         })
         .collect();
+    // A pair's two series have different impedances at one x: the gains are drawn
+    // against the swept value.
+    let x_label = match s.x_axis {
+        crate::sweep::XAxis::Impedances => s.x_key.clone().unwrap_or_else(|| s.x_label.clone()),
+        crate::sweep::XAxis::Swept => s.x_label.clone(),
+    };
     let panel = Sweep {
         title: format!("{}: paired gains", s.title),
         series,
+        x_label,
+        x_axis: crate::sweep::XAxis::Swept,
         ..s.clone()
     };
     (panel, points)

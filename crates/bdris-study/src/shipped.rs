@@ -1,11 +1,11 @@
-//! The paper's figures (Figs. 3–11) and ours (12–17) as the sweep files shipped in
+//! The paper's figures (Figs. 3–11) and ours (12–19) as the sweep files shipped in
 //! `sweeps/` (embedded; ranges from docs/model.md).
 
 use crate::error::StudyError;
 use crate::sweep::{Sweep, quick};
 
 /// The shipped sweep files, by stem.
-const SHIPPED: [(&str, &str); 15] = [
+const SHIPPED: [(&str, &str); 17] = [
     ("fig3", include_str!("../../../sweeps/fig3.toml")),
     ("fig4", include_str!("../../../sweeps/fig4.toml")),
     ("fig5", include_str!("../../../sweeps/fig5.toml")),
@@ -21,6 +21,8 @@ const SHIPPED: [(&str, &str); 15] = [
     ("fig15", include_str!("../../../sweeps/fig15.toml")),
     ("fig16", include_str!("../../../sweeps/fig16.toml")),
     ("fig17", include_str!("../../../sweeps/fig17.toml")),
+    ("fig18", include_str!("../../../sweeps/fig18.toml")),
+    ("fig19", include_str!("../../../sweeps/fig19.toml")),
 ];
 
 /// Every figure's sweep, from the shipped files `sweeps/figN.toml`.
@@ -45,7 +47,7 @@ pub fn all() -> Vec<Sweep> {
 pub fn figure(fig: u32, quick_variant: bool) -> Result<Sweep, StudyError> {
     let s = all().into_iter().find(|s| s.fig == fig).ok_or_else(|| {
         StudyError::invalid(format!(
-            "no figure {fig} (the paper's figures are 3–11; 12 is the group-size sweep, 13 and 14 outage vs ϱ, 15 the price of robustness, 16 reciprocal vs non-reciprocal groups, 17 every architecture)"
+            "no figure {fig} (the paper's figures are 3–11; 12 is the group-size sweep, 13 and 14 outage vs ϱ, 15 the price of robustness, 16 reciprocal vs non-reciprocal groups, 17 every architecture, 18 and 19 sum-rate against tunable impedances at L = 32 and 64)"
         ))
     })?;
     Ok(if quick_variant { quick(s) } else { s })

@@ -28,6 +28,25 @@ impl Kind {
     }
 }
 
+/// What a figure's x axis shows.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum XAxis {
+    /// The swept value.
+    #[default]
+    Swept,
+    /// Each point's number of tunable impedances (its scheme's surface at its L,
+    /// `Scheme::tunable_impedances`), on a base-2 logarithmic axis: the
+    /// performance–complexity trade-off of architectures swept by their size.
+    Impedances,
+}
+
+impl XAxis {
+    fn is_swept(&self) -> bool {
+        *self == XAxis::Swept
+    }
+}
+
 /// CSI-error draws per realization in the outage figures (`--quick`: a quarter).
 pub const OUTAGE_DRAWS: usize = 200;
 
@@ -83,6 +102,10 @@ pub struct Sweep {
     pub series: Vec<Series>,
     /// Kind.
     pub kind: Kind,
+    /// What the x axis of the plots shows (the CSV has both the swept value and the
+    /// impedances).
+    #[serde(default, skip_serializing_if = "XAxis::is_swept")]
+    pub x_axis: XAxis,
 }
 
 impl Sweep {
@@ -134,8 +157,8 @@ impl Sweep {
         Ok(cfg)
     }
 
-    /// The scheme of series `si` at point `xi`: the series' scheme, made `group:G` (or
-    /// `group-reciprocal:G`) on a group-size axis.
+    /// The scheme of series `si` at point `xi`: the series' scheme, made `FAMILY:G` on a
+    /// group-size axis (`group:G`, `group-reciprocal:G`, `forest:G`, `band:G`, `stem:G`).
     pub fn scheme_name_at(&self, si: usize, xi: usize) -> String {
         if self.x_key.as_deref() == Some(GROUP_SIZE) {
             format!("{}:{}", self.series[si].scheme, self.x[xi].round() as usize)
@@ -174,8 +197,13 @@ impl Sweep {
 /// AO iterations shown by the convergence figures (x = 0 … this).
 pub const CONVERGENCE_ITERS: usize = 10;
 
-/// The x key of the group-size sweep: it sets the scheme `group:G`, not a scenario field.
+/// The x key of the group-size sweep: it sets the scheme `FAMILY:G` of each series (one
+/// of [`SIZED_FAMILIES`]), not a scenario field.
 pub const GROUP_SIZE: &str = "group_size";
+
+/// The scheme families a group-size axis sizes: groups (general or reciprocal blocks of
+/// G), forests of paths of G, bands of half-width G, G stems.
+pub const SIZED_FAMILIES: [&str; 5] = ["group", "group-reciprocal", "forest", "band", "stem"];
 
 /// The text `--set` gets for value `x` of field `key` (integers for the dimensions).
 pub fn format_value(key: &str, x: f64) -> String {

@@ -7,9 +7,12 @@
 //! kind = "sum-rate"              # sum-rate | convergence | outage-covariance | outage-vector
 //! x_label = "P_max (dBm)"
 //! fig = 6                        # the paper's figures only: keys their channel streams
+//! x_axis = "impedances"          # optional: plot against each point's tunable impedances
 //!
 //! [x]                            # not for convergence (x = AO iteration)
 //! key = "p_max_dbm"              # any scenario field by its dotted path, or group_size
+//!                                # (series schemes group, group-reciprocal, forest, band
+//!                                # or stem, sized by x: group:G, band:G, …)
 //! values = [20, 25, 30]          # or: range = [20, 40, 5] (start, stop, step)
 //!
 //! [base]                         # optional
@@ -25,7 +28,9 @@
 //! ```
 
 use crate::error::{Msg, StudyError};
-use crate::sweep::{Base, CONVERGENCE_ITERS, GROUP_SIZE, Kind, Series, Sweep};
+use crate::sweep::{
+    Base, CONVERGENCE_ITERS, GROUP_SIZE, Kind, SIZED_FAMILIES, Series, Sweep, XAxis,
+};
 use bdris_system::robustness::ErrorModel;
 use serde::Deserialize;
 
@@ -37,6 +42,7 @@ struct File {
     title: String,
     kind: String,
     x_label: Option<String>,
+    x_axis: Option<String>,
     x: Option<FileX>,
     base: Option<FileBase>,
     series: Vec<FileSeries>,
@@ -194,6 +200,21 @@ fn parse_text(text: &str, what: &str, stem: &str) -> Msg<Sweep> {
     if f.series.is_empty() {
         return Err(err("series: at least one [[series]] is needed".into()));
     }
+    let x_axis = match f.x_axis.as_deref() {
+        None | Some("swept") => XAxis::Swept,
+        Some("impedances") if kind == Kind::SumRate => XAxis::Impedances,
+        Some("impedances") => {
+            return Err(err(format!(
+                "x_axis: \"impedances\" needs kind = \"sum-rate\" (this sweep is {})",
+                f.kind
+            )));
+        }
+        Some(other) => {
+            return Err(err(format!(
+                "x_axis: unknown `{other}` (expected swept or impedances)"
+            )));
+        }
+    };
     let base = f
         .base
         .map(|b| {
@@ -260,6 +281,7 @@ fn parse_text(text: &str, what: &str, stem: &str) -> Msg<Sweep> {
         x,
         series,
         kind,
+        x_axis,
     };
     check(&sweep).map_err(err)?;
     check_pairs(&sweep).map_err(err)?;
@@ -307,21 +329,26 @@ fn check(s: &Sweep) -> Result<(), String> {
     let base = s.base_config()?;
     for (i, series) in s.series.iter().enumerate() {
         let what = format!("series {} (`{}`)", i + 1, series.label);
-        // On a group-size axis the scheme is `group` or `group-reciprocal`, made
-        // `group:G` or `group-reciprocal:G` at each x.
-        let scheme = if s.x_key.as_deref() == Some(GROUP_SIZE) {
-            if series.scheme != "group" && series.scheme != "group-reciprocal" {
+        // On a group-size axis the scheme is a family (group, group-reciprocal, forest,
+        // band, stem), made `FAMILY:G` at each x.
+        let schemes: Vec<String> = if s.x_key.as_deref() == Some(GROUP_SIZE) {
+            if !SIZED_FAMILIES.contains(&series.scheme.as_str()) {
                 return Err(format!(
-                    "{what}: x.key = \"{GROUP_SIZE}\" needs scheme = \"group\" or \"group-reciprocal\" (it becomes group:G or group-reciprocal:G at each x)"
+                    "{what}: x.key = \"{GROUP_SIZE}\" needs scheme = one of {} (it becomes FAMILY:G at each x, e.g. group:G)",
+                    SIZED_FAMILIES.map(|f| format!("\"{f}\"")).join(", ")
                 ));
             }
-            format!("{}:{}", series.scheme, s.x[0].round().max(1.0) as usize)
+            s.x.iter()
+                .map(|x| format!("{}:{}", series.scheme, x.round().max(1.0) as usize))
+                .collect()
         } else {
-            series.scheme.clone()
+            vec![series.scheme.clone()]
         };
-        scheme
-            .parse::<bdris_system::schemes::Scheme>()
-            .map_err(|e| format!("{what}: {e}"))?;
+        for scheme in &schemes {
+            scheme
+                .parse::<bdris_system::schemes::Scheme>()
+                .map_err(|e| format!("{what}: {e}"))?;
+        }
         let mut cfg = base.clone();
         for (k, v) in &series.set {
             cfg.set(k, v).map_err(|e| format!("{what}: set {e}"))?;
@@ -336,6 +363,25 @@ fn check(s: &Sweep) -> Result<(), String> {
             }
             c.validate()
                 .map_err(|e| format!("{what} at x = {}: {e}", crate::sweep::number_text(x)))?;
+            // The surface must exist on this L (a group size that does not divide it):
+            // on a group-size axis each x's own scheme (L does not move with x there).
+            let at_x: Vec<(f64, &String)> = if schemes.len() > 1 {
+                s.x.iter().copied().zip(&schemes).collect()
+            } else {
+                vec![(x, &schemes[0])]
+            };
+            for (xv, scheme) in at_x {
+                let parsed: bdris_system::schemes::Scheme =
+                    scheme.parse().map_err(|e| format!("{what}: {e}"))?;
+                if let Some(a) = parsed.surface() {
+                    a.manifold(c.ris_elements).map_err(|e| {
+                        format!(
+                            "{what}: `{scheme}` at x = {}: {e}",
+                            crate::sweep::number_text(xv)
+                        )
+                    })?;
+                }
+            }
         }
     }
     Ok(())
@@ -391,6 +437,9 @@ pub fn render(s: &Sweep) -> String {
     let _ = writeln!(t, "title = {}", q(&s.title));
     let _ = writeln!(t, "kind = \"{kind}\"");
     let _ = writeln!(t, "x_label = {}", q(&s.x_label));
+    if s.x_axis == XAxis::Impedances {
+        t.push_str("x_axis = \"impedances\"\n");
+    }
     if let Some(key) = &s.x_key {
         let values: Vec<String> = s.x.iter().map(|&x| num(x)).collect();
         let _ = writeln!(
@@ -429,6 +478,32 @@ pub fn render(s: &Sweep) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `x_axis = "impedances"` is read, written back, and refused where a figure has no
+    /// sum-rate per point (convergence) or with an unknown value.
+    #[test]
+    fn the_impedance_axis_is_read_and_checked() {
+        let file = |kind: &str, axis: &str, x: &str| {
+            format!(
+                "title = \"t\"\nkind = \"{kind}\"\nx_axis = \"{axis}\"\n{x}[[series]]\nlabel = \"a\"\nscheme = \"band\"\n"
+            )
+        };
+        let x = "[x]\nkey = \"group_size\"\nvalues = [1, 3]\n";
+        let s = parse(&file("sum-rate", "impedances", x), "f.toml", "st").unwrap();
+        assert_eq!(s.x_axis, XAxis::Impedances);
+        assert_eq!(parse(&render(&s), "mem", "st").unwrap(), s);
+        let s = parse(&file("sum-rate", "swept", x), "f.toml", "st").unwrap();
+        assert_eq!(s.x_axis, XAxis::Swept);
+        assert!(!render(&s).contains("x_axis"));
+        let e = parse(&file("convergence", "impedances", ""), "f.toml", "st")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("x_axis") && e.contains("sum-rate"), "{e}");
+        let e = parse(&file("sum-rate", "log", x), "f.toml", "st")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("unknown `log`"), "{e}");
+    }
 
     #[test]
     fn every_shipped_figure_round_trips_through_render() {
@@ -502,23 +577,38 @@ mod tests {
         }
     }
 
-    /// A group-size axis takes group and group-reciprocal series (each made `:G` at each
-    /// x) and refuses any other scheme, naming both.
+    /// A group-size axis takes the sized families (each made `FAMILY:G` at each x) and
+    /// refuses any other scheme, naming them; a G that does not divide L is refused
+    /// before anything runs, naming the scheme and x.
     #[test]
-    fn a_group_size_axis_takes_both_kinds_of_groups() {
+    fn a_group_size_axis_takes_every_sized_family() {
         let file = |scheme: &str| {
             format!(
                 "title = \"t\"\nkind = \"sum-rate\"\n[x]\nkey = \"group_size\"\nvalues = [1, 2, 5]\n[[series]]\nlabel = \"a\"\nscheme = \"{scheme}\"\n"
             )
         };
-        for scheme in ["group", "group-reciprocal"] {
+        for scheme in SIZED_FAMILIES {
             let s = parse(&file(scheme), "f.toml", "st").unwrap();
             assert_eq!(s.scheme_name_at(0, 2), format!("{scheme}:5"));
         }
-        let e = parse(&file("proposed"), "f.toml", "st")
-            .unwrap_err()
-            .to_string();
-        assert!(e.contains("\"group\" or \"group-reciprocal\""), "{e}");
+        for other in ["proposed", "tree"] {
+            let e = parse(&file(other), "f.toml", "st").unwrap_err().to_string();
+            assert!(
+                e.contains("\"group\", \"group-reciprocal\", \"forest\", \"band\", \"stem\""),
+                "{e}"
+            );
+        }
+        let e = parse(
+            &file("forest").replace("[1, 2, 5]", "[1, 4]"),
+            "f.toml",
+            "st",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("`forest:4` at x = 4") && e.contains("does not divide"),
+            "{e}"
+        );
     }
 
     /// A count on the x axis takes whole numbers only (issue #30, class 8: `users = [2,
@@ -540,8 +630,8 @@ mod tests {
                 e.contains(key) && e.contains("2.5") && e.contains("whole"),
                 "{e}"
             );
-            let ok = text.replace("2.5, 3.4", "3, 4");
-            assert_eq!(parse(&ok, "f.toml", "st").unwrap().x, vec![2.0, 3.0, 4.0]);
+            let ok = text.replace("2.5, 3.4", "3, 5");
+            assert_eq!(parse(&ok, "f.toml", "st").unwrap().x, vec![2.0, 3.0, 5.0]);
         }
     }
 

@@ -391,7 +391,7 @@ fn check_msg(dir: &Path) -> Msg<(usize, String)> {
             margin,
         );
     }
-    for fig in 3..=17 {
+    for fig in 3..=19 {
         paired_gains(&mut c, dir, fig)?;
     }
     if found == 0 {

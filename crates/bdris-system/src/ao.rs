@@ -79,8 +79,9 @@ pub struct AoSettings {
     /// For a fully- or group-connected surface, also start from the single-connected
     /// design (solved first with these settings, so it is Benchmark-1's design to the
     /// bit): single-connected ⊂ group-connected ⊂ fully connected, so the result is never
-    /// below Benchmark-1's. For a graph-connected surface (tree, forest, band, stem),
-    /// also from the reciprocal fully-connected design copied onto the graph
+    /// below Benchmark-1's. For a reciprocal group-connected or graph-connected surface
+    /// (group-reciprocal, tree, forest, band, stem), also from the reciprocal
+    /// fully-connected design copied onto its graph
     /// ([`crate::starts::mapped_start`]; the reciprocal design is solved first, from the
     /// same design below); where the graph carries it exactly that copy is the only
     /// start. Default true (fast: false).
@@ -607,7 +608,8 @@ struct MappedReciprocal {
     socp_solves: usize,
 }
 
-/// For a graph-family surface (tree, forest, band, stem): the reciprocal fully-connected
+/// For a reciprocal surface below the reciprocal fully-connected one (group-reciprocal,
+/// tree, forest, band, stem): the reciprocal fully-connected
 /// design of the same instance, solved with these settings from `below` (the design of
 /// the architecture below, so Benchmark-1 is not solved twice), copied onto the graph
 /// ([`crate::starts::mapped_start`]), with the SDP and SOCP solves it took. The reciprocal
@@ -622,7 +624,8 @@ fn mapped_reciprocal(
 ) -> Result<Option<MappedReciprocal>, SystemError> {
     if !matches!(
         settings.architecture,
-        Architecture::Tree
+        Architecture::GroupReciprocal(_)
+            | Architecture::Tree
             | Architecture::Forest(_)
             | Architecture::Band(_)
             | Architecture::Stem(_)

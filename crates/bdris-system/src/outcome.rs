@@ -194,8 +194,8 @@ pub enum StartKind {
     /// The design of the same channel at a lower P_max
     /// ([`AoSettings::continuation`](crate::AoSettings::continuation)).
     Continuation,
-    /// The reciprocal fully-connected design of the same instance copied onto a graph
-    /// family's network ([`crate::starts::mapped_start`], with
+    /// The reciprocal fully-connected design of the same instance copied onto a reciprocal
+    /// group-connected or graph family's network ([`crate::starts::mapped_start`], with
     /// [`AoSettings::nest`](crate::AoSettings::nest)).
     MappedReciprocal,
 }

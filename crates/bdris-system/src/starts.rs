@@ -196,8 +196,9 @@ pub fn strongest_user_start(
     Ok(d)
 }
 
-/// A reciprocal design copied onto a graph-connected `architecture` (tree, forest, band,
-/// stem): the same precoders and ratios with the network on the graph that acts as the
+/// A reciprocal design copied onto a reciprocal group-connected or graph-connected
+/// `architecture` (group-reciprocal, tree, forest, band, stem; the groups are a graph of
+/// complete blocks): the same precoders and ratios with the network on the graph that acts as the
 /// design's symmetric Θ_r on the channel the users see through it
 /// ([`bdris_manifold::GraphConnected::mapping`]). Users see Θ only through Gᴴ Θ H_r, and
 /// for a symmetric Θ, Gᴴ Θ = (Θ Ḡ)ᵀ, so the network maps the K columns of Ḡ, or the M of
@@ -206,8 +207,7 @@ pub fn strongest_user_start(
 /// 2502.16509), the copy is the reciprocal design itself,
 /// with the same rates; elsewhere the least-squares network, a start for Algorithm 1.
 /// Returns the design and the relative residual ‖Θ H − Θ_r H‖_F / ‖Θ_r H‖_F of the copy;
-/// `None` for an architecture that is not a graph family or when `from`'s Θ is not
-/// symmetric.
+/// `None` for another architecture or when `from`'s Θ is not symmetric.
 pub fn mapped_start(
     inst: &Instance,
     architecture: Architecture,
@@ -215,7 +215,8 @@ pub fn mapped_start(
 ) -> Result<Option<(crate::Design, f64)>, SystemError> {
     let l = inst.l();
     let graph = match architecture.canonical(l) {
-        Architecture::Tree
+        Architecture::GroupReciprocal(_)
+        | Architecture::Tree
         | Architecture::Forest(_)
         | Architecture::Band(_)
         | Architecture::Stem(_) => architecture.support(l)?,

@@ -10,7 +10,8 @@ pub struct FiguresArgs {
     /// Figure number 3–11 (the paper's), 12 (sum-rate vs group size), 13 or 14 (QoS/EH
     /// outage vs ϱ under covariance / vector errors), 15 (sum-rate vs ϱ of the
     /// covariance- and vector-robust designs), 16 (reciprocal vs non-reciprocal groups),
-    /// 17 (every architecture with its tunable impedances), or `all`.
+    /// 17 (every architecture with its tunable impedances), 18 and 19 (sum-rate against
+    /// tunable impedances, every family sized, at L = 32 and 64), or `all`.
     #[arg(long, default_value = "all")]
     pub fig: String,
     #[command(flatten)]
@@ -102,7 +103,7 @@ pub fn run(args: &FiguresArgs) -> Result<(), CliError> {
             .collect()
     } else {
         let f: u32 = args.fig.parse().map_err(|_| {
-            CliError::usage(format!("--fig: expected 3–17 or all, got `{}`", args.fig))
+            CliError::usage(format!("--fig: expected 3–19 or all, got `{}`", args.fig))
         })?;
         vec![
             bdris_study::shipped::figure(f, quick)

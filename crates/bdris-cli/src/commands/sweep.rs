@@ -14,7 +14,7 @@ pub struct SweepArgs {
     /// dotted path, a list or a range), the series (schemes and overrides) and labels.
     #[arg(value_name = "FILE", required_unless_present = "show_figure")]
     pub file: Option<PathBuf>,
-    /// Print the shipped sweep file of paper figure N (3–17) instead, as a starting point
+    /// Print the shipped sweep file of paper figure N (3–19) instead, as a starting point
     /// for your own study (it runs nothing, so the run options are refused with it).
     #[arg(long, value_name = "N", conflicts_with_all = ["file", "realizations", "quick", "out", "threads", "resume", "shard", "seed", "effort", "stage1"])]
     pub show_figure: Option<u32>,

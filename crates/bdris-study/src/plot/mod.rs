@@ -38,9 +38,25 @@ fn draw_framed(
     points: &[CurvePoint],
     frame: Option<&style::Frame>,
 ) -> Result<(), StudyError> {
-    let tex = stem.with_extension("tex");
-    crate::files::write_atomic(&tex, pgf::picture(s, points, frame).as_bytes())
+    if s.x_axis == crate::sweep::XAxis::Impedances {
+        let (at, pts) = style::on_impedance_axis(s, points, false);
+        let (log, log_pts) = style::on_impedance_axis(s, points, true);
+        return draw_each(stem, (&at, &pts), (&log, &log_pts), frame);
+    }
+    draw_each(stem, (s, points), (s, points), frame)
+}
+
+/// The pgfplots picture of `tex` (its own axis: the impedances, drawn on a log axis by
+/// pgfplots) and the PDF and screen plots of `drawn`.
+fn draw_each(
+    stem: &Path,
+    tex: (&Sweep, &[CurvePoint]),
+    drawn: (&Sweep, &[CurvePoint]),
+    frame: Option<&style::Frame>,
+) -> Result<(), StudyError> {
+    let path = stem.with_extension("tex");
+    crate::files::write_atomic(&path, pgf::picture(tex.0, tex.1, frame).as_bytes())
         .map_err(StudyError::Failed)?;
-    paper::draw_pdf(stem, s, points, frame).map_err(StudyError::Failed)?;
-    screen::draw(stem, s, points, frame).map_err(StudyError::Failed)
+    paper::draw_pdf(stem, drawn.0, drawn.1, frame).map_err(StudyError::Failed)?;
+    screen::draw(stem, drawn.0, drawn.1, frame).map_err(StudyError::Failed)
 }

@@ -87,8 +87,11 @@ pub(super) fn picture(s: &Sweep, points: &[CurvePoint], frame: Option<&Frame>) -
     t.push_str("  width=3.5in, height=2.6in, font=\\footnotesize,\n");
     let _ = writeln!(t, "  xlabel={{{}}},", latex(&s.x_label));
     let _ = writeln!(t, "  ylabel={{{}}},", latex(&frame.y_label));
-    // Few points: tick each one (the sweep's own values); plain decimals, never 2·10⁻².
-    if integer_x || s.x.len() <= 8 {
+    if s.x_axis == crate::sweep::XAxis::Impedances {
+        // Against the tunable impedances: a base-2 log axis, ticks at the powers of two.
+        t.push_str("  xmode=log, log basis x=2, log ticks with fixed point,\n");
+    } else if integer_x || s.x.len() <= 8 {
+        // Few points: tick each one (the sweep's own values); plain decimals, never 2·10⁻².
         t.push_str("  xtick=data,\n");
     }
     t.push_str(
@@ -105,13 +108,23 @@ pub(super) fn picture(s: &Sweep, points: &[CurvePoint], frame: Option<&Frame>) -
         t.push_str(
             "  ymin=0, ymax=1,\n  % ymode=log, ymin=1e-3,   % a log axis for small outage\n",
         );
+    } else if s.x_axis == crate::sweep::XAxis::Impedances {
+        // The band of the curves (Frame::of), as in the PNG and PDF.
+        let _ = writeln!(t, "  ymin={}, ymax={},", frame.y0, frame.y1);
     } else {
         t.push_str("  ymin=0,\n");
     }
     // The legend where it hides the fewest points (as in the PNG and PDF).
-    let (x0, x1, _) = x_range(s);
+    // (On an impedance axis, where the points sit on its log scale.)
+    let (log_s, log_pts) = super::style::on_impedance_axis(s, points, true);
+    let (s_at, pts_at) = if s.x_axis == crate::sweep::XAxis::Impedances {
+        (&log_s, &log_pts[..])
+    } else {
+        (s, points)
+    };
+    let (x0, x1, _) = x_range(s_at);
     use plotters::prelude::SeriesLabelPosition as P;
-    let pos = match legend_corner(points, (x0, x1), (frame.y0, frame.y1)) {
+    let pos = match legend_corner(pts_at, (x0, x1), (frame.y0, frame.y1)) {
         P::UpperLeft => "legend pos=north west",
         P::UpperRight => "legend pos=north east",
         P::LowerLeft => "legend pos=south west",

@@ -2,7 +2,7 @@
 //! subscripts in labels, x ticks, axis ranges and where the legend goes.
 
 use crate::curve::CurvePoint;
-use crate::sweep::{Kind, Sweep};
+use crate::sweep::{Kind, Sweep, XAxis};
 use plotters::prelude::{RGBColor, SeriesLabelPosition};
 
 /// A label with its subscripts as Unicode subscript letters (P_max → Pₘₐₓ, R_min → Rₘᵢₙ,
@@ -20,14 +20,58 @@ pub(crate) fn subscripts(label: &str) -> String {
         .fold(label.to_string(), |t, (from, to)| t.replace(from, to))
 }
 
-/// How many x labels to ask plotters for: every point when there are few.
+/// A sweep plotted against its points' tunable impedances ([`XAxis::Impedances`]): the
+/// points at x = log₂(impedances) (`log2`, for the PNG, SVG and PDF, whose ticks then
+/// read 2^x: [`x_tick_text`]) or at the impedances (pgfplots draws the log axis itself),
+/// and the sweep's x the distinct values, so every range and tick rule applies. Points
+/// without a surface (0 impedances) have no place on the axis and are left out.
+pub(crate) fn on_impedance_axis(
+    s: &Sweep,
+    points: &[CurvePoint],
+    log2: bool,
+) -> (Sweep, Vec<CurvePoint>) {
+    let at = |p: &CurvePoint| {
+        let n = p.impedances as f64;
+        if log2 { n.log2() } else { n }
+    };
+    let pts: Vec<CurvePoint> = points
+        .iter()
+        .filter(|p| p.impedances > 0)
+        .map(|p| CurvePoint {
+            x: at(p),
+            ..p.clone()
+        })
+        .collect();
+    let mut xs: Vec<f64> = pts.iter().map(|p| p.x).collect();
+    xs.sort_by(f64::total_cmp);
+    xs.dedup();
+    if xs.is_empty() {
+        xs.push(0.0);
+    }
+    (Sweep { x: xs, ..s.clone() }, pts)
+}
+
+/// How many x labels to ask plotters for: every point when there are few; on an
+/// impedance axis one per power of two.
 pub(crate) fn x_label_count(s: &Sweep) -> usize {
+    if s.x_axis == XAxis::Impedances {
+        let (x0, x1, _) = x_range(s);
+        return (x1.floor() - x0.ceil()) as usize + 1;
+    }
     if s.x.len() <= 8 { s.x.len() } else { 6 }
 }
 
 /// An x tick's text: integers where the sweep's x are integers (no 2.5 antennas: such a
-/// tick is left blank), otherwise plain decimals (0.02, never 2·10⁻²).
+/// tick is left blank), otherwise plain decimals (0.02, never 2·10⁻²); on an impedance
+/// axis (x = log₂ of the count) the powers of two, 2^x.
 pub(crate) fn x_tick_text(s: &Sweep, v: f64) -> String {
+    if s.x_axis == XAxis::Impedances {
+        return if (v - v.round()).abs() < 1e-9 {
+            format!("{}", 2f64.powi(v.round() as i32))
+        } else {
+            String::new()
+        };
+    }
     if s.x.iter().all(|x| x.fract() == 0.0) {
         if (v - v.round()).abs() < 1e-9 {
             format!("{}", v.round() as i64)
@@ -77,8 +121,28 @@ pub(crate) struct Frame {
 }
 
 impl Frame {
-    /// A figure's own axis: from 0 to [`y_max`].
+    /// A figure's own axis: from 0 to [`y_max`]; against the tunable impedances, the
+    /// band of the curves (the architectures differ by a few per cent, invisible from 0),
+    /// `headroom` − 1 of it above for the legend.
     pub(crate) fn of(s: &Sweep, points: &[CurvePoint], outage_top: f64, headroom: f64) -> Self {
+        if s.x_axis == XAxis::Impedances && !points.is_empty() {
+            let lo = points
+                .iter()
+                .map(|p| p.mean - p.stderr)
+                .fold(f64::INFINITY, f64::min);
+            let hi = points
+                .iter()
+                .map(|p| p.mean + p.stderr)
+                .fold(f64::NEG_INFINITY, f64::max);
+            let span = (hi - lo).max(1e-6 * hi.abs().max(1.0));
+            let y0 = (lo - 0.1 * span).max(0.0);
+            return Frame {
+                y_label: s.kind.y_label().to_string(),
+                y0,
+                y1: hi + (headroom - 1.0) * 2.0 * (hi - y0),
+                zero_line: false,
+            };
+        }
         Frame {
             y_label: s.kind.y_label().to_string(),
             y0: 0.0,
@@ -154,4 +218,68 @@ pub(crate) fn legend_corner(
         .min_by_key(|c| count(c.1, c.2))
         .map(|c| c.0)
         .unwrap_or(SeriesLabelPosition::LowerRight)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn point(series: usize, impedances: usize, mean: f64) -> CurvePoint {
+        CurvePoint {
+            series,
+            x: 1.0,
+            impedances,
+            mean,
+            stderr: 0.1,
+            feasible: 1.0,
+            count: 3,
+            ao_iterations: 2.0,
+            time_s: 0.1,
+        }
+    }
+
+    fn sweep() -> Sweep {
+        crate::sweep_file::parse(
+            "title = \"t\"\nkind = \"sum-rate\"\nx_axis = \"impedances\"\n[x]\nkey = \"group_size\"\nvalues = [1, 2]\n[[series]]\nlabel = \"a\"\nscheme = \"group\"\n",
+            "test",
+            "t",
+        )
+        .unwrap()
+    }
+
+    /// On the impedance axis the points sit at log₂ of their counts (or at the counts,
+    /// for pgfplots), points without a surface are left out, the sweep's x are the
+    /// distinct positions, ticks read the powers of two (blank between), one label per
+    /// power of two, and the y axis spans the curves, not 0.
+    #[test]
+    fn the_impedance_axis_places_points_ticks_and_range() {
+        let s = sweep();
+        let pts = [
+            point(0, 32, 9.0),
+            point(0, 64, 9.5),
+            point(1, 0, 5.0),
+            point(1, 1024, 10.0),
+        ];
+        let (log, at) = on_impedance_axis(&s, &pts, true);
+        assert_eq!(
+            at.iter().map(|p| p.x).collect::<Vec<_>>(),
+            vec![5.0, 6.0, 10.0]
+        );
+        assert_eq!(log.x, vec![5.0, 6.0, 10.0]);
+        let (lin, at) = on_impedance_axis(&s, &pts, false);
+        assert_eq!(lin.x, vec![32.0, 64.0, 1024.0]);
+        assert!(at.iter().all(|p| p.impedances > 0));
+        assert_eq!(x_tick_text(&log, 7.0), "128");
+        assert_eq!(x_tick_text(&log, 7.5), "");
+        assert_eq!(x_label_count(&log), 6);
+        let f = Frame::of(&log, &at, 1.05, 1.3);
+        // lo = 8.9, hi = 10.1: 0.1 of the span below, room for the legend above.
+        assert!((f.y0 - 8.78).abs() < 1e-9, "{}", f.y0);
+        assert!(f.y1 > 10.1 && f.y1 < 11.5, "{}", f.y1);
+        let swept = Sweep {
+            x_axis: XAxis::Swept,
+            ..s
+        };
+        assert_eq!(Frame::of(&swept, &at, 1.05, 1.3).y0, 0.0);
+    }
 }
