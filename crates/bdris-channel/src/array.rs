@@ -120,4 +120,18 @@ mod tests {
         assert_eq!(most_square(256), (16, 16));
         assert_eq!(most_square(60), (10, 6));
     }
+
+    /// A URA has n_y·n_z elements and is empty only without rows or columns.
+    #[test]
+    fn a_ura_counts_its_elements() {
+        let ura = |n_y, n_z| Ura {
+            n_y,
+            n_z,
+            axis_y: [0.0, 1.0, 0.0],
+            axis_z: [0.0, 0.0, 1.0],
+        };
+        assert_eq!((ura(6, 5).len(), ura(6, 5).is_empty()), (30, false));
+        assert!(ura(0, 5).is_empty() && ura(6, 0).is_empty());
+        assert_eq!(ura(1, 1).steering(&[1.0, 0.0, 0.0]).len(), 1);
+    }
 }

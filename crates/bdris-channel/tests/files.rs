@@ -165,6 +165,18 @@ fn scenario_errors_name_the_field() {
         let e = c.validate().unwrap_err().to_string();
         assert!(e.starts_with(&format!("links.{link}.path_loss_ref")), "{e}");
     }
+    // The boundaries: ρ₀ = 1 (0 dB at 1 m) and ζ = 0 (pure NLoS) are valid; ζ < 0 or
+    // NaN is an error naming the field.
+    let mut c = ScenarioConfig::preset(Preset::Default);
+    c.links.bs_ris.path_loss_ref = 1.0;
+    c.links.ris_user.rician_factor = 0.0;
+    assert!(c.validate().is_ok());
+    for bad in [-1.0, -1e-300, f64::NAN] {
+        let mut c = ScenarioConfig::preset(Preset::Default);
+        c.links.bs_user.rician_factor = bad;
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.starts_with("links.bs_user.rician_factor"), "{bad}: {e}");
+    }
     let mut c = ScenarioConfig::preset(Preset::Default);
     c.users = 0;
     assert!(c.validate().unwrap_err().to_string().starts_with("users"));

@@ -391,6 +391,60 @@ fn check_msg(dir: &Path) -> Msg<(usize, String)> {
             margin,
         );
     }
+    for fig in [18, 19] {
+        let Some(t) = read_csv(dir, fig)? else {
+            continue;
+        };
+        found += 1;
+        let curve = |label: &str| {
+            t.get(label)
+                .ok_or_else(|| format!("fig {fig}: curve `{label}` missing from the CSV"))
+        };
+        // Each family nests in itself as G doubles (groups of G in groups of 2G, paths of G
+        // in paths of 2G, a band or a stem set in a larger one), and the chain starts each
+        // point from the designs below it: never lower at a larger G.
+        for label in [
+            "group-connected",
+            "reciprocal group-connected",
+            "band-connected",
+            "stem-connected",
+            "forest-connected",
+        ] {
+            let pts = curve(label)?;
+            let margin = pts
+                .windows(2)
+                .map(|w| w[1].1 - w[0].1)
+                .fold(f64::INFINITY, f64::min);
+            c.check(
+                &format!("fig {fig}: {label} never falls as G grows"),
+                margin,
+            );
+        }
+        dominates(
+            &mut c,
+            fig,
+            &t,
+            "group-connected",
+            "reciprocal group-connected",
+        )?;
+        // arXiv 2502.16509: a band of half-width ≥ 2D − 1 = 5 (D = min(K, M) = 3) reaches
+        // the reciprocal fully-connected surface; here G = 8 and above against the last
+        // point of the reciprocal groups (G = L), within 1 %.
+        let band = curve("band-connected")?;
+        let rec = curve("reciprocal group-connected")?
+            .last()
+            .map(|p| p.1)
+            .ok_or_else(|| format!("fig {fig}: no reciprocal point"))?;
+        let margin = band
+            .iter()
+            .filter(|p| p.0 >= 8.0)
+            .map(|p| p.1 - 0.99 * rec)
+            .fold(f64::INFINITY, f64::min);
+        c.check(
+            &format!("fig {fig}: band-connected, G ≥ 8, within 1 % of reciprocal fully connected"),
+            margin,
+        );
+    }
     for fig in 3..=19 {
         paired_gains(&mut c, dir, fig)?;
     }
