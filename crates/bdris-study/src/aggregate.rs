@@ -430,7 +430,13 @@ mod tests {
         assert!(close(points[1].stderr, (0.08f64).sqrt() / 2f64.sqrt()));
         assert!(points.iter().all(|p| p.count == 2));
         let csv = std::fs::read_to_string(d.join("t.csv")).unwrap();
-        assert!(csv.lines().next().unwrap().contains(",mean_outage,stderr_outage,"), "{csv}");
+        assert!(
+            csv.lines()
+                .next()
+                .unwrap()
+                .contains(",mean_outage,stderr_outage,"),
+            "{csv}"
+        );
         let _ = std::fs::remove_dir_all(d);
     }
 
