@@ -83,36 +83,6 @@ pub(crate) fn stiefel_project(x: &CMat, z: &CMat, out: &mut CMat, s: &mut CMat) 
     matmul(fmut(out), Add, fref(x), fref(s), -one, SEQ);
 }
 
-#[cfg(test)]
-mod tests {
-    use super::super::sampling::gaussian_matrix;
-    use super::*;
-    use rand::SeedableRng;
-
-    #[test]
-    fn qf_is_the_unique_q_with_a_positive_r_diagonal() {
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
-        for (n, p) in [(1, 1), (6, 6), (20, 7), (64, 64)] {
-            let a = gaussian_matrix(&mut rng, n, p);
-            let q = qf(a.clone());
-            assert!(orthonormality_error(&q) <= 1e-13 * n as f64);
-            // R = Qᴴ A is upper triangular with a real positive diagonal.
-            let r = q.adjoint() * &a;
-            let scale = a.norm();
-            for j in 0..p {
-                assert!(r[(j, j)].re > 0.0 && r[(j, j)].im.abs() <= 1e-13 * scale);
-                for i in j + 1..p {
-                    assert!(
-                        r[(i, j)].norm() <= 1e-13 * scale,
-                        "R[{i},{j}] = {}",
-                        r[(i, j)]
-                    );
-                }
-            }
-        }
-    }
-}
-
 /// A⁻¹·R by faer's partial-pivoting LU (sequential: the same bits on any thread count),
 /// written over R; a singular A leaves non-finite entries, which every caller reads as
 /// "no point here".
@@ -144,4 +114,34 @@ pub(crate) fn product3(a: &CMat, b: &CMat, c: &CMat) -> CMat {
         SEQ,
     );
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::sampling::gaussian_matrix;
+    use super::*;
+    use rand::SeedableRng;
+
+    #[test]
+    fn qf_is_the_unique_q_with_a_positive_r_diagonal() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        for (n, p) in [(1, 1), (6, 6), (20, 7), (64, 64)] {
+            let a = gaussian_matrix(&mut rng, n, p);
+            let q = qf(a.clone());
+            assert!(orthonormality_error(&q) <= 1e-13 * n as f64);
+            // R = Qᴴ A is upper triangular with a real positive diagonal.
+            let r = q.adjoint() * &a;
+            let scale = a.norm();
+            for j in 0..p {
+                assert!(r[(j, j)].re > 0.0 && r[(j, j)].im.abs() <= 1e-13 * scale);
+                for i in j + 1..p {
+                    assert!(
+                        r[(i, j)].norm() <= 1e-13 * scale,
+                        "R[{i},{j}] = {}",
+                        r[(i, j)]
+                    );
+                }
+            }
+        }
+    }
 }
