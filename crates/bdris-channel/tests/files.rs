@@ -509,3 +509,33 @@ fn a_value_with_a_second_key_is_refused() {
     );
     c.set("r_min_mbps", "0.5").unwrap();
 }
+
+/// Array axes are normalized at validation: an axis scaled by 4 (exact in floating point)
+/// validates to the same unit vector, bit for bit, and gives the same channels; a zero or
+/// non-finite axis is an error naming the field.
+#[test]
+fn array_axes_are_normalized_or_refused() {
+    use bdris_channel::{Preset, ScenarioConfig};
+    let base = ScenarioConfig::preset(Preset::Default);
+    let unit = base.validate().unwrap();
+    let mut scaled = base.clone();
+    scaled.arrays.bs_axis = scaled.arrays.bs_axis.map(|v| 4.0 * v);
+    scaled.arrays.ris_axis_y = scaled.arrays.ris_axis_y.map(|v| 4.0 * v);
+    scaled.arrays.ris_axis_z = scaled.arrays.ris_axis_z.map(|v| 0.25 * v);
+    let s = scaled.validate().unwrap();
+    assert_eq!(s.bs_array().axis, unit.bs_array().axis);
+    assert_eq!(s.ris_array().axis_y, unit.ris_array().axis_y);
+    assert_eq!(s.ris_array().axis_z, unit.ris_array().axis_z);
+    let n = |a: [f64; 3]| (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+    assert!((n(s.bs_array().axis) - 1.0).abs() < 1e-15);
+    assert_eq!(
+        s.realize(3, 0).instance.g(),
+        unit.realize(3, 0).instance.g()
+    );
+    for bad in [[0.0; 3], [f64::NAN, 0.0, 0.0], [f64::INFINITY, 0.0, 0.0]] {
+        let mut c = base.clone();
+        c.arrays.ris_axis_z = bad;
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.starts_with("arrays.ris_axis_z"), "{bad:?}: {e}");
+    }
+}
