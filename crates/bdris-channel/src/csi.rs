@@ -90,6 +90,41 @@ mod tests {
         }
     }
 
+    /// The spectral norm is bound·u with u uniform (mean 1/2: 2000 draws, standard error
+    /// 0.0065, tolerance 0.03; the extremes are reached), and the direction is a
+    /// Hermitian one with eigenvalues of both signs (a GUE matrix of size 4 has both in
+    /// all but a few per cent of draws; a positive semidefinite one never does).
+    #[test]
+    fn hermitian_samples_spread_over_the_bound_with_both_signs() {
+        let mut rng = StreamRng::new(7, 3);
+        let draws = 2000;
+        let (mut sum, mut lo, mut hi, mut both) = (0.0, 1.0f64, 0.0f64, 0);
+        for _ in 0..draws {
+            let e = sample_hermitian_bounded(&mut rng, 4, 0.3).symmetric_eigenvalues();
+            let (min, max) = e
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                    (a.min(x), b.max(x))
+                });
+            let u = min.abs().max(max.abs()) / 0.3;
+            sum += u;
+            (lo, hi) = (lo.min(u), hi.max(u));
+            if min < 0.0 && max > 0.0 {
+                both += 1;
+            }
+        }
+        let mean = sum / draws as f64;
+        assert!(
+            (mean - 0.5).abs() < 0.03,
+            "mean spectral norm / bound {mean}"
+        );
+        assert!(lo < 0.01 && hi > 0.99, "range [{lo}, {hi}]");
+        assert!(
+            both as f64 > 0.9 * draws as f64,
+            "both signs in {both} of {draws}"
+        );
+    }
+
     #[test]
     fn error_bound_is_ratio_times_gain() {
         let h = CVec::from_vec(vec![C64::new(3.0, 0.0), C64::new(0.0, 4.0)]);
