@@ -272,6 +272,62 @@ mod tests {
         }
     }
 
+    /// Known answer: copied onto a band of half-width 2D − 1 = 5 (D = min(K, M) = 3), a
+    /// reciprocal design gives every user the same equivalent channel (1e-9 relative:
+    /// an LU solve of exact equations) and so the same evaluation; on a tree the copy is
+    /// only close (residual above 1e-3) but still a symmetric point of the tree's
+    /// manifold; a non-reciprocal architecture or a non-symmetric Θ gives no copy.
+    #[test]
+    fn a_copied_reciprocal_design_keeps_the_users_channels_where_the_graph_can() {
+        use bdris_manifold::Manifold;
+        let s = ScenarioConfig::preset(Preset::Default).validate().unwrap();
+        for seed in 1..=3 {
+            let inst = s.realize(seed, 0).instance;
+            let l = inst.l();
+            let theta =
+                bdris_manifold::SymmetricUnitary::new(l).nearest_point(&aligned_theta(&inst));
+            let from = initial_design(&inst, theta.clone());
+            let (copy, residual) = mapped_start(&inst, Architecture::Band(5), &from)
+                .unwrap()
+                .unwrap();
+            assert!(residual < 1e-9, "seed {seed}: residual {residual}");
+            let (h0, h1) = (
+                effective_channels(&inst, &theta),
+                effective_channels(&inst, &copy.theta),
+            );
+            for (a, b) in h0.iter().zip(&h1) {
+                assert!((a - b).norm() <= 1e-9 * a.norm(), "seed {seed}");
+            }
+            assert_eq!(
+                (copy.v0.clone(), copy.beta.clone()),
+                (from.v0.clone(), from.beta.clone())
+            );
+            let (tree, r) = mapped_start(&inst, Architecture::Tree, &from)
+                .unwrap()
+                .unwrap();
+            assert!(r > 1e-3, "seed {seed}: a tree copied a rank-3 action ({r})");
+            let m = Architecture::Tree.manifold(l).unwrap();
+            assert!(m.offmanifold(&tree.theta) < 1e-9, "seed {seed}");
+            assert_eq!(tree.theta, tree.theta.transpose());
+            for other in [
+                Architecture::FullyConnected,
+                Architecture::Reciprocal,
+                Architecture::GroupConnected(5),
+            ] {
+                assert!(
+                    mapped_start(&inst, other, &from).unwrap().is_none(),
+                    "{other:?}"
+                );
+            }
+            let skew = initial_design(&inst, aligned_theta(&inst));
+            assert!(
+                mapped_start(&inst, Architecture::Band(5), &skew)
+                    .unwrap()
+                    .is_none()
+            );
+        }
+    }
+
     /// Known answer: the per-user Θ is unitary and adds the reflected path coherently to
     /// the direct one along v₁, |v₁ᴴ h_m(Θ)| = |v₁ᴴ f_m| + σ₁(G)‖h_{r,m}‖, the top of the
     /// single-user bound ‖h_m‖ ≤ ‖f_m‖ + σ₁‖h_{r,m}‖ (1e-9 relative: one SVD and a few
