@@ -501,4 +501,143 @@ mod tests {
         }
         std::fs::remove_dir_all(&dir).ok();
     }
+
+    /// A results directory holding `figN/figN.csv` for each (fig, label, [(x, mean)]).
+    fn results(name: &str, figs: &[(u32, &[(&str, &[(f64, f64)])])]) -> std::path::PathBuf {
+        let dir = std::env::temp_dir().join(format!("bdris-trends-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        for (fig, curves) in figs {
+            let d = dir.join(format!("fig{fig}"));
+            std::fs::create_dir_all(&d).unwrap();
+            let rows: Vec<crate::figure_csv::Row> = curves
+                .iter()
+                .enumerate()
+                .flat_map(|(i, (label, pts))| {
+                    pts.iter().map(move |&(x, mean)| crate::figure_csv::Row {
+                        label: label.to_string(),
+                        scheme: "proposed".into(),
+                        point: crate::curve::CurvePoint {
+                            series: i,
+                            x,
+                            impedances: 0,
+                            mean,
+                            stderr: 0.1,
+                            feasible: 1.0,
+                            count: 3,
+                            ao_iterations: 2.0,
+                            time_s: 0.1,
+                        },
+                    })
+                })
+                .collect();
+            crate::figure_csv::write(
+                &d.join(format!("fig{fig}.csv")),
+                "mean_sum_rate_mbps",
+                "stderr_mbps",
+                &rows,
+            )
+            .unwrap();
+        }
+        dir
+    }
+
+    /// The claims read the CSVs and judge them by their margins: Fig. 6 (both curves grow
+    /// with P_max, the BD-RIS above the RIS at every x) held with the smallest margin,
+    /// broken where one point says otherwise; Fig. 5 grows with L; a figure not run is
+    /// skipped; a directory without any figure is an error.
+    #[test]
+    fn claims_are_judged_by_their_margins() {
+        let bd: &[(f64, f64)] = &[(20.0, 5.0), (30.0, 8.0), (40.0, 12.0)];
+        let ris: &[(f64, f64)] = &[(20.0, 4.0), (30.0, 7.5), (40.0, 11.0)];
+        let dir = results(
+            "held",
+            &[(
+                6,
+                &[("Opt.-BD-RIS", bd), ("Benchmark-1 (single-connected)", ris)],
+            )],
+        );
+        let (broken, out) = check(&dir).unwrap();
+        assert_eq!(broken, 0, "{out}");
+        assert!(
+            out.contains("held   fig 6: sum-rate grows with P_max (Opt.-BD-RIS): margin +7.0000"),
+            "{out}"
+        );
+        assert!(
+            out.contains(
+                "held   fig 6: Opt.-BD-RIS ≥ Benchmark-1 (single-connected): margin +0.5000"
+            ),
+            "{out}"
+        );
+        assert!(out.ends_with("3 claims held, 0 broken\n"), "{out}");
+        let worse: &[(f64, f64)] = &[(20.0, 4.0), (30.0, 8.25), (40.0, 3.0)];
+        let dir2 = results(
+            "broken",
+            &[
+                (
+                    6,
+                    &[
+                        ("Opt.-BD-RIS", bd),
+                        ("Benchmark-1 (single-connected)", worse),
+                    ],
+                ),
+                (
+                    5,
+                    &[("Opt.-BD-RIS, P_max = 30 dBm", &[(10.0, 8.0), (40.0, 9.0)])],
+                ),
+            ],
+        );
+        let (broken, out) = check(&dir2).unwrap();
+        assert_eq!(broken, 2, "{out}");
+        assert!(
+            out.contains(
+                "BROKEN fig 6: Opt.-BD-RIS ≥ Benchmark-1 (single-connected): margin -0.2500"
+            ),
+            "{out}"
+        );
+        assert!(out.contains("BROKEN fig 6: sum-rate grows with P_max (Benchmark-1 (single-connected)): margin -1.0000"), "{out}");
+        assert!(
+            out.contains(
+                "held   fig 5: sum-rate grows with L (Opt.-BD-RIS, P_max = 30 dBm): margin +1.0000"
+            ),
+            "{out}"
+        );
+        let empty = std::env::temp_dir().join(format!("bdris-trends-none-{}", std::process::id()));
+        std::fs::create_dir_all(&empty).unwrap();
+        assert!(check(&empty).is_err());
+        for d in [dir, dir2, empty] {
+            std::fs::remove_dir_all(d).ok();
+        }
+    }
+
+    /// Figs. 18–19: a family whose curve falls as G grows breaks its claim, by the drop.
+    #[test]
+    fn an_impedance_figure_curve_that_falls_is_broken() {
+        let up: &[(f64, f64)] = &[(1.0, 9.0), (2.0, 9.5), (4.0, 10.0)];
+        let dip: &[(f64, f64)] = &[(1.0, 9.0), (2.0, 9.7), (4.0, 9.6)];
+        let dir = results(
+            "impedances",
+            &[(
+                18,
+                &[
+                    ("group-connected", up),
+                    ("reciprocal group-connected", up),
+                    ("band-connected", up),
+                    ("stem-connected", dip),
+                    ("forest-connected", up),
+                ],
+            )],
+        );
+        let (broken, out) = check(&dir).unwrap();
+        assert!(
+            out.contains("BROKEN fig 18: stem-connected never falls as G grows: margin -0.1000"),
+            "{out}"
+        );
+        assert!(
+            out.contains("held   fig 18: band-connected never falls as G grows: margin +0.5000"),
+            "{out}"
+        );
+        // band at G ≥ 8: no such point here, so the minimum over none is +∞: held.
+        assert_eq!(broken, 1, "{out}");
+        std::fs::remove_dir_all(dir).ok();
+    }
 }
