@@ -502,8 +502,11 @@ mod tests {
         std::fs::remove_dir_all(&dir).ok();
     }
 
-    /// A results directory holding `figN/figN.csv` for each (fig, label, [(x, mean)]).
-    fn results(name: &str, figs: &[(u32, &[(&str, &[(f64, f64)])])]) -> std::path::PathBuf {
+    /// A curve: its label and (x, mean) points.
+    type Curve<'a> = (&'a str, &'a [(f64, f64)]);
+
+    /// A results directory holding `figN/figN.csv` for each (fig, curves).
+    fn results(name: &str, figs: &[(u32, &[Curve<'_>])]) -> std::path::PathBuf {
         let dir = std::env::temp_dir().join(format!("bdris-trends-{name}-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         for (fig, curves) in figs {
