@@ -1,5 +1,6 @@
 //! Each stage and full AO solves: default size (K = 3, M = 4, L = 30) and L = 64, 128,
-//! 256 (about 2 s per solve at the two largest).
+//! 256 (about 2 s per solve at the two largest); per seed; the surfaces beyond the paper
+//! at L = 64.
 
 use bdris_channel::{Preset, ScenarioConfig};
 use bdris_manifold::{ConjugateGradient, Settings, Unitary};
@@ -121,5 +122,42 @@ fn seeds(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, stages, seeds);
+/// The surfaces beyond the paper at L = 64 against the fully-connected one, seeds 1–5,
+/// default effort (a graph solve includes the reciprocal solve it copies from;
+/// docs/benchmarks.md). `cargo bench -p bdris-system --bench solve -- surfaces_l64`
+fn surfaces(c: &mut Criterion) {
+    use bdris_system::schemes::{Scheme, solve_scheme};
+    let mut g = c.benchmark_group("surfaces_l64");
+    // Solves of 0.1–3 s: ten of each (flat sampling), not criterion's 1 + 2 + … + 10.
+    g.sample_size(10)
+        .measurement_time(Duration::from_secs(5))
+        .sampling_mode(criterion::SamplingMode::Flat);
+    for scheme in [
+        Scheme::Proposed,
+        Scheme::Reciprocal,
+        Scheme::Tree,
+        Scheme::Band(2),
+        Scheme::Band(5),
+    ] {
+        for seed in 1..=5u64 {
+            let mut cfg = ScenarioConfig::preset(Preset::Default);
+            cfg.ris_elements = 64;
+            let inst = cfg.validate().unwrap().realize(seed, 0).instance;
+            let mut st = AoSettings::with_effort(Effort::Default);
+            st.seed = seed;
+            let id = BenchmarkId::new(scheme.name(), seed);
+            g.bench_with_input(id, &inst, |b, inst| {
+                b.iter(|| {
+                    black_box(matches!(
+                        solve_scheme(inst, scheme, &st).unwrap().outcome,
+                        bdris_system::Outcome::Solved(_)
+                    ))
+                })
+            });
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(benches, stages, seeds, surfaces);
 criterion_main!(benches);
