@@ -332,12 +332,9 @@ impl GraphConnected {
             x[(j, i)] = C64::new(coef[e], 0.0);
         }
         let theta = self.theta_of(&x);
+        let miss = (&theta * h - t).norm();
         let scale = t.norm();
-        let residual = if scale > 0.0 {
-            (&theta * h - t).norm() / scale
-        } else {
-            (&theta * h - t).norm()
-        };
+        let residual = if scale > 0.0 { miss / scale } else { miss };
         Ok(Mapping {
             theta,
             susceptances: x,

@@ -24,3 +24,23 @@ pub struct CurvePoint {
     /// Mean solve time, s.
     pub time_s: f64,
 }
+
+#[cfg(test)]
+impl CurvePoint {
+    /// A point for the tests of what reads points (CSV, plots, trends): curve `series` at
+    /// `x` with `impedances` and mean `mean`, standard error 0.125 (exact in binary), 3
+    /// realizations, all feasible.
+    pub(crate) fn sample(series: usize, x: f64, impedances: usize, mean: f64) -> Self {
+        CurvePoint {
+            series,
+            x,
+            impedances,
+            mean,
+            stderr: 0.125,
+            feasible: 1.0,
+            count: 3,
+            ao_iterations: 4.5,
+            time_s: 0.08,
+        }
+    }
+}

@@ -303,17 +303,7 @@ mod tests {
     use super::*;
 
     fn point(series: usize) -> CurvePoint {
-        CurvePoint {
-            series,
-            x: 20.0,
-            impedances: 900 + series,
-            mean: 6.5,
-            stderr: 0.125,
-            feasible: 1.0,
-            count: 3,
-            ao_iterations: 4.5,
-            time_s: 0.08,
-        }
+        CurvePoint::sample(series, 20.0, 900 + series, 6.5)
     }
 
     /// Labels with a comma, quotes and a newline read back as written (issue #30,

@@ -330,25 +330,29 @@ fn check(s: &Sweep) -> Result<(), String> {
     for (i, series) in s.series.iter().enumerate() {
         let what = format!("series {} (`{}`)", i + 1, series.label);
         // On a group-size axis the scheme is a family (group, group-reciprocal, forest,
-        // band, stem), made `FAMILY:G` at each x.
-        let schemes: Vec<String> = if s.x_key.as_deref() == Some(GROUP_SIZE) {
-            if !SIZED_FAMILIES.contains(&series.scheme.as_str()) {
-                return Err(format!(
-                    "{what}: x.key = \"{GROUP_SIZE}\" needs scheme = one of {} (it becomes FAMILY:G at each x, e.g. group:G)",
-                    SIZED_FAMILIES.map(|f| format!("\"{f}\"")).join(", ")
-                ));
-            }
-            s.x.iter()
-                .map(|x| format!("{}:{}", series.scheme, x.round().max(1.0) as usize))
-                .collect()
-        } else {
-            vec![series.scheme.clone()]
-        };
-        for scheme in &schemes {
-            scheme
-                .parse::<bdris_system::schemes::Scheme>()
-                .map_err(|e| format!("{what}: {e}"))?;
+        // band, stem), made `FAMILY:G` at each x (`Sweep::scheme_name_at`).
+        let sized = s.x_key.as_deref() == Some(GROUP_SIZE);
+        if sized && !SIZED_FAMILIES.contains(&series.scheme.as_str()) {
+            return Err(format!(
+                "{what}: x.key = \"{GROUP_SIZE}\" needs scheme = one of {} (it becomes FAMILY:G at each x, e.g. group:G)",
+                SIZED_FAMILIES.map(|f| format!("\"{f}\"")).join(", ")
+            ));
         }
+        let points: Vec<usize> = if sized {
+            (0..s.x.len()).collect()
+        } else {
+            vec![0]
+        };
+        // (point, scheme name, scheme) for each scheme the series solves.
+        let schemes = points
+            .into_iter()
+            .map(|xi| {
+                let name = s.scheme_name_at(i, xi);
+                name.parse::<bdris_system::schemes::Scheme>()
+                    .map(|scheme| (xi, name, scheme))
+                    .map_err(|e| format!("{what}: {e}"))
+            })
+            .collect::<Result<Vec<_>, String>>()?;
         let mut cfg = base.clone();
         for (k, v) in &series.set {
             cfg.set(k, v).map_err(|e| format!("{what}: set {e}"))?;
@@ -365,19 +369,13 @@ fn check(s: &Sweep) -> Result<(), String> {
                 .map_err(|e| format!("{what} at x = {}: {e}", crate::sweep::number_text(x)))?;
             // The surface must exist on this L (a group size that does not divide it):
             // on a group-size axis each x's own scheme (L does not move with x there).
-            let at_x: Vec<(f64, &String)> = if schemes.len() > 1 {
-                s.x.iter().copied().zip(&schemes).collect()
-            } else {
-                vec![(x, &schemes[0])]
-            };
-            for (xv, scheme) in at_x {
-                let parsed: bdris_system::schemes::Scheme =
-                    scheme.parse().map_err(|e| format!("{what}: {e}"))?;
-                if let Some(a) = parsed.surface() {
+            for (xi, name, scheme) in &schemes {
+                let at = if sized { s.x[*xi] } else { x };
+                if let Some(a) = scheme.surface() {
                     a.manifold(c.ris_elements).map_err(|e| {
                         format!(
-                            "{what}: `{scheme}` at x = {}: {e}",
-                            crate::sweep::number_text(xv)
+                            "{what}: `{name}` at x = {}: {e}",
+                            crate::sweep::number_text(at)
                         )
                     })?;
                 }

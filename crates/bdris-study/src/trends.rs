@@ -85,15 +85,18 @@ fn falls(c: &mut Claims, fig: u32, t: &Table, what: &str, prefix: &str) {
     }
 }
 
+/// The points of curve `label` of figure `fig`; a missing curve is an error naming it.
+fn curve<'a>(t: &'a Table, fig: u32, label: &str) -> Result<&'a [Row], String> {
+    t.get(label)
+        .map(Vec::as_slice)
+        .ok_or_else(|| format!("fig {fig}: curve `{label}` missing from the CSV"))
+}
+
 /// `a ≥ b` at every x; the margin is the smallest difference. Points are matched by x
 /// (a curve missing a point of the other breaks the claim, with the x named); a missing
 /// curve is an error.
 fn dominates(c: &mut Claims, fig: u32, t: &Table, a: &str, b: &str) -> Result<(), String> {
-    let curve = |name: &str| {
-        t.get(name)
-            .ok_or_else(|| format!("fig {fig}: curve `{name}` missing from the CSV"))
-    };
-    let (pa, pb) = (curve(a)?, curve(b)?);
+    let (pa, pb) = (curve(t, fig, a)?, curve(t, fig, b)?);
     let xs_a: Vec<f64> = pa.iter().map(|p| p.0).collect();
     let xs_b: Vec<f64> = pb.iter().map(|p| p.0).collect();
     if xs_a != xs_b {
@@ -347,10 +350,10 @@ fn check_msg(dir: &Path) -> Msg<(usize, String)> {
         // fully-connected surface is within a fraction of the non-reciprocal one; here
         // within 1 % at G = L.
         let last = |label: &str| {
-            t.get(label)
-                .and_then(|pts| pts.last())
+            curve(&t, 16, label)?
+                .last()
                 .map(|p| p.1)
-                .ok_or_else(|| format!("fig 16: curve `{label}` missing from the CSV"))
+                .ok_or_else(|| format!("fig 16: curve `{label}` has no points"))
         };
         let (full, rec) = (
             last("group-connected BD-RIS")?,
@@ -376,11 +379,10 @@ fn check_msg(dir: &Path) -> Msg<(usize, String)> {
         // arXiv 2502.16509: the band of half-width 2D − 1 (D = min(K, M) = 3) reaches
         // the reciprocal fully-connected optimum; here it copies the reciprocal design
         // exactly, so within 0.1 % of the chain's reciprocal curve at every P_max.
-        let curve = |label: &str| {
-            t.get(label)
-                .ok_or_else(|| format!("fig 17: curve `{label}` missing from the CSV"))
-        };
-        let (band, rec) = (curve("band:5 (177)")?, curve("reciprocal (528)")?);
+        let (band, rec) = (
+            curve(&t, 17, "band:5 (177)")?,
+            curve(&t, 17, "reciprocal (528)")?,
+        );
         let margin = band
             .iter()
             .zip(rec)
@@ -396,10 +398,6 @@ fn check_msg(dir: &Path) -> Msg<(usize, String)> {
             continue;
         };
         found += 1;
-        let curve = |label: &str| {
-            t.get(label)
-                .ok_or_else(|| format!("fig {fig}: curve `{label}` missing from the CSV"))
-        };
         // Each family nests in itself as G doubles (groups of G in groups of 2G, paths of G
         // in paths of 2G, a band or a stem set in a larger one), and the chain starts each
         // point from the designs below it: never lower at a larger G.
@@ -410,8 +408,7 @@ fn check_msg(dir: &Path) -> Msg<(usize, String)> {
             "stem-connected",
             "forest-connected",
         ] {
-            let pts = curve(label)?;
-            let margin = pts
+            let margin = curve(&t, fig, label)?
                 .windows(2)
                 .map(|w| w[1].1 - w[0].1)
                 .fold(f64::INFINITY, f64::min);
@@ -430,8 +427,8 @@ fn check_msg(dir: &Path) -> Msg<(usize, String)> {
         // arXiv 2502.16509: a band of half-width ≥ 2D − 1 = 5 (D = min(K, M) = 3) reaches
         // the reciprocal fully-connected surface; here G = 8 and above against the last
         // point of the reciprocal groups (G = L), within 1 %.
-        let band = curve("band-connected")?;
-        let rec = curve("reciprocal group-connected")?
+        let band = curve(&t, fig, "band-connected")?;
+        let rec = curve(&t, fig, "reciprocal group-connected")?
             .last()
             .map(|p| p.1)
             .ok_or_else(|| format!("fig {fig}: no reciprocal point"))?;
@@ -519,17 +516,7 @@ mod tests {
                     pts.iter().map(move |&(x, mean)| crate::figure_csv::Row {
                         label: label.to_string(),
                         scheme: "proposed".into(),
-                        point: crate::curve::CurvePoint {
-                            series: i,
-                            x,
-                            impedances: 0,
-                            mean,
-                            stderr: 0.1,
-                            feasible: 1.0,
-                            count: 3,
-                            ao_iterations: 2.0,
-                            time_s: 0.1,
-                        },
+                        point: crate::curve::CurvePoint::sample(i, x, 0, mean),
                     })
                 })
                 .collect();

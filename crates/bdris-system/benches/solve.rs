@@ -122,13 +122,18 @@ fn seeds(c: &mut Criterion) {
     }
 }
 
-/// The surfaces beyond the paper at L = 64 against the fully-connected one, seeds 1–5,
-/// default effort (a graph solve includes the reciprocal solve it copies from;
-/// docs/benchmarks.md). `cargo bench -p bdris-system --bench solve -- surfaces_l64`
+/// The channel seeds of the `surfaces_l64` group.
+const SURFACE_SEEDS: std::ops::RangeInclusive<u64> = 1..=5;
+
+/// The surfaces beyond the paper at L = 64 against the fully-connected one, one
+/// benchmark per scheme and seed of [`SURFACE_SEEDS`], default effort (a graph solve
+/// includes the reciprocal solve it copies from). Results: docs/benchmarks.md.
+/// `cargo bench -p bdris-system --bench solve -- surfaces_l64`
 fn surfaces(c: &mut Criterion) {
     use bdris_system::schemes::{Scheme, solve_scheme};
     let mut g = c.benchmark_group("surfaces_l64");
-    // Solves of 0.1–3 s: ten of each (flat sampling), not criterion's 1 + 2 + … + 10.
+    // Whole solves: ten samples of one solve each (flat sampling), not criterion's
+    // linear 1 + 2 + … + 10 solves per benchmark.
     g.sample_size(10)
         .measurement_time(Duration::from_secs(5))
         .sampling_mode(criterion::SamplingMode::Flat);
@@ -139,7 +144,7 @@ fn surfaces(c: &mut Criterion) {
         Scheme::Band(2),
         Scheme::Band(5),
     ] {
-        for seed in 1..=5u64 {
+        for seed in SURFACE_SEEDS {
             let mut cfg = ScenarioConfig::preset(Preset::Default);
             cfg.ris_elements = 64;
             let inst = cfg.validate().unwrap().realize(seed, 0).instance;

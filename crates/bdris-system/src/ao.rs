@@ -622,14 +622,7 @@ fn mapped_reciprocal(
     settings: &AoSettings,
     below: Option<Design>,
 ) -> Result<Option<MappedReciprocal>, SystemError> {
-    if !matches!(
-        settings.architecture,
-        Architecture::GroupReciprocal(_)
-            | Architecture::Tree
-            | Architecture::Forest(_)
-            | Architecture::Band(_)
-            | Architecture::Stem(_)
-    ) {
+    if !settings.architecture.copies_reciprocal(inst.l()) {
         return Ok(None);
     }
     let mut rec = settings.clone();

@@ -80,6 +80,21 @@ impl Architecture {
         )
     }
 
+    /// Whether a design of the reciprocal fully-connected surface can be copied onto this
+    /// one as a start ([`crate::starts::mapped_start`]): a reciprocal surface strictly
+    /// inside it whose network is a graph of admittances (reciprocal groups, tree,
+    /// forest, band, stem), in its canonical name on `l` elements.
+    pub fn copies_reciprocal(self, l: usize) -> bool {
+        matches!(
+            self.canonical(l),
+            Architecture::GroupReciprocal(_)
+                | Architecture::Tree
+                | Architecture::Forest(_)
+                | Architecture::Band(_)
+                | Architecture::Stem(_)
+        )
+    }
+
     /// The support of the network on `l` elements: which pairs of elements a tunable
     /// impedance joins (a self-loop: one to ground). For a reciprocal architecture it is
     /// the graph of its susceptance matrix B; for a non-reciprocal group-connected one the

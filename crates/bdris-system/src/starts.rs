@@ -214,14 +214,10 @@ pub fn mapped_start(
     from: &crate::Design,
 ) -> Result<Option<(crate::Design, f64)>, SystemError> {
     let l = inst.l();
-    let graph = match architecture.canonical(l) {
-        Architecture::GroupReciprocal(_)
-        | Architecture::Tree
-        | Architecture::Forest(_)
-        | Architecture::Band(_)
-        | Architecture::Stem(_) => architecture.support(l)?,
-        _ => return Ok(None),
-    };
+    if !architecture.copies_reciprocal(l) {
+        return Ok(None);
+    }
+    let graph = architecture.support(l)?;
     let theta = &from.theta;
     if theta.shape() != (l, l) || (theta - theta.transpose()).norm() > 1e-9 * (l as f64).sqrt() {
         return Ok(None);
@@ -276,7 +272,8 @@ mod tests {
     /// reciprocal design gives every user the same equivalent channel (1e-9 relative:
     /// an LU solve of exact equations) and so the same evaluation; on a tree the copy is
     /// only close (residual above 1e-3) but still a symmetric point of the tree's
-    /// manifold; a non-reciprocal architecture or a non-symmetric Θ gives no copy.
+    /// manifold; a non-reciprocal architecture or a non-symmetric Θ gives no copy. With
+    /// more antennas than users the RIS–user side is the one copied.
     #[test]
     fn a_copied_reciprocal_design_keeps_the_users_channels_where_the_graph_can() {
         use bdris_manifold::Manifold;
@@ -326,6 +323,31 @@ mod tests {
                     .is_none()
             );
         }
+        // More antennas than users (K = 6, M = 2): the copy maps the M columns of H_r, so
+        // D = 2 and the band of half-width 3 carries it exactly, that of half-width 1 (the
+        // tree) does not.
+        let mut cfg = ScenarioConfig::preset(Preset::Default);
+        cfg.set("bs_antennas", "6").unwrap();
+        cfg.set("users", "2").unwrap();
+        let inst = cfg.validate().unwrap().realize(4, 0).instance;
+        let theta =
+            bdris_manifold::SymmetricUnitary::new(inst.l()).nearest_point(&aligned_theta(&inst));
+        let from = initial_design(&inst, theta.clone());
+        let (copy, residual) = mapped_start(&inst, Architecture::Band(3), &from)
+            .unwrap()
+            .unwrap();
+        assert!(residual < 1e-9, "K > M: residual {residual}");
+        let (h0, h1) = (
+            effective_channels(&inst, &theta),
+            effective_channels(&inst, &copy.theta),
+        );
+        for (a, b) in h0.iter().zip(&h1) {
+            assert!((a - b).norm() <= 1e-9 * a.norm(), "K > M");
+        }
+        let (_, r) = mapped_start(&inst, Architecture::Tree, &from)
+            .unwrap()
+            .unwrap();
+        assert!(r > 1e-3, "K > M: a tree copied a rank-2 action ({r})");
     }
 
     /// Known answer: the per-user Θ is unitary and adds the reflected path coherently to

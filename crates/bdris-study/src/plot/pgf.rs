@@ -116,12 +116,9 @@ pub(super) fn picture(s: &Sweep, points: &[CurvePoint], frame: Option<&Frame>) -
     }
     // The legend where it hides the fewest points (as in the PNG and PDF).
     // (On an impedance axis, where the points sit on its log scale.)
-    let (log_s, log_pts) = super::style::on_impedance_axis(s, points, true);
-    let (s_at, pts_at) = if s.x_axis == crate::sweep::XAxis::Impedances {
-        (&log_s, &log_pts[..])
-    } else {
-        (s, points)
-    };
+    let log = (s.x_axis == crate::sweep::XAxis::Impedances)
+        .then(|| super::style::on_impedance_axis(s, points, true));
+    let (s_at, pts_at) = log.as_ref().map_or((s, points), |(ls, lp)| (ls, &lp[..]));
     let (x0, x1, _) = x_range(s_at);
     use plotters::prelude::SeriesLabelPosition as P;
     let pos = match legend_corner(pts_at, (x0, x1), (frame.y0, frame.y1)) {

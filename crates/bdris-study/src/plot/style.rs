@@ -225,17 +225,7 @@ mod tests {
     use super::*;
 
     fn point(series: usize, impedances: usize, mean: f64) -> CurvePoint {
-        CurvePoint {
-            series,
-            x: 1.0,
-            impedances,
-            mean,
-            stderr: 0.1,
-            feasible: 1.0,
-            count: 3,
-            ao_iterations: 2.0,
-            time_s: 0.1,
-        }
+        CurvePoint::sample(series, 1.0, impedances, mean)
     }
 
     fn sweep() -> Sweep {
@@ -273,9 +263,9 @@ mod tests {
         assert_eq!(x_tick_text(&log, 7.5), "");
         assert_eq!(x_label_count(&log), 6);
         let f = Frame::of(&log, &at, 1.05, 1.3);
-        // lo = 8.9, hi = 10.1: 0.1 of the span below, room for the legend above.
-        assert!((f.y0 - 8.78).abs() < 1e-9, "{}", f.y0);
-        assert!(f.y1 > 10.1 && f.y1 < 11.5, "{}", f.y1);
+        // lo = 8.875, hi = 10.125: 0.1 of the span below, room for the legend above.
+        assert!((f.y0 - 8.75).abs() < 1e-9, "{}", f.y0);
+        assert!(f.y1 > 10.125 && f.y1 < 11.5, "{}", f.y1);
         let swept = Sweep {
             x_axis: XAxis::Swept,
             ..s
