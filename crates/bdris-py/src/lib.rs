@@ -10,8 +10,10 @@ mod wait;
 use bdris_channel::{
     ErrorModel, Instance as RsInstance, Preset, Scenario as RsScenario, ScenarioConfig,
 };
+use bdris_system::design::DesignJson;
 use bdris_system::robustness::verify as rs_verify;
-use bdris_system::schemes::{Scheme, solve_scheme};
+use bdris_system::schemes::{Scheme, SchemeOutcome, solve_scheme};
+use bdris_system::solution_file::{InstanceSource, SolutionFile, SolveReport, SolveRun};
 use bdris_system::stage1::Stage1Engine;
 use bdris_system::stage3::BetaMode;
 use bdris_system::{
@@ -349,46 +351,62 @@ impl Instance {
 #[pyclass(module = "bdris", frozen)]
 #[derive(Clone)]
 struct Solution {
+    /// The design, parsed and checked.
     design: Design,
-    evaluation: Evaluation,
-    trace: serde_json::Value,
-    stats: serde_json::Value,
-    scheme: Scheme,
-    /// The error model it was made robust to.
-    error_model: ErrorModel,
+    /// Its solution file (the layout of `bdris solve --out`).
+    file: SolutionFile,
 }
 
 impl Solution {
-    fn from_solved(s: &Solved, scheme: Scheme, error_model: ErrorModel) -> Self {
-        let stats = s.stats();
+    /// The solution of solve `s` of `inst` (the instance it is evaluated on) by `scheme`
+    /// with settings `st` of `effort`, with its provenance sealed: `bdris solve --from`
+    /// re-solves its file.
+    fn from_solved(
+        s: &Solved,
+        inst: &RsInstance,
+        scheme: Scheme,
+        (st, effort): (&AoSettings, Effort),
+        api: &str,
+    ) -> Self {
+        let report = SolveReport::of_solve(inst, scheme, st, effort, s, Vec::new());
+        let source = InstanceSource::Api {
+            api: format!("Python {api}"),
+        };
         Solution {
             design: s.design.clone(),
-            evaluation: s.evaluation.clone(),
-            trace: serde_json::to_value(&s.trace).unwrap_or_default(),
-            stats,
-            scheme,
-            error_model,
+            file: SolutionFile::sealed(
+                &s.design,
+                report,
+                inst,
+                source,
+                st,
+                (env!("CARGO_PKG_VERSION"), "unknown"),
+            ),
         }
     }
 
-    fn json(&self) -> serde_json::Value {
-        let ev = &self.evaluation;
-        let common: Vec<f64> = ev.users.iter().map(|u| u.common_rate).collect();
-        let mut v = self
-            .design
-            .to_json_value(Some(common), Some(ev.sum_rate_bps_hz));
-        v["scheme"] = serde_json::json!(self.scheme.name());
-        v["tunable_impedances"] =
-            serde_json::json!(self.scheme.tunable_impedances(self.design.theta.nrows()));
-        v["error_model"] = serde_json::json!(self.error_model);
-        v["evaluation"] = serde_json::to_value(ev).unwrap_or_default();
-        if !self.trace.is_null() {
-            v["trace"] = self.trace.clone();
+    fn ev(&self) -> &Evaluation {
+        &self.file.report.evaluation
+    }
+
+    fn made_by(&self) -> Scheme {
+        self.file.report.scheme
+    }
+
+    fn robust_to(&self) -> ErrorModel {
+        self.file.report.error_model
+    }
+
+    /// A record of the solve's part of the report (`None` for a design read without it).
+    fn run_field<'py>(
+        &self,
+        py: Python<'py>,
+        f: impl FnOnce(&SolveRun) -> serde_json::Value,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        match &self.file.report.run {
+            Some(run) => json_to_py(py, &f(run)),
+            None => Ok(py.None().into_bound(py)),
         }
-        if !self.stats.is_null() {
-            v["stats"] = self.stats.clone();
-        }
-        v
     }
 }
 
@@ -421,44 +439,39 @@ impl Solution {
     /// The common-rate split r^c_m, bit/s/Hz.
     #[getter]
     fn common_rates<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<f64>> {
-        let c: Vec<f64> = self
-            .evaluation
-            .users
-            .iter()
-            .map(|u| u.common_rate)
-            .collect();
+        let c: Vec<f64> = self.ev().users.iter().map(|u| u.common_rate).collect();
         convert::reals_to_array(py, &c)
     }
 
     /// Per-user rates r^c_m + R^p_m, bit/s/Hz.
     #[getter]
     fn rates<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<f64>> {
-        let c: Vec<f64> = self.evaluation.users.iter().map(|u| u.rate).collect();
+        let c: Vec<f64> = self.ev().users.iter().map(|u| u.rate).collect();
         convert::reals_to_array(py, &c)
     }
 
     /// Worst-case sum-rate, bit/s/Hz.
     #[getter]
     fn sum_rate(&self) -> f64 {
-        self.evaluation.sum_rate_bps_hz
+        self.ev().sum_rate_bps_hz
     }
 
     /// Worst-case sum-rate, Mbit/s at the instance's bandwidth.
     #[getter]
     fn sum_rate_mbps(&self) -> f64 {
-        self.evaluation.sum_rate_mbps
+        self.ev().sum_rate_mbps
     }
 
     /// All constraints hold.
     #[getter]
     fn feasible(&self) -> bool {
-        self.evaluation.feasible
+        self.ev().feasible
     }
 
     /// The scheme that made it.
     #[getter]
     fn scheme(&self) -> String {
-        self.scheme.name()
+        self.made_by().name()
     }
 
     /// The circuit complexity of its surface: the number of tunable impedances (L for a
@@ -466,19 +479,20 @@ impl Solution {
     /// without a RIS), as `bdris solve --json` reports it.
     #[getter]
     fn tunable_impedances(&self) -> usize {
-        self.scheme.tunable_impedances(self.design.theta.nrows())
+        self.file.report.tunable_impedances
     }
 
-    /// The AO trace: one dict per iteration.
+    /// The AO trace: one dict per iteration (None for a design read without its solve).
     #[getter]
     fn trace<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        json_to_py(py, &self.trace)
+        self.run_field(py, |r| serde_json::to_value(&r.trace).unwrap_or_default())
     }
 
-    /// Where the time went: AO iterations, SDPs, CG iterations, stage times.
+    /// Where the time went: AO iterations, SDPs, CG iterations, stage times (None for a
+    /// design read without its solve).
     #[getter]
     fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        json_to_py(py, &self.stats)
+        self.run_field(py, |r| serde_json::to_value(&r.stats).unwrap_or_default())
     }
 
     /// The full evaluation (per-user rates, slacks, checks), as in `bdris solve --json`:
@@ -486,36 +500,70 @@ impl Solution {
     /// for a plain dict.
     #[getter]
     fn evaluation<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        record::record(py, "Evaluation", &self.evaluation)
+        record::record(py, "Evaluation", self.ev())
     }
 
-    /// The solution file (JSON), readable by `bdris` (e.g. the layout of `solve --out`).
+    /// The solution file (JSON) in the layout of `bdris solve --out`: the design, the
+    /// report (scheme, sum-rate, evaluation, and for a solve its options, trace and stats)
+    /// and, for a solve, the provenance that `bdris solve --from FILE` re-solves.
     fn to_json(&self) -> String {
-        serde_json::to_string_pretty(&self.json()).unwrap_or_default()
+        self.file.to_json_string()
     }
 
-    /// A solution from JSON (a file of `bdris solve --out`, or `to_json()`), checked
-    /// against `inst` and evaluated on it. `scheme` says how it was made (for verify:
-    /// `non-robust` designs were made for ϱ = 0).
+    /// A solution from JSON (a file of `bdris solve --out`, `to_json()`, or a design
+    /// `{"theta", "v0", "v", "beta"}` alone), checked against `inst` and evaluated on it.
+    /// `scheme` says how it was made (for verify: `non-robust` designs were made for
+    /// ϱ = 0); default: the file's, else `proposed`. A file evaluated on `inst` to other
+    /// numbers than it holds keeps its solve's report (options, trace, stats) but not its
+    /// provenance, which describes another instance.
     #[staticmethod]
-    #[pyo3(signature = (text, inst, scheme = "proposed"))]
-    fn from_json(text: &str, inst: &Instance, scheme: &str) -> PyResult<Self> {
+    #[pyo3(signature = (text, inst, scheme = None))]
+    fn from_json(text: &str, inst: &Instance, scheme: Option<&str>) -> PyResult<Self> {
         let design = Design::from_json_str(text, &inst.inner, "solution").map_err(value_error)?;
         let evaluation = rs_evaluate(&inst.inner, &design).map_err(value_error)?;
-        Ok(Solution {
-            design,
-            evaluation,
-            trace: serde_json::Value::Null,
-            stats: serde_json::Value::Null,
-            scheme: scheme.parse().map_err(value_error)?,
-            error_model: inst.inner.params().error_model,
-        })
+        let given: Option<Scheme> = scheme.map(str::parse).transpose().map_err(value_error)?;
+        let model = inst.inner.params().error_model;
+        let l = inst.inner.l();
+        let file = match SolutionFile::from_json_str(text, "solution") {
+            Ok(mut f) => {
+                if let Some(g) = given.filter(|g| *g != f.report.scheme) {
+                    return Err(value_error(format!(
+                        "scheme: `{}` given, the file says `{}`",
+                        g.name(),
+                        f.report.scheme.name()
+                    )));
+                }
+                if f.report.evaluation != evaluation {
+                    let mut r = SolveReport::of_evaluation(f.report.scheme, l, model, &evaluation);
+                    r.run = f.report.run.take();
+                    f.report = r;
+                    f.provenance = None;
+                    let common = evaluation.users.iter().map(|u| u.common_rate);
+                    f.design = DesignJson::of(&design, Some(common.collect()));
+                }
+                f
+            }
+            Err(_) => SolutionFile {
+                design: DesignJson::of(
+                    &design,
+                    Some(evaluation.users.iter().map(|u| u.common_rate).collect()),
+                ),
+                report: SolveReport::of_evaluation(
+                    given.unwrap_or(Scheme::Proposed),
+                    l,
+                    model,
+                    &evaluation,
+                ),
+                provenance: None,
+            },
+        };
+        Ok(Solution { design, file })
     }
 
     /// The error model the design is robust to (`covariance` or `vector`).
     #[getter]
     fn error_model(&self) -> String {
-        self.error_model.name().into()
+        self.robust_to().name().into()
     }
 
     /// Equal when the designs, their evaluations, schemes and error models are, bit for
@@ -524,9 +572,9 @@ impl Solution {
         other.cast::<Solution>().is_ok_and(|o| {
             let o = o.get();
             o.design == self.design
-                && o.evaluation == self.evaluation
-                && o.scheme == self.scheme
-                && o.error_model == self.error_model
+                && o.ev() == self.ev()
+                && o.made_by() == self.made_by()
+                && o.robust_to() == self.robust_to()
         })
     }
 
@@ -541,34 +589,19 @@ impl Solution {
     /// The unpickler's constructor.
     #[staticmethod]
     fn _restore(text: &str) -> PyResult<Self> {
-        let v: serde_json::Value = serde_json::from_str(text).map_err(value_error)?;
-        let field = |k: &str| v.get(k).cloned().unwrap_or(serde_json::Value::Null);
+        let file = SolutionFile::from_json_str(text, "solution").map_err(value_error)?;
         Ok(Solution {
-            design: Design::from_json_str_alone(text, "solution").map_err(value_error)?,
-            evaluation: serde_json::from_value(field("evaluation"))
-                .map_err(|e| value_error(format!("evaluation: {e}")))?,
-            trace: field("trace"),
-            stats: field("stats"),
-            scheme: field("scheme")
-                .as_str()
-                .unwrap_or_default()
-                .parse()
-                .map_err(value_error)?,
-            error_model: serde_json::from_value(field("error_model"))
-                .map_err(|e| value_error(format!("error_model: {e}")))?,
+            design: file.design.to_design_alone().map_err(value_error)?,
+            file,
         })
     }
 
     fn __repr__(&self) -> String {
         format!(
             "Solution(scheme='{}', sum_rate={:.6} bit/s/Hz, feasible={})",
-            self.scheme.name(),
-            self.evaluation.sum_rate_bps_hz,
-            if self.evaluation.feasible {
-                "True"
-            } else {
-                "False"
-            }
+            self.made_by().name(),
+            self.ev().sum_rate_bps_hz,
+            if self.ev().feasible { "True" } else { "False" }
         )
     }
 }
@@ -590,7 +623,7 @@ fn settings(
     beta_mode: Option<&str>,
     max_outer: usize,
     starts: Option<usize>,
-) -> PyResult<(Scheme, AoSettings)> {
+) -> PyResult<(Scheme, AoSettings, Effort)> {
     let effort: Effort = effort.parse().map_err(value_error)?;
     let stage1 = stage1
         .map(str::parse::<Stage1Engine>)
@@ -603,7 +636,7 @@ fn settings(
         .map_err(value_error)?;
     let st = AoSettings::from_options(effort, stage1, beta_mode, max_outer, starts, seed_of(seed)?)
         .map_err(value_error)?;
-    Ok((scheme, st))
+    Ok((scheme, st, effort))
 }
 
 fn with_model(inst: &RsInstance, error_model: Option<ErrorModel>) -> PyResult<RsInstance> {
@@ -674,23 +707,21 @@ fn solve(
     stage1: Option<&str>,
 ) -> PyResult<Solution> {
     let seed = seed.unwrap_or(inst.seed.unwrap_or(1).into());
-    let (scheme, st) = settings(scheme, seed, (effort, stage1), beta_mode, max_outer, starts)?;
+    let (scheme, st, effort) =
+        settings(scheme, seed, (effort, stage1), beta_mode, max_outer, starts)?;
     let inst = with_model(&inst.inner, model_option(error_model)?)?;
-    let out = py.detach(|| run(&inst, scheme, &st));
-    match out.map_err(value_error)? {
-        Outcome::Solved(s) => Ok(Solution::from_solved(&s, scheme, inst.params().error_model)),
+    let res = py.detach(|| solve_scheme(&inst, scheme, &st));
+    let res = res.map_err(value_error)?;
+    match res.outcome {
+        Outcome::Solved(s) => Ok(Solution::from_solved(
+            &s,
+            &res.evaluated_on,
+            scheme,
+            (&st, effort),
+            "bdris.solve",
+        )),
         Outcome::Infeasible(i) => Err(infeasible(py, &i)),
     }
-}
-
-/// The outcome of `scheme` on `inst`, evaluated as the CLI evaluates it (no-RIS designs
-/// are judged without the surface).
-fn run(
-    inst: &RsInstance,
-    scheme: Scheme,
-    st: &AoSettings,
-) -> Result<Outcome, bdris_system::SystemError> {
-    Ok(solve_scheme(inst, scheme, st)?.outcome)
 }
 
 /// Solves every instance of `instances` (a list, a generator, any iterable of Instance)
@@ -716,7 +747,7 @@ fn solve_many<'py>(
     stage1: Option<&str>,
     progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyList>> {
-    let (scheme, st) = settings(
+    let (scheme, st, effort) = settings(
         scheme,
         seed.unwrap_or(1),
         (effort, stage1),
@@ -766,7 +797,7 @@ fn solve_many<'py>(
                     }
                     let mut st = st.clone();
                     st.seed = *s;
-                    let out = run(i, scheme, &st);
+                    let out = solve_scheme(i, scheme, &st).map(|r| (r, st));
                     done.fetch_add(1, Ordering::SeqCst);
                     Some(out)
                 })
@@ -774,16 +805,35 @@ fn solve_many<'py>(
         },
     );
     let mut items = Vec::with_capacity(outs.len());
-    for (o, (inst, _)) in outs.into_iter().zip(&insts) {
+    for o in outs {
         items.push(match o {
             None => py.None().into_bound(py),
             Some(o) => match o.map_err(value_error)? {
-                Outcome::Solved(s) => Bound::new(
+                (
+                    SchemeOutcome {
+                        outcome: Outcome::Solved(s),
+                        evaluated_on,
+                        ..
+                    },
+                    st,
+                ) => Bound::new(
                     py,
-                    Solution::from_solved(&s, scheme, inst.params().error_model),
+                    Solution::from_solved(
+                        &s,
+                        &evaluated_on,
+                        scheme,
+                        (&st, effort),
+                        "bdris.solve_many",
+                    ),
                 )?
                 .into_any(),
-                Outcome::Infeasible(i) => infeasible(py, &i).value(py).clone().into_any(),
+                (
+                    SchemeOutcome {
+                        outcome: Outcome::Infeasible(i),
+                        ..
+                    },
+                    _,
+                ) => infeasible(py, &i).value(py).clone().into_any(),
             },
         });
     }
@@ -804,7 +854,7 @@ fn design_of(
     if let Ok(s) = design.cast::<Solution>() {
         let s = s.get();
         s.design.check(inst).map_err(value_error)?;
-        return Ok((s.design.clone(), s.scheme, s.error_model));
+        return Ok((s.design.clone(), s.made_by(), s.robust_to()));
     }
     let d = design.cast::<PyDict>().map_err(|_| {
         value_error("design: expected a bdris.Solution or a dict with theta, v0, V and beta")

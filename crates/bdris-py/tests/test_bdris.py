@@ -211,6 +211,51 @@ def test_solution_json_round_trip():
     assert sol.stats["ao_iterations"] == len(sol.trace) - 1
 
 
+def test_python_and_cli_write_one_solution_file():
+    """`Solution.to_json()` has the layout of `bdris solve --out` (the same keys, the same
+    provenance fields) and `bdris solve --from` re-solves it to the same design; reading
+    a file takes its scheme, and a conflicting one is refused."""
+    inst = realize(5, ris_elements=8)
+    sol = bdris.solve(inst, scheme="b1", effort="fast", seed=5)
+    with tempfile.TemporaryDirectory() as d:
+        ip, op, pp = (os.path.join(d, n) for n in ["inst.json", "cli.json", "py.json"])
+        inst.save(ip)
+        subprocess.run(
+            [os.environ["BDRIS_BIN"], "solve", "--instance", ip, "--seed", "5",
+             "--scheme", "b1", "--effort", "fast", "--out", op],
+            check=True,
+            capture_output=True,
+        )
+        with open(op) as f:
+            cli = json.load(f)
+        py = json.loads(sol.to_json())
+        assert set(py) == set(cli)
+        assert set(py["provenance"]) == set(cli["provenance"])
+        assert py["provenance"]["solver"] == cli["provenance"]["solver"]
+        assert py["provenance"]["instance"] == {"api": "Python bdris.solve"}
+        assert py["theta"] == cli["theta"] and py["evaluation"] == cli["evaluation"]
+        with open(pp, "w") as f:
+            f.write(sol.to_json())
+        out = subprocess.run(
+            [os.environ["BDRIS_BIN"], "solve", "--json", "--from", pp],
+            check=True,
+            capture_output=True,
+            text=True,
+        )
+        assert json.loads(out.stdout)["reproduces"]["same_design"] is True
+    back = bdris.Solution.from_json(json.dumps(cli), inst)
+    assert back.scheme == "b1" and back == sol
+    rates = [[r["sum_rate_bps_hz"] for r in x.trace] for x in (back, sol)]
+    assert rates[0] == rates[1]
+    with pytest.raises(ValueError, match="scheme"):
+        bdris.Solution.from_json(json.dumps(cli), inst, scheme="proposed")
+    # A design alone reads too, with the scheme given (default proposed) and no solve.
+    bare = {k: cli[k] for k in ["theta", "v0", "v", "beta"]}
+    alone = bdris.Solution.from_json(json.dumps(bare), inst, scheme="b1")
+    assert alone == sol and alone.trace is None and alone.stats is None
+    assert "provenance" not in json.loads(alone.to_json())
+
+
 def test_cli_exports_read_in_numpy_and_matlab_format():
     """`bdris solve --export x.npz --export x.mat`: numpy.load and scipy.io.loadmat read
     the same design as the JSON solution file, in the documented layout."""

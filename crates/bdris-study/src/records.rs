@@ -55,15 +55,8 @@ pub fn definition_hash(sweep_json: &str) -> String {
     fnv1a(sweep_json.as_bytes())
 }
 
-/// FNV-1a (64 bits) of some bytes, as 16 hex digits.
-pub fn fnv1a(bytes: &[u8]) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for &b in bytes {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0100_0000_01b3);
-    }
-    format!("{h:016x}")
-}
+/// FNV-1a (64 bits) of some bytes, as 16 hex digits (the solution file's hash).
+pub use bdris_system::solution_file::fnv1a;
 
 /// Checks that every record belongs to the sweep of hash `hash` and lies inside its task
 /// set (`in_range`); the error names the file and what differs.

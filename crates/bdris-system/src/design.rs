@@ -20,16 +20,20 @@ pub struct Design {
     pub theta: CMat,
 }
 
-/// File layout; other report fields (evaluation, trace) may follow and are ignored on read.
-#[derive(Serialize, Deserialize)]
-struct DesignFile {
+/// A design in its JSON layout (`v0`, `v`, `beta`, `theta`, optionally `common_rates`
+/// and `sum_rate_bps_hz`): the part of a solution file that holds the design. Other
+/// report fields (evaluation, trace) may follow and are ignored on read.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DesignJson {
     v0: CVecJson,
     v: CMatJson,
     beta: Vec<f64>,
     theta: CMatJson,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     common_rates: Option<Vec<f64>>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// Written by [`Design::to_json_value`] when asked; never read (the sum-rate of a
+    /// file is its report's).
+    #[serde(default, skip_deserializing, skip_serializing_if = "Option::is_none")]
     sum_rate_bps_hz: Option<f64>,
 }
 
@@ -118,17 +122,9 @@ impl Design {
 
     /// Parses a design from JSON, checking it against `inst`.
     pub fn from_json_str(text: &str, inst: &Instance, what: &str) -> Result<Self, SystemError> {
-        let f: DesignFile =
+        let f: DesignJson =
             serde_json::from_str(text).map_err(|e| SystemError::invalid(what, e.to_string()))?;
-        let (k, l, m) = (inst.k(), inst.l(), inst.m());
-        let d = Design {
-            v0: f.v0.to_vec("v0", k)?,
-            v: f.v.to_rows("v", m, k)?,
-            beta: f.beta,
-            theta: f.theta.to_mat("theta", l, l)?,
-        };
-        d.check(inst)?;
-        Ok(d)
+        f.to_design(inst)
     }
 
     /// A design file read without an instance: its sizes are its own (K from v₀, M from
@@ -147,28 +143,9 @@ impl Design {
     /// assert_eq!(Design::from_json_str_alone(&text, "mem").unwrap(), d);
     /// ```
     pub fn from_json_str_alone(text: &str, what: &str) -> Result<Self, SystemError> {
-        let f: DesignFile =
+        let f: DesignJson =
             serde_json::from_str(text).map_err(|e| SystemError::invalid(what, e.to_string()))?;
-        let (k, m, l) = (f.v0.re.len(), f.v.re.len(), f.theta.re.len());
-        let d = Design {
-            v0: f.v0.to_vec("v0", k)?,
-            v: f.v.to_rows("v", m, k)?,
-            beta: f.beta,
-            theta: f.theta.to_mat("theta", l, l)?,
-        };
-        if d.beta.len() != m {
-            return Err(SystemError::invalid(
-                "beta",
-                format!(
-                    "expected {m} entries (one per row of v), found {}",
-                    d.beta.len()
-                ),
-            ));
-        }
-        if let Some(i) = d.beta.iter().position(|b| !b.is_finite()) {
-            return Err(SystemError::invalid(format!("beta[{i}]"), "must be finite"));
-        }
-        Ok(d)
+        f.to_design_alone()
     }
 
     /// Reads a design file.
@@ -185,14 +162,66 @@ impl Design {
         common_rates: Option<Vec<f64>>,
         sum_rate: Option<f64>,
     ) -> serde_json::Value {
-        let f = DesignFile {
-            v0: CVecJson::from_vec(&self.v0),
-            v: CMatJson::from_rows(&self.v),
-            beta: self.beta.clone(),
-            theta: CMatJson::from_mat(&self.theta),
-            common_rates,
-            sum_rate_bps_hz: sum_rate,
-        };
+        let mut f = DesignJson::of(self, common_rates);
+        f.sum_rate_bps_hz = sum_rate;
         serde_json::to_value(f).expect("design serialization cannot fail")
+    }
+}
+
+impl DesignJson {
+    /// `d` in its JSON layout, with the common-rate split if given.
+    pub fn of(d: &Design, common_rates: Option<Vec<f64>>) -> Self {
+        DesignJson {
+            v0: CVecJson::from_vec(&d.v0),
+            v: CMatJson::from_rows(&d.v),
+            beta: d.beta.clone(),
+            theta: CMatJson::from_mat(&d.theta),
+            common_rates,
+            sum_rate_bps_hz: None,
+        }
+    }
+
+    /// The common-rate split, if the file has one.
+    pub fn common_rates(&self) -> Option<&[f64]> {
+        self.common_rates.as_deref()
+    }
+
+    /// The design, checked against `inst` (sizes, finite entries).
+    pub fn to_design(&self, inst: &Instance) -> Result<Design, SystemError> {
+        let (k, l, m) = (inst.k(), inst.l(), inst.m());
+        let d = Design {
+            v0: self.v0.to_vec("v0", k)?,
+            v: self.v.to_rows("v", m, k)?,
+            beta: self.beta.clone(),
+            theta: self.theta.to_mat("theta", l, l)?,
+        };
+        d.check(inst)?;
+        Ok(d)
+    }
+
+    /// The design with its own sizes (K from v₀, M from the rows of v, L from Θ), checked
+    /// to agree with each other and every entry finite: [`DesignJson::to_design`]
+    /// without an instance.
+    pub fn to_design_alone(&self) -> Result<Design, SystemError> {
+        let (k, m, l) = (self.v0.re.len(), self.v.re.len(), self.theta.re.len());
+        let d = Design {
+            v0: self.v0.to_vec("v0", k)?,
+            v: self.v.to_rows("v", m, k)?,
+            beta: self.beta.clone(),
+            theta: self.theta.to_mat("theta", l, l)?,
+        };
+        if d.beta.len() != m {
+            return Err(SystemError::invalid(
+                "beta",
+                format!(
+                    "expected {m} entries (one per row of v), found {}",
+                    d.beta.len()
+                ),
+            ));
+        }
+        if let Some(i) = d.beta.iter().position(|b| !b.is_finite()) {
+            return Err(SystemError::invalid(format!("beta[{i}]"), "must be finite"));
+        }
+        Ok(d)
     }
 }

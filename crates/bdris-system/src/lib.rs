@@ -52,6 +52,7 @@ mod names;
 pub mod outcome;
 pub mod robustness;
 pub mod schemes;
+pub mod solution_file;
 pub mod stage1;
 mod stage1_sdr;
 mod stage1_socp;

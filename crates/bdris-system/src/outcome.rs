@@ -5,11 +5,11 @@ use crate::design::Design;
 use crate::eval::Evaluation;
 use crate::feasibility::Infeasibility;
 use crate::stage3::Stage3Outcome;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::time::Duration;
 
 /// One row of the convergence trace.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TraceRow {
     /// Outer iteration (0 = the feasible start).
     pub iteration: usize,
@@ -68,10 +68,10 @@ pub struct Solved {
 }
 
 /// One start of a solve and where it ended.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct StartResult {
-    /// The start.
-    #[serde(serialize_with = "display")]
+    /// The start, by its [`Display`](std::fmt::Display) name.
+    #[serde(serialize_with = "display", deserialize_with = "parsed")]
     pub kind: StartKind,
     /// The worst-case sum-rate it ended at (bit/s/Hz), `None` if it found no feasible
     /// design.
@@ -82,6 +82,49 @@ pub struct StartResult {
 
 fn display<S: serde::Serializer>(k: &StartKind, s: S) -> Result<S::Ok, S::Error> {
     s.collect_str(k)
+}
+
+fn parsed<'de, D: serde::Deserializer<'de>>(d: D) -> Result<StartKind, D::Error> {
+    String::deserialize(d)?
+        .parse()
+        .map_err(serde::de::Error::custom)
+}
+
+/// Where the time went in a solve, for the start that won (the other starts and nested
+/// solves are in `elapsed_s` and the `*_all_starts` counts): the `stats` of
+/// `bdris solve --json`, of a solution file and of the Python `Solution`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SolveStats {
+    /// AO iterations of the start that won.
+    pub ao_iterations: usize,
+    /// SDP solves of the start that won.
+    pub sdp_solves: usize,
+    /// SDP solves of every start and nested solve.
+    pub sdp_solves_all_starts: usize,
+    /// SOCP solves of the start that won.
+    pub socp_solves: usize,
+    /// SOCP solves of every start and nested solve.
+    pub socp_solves_all_starts: usize,
+    /// Stage-1 time over the trace, s.
+    pub stage1_s: f64,
+    /// Stage-2 time over the trace, s.
+    pub stage2_s: f64,
+    /// Stage-3 time over the trace, s.
+    pub stage3_s: f64,
+    /// CG iterations of Stage 3 over the trace.
+    pub cg_iterations: usize,
+    /// Cost evaluations of Stage 3's CG over the trace (line-search trials included).
+    pub cost_evaluations: usize,
+    /// Wall-clock time of the whole solve, s.
+    pub elapsed_s: f64,
+    /// The start the design came from, by its display name.
+    pub start: String,
+    /// Every start with the sum-rate it ended at.
+    pub starts: Vec<StartResult>,
+    /// `starts.len()`.
+    pub starts_run: usize,
+    /// [`Solved::start_spread`], bit/s/Hz.
+    pub start_sum_rate_spread_bps_hz: f64,
 }
 
 impl Solved {
@@ -95,29 +138,27 @@ impl Solved {
         if hi >= lo { hi - lo } else { 0.0 }
     }
 
-    /// Where the time went, for the start that won (the other starts and a nested
-    /// Benchmark-1 solve are in `elapsed_s` and `sdp_solves_all_starts`): AO iterations,
-    /// SDPs, stage times, CG iterations and cost evaluations, as JSON (the `stats` of
-    /// `bdris solve --json` and of the Python `Solution`).
-    pub fn stats(&self) -> serde_json::Value {
+    /// Where the time went, for the start that won: AO iterations, solves, stage times,
+    /// CG iterations and cost evaluations ([`SolveStats`]).
+    pub fn stats(&self) -> SolveStats {
         let sum = |f: fn(&TraceRow) -> f64| self.trace.iter().map(f).sum::<f64>();
-        serde_json::json!({
-            "ao_iterations": self.trace.len().saturating_sub(1),
-            "sdp_solves": self.sdp_solves,
-            "sdp_solves_all_starts": self.sdp_solves_all_starts,
-            "socp_solves": self.socp_solves,
-            "socp_solves_all_starts": self.socp_solves_all_starts,
-            "stage1_s": sum(|r| r.stage1_s),
-            "stage2_s": sum(|r| r.stage2_s),
-            "stage3_s": sum(|r| r.stage3_s),
-            "cg_iterations": self.trace.iter().map(|r| r.stage3_iterations).sum::<usize>(),
-            "cost_evaluations": self.trace.iter().map(|r| r.stage3_cost_evaluations).sum::<usize>(),
-            "elapsed_s": self.elapsed.as_secs_f64(),
-            "start": self.start.to_string(),
-            "starts": self.starts,
-            "starts_run": self.starts.len(),
-            "start_sum_rate_spread_bps_hz": self.start_spread(),
-        })
+        SolveStats {
+            ao_iterations: self.trace.len().saturating_sub(1),
+            sdp_solves: self.sdp_solves,
+            sdp_solves_all_starts: self.sdp_solves_all_starts,
+            socp_solves: self.socp_solves,
+            socp_solves_all_starts: self.socp_solves_all_starts,
+            stage1_s: sum(|r| r.stage1_s),
+            stage2_s: sum(|r| r.stage2_s),
+            stage3_s: sum(|r| r.stage3_s),
+            cg_iterations: self.trace.iter().map(|r| r.stage3_iterations).sum(),
+            cost_evaluations: self.trace.iter().map(|r| r.stage3_cost_evaluations).sum(),
+            elapsed_s: self.elapsed.as_secs_f64(),
+            start: self.start.to_string(),
+            starts: self.starts.clone(),
+            starts_run: self.starts.len(),
+            start_sum_rate_spread_bps_hz: self.start_spread(),
+        }
     }
 }
 
@@ -214,6 +255,74 @@ impl std::fmt::Display for StartKind {
             StartKind::StrongestUser => f.write_str("strongest user"),
             StartKind::Continuation => f.write_str("lower-power design"),
             StartKind::MappedReciprocal => f.write_str("reciprocal design on the graph"),
+        }
+    }
+}
+
+impl std::str::FromStr for StartKind {
+    type Err = crate::SystemError;
+    /// Reads a start back from its [`Display`](std::fmt::Display) name.
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let numbered = |prefix: &str| s.strip_prefix(prefix).and_then(|k| k.parse().ok());
+        Ok(match s {
+            "identity" => StartKind::Identity,
+            "given" => StartKind::Given,
+            "single-connected design" => StartKind::SingleConnected,
+            "warm start" => StartKind::Warm,
+            "smaller-architecture design" => StartKind::SmallerArchitecture,
+            "channel-aligned" => StartKind::Aligned,
+            "strongest user" => StartKind::StrongestUser,
+            "lower-power design" => StartKind::Continuation,
+            "reciprocal design on the graph" => StartKind::MappedReciprocal,
+            _ => match (numbered("random "), numbered("rescue ")) {
+                (Some(k), _) => StartKind::Random(k),
+                (_, Some(k)) => StartKind::Rescue(k),
+                _ => {
+                    return Err(crate::SystemError::invalid(
+                        "start",
+                        format!("unknown start `{s}`"),
+                    ));
+                }
+            },
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every start reads back from its display name, through `FromStr` and through a
+    /// `StartResult`'s serde; an unknown name is an error naming it.
+    #[test]
+    fn starts_read_back_from_their_names() {
+        let kinds = [
+            StartKind::Identity,
+            StartKind::Given,
+            StartKind::Random(3),
+            StartKind::Warm,
+            StartKind::SingleConnected,
+            StartKind::SmallerArchitecture,
+            StartKind::Aligned,
+            StartKind::Rescue(12),
+            StartKind::StrongestUser,
+            StartKind::Continuation,
+            StartKind::MappedReciprocal,
+        ];
+        for k in kinds {
+            assert_eq!(k.to_string().parse::<StartKind>().unwrap(), k);
+            let r = StartResult {
+                kind: k,
+                sum_rate_bps_hz: Some(1.5),
+                continued: true,
+            };
+            let back: StartResult =
+                serde_json::from_str(&serde_json::to_string(&r).unwrap()).unwrap();
+            assert_eq!(back, r);
+        }
+        for bad in ["random", "random x", "rescue -1", "Identity", ""] {
+            let e = bad.parse::<StartKind>().unwrap_err().to_string();
+            assert!(e.contains("start") && e.contains(bad), "{e}");
         }
     }
 }

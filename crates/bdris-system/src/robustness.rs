@@ -23,7 +23,7 @@ use crate::eval::{CHECK_TOL, effective_channels, evaluate, wc_rate};
 use crate::{C64, CMat, CVec, Instance};
 use bdris_channel::csi::{sample_hermitian_bounded, sample_in_ball};
 use bdris_channel::rng::StreamRng;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// True rates of one user under an actual channel error, for comparison with the
 /// worst case: (R^o_m, R^p_m, incoming RF power E_m before splitting).
@@ -135,7 +135,7 @@ fn against(h: &CVec, v: &CVec, r: f64) -> CVec {
 }
 
 /// Outage statistics of a design.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RobustnessReport {
     /// The error model.
     pub model: ErrorModel,

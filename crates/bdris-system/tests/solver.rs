@@ -380,8 +380,8 @@ fn the_starts_are_reported_with_their_sum_rates() {
             .fold(f64::INFINITY, f64::min);
         assert_eq!(s.start_spread(), best - lowest);
         let stats = s.stats();
-        assert_eq!(stats["starts_run"], n);
-        assert_eq!(stats["starts"][0]["kind"], "identity");
+        assert_eq!(stats.starts_run, n);
+        assert_eq!(stats.starts[0].kind, bdris_system::StartKind::Identity);
     }
 }
 

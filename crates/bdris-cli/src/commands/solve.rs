@@ -7,11 +7,12 @@ use crate::error::CliError;
 use crate::output;
 use bdris_channel::Instance;
 use bdris_channel::units::{bps_hz_to_mbps, w_to_dbm};
+use bdris_system::design::DesignJson;
 use bdris_system::robustness::{ErrorModel, RobustnessReport, verify};
 use bdris_system::schemes::{Scheme, solve_scheme};
+use bdris_system::solution_file::{InstanceSource, Reproduces, SolutionFile, SolveReport, fnv1a};
 use bdris_system::{AoSettings, Effort, Outcome, Solved, TraceRow};
 use clap::Args;
-use serde_json::Value;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -97,9 +98,9 @@ pub struct SolveArgs {
 
 /// What `solve` reports on a solved instance, built without printing.
 #[derive(Clone, Debug)]
-pub struct SolveReport {
-    /// The machine report (`--json`; also merged into the `--out` file).
-    pub json: Value,
+pub struct Report {
+    /// The machine report (`--json`; also the `--out` file's report fields).
+    pub data: SolveReport,
     /// The text report.
     pub text: String,
 }
@@ -113,40 +114,14 @@ pub fn build_report(
     effort: Effort,
     s: &Solved,
     robustness: &[RobustnessReport],
-) -> SolveReport {
-    let ev = &s.evaluation;
-    let beta_mode = st.stage3.beta_mode;
-    let mut json = serde_json::json!({
-        "status": "solved",
-        "scheme": scheme.name(),
-        "tunable_impedances": scheme.tunable_impedances(inst.l()),
-        "effort": effort,
-        "stage1": st.stage1.engine,
-        "error_model": inst.params().error_model,
-        "beta_mode": beta_mode.name(),
-        "starts": st.starts,
-        "nest": st.nest,
-        "screen_iterations": st.screen_iterations,
-        "start": s.start.to_string(),
-        "sdp_solves_all_starts": s.sdp_solves_all_starts,
-        "sum_rate_bps_hz": ev.sum_rate_bps_hz,
-        "sum_rate_mbps": ev.sum_rate_mbps,
-        "ao_iterations": s.trace.len() - 1,
-        "sdp_solves": s.sdp_solves,
-        "socp_solves": s.socp_solves,
-        "socp_solves_all_starts": s.socp_solves_all_starts,
-        "elapsed_s": s.elapsed.as_secs_f64(),
-        "evaluation": ev,
-        "trace": s.trace,
-    });
-    if !robustness.is_empty() {
-        json["robustness"] = serde_json::json!(robustness);
-    }
-    json["stats"] = s.stats();
+) -> Report {
     let mut text = String::new();
     text_report(&mut text, inst, (scheme, st, effort), s, robustness)
         .expect("writing to a String cannot fail");
-    SolveReport { json, text }
+    Report {
+        data: SolveReport::of_solve(inst, scheme, st, effort, s, robustness.to_vec()),
+        text,
+    }
 }
 
 fn text_report(
@@ -349,9 +324,9 @@ pub fn run(a: &SolveArgs) -> Result<(), CliError> {
     };
     let mut report = build_report(&inst, scheme, &st, effort, &s, &robustness);
     if let Some((path, same)) = reproduces {
-        report.json["reproduces"] = serde_json::json!({
-            "file": path.display().to_string(),
-            "same_design": same,
+        report.data.reproduces = Some(Reproduces {
+            file: path.display().to_string(),
+            same_design: same,
         });
         report.text.push_str(&format!(
             "  re-solved {}: {}\n",
@@ -364,7 +339,7 @@ pub fn run(a: &SolveArgs) -> Result<(), CliError> {
         ));
     }
     if a.with_design {
-        report.json["design"] = s.design.to_json_value(None, None);
+        report.data.design = Some(DesignJson::of(&s.design, None));
     }
     if !a.export.is_empty() {
         let vars = crate::export::variables(&inst, &s.design, &s.evaluation);
@@ -374,116 +349,56 @@ pub fn run(a: &SolveArgs) -> Result<(), CliError> {
         }
     }
     if let Some(path) = &a.out {
-        let ev = &s.evaluation;
-        let mut v = s.design.to_json_value(
-            Some(ev.users.iter().map(|u| u.common_rate).collect()),
-            Some(ev.sum_rate_bps_hz),
+        let file = SolutionFile::sealed(
+            &s.design,
+            report.data.clone(),
+            &inst,
+            instance_source(a)?,
+            &st,
+            (env!("CARGO_PKG_VERSION"), env!("BDRIS_GIT_COMMIT")),
         );
-        let obj = v.as_object_mut().expect("a design serializes to an object");
-        for (k, val) in report.json.as_object().expect("object") {
-            obj.insert(k.clone(), val.clone());
-        }
-        let mut prov = provenance(a, scheme, effort, &st, &inst)?;
-        prov["integrity"] = integrity(&inst, &prov["solver"], &s.design, &report.json);
-        obj.insert("provenance".into(), prov);
-        let text = serde_json::to_string_pretty(&v).expect("serializable");
         staged
-            .add(path, text.as_bytes())
+            .add(path, file.to_json_string().as_bytes())
             .map_err(CliError::Failed)?;
     }
     staged.commit().map_err(CliError::Failed)?;
     if a.json {
         output::print(&format!(
             "{}\n",
-            serde_json::to_string_pretty(&report.json).expect("serializable")
+            serde_json::to_string_pretty(&report.data).expect("serializable")
         ))
     } else {
         output::print(&report.text)
     }
 }
 
-/// What made a solution file: the bdris version, the command line, the instance's source
-/// (a scenario with its overrides, seed and index, or an instance file with the FNV-1a
-/// hash of its bytes), the scheme, the effort and every solver setting.
-fn provenance(
-    a: &SolveArgs,
-    scheme: Scheme,
-    effort: Effort,
-    st: &AoSettings,
-    inst: &Instance,
-) -> Result<serde_json::Value, CliError> {
-    let instance = match (&a.from, &a.instance) {
-        (Some(path), _) => serde_json::json!({ "from": path.display().to_string() }),
+/// Where the solved instance came from: a scenario with its overrides, seed and index, an
+/// instance file with the FNV-1a hash of its bytes, or an earlier solution file.
+fn instance_source(a: &SolveArgs) -> Result<InstanceSource, CliError> {
+    Ok(match (&a.from, &a.instance) {
+        (Some(path), _) => InstanceSource::From {
+            from: path.display().to_string(),
+        },
         (None, Some(path)) => {
             let bytes = std::fs::read(path)
                 .map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
-            serde_json::json!({
-                "file": path.display().to_string(),
-                "fnv1a": bdris_study::records::fnv1a(&bytes),
-                "set": a.scenario.overrides,
-            })
+            InstanceSource::File {
+                file: path.display().to_string(),
+                fnv1a: fnv1a(&bytes),
+                set: a.scenario.overrides.clone(),
+            }
         }
-        (None, None) => serde_json::json!({
-            "preset": a
+        (None, None) => InstanceSource::Scenario {
+            preset: a
                 .scenario
                 .preset
                 .clone()
                 .or_else(|| a.scenario.config.is_none().then(|| "default".to_string())),
-            "config": a.scenario.config.as_ref().map(|p| p.display().to_string()),
-            "set": a.scenario.overrides,
-            "seed": a.scenario.seed,
-            "index": a.scenario.index(),
-        }),
-    };
-    let solved: serde_json::Value =
-        serde_json::from_str(&inst.to_json_string()).expect("an instance serializes to JSON");
-    Ok(serde_json::json!({
-        "bdris_version": env!("CARGO_PKG_VERSION"),
-        "git_commit": env!("BDRIS_GIT_COMMIT"),
-        "command": std::env::args().collect::<Vec<_>>(),
-        "instance": instance,
-        "scheme": scheme.name(),
-        "effort": effort,
-        "settings": st.to_json(),
-        // What `--from` reads back: the instance solved and the options that made it.
-        "solved_instance": solved,
-        "solver": {
-            "scheme": scheme.name(),
-            "effort": effort,
-            "seed": st.seed,
-            "stage1": st.stage1.engine,
-            "beta_mode": st.stage3.beta_mode.name(),
-            "max_outer": st.max_outer,
-            "starts": st.starts,
+            config: a.scenario.config.as_ref().map(|p| p.display().to_string()),
+            set: a.scenario.overrides.clone(),
+            seed: a.scenario.seed,
+            index: a.scenario.index(),
         },
-    }))
-}
-
-/// FNV-1a hashes of what `--from` trusts in a solution file, each of its canonical JSON:
-/// the instance solved, the solver options, the design, and the reported result (status,
-/// sum-rate, evaluation). `--from` recomputes them from what it reads, so an edit is
-/// named instead of re-solved as if bdris had written it.
-fn integrity(
-    inst: &Instance,
-    solver: &serde_json::Value,
-    design: &bdris_system::Design,
-    file: &serde_json::Value,
-) -> serde_json::Value {
-    let h = |s: String| bdris_study::records::fnv1a(s.as_bytes());
-    serde_json::json!({
-        "solved_instance_fnv1a": h(inst.to_json_string()),
-        "solver_fnv1a": h(solver.to_string()),
-        "design_fnv1a": h(design.to_json_value(None, None).to_string()),
-        "result_fnv1a": h(reported(file).to_string()),
-    })
-}
-
-/// The reported result of a solution file: its status, sum-rate and evaluation.
-fn reported(file: &serde_json::Value) -> serde_json::Value {
-    serde_json::json!({
-        "status": file["status"],
-        "sum_rate_bps_hz": file["sum_rate_bps_hz"],
-        "evaluation": file["evaluation"],
     })
 }
 
@@ -501,98 +416,49 @@ fn from_file(path: &std::path::Path) -> Result<FromFile, CliError> {
     let bad = |m: String| CliError::Failed(format!("--from {what}: {m}"));
     let text = std::fs::read_to_string(path).map_err(|e| bad(e.to_string()))?;
     let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| bad(e.to_string()))?;
-    let prov = &v["provenance"];
-    let (Some(inst_v), Some(solver)) = (
-        prov.get("solved_instance"),
-        prov.get("solver").and_then(|x| x.as_object()),
-    ) else {
+    if v.get("provenance").is_none() {
         return Err(bad(
-            "no provenance.solved_instance / provenance.solver: not a solution file of `bdris solve --out` (bdris ≥ 0.1 with --from support)"
+            "no provenance: not a solution file of `bdris solve --out` (bdris ≥ 0.1 with --from support)"
                 .into(),
         ));
-    };
-    let instance = Instance::from_json_str(
-        &inst_v.to_string(),
-        &format!("{what}: provenance.solved_instance"),
-    )?;
-    let field = |k: &str| {
-        solver
-            .get(k)
-            .ok_or_else(|| bad(format!("provenance.solver.{k} is missing")))
-    };
-    let text_of = |k: &str| -> Result<String, CliError> {
-        field(k)?
-            .as_str()
-            .map(str::to_string)
-            .ok_or_else(|| bad(format!("provenance.solver.{k} is not a string")))
-    };
-    let number = |k: &str| -> Result<u64, CliError> {
-        field(k)?.as_u64().ok_or_else(|| {
-            bad(format!(
-                "provenance.solver.{k} is not a non-negative integer"
-            ))
-        })
-    };
-    // Files written before the SOCP engine have no `stage1`: they were made by the SDR
-    // engine, the only one then.
-    let stage1 = match solver.get("stage1") {
-        None => "sdr".to_string(),
-        Some(_) => text_of("stage1")?,
-    };
-    let (scheme, settings, effort) = solver_settings(
-        &text_of("scheme")?,
-        &text_of("effort")?,
-        Some(&stage1),
-        Some(&text_of("beta_mode")?),
-        number("max_outer")? as usize,
-        Some(number("starts")? as usize),
-        number("seed")?,
-    )?;
+    }
+    let file: SolutionFile = serde_json::from_value(v)
+        .map_err(|e| bad(format!("not a solution file of `bdris solve --out`: {e}")))?;
+    let prov = file.provenance.as_ref().expect("checked above");
+    let instance = prov.instance(&what)?;
+    let solver = &prov.solver;
+    let usage = |e: bdris_system::SystemError| CliError::usage(format!("--{e}"));
+    let settings = solver.settings().map_err(usage)?;
+    let scheme = solver.scheme;
     let eval_inst = scheme.evaluation_instance(&instance)?;
-    let design = bdris_system::Design::from_json_str(&text, &eval_inst, &what)?;
+    let design = file.design.to_design(&eval_inst)?;
     // An edited file is named, not re-solved as if bdris had written it.
-    match prov.get("integrity") {
-        Some(stored) => {
-            let now = integrity(&instance, &prov["solver"], &design, &v);
-            for (key, part) in [
-                ("solved_instance_fnv1a", "provenance.solved_instance"),
-                ("solver_fnv1a", "provenance.solver"),
-                ("design_fnv1a", "the design (theta, v0, V, beta)"),
-                (
-                    "result_fnv1a",
-                    "the reported result (status, sum_rate_bps_hz, evaluation)",
-                ),
-            ] {
-                if stored.get(key) != now.get(key) {
-                    return Err(bad(format!(
-                        "{part} was changed after bdris wrote the file (provenance.integrity.{key} does not match): --from re-solves only an unedited solution file"
-                    )));
-                }
-            }
-        }
-        None => crate::output::note!(
+    if prov.integrity.is_none() {
+        crate::output::note!(
             "bdris solve: --from {what}: no provenance.integrity (a file of an older bdris): its contents are taken as written"
-        ),
+        );
+    }
+    if let Some((key, part)) = file.tampered(&instance, &design) {
+        return Err(bad(format!(
+            "{part} was changed after bdris wrote the file (provenance.integrity.{key} does not match): --from re-solves only an unedited solution file"
+        )));
     }
     // The stored design, evaluated by this build on the stored instance, must give the
     // stored result.
     let ev = bdris_system::evaluate(&eval_inst, &design)?;
-    let stored_rate = v["sum_rate_bps_hz"].as_f64();
-    if stored_rate.map(f64::to_bits) != Some(ev.sum_rate_bps_hz.to_bits())
-        || v["evaluation"]["feasible"].as_bool() != Some(ev.feasible)
+    let stored = &file.report;
+    if stored.sum_rate_bps_hz.to_bits() != ev.sum_rate_bps_hz.to_bits()
+        || stored.evaluation.feasible != ev.feasible
     {
         return Err(bad(format!(
             "its design evaluates to {} bit/s/Hz (feasible: {}) on its instance here, the file says {} (feasible: {}): written by another evaluator, or edited",
-            ev.sum_rate_bps_hz,
-            ev.feasible,
-            stored_rate.map_or("nothing".to_string(), |r| r.to_string()),
-            v["evaluation"]["feasible"]
+            ev.sum_rate_bps_hz, ev.feasible, stored.sum_rate_bps_hz, stored.evaluation.feasible
         )));
     }
     Ok(FromFile {
         scheme,
         settings,
-        effort,
+        effort: solver.effort,
         instance,
         design,
     })
@@ -747,14 +613,15 @@ mod tests {
         let rob = vec![verify(&inst, &inst, &s.design, ErrorModel::Covariance, 20, 1).unwrap()];
         let st = AoSettings::default();
         let r = build_report(&inst, Scheme::B1, &st, Effort::Default, &s, &rob);
-        assert_eq!(r.json["status"], "solved");
-        assert_eq!(r.json["scheme"], "b1");
+        let json = serde_json::to_value(&r.data).unwrap();
+        assert_eq!(json["status"], "solved");
+        assert_eq!(json["scheme"], "b1");
         assert_eq!(
-            r.json["sum_rate_bps_hz"].as_f64().unwrap().to_bits(),
+            json["sum_rate_bps_hz"].as_f64().unwrap().to_bits(),
             s.evaluation.sum_rate_bps_hz.to_bits()
         );
-        assert_eq!(r.json["ao_iterations"], s.trace.len() - 1);
-        assert_eq!(r.json["robustness"][0]["draws"], 20);
+        assert_eq!(json["ao_iterations"], s.trace.len() - 1);
+        assert_eq!(json["robustness"][0]["draws"], 20);
         assert!(
             r.text.starts_with("bdris solve: K = 3, L = 30, M = 4"),
             "{}",
@@ -772,8 +639,8 @@ mod tests {
             "{}",
             r.text
         );
-        assert_eq!(r.json["effort"], "default");
-        let stats = &r.json["stats"];
+        assert_eq!(json["effort"], "default");
+        let stats = &json["stats"];
         assert_eq!(stats["ao_iterations"], s.trace.len() - 1);
         assert!(
             stats["cg_iterations"].as_u64().unwrap() > 0
@@ -781,8 +648,9 @@ mod tests {
                     >= stats["cg_iterations"].as_u64().unwrap()
         );
         assert!(stats["stage1_s"].as_f64().unwrap() > 0.0);
-        assert_eq!(r.json["start"], s.start.to_string());
+        assert_eq!(json["start"], s.start.to_string());
         let none = build_report(&inst, Scheme::B1, &st, Effort::Default, &s, &[]);
-        assert!(none.json.get("robustness").is_none() && !none.text.contains("draws"));
+        let none_json = serde_json::to_value(&none.data).unwrap();
+        assert!(none_json.get("robustness").is_none() && !none.text.contains("draws"));
     }
 }

@@ -87,12 +87,18 @@ pub struct UserEvaluation {
     pub eh_rf_w: f64,
     /// Ψ_m, W.
     pub psi_w: f64,
-    /// Harvested DC power, dBm.
+    /// Harvested DC power, dBm (−∞ with no power at the harvester, which JSON writes as
+    /// `null` and reads back as −∞).
+    #[serde(deserialize_with = "null_is_minus_infinity")]
     pub eh_dc_dbm: f64,
     /// The worst-case useful power of the common stream is negative.
     pub neg_common_signal: bool,
     /// The worst-case useful power of the private stream is negative.
     pub neg_private_signal: bool,
+}
+
+fn null_is_minus_infinity<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NEG_INFINITY))
 }
 
 /// Constraint slacks (≥ 0 when satisfied).
