@@ -4,13 +4,13 @@
 
 use bdris_channel::{Preset, ScenarioConfig};
 use bdris_manifold::{ConjugateGradient, Settings, Unitary};
+use bdris_system::CVec;
 use bdris_system::ao::initial_design;
 use bdris_system::eval::effective_channels;
 use bdris_system::stage1::{Stage1Engine, Stage1Goal, Stage1Input, Stage1Settings, stage1};
 use bdris_system::stage2::optimal_beta;
 use bdris_system::stage3::{BetaMode, ThetaCost};
 use bdris_system::{AoSettings, Effort, solve};
-use bdris_system::{CVec, eh};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use rand::SeedableRng;
 use std::hint::black_box;
@@ -24,13 +24,13 @@ fn instance(l: usize) -> bdris_channel::Instance {
 
 fn stages(c: &mut Criterion) {
     let inst = instance(30);
-    let psi = eh::psi(&inst.params().eh).unwrap();
+    let cx = &bdris_system::Context::new(&inst).unwrap();
     let mut d = initial_design(&inst, nalgebra::DMatrix::identity(30, 30));
     let h = effective_channels(&inst, &d.theta);
     let streams: Vec<CVec> = std::iter::once(d.v0.clone())
         .chain(d.v.iter().cloned())
         .collect();
-    d.beta = optimal_beta(&inst, &h, &streams.iter().collect::<Vec<_>>(), psi).unwrap();
+    d.beta = optimal_beta(cx, &h, &streams.iter().collect::<Vec<_>>()).unwrap();
     let mut g = c.benchmark_group("stages_default");
     g.sample_size(20).measurement_time(Duration::from_secs(5));
     // One Stage-1 call from the initial design, per engine at its default settings.
@@ -42,11 +42,10 @@ fn stages(c: &mut Criterion) {
                 let mut rng = rand_chacha::ChaCha20Rng::seed_from_u64(1);
                 let out = stage1(
                     &Stage1Input {
-                        inst: &inst,
+                        cx: *cx,
                         h: &h,
                         streams: &streams,
                         beta: &d.beta,
-                        psi,
                         goal: Stage1Goal::SumRate,
                     },
                     &settings,
@@ -58,13 +57,11 @@ fn stages(c: &mut Criterion) {
         });
     }
     g.bench_function("stage2", |b| {
-        b.iter(|| {
-            black_box(optimal_beta(&inst, &h, &streams.iter().collect::<Vec<_>>(), psi).unwrap())
-        })
+        b.iter(|| black_box(optimal_beta(cx, &h, &streams.iter().collect::<Vec<_>>()).unwrap()))
     });
     g.bench_function("stage3_100_cg_iterations", |b| {
         b.iter(|| {
-            let mut cost = ThetaCost::new(&inst, &streams, &d.beta, psi, BetaMode::Implicit);
+            let mut cost = ThetaCost::new(cx, &streams, &d.beta, BetaMode::Implicit);
             let mut s = Settings::default();
             s.max_iters = 100;
             s.grad_tol = 1e-8;

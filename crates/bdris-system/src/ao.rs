@@ -8,7 +8,6 @@
 
 use crate::architecture::Architecture;
 use crate::design::Design;
-use crate::eh;
 use crate::error::SystemError;
 use crate::eval::{Evaluation, accept_if_not_worse, effective_channels, evaluate};
 use crate::feasibility::{PhaseOneSettings, necessary_conditions, phase_one};
@@ -18,7 +17,7 @@ use crate::stage2::optimal_beta;
 use crate::stage3::{self, BetaMode, Stage3Settings};
 /// Re-exported from [`crate::starts`], where the starts live.
 pub use crate::starts::initial_design;
-use crate::{C64, CMat, CVec, Instance};
+use crate::{C64, CMat, CVec, Context, Instance};
 use rand::SeedableRng;
 use rayon::prelude::*;
 use std::time::Instant;
@@ -854,8 +853,8 @@ fn solve_from(
     keep_first_half: bool,
 ) -> Result<(Outcome, Option<Design>), SystemError> {
     let start = Instant::now();
-    let psi = eh::psi_of(&inst.params().eh)?;
-    if let Err(why) = necessary_conditions(inst, psi) {
+    let cx = &Context::new(inst)?;
+    if let Err(why) = necessary_conditions(cx) {
         return Ok((Outcome::Infeasible(why), None));
     }
     let mut rng = rand_chacha::ChaCha20Rng::seed_from_u64(settings.seed);
@@ -865,10 +864,9 @@ fn solve_from(
     }
     let h = effective_channels(inst, &d.theta);
     let phase = phase_one(
-        inst,
+        cx,
         &h,
         &mut d,
-        psi,
         &PhaseOneSettings {
             fixed_beta: settings.plan.fixed_beta.as_deref(),
             run_stage1: settings.plan.run_stage1,
@@ -903,11 +901,10 @@ fn solve_from(
         if settings.plan.run_stage1 && !(it == 1 && s0.stage1_done) {
             let streams = d.streams();
             let input = Stage1Input {
-                inst,
+                cx: *cx,
                 h: &h,
                 streams: &streams,
                 beta: &d.beta,
-                psi,
                 goal: Stage1Goal::SumRate,
             };
             let out = stage1(&input, &settings.stage1, &mut rng)?;
@@ -924,10 +921,15 @@ fn solve_from(
         let t1 = Instant::now();
         // Stage 2.
         if settings.plan.fixed_beta.is_none() {
-            if let Ok(b) = optimal_beta(inst, &h, &d.stream_refs(), psi) {
-                let mut cand = d.clone();
-                cand.beta = b;
-                accept_if_not_worse(inst, &mut d, &mut ev, cand)?;
+            match optimal_beta(cx, &h, &d.stream_refs()) {
+                Ok(b) => {
+                    let mut cand = d.clone();
+                    cand.beta = b;
+                    accept_if_not_worse(inst, &mut d, &mut ev, cand)?;
+                }
+                // Some user's EH target is out of reach with these precoders even at
+                // β → 0; the current β, which meets it (the design is feasible), stays.
+                Err(_shortfall) => {}
             }
         }
         if keep_first_half && it == 1 {
@@ -937,10 +939,9 @@ fn solve_from(
         // Stage 3.
         let s3 = if settings.plan.run_stage3 && !skip_stage3 {
             stage3::step(
-                inst,
+                cx,
                 &mut d,
                 &mut ev,
-                psi,
                 settings.architecture,
                 beta_mode,
                 &settings.stage3,

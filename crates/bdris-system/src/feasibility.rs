@@ -7,7 +7,7 @@ use crate::error::SystemError;
 use crate::eval::{Evaluation, evaluate};
 use crate::stage1::{Stage1Goal, Stage1Input, Stage1Settings, eh_phase_one, stage1};
 use crate::stage2::{EhShortfall, optimal_beta};
-use crate::{CVec, Instance};
+use crate::{CVec, Context, Instance};
 use rand::Rng;
 use serde::Serialize;
 
@@ -89,7 +89,8 @@ pub(crate) fn eh_infeasible(e: &EhShortfall, proven: bool) -> Infeasibility {
 
 /// The necessary EH condition of model.md: P_max (1 − ϱ)(‖f_m‖ + σ₁(G) ‖h_{r,m}‖)² + σ² ≥ Ψ_m
 /// must hold for every user whatever Θ and the precoders are.
-pub fn eh_necessary(inst: &Instance, psi: f64) -> Result<(), Infeasibility> {
+pub fn eh_necessary(cx: &Context) -> Result<(), Infeasibility> {
+    let (inst, psi) = (cx.inst(), cx.psi());
     let p = inst.params();
     let s1 = inst.g().singular_values().max();
     for (u, (f, hr)) in inst.f().iter().zip(inst.h_r()).enumerate() {
@@ -114,7 +115,8 @@ pub fn eh_necessary(inst: &Instance, psi: f64) -> Result<(), Infeasibility> {
 /// exceed R̄_m = log2(1 + β̄ P (1 − ϱ) ḡ_m / (β̄ σ² + σ_d²)) with ḡ_m = (‖f_m‖ + σ₁(G) ‖h_{r,m}‖)²
 /// and β̄ = min(1, 1 − Ψ / (P (1 − ϱ) ḡ_m + σ²)); since r^c_m + R^p_m is at most that
 /// single-user rate, R̄_m < R_min proves the instance infeasible.
-pub fn qos_necessary(inst: &Instance, psi: f64) -> Result<(), Infeasibility> {
+pub fn qos_necessary(cx: &Context) -> Result<(), Infeasibility> {
+    let (inst, psi) = (cx.inst(), cx.psi());
     let p = inst.params();
     let s1 = inst.g().singular_values().max();
     for (u, (f, hr)) in inst.f().iter().zip(inst.h_r()).enumerate() {
@@ -145,8 +147,8 @@ pub fn qos_necessary(inst: &Instance, psi: f64) -> Result<(), Infeasibility> {
 }
 
 /// Both necessary conditions, EH first.
-pub fn necessary_conditions(inst: &Instance, psi: f64) -> Result<(), Infeasibility> {
-    eh_necessary(inst, psi).and_then(|()| qos_necessary(inst, psi))
+pub fn necessary_conditions(cx: &Context) -> Result<(), Infeasibility> {
+    eh_necessary(cx).and_then(|()| qos_necessary(cx))
 }
 
 /// What phase one needs to know of the solver's settings.
@@ -173,10 +175,9 @@ pub(crate) struct PhaseOne {
 /// when even β → 0 misses some user's EH target, then Stage 1 on the smallest QoS margin
 /// until the common rate covers every QoS deficit.
 pub(crate) fn phase_one(
-    inst: &Instance,
+    cx: &Context,
     h: &[CVec],
     d: &mut Design,
-    psi: f64,
     settings: &PhaseOneSettings,
     rng: &mut dyn Rng,
 ) -> Result<PhaseOne, SystemError> {
@@ -191,33 +192,33 @@ pub(crate) fn phase_one(
     };
     let first = match settings.fixed_beta {
         Some(b) => Ok(b.to_vec()),
-        None => optimal_beta(inst, h, &d.stream_refs(), psi),
+        None => optimal_beta(cx, h, &d.stream_refs()),
     };
     match first {
         Ok(b) => d.beta = b,
         Err(_) => {
             // EH phase one: put the power where the weakest harvester needs it.
-            let (s, _) = eh_phase_one(inst, h, psi, settings.stage1, rng)?;
+            let (s, _) = eh_phase_one(cx, h, settings.stage1, rng)?;
             sdp_solves += 1;
             d.set_streams(s);
-            match optimal_beta(inst, h, &d.stream_refs(), psi) {
+            match optimal_beta(cx, h, &d.stream_refs()) {
                 Ok(b) => d.beta = b,
                 Err(e) => return infeasible(eh_infeasible(&e, false), (sdp_solves, socp_solves)),
             }
         }
     }
     // QoS phase one: raise the smallest QoS margin until the split is feasible.
+    let inst = cx.inst();
     let mut ev = evaluate(inst, d)?;
     let mut rounds = 0;
     while settings.run_stage1 && ev.split_margin_bps_hz < 0.0 && rounds < settings.rounds {
         rounds += 1;
         let streams = d.streams();
         let input = Stage1Input {
-            inst,
+            cx: *cx,
             h,
             streams: &streams,
             beta: &d.beta,
-            psi,
             goal: Stage1Goal::QosMargin,
         };
         let out = stage1(&input, settings.stage1, rng)?;
@@ -228,7 +229,7 @@ pub(crate) fn phase_one(
         }
         d.set_streams(out.streams);
         if settings.fixed_beta.is_none() {
-            match optimal_beta(inst, h, &d.stream_refs(), psi) {
+            match optimal_beta(cx, h, &d.stream_refs()) {
                 Ok(b) => d.beta = b,
                 Err(e) => return infeasible(eh_infeasible(&e, false), (sdp_solves, socp_solves)),
             }

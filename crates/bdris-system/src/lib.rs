@@ -43,6 +43,7 @@
 
 pub mod ao;
 pub mod architecture;
+mod context;
 pub mod design;
 pub mod eh;
 mod error;
@@ -62,6 +63,7 @@ pub mod starts;
 
 pub use ao::{AoSettings, Effort, solve};
 pub use architecture::Architecture;
+pub use context::Context;
 pub use design::Design;
 pub use error::SystemError;
 pub use eval::{Evaluation, UserEvaluation, evaluate};

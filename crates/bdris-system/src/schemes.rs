@@ -10,7 +10,6 @@
 use crate::ao::{AoSettings, initial_design, solve};
 use crate::architecture::Architecture;
 use crate::design::Design;
-use crate::eh;
 use crate::error::SystemError;
 use crate::eval::{effective_channels, evaluate};
 use crate::feasibility::{Constraint, Infeasibility};
@@ -302,7 +301,7 @@ pub fn solve_scheme(
 fn design(inst: &Instance, scheme: Scheme, base: &AoSettings) -> Result<Outcome, SystemError> {
     let mut st = base.clone();
     let mut rng = rand_chacha::ChaCha20Rng::seed_from_u64(base.seed ^ 0x5343_4845_4d45);
-    let psi = eh::psi_of(&inst.params().eh)?;
+    let cx = &crate::Context::new(inst)?;
     match scheme {
         Scheme::Proposed => {
             st.architecture = Architecture::FullyConnected;
@@ -337,7 +336,7 @@ fn design(inst: &Instance, scheme: Scheme, base: &AoSettings) -> Result<Outcome,
             let streams = d0.stream_refs();
             for _ in 0..RANDOM_DRAWS {
                 let beta = random_beta(inst.m(), &mut rng);
-                if crate::eval::worst_case_rates(inst, &h, &streams, &beta, psi, false).is_none() {
+                if crate::eval::worst_case_rates(cx, &h, &streams, &beta, false).is_none() {
                     continue;
                 }
                 st.plan.fixed_beta = Some(beta);

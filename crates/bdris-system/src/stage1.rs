@@ -11,7 +11,7 @@
 
 use crate::error::SystemError;
 use crate::eval::{feasible_sum_rate, qos_margin, worst_case_rates};
-use crate::{C64, CMat, CVec, Instance};
+use crate::{C64, CMat, CVec, Context};
 use bdris_channel::ErrorModel;
 use bdris_convex::{
     Affine, Model, ScaSettings, SolverSettings, gaussian_randomization, principal_rank_one,
@@ -210,7 +210,8 @@ pub(crate) struct Scaled {
     pub(crate) vector: bool,
 }
 
-pub(crate) fn scale(inst: &Instance, h: &[CVec], beta: &[f64], psi: f64) -> Scaled {
+pub(crate) fn scale(cx: &Context, h: &[CVec], beta: &[f64]) -> Scaled {
+    let (inst, psi) = (cx.inst(), cx.psi());
     let p = inst.params();
     let kappa = p.p_max_w / p.noise_dec_w;
     let k = inst.k();
@@ -247,8 +248,8 @@ pub(crate) fn scale(inst: &Instance, h: &[CVec], beta: &[f64], psi: f64) -> Scal
 /// current precoders, the fixed β, the EH threshold and the goal.
 #[derive(Clone, Copy, Debug)]
 pub struct Stage1Input<'a> {
-    /// The instance.
-    pub inst: &'a Instance,
+    /// The instance with its EH threshold Ψ.
+    pub cx: Context<'a>,
     /// Equivalent channels h_m = f_m + Gᴴ Θ h_{r,m} of the current Θ.
     pub h: &'a [CVec],
     /// Current precoders [v₀, v₁, …, v_M]: the SCA's expansion point and the candidate to
@@ -256,8 +257,6 @@ pub struct Stage1Input<'a> {
     pub streams: &'a [CVec],
     /// Power-splitting ratios, held fixed.
     pub beta: &'a [f64],
-    /// EH threshold Ψ, W.
-    pub psi: f64,
     /// What to maximize.
     pub goal: Stage1Goal,
 }
@@ -266,23 +265,23 @@ pub struct Stage1Input<'a> {
 /// (`SumRate`) or QoS split margin (`QosMargin`), `None` if a constraint fails. With no
 /// common stream the private rates must clear R_min by [`crate::eval::NO_COMMON_QOS_MARGIN`].
 pub(crate) fn judge(
-    inst: &Instance,
+    cx: &Context,
     h: &[CVec],
     beta: &[f64],
-    psi: f64,
     goal: Stage1Goal,
     no_common: bool,
     c: &[CVec],
 ) -> Option<f64> {
+    let inst = cx.inst();
     let p = inst.params();
     let refs: Vec<&CVec> = c.iter().collect();
     match goal {
         Stage1Goal::SumRate => {
-            let score = feasible_sum_rate(inst, h, &refs, beta, psi)?;
+            let score = feasible_sum_rate(cx, h, &refs, beta)?;
             if no_common {
                 // No common stream covers a shortfall: keep the private rates a hair
                 // above R_min (crate::eval::NO_COMMON_QOS_MARGIN).
-                let (_, rp) = worst_case_rates(inst, h, &refs, beta, psi, true)?;
+                let (_, rp) = worst_case_rates(cx, h, &refs, beta, true)?;
                 let floor = p.r_min_bps_hz * (1.0 + crate::eval::NO_COMMON_QOS_MARGIN);
                 if rp.iter().any(|&r| r < floor) {
                     return None;
@@ -290,7 +289,7 @@ pub(crate) fn judge(
             }
             Some(score)
         }
-        Stage1Goal::QosMargin => qos_margin(inst, h, &refs, beta, psi),
+        Stage1Goal::QosMargin => qos_margin(cx, h, &refs, beta),
     }
 }
 
@@ -324,7 +323,7 @@ pub fn stage1(
 /// The sizes and values of a Stage-1 input: M channels and M + 1 precoders of K finite
 /// entries, M ratios in [0, 1], a finite Ψ ≥ 0. Errors name the field.
 fn check_input(input: &Stage1Input) -> Result<(), SystemError> {
-    let (k, m) = (input.inst.k(), input.inst.m());
+    let (k, m) = (input.cx.inst().k(), input.cx.inst().m());
     let finite = |v: &CVec| v.iter().all(|z| z.re.is_finite() && z.im.is_finite());
     let vectors = |field: &str, vs: &[CVec], n: usize| -> Result<(), SystemError> {
         if vs.len() != n {
@@ -368,12 +367,6 @@ fn check_input(input: &Stage1Input) -> Result<(), SystemError> {
             format!("must lie in [0, 1], got {b}"),
         ));
     }
-    if !(input.psi.is_finite() && input.psi >= 0.0) {
-        return Err(SystemError::invalid(
-            "psi",
-            format!("must be finite and ≥ 0, got {}", input.psi),
-        ));
-    }
     Ok(())
 }
 
@@ -385,14 +378,14 @@ fn check_input(input: &Stage1Input) -> Result<(), SystemError> {
 /// private streams start at zero and Stage 1 then shares the power out.
 /// Returns the precoders and the ratio min_m S_m / Ψ_m they reach (≥ 1: EH feasible).
 pub fn eh_phase_one(
-    inst: &Instance,
+    cx: &Context,
     h: &[CVec],
-    psi: f64,
     settings: &Stage1Settings,
     rng: &mut dyn Rng,
 ) -> Result<(Vec<CVec>, f64), SystemError> {
+    let (inst, psi) = (cx.inst(), cx.psi());
     let p = inst.params();
-    let sc = scale(inst, h, &vec![1.0; h.len()], psi);
+    let sc = scale(cx, h, &vec![1.0; h.len()]);
     let k = inst.k();
     let mut model = Model::new();
     let w = model.hermitian_psd(k);

@@ -229,15 +229,15 @@ pub(crate) fn stage1_sdr(
     rng: &mut dyn Rng,
 ) -> Result<Stage1Outcome, SystemError> {
     let Stage1Input {
-        inst,
+        cx,
         h,
         streams,
         beta,
-        psi,
         goal,
     } = *input;
+    let (cx, inst) = (&cx, cx.inst());
     let p = inst.params();
-    let sc = scale(inst, h, beta, psi);
+    let sc = scale(cx, h, beta);
     let unit = C64::new((1.0 / p.p_max_w).sqrt(), 0.0);
     let v0: Vec<CMat> = streams
         .iter()
@@ -259,8 +259,8 @@ pub(crate) fn stage1_sdr(
     };
     let current_refs: Vec<&CVec> = streams.iter().collect();
     let current = match goal {
-        Stage1Goal::SumRate => feasible_sum_rate(inst, h, &current_refs, beta, psi),
-        Stage1Goal::QosMargin => qos_margin(inst, h, &current_refs, beta, psi),
+        Stage1Goal::SumRate => feasible_sum_rate(cx, h, &current_refs, beta),
+        Stage1Goal::QosMargin => qos_margin(cx, h, &current_refs, beta),
     };
     // At the (rank-one) expansion point every Taylor bound is tight, so the convexified
     // objective there is the current worst-case sum-rate: knowing it lets the SCA stop
@@ -323,7 +323,7 @@ pub(crate) fn stage1_sdr(
             }
         }
     };
-    let judge = |c: &[CVec]| judge(inst, h, beta, psi, goal, settings.no_common, c);
+    let judge = |c: &[CVec]| judge(cx, h, beta, goal, settings.no_common, c);
     let mut principal: Vec<CVec> = ranks.iter().map(|r| r.v.clone()).collect();
     rescale(&mut principal);
     let mut best = judge(&principal).map(|s| (principal, s));

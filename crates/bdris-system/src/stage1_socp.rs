@@ -479,19 +479,19 @@ pub(crate) fn stage1_vectors(
     settings: &Stage1Settings,
 ) -> Result<Stage1Outcome, SystemError> {
     let Stage1Input {
-        inst,
+        cx,
         h,
         streams,
         beta,
-        psi,
         goal,
     } = *input;
+    let (cx, inst) = (&cx, cx.inst());
     let p = inst.params();
-    let sc = scale(inst, h, beta, psi);
+    let sc = scale(cx, h, beta);
     let unit = C64::new((1.0 / p.p_max_w).sqrt(), 0.0);
     let full = C64::new(p.p_max_w.sqrt(), 0.0);
     let x0: Vec<CVec> = streams.iter().map(|v| v * unit).collect();
-    let current = judge(inst, h, beta, psi, goal, settings.no_common, streams);
+    let current = judge(cx, h, beta, goal, settings.no_common, streams);
     let to_watts = |x: &[CVec]| -> Vec<CVec> {
         let mut c: Vec<CVec> = x.to_vec();
         if settings.no_common {
@@ -516,7 +516,7 @@ pub(crate) fn stage1_vectors(
         optimistic: settings.optimistic_steps,
     };
     let run = match sca.run(x0, current, &mut resolver, to_watts, |c| {
-        judge(inst, h, beta, psi, goal, settings.no_common, c)
+        judge(cx, h, beta, goal, settings.no_common, c)
     }) {
         Ok(run) => run,
         Err(e) => return Ok(Stage1Outcome::stalled_at(streams, 0, 1, e.to_string())),
@@ -570,15 +570,14 @@ mod tests {
                     panic!("seed {seed} solves");
                 };
                 let d = x.design;
-                let psi = crate::eh::psi_of(&inst.params().eh).unwrap();
+                let cx = &crate::Context::new(&inst).unwrap();
                 let h = effective_channels(&inst, &d.theta);
                 let streams = d.streams();
                 let p = inst.params();
-                let sc = scale(&inst, &h, &d.beta, psi);
+                let sc = scale(cx, &h, &d.beta);
                 let unit = C64::new(p.p_max_w.sqrt(), 0.0);
                 let x0: Vec<CVec> = streams.iter().map(|v| v / unit).collect();
-                let score =
-                    |c: &[CVec]| judge(&inst, &h, &d.beta, psi, Stage1Goal::SumRate, false, c);
+                let score = |c: &[CVec]| judge(cx, &h, &d.beta, Stage1Goal::SumRate, false, c);
                 let start = score(&streams).expect("the AO's design is feasible");
                 let to_watts = |x: &[CVec]| {
                     let tot: f64 = x.iter().map(|v| v.norm_squared()).sum::<f64>().sqrt();
@@ -619,7 +618,7 @@ mod tests {
                     .best
                     .as_ref()
                     .map_or(streams.iter().collect(), |b| b.0.iter().collect());
-                assert!(crate::eval::feasible_sum_rate(&inst, &h, &refs, &d.beta, psi).is_some());
+                assert!(crate::eval::feasible_sum_rate(cx, &h, &refs, &d.beta).is_some());
             }
         }
         assert!(bounded >= 10, "only {bounded} minorant steps checked");

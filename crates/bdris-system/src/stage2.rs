@@ -6,7 +6,7 @@
 //! unreachable with these precoders.
 
 use crate::eval::user_terms;
-use crate::{CVec, Instance};
+use crate::{CVec, Context};
 
 /// A user whose EH target cannot be met with the given precoders.
 #[derive(Clone, Debug, PartialEq)]
@@ -36,12 +36,8 @@ fn representable_beta(beta: f64, rf_in: f64, psi: f64) -> f64 {
 }
 
 /// β* for precoders `streams` = [v₀, v₁, …, v_M] and equivalent channels `h`, with Ψ.
-pub fn optimal_beta(
-    inst: &Instance,
-    h: &[CVec],
-    streams: &[&CVec],
-    psi: f64,
-) -> Result<Vec<f64>, EhShortfall> {
+pub fn optimal_beta(cx: &Context, h: &[CVec], streams: &[&CVec]) -> Result<Vec<f64>, EhShortfall> {
+    let (inst, psi) = (cx.inst(), cx.psi());
     let p = inst.params();
     h.iter()
         .enumerate()

@@ -35,7 +35,7 @@ use crate::eval::{
     user_terms,
 };
 use crate::stage2::optimal_beta;
-use crate::{C64, CMat, CVec, Instance};
+use crate::{C64, CMat, CVec, Context, Instance};
 use bdris_channel::ErrorModel;
 use bdris_manifold::{
     BetaRule, ComplexCircle, ConjugateGradient, Manifold, Problem, ProductForm, Settings,
@@ -142,13 +142,8 @@ impl<'a> ThetaCost<'a> {
     /// The cost for precoders `streams` = [v₀, …, v_M], ratios `beta` (used in the fixed
     /// mode only) and EH threshold Ψ. One cost has one form: [`BetaMode::Both`] is the
     /// fixed form here ([`step`] runs both forms as two costs).
-    pub fn new(
-        inst: &'a Instance,
-        streams: &'a [CVec],
-        beta: &'a [f64],
-        psi: f64,
-        mode: BetaMode,
-    ) -> Self {
+    pub fn new(cx: &Context<'a>, streams: &'a [CVec], beta: &'a [f64], mode: BetaMode) -> Self {
+        let (inst, psi) = (cx.inst(), cx.psi());
         ThetaCost {
             inst,
             streams,
@@ -173,7 +168,7 @@ impl<'a> ThetaCost<'a> {
     /// use bdris_channel::{Preset, ScenarioConfig};
     /// use bdris_manifold::{CMat, Problem};
     /// use bdris_system::stage3::{BetaMode, ThetaCost};
-    /// use bdris_system::{AoSettings, Architecture, Effort, Outcome, eh, solve};
+    /// use bdris_system::{AoSettings, Architecture, Context, Effort, Outcome, solve};
     ///
     /// let inst = ScenarioConfig::preset(Preset::Default).validate().unwrap().realize(1, 0).instance;
     /// // A feasible single-connected design, where the barrier is finite.
@@ -181,9 +176,10 @@ impl<'a> ThetaCost<'a> {
     /// st.architecture = Architecture::SingleConnected;
     /// let Outcome::Solved(s) = solve(&inst, &st).unwrap() else { panic!("feasible preset") };
     /// let d = s.design;
-    /// let (streams, psi) = (d.streams(), eh::psi(&inst.params().eh).unwrap());
-    /// let mut matrix = ThetaCost::new(&inst, &streams, &d.beta, psi, BetaMode::Fixed);
-    /// let mut column = ThetaCost::new(&inst, &streams, &d.beta, psi, BetaMode::Fixed).on_columns();
+    /// let (streams, cx) = (d.streams(), Context::new(&inst).unwrap());
+    /// let cx = &cx;
+    /// let mut matrix = ThetaCost::new(cx, &streams, &d.beta, BetaMode::Fixed);
+    /// let mut column = ThetaCost::new(cx, &streams, &d.beta, BetaMode::Fixed).on_columns();
     /// let theta = CMat::from_fn(inst.l(), 1, |l, _| d.theta[(l, l)]);
     /// let (j, jc) = (matrix.cost(&d.theta), column.cost(&theta));
     /// assert!(j.is_finite() && (j - jc).abs() <= 1e-12 * j.abs(), "{j} {jc}");
@@ -506,10 +502,9 @@ pub(crate) fn switch_off_dead_private_streams(
 /// current one only if the exact evaluation is feasible and not worse. `mode` is the
 /// β form to use (the caller forces [`BetaMode::Fixed`] when β is held).
 pub fn step(
-    inst: &Instance,
+    cx: &Context,
     d: &mut Design,
     ev: &mut Evaluation,
-    psi: f64,
     architecture: Architecture,
     mode: BetaMode,
     settings: &Stage3Settings,
@@ -526,11 +521,11 @@ pub fn step(
         cost_evaluations: 0,
     };
     for &form in forms {
-        let (cand, iterations, evals) = candidate(inst, &start, psi, architecture, form, settings)?;
+        let (cand, iterations, evals) = candidate(cx, &start, architecture, form, settings)?;
         out.iterations += iterations;
         out.cost_evaluations += evals;
         if let Some(cand) = cand {
-            out.accepted |= accept_if_not_worse(inst, d, ev, cand)?;
+            out.accepted |= accept_if_not_worse(cx.inst(), d, ev, cand)?;
         }
     }
     Ok(out)
@@ -540,15 +535,15 @@ pub fn step(
 /// switched off, β*(Θ) in the implicit form), or none when CG or β* failed; and the CG
 /// iterations and cost evaluations.
 fn candidate(
-    inst: &Instance,
+    cx: &Context,
     d: &Design,
-    psi: f64,
     architecture: Architecture,
     mode: BetaMode,
     settings: &Stage3Settings,
 ) -> Result<(Option<Design>, usize, usize), SystemError> {
+    let inst = cx.inst();
     let streams = d.streams();
-    let mut cost = ThetaCost::new(inst, &streams, &d.beta, psi, mode);
+    let mut cost = ThetaCost::new(cx, &streams, &d.beta, mode);
     // A single-connected Θ = diag(θ) runs CG on the column θ: O(L) per operation where
     // the diagonal matrix costs O(L²) passes (most of a CG iteration at L = 256).
     let column = architecture == Architecture::SingleConnected;
@@ -587,7 +582,7 @@ fn candidate(
     let h = effective_channels(inst, &cand.theta);
     switch_off_dead_private_streams(inst, &h, &mut cand);
     if mode == BetaMode::Implicit {
-        match optimal_beta(inst, &h, &cand.stream_refs(), psi) {
+        match optimal_beta(cx, &h, &cand.stream_refs()) {
             Ok(b) => cand.beta = b,
             Err(_) => return Ok((None, iterations, evals)),
         }

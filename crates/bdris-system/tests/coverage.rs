@@ -37,14 +37,14 @@ fn candidate_judges_agree_with_the_evaluator() {
     let mut skew_infeasible = 0;
     for seed in 1..=8u64 {
         let inst = instance(seed);
-        let psi = bdris_system::eh::psi_of(&inst.params().eh).unwrap();
+        let cx = &bdris_system::Context::new(&inst).unwrap();
         for (what, d) in designs(&inst, seed) {
             let ev = evaluate(&inst, &d).unwrap();
             let h = effective_channels(&inst, &d.theta);
             let streams = d.stream_refs();
             let eh_ok = ev.checks.eh;
             // Same arithmetic as `evaluate`: equal bits, not only close.
-            match worst_case_rates(&inst, &h, &streams, &d.beta, psi, false) {
+            match worst_case_rates(cx, &h, &streams, &d.beta, false) {
                 Some((ro, rp)) => {
                     assert!(
                         eh_ok,
@@ -57,9 +57,9 @@ fn candidate_judges_agree_with_the_evaluator() {
                 }
                 None => assert!(!eh_ok, "seed {seed} {what}: None although EH holds"),
             }
-            let margin = qos_margin(&inst, &h, &streams, &d.beta, psi);
+            let margin = qos_margin(cx, &h, &streams, &d.beta);
             assert_eq!(margin, eh_ok.then_some(ev.split_margin_bps_hz), "{what}");
-            let rate = feasible_sum_rate(&inst, &h, &streams, &d.beta, psi);
+            let rate = feasible_sum_rate(cx, &h, &streams, &d.beta);
             let admissible =
                 eh_ok && ev.split_margin_bps_hz >= 0.0 && ev.checks.signal_terms_nonneg;
             assert_eq!(
@@ -110,22 +110,21 @@ fn stage1_at_start(inst: &Instance, settings: &Stage1Settings, seed: u64) -> Sta
         panic!("seed {seed} solves");
     };
     let d = x.design;
-    let psi = bdris_system::eh::psi_of(&inst.params().eh).unwrap();
+    let cx = &bdris_system::Context::new(inst).unwrap();
     let h = effective_channels(inst, &d.theta);
     let streams = d.streams();
     let input = Stage1Input {
-        inst,
+        cx: *cx,
         h: &h,
         streams: &streams,
         beta: &d.beta,
-        psi,
         goal: Stage1Goal::SumRate,
     };
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let out = stage1(&input, settings, &mut rng).unwrap();
-    let before = feasible_sum_rate(inst, &h, &d.stream_refs(), &d.beta, psi).unwrap();
+    let before = feasible_sum_rate(cx, &h, &d.stream_refs(), &d.beta).unwrap();
     let refs: Vec<&CVec> = out.streams.iter().collect();
-    let after = feasible_sum_rate(inst, &h, &refs, &d.beta, psi);
+    let after = feasible_sum_rate(cx, &h, &refs, &d.beta);
     let total: f64 = out.streams.iter().map(|v| v.norm_squared()).sum();
     let powers = out
         .streams

@@ -7,7 +7,7 @@ use bdris_manifold::{
     check_gradient,
 };
 use bdris_system::stage3::{BetaMode, ThetaCost};
-use bdris_system::{C64, CVec, eh};
+use bdris_system::{C64, CVec};
 use rand::SeedableRng;
 
 #[test]
@@ -30,7 +30,7 @@ fn gradient_check(model: ErrorModel) {
     cfg.r_min_mbps = 1.0;
     let s = cfg.validate().unwrap();
     let inst = s.realize(3, 0).instance;
-    let psi = eh::psi(&inst.params().eh).unwrap();
+    let cx = &bdris_system::Context::new(&inst).unwrap();
     let k = inst.k();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
     // Precoders: the common stream along the sum of direct channels, privates along f_m.
@@ -63,7 +63,7 @@ fn gradient_check(model: ErrorModel) {
     ];
     for mode in [BetaMode::Implicit, BetaMode::Fixed] {
         for m in &manifolds {
-            let mut cost = ThetaCost::new(&inst, &streams, &beta, psi, mode);
+            let mut cost = ThetaCost::new(cx, &streams, &beta, mode);
             // A large barrier weight and a wide soft-min make every term visible.
             cost.mu = 0.1;
             cost.tau = 0.5;
@@ -104,8 +104,8 @@ fn gradient_check(model: ErrorModel) {
         // differences on the column circle, and the same cost and gradient as the matrix
         // form at Θ = diag(θ) (the diagonal of its gradient; 1e-12 relative).
         let circle = ComplexCircle::column(l);
-        let mut column = ThetaCost::new(&inst, &streams, &beta, psi, mode).on_columns();
-        let mut matrix = ThetaCost::new(&inst, &streams, &beta, psi, mode);
+        let mut column = ThetaCost::new(cx, &streams, &beta, mode).on_columns();
+        let mut matrix = ThetaCost::new(cx, &streams, &beta, mode);
         for c in [&mut column, &mut matrix] {
             (c.mu, c.tau, c.eps) = (0.1, 0.5, 100.0);
         }
@@ -146,7 +146,7 @@ fn cost_against_the_evaluator(model: ErrorModel) {
     cfg.design.error_model = model;
     let s = cfg.validate().unwrap();
     let inst = s.realize(2, 0).instance;
-    let psi = eh::psi(&inst.params().eh).unwrap();
+    let cx = &bdris_system::Context::new(&inst).unwrap();
     // The design of the SDR engine: the SOCP engine's design of this seed keeps private
     // streams whose worst-case useful power is barely positive (rates ~1e-6 to 1e-5
     // bit/s/Hz), next to the kink of the rate's max(0, ·): finite differences at steps
@@ -166,14 +166,14 @@ fn cost_against_the_evaluator(model: ErrorModel) {
     // finite-difference steps leave the barrier's domain (J = +∞); check_gradient skips
     // those and fits the rest.
     for mode in [BetaMode::Implicit, BetaMode::Fixed] {
-        let mut probe = ThetaCost::new(&inst, &streams, &d.beta, psi, mode);
+        let mut probe = ThetaCost::new(cx, &streams, &d.beta, mode);
         let chk = check_gradient(&m, &mut probe, &d.theta, &mut rng);
         assert!(
             chk.passed,
             "{model} {mode:?} at production settings: slope {}, errors {:?}",
             chk.slope, chk.errors
         );
-        let mut cost = ThetaCost::new(&inst, &streams, &d.beta, psi, mode);
+        let mut cost = ThetaCost::new(cx, &streams, &d.beta, mode);
         cost.mu = 0.0;
         cost.tau = 1e-9;
         let j = bdris_manifold::Problem::cost(&mut cost, &d.theta);

@@ -238,9 +238,9 @@ fn eh_phase_one_finds_a_start() {
             nalgebra::DMatrix::identity(inst.l(), inst.l()),
         );
         let h = bdris_system::eval::effective_channels(&inst, &d0.theta);
-        let psi = bdris_system::eh::psi(&inst.params().eh).unwrap();
+        let cx = &bdris_system::Context::new(&inst).unwrap();
         let needs_phase_one =
-            bdris_system::stage2::optimal_beta(&inst, &h, &d0.stream_refs(), psi).is_err();
+            bdris_system::stage2::optimal_beta(cx, &h, &d0.stream_refs()).is_err();
         match solve(&inst, &AoSettings::default()).unwrap() {
             Outcome::Solved(s) => {
                 assert!(evaluate(&inst, &s.design).unwrap().feasible);
@@ -267,8 +267,8 @@ fn qos_targets_missed_by_the_search_are_not_claimed_proven() {
     let mut cfg = ScenarioConfig::preset(Preset::Default);
     cfg.r_min_mbps = 3.0;
     let inst = cfg.validate().unwrap().realize(1, 0).instance;
-    let psi = bdris_system::eh::psi(&inst.params().eh).unwrap();
-    assert!(bdris_system::feasibility::necessary_conditions(&inst, psi).is_ok());
+    let cx = &bdris_system::Context::new(&inst).unwrap();
+    assert!(bdris_system::feasibility::necessary_conditions(cx).is_ok());
     let st = AoSettings::with_effort(bdris_system::Effort::Fast);
     match solve(&inst, &st).unwrap() {
         Outcome::Infeasible(i) => {

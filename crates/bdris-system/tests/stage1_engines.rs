@@ -4,7 +4,7 @@
 use bdris_channel::{ErrorModel, Preset, ScenarioConfig};
 use bdris_system::eval::{feasible_sum_rate, vector_or_covariance_terms};
 use bdris_system::stage1::{Stage1Engine, Stage1Goal, Stage1Input, Stage1Settings, stage1};
-use bdris_system::{C64, CMat, CVec, Instance};
+use bdris_system::{C64, CMat, CVec, Context, Instance};
 use rand::{Rng, SeedableRng};
 
 /// A uniform draw in [0, 1).
@@ -56,18 +56,17 @@ fn one_user_reaches_the_matched_filter_bound_on_both_engines() {
             st.sca.max_iters = 60;
             st.sca.rel_tol = 1e-9;
             st.socp_sca = st.sca.clone();
+            let cx = Context::with_psi(&inst, 0.0).unwrap();
             let input = Stage1Input {
-                inst: &inst,
+                cx,
                 h: std::slice::from_ref(&h),
                 streams: &streams,
                 beta: &[1.0],
-                psi: 0.0,
                 goal: Stage1Goal::SumRate,
             };
             let out = stage1(&input, &st, &mut ChaCha8Rng::seed_from_u64(1)).unwrap();
             let refs: Vec<&CVec> = out.streams.iter().collect();
-            let rate =
-                feasible_sum_rate(&inst, std::slice::from_ref(&h), &refs, &[1.0], 0.0).unwrap();
+            let rate = feasible_sum_rate(&cx, std::slice::from_ref(&h), &refs, &[1.0]).unwrap();
             // Within 1e-4 relative (seen: 6e-6 and below): SCA's stopping rule, the
             // solvers' 1e-6 gaps and the last of the power left on the common stream.
             assert!(
@@ -91,7 +90,7 @@ fn one_user_reaches_the_matched_filter_bound_on_both_engines() {
 #[test]
 fn the_sdr_surrogate_is_tight_at_its_expansion_point() {
     const GAP: f64 = 5e-5;
-    use bdris_system::{AoSettings, Effort, Outcome, eh, eval::effective_channels, solve};
+    use bdris_system::{AoSettings, Effort, Outcome, eval::effective_channels, solve};
     for seed in 1..=6 {
         let inst = ScenarioConfig::preset(Preset::Default)
             .validate()
@@ -105,19 +104,18 @@ fn the_sdr_surrogate_is_tight_at_its_expansion_point() {
         };
         let d = &s.design;
         let h = effective_channels(&inst, &d.theta);
-        let psi = eh::psi(&inst.params().eh).unwrap();
+        let cx = &Context::new(&inst).unwrap();
         let streams = d.streams();
         let refs: Vec<&CVec> = streams.iter().collect();
-        let current = feasible_sum_rate(&inst, &h, &refs, &d.beta, psi).unwrap();
+        let current = feasible_sum_rate(cx, &h, &refs, &d.beta).unwrap();
         let mut s1 = Stage1Settings::default();
         s1.engine = Stage1Engine::Sdr;
         s1.sca.max_iters = 1;
         let input = Stage1Input {
-            inst: &inst,
+            cx: *cx,
             h: &h,
             streams: &streams,
             beta: &d.beta,
-            psi,
             goal: Stage1Goal::SumRate,
         };
         let out = stage1(&input, &s1, &mut ChaCha8Rng::seed_from_u64(1)).unwrap();
@@ -149,49 +147,41 @@ fn bad_input_names_the_field() {
     nan_h[2][1] = C64::new(f64::NAN, 0.0);
     let short: Vec<CVec> = streams[..2].to_vec();
     let bad_beta = vec![0.5, 1.5, 0.5, 0.5];
+    let cx = Context::with_psi(&inst, 0.0).unwrap();
+    // Ψ comes with the instance, checked where the context is made.
+    for bad in [-1.0, f64::NAN, f64::INFINITY] {
+        let e = Context::with_psi(&inst, bad).unwrap_err().to_string();
+        assert!(e.contains("psi"), "{e}");
+    }
     let cases: Vec<(&str, Stage1Input)> = vec![
         (
             "h[2]",
             Stage1Input {
-                inst: &inst,
+                cx,
                 h: &nan_h,
                 streams: &streams,
                 beta: &beta,
-                psi: 0.0,
                 goal: Stage1Goal::SumRate,
             },
         ),
         (
             "streams",
             Stage1Input {
-                inst: &inst,
+                cx,
                 h: &h,
                 streams: &short,
                 beta: &beta,
-                psi: 0.0,
                 goal: Stage1Goal::SumRate,
             },
         ),
         (
             "beta[1]",
             Stage1Input {
-                inst: &inst,
+                cx,
                 h: &h,
                 streams: &streams,
                 beta: &bad_beta,
-                psi: 0.0,
                 goal: Stage1Goal::SumRate,
-            },
-        ),
-        (
-            "psi",
-            Stage1Input {
-                inst: &inst,
-                h: &h,
-                streams: &streams,
-                beta: &beta,
-                psi: -1.0,
-                goal: Stage1Goal::QosMargin,
             },
         ),
     ];

@@ -10,7 +10,7 @@ use bdris_convex::{Affine, Model, SolverSettings};
 use bdris_system::ao::initial_design;
 use bdris_system::eval::{effective_channels, user_terms};
 use bdris_system::stage2::optimal_beta;
-use bdris_system::{CVec, eh, evaluate};
+use bdris_system::{CVec, evaluate};
 
 #[test]
 fn closed_form_matches_a_convex_solve_and_a_grid() {
@@ -19,11 +19,11 @@ fn closed_form_matches_a_convex_solve_and_a_grid() {
         // A threshold that binds hard enough to move β away from 1.
         cfg.eh.threshold_dbm = -156.0;
         let inst = cfg.validate().unwrap().realize(seed, 0).instance;
-        let psi = eh::psi(&inst.params().eh).unwrap();
+        let cx = &bdris_system::Context::new(&inst).unwrap();
         let d0 = initial_design(&inst, nalgebra::DMatrix::identity(inst.l(), inst.l()));
         let streams: Vec<&CVec> = std::iter::once(&d0.v0).chain(d0.v.iter()).collect();
         let h = effective_channels(&inst, &d0.theta);
-        let beta = optimal_beta(&inst, &h, &streams, psi).unwrap();
+        let beta = optimal_beta(cx, &h, &streams).unwrap();
         // Convex solve, with data in units of Ψ.
         let mut m = Model::new();
         let b: Vec<_> = (0..inst.m()).map(|_| m.nonneg()).collect();
@@ -35,7 +35,7 @@ fn closed_form_matches_a_convex_solve_and_a_grid() {
                 inst.params().csi_error_ratio,
                 inst.params().worst_case_model(),
             );
-            let s_in = (t.s.iter().sum::<f64>() + inst.params().noise_w) / psi;
+            let s_in = (t.s.iter().sum::<f64>() + inst.params().noise_w) / cx.psi();
             m.constrain_le(b[u], 1.0).unwrap();
             m.constrain_ge((Affine::constant(1.0) - b[u]) * s_in, 1.0)
                 .unwrap();

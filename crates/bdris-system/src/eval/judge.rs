@@ -4,19 +4,19 @@
 
 use super::evaluation::CHECK_TOL;
 use super::terms::{split_common, user_terms, wc_rate};
-use crate::{CVec, Instance};
+use crate::{CVec, Context};
 
 /// Worst-case (R^o, R^p) of every user for precoders `streams` with ratios `beta`, or
 /// `None` if some user's EH constraint fails or (with `positive_signals`) a worst-case
 /// useful power is negative. The cheap core of the candidate judges.
 pub fn worst_case_rates(
-    inst: &Instance,
+    cx: &Context,
     h: &[CVec],
     streams: &[&CVec],
     beta: &[f64],
-    psi: f64,
     positive_signals: bool,
 ) -> Option<(Vec<f64>, Vec<f64>)> {
+    let (inst, psi) = (cx.inst(), cx.psi());
     let p = inst.params();
     let mut ro = Vec::with_capacity(h.len());
     let mut rp = Vec::with_capacity(h.len());
@@ -41,14 +41,9 @@ pub fn worst_case_rates(
 /// Sum-rate of precoders `streams` with ratios `beta` on channels `h` if every constraint
 /// but the power budget and unitarity holds (QoS split, EH, non-negative useful powers),
 /// else `None`.
-pub fn feasible_sum_rate(
-    inst: &Instance,
-    h: &[CVec],
-    streams: &[&CVec],
-    beta: &[f64],
-    psi: f64,
-) -> Option<f64> {
-    let (ro, rp) = worst_case_rates(inst, h, streams, beta, psi, true)?;
+pub fn feasible_sum_rate(cx: &Context, h: &[CVec], streams: &[&CVec], beta: &[f64]) -> Option<f64> {
+    let (ro, rp) = worst_case_rates(cx, h, streams, beta, true)?;
+    let inst = cx.inst();
     let (_, margin) = split_common(&ro, &rp, inst.params().r_min_bps_hz);
     // No tolerance here: a candidate whose common rate falls short of the QoS deficits by
     // any amount would be returned with a (tiny) negative common-rate or QoS slack, which
@@ -58,13 +53,8 @@ pub fn feasible_sum_rate(
 }
 
 /// The split margin (≥ 0: every QoS target can be met) if EH holds: the phase-one score.
-pub fn qos_margin(
-    inst: &Instance,
-    h: &[CVec],
-    streams: &[&CVec],
-    beta: &[f64],
-    psi: f64,
-) -> Option<f64> {
-    let (ro, rp) = worst_case_rates(inst, h, streams, beta, psi, false)?;
+pub fn qos_margin(cx: &Context, h: &[CVec], streams: &[&CVec], beta: &[f64]) -> Option<f64> {
+    let (ro, rp) = worst_case_rates(cx, h, streams, beta, false)?;
+    let inst = cx.inst();
     Some(split_common(&ro, &rp, inst.params().r_min_bps_hz).1)
 }
