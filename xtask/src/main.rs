@@ -50,8 +50,9 @@ fn usage() -> String {
        blas           check (and install if possible) the system BLAS only\n  \
        python [--wheel]  build the Python module and run its tests in a throwaway venv\n                 \
                       (--wheel: build the wheel with maturin and test the installed wheel)\n  \
-       mutants [PATH…] mutation testing (cargo-mutants) of PATH, or of every file that\n                 \
-                      computes results; judged by the tests of the file's package\n  \
+       mutants [PATH…] [-- OPTIONS] mutation testing (cargo-mutants) of PATH, or of every\n                 \
+                      file that computes results; judged by the tests of the file's package\n                 \
+                      (OPTIONS go to cargo mutants: `--re NAME`, `-- --lib --test T`)\n  \
        <other>        run the `bdris` binary with these arguments, e.g.\n                 \
                       `cargo xtask channel --seed 1`, `cargo xtask solve --help`"
         .to_string()
@@ -163,6 +164,20 @@ fn ci() -> Step {
         t,
     )?;
     timed(
+        "cargo clippy -p bdris-cli --no-default-features --locked -- -D warnings (the build of `cargo xtask solve`)",
+        cargo().args([
+            "clippy",
+            "-p",
+            "bdris-cli",
+            "--no-default-features",
+            "--locked",
+            "--",
+            "-D",
+            "warnings",
+        ]),
+        t,
+    )?;
+    timed(
         "cargo doc --no-deps --workspace --locked (warnings are errors)",
         cargo()
             .args(["doc", "--no-deps", "--workspace", "--locked"])
@@ -200,6 +215,12 @@ fn ci() -> Step {
         )?;
     }
     let t0 = std::time::Instant::now();
+    main_job_without_plots()?;
+    times.push((
+        "the main job's binary without plots: solve runs, figures refused".into(),
+        t0.elapsed().as_secs_f64(),
+    ));
+    let t0 = std::time::Instant::now();
     python(&[])?;
     times.push((
         "python bindings (cargo xtask python)".into(),
@@ -213,6 +234,58 @@ fn ci() -> Step {
     }
     eprintln!("  {total:6.0} s  total");
     Ok(())
+}
+
+/// The binary `cargo xtask solve` builds (without the `plots` feature): `solve` runs, and
+/// a drawing command is refused up front with what to build instead.
+fn main_job_without_plots() -> Step {
+    run(
+        "cargo build --release -p bdris-cli --no-default-features --locked",
+        cargo().args([
+            "build",
+            "--release",
+            "--quiet",
+            "-p",
+            "bdris-cli",
+            "--bin",
+            "bdris",
+            "--no-default-features",
+            "--locked",
+        ]),
+    )?;
+    let bin = target_dir().join("release").join("bdris");
+    run(
+        "bdris solve --effort fast (without plots)",
+        Command::new(&bin)
+            .args(["solve", "--effort", "fast"])
+            .stdout(std::process::Stdio::null()),
+    )?;
+    let out = target_dir().join("ci-no-plots");
+    let refused = Command::new(&bin)
+        .args(["figures", "--quick", "--fig", "6", "--out"])
+        .arg(&out)
+        .output();
+    match refused {
+        Ok(o)
+            if o.status.code() == Some(1)
+                && String::from_utf8_lossy(&o.stderr).contains("built without them")
+                && !out.join("results.jsonl").exists() =>
+        {
+            Ok(())
+        }
+        Ok(o) => {
+            eprintln!(
+                "xtask: `bdris figures` without plots was not refused up front (exit {:?}): {}",
+                o.status.code(),
+                String::from_utf8_lossy(&o.stderr)
+            );
+            Err(1)
+        }
+        Err(e) => {
+            eprintln!("xtask: could not start {}: {e}", bin.display());
+            Err(1)
+        }
+    }
 }
 
 /// Builds the Python extension and runs crates/bdris-py/tests with pytest in a new venv
@@ -411,6 +484,12 @@ fn mutants(paths: &[String]) -> Step {
         .parent()
         .expect("xtask lives in the workspace")
         .to_path_buf();
+    // After `--`: options for cargo mutants itself (e.g. `--re NAME`, or `-- --lib --test
+    // stage2` to judge by those test targets only).
+    let (paths, extra) = match paths.iter().position(|a| a == "--") {
+        Some(i) => (&paths[..i], &paths[i + 1..]),
+        None => (paths, &paths[paths.len()..]),
+    };
     let files: Vec<String> = if paths.is_empty() {
         MUTANTS_FILES.iter().map(|f| f.to_string()).collect()
     } else {
@@ -432,8 +511,9 @@ fn mutants(paths: &[String]) -> Step {
             return Err(1);
         }
         let label = format!(
-            "cargo mutants --file {file} --test-package {package} --output {}",
-            out.display()
+            "cargo mutants --file {file} --test-package {package} --output {} {}",
+            out.display(),
+            extra.join(" ")
         );
         eprintln!("xtask: {label}");
         let status = seeded(
@@ -448,7 +528,8 @@ fn mutants(paths: &[String]) -> Step {
                     package,
                 ])
                 .arg("--output")
-                .arg(&out),
+                .arg(&out)
+                .args(extra),
         )
         .status();
         // cargo-mutants exits 2 when mutants were missed and 3 on timeouts: a result to
@@ -472,15 +553,32 @@ fn run_bdris(args: &[String]) -> Step {
     // The binary is built first, then run: a first build takes minutes, and cargo's
     // progress (shown then) tells the user it is working. Later builds are quiet, so the
     // binary's report is all the terminal shows; build errors show either way.
+    // Only the commands that draw PNG/SVG/PDF get the plotting stack (the `plots`
+    // feature, some 40 % of the build): the main job, `solve`, starts sooner without it.
+    // Cargo keeps both builds, so switching between them only copies the binary.
+    let draws = matches!(
+        args.first().map(String::as_str),
+        Some("figures" | "sweep" | "plot" | "merge")
+    );
+    let variant = if draws { "with plots" } else { "without plots" };
     let bin = target_dir().join("release").join("bdris");
-    let first = !bin.exists();
+    let stamp = target_dir().join("release").join(".bdris-xtask-variant");
+    let first = !bin.exists() || std::fs::read_to_string(&stamp).ok().as_deref() != Some(variant);
     if first {
         eprintln!(
-            "xtask: building the bdris binary (release, first time: about 4 minutes on 2 cores; later runs start at once)"
+            "xtask: building the bdris binary (release, {variant}; a first build takes {} on 2 cores, later runs start at once)",
+            if draws {
+                "about 4 minutes (1½ more after a build without plots)"
+            } else {
+                "about 2½ minutes"
+            }
         );
     }
     let mut build = cargo();
     build.args(["build", "--release", "-p", "bdris-cli", "--bin", "bdris"]);
+    if !draws {
+        build.arg("--no-default-features");
+    }
     if !first {
         build.arg("--quiet");
     }
@@ -492,6 +590,8 @@ fn run_bdris(args: &[String]) -> Step {
             return Err(1);
         }
     }
+    // Which build the binary is, so a switch shows cargo's progress again.
+    let _ = std::fs::write(&stamp, variant);
     let status = Command::new(&bin).args(args).status();
     match status {
         Ok(s) if s.success() => Ok(()),

@@ -89,6 +89,7 @@ const MAX_REALIZATIONS: usize = 1_000_000;
 
 /// Runs `bdris figures`.
 pub fn run(args: &FiguresArgs) -> Result<(), CliError> {
+    super::require_plots("figures")?;
     let quick = args.run.quick;
     let sweeps: Vec<Sweep> = if args.fig == "all" {
         bdris_study::shipped::all()

@@ -16,6 +16,7 @@ pub struct MergeArgs {
 
 /// Runs `bdris merge`.
 pub fn run(a: &MergeArgs) -> Result<(), CliError> {
+    super::require_plots("merge")?;
     Ok(bdris_study::merge(
         &a.out,
         &a.dirs,

@@ -22,6 +22,7 @@ pub struct PlotArgs {
 
 /// Runs `bdris plot`.
 pub fn run(a: &PlotArgs) -> Result<(), CliError> {
+    super::require_plots("plot")?;
     let stem_name = a
         .csv
         .file_stem()

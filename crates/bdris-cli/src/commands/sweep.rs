@@ -24,6 +24,7 @@ pub struct SweepArgs {
 
 /// Runs `bdris sweep`.
 pub fn run(a: &SweepArgs) -> Result<(), CliError> {
+    super::require_plots("sweep")?;
     if let Some(n) = a.show_figure {
         let s = bdris_study::shipped::figure(n, false)
             .map_err(|e| CliError::usage(format!("--show-figure: {e}")))?;

@@ -2,10 +2,17 @@
 //! for a paper (`NAME.pdf`, vector at column width) and for LaTeX (`NAME.tex`, pgfplots),
 //! all in one style (the `style` module: palette, marks, ticks, legend placement).
 
+#[cfg(feature = "plots")]
 mod paper;
 mod pgf;
+#[cfg(feature = "plots")]
 mod screen;
 mod style;
+
+/// Whether this build draws PNG, SVG and PDF (the `plots` feature); without it [`draw`]
+/// and [`draw_gains`] write the pgfplots picture and return an error naming what they
+/// could not draw.
+pub const DRAWS: bool = cfg!(feature = "plots");
 
 use crate::curve::CurvePoint;
 use crate::error::StudyError;
@@ -57,6 +64,17 @@ fn draw_each(
     let path = stem.with_extension("tex");
     crate::files::write_atomic(&path, pgf::picture(tex.0, tex.1, frame).as_bytes())
         .map_err(StudyError::Failed)?;
-    paper::draw_pdf(stem, drawn.0, drawn.1, frame).map_err(StudyError::Failed)?;
-    screen::draw(stem, drawn.0, drawn.1, frame).map_err(StudyError::Failed)
+    #[cfg(feature = "plots")]
+    {
+        paper::draw_pdf(stem, drawn.0, drawn.1, frame).map_err(StudyError::Failed)?;
+        screen::draw(stem, drawn.0, drawn.1, frame).map_err(StudyError::Failed)
+    }
+    #[cfg(not(feature = "plots"))]
+    {
+        let _ = drawn;
+        Err(StudyError::Failed(format!(
+            "{}: PNG, SVG and PDF not drawn: bdris-study was built without its `plots` feature (the .tex picture is written)",
+            stem.display()
+        )))
+    }
 }

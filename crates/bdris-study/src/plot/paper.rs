@@ -61,7 +61,7 @@ fn chart(svg: &mut String, s: &Sweep, points: &[CurvePoint], frame: &Frame) -> R
         .map_err(e)?;
     }
     for (ci, label) in s.curves().iter().enumerate() {
-        let color = COLORS[ci % COLORS.len()];
+        let color = RGBColor::from(COLORS[ci % COLORS.len()]);
         let style = ShapeStyle::from(&color).stroke_width(1);
         let (on, off) = DASHES[ci % DASHES.len()];
         let pts: Vec<&CurvePoint> = points.iter().filter(|p| p.series == ci).collect();
@@ -119,7 +119,7 @@ fn chart(svg: &mut String, s: &Sweep, points: &[CurvePoint], frame: &Frame) -> R
         };
     }
     c.configure_series_labels()
-        .position(legend_corner(points, (x0, x1), (frame.y0, frame.y1)))
+        .position(legend_corner(points, (x0, x1), (frame.y0, frame.y1)).into())
         .background_style(WHITE.mix(0.9))
         .border_style(RGBColor(150, 150, 150))
         .label_font(("serif", 7).into_font())

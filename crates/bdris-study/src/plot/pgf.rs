@@ -16,7 +16,7 @@ const MARKS: [&str; 7] = ["o", "square", "triangle", "diamond", "x", "+", "penta
 const DASHES: [&str; 4] = ["solid", "dashed", "dotted", "dashdotted"];
 
 /// A colour of the shared palette as xcolor's `{rgb,255:…}`.
-fn xcolor(c: plotters::prelude::RGBColor) -> String {
+fn xcolor(c: super::style::Rgb) -> String {
     format!("{{rgb,255:red,{};green,{};blue,{}}}", c.0, c.1, c.2)
 }
 
@@ -120,14 +120,14 @@ pub(super) fn picture(s: &Sweep, points: &[CurvePoint], frame: Option<&Frame>) -
         .then(|| super::style::on_impedance_axis(s, points, true));
     let (s_at, pts_at) = log.as_ref().map_or((s, points), |(ls, lp)| (ls, &lp[..]));
     let (x0, x1, _) = x_range(s_at);
-    use plotters::prelude::SeriesLabelPosition as P;
+    use super::style::Corner as P;
     let pos = match legend_corner(pts_at, (x0, x1), (frame.y0, frame.y1)) {
         P::UpperLeft => "legend pos=north west",
         P::UpperRight => "legend pos=north east",
         P::LowerLeft => "legend pos=south west",
         P::MiddleRight => "legend style={at={(0.97,0.5)}, anchor=east}",
         P::MiddleLeft => "legend style={at={(0.03,0.5)}, anchor=west}",
-        _ => "legend pos=south east",
+        P::LowerRight => "legend pos=south east",
     };
     let _ = writeln!(t, "  {pos},");
     t.push_str(

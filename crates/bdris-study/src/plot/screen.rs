@@ -67,7 +67,7 @@ where
         .map_err(e)?;
     }
     for (si, label) in s.curves().iter().enumerate() {
-        let color = COLORS[si % COLORS.len()];
+        let color = RGBColor::from(COLORS[si % COLORS.len()]);
         let pts: Vec<&CurvePoint> = points.iter().filter(|p| p.series == si).collect();
         let style = ShapeStyle::from(&color).stroke_width(2);
         // Dashes distinguish series beyond the palette (and in grey-scale print).
@@ -103,7 +103,7 @@ where
         };
     }
     c.configure_series_labels()
-        .position(legend_corner(points, (x0, x1), (frame.y0, frame.y1)))
+        .position(legend_corner(points, (x0, x1), (frame.y0, frame.y1)).into())
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .label_font(("sans-serif", 12))

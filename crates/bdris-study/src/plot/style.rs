@@ -3,10 +3,10 @@
 
 use crate::curve::CurvePoint;
 use crate::sweep::{Kind, Sweep, XAxis};
-use plotters::prelude::{RGBColor, SeriesLabelPosition};
 
 /// A label with its subscripts as Unicode subscript letters (P_max → Pₘₐₓ, R_min → Rₘᵢₙ,
 /// ΔH_m → ΔHₘ): the plot fonts (DejaVu) have them, and plotters draws text as it is.
+#[cfg_attr(not(feature = "plots"), allow(dead_code))] // the PNG/SVG/PDF back ends
 pub(crate) fn subscripts(label: &str) -> String {
     const SUBS: [(&str, &str); 6] = [
         ("P_max", "Pₘₐₓ"),
@@ -53,6 +53,7 @@ pub(crate) fn on_impedance_axis(
 
 /// How many x labels to ask plotters for: every point when there are few; on an
 /// impedance axis one per power of two.
+#[cfg_attr(not(feature = "plots"), allow(dead_code))] // the PNG/SVG/PDF back ends
 pub(crate) fn x_label_count(s: &Sweep) -> usize {
     if s.x_axis == XAxis::Impedances {
         let (x0, x1, _) = x_range(s);
@@ -64,6 +65,7 @@ pub(crate) fn x_label_count(s: &Sweep) -> usize {
 /// An x tick's text: integers where the sweep's x are integers (no 2.5 antennas: such a
 /// tick is left blank), otherwise plain decimals (0.02, never 2·10⁻²); on an impedance
 /// axis (x = log₂ of the count) the powers of two, 2^x.
+#[cfg_attr(not(feature = "plots"), allow(dead_code))] // the PNG/SVG/PDF back ends
 pub(crate) fn x_tick_text(s: &Sweep, v: f64) -> String {
     if s.x_axis == XAxis::Impedances {
         return if (v - v.round()).abs() < 1e-9 {
@@ -172,15 +174,52 @@ impl Frame {
     }
 }
 
+/// An sRGB colour (red, green, blue).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Rgb(pub u8, pub u8, pub u8);
+
 /// Okabe–Ito colours (distinguishable with colour-vision deficiencies).
-pub(crate) const COLORS: [RGBColor; 6] = [
-    RGBColor(0, 114, 178),
-    RGBColor(213, 94, 0),
-    RGBColor(0, 158, 115),
-    RGBColor(204, 121, 167),
-    RGBColor(86, 180, 233),
-    RGBColor(230, 159, 0),
+pub(crate) const COLORS: [Rgb; 6] = [
+    Rgb(0, 114, 178),
+    Rgb(213, 94, 0),
+    Rgb(0, 158, 115),
+    Rgb(204, 121, 167),
+    Rgb(86, 180, 233),
+    Rgb(230, 159, 0),
 ];
+
+/// Where a legend goes: a corner, or the middle of the left or right side.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Corner {
+    UpperLeft,
+    UpperRight,
+    LowerLeft,
+    LowerRight,
+    MiddleLeft,
+    MiddleRight,
+}
+
+#[cfg(feature = "plots")]
+impl From<Rgb> for plotters::prelude::RGBColor {
+    fn from(c: Rgb) -> Self {
+        plotters::prelude::RGBColor(c.0, c.1, c.2)
+    }
+}
+
+#[cfg(feature = "plots")]
+impl From<Corner> for plotters::prelude::SeriesLabelPosition {
+    fn from(c: Corner) -> Self {
+        use plotters::prelude::SeriesLabelPosition as P;
+        match c {
+            Corner::UpperLeft => P::UpperLeft,
+            Corner::UpperRight => P::UpperRight,
+            Corner::LowerLeft => P::LowerLeft,
+            Corner::LowerRight => P::LowerRight,
+            Corner::MiddleLeft => P::MiddleLeft,
+            Corner::MiddleRight => P::MiddleRight,
+        }
+    }
+}
 
 /// The legend position (a corner, or the middle of a side) whose region of the plot holds
 /// the fewest data points (error bars included), so the legend hides as little as
@@ -189,15 +228,15 @@ pub(crate) fn legend_corner(
     points: &[CurvePoint],
     (x0, x1): (f64, f64),
     (y0, y1): (f64, f64),
-) -> SeriesLabelPosition {
+) -> Corner {
     // (position, left half?, band of the y axis as fractions of its span)
     let candidates = [
-        (SeriesLabelPosition::UpperLeft, true, (0.55, 1.0)),
-        (SeriesLabelPosition::LowerRight, false, (0.0, 0.45)),
-        (SeriesLabelPosition::UpperRight, false, (0.55, 1.0)),
-        (SeriesLabelPosition::LowerLeft, true, (0.0, 0.45)),
-        (SeriesLabelPosition::MiddleRight, false, (0.3, 0.7)),
-        (SeriesLabelPosition::MiddleLeft, true, (0.3, 0.7)),
+        (Corner::UpperLeft, true, (0.55, 1.0)),
+        (Corner::LowerRight, false, (0.0, 0.45)),
+        (Corner::UpperRight, false, (0.55, 1.0)),
+        (Corner::LowerLeft, true, (0.0, 0.45)),
+        (Corner::MiddleRight, false, (0.3, 0.7)),
+        (Corner::MiddleLeft, true, (0.3, 0.7)),
     ];
     let count = |left: bool, (b0, b1): (f64, f64)| {
         points
@@ -217,7 +256,7 @@ pub(crate) fn legend_corner(
         .into_iter()
         .min_by_key(|c| count(c.1, c.2))
         .map(|c| c.0)
-        .unwrap_or(SeriesLabelPosition::LowerRight)
+        .unwrap_or(Corner::LowerRight)
 }
 
 #[cfg(test)]
