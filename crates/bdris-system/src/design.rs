@@ -181,6 +181,11 @@ impl DesignJson {
         }
     }
 
+    /// The number of elements L (the rows of Θ).
+    pub fn l(&self) -> usize {
+        self.theta.re.len()
+    }
+
     /// The common-rate split, if the file has one.
     pub fn common_rates(&self) -> Option<&[f64]> {
         self.common_rates.as_deref()

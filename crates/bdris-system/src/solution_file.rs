@@ -60,9 +60,13 @@ pub struct SolveReport {
     pub status: String,
     /// The scheme that made the design.
     pub scheme: Scheme,
-    /// The circuit complexity of its surface ([`Scheme::tunable_impedances`]).
+    /// The circuit complexity of its surface ([`Scheme::tunable_impedances`]; filled in
+    /// by [`SolutionFile::from_json_str`] for a file of a version that did not write it).
+    #[serde(default)]
     pub tunable_impedances: usize,
-    /// The CSI error model the design is robust to.
+    /// The CSI error model the design is robust to (files of versions before the vector
+    /// model have none: their designs are robust to covariance errors, the default).
+    #[serde(default)]
     pub error_model: ErrorModel,
     /// Worst-case sum-rate, bit/s/Hz.
     pub sum_rate_bps_hz: f64,
@@ -478,7 +482,12 @@ impl SolutionFile {
 
     /// A file's contents; errors name `what` (the file) and the field.
     pub fn from_json_str(text: &str, what: &str) -> Result<Self, SystemError> {
-        serde_json::from_str(text).map_err(|e| SystemError::invalid(what, e.to_string()))
+        let mut f: SolutionFile =
+            serde_json::from_str(text).map_err(|e| SystemError::invalid(what, e.to_string()))?;
+        if f.report.tunable_impedances == 0 {
+            f.report.tunable_impedances = f.report.scheme.tunable_impedances(f.design.l());
+        }
+        Ok(f)
     }
 
     /// The file as pretty-printed JSON.
@@ -505,16 +514,22 @@ impl SolutionFile {
 mod tests {
     use super::*;
 
+    /// The file written by `bdris solve --out` at commit 8d8beeb, before the file was a
+    /// type (tests/data/README.md).
+    fn fixture() -> String {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../tests/data/solve-out-8d8beeb.json"
+        );
+        std::fs::read_to_string(path).unwrap()
+    }
+
     /// The file written by `bdris solve --out` at commit 8d8beeb (before the file was a
     /// type: tests/data/README.md) reads as a solution file, its integrity hashes match
     /// what the types recompute, and written again it holds the same JSON values.
     #[test]
     fn a_file_of_the_untyped_writer_reads_and_verifies() {
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../tests/data/solve-out-8d8beeb.json"
-        );
-        let text = std::fs::read_to_string(path).unwrap();
+        let text = fixture();
         let f = SolutionFile::from_json_str(&text, "fixture").unwrap();
         let prov = f.provenance.as_ref().unwrap();
         let inst = prov.instance("fixture").unwrap();
@@ -547,11 +562,7 @@ mod tests {
     /// written.
     #[test]
     fn an_edited_file_is_named() {
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../tests/data/solve-out-8d8beeb.json"
-        );
-        let f = SolutionFile::from_json_str(&std::fs::read_to_string(path).unwrap(), "x").unwrap();
+        let f = SolutionFile::from_json_str(&fixture(), "x").unwrap();
         let inst = f.provenance.as_ref().unwrap().instance("x").unwrap();
         let design = f.design.to_design(&inst).unwrap();
         let mut edited = f.clone();
@@ -579,18 +590,21 @@ mod tests {
     /// engine; a file without its report is an error naming the missing field.
     #[test]
     fn old_and_incomplete_files() {
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../tests/data/solve-out-8d8beeb.json"
-        );
-        let mut v: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+        let mut v: serde_json::Value = serde_json::from_str(&fixture()).unwrap();
         v["provenance"]["solver"]
             .as_object_mut()
             .unwrap()
             .remove("stage1");
         let f = SolutionFile::from_json_str(&v.to_string(), "old").unwrap();
         assert_eq!(f.provenance.unwrap().solver.stage1, Stage1Engine::Sdr);
+        // Older still: no circuit complexity and no error model written (covariance).
+        let mut older = v.clone();
+        for key in ["tunable_impedances", "error_model"] {
+            older.as_object_mut().unwrap().remove(key);
+        }
+        let g = SolutionFile::from_json_str(&older.to_string(), "older").unwrap();
+        assert_eq!(g.report.tunable_impedances, 36);
+        assert_eq!(g.report.error_model, ErrorModel::Covariance);
         v.as_object_mut().unwrap().remove("evaluation");
         let e = SolutionFile::from_json_str(&v.to_string(), "cut.json")
             .unwrap_err()

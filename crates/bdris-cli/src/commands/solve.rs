@@ -422,8 +422,8 @@ fn from_file(path: &std::path::Path) -> Result<FromFile, CliError> {
                 .into(),
         ));
     }
-    let file: SolutionFile = serde_json::from_value(v)
-        .map_err(|e| bad(format!("not a solution file of `bdris solve --out`: {e}")))?;
+    let file = SolutionFile::from_json_str(&text, "")
+        .map_err(|e| bad(format!("not a solution file of `bdris solve --out`{e}")))?;
     let prov = file.provenance.as_ref().expect("checked above");
     let instance = prov.instance(&what)?;
     let solver = &prov.solver;
