@@ -42,7 +42,7 @@ fn stages(c: &mut Criterion) {
                 let mut rng = rand_chacha::ChaCha20Rng::seed_from_u64(1);
                 let out = stage1(
                     &Stage1Input {
-                        cx: *cx,
+                        cx,
                         h: &h,
                         streams: &streams,
                         beta: &d.beta,

@@ -9,7 +9,7 @@
 use crate::architecture::Architecture;
 use crate::design::Design;
 use crate::error::SystemError;
-use crate::eval::{Evaluation, accept_if_not_worse, effective_channels, evaluate};
+use crate::eval::{Evaluation, accept_if_not_worse, evaluate};
 use crate::feasibility::{PhaseOneSettings, necessary_conditions, phase_one};
 use crate::outcome::{Outcome, Solved, StartKind, StartResult, row};
 use crate::stage1::{Stage1Engine, Stage1Goal, Stage1Input, Stage1Settings, stage1};
@@ -862,7 +862,7 @@ fn solve_from(
     if settings.stage1.no_common {
         drop_common_stream(inst, &mut d);
     }
-    let h = effective_channels(inst, &d.theta);
+    let h = cx.channels(&d.theta);
     let phase = phase_one(
         cx,
         &h,
@@ -894,14 +894,14 @@ fn solve_from(
         let before = ev.sum_rate_bps_hz;
         // Stage 1.
         let t0 = Instant::now();
-        let h = effective_channels(inst, &d.theta);
+        let h = cx.channels(&d.theta);
         let (mut improved1, mut sdp, mut socp) = (false, 0, 0);
         // A start after the shared first half has had this Stage 1 (same Θ, design and
         // seed): running it again would only continue that SCA where it stopped.
         if settings.plan.run_stage1 && !(it == 1 && s0.stage1_done) {
             let streams = d.streams();
             let input = Stage1Input {
-                cx: *cx,
+                cx,
                 h: &h,
                 streams: &streams,
                 beta: &d.beta,

@@ -1,11 +1,12 @@
 //! The per-solve context: an instance with what every stage derives from it, computed
 //! once.
 
-use crate::{Instance, SystemError, eh};
+use crate::{CMat, CVec, Instance, SystemError, eh};
 
-/// An instance with the RF input Ψ at which its harvester yields the EH target ϑ (eq. 32;
-/// the same for every user), which Stages 1–3, the feasibility checks and the candidate
-/// judges all compare against.
+/// An instance with what a solve derives from it once: the RF input Ψ at which its
+/// harvester yields the EH target ϑ (eq. 32; the same for every user), which Stages 1–3,
+/// the feasibility checks and the candidate judges compare against, and the RIS–user
+/// channels as one L × M matrix H_r, through which every Θ reaches the users.
 ///
 /// ```
 /// use bdris_channel::{Preset, ScenarioConfig};
@@ -16,10 +17,11 @@ use crate::{Instance, SystemError, eh};
 /// assert_eq!(cx.psi(), eh::psi(&inst.params().eh).unwrap());
 /// assert!(bdris_system::feasibility::necessary_conditions(&cx).is_ok());
 /// ```
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct Context<'a> {
     inst: &'a Instance,
     psi: f64,
+    h_r: CMat,
 }
 
 impl<'a> Context<'a> {
@@ -29,6 +31,7 @@ impl<'a> Context<'a> {
         Ok(Context {
             inst,
             psi: eh::psi_of(&inst.params().eh)?,
+            h_r: crate::eval::reflected_channels(inst),
         })
     }
 
@@ -41,7 +44,11 @@ impl<'a> Context<'a> {
                 format!("must be finite and ≥ 0, got {psi}"),
             ));
         }
-        Ok(Context { inst, psi })
+        Ok(Context {
+            inst,
+            psi,
+            h_r: crate::eval::reflected_channels(inst),
+        })
     }
 
     /// The instance.
@@ -52,5 +59,16 @@ impl<'a> Context<'a> {
     /// Ψ, W: finite and ≥ 0.
     pub fn psi(&self) -> f64 {
         self.psi
+    }
+
+    /// H_r = [h_{r,1} … h_{r,M}], L × M.
+    pub fn h_r(&self) -> &CMat {
+        &self.h_r
+    }
+
+    /// The equivalent channels h_m = f_m + Gᴴ Θ h_{r,m} of `theta`
+    /// ([`crate::eval::effective_channels`] with H_r formed once).
+    pub fn channels(&self, theta: &CMat) -> Vec<CVec> {
+        crate::eval::channels_through(self.inst, theta, &self.h_r)
     }
 }

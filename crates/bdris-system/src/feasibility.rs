@@ -215,7 +215,7 @@ pub(crate) fn phase_one(
         rounds += 1;
         let streams = d.streams();
         let input = Stage1Input {
-            cx: *cx,
+            cx,
             h,
             streams: &streams,
             beta: &d.beta,

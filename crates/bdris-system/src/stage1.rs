@@ -249,7 +249,7 @@ pub(crate) fn scale(cx: &Context, h: &[CVec], beta: &[f64]) -> Scaled {
 #[derive(Clone, Copy, Debug)]
 pub struct Stage1Input<'a> {
     /// The instance with its EH threshold Ψ.
-    pub cx: Context<'a>,
+    pub cx: &'a Context<'a>,
     /// Equivalent channels h_m = f_m + Gᴴ Θ h_{r,m} of the current Θ.
     pub h: &'a [CVec],
     /// Current precoders [v₀, v₁, …, v_M]: the SCA's expansion point and the candidate to

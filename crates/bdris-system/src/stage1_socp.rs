@@ -485,7 +485,7 @@ pub(crate) fn stage1_vectors(
         beta,
         goal,
     } = *input;
-    let (cx, inst) = (&cx, cx.inst());
+    let inst = cx.inst();
     let p = inst.params();
     let sc = scale(cx, h, beta);
     let unit = C64::new((1.0 / p.p_max_w).sqrt(), 0.0);

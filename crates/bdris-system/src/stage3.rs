@@ -31,8 +31,7 @@ use crate::architecture::Architecture;
 use crate::design::Design;
 use crate::error::SystemError;
 use crate::eval::{
-    Evaluation, accept_if_not_worse, channels_from_product, channels_through, effective_channels,
-    user_terms,
+    Evaluation, accept_if_not_worse, channels_from_product, channels_through, user_terms,
 };
 use crate::stage2::optimal_beta;
 use crate::{C64, CMat, CVec, Context, Instance};
@@ -154,7 +153,7 @@ impl<'a> ThetaCost<'a> {
             mu: 1e-3,
             tau: 1e-2,
             eps: 1e-7,
-            hr: crate::eval::reflected_channels(inst),
+            hr: cx.h_r().clone(),
             column: false,
         }
     }
@@ -579,7 +578,7 @@ fn candidate(
     } else {
         report.x
     };
-    let h = effective_channels(inst, &cand.theta);
+    let h = cx.channels(&cand.theta);
     switch_off_dead_private_streams(inst, &h, &mut cand);
     if mode == BetaMode::Implicit {
         match optimal_beta(cx, &h, &cand.stream_refs()) {
@@ -604,7 +603,7 @@ mod tests {
         let s = ScenarioConfig::preset(Preset::Default).validate().unwrap();
         let inst = s.realize(4, 0).instance;
         let mut d = initial_design(&inst, CMat::identity(inst.l(), inst.l()));
-        let h = effective_channels(&inst, &d.theta);
+        let h = crate::eval::effective_channels(&inst, &d.theta);
         let e = CVec::from_fn(inst.k(), |i, _| C64::new(1.0 + i as f64, 0.5));
         let orth = &e - &h[0] * (h[0].dotc(&e) / h[0].norm_squared());
         let scale = C64::new(d.v[0].norm() / orth.norm(), 0.0);

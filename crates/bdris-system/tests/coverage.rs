@@ -114,7 +114,7 @@ fn stage1_at_start(inst: &Instance, settings: &Stage1Settings, seed: u64) -> Sta
     let h = effective_channels(inst, &d.theta);
     let streams = d.streams();
     let input = Stage1Input {
-        cx: *cx,
+        cx,
         h: &h,
         streams: &streams,
         beta: &d.beta,

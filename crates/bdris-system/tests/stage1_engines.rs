@@ -56,7 +56,7 @@ fn one_user_reaches_the_matched_filter_bound_on_both_engines() {
             st.sca.max_iters = 60;
             st.sca.rel_tol = 1e-9;
             st.socp_sca = st.sca.clone();
-            let cx = Context::with_psi(&inst, 0.0).unwrap();
+            let cx = &Context::with_psi(&inst, 0.0).unwrap();
             let input = Stage1Input {
                 cx,
                 h: std::slice::from_ref(&h),
@@ -66,7 +66,7 @@ fn one_user_reaches_the_matched_filter_bound_on_both_engines() {
             };
             let out = stage1(&input, &st, &mut ChaCha8Rng::seed_from_u64(1)).unwrap();
             let refs: Vec<&CVec> = out.streams.iter().collect();
-            let rate = feasible_sum_rate(&cx, std::slice::from_ref(&h), &refs, &[1.0]).unwrap();
+            let rate = feasible_sum_rate(cx, std::slice::from_ref(&h), &refs, &[1.0]).unwrap();
             // Within 1e-4 relative (seen: 6e-6 and below): SCA's stopping rule, the
             // solvers' 1e-6 gaps and the last of the power left on the common stream.
             assert!(
@@ -112,7 +112,7 @@ fn the_sdr_surrogate_is_tight_at_its_expansion_point() {
         s1.engine = Stage1Engine::Sdr;
         s1.sca.max_iters = 1;
         let input = Stage1Input {
-            cx: *cx,
+            cx,
             h: &h,
             streams: &streams,
             beta: &d.beta,
@@ -147,7 +147,7 @@ fn bad_input_names_the_field() {
     nan_h[2][1] = C64::new(f64::NAN, 0.0);
     let short: Vec<CVec> = streams[..2].to_vec();
     let bad_beta = vec![0.5, 1.5, 0.5, 0.5];
-    let cx = Context::with_psi(&inst, 0.0).unwrap();
+    let cx = &Context::with_psi(&inst, 0.0).unwrap();
     // Ψ comes with the instance, checked where the context is made.
     for bad in [-1.0, f64::NAN, f64::INFINITY] {
         let e = Context::with_psi(&inst, bad).unwrap_err().to_string();
