@@ -55,6 +55,7 @@ pub mod robustness;
 pub mod schemes;
 pub mod solution_file;
 pub mod stage1;
+mod stage1_input;
 mod stage1_sdr;
 mod stage1_socp;
 pub mod stage2;

@@ -7,7 +7,9 @@
 
 use crate::error::SystemError;
 use crate::eval::{feasible_sum_rate, qos_margin};
-use crate::stage1::{Scaled, Stage1Goal, Stage1Input, Stage1Outcome, Stage1Settings, judge, scale};
+use crate::stage1_input::{
+    Scaled, Stage1Goal, Stage1Input, Stage1Outcome, Stage1Settings, judge, scale,
+};
 use crate::{C64, CMat, CVec};
 use bdris_convex::{
     Affine, ConvexError, Herm, Log2Taylor, Model, Resolver, Scalar, gaussian_randomization,
@@ -151,7 +153,7 @@ fn solve_convexified(
     if no_common {
         model.constrain_eq(v[0].trace_identity(), 0.0)?;
     }
-    crate::stage1::set_goal(&mut model, goal, tau, objective)?;
+    crate::stage1_input::set_goal(&mut model, goal, tau, objective)?;
     let sol = resolver.solve(&model)?;
     let q_values = vector
         .iter()

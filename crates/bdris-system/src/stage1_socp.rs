@@ -28,7 +28,9 @@
 
 use crate::error::SystemError;
 use crate::eval::NO_COMMON_QOS_MARGIN;
-use crate::stage1::{Scaled, Stage1Goal, Stage1Input, Stage1Outcome, Stage1Settings, judge, scale};
+use crate::stage1_input::{
+    Scaled, Stage1Goal, Stage1Input, Stage1Outcome, Stage1Settings, judge, scale,
+};
 use crate::{C64, CVec};
 use bdris_convex::{Affine, CVar, ConvexError, Model, Resolver, Scalar};
 use std::f64::consts::LN_2;
@@ -234,7 +236,7 @@ fn socp_step(
         }
         objective = objective + rp;
     }
-    crate::stage1::set_goal(&mut model, goal, tau, objective)?;
+    crate::stage1_input::set_goal(&mut model, goal, tau, objective)?;
     let sol = resolver.solve(&model)?;
     Ok((
         vars.x.iter().map(|xi| sol.cvec(xi)).collect(),
@@ -543,7 +545,7 @@ mod tests {
     use crate::ao::{AoSettings, Effort};
     use crate::eval::effective_channels;
     use crate::outcome::Outcome;
-    use crate::stage1::{judge, scale};
+    use crate::stage1_input::{judge, scale};
     use bdris_channel::{ErrorModel, Preset, ScenarioConfig};
 
     /// Every accepted SCA step under either error model, with and without optimistic
@@ -625,5 +627,5 @@ mod tests {
         assert!(proposals >= 3, "only {proposals} accepted proposals");
     }
 
-    use crate::stage1::Stage1Settings;
+    use crate::stage1_input::Stage1Settings;
 }
