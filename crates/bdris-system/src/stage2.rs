@@ -75,14 +75,15 @@ mod tests {
         assert_eq!(representable_beta(ordinary, 2.0, 1e-3), ordinary);
     }
 
-    /// The step stops at the first β whose share is exactly Ψ (S = 1, Ψ = 2⁻⁵²: β = 1 −
-    /// 2⁻⁵² after two steps from 1), not one float later; and it never goes below 0, where
-    /// no β meets Ψ (S < Ψ, which `optimal_beta` reports before asking).
+    /// The step stops at the first β whose share is exactly Ψ (S = 4, Ψ = 2⁻⁵⁰: β = 1 −
+    /// 2⁻⁵² after two steps from 1, (1 − β) S = Ψ exactly), not one float later; and it
+    /// never goes below 0, where no β meets Ψ (S < Ψ, which `optimal_beta` reports
+    /// before asking).
     #[test]
     fn beta_steps_stop_at_the_first_float_that_leaves_psi() {
-        let psi = f64::EPSILON; // 2⁻⁵²
-        assert_eq!(representable_beta(1.0, 1.0, psi), 1.0 - f64::EPSILON);
-        assert_eq!((1.0 - (1.0 - f64::EPSILON)) * 1.0, psi);
+        let (s, psi) = (4.0, 4.0 * f64::EPSILON); // f64::EPSILON = 2⁻⁵²
+        assert_eq!(representable_beta(1.0, s, psi), 1.0 - f64::EPSILON);
+        assert_eq!((1.0 - (1.0 - f64::EPSILON)) * s, psi);
         assert_eq!(
             representable_beta(0.0, 1.0, 2.0).to_bits(),
             0.0f64.to_bits()
