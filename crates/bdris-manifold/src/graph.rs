@@ -3,7 +3,7 @@
 //! connect the ports: a self-loop per port, an edge per inter-port admittance).
 
 use crate::error::ManifoldError;
-use crate::linalg::{gaussian_matrix, lu_solve, product3};
+use crate::linalg::{Elimination, fmut, fref, gaussian_matrix, lu_solve, product3};
 use crate::manifold::{Manifold, RetractionCurve};
 use crate::symmetric::symmetrize;
 use crate::{C64, CMat};
@@ -189,12 +189,17 @@ fn group_size_divides(n: usize, g: usize) -> Result<(), ManifoldError> {
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct GraphConnected {
     graph: Graph,
+    /// The sparse LDLᵀ's elimination order of I + jX, where it beats a dense LU (graphs
+    /// with small cliques once eliminated: paths, forests, narrow bands and stems).
+    sparse: Option<Elimination>,
 }
 
 impl GraphConnected {
     /// The network of `graph`.
     pub fn new(graph: Graph) -> Self {
-        GraphConnected { graph }
+        let el = Elimination::new(graph.n, |i, j| graph.has(i, j));
+        let sparse = el.is_sparse_enough().then_some(el);
+        GraphConnected { graph, sparse }
     }
 
     /// Its graph.
@@ -202,15 +207,61 @@ impl GraphConnected {
         &self.graph
     }
 
-    /// Θ(X) = (I + jX)⁻¹(I − jX), exactly symmetric.
+    /// Θ(X) = (I + jX)⁻¹(I − jX) = 2(I + jX)⁻¹ − I, exactly symmetric (X is read on
+    /// the graph only).
     pub fn theta_of(&self, x: &CMat) -> CMat {
         let n = self.graph.n;
-        let jx = x * C64::new(0.0, 1.0);
-        let plus = CMat::identity(n, n) + &jx;
-        let minus = CMat::identity(n, n) - &jx;
-        let mut t = lu_solve(&plus, minus);
+        let mut t = match &self.sparse {
+            Some(el) => {
+                let mut t = el.factor(x).inverse() * C64::new(2.0, 0.0);
+                for i in 0..n {
+                    t[(i, i)] -= C64::new(1.0, 0.0);
+                }
+                t
+            }
+            None => {
+                let jx = x * C64::new(0.0, 1.0);
+                let plus = CMat::identity(n, n) + &jx;
+                let minus = CMat::identity(n, n) - &jx;
+                lu_solve(&plus, minus)
+            }
+        };
         symmetrize(&mut t);
         t
+    }
+
+    /// Θ(X)·B = 2(I + jX)⁻¹B − B, without forming Θ.
+    fn theta_times(&self, x: &CMat, b: &CMat) -> CMat {
+        match &self.sparse {
+            Some(el) => el.factor(x).solve(b) * C64::new(2.0, 0.0) - b,
+            None => {
+                let n = self.graph.n;
+                let jx = x * C64::new(0.0, 1.0);
+                let rhs = b - &jx * b;
+                lu_solve(&(CMat::identity(n, n) + jx), rhs)
+            }
+        }
+    }
+
+    /// The susceptances of a point Θ of this network ([`GraphConnected::susceptances_of`]
+    /// to rounding). With the sparse factor, from the entries of W = (I + Θ)/2 = (I + jX)⁻¹
+    /// on the graph's cliques: W⁻¹ = I + jX has the graph's pattern, and the factor of a
+    /// matrix with a chordal pattern follows from those entries of its inverse alone. For a
+    /// Θ off the network the two differ: [`Manifold::nearest_point`] keeps the formula.
+    fn chart(&self, theta: &CMat) -> CMat {
+        let Some(el) = &self.sparse else {
+            return self.susceptances_of(theta);
+        };
+        let n = self.graph.n;
+        let w = (CMat::identity(n, n) + theta) * C64::new(0.5, 0.0);
+        let mut x = CMat::zeros(n, n);
+        for (i, j, a) in el.factor_from_inverse(&w) {
+            if self.graph.has(i, j) {
+                x[(i, j)] = C64::new(a.im, 0.0);
+                x[(j, i)] = C64::new(a.im, 0.0);
+            }
+        }
+        x
     }
 
     /// X(Θ) = −j (I + Θ)⁻¹(I − Θ) on the graph (the real symmetric graph part of what
@@ -456,6 +507,42 @@ impl Manifold for GraphConnected {
         self.graph.restrict_into(&m, out);
     }
 
+    /// For G = A·Bᴴ: P Ḡ P = F Eᵀ with F = P Ā and E = P B (P = I + Θ symmetric), so
+    /// the graph part costs two n × n × r products and O(r) per admittance instead of
+    /// two n × n × n ones.
+    fn factored_rgrad_into(&self, x: &CMat, a: &CMat, b: &CMat, out: &mut CMat) {
+        let n = self.graph.n;
+        let plus_times = |m: &CMat| {
+            let mut pm = m.clone();
+            faer::linalg::matmul::matmul(
+                fmut(&mut pm),
+                faer::Accum::Add,
+                fref(x),
+                fref(m),
+                C64::new(1.0, 0.0),
+                crate::faer_bridge::SEQ,
+            );
+            pm
+        };
+        let f = plus_times(&a.map(|z| z.conj()));
+        let e = plus_times(b);
+        let r = a.ncols();
+        for j in 0..n {
+            for i in 0..n {
+                out[(i, j)] = if self.graph.has(i, j) {
+                    // ¼ (Im M_ij + Im M_ji), M = F Eᵀ.
+                    let mut s = 0.0;
+                    for k in 0..r {
+                        s += (f[(i, k)] * e[(j, k)] + f[(j, k)] * e[(i, k)]).im;
+                    }
+                    C64::new(0.25 * s, 0.0)
+                } else {
+                    C64::new(0.0, 0.0)
+                };
+            }
+        }
+    }
+
     fn inner_transported(&self, _x_new: &CMat, xi: &CMat, old: &CMat) -> f64 {
         // The transport is the identity on coordinates.
         crate::linalg::inner(xi, old)
@@ -466,7 +553,7 @@ impl Manifold for GraphConnected {
     }
 
     fn retract(&self, x: &CMat, xi: &CMat, t: f64) -> CMat {
-        let s = self.susceptances_of(x) + xi * C64::new(t, 0.0);
+        let s = self.chart(x) + xi * C64::new(t, 0.0);
         self.theta_of(&s)
     }
 
@@ -476,7 +563,7 @@ impl Manifold for GraphConnected {
     fn curve<'a>(&'a self, x: &'a CMat, xi: &'a CMat) -> Box<dyn RetractionCurve + 'a> {
         Box::new(GraphCurve {
             manifold: self,
-            start: self.susceptances_of(x),
+            start: self.chart(x),
             xi,
             b: None,
         })
@@ -551,11 +638,8 @@ impl RetractionCurve for GraphCurve<'_> {
 
     fn product_at(&self, t: f64) -> Option<CMat> {
         let b = self.b.as_ref()?;
-        let n = self.manifold.graph.n;
-        let jy = (&self.start + self.xi * C64::new(t, 0.0)) * C64::new(0.0, 1.0);
-        let rhs = b - &jy * b;
-        let plus = CMat::identity(n, n) + jy;
-        Some(lu_solve(&plus, rhs))
+        let y = &self.start + self.xi * C64::new(t, 0.0);
+        Some(self.manifold.theta_times(&y, b))
     }
 }
 
@@ -601,6 +685,43 @@ mod tests {
                 .contains(&Graph::path(6).unwrap())
         );
         assert!(Graph::forest(6, 4).is_err() && Graph::new(3, &[(0, 3)]).is_err());
+    }
+
+    #[test]
+    fn the_sparse_factor_agrees_with_the_dense_formulas() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let n = 24;
+        for graph in [
+            Graph::path(n).unwrap(),
+            Graph::forest(n, 6).unwrap(),
+            Graph::band(n, 3).unwrap(),
+            Graph::stem(n, 2).unwrap(),
+            Graph::complete(n).unwrap(),
+        ] {
+            let m = GraphConnected::new(graph.clone());
+            // The dense graph keeps faer's LU; the others take the sparse factor.
+            assert_eq!(m.sparse.is_some(), graph != Graph::complete(n).unwrap());
+            let x = m.random_point(&mut rng);
+            let s = m.chart(&x);
+            assert!((&s - m.susceptances_of(&x)).norm() <= 1e-11 * (1.0 + s.norm()));
+            let b = gaussian_matrix(&mut rng, n, 3);
+            assert!((m.theta_times(&s, &b) - &x * &b).norm() <= 1e-12 * b.norm());
+            // The gradient from factors equals the projection of the formed G = A Bᴴ.
+            let a = gaussian_matrix(&mut rng, n, 3);
+            let mut fast = CMat::zeros(n, n);
+            let mut formed = CMat::zeros(n, n);
+            m.factored_rgrad_into(&x, &a, &b, &mut fast);
+            m.egrad_to_rgrad_into(&x, &(&a * b.adjoint()), &mut formed);
+            assert!((&fast - &formed).norm() <= 1e-12 * formed.norm());
+            // The curve's products are the products of its points.
+            let xi = m.random_tangent(&x, &mut rng);
+            let mut curve = m.curve(&x, &xi);
+            assert!(curve.prepare_product(&b));
+            let y = curve.at(0.3);
+            assert!((curve.product_at(0.3).unwrap() - &y * &b).norm() <= 1e-12 * b.norm());
+            assert!(m.offmanifold(&y) <= 1e-12);
+            assert!((&y - m.retract(&x, &xi, 0.3)).norm() == 0.0);
+        }
     }
 
     #[test]

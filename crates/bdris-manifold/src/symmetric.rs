@@ -168,6 +168,31 @@ impl Manifold for SymmetricUnitary {
         self.keep_blocks(out);
     }
 
+    /// For G = A·Bᴴ: sym(G) = ½(A Bᴴ + B̄ Aᵀ) and Θ sym(G)ᴴ Θ = ½(P Qᵀ + Q Pᵀ) with
+    /// P = Θ B, Q = Θ Ā (Θᵀ = Θ), so the projection is ¼(T + Tᵀ) for T = A Bᴴ − P Qᵀ:
+    /// three n × n × r products instead of two n × n × n ones.
+    fn factored_rgrad_into(&self, x: &CMat, a: &CMat, b: &CMat, out: &mut CMat) {
+        let (n, r) = (self.n, a.ncols());
+        let times = |m: &CMat| {
+            let mut pm = CMat::zeros(n, r);
+            matmul(fmut(&mut pm), Replace, fref(x), fref(m), one(), SEQ);
+            pm
+        };
+        let p = times(b);
+        let q = times(&a.map(|z| z.conj()));
+        matmul(fmut(out), Replace, fref(a), fref(b).adjoint(), one(), SEQ);
+        matmul(fmut(out), Add, fref(&p), fref(&q).transpose(), -one(), SEQ);
+        for j in 0..n {
+            for i in 0..j {
+                let v = (out[(i, j)] + out[(j, i)]) * 0.25;
+                out[(i, j)] = v;
+                out[(j, i)] = v;
+            }
+            out[(j, j)] *= 0.5;
+        }
+        self.keep_blocks(out);
+    }
+
     fn inner_transported(&self, _x_new: &CMat, xi: &CMat, old: &CMat) -> f64 {
         // The transport is the orthogonal projection and ξ is tangent at the new point:
         // ⟨ξ, P(old)⟩ = ⟨P(ξ), old⟩ = ⟨ξ, old⟩.
@@ -285,6 +310,21 @@ mod tests {
             let q = m.project(&x, &gaussian_matrix(&mut rng, n, n));
             let r = crate::linalg::inner(&(&z - &p), &q);
             assert!(r.abs() <= 1e-12 * z.norm() * q.norm(), "n = {n}: {r}");
+        }
+        // The gradient from factors G = A Bᴴ is the projection of the formed G, for one
+        // block and for blocks.
+        for m in [
+            SymmetricUnitary::new(12),
+            SymmetricUnitary::block_diagonal(12, 4).unwrap(),
+        ] {
+            let x = m.random_point(&mut rng);
+            let a = gaussian_matrix(&mut rng, 12, 3);
+            let b = gaussian_matrix(&mut rng, 12, 3);
+            let mut fast = CMat::zeros(12, 12);
+            m.factored_rgrad_into(&x, &a, &b, &mut fast);
+            let formed = m.project(&x, &(&a * b.adjoint()));
+            assert!((&fast - &formed).norm() <= 1e-13 * formed.norm());
+            assert_eq!(asymmetry(&fast), 0.0);
         }
         // The dimension: n(n + 1)/2 independent real directions (n = 3: 6).
         assert_eq!(SymmetricUnitary::new(3).dim(), 6);

@@ -1,7 +1,8 @@
 //! Dense helpers shared by the manifolds, by subject: dense algebra, Gaussian samples,
-//! the polar factor, the polar retraction curve on U(n) and the algebra of factored
-//! tangent vectors.
+//! the polar factor, the polar retraction curve on U(n), the algebra of factored
+//! tangent vectors and the sparse LDLᵀ of graph-supported networks.
 
+mod chordal;
 mod curve;
 mod dense;
 mod factors;
@@ -9,6 +10,7 @@ mod polar;
 mod sampling;
 
 pub(crate) use crate::faer_bridge::{view as fref, view_mut as fmut};
+pub(crate) use chordal::Elimination;
 pub(crate) use curve::UnitaryPolarCurve;
 pub(crate) use dense::{
     hermitian_part_in_place, inner, lu_solve, orthonormality_error, product3, qf, stiefel_project,
