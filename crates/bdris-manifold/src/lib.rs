@@ -16,7 +16,9 @@
 //! - [`SymmetricUnitary`]: Θ Θᴴ = I and Θ = Θᵀ (reciprocal fully-connected BD-RIS: the
 //!   scattering matrix of a lossless reciprocal network);
 //! - [`GraphConnected`]: Θ(X) = (I + jX)⁻¹(I − jX) with X real symmetric on a [`Graph`]
-//!   (tree-, forest-, band-, stem-connected reciprocal BD-RIS), optimized in X.
+//!   (tree-, forest-, band-, stem-connected reciprocal BD-RIS), optimized in X; on
+//!   sparse graphs through a sparse LDLᵀ of I + jX, so a step costs O(n²) rather than
+//!   O(n³).
 //!
 //! All points are `n × p` (square for the RIS manifolds) `DMatrix<Complex<f64>>`; the
 //! circle (by default) and block manifolds keep their points as full matrices with zeros

@@ -81,6 +81,26 @@ impl SymmetricUnitary {
         self.g
     }
 
+    /// The offsets of the blocks.
+    fn offsets(&self) -> impl Iterator<Item = usize> {
+        (0..self.n).step_by(self.g)
+    }
+
+    /// Per block, the polar factor of sym(A_b), exactly symmetric: the nearest point, and
+    /// (for A = Θ + tξ, symmetric) the retraction; zero outside the blocks.
+    fn blockwise_polar(&self, a: &CMat) -> CMat {
+        let g = self.g;
+        let mut y = CMat::zeros(self.n, self.n);
+        for o in self.offsets() {
+            let mut b = a.view((o, o), (g, g)).into_owned();
+            symmetrize(&mut b);
+            let mut p = polar(b);
+            symmetrize(&mut p);
+            y.view_mut((o, o), (g, g)).copy_from(&p);
+        }
+        y
+    }
+
     /// Zeros every entry outside the blocks (nothing to do for one block).
     fn keep_blocks(&self, a: &mut CMat) {
         if self.g == self.n {
@@ -145,6 +165,21 @@ impl Manifold for SymmetricUnitary {
     }
 
     fn project_into(&self, x: &CMat, z: &CMat, out: &mut CMat) {
+        if self.g < self.n {
+            // Block by block: g × g products.
+            let g = self.g;
+            out.fill(C64::new(0.0, 0.0));
+            for o in self.offsets() {
+                let mut sb = z.view((o, o), (g, g)).into_owned();
+                symmetrize(&mut sb);
+                let xb = x.view((o, o), (g, g));
+                let xs = xb * sb.adjoint();
+                let mut ob = (&sb - xs * xb) * C64::new(0.5, 0.0);
+                symmetrize(&mut ob);
+                out.view_mut((o, o), (g, g)).copy_from(&ob);
+            }
+            return;
+        }
         // S = sym(Z); out = ½(S − X Sᴴ X): two n × n products.
         let mut s = z.clone();
         symmetrize(&mut s);
@@ -172,6 +207,17 @@ impl Manifold for SymmetricUnitary {
     /// P = Θ B, Q = Θ Ā (Θᵀ = Θ), so the projection is ¼(T + Tᵀ) for T = A Bᴴ − P Qᵀ:
     /// three n × n × r products instead of two n × n × n ones.
     fn factored_rgrad_into(&self, x: &CMat, a: &CMat, b: &CMat, out: &mut CMat) {
+        if self.g < self.n {
+            // Only the diagonal blocks of A·Bᴴ enter the projection.
+            let g = self.g;
+            let mut z = CMat::zeros(self.n, self.n);
+            for o in self.offsets() {
+                z.view_mut((o, o), (g, g))
+                    .copy_from(&(a.rows(o, g) * b.rows(o, g).adjoint()));
+            }
+            self.project_into(x, &z, out);
+            return;
+        }
         let (n, r) = (self.n, a.ncols());
         let times = |m: &CMat| {
             let mut pm = CMat::zeros(n, r);
@@ -200,7 +246,9 @@ impl Manifold for SymmetricUnitary {
     }
 
     fn retract(&self, x: &CMat, xi: &CMat, t: f64) -> CMat {
-        // The polar factor of a block-diagonal matrix is block diagonal.
+        if self.g < self.n {
+            return self.blockwise_polar(&(x + xi * C64::new(t, 0.0)));
+        }
         let mut y = polar(x + xi * C64::new(t, 0.0));
         symmetrize(&mut y);
         self.keep_blocks(&mut y);
@@ -208,6 +256,15 @@ impl Manifold for SymmetricUnitary {
     }
 
     fn curve<'a>(&'a self, x: &'a CMat, xi: &'a CMat) -> Box<dyn RetractionCurve + 'a> {
+        if self.g < self.n {
+            // A step is n/g polar factors of g × g blocks: cheaper than one n × n
+            // eigendecomposition shared by the trials.
+            return Box::new(PlainCurve {
+                manifold: self,
+                x,
+                xi,
+            });
+        }
         // ξ is tangent to U(n) too: U(n)'s polar curve is this manifold's retraction.
         match UnitaryPolarCurve::new(x, xi) {
             Some(inner) => Box::new(SymmetricCurve {
@@ -225,6 +282,9 @@ impl Manifold for SymmetricUnitary {
     fn nearest_point(&self, a: &CMat) -> CMat {
         // The entries outside the blocks and the antisymmetric part are orthogonal to
         // every point: the nearest is the polar factor of what is left.
+        if self.g < self.n {
+            return self.blockwise_polar(a);
+        }
         let mut s = a.clone();
         symmetrize(&mut s);
         self.keep_blocks(&mut s);
@@ -366,8 +426,19 @@ mod tests {
         let u = crate::Unitary::new(6).random_point(&mut rng);
         let asym = (&u - u.transpose()).norm();
         assert!(asym > 0.1 && SymmetricUnitary::new(6).offmanifold(&u) >= asym * (1.0 - 1e-12));
-        let y = m.retract(&x, &m.random_tangent(&x, &mut rng), 0.8);
+        let xi = m.random_tangent(&x, &mut rng);
+        let y = m.retract(&x, &xi, 0.8);
         assert_eq!(m.off_blocks(&y), 0.0);
         assert!(m.offmanifold(&y) <= 1e-13);
+        // Block by block is the dense formulas restricted to the blocks: the projection
+        // ½(S − X Sᴴ X) of S = sym(Z) on the blocks, the polar factor of X + tξ.
+        let z = gaussian_matrix(&mut rng, 6, 6);
+        let mut s = z.clone();
+        symmetrize(&mut s);
+        m.keep_blocks(&mut s);
+        let dense = (&s - &x * s.adjoint() * &x) * C64::new(0.5, 0.0);
+        assert!((m.project(&x, &z) - &dense).norm() <= 1e-14 * dense.norm());
+        assert!((&y - polar(&x + &xi * C64::new(0.8, 0.0))).norm() <= 1e-13);
+        assert!((m.curve(&x, &xi).at(0.8) - &y).norm() == 0.0);
     }
 }
