@@ -425,7 +425,7 @@ fn target_dir() -> std::path::PathBuf {
 }
 
 /// The files that compute results, for `cargo xtask mutants` without a path.
-const MUTANTS_FILES: [&str; 37] = [
+const MUTANTS_FILES: [&str; 40] = [
     "crates/bdris-system/src/eval/channels.rs",
     "crates/bdris-system/src/eval/terms.rs",
     "crates/bdris-system/src/eval/evaluation.rs",
@@ -451,11 +451,14 @@ const MUTANTS_FILES: [&str; 37] = [
     "crates/bdris-manifold/src/stiefel.rs",
     "crates/bdris-manifold/src/circle.rs",
     "crates/bdris-manifold/src/blocks.rs",
+    "crates/bdris-manifold/src/symmetric.rs",
+    "crates/bdris-manifold/src/graph.rs",
     "crates/bdris-manifold/src/tangent.rs",
     "crates/bdris-manifold/src/linalg/dense.rs",
     "crates/bdris-manifold/src/linalg/polar.rs",
     "crates/bdris-manifold/src/linalg/curve.rs",
     "crates/bdris-manifold/src/linalg/factors.rs",
+    "crates/bdris-manifold/src/linalg/chordal.rs",
     "crates/bdris-channel/src/link.rs",
     "crates/bdris-channel/src/array.rs",
     "crates/bdris-channel/src/csi.rs",
