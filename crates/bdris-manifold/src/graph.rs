@@ -174,6 +174,12 @@ fn group_size_divides(n: usize, g: usize) -> Result<(), ManifoldError> {
 /// recovered from Θ (X = −j (I + Θ)⁻¹(I − Θ)); the transport is the identity on
 /// coordinates.
 ///
+/// Where the graph's cliques stay small once its ports are eliminated in minimum-degree
+/// order (paths, forests, bands and stems of small width q; chosen when it costs at most
+/// n³), I + jX is factored as a sparse LDLᵀ: Θ costs O(n² q), a product Θ·B O(n q r),
+/// and X is read from Θ's entries on the cliques in O(n q³); other graphs (the complete
+/// one) use a dense LU. Both give the same points to rounding.
+///
 /// ```
 /// use bdris_manifold::{Graph, GraphConnected, Manifold};
 /// use rand::SeedableRng;
@@ -558,8 +564,9 @@ impl Manifold for GraphConnected {
     }
 
     /// The susceptances of `x` recovered once for every step, and the product Θ(X + t ξ)·B
-    /// from one LU of I + jY and r right-hand sides ((I + jY)⁻¹(B − jY B)), not the n
-    /// of the point: a line search's trials cost O(n³/3 + n² r) each.
+    /// = 2(I + jY)⁻¹B − B from one factorization of I + jY and r right-hand sides, not
+    /// the n of the point: a line search's trials cost O(n³/3 + n² r) each with the dense
+    /// LU, O(n q² + n q r) with the sparse factor.
     fn curve<'a>(&'a self, x: &'a CMat, xi: &'a CMat) -> Box<dyn RetractionCurve + 'a> {
         Box::new(GraphCurve {
             manifold: self,

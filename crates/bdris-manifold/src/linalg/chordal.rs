@@ -357,6 +357,35 @@ mod tests {
     }
 
     #[test]
+    fn small_systems_are_solved_with_row_exchanges() {
+        // A zero leading entry and, after it, a tiny pivot: both need the exchange.
+        let (z, o) = (C64::new(0.0, 0.0), C64::new(1.0, 0.0));
+        let t = C64::new(1e-18, 0.0);
+        let m = [z, o, t, o, o, z, o, t, o]; // column-major [[0 1 1], [1 1 t], [t 0 o]]
+        let want = [
+            C64::new(1.0, 2.0),
+            C64::new(-3.0, 0.5),
+            C64::new(0.25, -1.0),
+        ];
+        let mut b = [z; 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                b[i] += m[i + 3 * j] * want[j];
+            }
+        }
+        let mut a = m;
+        small_solve(&mut a, 3, &mut b);
+        for (got, w) in b.iter().zip(want) {
+            assert!((got - w).norm() <= 1e-14, "{got} against {w}");
+        }
+        // A singular system gives non-finite entries.
+        let mut a = [o, o, o, o];
+        let mut x = [o, z];
+        small_solve(&mut a, 2, &mut x);
+        assert!(x.iter().any(|v| !v.re.is_finite()));
+    }
+
+    #[test]
     fn the_factor_solves_and_is_recovered_from_the_inverse() {
         let n = 10;
         let stem = |i: usize, j: usize| i == j || i.min(j) < 3;
