@@ -154,18 +154,17 @@ impl Elimination {
             let pk = self.order[k];
             let m = nb.len();
             let s = self.start[k];
+            // (Nothing to solve for the last ports, m = 0.)
+            block.clear();
+            block.extend((0..m * m).map(|e| w[(self.order[nb[e % m]], self.order[nb[e / m]])]));
+            let x = &mut l[s..s + m];
+            for (a, xa) in x.iter_mut().enumerate() {
+                *xa = -w[(self.order[nb[a]], pk)];
+            }
+            small_solve(&mut block, m, x);
             let mut inv_d = w[(pk, pk)];
-            if m > 0 {
-                block.clear();
-                block.extend((0..m * m).map(|e| w[(self.order[nb[e % m]], self.order[nb[e / m]])]));
-                let x = &mut l[s..s + m];
-                for (a, xa) in x.iter_mut().enumerate() {
-                    *xa = -w[(self.order[nb[a]], pk)];
-                }
-                small_solve(&mut block, m, x);
-                for (a, xa) in x.iter().enumerate() {
-                    inv_d += w[(pk, self.order[nb[a]])] * xa;
-                }
+            for (a, xa) in x.iter().enumerate() {
+                inv_d += w[(pk, self.order[nb[a]])] * xa;
             }
             *dk = C64::new(1.0, 0.0) / inv_d;
         }
@@ -348,6 +347,8 @@ mod tests {
             seen.sort_unstable();
             assert_eq!(seen, (0..n).collect::<Vec<_>>());
         }
+        // The path's work: n − 1 columns with one later neighbour, the last with none.
+        assert_eq!(Elimination::new(n, band(1)).work(), (n - 1) * 8 + 1);
         // A cycle is not chordal: eliminating any port joins its two neighbours.
         let cycle = |i: usize, j: usize| i.abs_diff(j) <= 1 || i.abs_diff(j) == n - 1;
         let el = Elimination::new(n, cycle);
@@ -378,6 +379,43 @@ mod tests {
         for (got, w) in b.iter().zip(want) {
             assert!((got - w).norm() <= 1e-14, "{got} against {w}");
         }
+        // A tiny pivot at the second step, under a first column with nothing to eliminate.
+        let m = [o, z, z, z, t, o, z, o, o]; // [[1 0 0], [0 t 1], [0 1 1]]
+        let mut b = [z; 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                b[i] += m[i + 3 * j] * want[j];
+            }
+        }
+        let mut a = m;
+        small_solve(&mut a, 3, &mut b);
+        for (got, w) in b.iter().zip(want) {
+            assert!((got - w).norm() <= 1e-14, "{got} against {w}");
+        }
+        // Every 4 × 4 permutation matrix (scaled): each column has one nonzero, so a pivot
+        // chosen by any other rule is 0.
+        let mut perm = [0usize, 1, 2, 3];
+        let mut count = 0;
+        loop {
+            let mut a = [z; 16];
+            for (i, &col) in perm.iter().enumerate() {
+                a[i + 4 * col] = C64::new(1.0 + i as f64, 0.5);
+            }
+            let mut x: Vec<C64> = (0..4).map(|i| a[i + 4 * perm[i]] * want[i % 3]).collect();
+            small_solve(&mut a, 4, &mut x);
+            for (i, &col) in perm.iter().enumerate() {
+                assert!((x[col] - want[i % 3]).norm() <= 1e-15, "{perm:?}");
+            }
+            count += 1;
+            // The next permutation in lexicographic order.
+            let Some(i) = (0..3).rev().find(|&i| perm[i] < perm[i + 1]) else {
+                break;
+            };
+            let j = (i + 1..4).rev().find(|&j| perm[j] > perm[i]).unwrap();
+            perm.swap(i, j);
+            perm[i + 1..].reverse();
+        }
+        assert_eq!(count, 24);
         // A singular system gives non-finite entries.
         let mut a = [o, o, o, o];
         let mut x = [o, z];
