@@ -362,35 +362,25 @@ mod tests {
         // A zero leading entry and, after it, a tiny pivot: both need the exchange.
         let (z, o) = (C64::new(0.0, 0.0), C64::new(1.0, 0.0));
         let t = C64::new(1e-18, 0.0);
-        let m = [z, o, t, o, o, z, o, t, o]; // column-major [[0 1 1], [1 1 t], [t 0 o]]
         let want = [
             C64::new(1.0, 2.0),
             C64::new(-3.0, 0.5),
             C64::new(0.25, -1.0),
         ];
-        let mut b = [z; 3];
-        for i in 0..3 {
-            for j in 0..3 {
-                b[i] += m[i + 3 * j] * want[j];
+        // Column-major: [[0 1 1], [1 1 t], [t 0 1]], then a tiny pivot at the second step
+        // under a first column with nothing to eliminate, [[1 0 0], [0 t 1], [0 1 1]].
+        for m in [[z, o, t, o, o, z, o, t, o], [o, z, z, z, t, o, z, o, o]] {
+            let mut b = [z; 3];
+            for i in 0..3 {
+                for j in 0..3 {
+                    b[i] += m[i + 3 * j] * want[j];
+                }
             }
-        }
-        let mut a = m;
-        small_solve(&mut a, 3, &mut b);
-        for (got, w) in b.iter().zip(want) {
-            assert!((got - w).norm() <= 1e-14, "{got} against {w}");
-        }
-        // A tiny pivot at the second step, under a first column with nothing to eliminate.
-        let m = [o, z, z, z, t, o, z, o, o]; // [[1 0 0], [0 t 1], [0 1 1]]
-        let mut b = [z; 3];
-        for i in 0..3 {
-            for j in 0..3 {
-                b[i] += m[i + 3 * j] * want[j];
+            let mut a = m;
+            small_solve(&mut a, 3, &mut b);
+            for (got, w) in b.iter().zip(want) {
+                assert!((got - w).norm() <= 1e-14, "{got} against {w}");
             }
-        }
-        let mut a = m;
-        small_solve(&mut a, 3, &mut b);
-        for (got, w) in b.iter().zip(want) {
-            assert!((got - w).norm() <= 1e-14, "{got} against {w}");
         }
         // Every 4 × 4 permutation matrix (scaled): each column has one nonzero, so a pivot
         // chosen by any other rule is 0.
