@@ -304,7 +304,9 @@ impl GraphConnected {
     /// The network on this graph closest to mapping the columns of `h` to those of `t`
     /// (both n × D): Θ(X) H = T is X U = V with U = H + T, V = −j(H − T), linear in the
     /// graph's real susceptances, solved in least squares (the minimum-norm X when the
-    /// graph has more admittances than the 2nD real equations fix). Since Θ H − T =
+    /// graph has more admittances than the 2nD real equations fix; directions whose
+    /// singular value is below 10⁻¹² of the largest count as null, so rounding never
+    /// makes X blow up). Since Θ H − T =
     /// −j(I + jX)⁻¹(X U − V) and ‖(I + jX)⁻¹‖₂ ≤ 1 for real symmetric X, an exact X is
     /// an exact map and a small residual in X a small one in Θ. A lossless reciprocal map
     /// needs Tᴴ T = Hᴴ H and Hᵀ T symmetric (true when T = Θ₀ H for a symmetric unitary
@@ -729,6 +731,93 @@ mod tests {
             assert!(m.offmanifold(&y) <= 1e-12);
             assert!((&y - m.retract(&x, &xi, 0.3)).norm() == 0.0);
         }
+    }
+
+    #[test]
+    fn the_mapping_residual_is_relative_and_its_cut_scales_with_the_system() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(8);
+        let n = 6;
+        // An inexact map (a path cannot send two columns where a band does), at scale 7:
+        // the residual is ‖Θ h − t‖ / ‖t‖ of the network found.
+        let band = GraphConnected::new(Graph::band(n, 3).unwrap());
+        let path = GraphConnected::new(Graph::path(n).unwrap());
+        let h = gaussian_matrix(&mut rng, n, 2) * C64::new(7.0, 0.0);
+        let t = band.random_point(&mut rng) * &h;
+        let found = path.mapping(&h, &t).unwrap();
+        let miss = (&found.theta * &h - &t).norm() / t.norm();
+        assert!(found.residual > 1e-3);
+        assert!((found.residual - miss).abs() <= 1e-12 * miss);
+        // At scale 10⁶, a port whose target is −h up to a phase of 10⁻¹⁵ has a column of
+        // rounding-level norm (|u₀| ≈ 10⁻⁹ against 10⁶): the cut, relative to the largest
+        // singular value, drops it (X₀₀ = 0); kept, X₀₀ ≈ 2|h₀|/|u₀| ≈ 10¹⁵.
+        let single = GraphConnected::new(Graph::single(3).unwrap());
+        let h = CMat::from_column_slice(
+            3,
+            1,
+            &[C64::new(1e6, 0.0), C64::new(0.0, 2e6), C64::new(3e6, 1e6)],
+        );
+        let t = CMat::from_column_slice(
+            3,
+            1,
+            &[
+                -h[0] * C64::from_polar(1.0, 1e-15),
+                h[1],
+                -h[2] * C64::new(0.0, 1.0),
+            ],
+        );
+        let found = single.mapping(&h, &t).unwrap();
+        assert_eq!(found.susceptances[(0, 0)], C64::new(0.0, 0.0));
+        assert!(
+            found.susceptances.norm() <= 10.0,
+            "{}",
+            found.susceptances.norm()
+        );
+        // Ports 1 and 2 are mapped exactly; port 0 misses by 2|h₀| (θ₀₀ = 1, not −1).
+        let miss = 2.0 * h[0].norm() / t.norm();
+        assert!(
+            (found.residual - miss).abs() <= 1e-9 * miss,
+            "{} {miss}",
+            found.residual
+        );
+        // With no target power the residual is the absolute miss ‖Θ h‖ = ‖h‖.
+        let zero = CMat::zeros(3, 1);
+        let found = single.mapping(&h, &zero).unwrap();
+        assert!(
+            (found.residual - h.norm()).abs() <= 1e-9 * h.norm(),
+            "{}",
+            found.residual
+        );
+    }
+
+    #[test]
+    fn the_path_mapping_refuses_what_no_lossless_network_does() {
+        let field = |r: Result<CMat, ManifoldError>| match r {
+            Err(ManifoldError::Invalid { field, .. }) => field,
+            Ok(_) => "none",
+            Err(_) => "other",
+        };
+        let h = [C64::new(1.0, 0.5), C64::new(-0.3, 0.8), C64::new(0.2, -1.1)];
+        let t = [h[2] * C64::new(0.0, 1.0), h[0], -h[1]];
+        assert_eq!(field(path_mapping(&h, &t)), "none");
+        assert_eq!(field(path_mapping(&[], &[])), "t");
+        assert_eq!(field(path_mapping(&h, &t[..2])), "t");
+        // A shorter t of the same norm is refused too (for its length, not its norm).
+        let same_norm = [
+            t[0],
+            C64::new((t[1].norm_sqr() + t[2].norm_sqr()).sqrt(), 0.0),
+        ];
+        assert_eq!(field(path_mapping(&h, &same_norm)), "t");
+        // Norms that differ by 1e-6 (relative) are refused, by 1e-12 at scale 10⁶ read.
+        let longer: Vec<C64> = t.iter().map(|z| z * (1.0 + 1e-6)).collect();
+        assert_eq!(field(path_mapping(&h, &longer)), "t");
+        let big: Vec<C64> = h.iter().map(|z| z * 1e3).collect();
+        let close: Vec<C64> = t.iter().map(|z| z * (1e3 * (1.0 + 1e-12))).collect();
+        assert_eq!(field(path_mapping(&big, &close)), "none");
+        // No power, or an infinite one, is refused as t (not as a degenerate h).
+        let zero = [C64::new(0.0, 0.0); 3];
+        assert_eq!(field(path_mapping(&zero, &zero)), "t");
+        let inf = [C64::new(f64::INFINITY, 0.0), h[1], h[2]];
+        assert_eq!(field(path_mapping(&inf, &inf)), "t");
     }
 
     #[test]
