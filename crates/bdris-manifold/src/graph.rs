@@ -790,6 +790,90 @@ mod tests {
     }
 
     #[test]
+    fn directions_are_susceptance_changes_on_the_graph() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12);
+        let n = 5;
+        let m = GraphConnected::new(Graph::band(n, 2).unwrap());
+        assert_eq!(m.dim(), 5 + 4 + 3);
+        assert_eq!(
+            GraphConnected::new(Graph::path(n).unwrap()).dim(),
+            2 * n - 1
+        );
+        // A direction is a real symmetric dX on the graph: its tangency error is what
+        // lies off that (an imaginary part, an edge the band lacks).
+        let x = gaussian_matrix(&mut rng, n, n);
+        let mut xs = CMat::zeros(n, n);
+        m.graph.restrict_into(&x, &mut xs);
+        let theta = m.theta_of(&xs);
+        let xi = m.random_tangent(&theta, &mut rng);
+        assert_eq!(m.tangency_error(&theta, &xi), 0.0);
+        let mut off = xi.clone();
+        off[(0, 4)] += C64::new(0.3, 0.0);
+        off[(4, 0)] += C64::new(0.3, 0.0);
+        off[(1, 1)] += C64::new(0.0, 0.4);
+        let e = m.tangency_error(&theta, &off);
+        assert!((e - 0.34f64.sqrt()).abs() <= 1e-12, "{e}");
+        // Its ambient form is dΘ = d/ds Θ(X + s dX): central differences, error O(h²).
+        let h = 1e-5;
+        let plus = m.theta_of(&(&xs + &xi * C64::new(h, 0.0)));
+        let minus = m.theta_of(&(&xs - &xi * C64::new(h, 0.0)));
+        let fd = (plus - minus) / C64::new(2.0 * h, 0.0);
+        let dtheta = m.ambient_tangent(&theta, &xi);
+        assert!(
+            (&dtheta - &fd).norm() <= 1e-8 * fd.norm(),
+            "{}",
+            (&dtheta - &fd).norm()
+        );
+    }
+
+    #[test]
+    fn the_distance_to_the_network_is_the_susceptance_off_the_graph() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(13);
+        let n = 5;
+        let path = GraphConnected::new(Graph::path(n).unwrap());
+        // A reciprocal network on the complete graph, read on the path: unitary and
+        // symmetric to rounding, its distance is ‖X off the path‖ / (1 + ‖X on it‖).
+        let mut x = CMat::zeros(n, n);
+        Graph::complete(n)
+            .unwrap()
+            .restrict_into(&gaussian_matrix(&mut rng, n, n), &mut x);
+        let theta = GraphConnected::new(Graph::complete(n).unwrap()).theta_of(&x);
+        let mut on = CMat::zeros(n, n);
+        path.graph.restrict_into(&x, &mut on);
+        let expected = (&x - &on).norm() / (1.0 + on.norm());
+        let d = path.offmanifold(&theta);
+        assert!(
+            (d - expected).abs() <= 1e-10 * expected,
+            "{d} vs {expected}"
+        );
+        // A matrix of the wrong shape is infinitely far, whichever side is wrong.
+        for (r, c) in [(n, n - 1), (n - 1, n), (n + 1, n + 1)] {
+            assert_eq!(
+                path.offmanifold(&CMat::identity(r, c)),
+                f64::INFINITY,
+                "{r} × {c}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_transport_is_the_identity_on_susceptance_coordinates() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(14);
+        let m = GraphConnected::new(Graph::stem(6, 2).unwrap());
+        let (x, y) = (m.random_point(&mut rng), m.random_point(&mut rng));
+        let (xi, eta) = (
+            m.random_tangent(&x, &mut rng),
+            m.random_tangent(&x, &mut rng),
+        );
+        let mut out = CMat::from_element(6, 6, C64::new(9.0, 9.0));
+        m.transport_into(&y, &xi, &mut out);
+        assert_eq!(out, xi);
+        let inner = crate::linalg::inner(&xi, &eta);
+        assert!(inner.abs() > 1e-3);
+        assert_eq!(m.inner_transported(&y, &xi, &eta), inner);
+    }
+
+    #[test]
     fn the_path_mapping_refuses_what_no_lossless_network_does() {
         let field = |r: Result<CMat, ManifoldError>| match r {
             Err(ManifoldError::Invalid { field, .. }) => field,
@@ -818,6 +902,16 @@ mod tests {
         assert_eq!(field(path_mapping(&zero, &zero)), "t");
         let inf = [C64::new(f64::INFINITY, 0.0), h[1], h[2]];
         assert_eq!(field(path_mapping(&inf, &inf)), "t");
+        // Neighbouring entries of h + t that are parallel leave the path's two unknowns
+        // undetermined: exactly (a factor 2), or to rounding at scale 10³ (an angle of
+        // 10⁻¹⁵, a determinant 10⁻¹⁵ of |u₀||u₁|, below the 10⁻¹⁴ cut).
+        let a = C64::new(1e3, 1e3);
+        let parallel = [a, a * 2.0, C64::new(0.5, -2.0)];
+        assert_eq!(field(path_mapping(&parallel, &parallel)), "h");
+        let nearly = [a, a * C64::from_polar(1.0, 1e-15), C64::new(0.5, -2.0)];
+        assert_eq!(field(path_mapping(&nearly, &nearly)), "h");
+        let apart = [a, a * C64::from_polar(1.0, 1e-3), C64::new(0.5, -2.0)];
+        assert_eq!(field(path_mapping(&apart, &apart)), "none");
     }
 
     #[test]

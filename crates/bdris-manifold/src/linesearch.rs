@@ -206,3 +206,225 @@ fn accepted(
         product,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    //! Known traces of the search on the line x(t) = t (a 1 × 1 "manifold"), where every
+    //! trial step follows from the rules in closed form.
+    use super::*;
+    use crate::C64;
+    use crate::problem::FnProblem;
+
+    struct Line;
+
+    impl RetractionCurve for Line {
+        fn at(&self, t: f64) -> CMat {
+            CMat::from_element(1, 1, C64::new(t, 0.0))
+        }
+    }
+
+    /// The search from t = 0 along +1 with f(0) = `f0` and slope `slope`, f given on the
+    /// line; the steps it tried, in order, and its outcome.
+    fn run(
+        armijo: &Armijo,
+        f0: f64,
+        slope: f64,
+        t0: f64,
+        f: impl Fn(f64) -> f64,
+    ) -> (Vec<f64>, LineSearchOutcome) {
+        let mut tried = Vec::new();
+        let mut problem = FnProblem::new(|x: &CMat, _: Option<&mut CMat>| {
+            tried.push(x[(0, 0)].re);
+            f(x[(0, 0)].re)
+        });
+        let (x, d) = (Line.at(0.0), Line.at(1.0));
+        let start = SearchStart {
+            x: &x,
+            direction: &d,
+            cost: f0,
+            slope,
+        };
+        let out = armijo.search_curve(Box::new(Line), &mut problem, start, t0);
+        (tried, out)
+    }
+
+    fn close(a: &[f64], b: &[f64]) -> bool {
+        a.len() == b.len()
+            && a.iter()
+                .zip(b)
+                .all(|(x, y)| (x - y).abs() <= 1e-12 * y.abs().max(1e-300))
+    }
+
+    #[test]
+    fn a_failed_trial_moves_to_the_quadratic_models_minimizer() {
+        // f = (t − 1)², from t₀ = 4: f = 9 fails; the quadratic through f(0) = 1, slope −2
+        // and f(4) = 9 is f itself, minimized at 1 (inside [0.4, 2]), where f = 0 passes
+        // and the model agrees (no refinement).
+        let (tried, out) = run(&Armijo::default(), 1.0, -2.0, 4.0, |t| {
+            (t - 1.0) * (t - 1.0)
+        });
+        assert!(close(&tried, &[4.0, 1.0]), "{tried:?}");
+        assert_eq!((out.step, out.cost, out.evaluations), (1.0, 0.0, 2));
+        assert_eq!(out.x[(0, 0)].re, 1.0);
+        // The model's minimizer is clamped to [0.1 t, contraction t]: f = (t − 0.01)²
+        // from t₀ = 1 tries 1, then 0.1 (not 0.01), then 0.01.
+        let f = |t: f64| (t - 0.01) * (t - 0.01);
+        let (tried, out) = run(&Armijo::default(), 1e-4, -0.02, 1.0, f);
+        assert!(close(&tried, &[1.0, 0.1, 0.01]), "{tried:?}");
+        assert!((out.step - 0.01).abs() <= 1e-15 && out.evaluations == 3);
+        // And from above by the contraction: f = (t − 3)² / 9 from t₀ = 4 with c₁ = 0.9
+        // (so f = 1/9 fails): the model's minimizer 3 is clamped to 2.
+        let armijo = Armijo {
+            c1: 0.9,
+            refine: false,
+            ..Armijo::default()
+        };
+        let (tried, _) = run(&armijo, 1.0, -2.0 / 3.0, 4.0, |t| {
+            (t - 3.0) * (t - 3.0) / 9.0
+        });
+        assert!(close(&tried[..2], &[4.0, 2.0]), "{tried:?}");
+    }
+
+    #[test]
+    fn an_accepted_step_is_refined_where_the_model_points_elsewhere() {
+        let f = |t: f64| (t - 1.0) * (t - 1.0);
+        // t₀ = 0.25 passes; the model's minimizer 1 is 4 t₀ away and lower: taken.
+        let (tried, out) = run(&Armijo::default(), 1.0, -2.0, 0.25, f);
+        assert!(close(&tried, &[0.25, 1.0]), "{tried:?}");
+        assert_eq!((out.step, out.cost, out.evaluations), (1.0, 0.0, 2));
+        // t₀ = 0.1: the minimizer 1 is clamped to 4 t₀ = 0.4.
+        let (tried, out) = run(&Armijo::default(), 1.0, -2.0, 0.1, f);
+        assert!(close(&tried, &[0.1, 0.4]), "{tried:?}");
+        assert!((out.step - 0.4).abs() <= 1e-15 && (out.cost - 0.36).abs() <= 1e-15);
+        // t₀ = 0.95: the minimizer is within 10 % of the step, no extra evaluation.
+        let (tried, out) = run(&Armijo::default(), 1.0, -2.0, 0.95, f);
+        assert!(close(&tried, &[0.95]) && out.step == 0.95, "{tried:?}");
+        // Without refinement, the first passing step stands.
+        let plain = Armijo {
+            refine: false,
+            ..Armijo::default()
+        };
+        let (tried, out) = run(&plain, 1.0, -2.0, 0.25, f);
+        assert!(close(&tried, &[0.25]) && out.step == 0.25 && out.evaluations == 1);
+        // A refined trial that is higher is dropped: f = (t − 1)² up to 0.5, then 10.
+        let kinked = |t: f64| {
+            if t <= 0.5 {
+                (t - 1.0) * (t - 1.0)
+            } else {
+                10.0
+            }
+        };
+        let (tried, out) = run(&Armijo::default(), 1.0, -2.0, 0.25, kinked);
+        assert!(close(&tried, &[0.25, 1.0]), "{tried:?}");
+        assert_eq!((out.step, out.cost, out.evaluations), (0.25, 0.5625, 2));
+    }
+
+    #[test]
+    fn a_non_finite_trial_halves_the_step() {
+        // f is NaN beyond 1: 3 and 1.5 fail, 0.75 passes, the model through f(0.75)
+        // points at 1 (a third away), where f = 0.
+        let f = |t: f64| {
+            if t > 1.0 {
+                f64::NAN
+            } else {
+                (t - 1.0) * (t - 1.0)
+            }
+        };
+        let (tried, out) = run(&Armijo::default(), 1.0, -2.0, 3.0, f);
+        assert!(close(&tried, &[3.0, 1.5, 0.75, 1.0]), "{tried:?}");
+        assert_eq!((out.step, out.cost, out.evaluations), (1.0, 0.0, 4));
+        // So does an infinite one (whose model would put the minimizer at 0).
+        let inf = |t: f64| {
+            if t > 1.0 {
+                f64::INFINITY
+            } else {
+                (t - 1.0) * (t - 1.0)
+            }
+        };
+        let (tried, _) = run(&Armijo::default(), 1.0, -2.0, 3.0, inf);
+        assert!(close(&tried, &[3.0, 1.5, 0.75, 1.0]), "{tried:?}");
+        // A refined trial that is not finite is dropped.
+        let g = |t: f64| {
+            if t > 0.5 {
+                f64::INFINITY
+            } else {
+                (t - 1.0) * (t - 1.0)
+            }
+        };
+        let (_, out) = run(&Armijo::default(), 1.0, -2.0, 0.25, g);
+        assert_eq!((out.step, out.evaluations), (0.25, 2));
+    }
+
+    #[test]
+    fn a_linear_model_is_not_refined() {
+        // f = 1 − 2t is its own linear model (zero curvature, exactly): no minimizer to
+        // refine towards, the first passing step stands.
+        let (tried, out) = run(&Armijo::default(), 1.0, -2.0, 0.25, |t| 1.0 - 2.0 * t);
+        assert!(close(&tried, &[0.25]), "{tried:?}");
+        assert_eq!((out.step, out.cost, out.evaluations), (0.25, 0.5, 1));
+    }
+
+    #[test]
+    fn the_sufficient_decrease_test_is_inclusive() {
+        // f on the Armijo line at t₀ exactly (the same float operations): accepted.
+        let line = |t: f64| 1.0 + 1e-4 * t * -2.0;
+        let plain = Armijo {
+            refine: false,
+            ..Armijo::default()
+        };
+        let (tried, out) = run(&plain, 1.0, -2.0, 0.5, line);
+        assert!(close(&tried, &[0.5]) && out.step == 0.5, "{tried:?}");
+    }
+
+    #[test]
+    fn without_sufficient_decrease_the_best_strict_decrease_is_kept() {
+        // f = 1 − 10⁻¹² t never meets Armijo (c₁ |slope| t = 10⁻⁴ t); of the three
+        // trials (1, then the model's 0.5, then 0.25) the first is lowest.
+        let armijo = Armijo {
+            max_trials: 3,
+            ..Armijo::default()
+        };
+        let (tried, out) = run(&armijo, 1.0, -1.0, 1.0, |t| 1.0 - 1e-12 * t);
+        assert_eq!(tried.len(), 3, "{tried:?}");
+        assert_eq!((out.step, out.cost, out.evaluations), (1.0, 1.0 - 1e-12, 3));
+        // Increasing from the start of the line: no step, the start kept, every trial
+        // counted. A trial as high as f(0) is no decrease either.
+        let (tried, out) = run(&armijo, 1.0, -1.0, 1.0, |t| 1.0 + t);
+        assert_eq!(tried.len(), 3);
+        assert_eq!((out.step, out.cost, out.evaluations), (0.0, 1.0, 3));
+        assert_eq!(out.x[(0, 0)].re, 0.0);
+        let (_, out) = run(&armijo, 1.0, -1.0, 1.0, |_| 1.0);
+        assert_eq!((out.step, out.evaluations), (0.0, 3));
+        // Of equal decreases the first (longest) step is kept.
+        let (_, out) = run(&armijo, 1.0, -1.0, 1.0, |_| 1.0 - 1e-12);
+        assert_eq!((out.step, out.cost), (1.0, 1.0 - 1e-12));
+        // A lower trial after a higher one replaces it; a higher one after does not.
+        let dip = |t: f64| {
+            if (t - 0.25).abs() < 1e-9 {
+                1.0 - 1e-11
+            } else {
+                1.0 - 1e-12 * t
+            }
+        };
+        let (_, out) = run(&armijo, 1.0, -1.0, 1.0, dip);
+        assert_eq!((out.step, out.cost), (0.25, 1.0 - 1e-11));
+    }
+
+    #[test]
+    fn no_search_along_an_ascent_direction_or_from_a_bad_step() {
+        let f = |t: f64| (t - 1.0) * (t - 1.0);
+        for (slope, t0) in [
+            (0.0, 1.0),
+            (2.0, 1.0),
+            (-2.0, 0.0),
+            (-2.0, -1.0),
+            (-2.0, f64::INFINITY),
+            (-2.0, f64::NAN),
+        ] {
+            let (tried, out) = run(&Armijo::default(), 1.0, slope, t0, f);
+            assert!(tried.is_empty(), "slope {slope}, t0 {t0}");
+            assert_eq!((out.step, out.cost, out.evaluations), (0.0, 1.0, 0));
+            assert!(out.product.is_none());
+        }
+    }
+}

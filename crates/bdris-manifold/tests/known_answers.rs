@@ -516,4 +516,9 @@ fn the_mapping_names_bad_input() {
     let mut bad = h.clone();
     bad[(2, 1)] = C64::new(f64::NAN, 0.0);
     assert_eq!(field(m.mapping(&h, &bad)), "t");
+    // A non-finite imaginary part alone is refused too, in either argument.
+    let mut bad = h.clone();
+    bad[(0, 0)] = C64::new(1.0, f64::INFINITY);
+    assert_eq!(field(m.mapping(&bad, &h)), "h");
+    assert_eq!(field(m.mapping(&h, &bad)), "t");
 }
