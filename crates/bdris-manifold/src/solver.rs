@@ -531,3 +531,356 @@ fn initial_step(dir_norm: f64, prev: Option<(f64, bool)>) -> f64 {
         _ => 1.0 / dir_norm,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linesearch::SearchStart;
+    use crate::{C64, FnProblem, Unitary};
+
+    /// f(X) = −Re tr(Aᴴ X) on U(n), minimized at the polar factor of A.
+    fn procrustes(a: CMat) -> impl FnMut(&CMat, Option<&mut CMat>) -> f64 {
+        move |x: &CMat, g: Option<&mut CMat>| {
+            if let Some(g) = g {
+                g.copy_from(&(-&a));
+            }
+            -(a.adjoint() * x).trace().re
+        }
+    }
+
+    fn field(r: Result<(), ManifoldError>) -> &'static str {
+        match r {
+            Err(ManifoldError::Invalid { field, .. }) => field,
+            Ok(()) => "none",
+            Err(_) => "other",
+        }
+    }
+
+    /// f(X) = Σᵢ |(X b)ᵢ|⁴ + Re tr(Cᴴ X): many iterations, restarts and backtracking.
+    fn quartic(n: usize) -> impl FnMut(&CMat, Option<&mut CMat>) -> f64 {
+        let b = CMat::from_fn(n, 1, |i, _| C64::new(1.0 + i as f64, 0.5 - i as f64));
+        let c = CMat::from_fn(n, n, |i, j| {
+            C64::new((i * j) as f64 * 0.3 - 1.0, i as f64 - j as f64)
+        });
+        move |x: &CMat, g: Option<&mut CMat>| {
+            let y = x * &b;
+            if let Some(g) = g {
+                let w = y.map(|z| z * (4.0 * z.norm_sqr()));
+                g.copy_from(&(w * b.adjoint() + &c));
+            }
+            y.iter().map(|z| z.norm_sqr().powi(2)).sum::<f64>() + (c.adjoint() * x).trace().re
+        }
+    }
+
+    struct Trace {
+        costs: Vec<f64>,
+        restarts: usize,
+        cost_evaluations: usize,
+        gradient_evaluations: usize,
+        stop: StopReason,
+    }
+
+    /// The algorithm as documented, on formed tangent vectors and the manifold's own
+    /// operations: paper eqs. 65–68 with a restart along −grad whenever the direction is
+    /// not a descent one, one retry along −grad when a CG direction's search fails, the
+    /// Manopt-style initial step, and the stopping rules of [`Settings`].
+    fn reference<M: Manifold, P: Problem>(
+        m: &M,
+        p: &mut P,
+        x0: CMat,
+        s: &Settings,
+        rule: Option<BetaRule>,
+    ) -> Trace {
+        let inner = |x: &CMat, a: &CMat, b: &CMat| m.inner(x, a, b);
+        let transport = |x: &CMat, xi: &CMat| {
+            let mut out = CMat::zeros(xi.nrows(), xi.ncols());
+            m.transport_into(x, xi, &mut out);
+            out
+        };
+        let grad_at = |p: &mut P, x: &CMat| {
+            let mut e = CMat::zeros(x.nrows(), x.ncols());
+            let f = p.cost_and_gradient(x, &mut e);
+            let mut g = CMat::zeros(x.nrows(), x.ncols());
+            m.egrad_to_rgrad_into(x, &e, &mut g);
+            (f, g)
+        };
+        let first = |norm: f64, prev: Option<(f64, bool)>| match prev {
+            Some((len, true)) => 2.0 * len / norm,
+            Some((len, false)) => len / norm,
+            None => 1.0 / norm,
+        };
+        let mut x = x0;
+        let (mut cost, mut grad) = grad_at(p, &x);
+        let mut g2 = inner(&x, &grad, &grad);
+        let mut dir = -&grad;
+        let (mut restarts, mut evals, mut gevals) = (0, 1, 1);
+        let mut prev = None;
+        let mut costs = vec![cost];
+        let stop = loop {
+            if g2.sqrt() <= s.grad_tol {
+                break StopReason::GradientTolerance;
+            }
+            if costs.len() > s.max_iters {
+                break StopReason::MaxIterations;
+            }
+            let mut slope = inner(&x, &grad, &dir);
+            if slope >= 0.0 {
+                (dir, slope) = (-&grad, -g2);
+                restarts += 1;
+            }
+            let search = |p: &mut P, dir: &CMat, slope: f64, t0: f64| {
+                let start = SearchStart {
+                    x: &x,
+                    direction: dir,
+                    cost,
+                    slope,
+                };
+                s.line_search.search(m, p, start, t0)
+            };
+            let mut norm = inner(&x, &dir, &dir).sqrt();
+            let mut ls = search(p, &dir, slope, first(norm, prev));
+            evals += ls.evaluations;
+            if ls.step == 0.0 && rule.is_some() && slope != -g2 {
+                (dir, slope) = (-&grad, -g2);
+                restarts += 1;
+                norm = g2.sqrt();
+                ls = search(p, &dir, slope, first(norm, prev));
+                evals += ls.evaluations;
+            }
+            if ls.step == 0.0 {
+                break StopReason::LineSearchFailed;
+            }
+            prev = Some((ls.step * norm, ls.evaluations == 1));
+            let x_new = ls.x;
+            let dir_t = transport(&x_new, &dir);
+            let (cost_new, grad_new) = grad_at(p, &x_new);
+            (evals, gevals) = (evals + 1, gevals + 1);
+            let g2_new = inner(&x_new, &grad_new, &grad_new);
+            let beta = match rule {
+                None => 0.0,
+                Some(BetaRule::FletcherReeves) => g2_new / g2,
+                Some(BetaRule::PolakRibierePlus) => {
+                    let g1g0 = m.inner_transported(&x_new, &grad_new, &grad);
+                    ((g2_new - g1g0) / g2).max(0.0)
+                }
+                Some(BetaRule::HestenesStiefel) => {
+                    let g0_t = transport(&x_new, &grad);
+                    let y_g = inner(&x_new, &grad_new, &grad_new) - inner(&x_new, &grad_new, &g0_t);
+                    let y_d = inner(&x_new, &dir_t, &grad_new) - inner(&x_new, &dir_t, &g0_t);
+                    if y_d != 0.0 {
+                        (y_g / y_d).max(0.0)
+                    } else {
+                        0.0
+                    }
+                }
+            };
+            dir = &dir_t * C64::new(beta, 0.0) - &grad_new;
+            let change = (cost - cost_new).abs();
+            (x, cost, grad, g2) = (x_new, cost_new, grad_new, g2_new);
+            costs.push(cost);
+            if s.rel_cost_tol > 0.0 && change <= s.rel_cost_tol * cost.abs().max(1.0) {
+                break StopReason::CostStagnation;
+            }
+        };
+        Trace {
+            costs,
+            restarts,
+            cost_evaluations: evals,
+            gradient_evaluations: gevals,
+            stop,
+        }
+    }
+
+    /// The solver against the reference on formed vectors: the same cost after every
+    /// iteration (1e-12 relative: the two differ only in the order of a few floating-point
+    /// operations), the same restarts, evaluations and stop, for every rule and for
+    /// steepest descent, stopped by each criterion.
+    #[test]
+    fn the_solver_follows_the_documented_algorithm_step_by_step() {
+        let n = 5;
+        let m = Unitary::new(n);
+        let x0 = m.nearest_point(&CMat::from_fn(n, n, |i, j| {
+            C64::new(
+                ((3 * i + 7 * j) % 5) as f64 - 2.0,
+                (i as f64 - j as f64) * 0.7,
+            )
+        }));
+        let runs = [
+            Settings::default()
+                .max_iters(60)
+                .rel_cost_tol(0.0)
+                .grad_tol(0.0),
+            Settings::default().grad_tol(1e-3),
+            Settings::default().rel_cost_tol(1e-6),
+            // Inexact searches: CG directions that are not descent ones, restarts.
+            Settings::default()
+                .max_iters(60)
+                .rel_cost_tol(0.0)
+                .grad_tol(0.0)
+                .line_search(Armijo {
+                    refine: false,
+                    contraction: 0.9,
+                    ..Armijo::default()
+                }),
+            // To the rounding floor, where the searches fail (and CG retries along −grad).
+            Settings::default()
+                .max_iters(5000)
+                .rel_cost_tol(0.0)
+                .grad_tol(0.0),
+        ];
+        let rules = [
+            Some(BetaRule::PolakRibierePlus),
+            Some(BetaRule::FletcherReeves),
+            Some(BetaRule::HestenesStiefel),
+            None,
+        ];
+        let mut restarted = 0;
+        for settings in &runs {
+            for rule in rules {
+                let mut p = FnProblem::new(quartic(n));
+                let want = reference(&m, &mut p, x0.clone(), settings, rule);
+                let got = match rule {
+                    Some(beta) => {
+                        ConjugateGradient::new(settings.clone(), beta).solve(&m, &mut p, x0.clone())
+                    }
+                    None => SteepestDescent::new(settings.clone()).solve(&m, &mut p, x0.clone()),
+                }
+                .unwrap();
+                let what = format!("{rule:?}, {:?}", got.stop_reason);
+                assert_eq!(got.stop_reason, want.stop, "{what}");
+                assert_eq!(got.cost_history.len(), want.costs.len(), "{what}");
+                assert_eq!(got.iterations + 1, want.costs.len(), "{what}");
+                for (k, (a, b)) in got.cost_history.iter().zip(&want.costs).enumerate() {
+                    assert!(
+                        (a - b).abs() <= 1e-12 * b.abs().max(1.0),
+                        "{what}: iteration {k}: {a} vs {b}"
+                    );
+                }
+                assert_eq!(got.restarts, want.restarts, "{what}");
+                assert_eq!(got.cost_evaluations, want.cost_evaluations, "{what}");
+                assert_eq!(
+                    got.gradient_evaluations, want.gradient_evaluations,
+                    "{what}"
+                );
+                restarted += want.restarts;
+                eprintln!(
+                    "{what}: {} iterations, {} restarts",
+                    got.iterations, got.restarts
+                );
+            }
+        }
+        // The runs exercise the restart rules, not only plain CG steps.
+        assert!(restarted > 0);
+    }
+
+    /// A cost that turns non-finite at the first accepted point (through its value, or
+    /// only through its gradient) is an error naming iteration 1.
+    #[test]
+    fn a_non_finite_gradient_evaluation_names_its_iteration() {
+        let n = 3;
+        let m = Unitary::new(n);
+        for value in [true, false] {
+            let mut f = quartic(n);
+            let mut calls = 0;
+            let mut q = FnProblem::new(|x: &CMat, g: Option<&mut CMat>| match g {
+                Some(g) => {
+                    let c = f(x, Some(&mut *g));
+                    calls += 1;
+                    match (calls, value) {
+                        (2, true) => f64::NAN,
+                        (2, false) => {
+                            g[(0, 0)] = C64::new(f64::INFINITY, 0.0);
+                            c
+                        }
+                        _ => c,
+                    }
+                }
+                None => f(x, None),
+            });
+            let e = ConjugateGradient::default()
+                .solve(&m, &mut q, CMat::identity(n, n))
+                .unwrap_err();
+            assert!(
+                matches!(e, ManifoldError::NonFinite { iteration: 1 }),
+                "value {value}: {e}"
+            );
+        }
+    }
+
+    #[test]
+    fn settings_are_validated_at_their_boundaries() {
+        let s = Settings::default;
+        assert_eq!(field(s().validate()), "none");
+        assert_eq!(field(s().grad_tol(0.0).validate()), "none");
+        assert_eq!(field(s().grad_tol(f64::NAN).validate()), "grad_tol");
+        assert_eq!(field(s().rel_cost_tol(0.0).validate()), "none");
+        assert_eq!(field(s().rel_cost_tol(-1e-300).validate()), "rel_cost_tol");
+        assert_eq!(field(s().rel_cost_tol(f64::NAN).validate()), "rel_cost_tol");
+        let ls = |c1: f64, contraction: f64| {
+            s().line_search(Armijo {
+                c1,
+                contraction,
+                ..Armijo::default()
+            })
+            .validate()
+        };
+        assert_eq!(field(ls(0.5, 0.5)), "none");
+        for bad in [0.0, 1.0, -0.1, 1.1, f64::NAN] {
+            assert_eq!(field(ls(bad, 0.5)), "line_search.c1", "c1 = {bad}");
+            assert_eq!(
+                field(ls(0.5, bad)),
+                "line_search.contraction",
+                "contraction = {bad}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_beta_rule_is_kept_by_every_constructor() {
+        for rule in [
+            BetaRule::PolakRibierePlus,
+            BetaRule::FletcherReeves,
+            BetaRule::HestenesStiefel,
+        ] {
+            assert_eq!(ConjugateGradient::with_beta(rule).beta, rule);
+            assert_eq!(ConjugateGradient::default().beta(rule).beta, rule);
+            assert_eq!(ConjugateGradient::new(Settings::default(), rule).beta, rule);
+        }
+    }
+
+    #[test]
+    fn the_start_tolerance_grows_with_the_size() {
+        let n = 4;
+        let m = Unitary::new(n);
+        let mut p = FnProblem::new(procrustes(CMat::identity(n, n)));
+        let off = CMat::identity(n, n) * C64::new(1.0 + 1e-6, 0.0);
+        match ConjugateGradient::default().solve(&m, &mut p, off) {
+            Err(ManifoldError::NotOnManifold { tolerance, .. }) => {
+                assert_eq!(tolerance, 1e-8 * (1.0 + n as f64));
+            }
+            other => panic!("expected NotOnManifold, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn the_time_limit_stops_only_when_reached() {
+        let n = 4;
+        let m = Unitary::new(n);
+        let a = CMat::from_fn(n, n, |i, j| C64::new((i + 2 * j) as f64, 1.0 - j as f64));
+        let mut p = FnProblem::new(procrustes(a));
+        let x0 = CMat::identity(n, n);
+        let roomy = Settings::default().max_time(Duration::from_secs(3600));
+        let r = ConjugateGradient::default()
+            .settings(roomy)
+            .solve(&m, &mut p, x0.clone())
+            .unwrap();
+        assert_ne!(r.stop_reason, StopReason::MaxTime);
+        assert!(r.iterations > 0);
+        let none = Settings::default().max_time(Duration::ZERO);
+        let r = ConjugateGradient::default()
+            .settings(none)
+            .solve(&m, &mut p, x0)
+            .unwrap();
+        assert_eq!((r.stop_reason, r.iterations), (StopReason::MaxTime, 0));
+    }
+}

@@ -154,16 +154,22 @@ fn the_factored_cg_direction_takes_the_same_steps() {
             .max_iters(8)
             .rel_cost_tol(0.0)
             .grad_tol(0.0);
-        let cg = ConjugateGradient::new(few, BetaRule::PolakRibierePlus);
-        let a = cg.solve(&fast_m, &mut p, x0.clone()).unwrap();
-        let b = cg.solve(&slow_m, &mut p, x0.clone()).unwrap();
-        assert_eq!(a.iterations, b.iterations);
-        assert!(
-            (&a.x - &b.x).norm() <= 1e-9 * n as f64,
-            "n = {n}: {}",
-            (&a.x - &b.x).norm()
-        );
-        assert!((a.cost - b.cost).abs() <= 1e-12 * (1.0 + b.cost.abs()));
+        for rule in [
+            BetaRule::PolakRibierePlus,
+            BetaRule::FletcherReeves,
+            BetaRule::HestenesStiefel,
+        ] {
+            let cg = ConjugateGradient::new(few.clone(), rule);
+            let a = cg.solve(&fast_m, &mut p, x0.clone()).unwrap();
+            let b = cg.solve(&slow_m, &mut p, x0.clone()).unwrap();
+            assert_eq!((a.iterations, a.restarts), (b.iterations, b.restarts));
+            assert!(
+                (&a.x - &b.x).norm() <= 1e-9 * n as f64,
+                "n = {n}, {rule:?}: {}",
+                (&a.x - &b.x).norm()
+            );
+            assert!((a.cost - b.cost).abs() <= 1e-12 * (1.0 + b.cost.abs()));
+        }
         let bound = p.plain.unitary_bound();
         let tight = Settings::default().grad_tol(1e-9).max_iters(2000);
         let cg = ConjugateGradient::new(tight, BetaRule::PolakRibierePlus);
