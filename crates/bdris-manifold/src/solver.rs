@@ -808,6 +808,24 @@ mod tests {
     }
 
     #[test]
+    fn the_initial_step_reuses_the_last_step_length() {
+        // First iteration: one unit of tangent norm.
+        assert_eq!(initial_step(4.0, None), 0.25);
+        // The last accepted length, doubled when its first trial was accepted.
+        assert_eq!(initial_step(4.0, Some((2.0, false))), 0.5);
+        assert_eq!(initial_step(4.0, Some((2.0, true))), 1.0);
+        // A length that is no length (zero, negative, infinite, NaN) is not reused.
+        for len in [0.0, -1.0, f64::INFINITY, f64::NAN] {
+            assert_eq!(initial_step(4.0, Some((len, true))), 0.25, "len = {len}");
+        }
+        // A direction without a norm: step 1, whatever came before.
+        for norm in [0.0, -1.0, f64::NAN] {
+            assert_eq!(initial_step(norm, Some((2.0, true))), 1.0, "norm = {norm}");
+            assert_eq!(initial_step(norm, None), 1.0, "norm = {norm}");
+        }
+    }
+
+    #[test]
     fn settings_are_validated_at_their_boundaries() {
         let s = Settings::default;
         assert_eq!(field(s().validate()), "none");
