@@ -79,3 +79,18 @@ impl Manifold for Unitary {
         self.inner.offmanifold(x)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_group_has_n_squared_dimensions_and_keeps_its_retraction() {
+        for n in [1, 3, 7] {
+            assert_eq!(Unitary::new(n).dim(), n * n);
+        }
+        for r in [Retraction::Polar, Retraction::Qr] {
+            assert_eq!(Unitary::try_new(4, r).unwrap().retraction(), r);
+        }
+    }
+}

@@ -122,6 +122,22 @@ mod tests {
     use super::*;
     use rand::SeedableRng;
 
+    /// A zero column (R_jj = 0) takes phase 1, not 0/0: the factor stays finite and
+    /// orthonormal.
+    #[test]
+    fn qf_of_a_rank_deficient_matrix_is_finite() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let mut a = gaussian_matrix(&mut rng, 5, 3);
+        a.column_mut(0).fill(C64::new(0.0, 0.0));
+        let q = qf(a);
+        assert!(q.iter().all(|z| z.re.is_finite() && z.im.is_finite()));
+        assert!(
+            orthonormality_error(&q) <= 1e-12,
+            "{}",
+            orthonormality_error(&q)
+        );
+    }
+
     #[test]
     fn qf_is_the_unique_q_with_a_positive_r_diagonal() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);

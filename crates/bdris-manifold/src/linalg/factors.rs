@@ -89,3 +89,33 @@ pub(crate) fn factored_projection(x: &CMat, a: &CMat, b: &CMat, out: &mut CMat) 
         matmul(fmut(out), Add, fref(x), fref(&s), -one, SEQ);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linalg::sampling::gaussian_matrix;
+    use rand::SeedableRng;
+
+    /// The value against the formed skew parts, and the bound as documented:
+    /// 2γ‖P‖‖Q‖‖B‖² with γ = 2(n + r + 2)ε (n = 7, r = 3: γ = 24ε).
+    #[test]
+    fn the_factored_inner_and_its_bound_are_the_documented_ones() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let (n, r) = (7, 3);
+        let (p, q, b) = (
+            gaussian_matrix(&mut rng, n, r),
+            gaussian_matrix(&mut rng, n, r),
+            gaussian_matrix(&mut rng, n, r),
+        );
+        let skew = |a: &CMat| (a * b.adjoint() - &b * a.adjoint()) * C64::new(0.5, 0.0);
+        let formed = crate::linalg::inner(&skew(&p), &skew(&q));
+        let got = skew_factor_inner(&p, &q, &b);
+        assert!((got.value - formed).abs() <= 1e-12 * formed.abs().max(1.0));
+        let bound = 2.0 * 24.0 * f64::EPSILON * p.norm() * q.norm() * b.norm_squared();
+        assert!(
+            (got.error_bound - bound).abs() <= 1e-12 * bound,
+            "{}",
+            got.error_bound
+        );
+    }
+}
