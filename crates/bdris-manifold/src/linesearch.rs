@@ -248,6 +248,25 @@ mod tests {
         (tried, out)
     }
 
+    /// (t − 1)² up to `limit`, `beyond` past it.
+    fn bowl_until(limit: f64, beyond: f64) -> impl Fn(f64) -> f64 {
+        move |t| {
+            if t > limit {
+                beyond
+            } else {
+                (t - 1.0) * (t - 1.0)
+            }
+        }
+    }
+
+    /// The default search without refinement.
+    fn plain() -> Armijo {
+        Armijo {
+            refine: false,
+            ..Armijo::default()
+        }
+    }
+
     fn close(a: &[f64], b: &[f64]) -> bool {
         a.len() == b.len()
             && a.iter()
@@ -273,16 +292,17 @@ mod tests {
         assert!(close(&tried, &[1.0, 0.1, 0.01]), "{tried:?}");
         assert!((out.step - 0.01).abs() <= 1e-15 && out.evaluations == 3);
         // And from above by the contraction: f = (t − 3)² / 9 from t₀ = 4 with c₁ = 0.9
-        // (so f = 1/9 fails): the model's minimizer 3 is clamped to 2.
+        // (so f = 1/9 fails) and contraction 0.6: the model's minimizer 3 is clamped to
+        // 2.4.
         let armijo = Armijo {
             c1: 0.9,
-            refine: false,
-            ..Armijo::default()
+            contraction: 0.6,
+            ..plain()
         };
         let (tried, _) = run(&armijo, 1.0, -2.0 / 3.0, 4.0, |t| {
             (t - 3.0) * (t - 3.0) / 9.0
         });
-        assert!(close(&tried[..2], &[4.0, 2.0]), "{tried:?}");
+        assert!(close(&tried[..2], &[4.0, 2.4]), "{tried:?}");
     }
 
     #[test]
@@ -300,20 +320,10 @@ mod tests {
         let (tried, out) = run(&Armijo::default(), 1.0, -2.0, 0.95, f);
         assert!(close(&tried, &[0.95]) && out.step == 0.95, "{tried:?}");
         // Without refinement, the first passing step stands.
-        let plain = Armijo {
-            refine: false,
-            ..Armijo::default()
-        };
-        let (tried, out) = run(&plain, 1.0, -2.0, 0.25, f);
+        let (tried, out) = run(&plain(), 1.0, -2.0, 0.25, f);
         assert!(close(&tried, &[0.25]) && out.step == 0.25 && out.evaluations == 1);
         // A refined trial that is higher is dropped: f = (t − 1)² up to 0.5, then 10.
-        let kinked = |t: f64| {
-            if t <= 0.5 {
-                (t - 1.0) * (t - 1.0)
-            } else {
-                10.0
-            }
-        };
+        let kinked = bowl_until(0.5, 10.0);
         let (tried, out) = run(&Armijo::default(), 1.0, -2.0, 0.25, kinked);
         assert!(close(&tried, &[0.25, 1.0]), "{tried:?}");
         assert_eq!((out.step, out.cost, out.evaluations), (0.25, 0.5625, 2));
@@ -323,36 +333,20 @@ mod tests {
     fn a_non_finite_trial_halves_the_step() {
         // f is NaN beyond 1: 3 and 1.5 fail, 0.75 passes, the model through f(0.75)
         // points at 1 (a third away), where f = 0.
-        let f = |t: f64| {
-            if t > 1.0 {
-                f64::NAN
-            } else {
-                (t - 1.0) * (t - 1.0)
-            }
-        };
+        let f = bowl_until(1.0, f64::NAN);
         let (tried, out) = run(&Armijo::default(), 1.0, -2.0, 3.0, f);
         assert!(close(&tried, &[3.0, 1.5, 0.75, 1.0]), "{tried:?}");
         assert_eq!((out.step, out.cost, out.evaluations), (1.0, 0.0, 4));
         // So does an infinite one (whose model would put the minimizer at 0).
-        let inf = |t: f64| {
-            if t > 1.0 {
-                f64::INFINITY
-            } else {
-                (t - 1.0) * (t - 1.0)
-            }
-        };
+        let inf = bowl_until(1.0, f64::INFINITY);
         let (tried, _) = run(&Armijo::default(), 1.0, -2.0, 3.0, inf);
         assert!(close(&tried, &[3.0, 1.5, 0.75, 1.0]), "{tried:?}");
         // A refined trial that is not finite is dropped.
-        let g = |t: f64| {
-            if t > 0.5 {
-                f64::INFINITY
-            } else {
-                (t - 1.0) * (t - 1.0)
-            }
-        };
-        let (_, out) = run(&Armijo::default(), 1.0, -2.0, 0.25, g);
-        assert_eq!((out.step, out.evaluations), (0.25, 2));
+        for beyond in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN] {
+            let g = bowl_until(0.5, beyond);
+            let (_, out) = run(&Armijo::default(), 1.0, -2.0, 0.25, g);
+            assert_eq!((out.step, out.evaluations), (0.25, 2), "{beyond}");
+        }
     }
 
     #[test]
@@ -368,11 +362,7 @@ mod tests {
     fn the_sufficient_decrease_test_is_inclusive() {
         // f on the Armijo line at t₀ exactly (the same float operations): accepted.
         let line = |t: f64| 1.0 + 1e-4 * t * -2.0;
-        let plain = Armijo {
-            refine: false,
-            ..Armijo::default()
-        };
-        let (tried, out) = run(&plain, 1.0, -2.0, 0.5, line);
+        let (tried, out) = run(&plain(), 1.0, -2.0, 0.5, line);
         assert!(close(&tried, &[0.5]) && out.step == 0.5, "{tried:?}");
     }
 

@@ -665,7 +665,7 @@ mod tests {
                 }
                 Some(BetaRule::HestenesStiefel) => {
                     let g0_t = transport(&x_new, &grad);
-                    let y_g = inner(&x_new, &grad_new, &grad_new) - inner(&x_new, &grad_new, &g0_t);
+                    let y_g = g2_new - inner(&x_new, &grad_new, &g0_t);
                     let y_d = inner(&x_new, &dir_t, &grad_new) - inner(&x_new, &dir_t, &g0_t);
                     if y_d != 0.0 {
                         (y_g / y_d).max(0.0)
@@ -763,10 +763,6 @@ mod tests {
                     "{what}"
                 );
                 restarted += want.restarts;
-                eprintln!(
-                    "{what}: {} iterations, {} restarts",
-                    got.iterations, got.restarts
-                );
             }
         }
         // The runs exercise the restart rules, not only plain CG steps.
