@@ -117,3 +117,29 @@ impl RetractionCurve for UnitaryPolarCurve<'_> {
         UnitaryPolarCurve::product_at(self, t)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    /// A retraction curve is the retraction it was built for: on the square Stiefel
+    /// manifold (U(n)) with the QR retraction too, where U(n)'s polar curve would be
+    /// another map.
+    #[test]
+    fn the_curve_follows_the_chosen_retraction() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        for (n, p) in [(4, 4), (5, 2)] {
+            for retraction in [Retraction::Polar, Retraction::Qr] {
+                let m = Stiefel::try_new(n, p, retraction).unwrap();
+                let x = m.random_point(&mut rng);
+                let xi = m.random_tangent(&x, &mut rng);
+                let curve = m.curve(&x, &xi);
+                for t in [0.0, 0.4, 2.0] {
+                    let d = (curve.at(t) - m.retract(&x, &xi, t)).norm();
+                    assert!(d <= 1e-12, "n = {n}, p = {p}, {retraction:?}, t = {t}: {d}");
+                }
+            }
+        }
+    }
+}

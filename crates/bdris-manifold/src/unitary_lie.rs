@@ -177,3 +177,72 @@ fn skew_in_place(s: &mut CMat) {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gaussian_matrix;
+    use rand::SeedableRng;
+
+    fn c(re: f64) -> C64 {
+        C64::new(re, 0.0)
+    }
+
+    /// U(n)'s real dimension n², the same as the ambient representation's.
+    #[test]
+    fn the_dimension_is_n_squared() {
+        for n in [1, 2, 5] {
+            assert_eq!(UnitaryLie::new(n).dim(), n * n);
+        }
+    }
+
+    /// Coordinates are tangent when skew-Hermitian; the error is ‖herm(Ω)‖_F exactly (the
+    /// identity: √n; a skew-Hermitian matrix: 0).
+    #[test]
+    fn the_tangency_error_is_the_hermitian_part() {
+        let n = 4;
+        let m = UnitaryLie::new(n);
+        let x = CMat::identity(n, n);
+        let e = m.tangency_error(&x, &CMat::identity(n, n));
+        assert!((e - (n as f64).sqrt()).abs() <= 1e-15, "{e}");
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let g = gaussian_matrix(&mut rng, n, n);
+        let skew = (&g - g.adjoint()) * c(0.5);
+        assert_eq!(m.tangency_error(&x, &skew), 0.0);
+    }
+
+    /// Coordinates that are not skew-Hermitian (so no curve is built from them) are
+    /// retracted as polar(X + tXΩ), the same map as for tangent ones.
+    #[test]
+    fn a_non_tangent_direction_is_retracted_as_the_polar_factor() {
+        let n = 5;
+        let m = UnitaryLie::new(n);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let x = m.random_point(&mut rng);
+        let omega = gaussian_matrix(&mut rng, n, n);
+        let t = 0.3;
+        let y = m.retract(&x, &omega, t);
+        let expected = polar(&x + &x * &omega * c(t));
+        let d = (&y - &expected).norm();
+        assert!(d <= 1e-13, "{d}");
+        assert!(m.offmanifold(&y) <= 1e-13);
+    }
+
+    /// The nearest point and the distance from the manifold are U(n)'s: a unitary is its
+    /// own nearest point, 2X is at distance ‖(2X)ᴴ(2X) − I‖ = 3√n from it.
+    #[test]
+    fn nearest_point_and_offmanifold_are_those_of_the_group() {
+        let n = 3;
+        let m = UnitaryLie::new(n);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let x = m.random_point(&mut rng);
+        assert!((m.nearest_point(&x) - &x).norm() <= 1e-13);
+        assert!((m.nearest_point(&(&x * c(2.0))) - &x).norm() <= 1e-13);
+        let a = gaussian_matrix(&mut rng, n, n);
+        assert_eq!(m.nearest_point(&a), Unitary::new(n).nearest_point(&a));
+        assert!(m.offmanifold(&x) <= 1e-13);
+        let off = m.offmanifold(&(&x * c(2.0)));
+        assert_eq!(off, Unitary::new(n).offmanifold(&(&x * c(2.0))));
+        assert!((off - 3.0 * (n as f64).sqrt()).abs() <= 1e-12, "{off}");
+    }
+}

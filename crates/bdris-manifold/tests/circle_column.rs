@@ -118,3 +118,63 @@ fn the_gradient_check_passes_on_the_column_form_and_fails_on_a_wrong_gradient() 
     });
     assert!(!check_gradient(&m, &mut wrong, &x, &mut r).passed);
 }
+
+/// The factored gradient overwrites its output in both layouts: in the matrix form the
+/// off-diagonal entries of a reused buffer are zeroed, as `project` leaves them.
+#[test]
+fn the_factored_gradient_overwrites_a_used_buffer() {
+    let (n, k) = (5, 2);
+    let mut r = rng(19);
+    let a = CMat::from_fn(n, k, |_, _| complex_normal(&mut r));
+    let b = CMat::from_fn(n, k, |_, _| complex_normal(&mut r));
+    for m in [ComplexCircle::new(n), ComplexCircle::column(n)] {
+        let x = m.random_point(&mut r);
+        let (rows, cols) = m.shape();
+        let mut out = CMat::from_element(rows, cols, C64::new(3.0, -1.0));
+        m.factored_rgrad_into(&x, &a, &b, &mut out);
+        // Only the entries the layout stores enter: the diagonal of A·Bᴴ (its column in
+        // the column form).
+        let mut z = CMat::zeros(rows, cols);
+        let ab = &a * b.adjoint();
+        for l in 0..n {
+            z[if cols == 1 { (l, 0) } else { (l, l) }] = ab[(l, l)];
+        }
+        let expected = m.project(&x, &z);
+        assert!((&out - &expected).norm() <= 1e-14, "shape {:?}", m.shape());
+    }
+}
+
+/// In the column form, entries beyond the n that a point holds count as entries that
+/// must be zero: a 3 × 2 matrix with a unit first column is off by its second column's
+/// norm.
+#[test]
+fn a_column_points_extra_entries_count_as_off_the_manifold() {
+    let m = ComplexCircle::column(3);
+    let mut x = CMat::from_element(3, 2, C64::new(0.0, 0.0));
+    for l in 0..3 {
+        x[(l, 0)] = C64::from_polar(1.0, l as f64);
+    }
+    assert!(m.offmanifold(&x) <= 1e-15);
+    x[(0, 1)] = C64::new(2.0, 0.0);
+    let off = m.offmanifold(&x);
+    assert!((off - 2.0).abs() <= 1e-15, "{off}");
+}
+
+/// An entry that the step takes exactly to 0 has no phase: it keeps the old one (not
+/// 0/0), in both layouts and on the curve.
+#[test]
+fn an_entry_stepped_to_zero_keeps_its_phase() {
+    let x = CMat::from_column_slice(2, 1, &[C64::new(0.6, 0.8), C64::new(0.0, 1.0)]);
+    let xi = CMat::from_column_slice(2, 1, &[C64::new(-1.2, -1.6), C64::new(0.5, 0.0)]);
+    let m = ComplexCircle::column(2);
+    let y = m.retract(&x, &xi, 0.5);
+    assert_eq!(y[0], x[0]);
+    assert!((y[1] - C64::new(0.25, 1.0) / C64::new(0.25, 1.0).norm()).norm() <= 1e-15);
+    assert_eq!(m.curve(&x, &xi).at(0.5), y);
+    let d = ComplexCircle::new(2);
+    let (xd, xid) = (
+        CMat::from_diagonal(&x.column(0)),
+        CMat::from_diagonal(&xi.column(0)),
+    );
+    assert_eq!(d.retract(&xd, &xid, 0.5).diagonal(), y.column(0));
+}
