@@ -190,3 +190,52 @@ impl Manifold for BlockDiagonalUnitary {
         dev.sqrt()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Sizes are kept in order; a group size of 0 or one that does not divide n, no
+    /// blocks, and a block of size 0 are errors naming the field (never a panic on n % 0).
+    #[test]
+    fn sizes_are_checked_and_kept() {
+        let m = BlockDiagonalUnitary::new(vec![1, 3, 2]);
+        assert_eq!(m.sizes(), &[1, 3, 2]);
+        assert_eq!(BlockDiagonalUnitary::uniform(6, 2).sizes(), &[2, 2, 2]);
+        for (n, g) in [(6, 0), (0, 2), (6, 4)] {
+            let e = BlockDiagonalUnitary::try_uniform(n, g, Retraction::Polar).unwrap_err();
+            assert!(
+                e.to_string().contains("group size"),
+                "n = {n}, g = {g}: {e}"
+            );
+        }
+        for sizes in [vec![], vec![2, 0], vec![0]] {
+            let e = BlockDiagonalUnitary::try_new(sizes.clone(), Retraction::Qr).unwrap_err();
+            assert!(e.to_string().contains("sizes"), "{sizes:?}: {e}");
+        }
+    }
+
+    /// Known answers: a point is on the manifold; 2X is off by ‖(2X_b)ᴴ(2X_b) − I‖ summed
+    /// over the blocks, 3√n; an entry 2 outside the blocks of a point is off by 2. The
+    /// nearest point of 2X plus entries outside the blocks is X (the polar factor of each
+    /// block, zeros elsewhere).
+    #[test]
+    fn offmanifold_and_nearest_point_by_known_answers() {
+        use rand::SeedableRng;
+        let m = BlockDiagonalUnitary::new(vec![1, 3, 2]);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2);
+        let x = m.random_point(&mut rng);
+        assert!(m.offmanifold(&x) <= 1e-14);
+        let twice = &x * C64::new(2.0, 0.0);
+        let off = m.offmanifold(&twice);
+        assert!((off - 3.0 * 6f64.sqrt()).abs() <= 1e-13, "{off}");
+        let mut outside = x.clone();
+        outside[(0, 5)] = C64::new(2.0, 0.0);
+        let off = m.offmanifold(&outside);
+        assert!((off - 2.0).abs() <= 1e-14, "{off}");
+        let mut a = twice.clone();
+        a[(0, 5)] = C64::new(2.0, 0.0);
+        a[(4, 1)] = C64::new(0.0, -1.0);
+        assert!((m.nearest_point(&a) - &x).norm() <= 1e-13);
+    }
+}
