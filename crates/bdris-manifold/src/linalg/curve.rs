@@ -520,13 +520,38 @@ mod tests {
                 assert!(err <= tol, "n = {n}, eps = {eps}, t = {t}: {err:e}");
             }
         }
-        // Factors of the wrong shape are refused.
+        // Factors of the wrong shape, or a point that is not square, are refused.
         let x = qf(gaussian_matrix(&mut rng, 6, 6));
         let (d, b) = (
             gaussian_matrix(&mut rng, 6, 2),
             gaussian_matrix(&mut rng, 6, 3),
         );
         assert!(UnitaryPolarCurve::from_factor(&x, &d, &b).is_none());
+        let tall = qf(gaussian_matrix(&mut rng, 6, 5));
+        assert!(UnitaryPolarCurve::from_factor(&tall, &d, &d).is_none());
+        assert!(UnitaryPolarCurve::from_factor(&x, &d.rows(0, 5).into_owned(), &d).is_none());
+    }
+
+    /// A factor column within rounding of the span of the columns before it is left out,
+    /// relative to its own norm: for D = B S (S Hermitian, invertible) B's columns lie in
+    /// D's span and the basis is D's r columns, at any scale of the factors (Ω = 0 then:
+    /// the curve stays at X up to Ω's rounding).
+    #[test]
+    fn factor_columns_in_the_span_are_left_out_at_any_scale() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(25);
+        let (n, r) = (20, 2);
+        let x = qf(gaussian_matrix(&mut rng, n, n));
+        let g = gaussian_matrix(&mut rng, r, r);
+        let s = (&g + g.adjoint()) * C64::new(0.5, 0.0) + CMat::identity(r, r) * C64::new(5.0, 0.0);
+        for scale in [1e-8, 1.0, 1e8] {
+            let b = gaussian_matrix(&mut rng, n, r) * C64::new(scale, 0.0);
+            let d = &b * &s;
+            let curve = UnitaryPolarCurve::from_factor(&x, &d, &b).expect("finite");
+            assert_eq!(curve.lambda.len(), r, "scale {scale}");
+            // Ω's rounding, ~ε‖D‖‖B‖, is all that moves it.
+            let tol = 1e-13 * n as f64 * (1.0 + d.norm() * b.norm());
+            assert!((curve.at(1.0) - &x).norm() <= tol, "scale {scale}");
+        }
     }
 
     #[test]
@@ -571,6 +596,50 @@ mod tests {
             }
             assert_eq!(curve.at(0.0), x, "t = 0 is the point itself, to the bit");
         }
+    }
+
+    /// Lie coordinates or a point of the wrong shape give no curve (the caller retracts
+    /// plainly), never a read past W's entries.
+    #[test]
+    fn coordinates_of_the_wrong_shape_give_no_curve() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(14);
+        let x = qf(gaussian_matrix(&mut rng, 4, 4));
+        let small = CMat::zeros(3, 3);
+        assert!(UnitaryPolarCurve::from_algebra(&x, &small).is_none());
+        assert!(UnitaryPolarCurve::from_algebra(&x, &CMat::zeros(4, 3)).is_none());
+        let tall = qf(gaussian_matrix(&mut rng, 4, 3));
+        assert!(UnitaryPolarCurve::from_algebra(&tall, &CMat::zeros(4, 4)).is_none());
+        assert!(UnitaryPolarCurve::new(&tall, &CMat::zeros(4, 3)).is_none());
+        assert!(UnitaryPolarCurve::new(&x, &small).is_none());
+        // The right shapes with zero coordinates: the constant curve.
+        let c = UnitaryPolarCurve::from_algebra(&x, &CMat::zeros(4, 4)).expect("tangent");
+        assert_eq!(c.at(0.7), x);
+    }
+
+    /// Coordinates count as tangent when ‖herm(W)‖ ≤ TANGENT_TOL ‖W‖ (a Hermitian part of
+    /// half the tolerance passes, twice it does not); non-finite coordinates, or ones
+    /// whose squared norm overflows, give no curve.
+    #[test]
+    fn the_tangency_test_is_relative_to_the_tolerance() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(15);
+        let n = 5;
+        let x = qf(gaussian_matrix(&mut rng, n, n));
+        let g = gaussian_matrix(&mut rng, n, n);
+        let mut skew = (&g - g.adjoint()) * C64::new(0.5, 0.0);
+        skew /= C64::new(skew.norm(), 0.0);
+        let mut herm = CMat::identity(n, n);
+        herm /= C64::new(herm.norm(), 0.0);
+        for (size, tangent) in [(0.5, true), (2.0, false)] {
+            // ‖herm‖ / ‖W‖ = size·TOL / √(1 + (size·TOL)²) = size·TOL to 1e-20.
+            let w = &skew + &herm * C64::new(size * TANGENT_TOL, 0.0);
+            let got = UnitaryPolarCurve::from_algebra(&x, &w).is_some();
+            assert_eq!(got, tangent, "herm part {size} × the tolerance");
+        }
+        let huge = &skew * C64::new(1e160, 0.0);
+        assert!(UnitaryPolarCurve::from_algebra(&x, &huge).is_none());
+        let mut nan = skew.clone();
+        nan[(0, 1)] = C64::new(f64::NAN, 0.0);
+        assert!(UnitaryPolarCurve::from_algebra(&x, &nan).is_none());
     }
 
     #[test]
