@@ -89,7 +89,8 @@ pub fn sample_complex_gaussian<R: Rng + ?Sized>(sqrt_x: &CMat, rng: &mut R) -> C
 /// `count` candidates draws v_j ~ CN(0, X_j) for every j, `scale` rescales the candidate
 /// in place (e.g. each stream to its SDR power, the whole to the power budget), and
 /// `judge` returns `Some(score)` if the candidate is feasible. The feasible candidate with
-/// the highest score is returned with its score; `None` if none was feasible.
+/// the highest score (the first of equal ones; a non-finite score never counts) is returned
+/// with its score; `None` if none was feasible.
 ///
 /// The draws come from `rng` in a fixed order, so a seeded generator gives the same result
 /// on every run.
@@ -131,4 +132,112 @@ where
         }
     }
     Ok(best)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use std::convert::Infallible;
+
+    /// A generator that returns the given u64 values in turn.
+    struct Sequence(Vec<u64>, usize);
+
+    impl rand::TryRng for Sequence {
+        type Error = Infallible;
+        fn try_next_u32(&mut self) -> Result<u32, Infallible> {
+            Ok(self.try_next_u64()? as u32)
+        }
+        fn try_next_u64(&mut self) -> Result<u64, Infallible> {
+            let v = self.0[self.1 % self.0.len()];
+            self.1 += 1;
+            Ok(v)
+        }
+        fn try_fill_bytes(&mut self, dst: &mut [u8]) -> Result<(), Infallible> {
+            dst.fill(0);
+            Ok(())
+        }
+    }
+
+    fn diag(values: &[f64]) -> CMat {
+        CMat::from_diagonal(&CVec::from_iterator(
+            values.len(),
+            values.iter().map(|&v| C64::new(v, 0.0)),
+        ))
+    }
+
+    /// An entry with a non-finite real or imaginary part is refused, naming the field.
+    #[test]
+    fn a_non_finite_entry_is_refused() {
+        for z in [C64::new(f64::NAN, 0.0), C64::new(1.0, f64::INFINITY)] {
+            let mut x = diag(&[1.0, 2.0]);
+            x[(0, 1)] = z;
+            let e = principal_rank_one(&x, 1e-6).unwrap_err();
+            assert!(e.to_string().contains("finite"), "{e}");
+            assert!(
+                gaussian_randomization(&[x], 1, &mut Sequence(vec![1], 0), |_| {}, |_| Some(0.0))
+                    .is_err()
+            );
+        }
+    }
+
+    /// Known answers: the ratio λ₂/λ₁ and the numerical rank (eigenvalues strictly above
+    /// rank_tol·λ₁) of diagonal matrices, and 0 for a 1 × 1 or a zero matrix.
+    #[test]
+    fn ratio_and_numerical_rank_by_known_answers() {
+        let r = principal_rank_one(&diag(&[1.0, 4.0, 0.0]), 0.25).unwrap();
+        assert_eq!((r.lambda1, r.ratio, r.numerical_rank), (4.0, 0.25, 1));
+        assert!((r.v.norm() - 2.0).abs() <= 1e-15);
+        let r = principal_rank_one(&diag(&[1.0, 4.0, 0.0]), 0.2).unwrap();
+        assert_eq!(r.numerical_rank, 2);
+        let r = principal_rank_one(&diag(&[9.0]), 1e-6).unwrap();
+        assert_eq!((r.lambda1, r.ratio, r.numerical_rank), (9.0, 0.0, 1));
+        let r = principal_rank_one(&CMat::zeros(3, 3), 1e-6).unwrap();
+        assert_eq!((r.lambda1, r.ratio, r.numerical_rank), (0.0, 0.0, 0));
+        assert_eq!(r.v.norm(), 0.0);
+    }
+
+    /// A draw maps the generator's words u, w to z = √(−ln u₁) e^{2πj u₂} with
+    /// u₁ = (⌊u/2¹¹⌋ + 1)/2⁵³ ∈ (0, 1] and u₂ = ⌊w/2¹¹⌋/2⁵³ ∈ [0, 1), then returns √X·z.
+    #[test]
+    fn a_draw_is_the_documented_map_of_the_generators_words() {
+        let sqrt_x = diag(&[1.0, 3.0]);
+        // Words: all ones (u₁ = 1, so |z| = 0), then 0 (u₁ = 2⁻⁵³) and 2⁶² (u₂ = 1/4).
+        let mut rng = Sequence(vec![u64::MAX, 0, 0, 1 << 62], 0);
+        let v = sample_complex_gaussian(&sqrt_x, &mut rng);
+        assert_eq!(v[0].norm(), 0.0);
+        let radius = (53.0 * std::f64::consts::LN_2).sqrt();
+        let want = C64::new(0.0, 3.0 * radius);
+        assert!((v[1] - want).norm() <= 1e-14, "{}", v[1]);
+    }
+
+    /// Of candidates with equal scores the first is kept: a later one must score higher.
+    #[test]
+    fn randomization_keeps_the_first_of_equal_scores() {
+        let x = [diag(&[1.0, 2.0])];
+        let run = |count, scores: Vec<f64>| {
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+            let mut k = 0;
+            gaussian_randomization(
+                &x,
+                count,
+                &mut rng,
+                |_| {},
+                |_| {
+                    k += 1;
+                    Some(scores[k - 1])
+                },
+            )
+            .unwrap()
+            .unwrap()
+        };
+        let first = run(1, vec![1.0]);
+        let tied = run(4, vec![1.0; 4]);
+        assert_eq!(tied.1, 1.0);
+        assert_eq!(tied.0, first.0);
+        // A higher later score wins, a non-finite one never does.
+        let higher = run(3, vec![1.0, f64::INFINITY, 2.0]);
+        assert_eq!(higher.1, 2.0);
+        assert_ne!(higher.0, first.0);
+    }
 }

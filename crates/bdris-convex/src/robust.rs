@@ -131,3 +131,34 @@ pub fn rank_one_worst_cases(v: &CVec, h: &CVec, delta: f64) -> (f64, f64) {
     let low = (r - e).max(0.0);
     (low * low, (r + e) * (r + e))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::C64;
+
+    /// A negative, infinite or NaN radius, or a non-finite h, is refused by both bounds
+    /// with the function's name; δ = 0 is the nominal constraint, valid.
+    #[test]
+    fn the_radius_and_the_channel_are_checked() {
+        let h = CVec::from_vec(vec![C64::new(1.0, 0.0), C64::new(0.0, 2.0)]);
+        for delta in [-1.0, f64::INFINITY, f64::NAN] {
+            let mut m = Model::new();
+            let v = m.hermitian_psd(2);
+            let t = m.scalar();
+            let e = worst_case_quadratic_ge(&mut m, &v, &h, delta, t).unwrap_err();
+            assert!(e.to_string().contains("worst_case_quadratic_ge"), "{e}");
+            let e = worst_case_quadratic_le(&mut m, &v, &h, delta, t).unwrap_err();
+            assert!(e.to_string().contains("worst_case_quadratic_le"), "{e}");
+        }
+        let mut m = Model::new();
+        let v = m.hermitian_psd(2);
+        let t = m.scalar();
+        assert!(worst_case_quadratic_ge(&mut m, &v, &h, 0.0, t).is_ok());
+        let mut bad = h.clone();
+        bad[1] = C64::new(0.0, f64::NAN);
+        // Refused by the check itself, before the model sees a NaN coefficient.
+        let e = worst_case_quadratic_le(&mut m, &v, &bad, 0.1, t).unwrap_err();
+        assert!(e.to_string().contains("h finite"), "{e}");
+    }
+}

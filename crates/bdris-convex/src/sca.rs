@@ -174,3 +174,55 @@ where
         converged,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Model;
+    use std::f64::consts::LN_2;
+
+    /// The bound of an affine u is log2(u₀) + (u − u₀)/(u₀ ln 2), evaluated at several
+    /// points of u = 2x + 3 against that formula (1e-14): tight at u₀ and above log2
+    /// elsewhere (concavity), and the same as `eval` of the value.
+    #[test]
+    fn the_bound_is_the_tangent_of_log2() {
+        let mut m = Model::new();
+        let x = m.scalar();
+        let u = Affine::term(x, 2.0) + 3.0;
+        let taylor = Log2Taylor::at(5.0).unwrap();
+        assert_eq!(taylor.value, 5f64.log2());
+        for xv in [0.0, 1.0, 4.5, 100.0] {
+            let uv = 2.0 * xv + 3.0;
+            let want = 5f64.log2() + (uv - 5.0) / (5.0 * LN_2);
+            // Every variable at xv: the bound reads only x's.
+            let got = taylor.bound(&u).eval(&[xv; 4]);
+            assert!((got - want).abs() <= 1e-14, "x = {xv}: {got} vs {want}");
+            assert!((taylor.eval(uv) - want).abs() <= 1e-14);
+            assert!(got >= uv.log2() - 1e-15);
+        }
+        assert!((taylor.bound(&u).eval(&[1.0; 4]) - 5f64.log2()).abs() <= 1e-15);
+        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert!(Log2Taylor::at(bad).is_err(), "u0 = {bad}");
+        }
+    }
+
+    /// The stopping rule is relative above |objective| = 1: a change of 0.005 at 100 is
+    /// within 1e-4 · 100 (stop after the second solve), the same change at 0.5 is not
+    /// within 1e-4 · 1 (the loop runs to its limit).
+    #[test]
+    fn the_tolerance_scales_with_the_objective_above_one() {
+        let settings = ScaSettings {
+            max_iters: 5,
+            ..ScaSettings::default()
+        };
+        for (base, iterations, converged) in [(100.0, 2, true), (0.5, 5, false)] {
+            let report = sca_loop(&settings, 0usize, |&k, _| {
+                Ok::<_, ()>((k + 1, base + 0.005 * (k as f64 + 1.0)))
+            })
+            .unwrap();
+            assert_eq!(report.iterations, iterations, "objective ~{base}");
+            assert_eq!(report.converged, converged, "objective ~{base}");
+            assert_eq!(report.state, iterations);
+        }
+    }
+}
