@@ -412,3 +412,42 @@ fn push_lmi_embedding(rows: &mut Rows, m: &HermExpr) {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::SolverSettings;
+
+    /// Each variable adds its real coordinates: 1 per scalar, 2n per complex vector, n²
+    /// per n × n Hermitian matrix.
+    #[test]
+    fn variables_count_their_real_coordinates() {
+        let mut m = Model::new();
+        assert_eq!(m.num_vars(), 0);
+        m.scalar();
+        m.nonneg();
+        m.complex_vector(3);
+        m.hermitian_psd(2);
+        assert_eq!(m.num_vars(), 1 + 1 + 6 + 4);
+    }
+
+    /// The scale of the cone is free (any c > 0 gives ‖x‖² ≤ u): max a + b s.t.
+    /// a² + b² ≤ 2 is 2 for hints near 2 (a hint far from u costs accuracy, the reason it
+    /// exists), and a hint that is not finite and positive is taken as 1, not an error.
+    #[test]
+    fn the_hint_scales_the_cone_without_changing_it() {
+        for hint in [4.0, 100.0, 0.25, 1.0, 0.0, -1.0, f64::INFINITY, f64::NAN] {
+            let mut m = Model::new();
+            let (a, b) = (m.scalar(), m.scalar());
+            m.constrain_sum_squares_le_near(vec![a.into(), b.into()], 2.0, hint)
+                .unwrap();
+            m.maximize(Affine::from(a) + b).unwrap();
+            let sol = m.solve(&SolverSettings::default()).unwrap();
+            assert!(
+                (sol.objective - 2.0).abs() <= 1e-6,
+                "hint {hint}: {}",
+                sol.objective
+            );
+        }
+    }
+}
