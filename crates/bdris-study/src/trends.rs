@@ -630,4 +630,72 @@ mod tests {
         assert_eq!(broken, 1, "{out}");
         std::fs::remove_dir_all(dir).ok();
     }
+
+    fn no_claims() -> Claims {
+        Claims {
+            held: 0,
+            broken: 0,
+            unshown: 0,
+            out: String::new(),
+        }
+    }
+
+    /// `falls` judges the curves of its prefix only, each by first − last; `no_outage`
+    /// by the smallest (1 − feasible fraction) − outage over the points (an outage equal
+    /// to the missing designs holds, one above them breaks the claim).
+    #[test]
+    fn falling_curves_and_outage_claims_by_their_margins() {
+        let mut t: Table = BTreeMap::new();
+        let rows = [
+            ("Opt.-BD-RIS, P_max = 20 dBm", [9.0, 7.5]),
+            ("Opt.-BD-RIS, P_max = 30 dBm", [9.0, 9.25]),
+            ("Benchmark-1, P_max = 20 dBm", [1.0, 5.0]),
+        ];
+        for (label, [a, b]) in rows {
+            t.insert(label.into(), vec![(0.0, a, 1.0), (0.1, b, 1.0)]);
+        }
+        let mut c = no_claims();
+        falls(&mut c, 11, &t, "ϱ", "Opt.-BD-RIS");
+        assert_eq!((c.held, c.broken), (1, 1), "{}", c.out);
+        assert!(
+            c.out.contains(
+                "held   fig 11: sum-rate falls with ϱ (Opt.-BD-RIS, P_max = 20 dBm): margin +1.5000"
+            ),
+            "{}",
+            c.out
+        );
+        assert!(
+            c.out.contains(
+                "BROKEN fig 11: sum-rate falls with ϱ (Opt.-BD-RIS, P_max = 30 dBm): margin -0.2500"
+            ),
+            "{}",
+            c.out
+        );
+        assert!(!c.out.contains("Benchmark-1"), "{}", c.out);
+
+        let mut c = no_claims();
+        // (x, outage, feasible fraction): a quarter of the designs missing, and as much
+        // outage.
+        no_outage(
+            &mut c,
+            13,
+            "robust",
+            "QoS",
+            "covariance",
+            &[(0.0, 0.0, 1.0), (0.1, 0.25, 0.75)],
+        );
+        assert_eq!((c.held, c.broken), (1, 0), "{}", c.out);
+        no_outage(
+            &mut c,
+            13,
+            "robust",
+            "EH",
+            "covariance",
+            &[(0.0, 0.0, 1.0), (0.1, 0.3, 0.75)],
+        );
+        assert_eq!((c.held, c.broken), (1, 1), "{}", c.out);
+        assert!(c.out.contains(
+            "BROKEN fig 13: robust designs have no EH outage under covariance errors: margin -0.0500 (outage probability)"
+        ), "{}", c.out);
+    }
 }
