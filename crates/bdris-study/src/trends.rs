@@ -698,4 +698,30 @@ mod tests {
             "BROKEN fig 13: robust designs have no EH outage under covariance errors: margin -0.0500 (outage probability)"
         ), "{}", c.out);
     }
+
+    /// Figs. 10 and 12 alone are found (not "no figure CSV") and judged by last − first:
+    /// the sum-rate grows with K, and the fully-connected end (the last G) is not below
+    /// the single-connected one (the first).
+    #[test]
+    fn figures_10_and_12_alone_are_judged_by_their_ends() {
+        let up: &[(f64, f64)] = &[(1.0, 4.0), (2.0, 6.5)];
+        let down: &[(f64, f64)] = &[(1.0, 4.0), (30.0, 3.75)];
+        for (fig, want) in [
+            (
+                10,
+                "held   fig 10: sum-rate grows with K (a): margin +2.5000",
+            ),
+            (
+                12,
+                "BROKEN fig 12: fully ≥ single-connected (b): margin -0.2500",
+            ),
+        ] {
+            let curves: &[Curve<'_>] = &[("a", up), ("b", down)];
+            let dir = results(&format!("alone{fig}"), &[(fig, curves)]);
+            let (broken, out) = check(&dir).unwrap();
+            assert!(out.contains(want), "{out}");
+            assert_eq!(broken, 1, "{out}");
+            std::fs::remove_dir_all(dir).ok();
+        }
+    }
 }
