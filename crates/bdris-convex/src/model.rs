@@ -432,8 +432,9 @@ mod tests {
     }
 
     /// The scale of the cone is free (any c > 0 gives ‖x‖² ≤ u): max a + b s.t.
-    /// a² + b² ≤ 2 is 2 for hints near 2 (a hint far from u costs accuracy, the reason it
-    /// exists), and a hint that is not finite and positive is taken as 1, not an error.
+    /// a² + b² ≤ 2 is 2 for hints within a factor 50 of u (far from u a hint costs
+    /// digits: at 1e-6 the optimum is 2 − 2e-6), and a hint that is not finite and
+    /// positive is taken as 1, not an error.
     #[test]
     fn the_hint_scales_the_cone_without_changing_it() {
         for hint in [4.0, 100.0, 0.25, 1.0, 0.0, -1.0, f64::INFINITY, f64::NAN] {

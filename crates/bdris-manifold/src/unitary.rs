@@ -84,11 +84,9 @@ impl Manifold for Unitary {
 mod tests {
     use super::*;
 
+    /// (Its dimension is checked with every manifold's, tests/dimensions.rs.)
     #[test]
-    fn the_group_has_n_squared_dimensions_and_keeps_its_retraction() {
-        for n in [1, 3, 7] {
-            assert_eq!(Unitary::new(n).dim(), n * n);
-        }
+    fn the_group_keeps_its_retraction() {
         for r in [Retraction::Polar, Retraction::Qr] {
             assert_eq!(Unitary::try_new(4, r).unwrap().retraction(), r);
         }

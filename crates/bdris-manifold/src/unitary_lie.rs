@@ -188,14 +188,6 @@ mod tests {
         C64::new(re, 0.0)
     }
 
-    /// U(n)'s real dimension n², the same as the ambient representation's.
-    #[test]
-    fn the_dimension_is_n_squared() {
-        for n in [1, 2, 5] {
-            assert_eq!(UnitaryLie::new(n).dim(), n * n);
-        }
-    }
-
     /// Coordinates are tangent when skew-Hermitian; the error is ‖herm(Ω)‖_F exactly (the
     /// identity: √n; a skew-Hermitian matrix: 0).
     #[test]

@@ -7,9 +7,10 @@ use bdris_manifold::*;
 use common::*;
 
 /// The real rank of v ↦ P_x(v) at a random point: the projections of the 2np real basis
-/// matrices (1 and j at each entry) as real vectors, their singular values counted above
-/// 1e-9 (a projection's nonzero singular values are 1, or near 1 for the nonlinear
-/// coordinates of the graph manifold, and its zero ones are rounding, ~1e-15).
+/// matrices (1 and j at each entry) as real vectors, and their singular values. Every
+/// manifold's projection is an orthogonal one (composed with an isometry for the Lie and
+/// graph coordinates), so each singular value must be 0 or 1 to rounding (1e-12; measured
+/// ≤ 1e-15 off), and the rank is the count of ones.
 fn tangent_rank(m: &dyn Manifold, seed: u64) -> usize {
     let x = m.random_point(&mut rng(seed));
     let (n, p) = m.shape();
@@ -24,7 +25,13 @@ fn tangent_rank(m: &dyn Manifold, seed: u64) -> usize {
     }
     let rows = cols[0].len();
     let a = nalgebra::DMatrix::<f64>::from_fn(rows, cols.len(), |i, j| cols[j][i]);
-    a.singular_values().iter().filter(|&&s| s > 1e-9).count()
+    let sv = a.singular_values();
+    assert!(
+        sv.iter()
+            .all(|&s| s.abs() <= 1e-12 || (s - 1.0).abs() <= 1e-12),
+        "not an orthogonal projection: {sv:?}"
+    );
+    sv.iter().filter(|&&s| s > 0.5).count()
 }
 
 #[test]
