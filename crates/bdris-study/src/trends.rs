@@ -198,13 +198,14 @@ fn check_msg(dir: &Path) -> Msg<(usize, String)> {
         unshown: 0,
         out: String::new(),
     };
-    let mut found = 0;
+    // Whether any figure was read: a directory without one is an error.
+    let mut found = false;
     if let Some(t) = read_csv(dir, 5)? {
-        found += 1;
+        found = true;
         grows(&mut c, 5, &t, "L");
     }
     if let Some(t) = read_csv(dir, 6)? {
-        found += 1;
+        found = true;
         grows(&mut c, 6, &t, "P_max");
         dominates(
             &mut c,
@@ -215,18 +216,18 @@ fn check_msg(dir: &Path) -> Msg<(usize, String)> {
         )?;
     }
     if let Some(t) = read_csv(dir, 7)? {
-        found += 1;
+        found = true;
         dominates(&mut c, 7, &t, "Opt.-BD-RIS", "Benchmark-2")?;
         dominates(&mut c, 7, &t, "Benchmark-2", "Benchmark-3")?;
         dominates(&mut c, 7, &t, "Benchmark-3", "Benchmark-4")?;
     }
     if let Some(t) = read_csv(dir, 8)? {
-        found += 1;
+        found = true;
         dominates(&mut c, 8, &t, "M = 4", "M = 2")?;
         dominates(&mut c, 8, &t, "M = 6", "M = 4")?;
     }
     if let Some(t) = read_csv(dir, 9)? {
-        found += 1;
+        found = true;
         for s in ["Opt.-BD-RIS", "Benchmark-1"] {
             dominates(
                 &mut c,
@@ -254,11 +255,11 @@ fn check_msg(dir: &Path) -> Msg<(usize, String)> {
         }
     }
     if let Some(t) = read_csv(dir, 10)? {
-        found += 1;
+        found = true;
         grows(&mut c, 10, &t, "K");
     }
     if let Some(t) = read_csv(dir, 11)? {
-        found += 1;
+        found = true;
         falls(&mut c, 11, &t, "ϱ", "Opt.-BD-RIS");
         for p in [20, 30, 40] {
             dominates(
@@ -271,7 +272,7 @@ fn check_msg(dir: &Path) -> Msg<(usize, String)> {
         }
     }
     if let Some(t) = read_csv(dir, 12)? {
-        found += 1;
+        found = true;
         // More connections can only help: G = 30 (fully connected) ≥ G = 1 (single).
         for (label, pts) in &t {
             if let (Some(first), Some(last)) = (pts.first(), pts.last()) {
@@ -286,7 +287,7 @@ fn check_msg(dir: &Path) -> Msg<(usize, String)> {
         let Some(t) = read_csv(dir, fig)? else {
             continue;
         };
-        found += 1;
+        found = true;
         for what in ["QoS", "EH"] {
             // The paper's (covariance-robust) design; results of an older sweep file name
             // it "robust (proposed)".
@@ -324,7 +325,7 @@ fn check_msg(dir: &Path) -> Msg<(usize, String)> {
         }
     }
     if let Some(t) = read_csv(dir, 15)? {
-        found += 1;
+        found = true;
         // The vector model's worst cases are below the covariance ones term by term
         // (eval.rs), so its feasible set is smaller: robustness to the stated error costs
         // sum-rate, and nothing at ϱ = 0 where the designs coincide.
@@ -337,7 +338,7 @@ fn check_msg(dir: &Path) -> Msg<(usize, String)> {
         )?;
     }
     if let Some(t) = read_csv(dir, 16)? {
-        found += 1;
+        found = true;
         // Reciprocal groups are groups: the non-reciprocal curve starts from them.
         dominates(
             &mut c,
@@ -365,7 +366,7 @@ fn check_msg(dir: &Path) -> Msg<(usize, String)> {
         );
     }
     if let Some(t) = read_csv(dir, 17)? {
-        found += 1;
+        found = true;
         // The architectures nest (a chain starts each from the best design below it).
         for (a, b) in [
             ("fully connected (1024)", "reciprocal (528)"),
@@ -397,7 +398,7 @@ fn check_msg(dir: &Path) -> Msg<(usize, String)> {
         let Some(t) = read_csv(dir, fig)? else {
             continue;
         };
-        found += 1;
+        found = true;
         // Each family nests in itself as G doubles (groups of G in groups of 2G, paths of G
         // in paths of 2G, a band or a stem set in a larger one), and the chain starts each
         // point from the designs below it: never lower at a larger G.
@@ -445,7 +446,7 @@ fn check_msg(dir: &Path) -> Msg<(usize, String)> {
     for fig in 3..=19 {
         paired_gains(&mut c, dir, fig)?;
     }
-    if found == 0 {
+    if !found {
         return Err(format!(
             "{}: no figure CSV found (expected figN/figN.csv)",
             dir.display()
@@ -723,5 +724,323 @@ mod tests {
             assert_eq!(broken, 1, "{out}");
             std::fs::remove_dir_all(dir).ok();
         }
+    }
+
+    /// One figure alone in a results directory: its curves, report lines that must be in
+    /// the report (verdict and margin), lines that must not, and the number broken.
+    struct Alone {
+        fig: u32,
+        curves: Vec<(&'static str, Vec<(f64, f64)>)>,
+        want: Vec<&'static str>,
+        not_want: Vec<&'static str>,
+        broken: usize,
+    }
+
+    fn pts(xs: &[f64], ys: &[f64]) -> Vec<(f64, f64)> {
+        xs.iter().copied().zip(ys.iter().copied()).collect()
+    }
+
+    /// The figures' claims one figure at a time: each figure alone is found (not "no
+    /// figure CSV") and every claim is judged by its stated margin (the dominance claims by
+    /// the smallest difference, the "within x %" claims by a − (1 − x) b, the outage
+    /// claims by their differences); Fig. 13 states the covariance design's no-outage
+    /// claim and not the vector design's, Fig. 14 the reverse.
+    #[test]
+    fn each_figure_alone_is_found_and_judged_by_its_margins() {
+        let x2 = [20.0, 30.0];
+        let rho = [0.0, 0.1];
+        let cases = vec![
+            Alone {
+                fig: 5,
+                curves: vec![("a", pts(&[10.0, 40.0], &[8.0, 9.5]))],
+                want: vec!["held   fig 5: sum-rate grows with L (a): margin +1.5000"],
+                not_want: vec![],
+                broken: 0,
+            },
+            Alone {
+                fig: 7,
+                curves: vec![
+                    ("Opt.-BD-RIS", pts(&x2, &[10.0, 12.0])),
+                    ("Benchmark-2", pts(&x2, &[9.0, 11.0])),
+                    ("Benchmark-3", pts(&x2, &[8.0, 10.5])),
+                    ("Benchmark-4", pts(&x2, &[8.5, 10.0])),
+                ],
+                want: vec![
+                    "held   fig 7: Opt.-BD-RIS ≥ Benchmark-2: margin +1.0000",
+                    "held   fig 7: Benchmark-2 ≥ Benchmark-3: margin +0.5000",
+                    "BROKEN fig 7: Benchmark-3 ≥ Benchmark-4: margin -0.5000",
+                ],
+                not_want: vec![],
+                broken: 1,
+            },
+            Alone {
+                fig: 8,
+                curves: vec![
+                    ("M = 2", pts(&x2, &[5.0, 6.0])),
+                    ("M = 4", pts(&x2, &[7.0, 8.0])),
+                    ("M = 6", pts(&x2, &[7.5, 9.0])),
+                ],
+                want: vec![
+                    "held   fig 8: M = 4 ≥ M = 2: margin +2.0000",
+                    "held   fig 8: M = 6 ≥ M = 4: margin +0.5000",
+                ],
+                not_want: vec![],
+                broken: 0,
+            },
+            Alone {
+                fig: 9,
+                curves: vec![
+                    ("Opt.-BD-RIS, R_min = 0.1 Mbit/s", pts(&[20.0], &[10.0])),
+                    ("Opt.-BD-RIS, R_min = 1 Mbit/s", pts(&[20.0], &[9.0])),
+                    ("Opt.-BD-RIS, R_min = 2 Mbit/s", pts(&[20.0], &[7.0])),
+                    ("Benchmark-1, R_min = 0.1 Mbit/s", pts(&[20.0], &[6.0])),
+                    ("Benchmark-1, R_min = 1 Mbit/s", pts(&[20.0], &[5.5])),
+                    ("Benchmark-1, R_min = 2 Mbit/s", pts(&[20.0], &[7.25])),
+                ],
+                want: vec![
+                    "held   fig 9: Opt.-BD-RIS, R_min = 0.1 Mbit/s ≥ Opt.-BD-RIS, R_min = 1 Mbit/s: margin +1.0000",
+                    "held   fig 9: Opt.-BD-RIS, R_min = 1 Mbit/s ≥ Opt.-BD-RIS, R_min = 2 Mbit/s: margin +2.0000",
+                    "held   fig 9: Benchmark-1, R_min = 0.1 Mbit/s ≥ Benchmark-1, R_min = 1 Mbit/s: margin +0.5000",
+                    "BROKEN fig 9: Benchmark-1, R_min = 1 Mbit/s ≥ Benchmark-1, R_min = 2 Mbit/s: margin -1.7500",
+                    "held   fig 9: Opt.-BD-RIS, R_min = 0.1 Mbit/s ≥ Benchmark-1, R_min = 0.1 Mbit/s: margin +4.0000",
+                    "held   fig 9: Opt.-BD-RIS, R_min = 1 Mbit/s ≥ Benchmark-1, R_min = 1 Mbit/s: margin +3.5000",
+                    "BROKEN fig 9: Opt.-BD-RIS, R_min = 2 Mbit/s ≥ Benchmark-1, R_min = 2 Mbit/s: margin -0.2500",
+                ],
+                not_want: vec![],
+                broken: 2,
+            },
+            Alone {
+                fig: 11,
+                curves: vec![
+                    ("Opt.-BD-RIS, P_max = 20 dBm", pts(&rho, &[9.0, 8.0])),
+                    ("Opt.-BD-RIS, P_max = 30 dBm", pts(&rho, &[12.0, 11.5])),
+                    ("Opt.-BD-RIS, P_max = 40 dBm", pts(&rho, &[15.0, 14.0])),
+                    ("Benchmark-1, P_max = 20 dBm", pts(&rho, &[5.0, 4.0])),
+                    ("Benchmark-1, P_max = 30 dBm", pts(&rho, &[6.0, 5.0])),
+                    ("Benchmark-1, P_max = 40 dBm", pts(&rho, &[13.0, 14.5])),
+                ],
+                want: vec![
+                    "held   fig 11: sum-rate falls with ϱ (Opt.-BD-RIS, P_max = 30 dBm): margin +0.5000",
+                    "held   fig 11: Opt.-BD-RIS, P_max = 20 dBm ≥ Benchmark-1, P_max = 20 dBm: margin +4.0000",
+                    "held   fig 11: Opt.-BD-RIS, P_max = 30 dBm ≥ Benchmark-1, P_max = 30 dBm: margin +6.0000",
+                    "BROKEN fig 11: Opt.-BD-RIS, P_max = 40 dBm ≥ Benchmark-1, P_max = 40 dBm: margin -0.5000",
+                ],
+                not_want: vec!["falls with ϱ (Benchmark-1"],
+                broken: 1,
+            },
+            Alone {
+                fig: 13,
+                curves: vec![
+                    (
+                        "covariance-robust (proposed): QoS outage",
+                        pts(&rho, &[0.0, 0.0625]),
+                    ),
+                    (
+                        "covariance-robust (proposed): EH outage",
+                        pts(&rho, &[0.0, 0.0]),
+                    ),
+                    (
+                        "non-robust (designed for ϱ = 0): QoS outage",
+                        pts(&rho, &[0.125, 0.125]),
+                    ),
+                    (
+                        "non-robust (designed for ϱ = 0): EH outage",
+                        pts(&rho, &[0.5, 0.75]),
+                    ),
+                    // Under covariance errors the vector design is not claimed outage-free.
+                    (
+                        "vector-robust (proposed): QoS outage",
+                        pts(&rho, &[0.0, 0.5]),
+                    ),
+                ],
+                want: vec![
+                    "BROKEN fig 13: robust designs have no QoS outage under covariance errors: margin -0.0625 (outage probability)",
+                    "held   fig 13: robust designs have no EH outage under covariance errors: margin +0.0000 (outage probability)",
+                    "held   fig 13: non-robust QoS outage ≥ robust under covariance errors: margin +0.0625 (outage probability)",
+                    "held   fig 13: non-robust EH outage ≥ robust under covariance errors: margin +0.5000 (outage probability)",
+                ],
+                not_want: vec!["vector-robust designs"],
+                broken: 1,
+            },
+            Alone {
+                fig: 14,
+                curves: vec![
+                    (
+                        "vector-robust (proposed): QoS outage",
+                        pts(&rho, &[0.0, 0.0]),
+                    ),
+                    (
+                        "vector-robust (proposed): EH outage",
+                        pts(&rho, &[0.0, 0.125]),
+                    ),
+                    // Under vector errors the covariance design is not claimed outage-free.
+                    (
+                        "covariance-robust (proposed): QoS outage",
+                        pts(&rho, &[0.0, 0.25]),
+                    ),
+                    (
+                        "non-robust (designed for ϱ = 0): QoS outage",
+                        pts(&rho, &[0.5, 0.5]),
+                    ),
+                ],
+                want: vec![
+                    "held   fig 14: vector-robust designs have no QoS outage under vector errors: margin +0.0000 (outage probability)",
+                    "BROKEN fig 14: vector-robust designs have no EH outage under vector errors: margin -0.1250 (outage probability)",
+                    "held   fig 14: non-robust QoS outage ≥ robust under vector errors: margin +0.2500 (outage probability)",
+                ],
+                not_want: vec!["fig 14: robust designs"],
+                broken: 1,
+            },
+            Alone {
+                fig: 15,
+                curves: vec![
+                    ("covariance-robust (Lemma 1)", pts(&rho, &[10.0, 9.0])),
+                    ("vector-robust (S-procedure)", pts(&rho, &[9.75, 8.5])),
+                ],
+                want: vec![
+                    "held   fig 15: covariance-robust (Lemma 1) ≥ vector-robust (S-procedure): margin +0.2500",
+                ],
+                not_want: vec![],
+                broken: 0,
+            },
+            Alone {
+                fig: 16,
+                curves: vec![
+                    ("group-connected BD-RIS", pts(&[1.0, 30.0], &[8.0, 10.0])),
+                    (
+                        "reciprocal group-connected BD-RIS",
+                        pts(&[1.0, 30.0], &[7.75, 9.95]),
+                    ),
+                ],
+                want: vec![
+                    "held   fig 16: group-connected BD-RIS ≥ reciprocal group-connected BD-RIS: margin +0.0500",
+                    "held   fig 16: reciprocal fully connected within 1 % of fully connected: margin +0.0500",
+                ],
+                not_want: vec![],
+                broken: 0,
+            },
+            Alone {
+                fig: 17,
+                curves: vec![
+                    ("fully connected (1024)", pts(&x2, &[10.0, 12.0])),
+                    ("reciprocal (528)", pts(&x2, &[10.0, 11.5])),
+                    ("band:5 (177)", pts(&x2, &[10.0, 11.5])),
+                    ("band:2 (93)", pts(&x2, &[9.0, 11.0])),
+                    ("tree (63)", pts(&x2, &[8.0, 10.0])),
+                    ("single-connected (32)", pts(&x2, &[7.0, 10.25])),
+                ],
+                want: vec![
+                    "held   fig 17: fully connected (1024) ≥ reciprocal (528): margin +0.0000",
+                    "held   fig 17: band:5 (177) ≥ band:2 (93): margin +0.5000",
+                    "BROKEN fig 17: tree (63) ≥ single-connected (32): margin -0.2500",
+                    "held   fig 17: band:5 (177 impedances) within 0.1 % of reciprocal (528): margin +0.0100",
+                ],
+                not_want: vec![],
+                broken: 1,
+            },
+        ];
+        let g = [1.0, 4.0, 8.0, 16.0];
+        let family = |fig: u32, band_last: f64| Alone {
+            fig,
+            curves: vec![
+                ("group-connected", pts(&g, &[9.0, 10.0, 11.0, 12.0])),
+                (
+                    "reciprocal group-connected",
+                    pts(&g, &[9.0, 10.0, 10.0, 10.0]),
+                ),
+                ("band-connected", pts(&g, &[9.0, 9.5, 9.95, band_last])),
+                ("stem-connected", pts(&g, &[9.0, 9.5, 9.5, 9.5])),
+                ("forest-connected", pts(&g, &[9.0, 9.25, 9.5, 9.75])),
+            ],
+            want: vec![
+                "held   fig 1X: group-connected ≥ reciprocal group-connected: margin +0.0000",
+                "held   fig 1X: forest-connected never falls as G grows: margin +0.2500",
+                "held   fig 1X: stem-connected never falls as G grows: margin +0.0000",
+                "fig 1X: band-connected, G ≥ 8, within 1 % of reciprocal fully connected: margin ",
+            ],
+            not_want: vec![],
+            // A last band point below 9.95 breaks two claims: the band falls, and it
+            // is more than 1 % below the reciprocal surface.
+            broken: if band_last < 9.95 { 2 } else { 0 },
+        };
+        let mut cases = cases;
+        cases.push(family(18, 10.0));
+        cases.push(family(19, 9.8));
+        for case in &cases {
+            let curves: Vec<Curve<'_>> = case
+                .curves
+                .iter()
+                .map(|(l, p)| (*l, p.as_slice()))
+                .collect();
+            let dir = results(&format!("fig{}", case.fig), &[(case.fig, &curves)]);
+            let (broken, out) = check(&dir).unwrap();
+            for w in &case.want {
+                let w = w.replace("fig 1X", &format!("fig {}", case.fig));
+                assert!(out.contains(&w), "fig {}: want `{w}` in\n{out}", case.fig);
+            }
+            for w in &case.not_want {
+                assert!(!out.contains(w), "fig {}: `{w}` in\n{out}", case.fig);
+            }
+            assert_eq!(broken, case.broken, "{out}");
+            std::fs::remove_dir_all(dir).ok();
+        }
+        // The band claim's margin, a − 0.99 b with b the last reciprocal point (10):
+        // +0.0500 at G = 8 for Fig. 18; −0.1000 at G = 16 for Fig. 19.
+        let band = |fig: u32| {
+            let case = cases.iter().find(|c| c.fig == fig).unwrap();
+            let curves: Vec<Curve<'_>> = case
+                .curves
+                .iter()
+                .map(|(l, p)| (*l, p.as_slice()))
+                .collect();
+            let dir = results(&format!("band{fig}"), &[(fig, &curves)]);
+            let out = check(&dir).unwrap().1;
+            std::fs::remove_dir_all(dir).ok();
+            out
+        };
+        assert!(band(18).contains("held   fig 18: band-connected, G ≥ 8, within 1 % of reciprocal fully connected: margin +0.0500"));
+        assert!(band(19).contains("BROKEN fig 19: band-connected, G ≥ 8, within 1 % of reciprocal fully connected: margin -0.1000"));
+    }
+
+    /// A paired claim reads its own rows only (a second pair with the same reference does
+    /// not enter it), and an interval that touches 0 (lower end 0, or upper end 0) decides
+    /// nothing: open, not held or broken.
+    #[test]
+    fn paired_claims_read_their_own_rows_and_a_touching_interval_is_open() {
+        let dir = std::env::temp_dir().join(format!("bdris-trends-pairs-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("fig6")).unwrap();
+        let header = crate::figure_csv::GAIN_HEADER.join(",");
+        let judge = |body: &str| {
+            std::fs::write(dir.join("fig6/fig6-gain.csv"), format!("{header}\n{body}")).unwrap();
+            let mut c = no_claims();
+            paired_gains(&mut c, &dir, 6).unwrap();
+            c
+        };
+        let c =
+            judge("0,A,B,20,1,0.5,1.5,3,1\n0,A,B,30,2,0.25,3.75,3,1\n1,C,B,20,-2,-3,-0.5,3,0\n");
+        assert_eq!((c.held, c.broken, c.unshown), (1, 1, 0), "{}", c.out);
+        assert!(
+            c.out
+                .contains("held   fig 6: A > B at every x (paired 95 % CI): margin +0.2500"),
+            "{}",
+            c.out
+        );
+        assert!(
+            c.out
+                .contains("BROKEN fig 6: C > B at every x (paired 95 % CI): margin -0.5000"),
+            "{}",
+            c.out
+        );
+        for rows in ["0,A,B,20,1,0,2,3,1\n", "0,A,B,20,-1,-2,0,3,0\n"] {
+            let c = judge(rows);
+            assert_eq!(
+                (c.held, c.broken, c.unshown),
+                (0, 0, 1),
+                "{rows}: {}",
+                c.out
+            );
+            assert!(c.out.starts_with("open   fig 6: A > B"), "{}", c.out);
+        }
+        std::fs::remove_dir_all(&dir).ok();
     }
 }
