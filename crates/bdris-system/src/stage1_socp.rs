@@ -394,8 +394,10 @@ impl VectorSca<'_> {
     /// SCA from `x0` (solver units) whose score is `current`. `judge` scores a candidate
     /// (watts scale: the exact worst-case sum-rate or QoS margin, `None` if infeasible);
     /// `to_watts` maps solver units back, rescaled to P_max. Stops when a step is rejected,
-    /// improves by less than `rel_tol` or `max_iters` SOCPs have been solved. An error of
-    /// the first solve is returned; a later one ends the run with what it has.
+    /// improves by less than `rel_tol` or `max_iters` SOCPs have been solved. A solver
+    /// error before any step is accepted (the first step's, after its optimistic try if
+    /// that failed too) is returned, so that the caller can hand over to the other engine;
+    /// a later one ends the run with what it has.
     pub fn run(
         &self,
         x0: Vec<CVec>,
@@ -438,7 +440,7 @@ impl VectorSca<'_> {
                         optimistic = false;
                         continue;
                     }
-                    Err(e) if out.solves == 1 => return Err(e),
+                    Err(e) if out.steps.is_empty() => return Err(e),
                     Err(_) => break 'steps,
                 };
                 let cand = to_watts(&next);

@@ -244,3 +244,162 @@ fn vector_closed_forms_bound_sampled_errors_and_are_attained() {
         }
     }
 }
+
+/// A SOCP step that fails (here its solver is allowed one interior-point iteration) hands
+/// the call over to the SDR engine, which does the step: the outcome is not stalled and
+/// counts the SDR engine's solves.
+#[test]
+fn a_failed_socp_step_hands_over_to_the_sdr_engine() {
+    let inst = ScenarioConfig::preset(Preset::Default)
+        .validate()
+        .unwrap()
+        .realize(1, 0)
+        .instance;
+    let d0 =
+        bdris_system::ao::initial_design(&inst, nalgebra::DMatrix::identity(inst.l(), inst.l()));
+    let h = bdris_system::eval::effective_channels(&inst, &d0.theta);
+    let cx = &Context::new(&inst).unwrap();
+    let streams = d0.streams();
+    let beta = vec![0.5; inst.m()];
+    let input = Stage1Input {
+        cx,
+        h: &h,
+        streams: &streams,
+        beta: &beta,
+        goal: Stage1Goal::SumRate,
+    };
+    let mut st = Stage1Settings::default();
+    st.engine = Stage1Engine::Socp;
+    st.sca.max_iters = 2;
+    let out = stage1(&input, &st, &mut ChaCha8Rng::seed_from_u64(1)).unwrap();
+    assert!(out.stalled.is_none() && out.socp_solves > 0 && out.sdp_solves == 0);
+    st.socp_solver.max_iter = 1;
+    let out = stage1(&input, &st, &mut ChaCha8Rng::seed_from_u64(1)).unwrap();
+    assert!(out.stalled.is_none(), "{:?}", out.stalled);
+    assert!(out.sdp_solves > 0, "the SDR engine did not run");
+}
+
+/// The EH phase one on users whose channels are multiples c_m h₀ of one vector (K = 2,
+/// no surface): the best transmit covariance is the beam along h₀ at full power, so the
+/// common stream is √P h₀/‖h₀‖ (up to a phase), the private streams are zero, and the
+/// ratio returned is min_m (S_m + σ²)/Ψ with S_m = P c_m²‖h₀‖²(1 − ε) (covariance) or
+/// P c_m²‖h₀‖²(1 − √ε)² (vector), ε the CSI error ratio. Tolerance 1e-6 relative: the
+/// beam's direction comes from an SDP solved to 1e-8, and its error enters the powers
+/// squared.
+#[test]
+fn the_eh_phase_one_beams_along_collinear_users() {
+    let base = ScenarioConfig::preset(Preset::Default)
+        .validate()
+        .unwrap()
+        .realize(1, 0)
+        .instance;
+    let h0 = CVec::from_vec(vec![C64::new(3e-5, 1e-5), C64::new(-1e-5, 2e-5)]);
+    let cs = [1.0, 0.5, 2.0];
+    let h: Vec<CVec> = cs.iter().map(|&c| &h0 * C64::new(0.0, c)).collect();
+    for model in [ErrorModel::Covariance, ErrorModel::Vector] {
+        let mut p = *base.params();
+        p.csi_error_ratio = 0.04;
+        p.error_model = model;
+        let inst = Instance::new(
+            CMat::zeros(1, 2),
+            vec![CVec::zeros(1); cs.len()],
+            h.clone(),
+            p,
+        )
+        .unwrap();
+        let psi = 1e-9;
+        let cx = &Context::with_psi(&inst, psi).unwrap();
+        let st = Stage1Settings::default();
+        let (streams, ratio) =
+            bdris_system::stage1::eh_phase_one(cx, &h, &st, &mut ChaCha8Rng::seed_from_u64(1))
+                .unwrap();
+        assert_eq!(streams.len(), cs.len() + 1);
+        assert!(streams[1..].iter().all(|v| v.len() == 2 && v.norm() == 0.0));
+        let v = &streams[0];
+        let pw = p.p_max_w;
+        assert!(
+            (v.norm_squared() - pw).abs() <= 1e-12 * pw,
+            "{model}: power"
+        );
+        let along = h0.dotc(v).norm() / (h0.norm() * pw.sqrt());
+        assert!(along >= 1.0 - 1e-6, "{model}: |cos| = {along}");
+        let g2 = h0.norm_squared();
+        let loss = match model {
+            ErrorModel::Covariance => 1.0 - p.csi_error_ratio,
+            ErrorModel::Vector => (1.0 - p.csi_error_ratio.sqrt()).powi(2),
+        };
+        let want = cs
+            .iter()
+            .map(|c| (pw * c * c * g2 * loss + p.noise_w) / psi)
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            (ratio - want).abs() <= 1e-6 * want,
+            "{model}: ratio {ratio}, closed form {want}"
+        );
+    }
+}
+
+/// The EH phase one on two users with orthogonal channels a₁e₁, a₂e₂ (covariance errors,
+/// K = 2, no surface): the SDP's optimum is W = diag(w₁, w₂) with a₁²(w₁ − ε) =
+/// a₂²(w₂ − ε), w₁ + w₂ = 1, so t* = (P a₁²(w₁ − ε) + σ²)/Ψ bounds every beam's ratio.
+/// Its principal eigenvector e₂ leaves user 1 nothing; the Gaussian draws find a beam that
+/// serves both, and the best of them is returned: above the principal beam's ratio, below
+/// t*, and equal to what the returned stream gives.
+#[test]
+fn the_eh_phase_one_keeps_the_best_gaussian_draw() {
+    let base = ScenarioConfig::preset(Preset::Default)
+        .validate()
+        .unwrap()
+        .realize(1, 0)
+        .instance;
+    let (a1, a2) = (3e-5, 2e-5);
+    let zero = C64::new(0.0, 0.0);
+    let h = vec![
+        CVec::from_vec(vec![C64::new(a1, 0.0), zero]),
+        CVec::from_vec(vec![zero, C64::new(a2, 0.0)]),
+    ];
+    let mut p = *base.params();
+    p.csi_error_ratio = 0.04;
+    p.error_model = ErrorModel::Covariance;
+    let inst = Instance::new(CMat::zeros(1, 2), vec![CVec::zeros(1); 2], h.clone(), p).unwrap();
+    let psi = 1e-9;
+    let cx = &Context::with_psi(&inst, psi).unwrap();
+    let (streams, ratio) = bdris_system::stage1::eh_phase_one(
+        cx,
+        &h,
+        &Stage1Settings::default(),
+        &mut ChaCha8Rng::seed_from_u64(3),
+    )
+    .unwrap();
+    let (pw, eps) = (p.p_max_w, p.csi_error_ratio);
+    let ratio_of = |v: &CVec| {
+        h.iter()
+            .map(|hu| {
+                let (worst, _) = vector_or_covariance_terms(
+                    hu.dotc(v).norm_sqr(),
+                    v.norm_squared(),
+                    eps * hu.norm_squared(),
+                    ErrorModel::Covariance,
+                );
+                (worst + p.noise_w) / psi
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    let (s1, s2) = (a1 * a1, a2 * a2);
+    let w1 = (s2 + eps * (s1 - s2)) / (s1 + s2);
+    let t_star = (pw * s1 * (w1 - eps) + p.noise_w) / psi;
+    let principal = ratio_of(&CVec::from_vec(vec![zero, C64::new(pw.sqrt(), 0.0)]));
+    assert!((ratio - ratio_of(&streams[0])).abs() <= 1e-12 * ratio.abs());
+    assert!(
+        ratio > principal,
+        "{ratio} vs the principal beam's {principal}"
+    );
+    assert!(
+        ratio <= t_star * (1.0 + 1e-6),
+        "{ratio} above the bound {t_star}"
+    );
+    assert!(
+        ratio >= 0.5 * t_star,
+        "{ratio} far below the bound {t_star}"
+    );
+}
