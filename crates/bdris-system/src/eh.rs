@@ -145,4 +145,81 @@ mod tests {
         }
         assert!(last <= p.c_max_w && last > 0.99 * p.c_max_w);
     }
+
+    /// The paper's forms at points where they have closed forms (c = 2, d = ln 3 / 2, so
+    /// e^{cd} = 3, and C = 8): D = 1/4; Λ(d) = C/2; Λ(0) = C/4 = C D, so nothing is
+    /// harvested at E = 0; Λ(d + ln 3 / c) = 3C/4, where the harvested power
+    /// (Λ(E) − C D)/(1 − D) is (3C/4 − C/4)/(3/4) = 2C/3. `harvested` (the
+    /// cancellation-free form) agrees with the paper's at every E, and Ψ inverts it.
+    /// Tolerance 1e-14: a few roundings of O(1) numbers.
+    #[test]
+    fn the_sigmoid_forms_have_their_closed_forms() {
+        let p = EhParams {
+            c: 2.0,
+            d: 3f64.ln() / 2.0,
+            c_max_w: 8.0,
+            threshold_w: 0.0,
+        };
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-14 * b.abs().max(1.0);
+        assert!(close(d_const(&p), 0.25), "{}", d_const(&p));
+        assert!(close(logistic(&p, p.d), 4.0));
+        assert!(close(logistic(&p, 0.0), 2.0));
+        let e = p.d + 3f64.ln() / p.c;
+        assert!(close(logistic(&p, e), 6.0));
+        assert!(close(harvested(&p, e), 16.0 / 3.0), "{}", harvested(&p, e));
+        assert_eq!(harvested(&p, 0.0), 0.0);
+        for k in 0..=40 {
+            let e = f64::from(k) * 0.1;
+            let paper = (logistic(&p, e) - p.c_max_w * d_const(&p)) / (1.0 - d_const(&p));
+            assert!(close(harvested(&p, e), paper), "E = {e}");
+        }
+        // Ψ inverts it: the harvested power at Ψ(ϑ) is ϑ.
+        for t in [1e-3, 0.5, 2.0, 7.9] {
+            let q = EhParams {
+                threshold_w: t,
+                ..p
+            };
+            let s = psi(&q).unwrap();
+            assert!(close(harvested(&q, s), t), "ϑ = {t}");
+        }
+    }
+
+    /// Below c d = 700 Ψ is the direct form, bit for bit (so results keep their bits);
+    /// beyond, the logarithmic form's two branches have closed forms: at a = ln(ϑ/C) + cd
+    /// = 1 (c d = 705) Ψ = ln(1 + e)/c, where e^{cd} is still finite; at c d = 1000 (e^{cd}
+    /// and e^a both overflow) Ψ = d + (ln(ϑ/C) − ln1p(−ϑ/C))/c, the term ln1p(e^{−a})
+    /// below 1e-400.
+    #[test]
+    fn psi_takes_the_direct_form_below_cd_700_and_the_logarithmic_one_beyond() {
+        for t in [1e-19, 1e-12, 1e-9, 1.58e-6, 1e-4] {
+            let p = paper(t);
+            let r = t / p.c_max_w;
+            let direct = ((r * (p.c * p.d).exp()).ln_1p() - (-r).ln_1p()) / p.c;
+            assert_eq!(psi(&p).unwrap().to_bits(), direct.to_bits(), "ϑ = {t}");
+        }
+        let c = 1000.0;
+        let p = EhParams {
+            c,
+            d: 0.705,
+            c_max_w: 1.0,
+            threshold_w: (1.0 - 705.0f64).exp(),
+        };
+        let s = psi(&p).unwrap();
+        let want = std::f64::consts::E.ln_1p() / c;
+        assert!((s - want).abs() <= 1e-13 * want, "{s} vs {want}");
+        assert!((harvested(&p, s) - p.threshold_w).abs() <= 1e-9 * p.threshold_w);
+        let p = EhParams {
+            c: 1e15,
+            d: 1e-12,
+            c_max_w: 1.0,
+            threshold_w: 1e-10,
+        };
+        let s = psi(&p).unwrap();
+        let r = 1e-10f64;
+        let want = p.d + (r.ln() - (-r).ln_1p()) / p.c;
+        assert!(
+            s.is_finite() && (s - want).abs() <= 1e-14 * want,
+            "{s} vs {want}"
+        );
+    }
 }
