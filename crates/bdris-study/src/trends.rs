@@ -940,7 +940,8 @@ mod tests {
             },
         ];
         let g = [1.0, 4.0, 8.0, 16.0];
-        let family = |fig: u32, band_last: f64| Alone {
+        // The band claim's margin is a − 0.99 b with b the last reciprocal point (10).
+        let family = |fig: u32, band_last: f64, band_line: &'static str| Alone {
             fig,
             curves: vec![
                 ("group-connected", pts(&g, &[9.0, 10.0, 11.0, 12.0])),
@@ -956,7 +957,7 @@ mod tests {
                 "held   fig 1X: group-connected ≥ reciprocal group-connected: margin +0.0000",
                 "held   fig 1X: forest-connected never falls as G grows: margin +0.2500",
                 "held   fig 1X: stem-connected never falls as G grows: margin +0.0000",
-                "fig 1X: band-connected, G ≥ 8, within 1 % of reciprocal fully connected: margin ",
+                band_line,
             ],
             not_want: vec![],
             // A last band point below 9.95 breaks two claims: the band falls, and it
@@ -964,8 +965,16 @@ mod tests {
             broken: if band_last < 9.95 { 2 } else { 0 },
         };
         let mut cases = cases;
-        cases.push(family(18, 10.0));
-        cases.push(family(19, 9.8));
+        cases.push(family(
+            18,
+            10.0,
+            "held   fig 18: band-connected, G ≥ 8, within 1 % of reciprocal fully connected: margin +0.0500",
+        ));
+        cases.push(family(
+            19,
+            9.8,
+            "BROKEN fig 19: band-connected, G ≥ 8, within 1 % of reciprocal fully connected: margin -0.1000",
+        ));
         for case in &cases {
             let curves: Vec<Curve<'_>> = case
                 .curves
@@ -984,22 +993,6 @@ mod tests {
             assert_eq!(broken, case.broken, "{out}");
             std::fs::remove_dir_all(dir).ok();
         }
-        // The band claim's margin, a − 0.99 b with b the last reciprocal point (10):
-        // +0.0500 at G = 8 for Fig. 18; −0.1000 at G = 16 for Fig. 19.
-        let band = |fig: u32| {
-            let case = cases.iter().find(|c| c.fig == fig).unwrap();
-            let curves: Vec<Curve<'_>> = case
-                .curves
-                .iter()
-                .map(|(l, p)| (*l, p.as_slice()))
-                .collect();
-            let dir = results(&format!("band{fig}"), &[(fig, &curves)]);
-            let out = check(&dir).unwrap().1;
-            std::fs::remove_dir_all(dir).ok();
-            out
-        };
-        assert!(band(18).contains("held   fig 18: band-connected, G ≥ 8, within 1 % of reciprocal fully connected: margin +0.0500"));
-        assert!(band(19).contains("BROKEN fig 19: band-connected, G ≥ 8, within 1 % of reciprocal fully connected: margin -0.1000"));
     }
 
     /// A paired claim reads its own rows only (a second pair with the same reference does
