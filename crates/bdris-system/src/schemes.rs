@@ -218,10 +218,16 @@ impl Scheme {
 }
 
 fn random_beta(m: usize, rng: &mut dyn Rng) -> Vec<f64> {
-    // Uniform in (0, 1): 53-bit uniforms shifted off 0.
-    (0..m)
-        .map(|_| ((rng.next_u64() >> 11) + 1) as f64 / ((1u64 << 53) + 1) as f64)
-        .collect()
+    (0..m).map(|_| open_unit(rng.next_u64())).collect()
+}
+
+/// A generator word as a uniform in the open interval (0, 1): its top 53 bits k give
+/// (k + 1)/2⁵³ (exact), from 2⁻⁵³ up, and the largest word, which would give 1, gives
+/// 1 − 2⁻⁵³ instead: never 0 or 1 (a ratio β of 0 or 1 would harvest nothing or decode
+/// nothing).
+fn open_unit(word: u64) -> f64 {
+    let u = ((word >> 11) + 1) as f64 / (1u64 << 53) as f64;
+    u.min(1.0 - f64::EPSILON / 2.0)
 }
 
 fn random_precoders(inst: &Instance, rng: &mut dyn Rng) -> (CVec, Vec<CVec>) {
@@ -420,5 +426,21 @@ fn design(inst: &Instance, scheme: Scheme, base: &AoSettings) -> Result<Outcome,
                 o => Ok(o),
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::open_unit;
+
+    /// The ends of the map are its closed forms and inside (0, 1); the top 53 bits decide.
+    #[test]
+    fn a_word_maps_into_the_open_unit_interval() {
+        let two53 = 9_007_199_254_740_992.0; // 2⁵³
+        assert_eq!(open_unit(0), 1.0 / two53);
+        assert_eq!(open_unit(u64::MAX), 1.0 - 1.0 / two53);
+        assert_eq!(open_unit(u64::MAX - (1 << 11)), 1.0 - 1.0 / two53);
+        assert_eq!(open_unit(1 << 63), 0.5 + 1.0 / two53);
+        assert_eq!(open_unit(2047), open_unit(0));
     }
 }

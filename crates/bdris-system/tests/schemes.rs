@@ -148,14 +148,136 @@ fn scheme_names_round_trip() {
         "sdma",
         "non-robust",
         "group:5",
+        "reciprocal",
+        "group-reciprocal:4",
+        "tree",
+        "forest:3",
+        "band:5",
+        "stem:2",
     ] {
         assert_eq!(s.parse::<Scheme>().unwrap().name(), s);
     }
     assert!("group:x".parse::<Scheme>().is_err());
+    // A size that does not parse is an error naming what it is.
+    for (s, what) in [
+        ("group-reciprocal:x", "group size `x`"),
+        ("forest:-1", "group size `-1`"),
+        ("band:", "band width ``"),
+        ("stem:2.5", "stem count `2.5`"),
+    ] {
+        let e = s.parse::<Scheme>().unwrap_err().to_string();
+        assert!(e.contains(what), "{s}: {e}");
+    }
     assert!(
         "b5".parse::<Scheme>()
             .unwrap_err()
             .to_string()
             .contains("unknown")
     );
+}
+
+/// Each scheme's architecture (what Algorithm 1 designs), its surface (what its Θ is) and
+/// its circuit complexity: the surface schemes on their own architecture; the benchmarks
+/// and baselines that keep the paper's Θ on the fully-connected surface, with no
+/// architecture of their own; no surface without a RIS (0 impedances).
+#[test]
+fn schemes_map_to_their_architectures_and_surfaces() {
+    use bdris_system::Architecture as A;
+    let l = 8;
+    for (scheme, arch, impedances) in [
+        (Scheme::Proposed, A::FullyConnected, l * l),
+        (Scheme::B1, A::SingleConnected, l),
+        (Scheme::Group(4), A::GroupConnected(4), l * 4),
+        (Scheme::Reciprocal, A::Reciprocal, l * (l + 1) / 2),
+        (Scheme::GroupReciprocal(4), A::GroupReciprocal(4), 2 * 10),
+        (Scheme::Tree, A::Tree, 2 * l - 1),
+        (Scheme::Forest(4), A::Forest(4), 2 * 7),
+        (Scheme::Band(2), A::Band(2), l + (l - 1) + (l - 2)),
+        (Scheme::Stem(1), A::Stem(1), l + (l - 1)),
+    ] {
+        assert_eq!(scheme.architecture(), Some(arch), "{scheme}");
+        assert_eq!(scheme.surface(), Some(arch), "{scheme}");
+        assert_eq!(scheme.tunable_impedances(l), impedances, "{scheme}");
+    }
+    for scheme in [
+        Scheme::B2,
+        Scheme::B3,
+        Scheme::B4,
+        Scheme::Sdma,
+        Scheme::NonRobust,
+    ] {
+        assert_eq!(scheme.architecture(), None, "{scheme}");
+        assert_eq!(scheme.surface(), Some(A::FullyConnected), "{scheme}");
+        assert_eq!(scheme.tunable_impedances(l), l * l, "{scheme}");
+    }
+    assert_eq!(Scheme::NoRis.architecture(), None);
+    assert_eq!(Scheme::NoRis.surface(), None);
+    assert_eq!(Scheme::NoRis.tunable_impedances(l), 0);
+}
+
+/// The instance a scheme's design is evaluated on: the input itself, except without a
+/// RIS, where the surface's channels h_r are zero (the same G, direct links and
+/// parameters).
+#[test]
+fn no_ris_is_evaluated_without_the_surface() {
+    let inst = ScenarioConfig::preset(Preset::Default)
+        .validate()
+        .unwrap()
+        .realize(1, 0)
+        .instance;
+    let same = Scheme::Proposed.evaluation_instance(&inst).unwrap();
+    assert_eq!(same.h_r(), inst.h_r());
+    let direct = Scheme::NoRis.evaluation_instance(&inst).unwrap();
+    assert!(inst.h_r().iter().all(|h| h.norm() > 0.0));
+    assert!(direct.h_r().iter().all(|h| h.norm() == 0.0));
+    assert_eq!((direct.g(), direct.f()), (inst.g(), inst.f()));
+    assert_eq!(direct.params(), inst.params());
+}
+
+/// The random schemes draw from the solver's seed, one stream per seed: Benchmark-4 (every
+/// part random) gives three different designs for seeds 0, 1 and 2 (a seed map that is
+/// not one to one, such as an `|` or `&` with a constant instead of `^`, merges some of
+/// them), and the same design again for the same seed.
+#[test]
+fn random_schemes_draw_a_stream_per_seed() {
+    let inst = ScenarioConfig::preset(Preset::Default)
+        .validate()
+        .unwrap()
+        .realize(1, 0)
+        .instance;
+    let theta = |seed: u64| {
+        let mut st = AoSettings::default();
+        st.seed = seed;
+        match solve_scheme(&inst, Scheme::B4, &st).unwrap().outcome {
+            Outcome::Solved(s) => s.design.theta,
+            Outcome::Infeasible(i) => panic!("seed {seed}: {}", i.message),
+        }
+    };
+    let (a, b, c) = (theta(0), theta(1), theta(2));
+    assert!(a != b && b != c && a != c);
+    assert_eq!(theta(1), b);
+}
+
+/// Benchmark-3 optimizes Θ only, from a random β and random precoders redrawn until the
+/// draw is feasible with Θ = I: the draw is its start (not a rescue start, whose
+/// precoders would not be random), and its design keeps the draw's β and precoders, which
+/// are feasible with Θ = I.
+#[test]
+fn benchmark_3_keeps_a_feasible_random_draw() {
+    let inst = ScenarioConfig::preset(Preset::Default)
+        .validate()
+        .unwrap()
+        .realize(2, 0)
+        .instance;
+    let Outcome::Solved(s) = solve_scheme(&inst, Scheme::B3, &AoSettings::default())
+        .unwrap()
+        .outcome
+    else {
+        panic!("Benchmark-3 infeasible on the default preset");
+    };
+    assert_eq!(s.start, bdris_system::StartKind::Given);
+    let mut start = s.design.clone();
+    start.theta = nalgebra::DMatrix::identity(inst.l(), inst.l());
+    assert!(evaluate(&inst, &start).unwrap().feasible);
+    assert!(s.evaluation.sum_rate_bps_hz >= evaluate(&inst, &start).unwrap().sum_rate_bps_hz);
 }
