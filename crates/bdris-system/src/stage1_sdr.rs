@@ -351,3 +351,48 @@ pub(crate) fn stage1_sdr(
         stalled: None,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use bdris_channel::{ErrorModel, Preset, ScenarioConfig};
+
+    /// The first expansion point under the vector error model: for every user u and
+    /// private stream i, the worst-case interference (|h̃ᴴṽᵢ| + δ̃‖ṽᵢ‖)² of the stream in
+    /// solver units (ṽ = v/√P_max); the common stream's entry is 0 (it interferes with no
+    /// private rate). Tolerance 1e-12 relative: the same few roundings.
+    #[test]
+    fn the_first_expansion_point_is_the_private_streams_worst_interference() {
+        let mut cfg = ScenarioConfig::preset(Preset::Default);
+        cfg.design.error_model = ErrorModel::Vector;
+        let inst = cfg.validate().unwrap().realize(1, 0).instance;
+        // P_max = 4 W: at the preset's 1 W the solver unit is 1 and hides its use.
+        let mut p = *inst.params();
+        p.p_max_w = 4.0;
+        let inst = inst.with_params(p).unwrap();
+        let (k, m) = (inst.k(), inst.m());
+        let theta = CMat::identity(inst.l(), inst.l());
+        let h = crate::eval::effective_channels(&inst, &theta);
+        let cx = crate::Context::new(&inst).unwrap();
+        let sc = scale(&cx, &h, &vec![0.5; m]);
+        let streams: Vec<CVec> = (0..=m)
+            .map(|i| {
+                CVec::from_fn(k, |r, _| {
+                    C64::new(1e-2 * (1 + r + i) as f64, -3e-3 * (r as f64 - i as f64))
+                })
+            })
+            .collect();
+        let unit = C64::new((1.0 / inst.params().p_max_w).sqrt(), 0.0);
+        let q = rank_one_interference(&sc, &streams, unit);
+        assert_eq!(q.len(), m);
+        for (u, qu) in q.iter().enumerate() {
+            assert_eq!(qu.len(), m + 1);
+            assert_eq!(qu[0], 0.0);
+            for (i, (qi, v)) in qu.iter().zip(&streams).enumerate().skip(1) {
+                let v = v * unit;
+                let want = (sc.hs[u].dotc(&v).norm() + sc.delta[u] * v.norm()).powi(2);
+                assert!(want > 0.0 && (qi - want).abs() <= 1e-12 * want, "{u} {i}");
+            }
+        }
+    }
+}

@@ -76,6 +76,30 @@ fn one_user_reaches_the_matched_filter_bound_on_both_engines() {
             assert_eq!(out.socp_solves > 0, engine == Stage1Engine::Socp);
             assert_eq!(out.sdp_solves > 0, engine == Stage1Engine::Sdr);
         }
+        // Phase one's goal on the SDR engine, the largest QoS margin τ = rate − R_min
+        // (capped at 1 bit/s/Hz): with R_min half a bit below the bound, τ = 0.5 at the
+        // same optimum (1e-4 of the bound, as above).
+        p.r_min_bps_hz = bound - 0.5;
+        let inst =
+            Instance::new(CMat::zeros(1, 2), vec![CVec::zeros(1)], vec![h.clone()], p).unwrap();
+        let mut st = Stage1Settings::default();
+        st.engine = Stage1Engine::Sdr;
+        st.sca.max_iters = 60;
+        st.sca.rel_tol = 1e-9;
+        let cx = &Context::with_psi(&inst, 0.0).unwrap();
+        let input = Stage1Input {
+            cx,
+            h: std::slice::from_ref(&h),
+            streams: &streams,
+            beta: &[1.0],
+            goal: Stage1Goal::QosMargin,
+        };
+        let out = stage1(&input, &st, &mut ChaCha8Rng::seed_from_u64(1)).unwrap();
+        assert!(
+            (out.relaxed_objective - 0.5).abs() <= 1e-4 * bound,
+            "{model}: τ = {} (want 0.5)",
+            out.relaxed_objective
+        );
     }
 }
 
