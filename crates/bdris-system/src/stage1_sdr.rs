@@ -224,6 +224,29 @@ fn rate_bound(
     Ok(Affine::from(t) - Log2Taylor::at(w0)?.bound(&w))
 }
 
+/// A candidate from the relaxation's directions: each stream rescaled to its SDR power
+/// `sdr_power[i]` (a zero stream stays zero), then all together to the power |full|²;
+/// with `no_common` the common stream is zeroed first (SDMA: the relaxation's V₀ is zero
+/// only to the solver's tolerance, and a tiny common stream left in would carry a common
+/// rate of ~1e-11 whose split an evaluator with a relative tolerance rejects).
+fn to_sdr_powers(c: &mut [CVec], sdr_power: &[f64], full: C64, no_common: bool) {
+    if no_common {
+        c[0].fill(C64::new(0.0, 0.0));
+    }
+    for (ci, pw) in c.iter_mut().zip(sdr_power) {
+        let n = ci.norm();
+        if n > 0.0 {
+            *ci *= C64::new(pw.sqrt() / n, 0.0);
+        }
+    }
+    let tot: f64 = c.iter().map(|v| v.norm_squared()).sum();
+    if tot > 0.0 {
+        for ci in c.iter_mut() {
+            *ci *= full / C64::new(tot.sqrt(), 0.0);
+        }
+    }
+}
+
 /// Stage 1 on the SDR engine: the paper's method.
 pub(crate) fn stage1_sdr(
     input: &Stage1Input,
@@ -304,27 +327,7 @@ pub(crate) fn stage1_sdr(
     let rank_ratios = ranks.iter().map(|r| r.ratio).collect();
     let full = C64::new(p.p_max_w.sqrt(), 0.0);
     let sdr_power: Vec<f64> = relaxed.iter().map(|x| x.trace().re.max(0.0)).collect();
-    // Rescale each stream to its SDR power and the whole candidate to P_max.
-    let rescale = |c: &mut [CVec]| {
-        if settings.no_common {
-            // SDMA: the relaxation's V₀ is zero only to the solver's tolerance; a tiny
-            // common stream left in would carry a common rate of ~1e-11 whose split an
-            // evaluator with a relative tolerance rejects.
-            c[0].fill(C64::new(0.0, 0.0));
-        }
-        for (ci, pw) in c.iter_mut().zip(&sdr_power) {
-            let n = ci.norm();
-            if n > 0.0 {
-                *ci *= C64::new(pw.sqrt() / n, 0.0);
-            }
-        }
-        let tot: f64 = c.iter().map(|v| v.norm_squared()).sum();
-        if tot > 0.0 {
-            for ci in c.iter_mut() {
-                *ci *= full / C64::new(tot.sqrt(), 0.0);
-            }
-        }
-    };
+    let rescale = |c: &mut [CVec]| to_sdr_powers(c, &sdr_power, full, settings.no_common);
     let judge = |c: &[CVec]| judge(cx, h, beta, goal, settings.no_common, c);
     let mut principal: Vec<CVec> = ranks.iter().map(|r| r.v.clone()).collect();
     rescale(&mut principal);
@@ -394,5 +397,32 @@ mod tests {
                 assert!(want > 0.0 && (qi - want).abs() <= 1e-12 * want, "{u} {i}");
             }
         }
+    }
+
+    /// A candidate gets the SDR powers' proportions and the total |full|², whatever its
+    /// streams' norms; a zero stream stays zero, an all-zero candidate too (no NaN); with
+    /// `no_common` the common stream is zero. Tolerance 1e-14: a few roundings.
+    #[test]
+    fn a_candidate_takes_the_sdr_powers_and_the_full_power() {
+        let v = |a: f64, b: f64| CVec::from_vec(vec![C64::new(a, b), C64::new(b, -a)]);
+        let full = C64::new(2.0, 0.0);
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-14 * b.abs().max(1.0);
+        let mut c = vec![v(3.0, 1.0), v(0.0, 0.0), v(0.5, -0.25)];
+        let dir2 = c[2].clone() / C64::new(c[2].norm(), 0.0);
+        to_sdr_powers(&mut c, &[0.5, 0.3, 0.125], full, false);
+        let pw: Vec<f64> = c.iter().map(|x| x.norm_squared()).collect();
+        // Powers 0.5 : 0 : 0.125, scaled to a total of 4.
+        assert!(
+            close(pw[0], 3.2) && pw[1] == 0.0 && close(pw[2], 0.8),
+            "{pw:?}"
+        );
+        // Directions kept.
+        assert!(close((c[2].dotc(&dir2)).norm(), 0.8f64.sqrt()));
+        let mut c = vec![v(3.0, 1.0), v(1.0, 2.0)];
+        to_sdr_powers(&mut c, &[0.5, 0.25], full, true);
+        assert!(c[0].norm() == 0.0 && close(c[1].norm_squared(), 4.0));
+        let mut zero = vec![v(0.0, 0.0), v(0.0, 0.0)];
+        to_sdr_powers(&mut zero, &[0.5, 0.5], full, false);
+        assert!(zero.iter().all(|x| x.norm() == 0.0));
     }
 }

@@ -109,18 +109,25 @@ fn one_user_reaches_the_matched_filter_bound_on_both_engines() {
 /// and the first solve's optimum is at least that sum-rate, up to the solver's accuracy
 /// on the scaled problem (the tolerance `GAP`; measured spread and the margin to a bound
 /// linearized elsewhere: docs/testing.md). A bound linearized elsewhere (the expansion
-/// point's interference taken from the wrong term) is still a valid bound but not tight
-/// there, and its optimum falls below the current rate.
+/// point's interference taken from the wrong term, or the precoders put in solver units
+/// wrongly, which only a P_max other than 1 W shows) is still a valid bound but not
+/// tight there, and its optimum falls below the current rate.
 #[test]
 fn the_sdr_surrogate_is_tight_at_its_expansion_point() {
     const GAP: f64 = 5e-5;
     use bdris_system::{AoSettings, Effort, Outcome, eval::effective_channels, solve};
-    for seed in 1..=6 {
+    // Seeds 1–6 at the preset's P_max = 1 W, and 7–8 at 4 W, where the solver unit
+    // (√P_max) is not 1.
+    let mut improved = 0;
+    for (seed, p_max_w) in (1..=6).map(|s| (s, 1.0)).chain([(7, 4.0), (8, 4.0)]) {
         let inst = ScenarioConfig::preset(Preset::Default)
             .validate()
             .unwrap()
             .realize(seed, 0)
             .instance;
+        let mut p = *inst.params();
+        p.p_max_w = p_max_w;
+        let inst = inst.with_params(p).unwrap();
         let mut st = AoSettings::with_effort(Effort::Fast);
         st.stage1.engine = Stage1Engine::Sdr;
         let Outcome::Solved(s) = solve(&inst, &st).unwrap() else {
@@ -144,12 +151,31 @@ fn the_sdr_surrogate_is_tight_at_its_expansion_point() {
         };
         let out = stage1(&input, &s1, &mut ChaCha8Rng::seed_from_u64(1)).unwrap();
         assert!(out.stalled.is_none(), "seed {seed}: {:?}", out.stalled);
+        // One SCA iteration allowed: one SDP solved, and counted.
+        assert_eq!((out.sdp_solves, out.socp_solves), (1, 0), "seed {seed}");
+        // The candidate replaces the current precoders only if it is better.
+        let refs: Vec<&CVec> = out.streams.iter().collect();
+        let after = feasible_sum_rate(cx, &h, &refs, &d.beta).unwrap();
+        if out.improved {
+            assert!(
+                after > current,
+                "seed {seed}: {after} accepted over {current}"
+            );
+        } else {
+            assert_eq!(out.streams, streams, "seed {seed}");
+        }
+        improved += usize::from(out.improved);
         assert!(
             out.relaxed_objective >= current * (1.0 - GAP),
             "seed {seed}: the surrogate's optimum {} is below the current rate {current}",
             out.relaxed_objective
         );
     }
+    // Both branches ran (4 of the 8 steps improve).
+    assert!(
+        improved > 0 && improved < 8,
+        "{improved} of 8 steps improved"
+    );
 }
 
 /// Malformed Stage-1 input is an error naming the field, on either engine.
@@ -426,4 +452,45 @@ fn the_eh_phase_one_keeps_the_best_gaussian_draw() {
         ratio >= 0.5 * t_star,
         "{ratio} far below the bound {t_star}"
     );
+}
+
+/// Precoders that miss the EH target (every stream orthogonal to the one user's channel,
+/// so nothing is harvested beyond noise) are no design; the SDR engine's candidate, which
+/// beams along h, meets it and replaces them (one user, K = 2, no surface, Ψ a quarter of
+/// the worst-case power a full beam along h delivers).
+#[test]
+fn the_sdr_engine_replaces_precoders_that_miss_the_eh_target() {
+    let base = ScenarioConfig::preset(Preset::Default)
+        .validate()
+        .unwrap()
+        .realize(1, 0)
+        .instance;
+    let h = CVec::from_vec(vec![C64::new(3e-5, 1e-5), C64::new(-1e-5, 2e-5)]);
+    let mut p = *base.params();
+    p.csi_error_ratio = 0.04;
+    let inst = Instance::new(CMat::zeros(1, 2), vec![CVec::zeros(1)], vec![h.clone()], p).unwrap();
+    let psi = 0.25 * p.p_max_w * h.norm_squared() * (1.0 - p.csi_error_ratio);
+    let cx = &Context::with_psi(&inst, psi).unwrap();
+    // h⊥ = (−h̄₂, h̄₁): hᴴh⊥ = 0.
+    let perp = CVec::from_vec(vec![-h[1].conj(), h[0].conj()]);
+    let s = C64::new((0.5 * p.p_max_w).sqrt() / perp.norm(), 0.0);
+    let streams = vec![&perp * s, &perp * s];
+    let beta = [0.5];
+    let refs: Vec<&CVec> = streams.iter().collect();
+    let hs = std::slice::from_ref(&h);
+    assert!(feasible_sum_rate(cx, hs, &refs, &beta).is_none());
+    let mut st = Stage1Settings::default();
+    st.engine = Stage1Engine::Sdr;
+    let input = Stage1Input {
+        cx,
+        h: hs,
+        streams: &streams,
+        beta: &beta,
+        goal: Stage1Goal::SumRate,
+    };
+    let out = stage1(&input, &st, &mut ChaCha8Rng::seed_from_u64(1)).unwrap();
+    assert!(out.stalled.is_none(), "{:?}", out.stalled);
+    assert!(out.improved);
+    let refs: Vec<&CVec> = out.streams.iter().collect();
+    assert!(feasible_sum_rate(cx, hs, &refs, &beta).is_some());
 }
