@@ -385,4 +385,82 @@ mod tests {
             }
         }
     }
+
+    /// Known answer: the initial design's common precoder is √(P/2) along the sum of the
+    /// normalized equivalent channels, each private one √(P/(2M)) along its user's
+    /// channel, β = 1; a user with no channel at all gets a zero precoder (not NaN) and
+    /// adds nothing to the common direction. Tolerance 1e-12: a few roundings.
+    #[test]
+    fn the_initial_design_follows_the_normalized_channels() {
+        let inst = ScenarioConfig::preset(Preset::Default)
+            .validate()
+            .unwrap()
+            .realize(2, 0)
+            .instance;
+        let mut h_r = inst.h_r().to_vec();
+        let mut f = inst.f().to_vec();
+        h_r[1].fill(C64::new(0.0, 0.0));
+        f[1].fill(C64::new(0.0, 0.0));
+        let inst = Instance::new(inst.g().clone(), h_r, f, *inst.params()).unwrap();
+        let (l, m, p) = (inst.l(), inst.m(), inst.params().p_max_w);
+        let theta = CMat::identity(l, l);
+        let h = effective_channels(&inst, &theta);
+        let d = initial_design(&inst, theta);
+        let close = |a: &CVec, b: &CVec| (a - b).norm() <= 1e-12 * b.norm().max(1e-300);
+        let mut sum = CVec::zeros(inst.k());
+        for (u, hu) in h.iter().enumerate() {
+            if u == 1 {
+                assert_eq!(hu.norm(), 0.0);
+                assert!(d.v[u].iter().all(|z| *z == C64::new(0.0, 0.0)));
+                continue;
+            }
+            let dir = hu / C64::new(hu.norm(), 0.0);
+            sum += &dir;
+            assert!(close(
+                &d.v[u],
+                &(dir * C64::new((p / (2.0 * m as f64)).sqrt(), 0.0))
+            ));
+        }
+        let want = &sum * C64::new((p / 2.0).sqrt() / sum.norm(), 0.0);
+        assert!(close(&d.v0, &want), "{} vs {}", d.v0, want);
+        assert_eq!(d.beta, vec![1.0; m]);
+    }
+
+    /// Known answer (von Neumann's trace inequality): the aligned Θ is unitary and reaches
+    /// Σ_m ‖Gᴴ Θ h_{r,m}‖² = Σ_i λ_i(G Gᴴ) λ_i(H Hᴴ), the largest value over U(L)
+    /// (1e-9 relative: two eigendecompositions).
+    #[test]
+    fn the_aligned_theta_reaches_the_trace_bound() {
+        let inst = ScenarioConfig::preset(Preset::Default)
+            .validate()
+            .unwrap()
+            .realize(4, 0)
+            .instance;
+        let (g, l) = (inst.g(), inst.l());
+        let theta = aligned_theta(&inst);
+        assert!((theta.adjoint() * &theta - CMat::identity(l, l)).norm() <= 1e-12);
+        let reached: f64 = inst
+            .h_r()
+            .iter()
+            .map(|hr| (g.adjoint() * &theta * hr).norm_squared())
+            .sum();
+        let eig = |a: CMat| {
+            let mut v: Vec<f64> = a.symmetric_eigen().eigenvalues.iter().copied().collect();
+            v.sort_by(|x, y| y.total_cmp(x));
+            v
+        };
+        let mut hh = CMat::zeros(l, l);
+        for hr in inst.h_r() {
+            hh += hr * hr.adjoint();
+        }
+        let bound: f64 = eig(g * g.adjoint())
+            .iter()
+            .zip(eig(hh))
+            .map(|(a, b)| a * b)
+            .sum();
+        assert!(
+            (reached - bound).abs() <= 1e-9 * bound,
+            "{reached} vs {bound}"
+        );
+    }
 }
