@@ -463,4 +463,83 @@ mod tests {
             "{reached} vs {bound}"
         );
     }
+
+    /// The reflector maps ζe₁ to a (ζ the phase of a₁, 1 when a₁ = 0) and is unitary, also
+    /// for a with a₁ = 0 and for a = ζe₁ itself (then it is I); 1e-12: a few roundings.
+    #[test]
+    fn the_reflector_maps_the_phased_first_axis_to_a() {
+        let z = |re: f64, im: f64| C64::new(re, im);
+        let n = 3;
+        let unit = |v: Vec<C64>| {
+            let v = CVec::from_vec(v);
+            &v / z(v.norm(), 0.0)
+        };
+        for a in [
+            unit(vec![z(0.3, -0.4), z(1.0, 0.5), z(-0.2, 0.7)]),
+            unit(vec![z(0.0, 0.0), z(1.0, 0.0), z(0.0, 1.0)]),
+            unit(vec![C64::from_polar(1.0, 0.3), z(0.0, 0.0), z(0.0, 0.0)]),
+        ] {
+            let zeta = if a[0].norm() > 0.0 {
+                a[0] / a[0].norm()
+            } else {
+                z(1.0, 0.0)
+            };
+            assert_eq!(first_phase(&a), zeta);
+            let p = reflector_to(&a);
+            assert!((p.adjoint() * &p - CMat::identity(n, n)).norm() <= 1e-12);
+            let mut e1 = CVec::zeros(n);
+            e1[0] = zeta;
+            assert!((&p * e1 - &a).norm() <= 1e-12, "{a}");
+        }
+    }
+
+    /// Without a direct link (f_m = 0, so no phase to match) the per-user Θ is still a
+    /// finite unitary that sends h_{r,m} along the strongest mode: ‖Gᴴ Θ h_{r,m}‖ =
+    /// σ₁(G)‖h_{r,m}‖ (1e-9 relative).
+    #[test]
+    fn the_per_user_theta_needs_no_direct_link() {
+        let inst = ScenarioConfig::preset(Preset::Default)
+            .validate()
+            .unwrap()
+            .realize(3, 0)
+            .instance;
+        let f = vec![CVec::zeros(inst.k()); inst.m()];
+        let inst = Instance::new(inst.g().clone(), inst.h_r().to_vec(), f, *inst.params()).unwrap();
+        let l = inst.l();
+        let sigma1 = inst.g().clone().svd(false, false).singular_values.max();
+        let theta = per_user_theta(&inst, 0);
+        assert!((theta.adjoint() * &theta - CMat::identity(l, l)).norm() <= 1e-12);
+        let gain = (inst.g().adjoint() * &theta * &inst.h_r()[0]).norm();
+        let want = sigma1 * inst.h_r()[0].norm();
+        assert!((gain - want).abs() <= 1e-9 * want, "{gain} vs {want}");
+    }
+
+    /// The per-user start is, of the M per-user Θ moved onto the architecture, the one
+    /// whose weakest user's equivalent channel is strongest (computed here over all M).
+    #[test]
+    fn the_per_user_start_maximizes_the_weakest_channel() {
+        let inst = ScenarioConfig::preset(Preset::Default)
+            .validate()
+            .unwrap()
+            .realize(5, 0)
+            .instance;
+        for arch in [Architecture::FullyConnected, Architecture::SingleConnected] {
+            let manifold = arch.manifold(inst.l()).unwrap();
+            let weakest = |t: &CMat| {
+                effective_channels(&inst, t)
+                    .iter()
+                    .map(|h| h.norm_squared())
+                    .fold(f64::INFINITY, f64::min)
+            };
+            let candidates: Vec<CMat> = (0..inst.m())
+                .map(|m| manifold.nearest_point(&per_user_theta(&inst, m)))
+                .collect();
+            let scores: Vec<f64> = candidates.iter().map(weakest).collect();
+            let best = (0..inst.m())
+                .max_by(|&i, &j| scores[i].total_cmp(&scores[j]))
+                .unwrap();
+            let got = per_user_start(&inst, arch).unwrap();
+            assert_eq!(got, candidates[best], "{arch:?}: scores {scores:?}");
+        }
+    }
 }
