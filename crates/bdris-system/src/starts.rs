@@ -542,4 +542,100 @@ mod tests {
             assert_eq!(got, candidates[best], "{arch:?}: scores {scores:?}");
         }
     }
+
+    /// The strongest user by ‖f_m‖ + σ₁(G)‖h_{r,m}‖ on a hand-made instance where the
+    /// terms disagree (G = 10 I, so σ₁ = 10: user 0 has no direct link and ‖h_r‖ = 1,
+    /// bound 10; user 1 has ‖f‖ = 3 and ‖h_r‖ = 0.01, bound 3.1), and the first of two
+    /// identical users.
+    #[test]
+    fn the_strongest_user_by_its_bound_and_the_first_on_ties() {
+        let z = |re: f64| C64::new(re, 0.0);
+        let p = *ScenarioConfig::preset(Preset::Default)
+            .validate()
+            .unwrap()
+            .realize(1, 0)
+            .instance
+            .params();
+        let g = CMat::from_diagonal_element(2, 2, z(10.0));
+        let v = |a: f64, b: f64| CVec::from_vec(vec![z(a), z(b)]);
+        let inst = Instance::new(
+            g.clone(),
+            vec![v(1.0, 0.0), v(0.0, 0.01)],
+            vec![v(0.0, 0.0), v(3.0, 0.0)],
+            p,
+        )
+        .unwrap();
+        assert_eq!(strongest_user(&inst), 0);
+        let twins = Instance::new(g, vec![v(0.0, 1.0); 2], vec![v(1.0, 0.0); 2], p).unwrap();
+        assert_eq!(strongest_user(&twins), 0);
+    }
+
+    /// At P_max = 4 W (not 1 W, where a power written as P/2 or 1/(2P) agree) the
+    /// strongest-user start gives m* 97 % of the private half, the other users with a
+    /// channel 3 % shared, and a user without any channel a zero precoder (not NaN).
+    /// 1e-12 relative: a few roundings.
+    #[test]
+    fn the_strongest_user_start_splits_the_private_power() {
+        let inst = ScenarioConfig::preset(Preset::Default)
+            .validate()
+            .unwrap()
+            .realize(2, 0)
+            .instance;
+        let mut p = *inst.params();
+        p.p_max_w = 4.0;
+        let (mut h_r, mut f) = (inst.h_r().to_vec(), inst.f().to_vec());
+        let m_star = strongest_user(&inst);
+        let off = (m_star + 1) % inst.m();
+        h_r[off].fill(C64::new(0.0, 0.0));
+        f[off].fill(C64::new(0.0, 0.0));
+        let inst = Instance::new(inst.g().clone(), h_r, f, p).unwrap();
+        assert_eq!(strongest_user(&inst), m_star);
+        let d = strongest_user_start(&inst, Architecture::FullyConnected).unwrap();
+        let others = (inst.m() - 1) as f64;
+        for (m, v) in d.v.iter().enumerate() {
+            let want = if m == off {
+                0.0
+            } else if m == m_star {
+                0.97 * 2.0
+            } else {
+                0.03 * 2.0 / others
+            };
+            let got = v.norm_squared();
+            assert!(
+                (got - want).abs() <= 1e-12 * want.max(1.0),
+                "user {m}: {got} vs {want}"
+            );
+        }
+    }
+
+    /// A design is copied only from a symmetric Θ: an asymmetry ‖Θ − Θᵀ‖_F of 1e-9 (below
+    /// the bound 1e-9·√L, above 1e-9/√L) is rounding and copied, one of 1e-4 is refused
+    /// (None), as is an architecture that does not copy (the fully-connected one).
+    #[test]
+    fn only_a_symmetric_theta_is_copied() {
+        let inst = ScenarioConfig::preset(Preset::Default)
+            .validate()
+            .unwrap()
+            .realize(1, 0)
+            .instance;
+        let l = inst.l();
+        assert!(l >= 4);
+        let skewed = |asym: f64| {
+            // Θ − Θᵀ = ε(e₁e₂ᵀ − e₂e₁ᵀ)·2 has Frobenius norm 2√2 ε.
+            let eps = asym / (2.0 * 2f64.sqrt());
+            let mut t = CMat::identity(l, l);
+            t[(0, 1)] += C64::new(eps, 0.0);
+            t[(1, 0)] -= C64::new(eps, 0.0);
+            initial_design(&inst, t)
+        };
+        let tree = Architecture::Tree;
+        assert!(mapped_start(&inst, tree, &skewed(1e-9)).unwrap().is_some());
+        assert!(mapped_start(&inst, tree, &skewed(1e-4)).unwrap().is_none());
+        let sym = skewed(0.0);
+        assert!(
+            mapped_start(&inst, Architecture::FullyConnected, &sym)
+                .unwrap()
+                .is_none()
+        );
+    }
 }
