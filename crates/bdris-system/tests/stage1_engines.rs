@@ -50,21 +50,26 @@ fn one_user_reaches_the_matched_filter_bound_on_both_engines() {
             CVec::from_vec(vec![C64::new((0.02 * p.p_max_w).sqrt(), 0.0), zero]),
             CVec::from_vec(vec![zero, C64::new((0.98 * p.p_max_w).sqrt(), 0.0)]),
         ];
-        for engine in [Stage1Engine::Socp, Stage1Engine::Sdr] {
+        // Stage 1 on `engine` for `goal`, SCA run to convergence.
+        let run = |inst: &Instance, engine, goal| {
             let mut st = Stage1Settings::default();
             st.engine = engine;
             st.sca.max_iters = 60;
             st.sca.rel_tol = 1e-9;
             st.socp_sca = st.sca.clone();
-            let cx = &Context::with_psi(&inst, 0.0).unwrap();
+            let cx = &Context::with_psi(inst, 0.0).unwrap();
             let input = Stage1Input {
                 cx,
                 h: std::slice::from_ref(&h),
                 streams: &streams,
                 beta: &[1.0],
-                goal: Stage1Goal::SumRate,
+                goal,
             };
-            let out = stage1(&input, &st, &mut ChaCha8Rng::seed_from_u64(1)).unwrap();
+            stage1(&input, &st, &mut ChaCha8Rng::seed_from_u64(1)).unwrap()
+        };
+        for engine in [Stage1Engine::Socp, Stage1Engine::Sdr] {
+            let out = run(&inst, engine, Stage1Goal::SumRate);
+            let cx = &Context::with_psi(&inst, 0.0).unwrap();
             let refs: Vec<&CVec> = out.streams.iter().collect();
             let rate = feasible_sum_rate(cx, std::slice::from_ref(&h), &refs, &[1.0]).unwrap();
             // Within 1e-4 relative (seen: 6e-6 and below): SCA's stopping rule, the
@@ -80,21 +85,8 @@ fn one_user_reaches_the_matched_filter_bound_on_both_engines() {
         // (capped at 1 bit/s/Hz): with R_min half a bit below the bound, τ = 0.5 at the
         // same optimum (1e-4 of the bound, as above).
         p.r_min_bps_hz = bound - 0.5;
-        let inst =
-            Instance::new(CMat::zeros(1, 2), vec![CVec::zeros(1)], vec![h.clone()], p).unwrap();
-        let mut st = Stage1Settings::default();
-        st.engine = Stage1Engine::Sdr;
-        st.sca.max_iters = 60;
-        st.sca.rel_tol = 1e-9;
-        let cx = &Context::with_psi(&inst, 0.0).unwrap();
-        let input = Stage1Input {
-            cx,
-            h: std::slice::from_ref(&h),
-            streams: &streams,
-            beta: &[1.0],
-            goal: Stage1Goal::QosMargin,
-        };
-        let out = stage1(&input, &st, &mut ChaCha8Rng::seed_from_u64(1)).unwrap();
+        let inst = inst.with_params(p).unwrap();
+        let out = run(&inst, Stage1Engine::Sdr, Stage1Goal::QosMargin);
         assert!(
             (out.relaxed_objective - 0.5).abs() <= 1e-4 * bound,
             "{model}: τ = {} (want 0.5)",
