@@ -47,3 +47,53 @@ fn a_candidate_worse_by_1e_9_relative_is_refused_and_nothing_changes() {
         }
     }
 }
+
+/// A candidate off the manifold is refused even when its sum-rate is higher: Θ scaled by
+/// 1 + 1e-7 (a unitarity error of about 2e-7 √L, above `ACCEPT_UNITARITY_TOL`) gains a
+/// little reflected power, so only its distance from U(L) can refuse it, and the design
+/// stays as it was.
+#[test]
+fn a_better_candidate_off_the_manifold_is_refused() {
+    let inst = ScenarioConfig::preset(Preset::Default)
+        .validate()
+        .unwrap()
+        .realize(1, 0)
+        .instance;
+    let Outcome::Solved(s) = solve(&inst, &AoSettings::with_effort(Effort::Fast)).unwrap() else {
+        panic!("the default preset is feasible");
+    };
+    let mut cand = s.design.clone();
+    cand.theta *= bdris_system::C64::new(1.0 + 1e-7, 0.0);
+    let ev_cand = evaluate(&inst, &cand).unwrap();
+    let mut ev = s.evaluation.clone();
+    assert!(ev_cand.sum_rate_bps_hz >= ev.sum_rate_bps_hz);
+    assert!(ev_cand.slack.unitarity_err_fro > bdris_system::eval::ACCEPT_UNITARITY_TOL);
+    let mut d = s.design.clone();
+    assert!(!accept_if_not_worse(&inst, &mut d, &mut ev, cand).unwrap());
+    assert!(d == s.design);
+}
+
+/// Without a common stream the private rates alone carry the QoS targets, with a relative
+/// margin of `NO_COMMON_QOS_MARGIN` (1e-9): R_min (1 + 2e-9) passes, R_min (1 + 0.5e-9)
+/// does not; with a common stream the split margin decides and this check passes.
+#[test]
+fn without_a_common_stream_private_rates_need_the_margin() {
+    use bdris_system::eval::private_qos_margin_ok;
+    let inst = ScenarioConfig::preset(Preset::Default)
+        .validate()
+        .unwrap()
+        .realize(1, 0)
+        .instance;
+    let r_min = inst.params().r_min_bps_hz;
+    assert!(r_min > 0.0);
+    let mut d = initial_design(&inst, CMat::identity(inst.l(), inst.l()));
+    let low = vec![r_min * (1.0 + 0.5e-9); inst.m()];
+    let high = vec![r_min * (1.0 + 2e-9); inst.m()];
+    assert!(
+        private_qos_margin_ok(&inst, &d, &low),
+        "a common stream decides nothing here"
+    );
+    d.v0.fill(bdris_system::C64::new(0.0, 0.0));
+    assert!(!private_qos_margin_ok(&inst, &d, &low));
+    assert!(private_qos_margin_ok(&inst, &d, &high));
+}
