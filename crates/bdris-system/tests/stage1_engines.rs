@@ -1,7 +1,7 @@
 //! The two Stage-1 engines on a known answer, Stage 1's input checks, and the closed-form
 //! vector worst cases the SOCP engine builds on against sampled errors.
 
-use bdris_channel::{ErrorModel, Preset, ScenarioConfig};
+use bdris_channel::{ErrorModel, Preset, ScenarioConfig, SystemParams};
 use bdris_system::eval::{feasible_sum_rate, vector_or_covariance_terms};
 use bdris_system::stage1::{Stage1Engine, Stage1Goal, Stage1Input, Stage1Settings, stage1};
 use bdris_system::{C64, CMat, CVec, Context, Instance};
@@ -13,6 +13,33 @@ fn uniform(r: &mut ChaCha8Rng) -> f64 {
 }
 use rand_chacha::ChaCha8Rng;
 
+/// The default preset's parameters, for the hand-made instances below.
+fn preset_params() -> SystemParams {
+    *ScenarioConfig::preset(Preset::Default)
+        .validate()
+        .unwrap()
+        .realize(1, 0)
+        .instance
+        .params()
+}
+
+/// K = 2 antennas and no surface (L = 1, G = 0, h_r = 0): each user's channel is its
+/// direct link `h[m]`.
+fn no_surface(h: &[CVec], p: SystemParams) -> Instance {
+    Instance::new(
+        CMat::zeros(1, 2),
+        vec![CVec::zeros(1); h.len()],
+        h.to_vec(),
+        p,
+    )
+    .unwrap()
+}
+
+/// A two-antenna channel at the preset's scale.
+fn two_antenna_channel() -> CVec {
+    CVec::from_vec(vec![C64::new(3e-5, 1e-5), C64::new(-1e-5, 2e-5)])
+}
+
 /// One user, K = 2, no surface (G = 0, so h = f), EH off, β = 1: the sum-rate of the
 /// common and the private stream is at most log2(1 + P s(ĥ)/σ̄²) with s(ĥ) the worst-case
 /// useful power of a unit precoder along h, (‖h‖² − δ²) (covariance) or (‖h‖ − δ)²
@@ -20,19 +47,13 @@ use rand_chacha::ChaCha8Rng;
 /// start that splits the power between two other directions, reach it.
 #[test]
 fn one_user_reaches_the_matched_filter_bound_on_both_engines() {
-    let base = ScenarioConfig::preset(Preset::Default)
-        .validate()
-        .unwrap()
-        .realize(1, 0)
-        .instance;
-    let h = CVec::from_vec(vec![C64::new(3e-5, 1e-5), C64::new(-1e-5, 2e-5)]);
+    let h = two_antenna_channel();
     for model in [ErrorModel::Covariance, ErrorModel::Vector] {
-        let mut p = *base.params();
+        let mut p = preset_params();
         p.csi_error_ratio = 0.04;
         p.eh.threshold_w = 0.0;
         p.error_model = model;
-        let inst =
-            Instance::new(CMat::zeros(1, 2), vec![CVec::zeros(1)], vec![h.clone()], p).unwrap();
+        let inst = no_surface(std::slice::from_ref(&h), p);
         let g2 = h.norm_squared();
         let d2 = p.csi_error_ratio * g2;
         let s = match model {
@@ -330,25 +351,14 @@ fn a_failed_socp_step_hands_over_to_the_sdr_engine() {
 /// squared.
 #[test]
 fn the_eh_phase_one_beams_along_collinear_users() {
-    let base = ScenarioConfig::preset(Preset::Default)
-        .validate()
-        .unwrap()
-        .realize(1, 0)
-        .instance;
-    let h0 = CVec::from_vec(vec![C64::new(3e-5, 1e-5), C64::new(-1e-5, 2e-5)]);
+    let h0 = two_antenna_channel();
     let cs = [1.0, 0.5, 2.0];
     let h: Vec<CVec> = cs.iter().map(|&c| &h0 * C64::new(0.0, c)).collect();
     for model in [ErrorModel::Covariance, ErrorModel::Vector] {
-        let mut p = *base.params();
+        let mut p = preset_params();
         p.csi_error_ratio = 0.04;
         p.error_model = model;
-        let inst = Instance::new(
-            CMat::zeros(1, 2),
-            vec![CVec::zeros(1); cs.len()],
-            h.clone(),
-            p,
-        )
-        .unwrap();
+        let inst = no_surface(&h, p);
         let psi = 1e-9;
         let cx = &Context::with_psi(&inst, psi).unwrap();
         let st = Stage1Settings::default();
@@ -389,21 +399,16 @@ fn the_eh_phase_one_beams_along_collinear_users() {
 /// t*, and equal to what the returned stream gives.
 #[test]
 fn the_eh_phase_one_keeps_the_best_gaussian_draw() {
-    let base = ScenarioConfig::preset(Preset::Default)
-        .validate()
-        .unwrap()
-        .realize(1, 0)
-        .instance;
     let (a1, a2) = (3e-5, 2e-5);
     let zero = C64::new(0.0, 0.0);
     let h = vec![
         CVec::from_vec(vec![C64::new(a1, 0.0), zero]),
         CVec::from_vec(vec![zero, C64::new(a2, 0.0)]),
     ];
-    let mut p = *base.params();
+    let mut p = preset_params();
     p.csi_error_ratio = 0.04;
     p.error_model = ErrorModel::Covariance;
-    let inst = Instance::new(CMat::zeros(1, 2), vec![CVec::zeros(1); 2], h.clone(), p).unwrap();
+    let inst = no_surface(&h, p);
     let psi = 1e-9;
     let cx = &Context::with_psi(&inst, psi).unwrap();
     let (streams, ratio) = bdris_system::stage1::eh_phase_one(
@@ -452,15 +457,10 @@ fn the_eh_phase_one_keeps_the_best_gaussian_draw() {
 /// the worst-case power a full beam along h delivers).
 #[test]
 fn the_sdr_engine_replaces_precoders_that_miss_the_eh_target() {
-    let base = ScenarioConfig::preset(Preset::Default)
-        .validate()
-        .unwrap()
-        .realize(1, 0)
-        .instance;
-    let h = CVec::from_vec(vec![C64::new(3e-5, 1e-5), C64::new(-1e-5, 2e-5)]);
-    let mut p = *base.params();
+    let h = two_antenna_channel();
+    let mut p = preset_params();
     p.csi_error_ratio = 0.04;
-    let inst = Instance::new(CMat::zeros(1, 2), vec![CVec::zeros(1)], vec![h.clone()], p).unwrap();
+    let inst = no_surface(std::slice::from_ref(&h), p);
     let psi = 0.25 * p.p_max_w * h.norm_squared() * (1.0 - p.csi_error_ratio);
     let cx = &Context::with_psi(&inst, psi).unwrap();
     // h⊥ = (−h̄₂, h̄₁): hᴴh⊥ = 0.
