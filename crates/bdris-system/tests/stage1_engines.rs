@@ -127,22 +127,50 @@ fn one_user_reaches_the_matched_filter_bound_on_both_engines() {
 /// tight there, and its optimum falls below the current rate.
 #[test]
 fn the_sdr_surrogate_is_tight_at_its_expansion_point() {
-    const GAP: f64 = 5e-5;
-    use bdris_system::{AoSettings, Effort, Outcome, eval::effective_channels, solve};
     // Seeds 1–6 at the preset's P_max = 1 W, and 7–8 at 4 W, where the solver unit
     // (√P_max) is not 1.
+    let cases = (1..=6).map(|s| (s, 1.0)).chain([(7, 4.0), (8, 4.0)]);
+    let improved = sdr_steps_are_tight(ErrorModel::Covariance, Stage1Engine::Sdr, cases);
+    // Both branches ran (4 of the 8 steps improve).
+    assert!(
+        improved > 0 && improved < 8,
+        "{improved} of 8 steps improved"
+    );
+}
+
+/// The same under the vector error model, where the expansion point's interference is
+/// the S-procedure's bound q of the previous solution (in the first step: the rank-one
+/// precoders' worst interference), linearized at w₀ = σ̄² + β Σ q₀. From the SOCP engine's
+/// designs (the default), whose relaxation Clarabel solves accurately; from the SDR
+/// engine's own converged designs the first optimum is looser than the tolerance
+/// (docs/testing.md, an open observation).
+#[test]
+fn the_vector_model_sdr_surrogate_is_tight_at_its_expansion_point() {
+    let cases = [(1, 1.0), (2, 1.0), (3, 4.0)];
+    sdr_steps_are_tight(ErrorModel::Vector, Stage1Engine::Socp, cases);
+}
+
+/// For each (seed, P_max) of the default preset under `model`: the design `engine`
+/// finds (fast effort), then one SDR step from it, whose optimum must be at least the
+/// design's worst-case sum-rate up to `GAP` relative; a candidate replaces the precoders
+/// only if the evaluator finds it better. Returns how many steps improved.
+fn sdr_steps_are_tight(
+    model: ErrorModel,
+    engine: Stage1Engine,
+    cases: impl IntoIterator<Item = (u64, f64)>,
+) -> usize {
+    const GAP: f64 = 5e-5;
+    use bdris_system::{AoSettings, Effort, Outcome, eval::effective_channels, solve};
     let mut improved = 0;
-    for (seed, p_max_w) in (1..=6).map(|s| (s, 1.0)).chain([(7, 4.0), (8, 4.0)]) {
-        let inst = ScenarioConfig::preset(Preset::Default)
-            .validate()
-            .unwrap()
-            .realize(seed, 0)
-            .instance;
+    for (seed, p_max_w) in cases {
+        let mut cfg = ScenarioConfig::preset(Preset::Default);
+        cfg.design.error_model = model;
+        let inst = cfg.validate().unwrap().realize(seed, 0).instance;
         let mut p = *inst.params();
         p.p_max_w = p_max_w;
         let inst = inst.with_params(p).unwrap();
         let mut st = AoSettings::with_effort(Effort::Fast);
-        st.stage1.engine = Stage1Engine::Sdr;
+        st.stage1.engine = engine;
         let Outcome::Solved(s) = solve(&inst, &st).unwrap() else {
             panic!("the default preset is feasible");
         };
@@ -180,15 +208,11 @@ fn the_sdr_surrogate_is_tight_at_its_expansion_point() {
         improved += usize::from(out.improved);
         assert!(
             out.relaxed_objective >= current * (1.0 - GAP),
-            "seed {seed}: the surrogate's optimum {} is below the current rate {current}",
+            "seed {seed} ({model:?}): the surrogate's optimum {} is below the current rate {current}",
             out.relaxed_objective
         );
     }
-    // Both branches ran (4 of the 8 steps improve).
-    assert!(
-        improved > 0 && improved < 8,
-        "{improved} of 8 steps improved"
-    );
+    improved
 }
 
 /// Malformed Stage-1 input is an error naming the field, on either engine.
@@ -485,4 +509,52 @@ fn the_sdr_engine_replaces_precoders_that_miss_the_eh_target() {
     assert!(out.improved);
     let refs: Vec<&CVec> = out.streams.iter().collect();
     assert!(feasible_sum_rate(cx, hs, &refs, &beta).is_some());
+}
+
+/// Gaussian randomization on the SDR engine: the principal candidate is always among
+/// the candidates and the best one is kept, so 50 draws never end below none (exactly),
+/// and where the relaxation is far from rank one (from the initial design with β = 0.4
+/// or 0.7, largest rank ratio 0.1–0.8) a draw beats the principal beam on some of the
+/// steps (7 of these 16, by 1e-6 to 3e-5 bit/s/Hz: small, but a draw taken only on an
+/// exact tie would never win).
+#[test]
+fn the_sdr_engine_keeps_a_gaussian_draw_that_beats_the_principal_beam() {
+    use bdris_system::{eval::effective_channels, starts::initial_design};
+    let mut wins = 0;
+    for seed in 1..=8 {
+        let inst = ScenarioConfig::preset(Preset::Default)
+            .validate()
+            .unwrap()
+            .realize(seed, 0)
+            .instance;
+        let cx = &Context::new(&inst).unwrap();
+        for beta in [0.4, 0.7] {
+            let mut d = initial_design(&inst, CMat::identity(inst.l(), inst.l()));
+            d.beta = vec![beta; inst.m()];
+            let h = effective_channels(&inst, &d.theta);
+            let streams = d.streams();
+            let rate = |draws: usize| {
+                let mut s1 = Stage1Settings::default();
+                s1.engine = Stage1Engine::Sdr;
+                s1.randomizations = draws;
+                let input = Stage1Input {
+                    cx,
+                    h: &h,
+                    streams: &streams,
+                    beta: &d.beta,
+                    goal: Stage1Goal::SumRate,
+                };
+                let out = stage1(&input, &s1, &mut ChaCha8Rng::seed_from_u64(1)).unwrap();
+                let refs: Vec<&CVec> = out.streams.iter().collect();
+                feasible_sum_rate(cx, &h, &refs, &d.beta).unwrap()
+            };
+            let (principal, drawn) = (rate(0), rate(50));
+            assert!(
+                drawn >= principal,
+                "seed {seed}, β = {beta}: {drawn} with draws, {principal} without"
+            );
+            wins += usize::from(drawn > principal);
+        }
+    }
+    assert!(wins >= 3, "a draw won on {wins} of 16 steps");
 }
