@@ -17,8 +17,12 @@ fn instance(seed: u64) -> Instance {
     s.realize(seed, 0).instance
 }
 
-/// Three designs per instance: Algorithm 1's start, a solved design, and the start with
-/// its power moved to the private streams (common rate small, QoS deficits likely).
+/// Designs per instance: Algorithm 1's start, a solved design, the start with its power
+/// moved to the private streams (common rate small, QoS deficits likely), and three from
+/// the solved design that test the worst-case useful powers' signs: the common stream, or
+/// /// user 1's private stream, turned orthogonal to user 1's channel (that stream's
+/// worst-case useful power −δ²‖v‖² < 0 for user 1 under Lemma 1, the other stream's
+/// positive), and an SDMA design (no common stream).
 fn designs(inst: &Instance, seed: u64) -> Vec<(&'static str, Design)> {
     let start = initial_design(inst, CMat::identity(inst.l(), inst.l()));
     let mut skew = start.clone();
@@ -26,15 +30,42 @@ fn designs(inst: &Instance, seed: u64) -> Vec<(&'static str, Design)> {
     let mut st = AoSettings::with_effort(Effort::Fast);
     st.seed = seed;
     let mut out = vec![("start", start), ("skewed", skew)];
+    let Outcome::Solved(x) = bdris_system::solve(inst, &st).unwrap() else {
+        return out;
+    };
+    // The sign tests start from the solved design, where EH and the QoS split hold.
+    let solved = x.design;
+    let h = effective_channels(inst, &solved.theta);
+    // x − (h₁ᴴx / ‖h₁‖²) h₁ for x = e₁, scaled to ‖v‖: orthogonal to h₁ (K ≥ 2).
+    let orthogonal = |v: &CVec| {
+        let mut x = CVec::zeros(inst.k());
+        x[0] = C64::new(1.0, 0.0);
+        let x = &x - &h[0] * (h[0].dotc(&x) / C64::new(h[0].norm_squared(), 0.0));
+        let scale = C64::new(v.norm() / x.norm(), 0.0);
+        x * scale
+    };
+    let mut common_orth = solved.clone();
+    common_orth.v0 = orthogonal(&solved.v0);
+    let mut private_orth = solved.clone();
+    private_orth.v[0] = orthogonal(&solved.v[0]);
+    out.extend([
+        ("common ⊥ h₁", common_orth),
+        ("private ⊥ h₁", private_orth),
+        ("solved", solved),
+    ]);
+    // SDMA (Stage 1 without a common stream): v₀ = 0 exactly, a useful power of exactly
+    // 0, which is not negative.
+    st.stage1.no_common = true;
     if let Outcome::Solved(x) = bdris_system::solve(inst, &st).unwrap() {
-        out.push(("solved", x.design));
+        assert!(x.design.v0.iter().all(|z| *z == C64::new(0.0, 0.0)));
+        out.push(("no common", x.design));
     }
     out
 }
 
 #[test]
 fn candidate_judges_agree_with_the_evaluator() {
-    let mut skew_infeasible = 0;
+    let (mut skew_infeasible, mut sign_refused, mut zero_common_admitted) = (0, 0, 0);
     for seed in 1..=8u64 {
         let inst = instance(seed);
         let cx = &bdris_system::Context::new(&inst).unwrap();
@@ -70,6 +101,24 @@ fn candidate_judges_agree_with_the_evaluator() {
             if what == "skewed" && rate.is_none() {
                 skew_infeasible += 1;
             }
+            if what.contains('⊥') {
+                // One stream's worst-case useful power is negative for user 1 (and only
+                // that one stream's, by the `s` terms), which alone refuses the design.
+                let user = &ev.users[0];
+                let (common, private) = (user.neg_common_signal, user.neg_private_signal);
+                assert!(
+                    (common, private) == (what.starts_with("common"), what.starts_with("private")),
+                    "seed {seed} {what}: negative (common, private) = {:?}",
+                    (common, private)
+                );
+                assert_eq!(rate, None, "seed {seed} {what}");
+                if eh_ok && ev.split_margin_bps_hz >= 0.0 {
+                    sign_refused += 1;
+                }
+            }
+            if what == "no common" && rate.is_some() {
+                zero_common_admitted += 1;
+            }
             if what == "solved" {
                 assert!(
                     rate.is_some(),
@@ -81,6 +130,13 @@ fn candidate_judges_agree_with_the_evaluator() {
     // The skewed designs exercise the `None` branch on some seeds (else this test checks
     // only one side of the judges).
     assert!(skew_infeasible > 0, "no skewed design missed its QoS split");
+    // The sign test decides on its own somewhere (EH and the QoS split hold), for each
+    // of the two streams, and a zero common stream is admitted.
+    assert!(sign_refused >= 2, "{sign_refused} designs refused by the sign alone");
+    assert!(
+        zero_common_admitted > 0,
+        "no design without a common stream admitted"
+    );
 }
 
 #[test]
