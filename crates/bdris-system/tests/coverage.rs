@@ -132,7 +132,10 @@ fn candidate_judges_agree_with_the_evaluator() {
     assert!(skew_infeasible > 0, "no skewed design missed its QoS split");
     // The sign test decides on its own somewhere (EH and the QoS split hold), for each
     // of the two streams, and a zero common stream is admitted.
-    assert!(sign_refused >= 2, "{sign_refused} designs refused by the sign alone");
+    assert!(
+        sign_refused >= 2,
+        "{sign_refused} designs refused by the sign alone"
+    );
     assert!(
         zero_common_admitted > 0,
         "no design without a common stream admitted"
@@ -285,4 +288,137 @@ fn design_file_round_trip_is_bit_exact() {
         .unwrap_err()
         .to_string();
     assert!(err.contains("theta"), "{err}");
+}
+
+/// The evaluator's power and EH slacks by known answers on a solved design of seed 1:
+/// Stage 2 makes every user's EH constraint bind, so the EH slack is 0 to rounding
+/// (relative to Ψ, 1e-9) and the relative slack is that over Ψ; the same design scaled
+/// to twice the power budget has power slack −P_max (relative 1e-12) and fails the power
+/// check alone among the design-level checks; with no EH target (ϑ = 0, so Ψ = 0) the
+/// relative EH slack is the absolute one.
+#[test]
+fn evaluation_slacks_by_known_answers() {
+    let inst = instance(1);
+    let mut st = AoSettings::with_effort(Effort::Fast);
+    st.seed = 1;
+    let Outcome::Solved(x) = bdris_system::solve(&inst, &st).unwrap() else {
+        panic!("seed 1 of the default preset is feasible");
+    };
+    let d = x.design;
+    let p_max = inst.params().p_max_w;
+    let ev = evaluate(&inst, &d).unwrap();
+    assert!(ev.feasible && ev.checks.power);
+    for (u, user) in ev.users.iter().enumerate() {
+        let psi = user.psi_w;
+        assert!(psi > 0.0);
+        assert!(
+            ev.slack.eh_w[u].abs() <= 1e-9 * psi,
+            "user {u}: EH slack {} for Ψ = {psi}",
+            ev.slack.eh_w[u]
+        );
+        assert_eq!(ev.slack.eh_rel[u], ev.slack.eh_w[u] / psi, "user {u}");
+    }
+    // Twice the power budget.
+    let mut big = d.clone();
+    let scale = C64::new((2.0 * p_max / d.power()).sqrt(), 0.0);
+    big.v0 *= scale;
+    big.v.iter_mut().for_each(|v| *v *= scale);
+    let ev = evaluate(&inst, &big).unwrap();
+    assert!(
+        (ev.slack.power_w + p_max).abs() <= 1e-12 * p_max,
+        "power slack {} at 2 P_max = {}",
+        ev.slack.power_w,
+        2.0 * p_max
+    );
+    // The power check alone fails, and with it the design.
+    let c = &ev.checks;
+    assert!(!c.power && !ev.feasible);
+    assert!(
+        c.qos
+            && c.common_rate
+            && c.common_rates_nonneg
+            && c.eh
+            && c.beta_range
+            && c.unitary
+            && c.signal_terms_nonneg,
+        "{c:?}"
+    );
+    // The power tolerance is relative to P_max (1e-6): at P_max = 4 W a design 5e-7 over
+    // the budget passes, one 2e-6 over does not.
+    let mut params = *inst.params();
+    params.p_max_w = 4.0;
+    let four = inst.with_params(params).unwrap();
+    for (over, passes) in [(5e-7, true), (2e-6, false)] {
+        let mut x = d.clone();
+        let scale = C64::new((4.0 * (1.0 + over) / d.power()).sqrt(), 0.0);
+        x.v0 *= scale;
+        x.v.iter_mut().for_each(|v| *v *= scale);
+        let ev = evaluate(&four, &x).unwrap();
+        assert_eq!(ev.checks.power, passes, "{over} over 4 W");
+    }
+    // No EH target: Ψ = 0 and the relative slack is the absolute one.
+    let mut params = *inst.params();
+    params.eh.threshold_w = 0.0;
+    let free = inst.with_params(params).unwrap();
+    let ev = evaluate(&free, &d).unwrap();
+    for (u, user) in ev.users.iter().enumerate() {
+        assert_eq!(user.psi_w, 0.0);
+        assert!(user.eh_rf_w > 0.0);
+        assert_eq!(ev.slack.eh_w[u], user.eh_rf_w, "user {u}");
+        assert_eq!(ev.slack.eh_rel[u], user.eh_rf_w, "user {u}");
+    }
+    assert!(ev.checks.eh);
+}
+
+/// The QoS check at its boundary: with R_min raised until the common rate just covers
+/// every deficit (split margin 0 to 1e-9), each user with a deficit gets exactly R_min
+/// and the design is feasible (QoS slack within the check tolerance); with R_min a little
+/// higher (margin −1e-5) the deficit users still get R_min (the shares are the deficits)
+/// and the QoS check holds, but the common rate cannot carry the shares.
+#[test]
+fn qos_check_at_its_boundary() {
+    let inst = instance(2);
+    let mut st = AoSettings::with_effort(Effort::Fast);
+    st.seed = 2;
+    let Outcome::Solved(x) = bdris_system::solve(&inst, &st).unwrap() else {
+        panic!("seed 2 of the default preset is feasible");
+    };
+    let d = x.design;
+    let ev = evaluate(&inst, &d).unwrap();
+    let ro: Vec<f64> = ev.users.iter().map(|u| u.r_common).collect();
+    let rp: Vec<f64> = ev.users.iter().map(|u| u.r_private).collect();
+    let margin = |r: f64| split_common(&ro, &rp, r).1;
+    // The largest R_min with a non-negative margin (the margin decreases in R_min).
+    let (mut lo, mut hi) = (0.0, 100.0);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if margin(mid) >= 0.0 {
+            lo = mid
+        } else {
+            hi = mid
+        }
+    }
+    assert!((0.0..=1e-9).contains(&margin(lo)), "margin {}", margin(lo));
+    let with_r_min = |r: f64| {
+        let mut p = *inst.params();
+        p.r_min_bps_hz = r;
+        evaluate(&inst.with_params(p).unwrap(), &d).unwrap()
+    };
+    let ev = with_r_min(lo);
+    let deficits = rp.iter().filter(|&&x| x < lo).count();
+    assert!(deficits > 0, "no user below R_min = {lo}");
+    for u in ev.users.iter().filter(|u| u.r_private < lo) {
+        assert!((u.rate - lo).abs() <= 1e-9, "rate {} at R_min {lo}", u.rate);
+    }
+    assert!(ev.checks.qos && ev.checks.common_rate && ev.feasible);
+    // A margin of −1e-5: R_min for the deficit users still, the common rate short.
+    let mut r = lo;
+    while margin(r) > -1e-5 {
+        r += 1e-6;
+    }
+    let ev = with_r_min(r);
+    for u in ev.users.iter().filter(|u| u.r_private < r) {
+        assert!((u.rate - r).abs() <= 1e-12, "rate {} at R_min {r}", u.rate);
+    }
+    assert!(ev.checks.qos && !ev.checks.common_rate && !ev.feasible);
 }

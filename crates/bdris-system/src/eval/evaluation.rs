@@ -317,5 +317,29 @@ mod tests {
         });
         let full = (&a * a.adjoint() - CMat::identity(7, 7)).norm();
         assert!((unitarity_error(&a) - full).abs() <= 1e-12 * full);
+        // A tall Θ (3 × 2, orthonormal columns, zero off its leading diagonal): ΘΘᴴ =
+        // diag(1, 1, 0), error 1; it is not square, so not the diagonal path.
+        let mut tall = CMat::zeros(3, 2);
+        tall[(0, 0)] = C64::from_polar(1.0, 0.4);
+        tall[(1, 1)] = C64::from_polar(1.0, -0.9);
+        assert!((unitarity_error(&tall) - 1.0).abs() < 1e-15);
+    }
+
+    /// Which Θ take the O(L²) path: exactly the square ones with every off-diagonal entry
+    /// 0 (any diagonal values, zero included).
+    #[test]
+    fn is_diagonal_known_answers() {
+        let mut t = CMat::zeros(4, 4);
+        assert!(is_diagonal(&t));
+        for l in 0..4 {
+            t[(l, l)] = C64::new(l as f64 - 1.5, 0.5);
+        }
+        assert!(is_diagonal(&t));
+        for (i, j) in [(0, 1), (1, 0), (3, 2), (0, 3)] {
+            let mut u = t.clone();
+            u[(i, j)] = C64::new(0.0, 1e-300);
+            assert!(!is_diagonal(&u), "entry ({i}, {j})");
+        }
+        assert!(is_diagonal(&CMat::identity(1, 1)));
     }
 }
