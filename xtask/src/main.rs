@@ -236,12 +236,53 @@ fn ci() -> Step {
     Ok(())
 }
 
+/// The packages the lean build (no `plots`) compiles itself: the two whose features it
+/// changes.
+const LEAN_BUILD_OWN: &[&str] = &["bdris-study", "bdris-cli"];
+
+/// The packages a `cargo build --message-format=json` compiled (its `compiler-artifact`
+/// messages that are not fresh), each named once, in order.
+fn compiled_packages(messages: &str) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    for line in messages.lines() {
+        if !(line.contains("\"reason\":\"compiler-artifact\"") && line.contains("\"fresh\":false"))
+        {
+            continue;
+        }
+        if let Some(name) = package_name(line)
+            && !out.contains(&name)
+        {
+            out.push(name);
+        }
+    }
+    out
+}
+
+/// The package name in a cargo message's `package_id`: `registry+…#name@1.0` or
+/// `path+file:///…/name#1.0` (a local package named as its directory).
+fn package_name(message: &str) -> Option<String> {
+    const KEY: &str = "\"package_id\":\"";
+    let start = message.find(KEY)? + KEY.len();
+    let id = &message[start..start + message[start..].find('"')?];
+    let (path, fragment) = id.rsplit_once('#')?;
+    match fragment.split_once('@') {
+        Some((name, _)) => Some(name.to_string()),
+        None => path.rsplit('/').next().map(str::to_string),
+    }
+}
+
 /// The binary `cargo xtask solve` builds (without the `plots` feature): `solve` runs, and
 /// a drawing command is refused up front with what to build instead.
+///
+/// Run after the test build, it also checks that the lean build compiles nothing but
+/// the packages whose features it changes ([`LEAN_BUILD_OWN`]): the rest must come from
+/// the test build's artifacts (feature unification, crates/bdris-cli/Cargo.toml), or a
+/// clean CI compiles the numeric stack twice.
 fn main_job_without_plots() -> Step {
-    run(
-        "cargo build --release -p bdris-cli --no-default-features --locked",
-        cargo().args([
+    let label = "cargo build --release -p bdris-cli --no-default-features --locked";
+    eprintln!("xtask: {label}");
+    let built = cargo()
+        .args([
             "build",
             "--release",
             "--quiet",
@@ -251,8 +292,38 @@ fn main_job_without_plots() -> Step {
             "bdris",
             "--no-default-features",
             "--locked",
-        ]),
-    )?;
+            "--message-format=json",
+        ])
+        .stderr(std::process::Stdio::inherit())
+        .output();
+    match built {
+        Ok(o) if o.status.success() => {
+            let extra: Vec<String> = compiled_packages(&String::from_utf8_lossy(&o.stdout))
+                .into_iter()
+                .filter(|p| !LEAN_BUILD_OWN.contains(&p.as_str()))
+                .collect();
+            if !extra.is_empty() {
+                eprintln!(
+                    "xtask: the lean build recompiled {} after the test build: their features \
+                     (or a dependency's) differ between the two builds. List the differing \
+                     crates with the test build's features in crates/bdris-cli/Cargo.toml \
+                     (feature unification; `cargo +nightly build --unit-graph -Z \
+                     unstable-options` shows each build's features).",
+                    extra.join(", ")
+                );
+                return Err(1);
+            }
+        }
+        Ok(o) => {
+            let code = o.status.code().unwrap_or(1).clamp(1, 255) as u8;
+            eprintln!("xtask: `{label}` failed (exit status {code})");
+            return Err(code);
+        }
+        Err(e) => {
+            eprintln!("xtask: could not start `{label}`: {e}");
+            return Err(1);
+        }
+    }
     let bin = target_dir().join("release").join("bdris");
     run(
         "bdris solve --effort fast (without plots)",
@@ -725,4 +796,33 @@ fn found_at(lib: &str) -> Option<String> {
         .find(|p| p.exists())
         .map(|p| p.display().to_string())
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Cargo's messages as `--message-format=json` writes them (one object a line):
+    /// compiled artifacts are named once, fresh ones and other messages are skipped, and
+    /// both forms of a package id give the package's name.
+    #[test]
+    fn compiled_packages_reads_cargo_messages() {
+        let messages = [
+            r#"{"reason":"compiler-artifact","package_id":"registry+https://github.com/rust-lang/crates.io-index#faer@0.22.6","target":{"name":"faer"},"fresh":false}"#,
+            r#"{"reason":"compiler-artifact","package_id":"registry+https://github.com/rust-lang/crates.io-index#serde@1.0.230","fresh":true}"#,
+            r#"{"reason":"build-script-executed","package_id":"path+file:///w/crates/bdris-study#0.1.0"}"#,
+            r#"{"reason":"compiler-artifact","package_id":"path+file:///w/crates/bdris-study#0.1.0","target":{"kind":["custom-build"]},"fresh":false}"#,
+            r#"{"reason":"compiler-artifact","package_id":"path+file:///w/crates/bdris-study#0.1.0","target":{"kind":["lib"]},"fresh":false}"#,
+            r#"{"reason":"compiler-artifact","package_id":"path+file:///w#bdris@0.1.0","fresh":false}"#,
+            r#"{"reason":"build-finished","success":true}"#,
+        ]
+        .join("\n");
+        assert_eq!(
+            compiled_packages(&messages),
+            vec!["faer", "bdris-study", "bdris"]
+        );
+        assert!(compiled_packages("").is_empty());
+        assert_eq!(package_name(r#"{"package_id":"no-fragment"}"#), None);
+        assert_eq!(package_name(r#"{"reason":"x"}"#), None);
+    }
 }
