@@ -422,3 +422,62 @@ fn qos_check_at_its_boundary() {
     }
     assert!(ev.checks.qos && !ev.checks.common_rate && !ev.feasible);
 }
+
+/// The continuation's SNR bound by hand: P_max (1 − ϱ)(‖f_m‖ + σ₁(G)‖h_{r,m}‖)² / σ_d², the
+/// largest over the users. L = K = 2 with G = diag(3, 1)·c (σ₁ = 3c), user 1 with ‖f‖ = 2c,
+/// ‖h_r‖ = 1 (5c); user 2 with ‖f‖ = c, ‖h_r‖ = 0.5 (2.5c); P_max = 4 W, ϱ = 0.01.
+#[test]
+fn snr_bound_by_hand() {
+    let c = 1e-5;
+    let mut p = *instance(1).params();
+    p.p_max_w = 4.0;
+    p.csi_error_ratio = 0.01;
+    let mut g = CMat::zeros(2, 2);
+    g[(0, 0)] = C64::new(3.0 * c, 0.0);
+    g[(1, 1)] = C64::new(0.0, c);
+    let v = |a: f64, b: f64| CVec::from_vec(vec![C64::new(a, 0.0), C64::new(0.0, b)]);
+    let inst = Instance::new(
+        g,
+        vec![v(1.0, 0.0), v(0.3, 0.4)],
+        vec![v(0.0, 2.0 * c), v(0.6 * c, 0.8 * c)],
+        p,
+    )
+    .unwrap();
+    let expected = 4.0 * 0.99 * (5.0 * c).powi(2) / p.noise_dec_w;
+    let got = bdris_system::ao::snr_bound(&inst);
+    assert!(
+        (got - expected).abs() <= 1e-12 * expected,
+        "{got} against {expected}"
+    );
+}
+
+/// The settings a solution file records (`AoSettings::to_json`) say what the settings
+/// are: an effort's strategy fields and the options changed by hand.
+#[test]
+fn settings_json_records_the_settings() {
+    let mut st = AoSettings::with_effort(Effort::Thorough);
+    st.seed = 7;
+    st.stage1.engine = Stage1Engine::Sdr;
+    st.stage1.randomizations = 9;
+    let j = st.to_json();
+    assert_eq!(j["seed"], 7);
+    assert_eq!(j["starts"], 4);
+    assert_eq!(j["nest"], true);
+    assert_eq!(j["stage1"]["randomizations"], 9);
+    assert_eq!(j["stage1"]["engine"], serde_json::json!(Stage1Engine::Sdr));
+    assert_eq!(j["stage3"]["beta_mode"], "fixed");
+    assert_eq!(j["initial_given"], false);
+    let fast = AoSettings::with_effort(Effort::Fast).to_json();
+    assert_eq!(
+        (
+            &fast["nest"],
+            &fast["continuation"],
+            &fast["stage3"]["beta_mode"]
+        ),
+        (
+            &serde_json::json!(false),
+            &serde_json::json!(false),
+            &serde_json::json!("implicit")
+        )
+    );
+}
