@@ -467,17 +467,61 @@ fn settings_json_records_the_settings() {
     assert_eq!(j["stage1"]["engine"], serde_json::json!(Stage1Engine::Sdr));
     assert_eq!(j["stage3"]["beta_mode"], "fixed");
     assert_eq!(j["initial_given"], false);
+    assert_eq!(j["strongest_user"], true);
+    assert_eq!(j["continuation"], true);
     let fast = AoSettings::with_effort(Effort::Fast).to_json();
-    assert_eq!(
-        (
-            &fast["nest"],
-            &fast["continuation"],
-            &fast["stage3"]["beta_mode"]
-        ),
-        (
-            &serde_json::json!(false),
-            &serde_json::json!(false),
-            &serde_json::json!("implicit")
-        )
+    assert_eq!(fast["nest"], false);
+    assert_eq!(fast["continuation"], false);
+    assert_eq!(fast["strongest_user"], false);
+    assert_eq!(fast["stage3"]["beta_mode"], "implicit");
+}
+
+/// `AoSettings::from_options` (what `bdris solve` and Python build): the number of starts
+/// from 1 to `MAX_STARTS`, anything else an error naming `starts`.
+#[test]
+fn settings_from_options_bound_the_starts() {
+    use bdris_system::ao::MAX_STARTS;
+    let with = |n| AoSettings::from_options(Effort::Default, None, None, 20, Some(n), 3);
+    for n in [1, 2, MAX_STARTS] {
+        assert_eq!(with(n).unwrap().starts, n);
+    }
+    for n in [0, MAX_STARTS + 1] {
+        let e = with(n).unwrap_err().to_string();
+        assert!(e.contains("starts"), "{n}: {e}");
+    }
+    assert_eq!(with(2).unwrap().seed, 3);
+}
+
+/// The continuation from 20 dB lower runs only for the full Algorithm 1 with β free and
+/// no warm start: at 115 dBm (seed 1, far above the SNR threshold) the default solve has
+/// a lower-power start, the same solve given a warm start has none, and neither has
+/// Benchmark 2 (β fixed).
+#[test]
+fn the_continuation_runs_only_where_it_applies() {
+    use bdris_system::StartKind;
+    use bdris_system::schemes::{Scheme, solve_scheme};
+    let mut cfg = ScenarioConfig::preset(Preset::Default);
+    cfg.set("p_max_dbm", "115").unwrap();
+    let inst = cfg.validate().unwrap().realize(1, 0).instance;
+    assert!(bdris_system::ao::snr_bound(&inst) > bdris_system::ao::CONTINUATION_SNR);
+    let kinds = |o: Outcome| match o {
+        Outcome::Solved(s) => s.starts.iter().map(|r| r.kind).collect::<Vec<_>>(),
+        Outcome::Infeasible(i) => panic!("{i:?}"),
+    };
+    let st = AoSettings::default();
+    let plain = kinds(bdris_system::solve(&inst, &st).unwrap());
+    assert!(plain.contains(&StartKind::Continuation), "{plain:?}");
+    let fast = AoSettings::with_effort(Effort::Fast);
+    let Outcome::Solved(w) = bdris_system::solve(&inst, &fast).unwrap() else {
+        panic!("115 dBm is feasible");
+    };
+    let mut warm = st.clone();
+    warm.warm_start = Some(w.design);
+    let given = kinds(bdris_system::solve(&inst, &warm).unwrap());
+    assert!(
+        given.contains(&StartKind::Warm) && !given.contains(&StartKind::Continuation),
+        "{given:?}"
     );
+    let b2 = kinds(solve_scheme(&inst, Scheme::B2, &st).unwrap().outcome);
+    assert!(!b2.contains(&StartKind::Continuation), "{b2:?}");
 }
