@@ -12,6 +12,17 @@ use bdris_system::{AoSettings, C64, CMat, CVec, Design, Effort, Instance, Outcom
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
+/// The fast effort's design of `inst` with solver seed `seed` (the default preset is
+/// feasible on every seed used here).
+fn fast_design(inst: &Instance, seed: u64) -> Design {
+    let mut st = AoSettings::with_effort(Effort::Fast);
+    st.seed = seed;
+    match bdris_system::solve(inst, &st).unwrap() {
+        Outcome::Solved(x) => x.design,
+        Outcome::Infeasible(i) => panic!("seed {seed}: {i:?}"),
+    }
+}
+
 fn instance(seed: u64) -> Instance {
     let s = ScenarioConfig::preset(Preset::Default).validate().unwrap();
     s.realize(seed, 0).instance
@@ -299,12 +310,7 @@ fn design_file_round_trip_is_bit_exact() {
 #[test]
 fn evaluation_slacks_by_known_answers() {
     let inst = instance(1);
-    let mut st = AoSettings::with_effort(Effort::Fast);
-    st.seed = 1;
-    let Outcome::Solved(x) = bdris_system::solve(&inst, &st).unwrap() else {
-        panic!("seed 1 of the default preset is feasible");
-    };
-    let d = x.design;
+    let d = fast_design(&inst, 1);
     let p_max = inst.params().p_max_w;
     let ev = evaluate(&inst, &d).unwrap();
     assert!(ev.feasible && ev.checks.power);
@@ -378,12 +384,7 @@ fn evaluation_slacks_by_known_answers() {
 #[test]
 fn qos_check_at_its_boundary() {
     let inst = instance(2);
-    let mut st = AoSettings::with_effort(Effort::Fast);
-    st.seed = 2;
-    let Outcome::Solved(x) = bdris_system::solve(&inst, &st).unwrap() else {
-        panic!("seed 2 of the default preset is feasible");
-    };
-    let d = x.design;
+    let d = fast_design(&inst, 2);
     let ev = evaluate(&inst, &d).unwrap();
     let ro: Vec<f64> = ev.users.iter().map(|u| u.r_common).collect();
     let rp: Vec<f64> = ev.users.iter().map(|u| u.r_private).collect();
@@ -511,12 +512,8 @@ fn the_continuation_runs_only_where_it_applies() {
     let st = AoSettings::default();
     let plain = kinds(bdris_system::solve(&inst, &st).unwrap());
     assert!(plain.contains(&StartKind::Continuation), "{plain:?}");
-    let fast = AoSettings::with_effort(Effort::Fast);
-    let Outcome::Solved(w) = bdris_system::solve(&inst, &fast).unwrap() else {
-        panic!("115 dBm is feasible");
-    };
     let mut warm = st.clone();
-    warm.warm_start = Some(w.design);
+    warm.warm_start = Some(fast_design(&inst, 1));
     let given = kinds(bdris_system::solve(&inst, &warm).unwrap());
     assert!(
         given.contains(&StartKind::Warm) && !given.contains(&StartKind::Continuation),

@@ -35,6 +35,28 @@ fn no_surface(h: &[CVec], p: SystemParams) -> Instance {
     .unwrap()
 }
 
+/// One Stage-1 call (sum-rate goal) on the SDR engine with its defaults changed by
+/// `tune`, randomization seed 1.
+fn sdr_call(
+    cx: &Context,
+    h: &[CVec],
+    streams: &[CVec],
+    beta: &[f64],
+    tune: impl FnOnce(&mut Stage1Settings),
+) -> bdris_system::stage1::Stage1Outcome {
+    let mut s1 = Stage1Settings::default();
+    s1.engine = Stage1Engine::Sdr;
+    tune(&mut s1);
+    let input = Stage1Input {
+        cx,
+        h,
+        streams,
+        beta,
+        goal: Stage1Goal::SumRate,
+    };
+    stage1(&input, &s1, &mut ChaCha8Rng::seed_from_u64(1)).unwrap()
+}
+
 /// A two-antenna channel at the preset's scale.
 fn two_antenna_channel() -> CVec {
     CVec::from_vec(vec![C64::new(3e-5, 1e-5), C64::new(-1e-5, 2e-5)])
@@ -180,17 +202,7 @@ fn sdr_steps_are_tight(
         let streams = d.streams();
         let refs: Vec<&CVec> = streams.iter().collect();
         let current = feasible_sum_rate(cx, &h, &refs, &d.beta).unwrap();
-        let mut s1 = Stage1Settings::default();
-        s1.engine = Stage1Engine::Sdr;
-        s1.sca.max_iters = 1;
-        let input = Stage1Input {
-            cx,
-            h: &h,
-            streams: &streams,
-            beta: &d.beta,
-            goal: Stage1Goal::SumRate,
-        };
-        let out = stage1(&input, &s1, &mut ChaCha8Rng::seed_from_u64(1)).unwrap();
+        let out = sdr_call(cx, &h, &streams, &d.beta, |s1| s1.sca.max_iters = 1);
         assert!(out.stalled.is_none(), "seed {seed}: {:?}", out.stalled);
         // One SCA iteration allowed: one SDP solved, and counted.
         assert_eq!((out.sdp_solves, out.socp_solves), (1, 0), "seed {seed}");
@@ -534,17 +546,7 @@ fn the_sdr_engine_keeps_a_gaussian_draw_that_beats_the_principal_beam() {
             let h = effective_channels(&inst, &d.theta);
             let streams = d.streams();
             let rate = |draws: usize| {
-                let mut s1 = Stage1Settings::default();
-                s1.engine = Stage1Engine::Sdr;
-                s1.randomizations = draws;
-                let input = Stage1Input {
-                    cx,
-                    h: &h,
-                    streams: &streams,
-                    beta: &d.beta,
-                    goal: Stage1Goal::SumRate,
-                };
-                let out = stage1(&input, &s1, &mut ChaCha8Rng::seed_from_u64(1)).unwrap();
+                let out = sdr_call(cx, &h, &streams, &d.beta, |s1| s1.randomizations = draws);
                 let refs: Vec<&CVec> = out.streams.iter().collect();
                 feasible_sum_rate(cx, &h, &refs, &d.beta).unwrap()
             };
