@@ -88,7 +88,8 @@ pub struct AoSettings {
     /// What a scheme switches ([`crate::schemes::solve_scheme`]): not a user's setting.
     pub(crate) plan: Plan,
     /// The starting design instead of [`initial_design`] (its Θ must lie on the
-    /// architecture's manifold).
+    /// architecture's manifold), for a one-start solve (`starts` = 1); with more starts
+    /// the first is Θ = I and the others random, and this is not used.
     pub initial: Option<Design>,
     /// One more start: a design of a tighter instance on the same channel (a smaller
     /// P_max, a larger R_min or ϱ), feasible here too, so the result is at least its

@@ -522,3 +522,85 @@ fn the_continuation_runs_only_where_it_applies() {
     let b2 = kinds(solve_scheme(&inst, Scheme::B2, &st).unwrap().outcome);
     assert!(!b2.contains(&StartKind::Continuation), "{b2:?}");
 }
+
+/// The kinds of the starts a solve ran.
+fn start_kinds(inst: &Instance, st: &AoSettings) -> Vec<bdris_system::StartKind> {
+    match bdris_system::solve(inst, st).unwrap() {
+        Outcome::Solved(s) => s.starts.iter().map(|r| r.kind).collect(),
+        Outcome::Infeasible(i) => panic!("{i:?}"),
+    }
+}
+
+/// A given starting design (`AoSettings::initial`) starts a one-start solve; with more
+/// starts the first is Θ = I and the others random, and the given design is not used.
+#[test]
+fn a_given_design_starts_a_one_start_solve() {
+    use bdris_system::StartKind;
+    let inst = instance(3);
+    let mut st = AoSettings::with_effort(Effort::Fast);
+    st.initial = Some(fast_design(&inst, 3));
+    assert_eq!(start_kinds(&inst, &st), vec![StartKind::Given]);
+    st.starts = 2;
+    assert_eq!(
+        start_kinds(&inst, &st),
+        vec![StartKind::Identity, StartKind::Random(1)]
+    );
+}
+
+/// Distinct solver seeds draw distinct random starts: the random start's end point differs
+/// for seeds 0, 1, 2, 3, 4 and 8 (a seed map that ORs or ANDs a constant into the seed
+/// would give some of them the same stream).
+#[test]
+fn distinct_seeds_draw_distinct_random_starts() {
+    use bdris_system::StartKind;
+    let inst = instance(1);
+    let mut ends = Vec::new();
+    for seed in [0, 1, 2, 3, 4, 8] {
+        let mut st = AoSettings::with_effort(Effort::Fast);
+        st.seed = seed;
+        st.starts = 2;
+        st.max_outer = 1;
+        let Outcome::Solved(s) = bdris_system::solve(&inst, &st).unwrap() else {
+            panic!("seed {seed}: infeasible");
+        };
+        let random = s.starts.iter().find(|r| r.kind == StartKind::Random(1));
+        ends.push(random.and_then(|r| r.sum_rate_bps_hz).unwrap_or(f64::NAN));
+    }
+    for i in 0..ends.len() {
+        for j in 0..i {
+            assert!(ends[i] != ends[j], "seeds {j} and {i}: {ends:?}");
+        }
+    }
+}
+
+/// A warm start is used when its Θ is on the architecture's manifold to 1e-8 (1 + L) and
+/// its power within P_max (1 + 1e-12), and ignored otherwise: on U(L) with L = 30 (tolerance
+/// 3.1e-7), Θ scaled by 1 + ε has ‖ΘᴴΘ − I‖_F ≈ 2ε√L, used at half the tolerance and not
+/// at twice it; the precoders scaled to a power 0.5e-12 over P_max used, 2e-12 over not.
+#[test]
+fn a_warm_start_is_checked_before_it_is_used() {
+    use bdris_system::StartKind;
+    let inst = instance(1);
+    let l = inst.l() as f64;
+    let tol = 1e-8 * (1.0 + l);
+    let d = fast_design(&inst, 1);
+    let used = |w: Design| {
+        let mut st = AoSettings::with_effort(Effort::Fast);
+        st.warm_start = Some(w);
+        start_kinds(&inst, &st).contains(&StartKind::Warm)
+    };
+    assert!(used(d.clone()));
+    for (off, expected) in [(0.5, true), (2.0, false)] {
+        let mut w = d.clone();
+        w.theta *= C64::new(1.0 + off * tol / (2.0 * l.sqrt()), 0.0);
+        assert_eq!(used(w), expected, "Θ off U(L) by {off} × the tolerance");
+    }
+    let p_max = inst.params().p_max_w;
+    for (over, expected) in [(0.5e-12, true), (2e-12, false)] {
+        let mut w = d.clone();
+        let scale = C64::new((p_max * (1.0 + over) / d.power()).sqrt(), 0.0);
+        w.v0 *= scale;
+        w.v.iter_mut().for_each(|v| *v *= scale);
+        assert_eq!(used(w), expected, "power {over} over P_max");
+    }
+}
