@@ -194,21 +194,25 @@ fn ci() -> Step {
         cargo().args(["bench", "--workspace", "--no-run", "--locked"]),
         t,
     )?;
-    for (pkg, example, args) in EXAMPLES {
+    // Every example built with the workspace's features (the test build's artifacts: a
+    // `cargo run -p PKG --example` resolves PKG's features alone and recompiles the
+    // numeric stack for each package), then each run from its binary.
+    timed(
+        "cargo build --release --workspace --examples --locked",
+        cargo().args([
+            "build",
+            "--release",
+            "--workspace",
+            "--examples",
+            "--locked",
+        ]),
+        t,
+    )?;
+    let examples = target_dir().join("release").join("examples");
+    for (_pkg, example, args) in EXAMPLES {
         timed(
             &format!("example {example} {}", args.join(" ")),
-            cargo()
-                .args([
-                    "run",
-                    "--release",
-                    "--quiet",
-                    "--locked",
-                    "-p",
-                    pkg,
-                    "--example",
-                ])
-                .arg(example)
-                .arg("--")
+            Command::new(examples.join(format!("{example}{}", env::consts::EXE_SUFFIX)))
                 .args(*args)
                 .stdout(std::process::Stdio::null()),
             t,
