@@ -75,7 +75,22 @@ fn cargo() -> Command {
 /// Runs a command, echoing it; maps failure to the command's exit code (1 if unknown).
 fn run(label: &str, cmd: &mut Command) -> Step {
     eprintln!("xtask: {label}");
-    match cmd.status() {
+    succeeded(label, cmd.status())
+}
+
+/// [`run`] keeping the command's stdout (stderr still goes to the terminal).
+fn run_capturing(label: &str, cmd: &mut Command) -> Result<Vec<u8>, u8> {
+    eprintln!("xtask: {label}");
+    match cmd.stderr(std::process::Stdio::inherit()).output() {
+        Ok(o) => succeeded(label, Ok(o.status)).map(|()| o.stdout),
+        Err(e) => succeeded(label, Err(e)).map(|()| Vec::new()),
+    }
+}
+
+/// A command's exit status as a step's result: its exit code (1 if unknown) on failure,
+/// with a message naming `label`.
+fn succeeded(label: &str, status: std::io::Result<std::process::ExitStatus>) -> Result<(), u8> {
+    match status {
         Ok(s) if s.success() => Ok(()),
         Ok(s) => {
             let code = s.code().unwrap_or(1).clamp(1, 255) as u8;
@@ -111,25 +126,25 @@ fn seeded(cmd: &mut Command) -> &mut Command {
 }
 
 /// Every example once with small arguments, so the commands in the docs' tables keep
-/// working: (package, example, arguments).
-const EXAMPLES: &[(&str, &str, &[&str])] = &[
-    ("bdris-manifold", "single_user", &["8"]),
-    ("bdris-manifold", "procrustes", &["4"]),
-    ("bdris-manifold", "top_eigenspace", &["8", "2"]),
-    ("bdris-manifold", "phase_alignment", &["8"]),
-    ("bdris-manifold", "block_procrustes", &[]),
-    ("bdris-system", "solve_one", &["2"]),
-    ("bdris-system", "schemes_table", &["1"]),
-    ("bdris-system", "beta_modes", &["1"]),
-    ("bdris-system", "sca_tolerance", &["1"]),
-    ("bdris-system", "robustness_table", &["1", "0.05"]),
-    ("bdris-system", "fingerprint", &["1"]),
-    ("bdris-system", "quality", &["1"]),
-    ("bdris-system", "speed_study", &["1"]),
-    ("bdris-system", "trace_study", &["1"]),
-    ("bdris-system", "effort_study", &["1"]),
-    ("bdris-system", "engines", &["2", "30", "cov", "20"]),
-    ("bdris-system", "graph_starts", &["1", "16"]),
+/// working: (example, arguments); bdris-manifold's first, then bdris-system's.
+const EXAMPLES: &[(&str, &[&str])] = &[
+    ("single_user", &["8"]),
+    ("procrustes", &["4"]),
+    ("top_eigenspace", &["8", "2"]),
+    ("phase_alignment", &["8"]),
+    ("block_procrustes", &[]),
+    ("solve_one", &["2"]),
+    ("schemes_table", &["1"]),
+    ("beta_modes", &["1"]),
+    ("sca_tolerance", &["1"]),
+    ("robustness_table", &["1", "0.05"]),
+    ("fingerprint", &["1"]),
+    ("quality", &["1"]),
+    ("speed_study", &["1"]),
+    ("trace_study", &["1"]),
+    ("effort_study", &["1"]),
+    ("engines", &["2", "30", "cov", "20"]),
+    ("graph_starts", &["1", "16"]),
 ];
 
 /// A CI step, timed: its label and time are printed when it ends.
@@ -209,7 +224,7 @@ fn ci() -> Step {
         t,
     )?;
     let examples = target_dir().join("release").join("examples");
-    for (_pkg, example, args) in EXAMPLES {
+    for (example, args) in EXAMPLES {
         timed(
             &format!("example {example} {}", args.join(" ")),
             Command::new(examples.join(format!("{example}{}", env::consts::EXE_SUFFIX)))
@@ -283,10 +298,9 @@ fn package_name(message: &str) -> Option<String> {
 /// the test build's artifacts (feature unification, crates/bdris-cli/Cargo.toml), or a
 /// clean CI compiles the numeric stack twice.
 fn main_job_without_plots() -> Step {
-    let label = "cargo build --release -p bdris-cli --no-default-features --locked";
-    eprintln!("xtask: {label}");
-    let built = cargo()
-        .args([
+    let stdout = run_capturing(
+        "cargo build --release -p bdris-cli --no-default-features --locked",
+        cargo().args([
             "build",
             "--release",
             "--quiet",
@@ -297,36 +311,22 @@ fn main_job_without_plots() -> Step {
             "--no-default-features",
             "--locked",
             "--message-format=json",
-        ])
-        .stderr(std::process::Stdio::inherit())
-        .output();
-    match built {
-        Ok(o) if o.status.success() => {
-            let extra: Vec<String> = compiled_packages(&String::from_utf8_lossy(&o.stdout))
-                .into_iter()
-                .filter(|p| !LEAN_BUILD_OWN.contains(&p.as_str()))
-                .collect();
-            if !extra.is_empty() {
-                eprintln!(
-                    "xtask: the lean build recompiled {} after the test build: their features \
-                     (or a dependency's) differ between the two builds. List the differing \
-                     crates with the test build's features in crates/bdris-cli/Cargo.toml \
-                     (feature unification; `cargo +nightly build --unit-graph -Z \
-                     unstable-options` shows each build's features).",
-                    extra.join(", ")
-                );
-                return Err(1);
-            }
-        }
-        Ok(o) => {
-            let code = o.status.code().unwrap_or(1).clamp(1, 255) as u8;
-            eprintln!("xtask: `{label}` failed (exit status {code})");
-            return Err(code);
-        }
-        Err(e) => {
-            eprintln!("xtask: could not start `{label}`: {e}");
-            return Err(1);
-        }
+        ]),
+    )?;
+    let extra: Vec<String> = compiled_packages(&String::from_utf8_lossy(&stdout))
+        .into_iter()
+        .filter(|p| !LEAN_BUILD_OWN.contains(&p.as_str()))
+        .collect();
+    if !extra.is_empty() {
+        eprintln!(
+            "xtask: the lean build recompiled {} after the test build: their features \
+             (or a dependency's) differ between the two builds. List the differing \
+             crates with the test build's features in crates/bdris-cli/Cargo.toml \
+             (feature unification; `cargo +nightly build --unit-graph -Z \
+             unstable-options` shows each build's features).",
+            extra.join(", ")
+        );
+        return Err(1);
     }
     let bin = target_dir().join("release").join("bdris");
     run(

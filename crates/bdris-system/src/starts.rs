@@ -243,6 +243,15 @@ mod tests {
     use super::*;
     use bdris_channel::{Preset, ScenarioConfig};
 
+    /// Seed `seed` of the default preset.
+    fn preset(seed: u64) -> Instance {
+        ScenarioConfig::preset(Preset::Default)
+            .validate()
+            .unwrap()
+            .realize(seed, 0)
+            .instance
+    }
+
     /// Known answer: the strongest user maximizes ‖f_m‖ + σ₁(G)‖h_{r,m}‖ (computed here
     /// from a full SVD), and its start spends P_max exactly, half on the common stream,
     /// 97 % of the private half on that user, on a unitary Θ (1e-12 relative: sums of a
@@ -392,11 +401,7 @@ mod tests {
     /// adds nothing to the common direction. Tolerance 1e-12: a few roundings.
     #[test]
     fn the_initial_design_follows_the_normalized_channels() {
-        let inst = ScenarioConfig::preset(Preset::Default)
-            .validate()
-            .unwrap()
-            .realize(2, 0)
-            .instance;
+        let inst = preset(2);
         let mut h_r = inst.h_r().to_vec();
         let mut f = inst.f().to_vec();
         h_r[1].fill(C64::new(0.0, 0.0));
@@ -431,11 +436,7 @@ mod tests {
     /// (1e-9 relative: two eigendecompositions).
     #[test]
     fn the_aligned_theta_reaches_the_trace_bound() {
-        let inst = ScenarioConfig::preset(Preset::Default)
-            .validate()
-            .unwrap()
-            .realize(4, 0)
-            .instance;
+        let inst = preset(4);
         let (g, l) = (inst.g(), inst.l());
         let theta = aligned_theta(&inst);
         assert!((theta.adjoint() * &theta - CMat::identity(l, l)).norm() <= 1e-12);
@@ -498,11 +499,7 @@ mod tests {
     /// σ₁(G)‖h_{r,m}‖ (1e-9 relative).
     #[test]
     fn the_per_user_theta_needs_no_direct_link() {
-        let inst = ScenarioConfig::preset(Preset::Default)
-            .validate()
-            .unwrap()
-            .realize(3, 0)
-            .instance;
+        let inst = preset(3);
         let f = vec![CVec::zeros(inst.k()); inst.m()];
         let inst = Instance::new(inst.g().clone(), inst.h_r().to_vec(), f, *inst.params()).unwrap();
         let l = inst.l();
@@ -518,11 +515,7 @@ mod tests {
     /// whose weakest user's equivalent channel is strongest (computed here over all M).
     #[test]
     fn the_per_user_start_maximizes_the_weakest_channel() {
-        let inst = ScenarioConfig::preset(Preset::Default)
-            .validate()
-            .unwrap()
-            .realize(5, 0)
-            .instance;
+        let inst = preset(5);
         for arch in [Architecture::FullyConnected, Architecture::SingleConnected] {
             let manifold = arch.manifold(inst.l()).unwrap();
             let weakest = |t: &CMat| {
@@ -550,12 +543,7 @@ mod tests {
     #[test]
     fn the_strongest_user_by_its_bound_and_the_first_on_ties() {
         let z = |re: f64| C64::new(re, 0.0);
-        let p = *ScenarioConfig::preset(Preset::Default)
-            .validate()
-            .unwrap()
-            .realize(1, 0)
-            .instance
-            .params();
+        let p = *preset(1).params();
         let g = CMat::from_diagonal_element(2, 2, z(10.0));
         let v = |a: f64, b: f64| CVec::from_vec(vec![z(a), z(b)]);
         let inst = Instance::new(
@@ -576,11 +564,7 @@ mod tests {
     /// 1e-12 relative: a few roundings.
     #[test]
     fn the_strongest_user_start_splits_the_private_power() {
-        let inst = ScenarioConfig::preset(Preset::Default)
-            .validate()
-            .unwrap()
-            .realize(2, 0)
-            .instance;
+        let inst = preset(2);
         let mut p = *inst.params();
         p.p_max_w = 4.0;
         let (mut h_r, mut f) = (inst.h_r().to_vec(), inst.f().to_vec());
@@ -613,11 +597,7 @@ mod tests {
     /// (None), as is an architecture that does not copy (the fully-connected one).
     #[test]
     fn only_a_symmetric_theta_is_copied() {
-        let inst = ScenarioConfig::preset(Preset::Default)
-            .validate()
-            .unwrap()
-            .realize(1, 0)
-            .instance;
+        let inst = preset(1);
         let l = inst.l();
         assert!(l >= 4);
         let skewed = |asym: f64| {
