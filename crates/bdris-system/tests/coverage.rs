@@ -563,8 +563,14 @@ fn distinct_seeds_draw_distinct_random_starts() {
         let Outcome::Solved(s) = bdris_system::solve(&inst, &st).unwrap() else {
             panic!("seed {seed}: infeasible");
         };
+        // Every seed's random start ran and ended feasible (a missing value would make
+        // the comparison below vacuous).
         let random = s.starts.iter().find(|r| r.kind == StartKind::Random(1));
-        ends.push(random.and_then(|r| r.sum_rate_bps_hz).unwrap_or(f64::NAN));
+        ends.push(
+            random
+                .and_then(|r| r.sum_rate_bps_hz)
+                .expect("a feasible random start"),
+        );
     }
     for i in 0..ends.len() {
         for j in 0..i {
