@@ -581,8 +581,9 @@ fn distinct_seeds_draw_distinct_random_starts() {
 
 /// A warm start is used when its Θ is on the architecture's manifold to 1e-8 (1 + L) and
 /// its power within P_max (1 + 1e-12), and ignored otherwise: on U(L) with L = 30 (tolerance
-/// 3.1e-7), Θ scaled by 1 + ε has ‖ΘᴴΘ − I‖_F ≈ 2ε√L, used at half the tolerance and not
-/// at twice it; the precoders scaled to a power 0.5e-12 over P_max used, 2e-12 over not.
+/// 3.1e-7), Θ scaled by 1 + ε has ‖ΘᴴΘ − I‖_F ≈ 2ε√L, used at 0.5 and 0.98 times the
+/// tolerance and not at 1.02 or 2 times it (1e-8 L would refuse 0.98); the precoders
+/// scaled to a power 0.5e-12 over P_max used, 2e-12 over not.
 #[test]
 fn a_warm_start_is_checked_before_it_is_used() {
     use bdris_system::StartKind;
@@ -596,7 +597,7 @@ fn a_warm_start_is_checked_before_it_is_used() {
         start_kinds(&inst, &st).contains(&StartKind::Warm)
     };
     assert!(used(d.clone()));
-    for (off, expected) in [(0.5, true), (2.0, false)] {
+    for (off, expected) in [(0.5, true), (0.98, true), (1.02, false), (2.0, false)] {
         let mut w = d.clone();
         w.theta *= C64::new(1.0 + off * tol / (2.0 * l.sqrt()), 0.0);
         assert_eq!(used(w), expected, "Θ off U(L) by {off} × the tolerance");
@@ -609,4 +610,56 @@ fn a_warm_start_is_checked_before_it_is_used() {
         w.v.iter_mut().for_each(|v| *v *= scale);
         assert_eq!(used(w), expected, "power {over} over P_max");
     }
+}
+
+/// A design of a smaller architecture (`AoSettings::nest_design`) starts a nested solve
+/// when its sizes and numbers check and its Θ is on the architecture's manifold to
+/// 1e-8 (1 + L), and is ignored otherwise (the solve then solves Benchmark-1 itself): a
+/// group-connected design offered to the fully-connected solve (L = 30, tolerance
+/// 3.1e-7) is used as it is and with Θ scaled off U(L) by 0.5 or 0.98 times the tolerance,
+/// not by 1.02 or 2 times it, nor with a ratio that is not a number. A single-connected
+/// design given is reported as one (its Θ is diagonal).
+#[test]
+fn a_nest_design_is_checked_before_it_is_used() {
+    use bdris_system::{Architecture, StartKind};
+    let inst = instance(1);
+    let l = inst.l() as f64;
+    let tol = 1e-8 * (1.0 + l);
+    let mut group = AoSettings::with_effort(Effort::Fast);
+    group.architecture = Architecture::GroupConnected(5);
+    let d = match bdris_system::solve(&inst, &group).unwrap() {
+        Outcome::Solved(s) => s.design,
+        Outcome::Infeasible(i) => panic!("{i:?}"),
+    };
+    let used = |w: Design| {
+        let mut st = AoSettings::with_effort(Effort::Fast);
+        st.nest = true;
+        st.nest_design = Some(w);
+        let kinds = start_kinds(&inst, &st);
+        let given = kinds.contains(&StartKind::SmallerArchitecture);
+        // Exactly one of the two: the design given, or Benchmark-1 solved in its place.
+        assert_ne!(
+            given,
+            kinds.contains(&StartKind::SingleConnected),
+            "{kinds:?}"
+        );
+        given
+    };
+    assert!(used(d.clone()));
+    for (off, expected) in [(0.5, true), (0.98, true), (1.02, false), (2.0, false)] {
+        let mut w = d.clone();
+        w.theta *= C64::new(1.0 + off * tol / (2.0 * l.sqrt()), 0.0);
+        assert_eq!(used(w), expected, "Θ off U(L) by {off} × the tolerance");
+    }
+    let mut w = d;
+    w.beta[0] = f64::NAN;
+    assert!(!used(w), "a ratio that is not a number");
+    group.architecture = Architecture::SingleConnected;
+    let Outcome::Solved(b1) = bdris_system::solve(&inst, &group).unwrap() else {
+        panic!("Benchmark-1 infeasible");
+    };
+    assert!(
+        !used(b1.design),
+        "a diagonal Θ is a single-connected design"
+    );
 }
