@@ -87,9 +87,8 @@ pub struct AoSettings {
     pub nest: bool,
     /// What a scheme switches ([`crate::schemes::solve_scheme`]): not a user's setting.
     pub(crate) plan: Plan,
-    /// The starting design instead of [`initial_design`] (its Θ must lie on the
-    /// architecture's manifold), for a one-start solve (`starts` = 1); with more starts
-    /// the first is Θ = I and the others random, and this is not used.
+    /// The first start's design instead of Θ = I's [`initial_design`] (its Θ must lie on
+    /// the architecture's manifold); with `starts` > 1 the others are random as without it.
     pub initial: Option<Design>,
     /// One more start: a design of a tighter instance on the same channel (a smaller
     /// P_max, a larger R_min or ϱ), feasible here too, so the result is at least its
@@ -396,7 +395,7 @@ fn solve_sharing(
     // chosen in start order: the same result whatever the thread count.
     let mut starts: Vec<Start> = (0..settings.starts.max(1))
         .map(|k| match (&settings.initial, k) {
-            (Some(d0), 0) if settings.starts <= 1 => Start::new(StartKind::Given, d0.clone()),
+            (Some(d0), 0) => Start::new(StartKind::Given, d0.clone()),
             (_, 0) => Start::new(
                 StartKind::Identity,
                 initial_design(inst, CMat::identity(l, l)),

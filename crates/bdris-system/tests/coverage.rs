@@ -531,10 +531,10 @@ fn start_kinds(inst: &Instance, st: &AoSettings) -> Vec<bdris_system::StartKind>
     }
 }
 
-/// A given starting design (`AoSettings::initial`) starts a one-start solve; with more
-/// starts the first is Θ = I and the others random, and the given design is not used.
+/// A given starting design (`AoSettings::initial`) is the first start in place of Θ = I,
+/// with one start or more (the others random, as without it).
 #[test]
-fn a_given_design_starts_a_one_start_solve() {
+fn a_given_design_is_the_first_start() {
     use bdris_system::StartKind;
     let inst = instance(3);
     let mut st = AoSettings::with_effort(Effort::Fast);
@@ -543,7 +543,7 @@ fn a_given_design_starts_a_one_start_solve() {
     st.starts = 2;
     assert_eq!(
         start_kinds(&inst, &st),
-        vec![StartKind::Identity, StartKind::Random(1)]
+        vec![StartKind::Given, StartKind::Random(1)]
     );
 }
 
