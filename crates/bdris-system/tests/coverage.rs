@@ -663,3 +663,46 @@ fn a_nest_design_is_checked_before_it_is_used() {
         "a diagonal Θ is a single-connected design"
     );
 }
+
+/// With a nest design given, the strongest-user start is screened beside the others
+/// exactly when that design is feasible and serves one user (at most one private rate
+/// above 1e-3 of the sum-rate): a group-connected design serving several users does not
+/// bring it in (the solve's own result serves several too, so it does not run after
+/// either), while a group-connected design at 20 dBm serving one user does (the first of
+/// seeds 1–8 whose design does).
+#[test]
+fn a_nest_design_serving_one_user_brings_in_the_strongest_user_start() {
+    use bdris_system::{Architecture, StartKind};
+    let strongest = |inst: &Instance, d: Design| {
+        let mut st = AoSettings::with_effort(Effort::Fast);
+        st.nest = true;
+        st.strongest_user = true;
+        st.nest_design = Some(d);
+        start_kinds(inst, &st).contains(&StartKind::StrongestUser)
+    };
+    // A feasible group:5 design and the number of users it serves.
+    let group = |inst: &Instance| {
+        let mut st = AoSettings::with_effort(Effort::Fast);
+        st.architecture = Architecture::GroupConnected(5);
+        let Outcome::Solved(g) = bdris_system::solve(inst, &st).unwrap() else {
+            panic!("group:5 infeasible");
+        };
+        let ev = &g.evaluation;
+        let floor = 1e-3 * ev.sum_rate_bps_hz;
+        let users = ev.users.iter().filter(|u| u.r_private > floor).count();
+        (g.design, users)
+    };
+    let inst = instance(1);
+    let (d, users) = group(&inst);
+    assert!(users > 1, "{users} users served");
+    assert!(!strongest(&inst, d));
+    let one = (1..=8u64).find_map(|seed| {
+        let mut cfg = ScenarioConfig::preset(Preset::Default);
+        cfg.set("p_max_dbm", "20").unwrap();
+        let inst = cfg.validate().unwrap().realize(seed, 0).instance;
+        let (d, users) = group(&inst);
+        (users == 1).then_some((inst, d))
+    });
+    let (inst, d) = one.expect("a one-user design at 20 dBm");
+    assert!(strongest(&inst, d));
+}
