@@ -18,6 +18,7 @@ use crate::stage3::{self, BetaMode, Stage3Settings};
 /// Re-exported from [`crate::starts`], where the starts live.
 pub use crate::starts::initial_design;
 use crate::{C64, CMat, CVec, Context, Instance};
+use bdris_manifold::Manifold;
 use rand::SeedableRng;
 use rayon::prelude::*;
 use std::time::Instant;
@@ -116,9 +117,10 @@ pub struct AoSettings {
     pub rescue_starts: usize,
     /// Where the design below (the nested single-connected or given design) serves at
     /// most one user with a private rate, also start from
-    /// [`crate::starts::strongest_user_start`], screened with the others; without a
-    /// design below (the single-connected solve itself), run Algorithm 1 from it after
-    /// the starts when their result serves one user, and keep the better. Default true
+    /// [`crate::starts::strongest_user_start`], screened with the others; otherwise (no
+    /// design below, as in the single-connected solve itself, or one serving several
+    /// users), run Algorithm 1 from it after the starts when their result serves one
+    /// user, and keep the better. Not where Stage 3 does not run. Default true
     /// (fast: false). Where designs serve several users (high SNR) it is never run; what
     /// it gains at low SNR is measured in docs/quality.md.
     pub strongest_user: bool,
@@ -390,6 +392,9 @@ fn solve_sharing(
     let l = inst.l();
     let mut rng = rand_chacha::ChaCha20Rng::seed_from_u64(settings.seed ^ 0x5354_4152_5453);
     let manifold = settings.architecture.manifold(l)?;
+    if let Some(d0) = &settings.initial {
+        check_initial(inst, d0, manifold.as_ref(), settings.architecture)?;
+    }
     // The starting points are drawn in order from one stream, the starts then run in
     // parallel (each seeds its own randomization from `settings.seed`), and the best is
     // chosen in start order: the same result whatever the thread count.
@@ -457,6 +462,8 @@ fn solve_sharing(
             // start's first Stages 1–2 are this solve's too: shared.
             let mut single = settings.clone();
             single.architecture = Architecture::SingleConnected;
+            // A given first start belongs to this architecture, not to the circle.
+            single.initial = None;
             let (b1, half) = solve_sharing(inst, &single, true)?;
             if let (Some(half), Some(first)) = (half, starts.first_mut()) {
                 if first.kind == StartKind::Identity {
@@ -492,7 +499,7 @@ fn solve_sharing(
     }
     let mut half = None;
     let mut kinds: Vec<StartKind> = starts.iter().map(|s| s.kind).collect();
-    // Without a design below to tell the regime, the strongest-user start waits for the
+    // Unless the design below served one user, the strongest-user start waits for the
     // other starts' result: screened beside them if they are screened, run after them
     // otherwise.
     let mut late = settings.strongest_user && settings.plan.run_stage3 && !strongest_screened;
@@ -591,6 +598,31 @@ fn solve_sharing(
         s.starts = summary;
     }
     Ok((out, half))
+}
+
+/// Refuses a given first start ([`AoSettings::initial`]) whose sizes or numbers do not
+/// check or whose Θ is off the architecture's manifold by more than 1e-8 (1 + L), the
+/// tolerance of the other given designs: Algorithm 1 from it would return a Θ the
+/// architecture cannot realize.
+fn check_initial(
+    inst: &Instance,
+    d0: &Design,
+    manifold: &dyn Manifold,
+    architecture: Architecture,
+) -> Result<(), SystemError> {
+    d0.check(inst).map_err(|e| match e {
+        SystemError::Invalid { field, reason } => {
+            SystemError::invalid(format!("initial.{field}"), reason)
+        }
+        e => e,
+    })?;
+    let tol = 1e-8 * (1.0 + inst.l() as f64);
+    manifold.check_point(&d0.theta, tol).map_err(|e| {
+        SystemError::invalid(
+            "initial.theta",
+            format!("not a scattering matrix of the {architecture:?} architecture ({e})"),
+        )
+    })
 }
 
 /// The relative residual of [`crate::starts::mapped_start`] below which the graph

@@ -8,7 +8,9 @@ use bdris_system::eval::{
     effective_channels, feasible_sum_rate, qos_margin, split_common, worst_case_rates,
 };
 use bdris_system::stage1::{Stage1Engine, Stage1Goal, Stage1Input, Stage1Settings, stage1};
-use bdris_system::{AoSettings, C64, CMat, CVec, Design, Effort, Instance, Outcome, evaluate};
+use bdris_system::{
+    AoSettings, C64, CMat, CVec, Design, Effort, Instance, Outcome, Solved, evaluate,
+};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -705,4 +707,157 @@ fn a_nest_design_serving_one_user_brings_in_the_strongest_user_start() {
     });
     let (inst, d) = one.expect("a one-user design at 20 dBm");
     assert!(strongest(&inst, d));
+}
+
+/// A given first start must belong to the architecture: a fully-connected design given
+/// to a single-connected solve is refused naming `initial.theta` (Algorithm 1 from it
+/// returned a non-diagonal "single-connected" design), one with a wrong number of ratios
+/// naming `initial.beta`. In a nested solve the given start stays this architecture's:
+/// Benchmark-1 is solved from Θ = I as without it (the same design to the bit), and the
+/// given start is not replaced by Benchmark-1's shared first half (its rate is the
+/// one-start solve's from it, to the bit).
+#[test]
+fn a_given_design_belongs_to_the_architecture() {
+    use bdris_system::{Architecture, StartKind};
+    let inst = instance(1);
+    let full = fast_design(&inst, 1);
+    let mut single = AoSettings::with_effort(Effort::Fast);
+    single.architecture = Architecture::SingleConnected;
+    single.initial = Some(full.clone());
+    let e = bdris_system::solve(&inst, &single).unwrap_err().to_string();
+    assert!(
+        e.starts_with("initial.theta: not a scattering matrix"),
+        "{e}"
+    );
+    let mut short = full.clone();
+    short.beta.pop();
+    single.initial = Some(short);
+    single.architecture = Architecture::FullyConnected;
+    let e = bdris_system::solve(&inst, &single).unwrap_err().to_string();
+    assert!(e.starts_with("initial.beta: expected"), "{e}");
+
+    let rate_of = |st: &AoSettings, kind: StartKind| match bdris_system::solve(&inst, st).unwrap() {
+        Outcome::Solved(s) => s
+            .starts
+            .iter()
+            .find(|r| r.kind == kind)
+            .and_then(|r| r.sum_rate_bps_hz)
+            .expect("that start feasible"),
+        Outcome::Infeasible(i) => panic!("{i:?}"),
+    };
+    let mut nested = AoSettings::with_effort(Effort::Fast);
+    nested.nest = true;
+    let b1 = rate_of(&nested, StartKind::SingleConnected);
+    nested.initial = Some(full.clone());
+    assert_eq!(
+        rate_of(&nested, StartKind::SingleConnected).to_bits(),
+        b1.to_bits()
+    );
+    let mut alone = AoSettings::with_effort(Effort::Fast);
+    alone.initial = Some(full);
+    assert_eq!(
+        rate_of(&nested, StartKind::Given).to_bits(),
+        rate_of(&alone, StartKind::Given).to_bits()
+    );
+}
+
+/// A graph solve's solve counts include the solves of the designs it started from: where
+/// the band carries the reciprocal design exactly (band:5, the copy the only start),
+/// its SDP and SOCP counts over all starts are Benchmark-1's, the reciprocal solve's
+/// from Benchmark-1's design, and the copy's own, exactly, with either Stage-1 engine.
+#[test]
+fn a_graph_solve_counts_the_solves_it_started_from() {
+    use bdris_system::stage1::Stage1Engine;
+    use bdris_system::{Architecture, Solved, StartKind};
+    let inst = instance(1);
+    for engine in [Stage1Engine::Socp, Stage1Engine::Sdr] {
+        let solved = |arch: Architecture, below: Option<Design>| -> Box<Solved> {
+            let mut st = AoSettings::with_effort(Effort::Fast);
+            st.stage1.engine = engine;
+            st.nest = true;
+            st.architecture = arch;
+            st.nest_design = below;
+            match bdris_system::solve(&inst, &st).unwrap() {
+                Outcome::Solved(s) => s,
+                Outcome::Infeasible(i) => panic!("{arch:?}: {i:?}"),
+            }
+        };
+        let b1 = solved(Architecture::SingleConnected, None);
+        let rec = solved(Architecture::Reciprocal, Some(b1.design.clone()));
+        let band = solved(Architecture::Band(5), None);
+        let kinds: Vec<StartKind> = band.starts.iter().map(|r| r.kind).collect();
+        assert_eq!(kinds, [StartKind::MappedReciprocal], "{engine:?}");
+        let counts = |s: &Solved| (s.sdp_solves_all_starts, s.socp_solves_all_starts);
+        assert_eq!(
+            counts(&band),
+            (
+                b1.sdp_solves_all_starts + rec.sdp_solves_all_starts + band.sdp_solves,
+                b1.socp_solves_all_starts + rec.socp_solves_all_starts + band.socp_solves
+            ),
+            "{engine:?}"
+        );
+    }
+}
+
+/// Without a design below (a single-connected solve), the strongest-user start runs after
+/// the starts when their result serves one user and the settings ask for it
+/// (`strongest_user`), and never where Stage 3 does not run (the no-RIS benchmark, whose
+/// Θ does not act): at 20 dBm, on the first of seeds 1–8 whose results serve one user.
+#[test]
+fn the_strongest_user_start_runs_after_only_where_asked() {
+    use bdris_system::StartKind;
+    use bdris_system::schemes::{Scheme, solve_scheme};
+    let one_user = |s: &Solved| {
+        let ev = &s.evaluation;
+        let floor = 1e-3 * ev.sum_rate_bps_hz;
+        ev.users.iter().filter(|u| u.r_private > floor).count() == 1
+    };
+    let run = |inst: &Instance, scheme: Scheme, strongest: bool| {
+        let mut st = AoSettings::with_effort(Effort::Fast);
+        st.strongest_user = strongest;
+        match solve_scheme(inst, scheme, &st).unwrap().outcome {
+            Outcome::Solved(s) => s,
+            Outcome::Infeasible(i) => panic!("{scheme:?}: {i:?}"),
+        }
+    };
+    let has = |s: &Solved| s.starts.iter().any(|r| r.kind == StartKind::StrongestUser);
+    let b1 = Scheme::B1;
+    let inst = (1..=8u64)
+        .map(|seed| {
+            let mut cfg = ScenarioConfig::preset(Preset::Default);
+            cfg.set("p_max_dbm", "20").unwrap();
+            cfg.validate().unwrap().realize(seed, 0).instance
+        })
+        .find(|inst| one_user(&run(inst, b1, false)) && one_user(&run(inst, Scheme::NoRis, false)))
+        .expect("an instance whose designs serve one user at 20 dBm");
+    assert!(!has(&run(&inst, b1, false)));
+    assert!(has(&run(&inst, b1, true)));
+    assert!(!has(&run(&inst, Scheme::NoRis, true)));
+}
+
+/// Screening needs two starts (or the late strongest-user start) and fewer screening
+/// iterations than the solve's: with `screen_iterations` at `max_outer` a two-start solve
+/// runs every start to the end, as without screening (the same design to the bit, every
+/// start continued); with 2 screening iterations only the lead is continued.
+#[test]
+fn screening_as_long_as_the_solve_is_no_screening() {
+    let inst = instance(2);
+    let mut st = AoSettings::with_effort(Effort::Fast);
+    st.starts = 2;
+    let solved = |st: &AoSettings| match bdris_system::solve(&inst, st).unwrap() {
+        Outcome::Solved(s) => s,
+        Outcome::Infeasible(i) => panic!("{i:?}"),
+    };
+    let plain = solved(&st);
+    st.screen_iterations = Some(st.max_outer);
+    let screened = solved(&st);
+    assert!(screened.starts.iter().all(|r| r.continued));
+    assert_eq!(
+        screened.evaluation.sum_rate_bps_hz.to_bits(),
+        plain.evaluation.sum_rate_bps_hz.to_bits()
+    );
+    st.screen_iterations = Some(2);
+    let lead = solved(&st);
+    let continued = lead.starts.iter().filter(|r| r.continued).count();
+    assert_eq!((lead.starts.len(), continued), (2, 1));
 }
