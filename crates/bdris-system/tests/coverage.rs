@@ -838,7 +838,8 @@ fn the_strongest_user_start_runs_after_only_where_asked() {
 /// Screening needs two starts (or the late strongest-user start) and fewer screening
 /// iterations than the solve's: with `screen_iterations` at `max_outer` a two-start solve
 /// runs every start to the end, as without screening (the same design to the bit, every
-/// start continued); with 2 screening iterations only the lead is continued.
+/// start continued); with 2 screening iterations only the lead is continued, and a
+/// one-start solve is the same run screened or not.
 #[test]
 fn screening_as_long_as_the_solve_is_no_screening() {
     let inst = instance(2);
@@ -860,4 +861,21 @@ fn screening_as_long_as_the_solve_is_no_screening() {
     let lead = solved(&st);
     let continued = lead.starts.iter().filter(|r| r.continued).count();
     assert_eq!((lead.starts.len(), continued), (2, 1));
+    st.starts = 1;
+    let one = solved(&st);
+    st.screen_iterations = None;
+    let one_plain = solved(&st);
+    // One start screened and then continued is the same run as one unscreened.
+    assert_eq!(
+        (
+            one.evaluation.sum_rate_bps_hz.to_bits(),
+            one.trace.len(),
+            one.socp_solves_all_starts
+        ),
+        (
+            one_plain.evaluation.sum_rate_bps_hz.to_bits(),
+            one_plain.trace.len(),
+            one_plain.socp_solves_all_starts
+        )
+    );
 }
