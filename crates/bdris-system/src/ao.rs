@@ -507,14 +507,13 @@ fn solve_sharing(
         Some(k) if (starts.len() > 1 || late) && k < settings.max_outer => {
             let Screened {
                 outs,
+                kinds: screened_kinds,
                 lead,
                 half: h,
             } = screened(inst, settings, starts, late, k, share_first_half)?;
             late = false;
             half = h;
-            if outs.len() > kinds.len() {
-                kinds.push(StartKind::StrongestUser);
-            }
+            kinds = screened_kinds;
             let continued = (0..outs.len()).map(|i| Some(i) == lead).collect();
             (outs, continued)
         }
@@ -735,20 +734,22 @@ fn rescue(
     Ok(None)
 }
 
-/// What [`screened`] returns: every start's outcome (the lead's continued to the end),
-/// the lead's index (`None` if no start found a feasible design), and the Θ = I start's
-/// design after its first Stages 1–2 when asked to share it.
+/// What [`screened`] returns: every start's outcome (the lead's continued to the end)
+/// and kind, the lead's index (`None` if no start found a feasible design), and the
+/// Θ = I start's design after its first Stages 1–2 when asked to share it.
 struct Screened {
     outs: Vec<Outcome>,
+    kinds: Vec<StartKind>,
     lead: Option<usize>,
     half: Option<Design>,
 }
 
 /// Every start for `k` AO iterations (in parallel), and with `late` the strongest-user
-/// start for `k` iterations too if the best of them serves one user; then the best of all continued from its design for
-/// the remaining iterations, unless it had converged. Returns the continued outcome (its
-/// trace and SDP count include the screening part) beside the others' screened ones, for
-/// [`better`] to choose from, the index of the best (the one that ran to the end; `None`
+/// start for `k` iterations too if the best of them serves one user; then the best of
+/// all continued from its design for the remaining iterations, unless it had converged.
+/// Returns the continued outcome (its trace and SDP count include the screening part)
+/// beside the others' screened ones, for [`better`] to choose from, each one's start kind,
+/// the index of the best (the one that ran to the end; `None`
 /// if no start found a feasible design), and with `share_first_half` the Θ = I start's
 /// design after its first Stages 1–2.
 fn screened(
@@ -761,6 +762,7 @@ fn screened(
 ) -> Result<Screened, SystemError> {
     let mut short = settings.clone();
     short.max_outer = k;
+    let mut kinds: Vec<StartKind> = starts.iter().map(|s| s.kind).collect();
     let runs: Vec<(Outcome, Option<Design>)> = starts
         .into_par_iter()
         .map(|s| {
@@ -789,6 +791,7 @@ fn screened(
         });
         if one.is_some_and(|x| serves_one_user(&x.evaluation)) {
             outs.push(solve_from(inst, &short, strongest_start(inst, settings)?, false)?.0);
+            kinds.push(StartKind::StrongestUser);
         }
     }
     let lead = outs
@@ -805,6 +808,7 @@ fn screened(
     let Some((i, _)) = lead else {
         return Ok(Screened {
             outs,
+            kinds,
             lead: None,
             half,
         });
@@ -816,6 +820,7 @@ fn screened(
     if head.trace.len() <= k {
         return Ok(Screened {
             outs,
+            kinds,
             lead: Some(i),
             half,
         });
@@ -844,6 +849,7 @@ fn screened(
     }
     Ok(Screened {
         outs,
+        kinds,
         lead: Some(i),
         half,
     })
