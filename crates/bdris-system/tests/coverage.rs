@@ -859,8 +859,14 @@ fn screening_as_long_as_the_solve_is_no_screening() {
     );
     st.screen_iterations = Some(2);
     let lead = solved(&st);
-    let continued = lead.starts.iter().filter(|r| r.continued).count();
-    assert_eq!((lead.starts.len(), continued), (2, 1));
+    let continued: Vec<_> = lead.starts.iter().filter(|r| r.continued).collect();
+    assert_eq!((lead.starts.len(), continued.len()), (2, 1));
+    // The continued start is the one the solve returns.
+    assert_eq!(continued[0].kind, lead.start);
+    assert_eq!(
+        continued[0].sum_rate_bps_hz.map(f64::to_bits),
+        Some(lead.evaluation.sum_rate_bps_hz.to_bits())
+    );
     st.starts = 1;
     let one = solved(&st);
     st.screen_iterations = None;
@@ -877,5 +883,39 @@ fn screening_as_long_as_the_solve_is_no_screening() {
             one_plain.trace.len(),
             one_plain.socp_solves_all_starts
         )
+    );
+}
+
+/// A nested solve's Θ = I start continues from Benchmark-1's Θ = I start after its first
+/// Stages 1–2 (the same computation, shared): where that start wins, the design is the
+/// unnested solve's to the bit with fewer SOCPs of its own (seeds 1–8, fast effort; the
+/// first seed where Θ = I wins both).
+#[test]
+fn a_nested_identity_start_shares_benchmark_1s_first_half() {
+    use bdris_system::StartKind;
+    let solved = |inst: &Instance, nest: bool| {
+        let mut st = AoSettings::with_effort(Effort::Fast);
+        st.nest = nest;
+        match bdris_system::solve(inst, &st).unwrap() {
+            Outcome::Solved(s) => s,
+            Outcome::Infeasible(i) => panic!("{i:?}"),
+        }
+    };
+    let (nested, plain) = (1..=8u64)
+        .map(|seed| {
+            let inst = instance(seed);
+            (solved(&inst, true), solved(&inst, false))
+        })
+        .find(|(n, p)| n.start == StartKind::Identity && p.start == StartKind::Identity)
+        .expect("a seed where the Θ = I start wins");
+    assert_eq!(
+        nested.evaluation.sum_rate_bps_hz.to_bits(),
+        plain.evaluation.sum_rate_bps_hz.to_bits()
+    );
+    assert!(
+        nested.socp_solves < plain.socp_solves,
+        "{} SOCPs nested, {} alone",
+        nested.socp_solves,
+        plain.socp_solves
     );
 }
