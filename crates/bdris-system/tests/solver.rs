@@ -2,6 +2,7 @@
 //! evaluator, monotone traces, known answers, clean infeasibility, bad inputs.
 
 use bdris_channel::{Instance, Preset, ScenarioConfig};
+use bdris_system::stage1::Stage1Engine;
 use bdris_system::stage3::BetaMode;
 use bdris_system::{AoSettings, Architecture, Constraint, Outcome, Solved, solve};
 use bdris_system::{Design, evaluate};
@@ -426,6 +427,25 @@ fn a_start_without_a_feasible_point_is_rescued_by_other_theta() {
                 .any(|r| r.kind == s.start
                     && r.sum_rate_bps_hz == Some(s.evaluation.sum_rate_bps_hz))
         );
+        // The solve counts are the rescue's (the infeasible starts report none; nothing
+        // runs after without the strongest-user start), with either Stage-1 engine (the
+        // SDR engine's rescue finds no feasible design on seed 51).
+        st.strongest_user = false;
+        let engines: &[Stage1Engine] = match seed {
+            31 => &[Stage1Engine::Socp, Stage1Engine::Sdr],
+            _ => &[Stage1Engine::Socp],
+        };
+        for &engine in engines {
+            st.stage1.engine = engine;
+            let s = solved(&inst, &st);
+            assert!(s.sdp_solves + s.socp_solves > 0, "seed {seed}, {engine:?}");
+            assert_eq!(
+                (s.sdp_solves_all_starts, s.socp_solves_all_starts),
+                (s.sdp_solves, s.socp_solves),
+                "seed {seed}, {engine:?}: from {}",
+                s.start
+            );
+        }
     }
 }
 
