@@ -1156,4 +1156,28 @@ mod tests {
         }
         assert!(seen > 0, "no rejection to check");
     }
+
+    /// A design serves one user when at most one private rate exceeds 1e-3 of the
+    /// sum-rate: on a solved design's evaluation with the private rates set by hand
+    /// (sum-rate 8: floor 8e-3), a second user at 4e-3 or exactly at the floor does not
+    /// count, at 9e-3 it does.
+    #[test]
+    fn serving_one_user_is_one_private_rate_above_a_thousandth_of_the_sum() {
+        let inst = ScenarioConfig::preset(Preset::Default)
+            .validate()
+            .unwrap()
+            .realize(1, 0)
+            .instance;
+        let l = inst.l();
+        let mut ev = evaluate(&inst, &initial_design(&inst, CMat::identity(l, l))).unwrap();
+        ev.sum_rate_bps_hz = 8.0;
+        for (second, one) in [(4e-3, true), (8e-3, true), (9e-3, false)] {
+            for (i, u) in ev.users.iter_mut().enumerate() {
+                u.r_private = [5.0, second][..].get(i).copied().unwrap_or(0.0);
+            }
+            assert_eq!(serves_one_user(&ev), one, "second private rate {second}");
+        }
+        ev.users.iter_mut().for_each(|u| u.r_private = 0.0);
+        assert!(serves_one_user(&ev), "no private rate");
+    }
 }

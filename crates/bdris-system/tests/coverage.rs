@@ -803,36 +803,73 @@ fn a_graph_solve_counts_the_solves_it_started_from() {
 /// the starts when their result serves one user and the settings ask for it
 /// (`strongest_user`), and never where Stage 3 does not run (the no-RIS benchmark, whose
 /// Θ does not act): at 20 dBm, on the first of seeds 1–8 whose results serve one user.
+/// Its solves count with the others', with either Stage-1 engine.
 #[test]
 fn the_strongest_user_start_runs_after_only_where_asked() {
     use bdris_system::StartKind;
     use bdris_system::schemes::{Scheme, solve_scheme};
+    use bdris_system::stage1::Stage1Engine;
     let one_user = |s: &Solved| {
         let ev = &s.evaluation;
         let floor = 1e-3 * ev.sum_rate_bps_hz;
         ev.users.iter().filter(|u| u.r_private > floor).count() == 1
     };
-    let run = |inst: &Instance, scheme: Scheme, strongest: bool| {
+    let settings = |strongest: bool, engine: Stage1Engine| {
         let mut st = AoSettings::with_effort(Effort::Fast);
         st.strongest_user = strongest;
-        match solve_scheme(inst, scheme, &st).unwrap().outcome {
+        st.stage1.engine = engine;
+        st
+    };
+    let run =
+        |inst: &Instance, scheme: Scheme, st: &AoSettings| match solve_scheme(inst, scheme, st)
+            .unwrap()
+            .outcome
+        {
             Outcome::Solved(s) => s,
             Outcome::Infeasible(i) => panic!("{scheme:?}: {i:?}"),
-        }
-    };
+        };
     let has = |s: &Solved| s.starts.iter().any(|r| r.kind == StartKind::StrongestUser);
     let b1 = Scheme::B1;
+    let plain = settings(false, Stage1Engine::Socp);
     let inst = (1..=8u64)
         .map(|seed| {
             let mut cfg = ScenarioConfig::preset(Preset::Default);
             cfg.set("p_max_dbm", "20").unwrap();
             cfg.validate().unwrap().realize(seed, 0).instance
         })
-        .find(|inst| one_user(&run(inst, b1, false)) && one_user(&run(inst, Scheme::NoRis, false)))
+        .find(|inst| {
+            one_user(&run(inst, b1, &plain)) && one_user(&run(inst, Scheme::NoRis, &plain))
+        })
         .expect("an instance whose designs serve one user at 20 dBm");
-    assert!(!has(&run(&inst, b1, false)));
-    assert!(has(&run(&inst, b1, true)));
-    assert!(!has(&run(&inst, Scheme::NoRis, true)));
+    assert!(!has(&run(
+        &inst,
+        Scheme::NoRis,
+        &settings(true, Stage1Engine::Socp)
+    )));
+    for engine in [Stage1Engine::Socp, Stage1Engine::Sdr] {
+        let without = run(&inst, b1, &settings(false, engine));
+        let with = run(&inst, b1, &settings(true, engine));
+        assert!(!has(&without), "{engine:?}");
+        assert!(has(&with), "{engine:?}");
+        // Its solves are counted: those of the solve without it and of Algorithm 1 from
+        // the strongest-user start alone (the same run).
+        let mut alone = settings(false, engine);
+        alone.architecture = bdris_system::Architecture::SingleConnected;
+        alone.initial =
+            Some(bdris_system::starts::strongest_user_start(&inst, alone.architecture).unwrap());
+        let Outcome::Solved(alone) = bdris_system::solve(&inst, &alone).unwrap() else {
+            panic!("{engine:?}: the strongest-user start alone is infeasible");
+        };
+        let counts = |s: &Solved| (s.sdp_solves_all_starts, s.socp_solves_all_starts);
+        assert_eq!(
+            counts(&with),
+            (
+                without.sdp_solves_all_starts + alone.sdp_solves_all_starts,
+                without.socp_solves_all_starts + alone.socp_solves_all_starts
+            ),
+            "{engine:?}"
+        );
+    }
 }
 
 /// Screening needs two starts (or the late strongest-user start) and fewer screening
