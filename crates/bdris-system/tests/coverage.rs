@@ -14,15 +14,20 @@ use bdris_system::{
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
+/// The solve of `inst` with `st`, which the test expects to be feasible.
+fn solved(inst: &Instance, st: &AoSettings) -> Box<Solved> {
+    match bdris_system::solve(inst, st).unwrap() {
+        Outcome::Solved(x) => x,
+        Outcome::Infeasible(i) => panic!("{:?}: {i:?}", st.architecture),
+    }
+}
+
 /// The fast effort's design of `inst` with solver seed `seed` (the default preset is
 /// feasible on every seed used here).
 fn fast_design(inst: &Instance, seed: u64) -> Design {
     let mut st = AoSettings::with_effort(Effort::Fast);
     st.seed = seed;
-    match bdris_system::solve(inst, &st).unwrap() {
-        Outcome::Solved(x) => x.design,
-        Outcome::Infeasible(i) => panic!("seed {seed}: {i:?}"),
-    }
+    solved(inst, &st).design
 }
 
 fn instance(seed: u64) -> Instance {
@@ -629,10 +634,7 @@ fn a_nest_design_is_checked_before_it_is_used() {
     let tol = 1e-8 * (1.0 + l);
     let mut group = AoSettings::with_effort(Effort::Fast);
     group.architecture = Architecture::GroupConnected(5);
-    let d = match bdris_system::solve(&inst, &group).unwrap() {
-        Outcome::Solved(s) => s.design,
-        Outcome::Infeasible(i) => panic!("{i:?}"),
-    };
+    let d = solved(&inst, &group).design;
     let used = |w: Design| {
         let mut st = AoSettings::with_effort(Effort::Fast);
         st.nest = true;
@@ -657,11 +659,8 @@ fn a_nest_design_is_checked_before_it_is_used() {
     w.beta[0] = f64::NAN;
     assert!(!used(w), "a ratio that is not a number");
     group.architecture = Architecture::SingleConnected;
-    let Outcome::Solved(b1) = bdris_system::solve(&inst, &group).unwrap() else {
-        panic!("Benchmark-1 infeasible");
-    };
     assert!(
-        !used(b1.design),
+        !used(solved(&inst, &group).design),
         "a diagonal Θ is a single-connected design"
     );
 }
@@ -686,9 +685,7 @@ fn a_nest_design_serving_one_user_brings_in_the_strongest_user_start() {
     let group = |inst: &Instance| {
         let mut st = AoSettings::with_effort(Effort::Fast);
         st.architecture = Architecture::GroupConnected(5);
-        let Outcome::Solved(g) = bdris_system::solve(inst, &st).unwrap() else {
-            panic!("group:5 infeasible");
-        };
+        let g = solved(inst, &st);
         let ev = &g.evaluation;
         let floor = 1e-3 * ev.sum_rate_bps_hz;
         let users = ev.users.iter().filter(|u| u.r_private > floor).count();
@@ -736,14 +733,12 @@ fn a_given_design_belongs_to_the_architecture() {
     let e = bdris_system::solve(&inst, &single).unwrap_err().to_string();
     assert!(e.starts_with("initial.beta: expected"), "{e}");
 
-    let rate_of = |st: &AoSettings, kind: StartKind| match bdris_system::solve(&inst, st).unwrap() {
-        Outcome::Solved(s) => s
-            .starts
-            .iter()
-            .find(|r| r.kind == kind)
+    let rate_of = |st: &AoSettings, kind: StartKind| {
+        let s = solved(&inst, st);
+        let start = s.starts.iter().find(|r| r.kind == kind);
+        start
             .and_then(|r| r.sum_rate_bps_hz)
-            .expect("that start feasible"),
-        Outcome::Infeasible(i) => panic!("{i:?}"),
+            .expect("that start feasible")
     };
     let mut nested = AoSettings::with_effort(Effort::Fast);
     nested.nest = true;
@@ -768,23 +763,20 @@ fn a_given_design_belongs_to_the_architecture() {
 #[test]
 fn a_graph_solve_counts_the_solves_it_started_from() {
     use bdris_system::stage1::Stage1Engine;
-    use bdris_system::{Architecture, Solved, StartKind};
+    use bdris_system::{Architecture, StartKind};
     let inst = instance(1);
     for engine in [Stage1Engine::Socp, Stage1Engine::Sdr] {
-        let solved = |arch: Architecture, below: Option<Design>| -> Box<Solved> {
+        let nested = |arch: Architecture, below: Option<Design>| {
             let mut st = AoSettings::with_effort(Effort::Fast);
             st.stage1.engine = engine;
             st.nest = true;
             st.architecture = arch;
             st.nest_design = below;
-            match bdris_system::solve(&inst, &st).unwrap() {
-                Outcome::Solved(s) => s,
-                Outcome::Infeasible(i) => panic!("{arch:?}: {i:?}"),
-            }
+            solved(&inst, &st)
         };
-        let b1 = solved(Architecture::SingleConnected, None);
-        let rec = solved(Architecture::Reciprocal, Some(b1.design.clone()));
-        let band = solved(Architecture::Band(5), None);
+        let b1 = nested(Architecture::SingleConnected, None);
+        let rec = nested(Architecture::Reciprocal, Some(b1.design.clone()));
+        let band = nested(Architecture::Band(5), None);
         let kinds: Vec<StartKind> = band.starts.iter().map(|r| r.kind).collect();
         assert_eq!(kinds, [StartKind::MappedReciprocal], "{engine:?}");
         let counts = |s: &Solved| (s.sdp_solves_all_starts, s.socp_solves_all_starts);
@@ -857,9 +849,7 @@ fn the_strongest_user_start_runs_after_only_where_asked() {
         alone.architecture = bdris_system::Architecture::SingleConnected;
         alone.initial =
             Some(bdris_system::starts::strongest_user_start(&inst, alone.architecture).unwrap());
-        let Outcome::Solved(alone) = bdris_system::solve(&inst, &alone).unwrap() else {
-            panic!("{engine:?}: the strongest-user start alone is infeasible");
-        };
+        let alone = solved(&inst, &alone);
         let counts = |s: &Solved| (s.sdp_solves_all_starts, s.socp_solves_all_starts);
         assert_eq!(
             counts(&with),
@@ -882,10 +872,7 @@ fn screening_as_long_as_the_solve_is_no_screening() {
     let inst = instance(2);
     let mut st = AoSettings::with_effort(Effort::Fast);
     st.starts = 2;
-    let solved = |st: &AoSettings| match bdris_system::solve(&inst, st).unwrap() {
-        Outcome::Solved(s) => s,
-        Outcome::Infeasible(i) => panic!("{i:?}"),
-    };
+    let solved = |st: &AoSettings| solved(&inst, st);
     let plain = solved(&st);
     st.screen_iterations = Some(st.max_outer);
     let screened = solved(&st);
@@ -933,10 +920,7 @@ fn a_nested_identity_start_shares_benchmark_1s_first_half() {
     let solved = |inst: &Instance, nest: bool| {
         let mut st = AoSettings::with_effort(Effort::Fast);
         st.nest = nest;
-        match bdris_system::solve(inst, &st).unwrap() {
-            Outcome::Solved(s) => s,
-            Outcome::Infeasible(i) => panic!("{i:?}"),
-        }
+        solved(inst, &st)
     };
     let (nested, plain) = (1..=8u64)
         .map(|seed| {
