@@ -734,6 +734,20 @@ fn rescue(
     Ok(None)
 }
 
+/// The feasible outcome of the highest sum-rate and its index (the first of equal ones).
+fn best_solved(outs: &[Outcome]) -> Option<(usize, &Solved)> {
+    let mut best: Option<(usize, &Solved)> = None;
+    for (i, o) in outs.iter().enumerate() {
+        if let Outcome::Solved(x) = o {
+            let rate = x.evaluation.sum_rate_bps_hz;
+            if best.is_none_or(|(_, b)| rate > b.evaluation.sum_rate_bps_hz) {
+                best = Some((i, x));
+            }
+        }
+    }
+    best
+}
+
 /// What [`screened`] returns: every start's outcome (the lead's continued to the end)
 /// and kind, the lead's index (`None` if no start found a feasible design), and the
 /// Θ = I start's design after its first Stages 1–2 when asked to share it.
@@ -780,32 +794,13 @@ fn screened(
         .collect();
     // The strongest-user start joins the screening when the others' best serves one user.
     if late {
-        let one = outs.iter().fold(None::<&Solved>, |b, o| match (b, o) {
-            (Some(b), Outcome::Solved(x))
-                if x.evaluation.sum_rate_bps_hz <= b.evaluation.sum_rate_bps_hz =>
-            {
-                Some(b)
-            }
-            (_, Outcome::Solved(x)) => Some(x),
-            (b, Outcome::Infeasible(_)) => b,
-        });
-        if one.is_some_and(|x| serves_one_user(&x.evaluation)) {
+        let one = best_solved(&outs).is_some_and(|(_, x)| serves_one_user(&x.evaluation));
+        if one {
             outs.push(solve_from(inst, &short, strongest_start(inst, settings)?, false)?.0);
             kinds.push(StartKind::StrongestUser);
         }
     }
-    let lead = outs
-        .iter()
-        .enumerate()
-        .filter_map(|(i, o)| match o {
-            Outcome::Solved(x) => Some((i, x.evaluation.sum_rate_bps_hz)),
-            Outcome::Infeasible(_) => None,
-        })
-        .fold(None, |b: Option<(usize, f64)>, c| match b {
-            Some(b) if b.1 >= c.1 => Some(b),
-            _ => Some(c),
-        });
-    let Some((i, _)) = lead else {
+    let Some(i) = best_solved(&outs).map(|(i, _)| i) else {
         return Ok(Screened {
             outs,
             kinds,
@@ -1155,6 +1150,49 @@ mod tests {
             );
         }
         assert!(seen > 0, "no rejection to check");
+    }
+
+    /// The first half a solve shares is its Θ = I start's, whichever other starts run and
+    /// whether they are screened: one start, two unscreened, two screened for 2
+    /// iterations (single-connected, fast effort, seed 2).
+    #[test]
+    fn the_shared_first_half_is_the_identity_starts() {
+        let inst = ScenarioConfig::preset(Preset::Default)
+            .validate()
+            .unwrap()
+            .realize(2, 0)
+            .instance;
+        let l = inst.l();
+        let mut st = AoSettings::with_effort(Effort::Fast);
+        st.architecture = Architecture::SingleConnected;
+        let identity = Start::new(
+            StartKind::Identity,
+            initial_design(&inst, CMat::identity(l, l)),
+        );
+        let want = solve_from(&inst, &st, identity, true)
+            .unwrap()
+            .1
+            .expect("kept");
+        for (starts, screen) in [(1, None), (2, None), (2, Some(2))] {
+            st.starts = starts;
+            st.screen_iterations = screen;
+            let half = solve_sharing(&inst, &st, true).unwrap().1.expect("shared");
+            assert_eq!(
+                (
+                    half.v0.clone(),
+                    half.v.clone(),
+                    half.beta.clone(),
+                    half.theta.clone()
+                ),
+                (
+                    want.v0.clone(),
+                    want.v.clone(),
+                    want.beta.clone(),
+                    want.theta.clone()
+                ),
+                "{starts} starts, screening {screen:?}"
+            );
+        }
     }
 
     /// A design serves one user when at most one private rate exceeds 1e-3 of the

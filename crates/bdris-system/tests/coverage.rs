@@ -865,24 +865,25 @@ fn the_strongest_user_start_runs_after_only_where_asked() {
 /// Screening needs two starts (or the late strongest-user start) and fewer screening
 /// iterations than the solve's: with `screen_iterations` at `max_outer` a two-start solve
 /// runs every start to the end, as without screening (the same design to the bit, every
-/// start continued); with 2 screening iterations only the lead is continued, and a
-/// one-start solve is the same run screened or not.
+/// start continued); with 2 screening iterations only the lead is continued, the best
+/// start after 2 iterations, and the one returned; a one-start solve is the same run
+/// screened or not.
 #[test]
 fn screening_as_long_as_the_solve_is_no_screening() {
     let inst = instance(2);
     let mut st = AoSettings::with_effort(Effort::Fast);
     st.starts = 2;
-    let solved = |st: &AoSettings| solved(&inst, st);
-    let plain = solved(&st);
+    let run = |st: &AoSettings| solved(&inst, st);
+    let plain = run(&st);
     st.screen_iterations = Some(st.max_outer);
-    let screened = solved(&st);
+    let screened = run(&st);
     assert!(screened.starts.iter().all(|r| r.continued));
     assert_eq!(
         screened.evaluation.sum_rate_bps_hz.to_bits(),
         plain.evaluation.sum_rate_bps_hz.to_bits()
     );
     st.screen_iterations = Some(2);
-    let lead = solved(&st);
+    let lead = run(&st);
     let continued: Vec<_> = lead.starts.iter().filter(|r| r.continued).collect();
     assert_eq!((lead.starts.len(), continued.len()), (2, 1));
     // The continued start is the one the solve returns.
@@ -891,10 +892,45 @@ fn screening_as_long_as_the_solve_is_no_screening() {
         continued[0].sum_rate_bps_hz.map(f64::to_bits),
         Some(lead.evaluation.sum_rate_bps_hz.to_bits())
     );
+    // It is the best of the starts after 2 iterations, and the others report their rate
+    // there: each start run alone for 2 iterations (seeds 2–4, where the starts differ).
+    for seed in 2..=4 {
+        let inst = instance(seed);
+        st.screen_iterations = Some(2);
+        let lead = solved(&inst, &st);
+        let mut short = st.clone();
+        short.screen_iterations = None;
+        short.max_outer = 2;
+        let short = solved(&inst, &short);
+        let rate = |r: &bdris_system::StartResult| r.sum_rate_bps_hz.expect("feasible");
+        let best = short
+            .starts
+            .iter()
+            .max_by(|a, b| rate(a).total_cmp(&rate(b)));
+        let best = best.expect("two starts");
+        // The lead had not converged in the screening: it ran on past it.
+        assert!(
+            lead.trace.len() > 3,
+            "seed {seed}: {} rows",
+            lead.trace.len()
+        );
+        for (r, k) in lead.starts.iter().zip(&short.starts) {
+            assert_eq!(r.kind, k.kind, "seed {seed}");
+            assert_eq!(
+                r.continued,
+                r.kind == best.kind,
+                "seed {seed}: {:?}",
+                lead.starts
+            );
+            if !r.continued {
+                assert_eq!(rate(r).to_bits(), rate(k).to_bits(), "seed {seed}");
+            }
+        }
+    }
     st.starts = 1;
-    let one = solved(&st);
+    let one = run(&st);
     st.screen_iterations = None;
-    let one_plain = solved(&st);
+    let one_plain = run(&st);
     // One start screened and then continued is the same run as one unscreened.
     assert_eq!(
         (
