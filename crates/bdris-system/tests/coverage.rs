@@ -946,6 +946,41 @@ fn screening_as_long_as_the_solve_is_no_screening() {
     );
 }
 
+/// A screened lead continued to the end is the run of its start alone: with 5 AO
+/// iterations, 2 of them screening, a Θ = I lead has the one-start solve's design, trace
+/// rows (numbered from the start) and solve counts (the first of seeds 1–8 where Θ = I leads, with either
+/// Stage-1 engine).
+#[test]
+fn a_continued_lead_is_its_start_run_alone() {
+    use bdris_system::StartKind;
+    use bdris_system::stage1::Stage1Engine;
+    for engine in [Stage1Engine::Socp, Stage1Engine::Sdr] {
+        let mut st = AoSettings::with_effort(Effort::Fast);
+        st.stage1.engine = engine;
+        st.max_outer = 5;
+        let mut screened = st.clone();
+        screened.starts = 2;
+        screened.screen_iterations = Some(2);
+        let (lead, alone) = (1..=8u64)
+            .map(instance)
+            .find_map(|inst| {
+                let lead = solved(&inst, &screened);
+                (lead.start == StartKind::Identity).then(|| (lead, solved(&inst, &st)))
+            })
+            .expect("a seed where Θ = I leads");
+        let key = |s: &Solved| {
+            (
+                s.evaluation.sum_rate_bps_hz.to_bits(),
+                s.trace.iter().map(|r| r.iteration).collect::<Vec<_>>(),
+                s.sdp_solves,
+                s.socp_solves,
+            )
+        };
+        assert_eq!(key(&lead), key(&alone), "{engine:?}");
+        assert!(lead.sdp_solves + lead.socp_solves > 0);
+    }
+}
+
 /// A nested solve's Θ = I start continues from Benchmark-1's Θ = I start after its first
 /// Stages 1–2 (the same computation, shared): where that start wins, the design is the
 /// unnested solve's to the bit with fewer SOCPs of its own (seeds 1–8, fast effort; the
