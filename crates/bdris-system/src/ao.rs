@@ -1195,6 +1195,41 @@ mod tests {
         }
     }
 
+    /// SDMA's start drops the common stream and gives each private stream P_max / M, in
+    /// its direction; a zero stream stays zero (P_max = 4 W, M = 4: 1 W each).
+    #[test]
+    fn dropping_the_common_stream_shares_the_power_among_the_private_ones() {
+        let mut cfg = ScenarioConfig::preset(Preset::Default);
+        cfg.set("p_max_dbm", &format!("{}", 10.0 * 4000f64.log10()))
+            .unwrap();
+        let inst = cfg.validate().unwrap().realize(1, 0).instance;
+        let (k, m) = (inst.k(), inst.m());
+        assert_eq!(m, 4);
+        let l = inst.l();
+        let mut d = initial_design(&inst, CMat::identity(l, l));
+        for (i, v) in d.v.iter_mut().enumerate() {
+            *v = CVec::from_fn(k, |j, _| C64::new((i + j) as f64, 1.0 - j as f64));
+        }
+        d.v[2].fill(C64::new(0.0, 0.0));
+        let before = d.v.clone();
+        drop_common_stream(&inst, &mut d);
+        assert_eq!(d.v0, CVec::zeros(k));
+        for (i, (v, b)) in d.v.iter().zip(&before).enumerate() {
+            if i == 2 {
+                assert_eq!(v, &CVec::zeros(k));
+                continue;
+            }
+            assert!(
+                (v.norm_squared() - 1.0).abs() < 1e-12,
+                "stream {i}: {}",
+                v.norm_squared()
+            );
+            // The same direction: v = c b with c > 0.
+            let c = b.dotc(v) / b.norm_squared();
+            assert!((v - b * c).norm() < 1e-12 && c.re > 0.0 && c.im.abs() < 1e-12);
+        }
+    }
+
     /// A design serves one user when at most one private rate exceeds 1e-3 of the
     /// sum-rate: on a solved design's evaluation with the private rates set by hand
     /// (sum-rate 8: floor 8e-3), a second user at 4e-3 or exactly at the floor does not
