@@ -1011,3 +1011,39 @@ fn a_nested_identity_start_shares_benchmark_1s_first_half() {
         plain.socp_solves
     );
 }
+
+/// A start's solve counts are phase one's and its trace rows': the count beyond the rows
+/// is the same for 1, 2 and 3 AO iterations (phase one does not depend on them), while the
+/// rows' grow with the iterations (fast effort, seed 1, either Stage-1 engine).
+#[test]
+fn a_starts_solve_counts_are_phase_one_and_its_rows() {
+    use bdris_system::stage1::Stage1Engine;
+    let inst = instance(1);
+    for engine in [Stage1Engine::Socp, Stage1Engine::Sdr] {
+        let mut beyond = Vec::new();
+        let mut rows = Vec::new();
+        for max_outer in 1..=3 {
+            let mut st = AoSettings::with_effort(Effort::Fast);
+            st.stage1.engine = engine;
+            st.max_outer = max_outer;
+            let s = solved(&inst, &st);
+            let sdp: usize = s.trace.iter().map(|r| r.sdp_solves).sum();
+            let socp: usize = s.trace.iter().map(|r| r.socp_solves).sum();
+            beyond.push((
+                s.sdp_solves as i64 - sdp as i64,
+                s.socp_solves as i64 - socp as i64,
+            ));
+            rows.push(sdp + socp);
+        }
+        assert!(
+            beyond
+                .iter()
+                .all(|&b| b == beyond[0] && b.0 >= 0 && b.1 >= 0),
+            "{engine:?}: {beyond:?}"
+        );
+        assert!(
+            rows[0] > 0 && rows[0] < rows[1] && rows[1] < rows[2],
+            "{engine:?}: {rows:?}"
+        );
+    }
+}
