@@ -1047,3 +1047,39 @@ fn a_starts_solve_counts_are_phase_one_and_its_rows() {
         );
     }
 }
+
+/// Algorithm 1 stops at the first iteration whose gain is at most `rel_tol` max(|R|, 1)
+/// (R the sum-rate after it), or after `max_outer`: on seeds 1–4 (fast effort) every
+/// iteration but the last gained more, and the last gained at most that or was the
+/// last allowed; at least one solve stopped on the tolerance.
+#[test]
+fn algorithm_1_stops_on_its_relative_gain() {
+    let mut on_tolerance = 0;
+    for seed in 1..=4 {
+        let st = AoSettings::with_effort(Effort::Fast);
+        let s = solved(&instance(seed), &st);
+        let stop = |r: f64| st.rel_tol * r.abs().max(1.0);
+        let rows = &s.trace;
+        let last = rows.len() - 1;
+        for i in 1..rows.len() {
+            let (r, gain) = (
+                rows[i].sum_rate_bps_hz,
+                rows[i].sum_rate_bps_hz - rows[i - 1].sum_rate_bps_hz,
+            );
+            if i < last {
+                assert!(
+                    gain > stop(r),
+                    "seed {seed}: iteration {i} gained {gain:e}, went on"
+                );
+            } else if gain <= stop(r) {
+                on_tolerance += 1;
+            } else {
+                assert_eq!(
+                    rows[i].iteration, st.max_outer,
+                    "seed {seed}: stopped early"
+                );
+            }
+        }
+    }
+    assert!(on_tolerance > 0);
+}
