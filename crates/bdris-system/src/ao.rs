@@ -1026,17 +1026,19 @@ mod tests {
     use crate::outcome::TraceRow;
     use bdris_channel::{Preset, ScenarioConfig};
 
+    /// The default preset's instance of seed `seed`.
+    fn preset(seed: u64) -> Instance {
+        let scenario = ScenarioConfig::preset(Preset::Default).validate().unwrap();
+        scenario.realize(seed, 0).instance
+    }
+
     /// The premise of sharing Benchmark-1's first half-iteration: from Θ = I, the first
     /// Stages 1–2 of a fully-connected solve are those of the single-connected one, to the
     /// bit, so the larger solve may start after them.
     #[test]
     fn the_first_half_iteration_is_the_same_on_every_architecture() {
         for seed in [1, 4] {
-            let inst = ScenarioConfig::preset(Preset::Default)
-                .validate()
-                .unwrap()
-                .realize(seed, 0)
-                .instance;
+            let inst = preset(seed);
             let mut st = AoSettings::with_effort(Effort::Default);
             st.seed = seed;
             st.max_outer = 1;
@@ -1064,11 +1066,7 @@ mod tests {
     /// second iteration runs Stage 1 again.
     #[test]
     fn a_start_after_the_shared_half_skips_its_first_stage_1() {
-        let inst = ScenarioConfig::preset(Preset::Default)
-            .validate()
-            .unwrap()
-            .realize(2, 0)
-            .instance;
+        let inst = preset(2);
         let l = inst.l();
         let mut st = AoSettings::with_effort(Effort::Default);
         st.max_outer = 1;
@@ -1111,11 +1109,7 @@ mod tests {
     fn a_rejected_stage_3_is_skipped_once() {
         let mut seen = 0;
         for seed in 1..=6 {
-            let inst = ScenarioConfig::preset(Preset::Default)
-                .validate()
-                .unwrap()
-                .realize(seed, 0)
-                .instance;
+            let inst = preset(seed);
             let l = inst.l();
             let mut st = AoSettings::with_effort(Effort::Fast);
             st.seed = seed;
@@ -1157,11 +1151,7 @@ mod tests {
     /// iterations (single-connected, fast effort, seed 2).
     #[test]
     fn the_shared_first_half_is_the_identity_starts() {
-        let inst = ScenarioConfig::preset(Preset::Default)
-            .validate()
-            .unwrap()
-            .realize(2, 0)
-            .instance;
+        let inst = preset(2);
         let l = inst.l();
         let mut st = AoSettings::with_effort(Effort::Fast);
         st.architecture = Architecture::SingleConnected;
@@ -1236,11 +1226,7 @@ mod tests {
     /// count, at 9e-3 it does.
     #[test]
     fn serving_one_user_is_one_private_rate_above_a_thousandth_of_the_sum() {
-        let inst = ScenarioConfig::preset(Preset::Default)
-            .validate()
-            .unwrap()
-            .realize(1, 0)
-            .instance;
+        let inst = preset(1);
         let l = inst.l();
         let mut ev = evaluate(&inst, &initial_design(&inst, CMat::identity(l, l))).unwrap();
         ev.sum_rate_bps_hz = 8.0;
