@@ -550,6 +550,25 @@ mod tests {
     use crate::stage1_input::{judge, scale};
     use bdris_channel::{ErrorModel, Preset, ScenarioConfig};
 
+    /// A cone's scale hint is its value at the expansion point kept in [1e-4, 1e8], and
+    /// 1 for a value that is not finite.
+    #[test]
+    fn a_scale_hint_is_the_value_kept_in_its_range() {
+        for (at, want) in [
+            (3.5, 3.5),
+            (1e-4, 1e-4),
+            (1e8, 1e8),
+            (2e-5, 1e-4),
+            (0.0, 1e-4),
+            (-2.0, 1e-4),
+            (5e9, 1e8),
+            (f64::NAN, 1.0),
+            (f64::INFINITY, 1.0),
+        ] {
+            assert_eq!(hint(at), want, "hint({at})");
+        }
+    }
+
     /// Every accepted SCA step under either error model, with and without optimistic
     /// proposals: a minorant step's SOCP objective is at most the candidate's exact
     /// worst-case sum-rate and at least the previous point's (the minorants are tight
