@@ -550,6 +550,18 @@ mod tests {
     use crate::stage1_input::{judge, scale};
     use bdris_channel::{ErrorModel, Preset, ScenarioConfig};
 
+    /// The unit phase of ā, and 1 for ā = 0 (a stream orthogonal to a user's channel).
+    #[test]
+    fn the_phase_of_a_zero_value_is_one() {
+        let pt = Point {
+            x: &[],
+            a: vec![vec![C64::new(0.0, 0.0), C64::new(3.0, -4.0)]],
+            norms: Vec::new(),
+        };
+        assert_eq!(pt.phase(0, 0), C64::new(1.0, 0.0));
+        assert!((pt.phase(0, 1) - C64::new(0.6, -0.8)).norm() < 1e-15);
+    }
+
     /// A cone's scale hint is its value at the expansion point kept in [1e-4, 1e8], and
     /// 1 for a value that is not finite.
     #[test]
