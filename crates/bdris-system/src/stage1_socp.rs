@@ -550,6 +550,24 @@ mod tests {
     use crate::stage1_input::{judge, scale};
     use bdris_channel::{ErrorModel, Preset, ScenarioConfig};
 
+    /// A call needs the relaxation when a stream it optimizes is zero: a zero private
+    /// stream always, a zero common stream unless the common stream is off (SDMA).
+    #[test]
+    fn a_zero_stream_needs_the_relaxation() {
+        let on = CVec::from_element(2, C64::new(0.5, -1.0));
+        let off = CVec::zeros(2);
+        for no_common in [false, true] {
+            assert!(!needs_relaxation(&[on.clone(), on.clone()], no_common));
+            assert!(needs_relaxation(&[on.clone(), off.clone()], no_common));
+            assert!(needs_relaxation(
+                &[off.clone(), on.clone(), off.clone()],
+                no_common
+            ));
+        }
+        assert!(needs_relaxation(&[off.clone(), on.clone()], false));
+        assert!(!needs_relaxation(&[off, on], true));
+    }
+
     /// The unit phase of ā, and 1 for ā = 0 (a stream orthogonal to a user's channel).
     #[test]
     fn the_phase_of_a_zero_value_is_one() {

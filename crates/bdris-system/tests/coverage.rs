@@ -1083,3 +1083,20 @@ fn algorithm_1_stops_on_its_relative_gain() {
     }
     assert!(on_tolerance > 0);
 }
+
+/// A Stage-1 call whose expansion point has a zero stream goes to the SDR engine, which
+/// can switch it on (SCA on the vectors keeps a zero stream zero): from Θ = I's start
+/// with its common stream zeroed, the first AO iteration solves SDPs and the design
+/// ends with a common stream (default preset, seed 1, fast effort).
+#[test]
+fn a_zero_stream_goes_to_the_sdr_engine_which_switches_it_on() {
+    let inst = instance(1);
+    let l = inst.l();
+    let mut d = initial_design(&inst, CMat::identity(l, l));
+    d.v0.fill(C64::new(0.0, 0.0));
+    let mut st = AoSettings::with_effort(Effort::Fast);
+    st.initial = Some(d);
+    let s = solved(&inst, &st);
+    assert!(s.trace[1].sdp_solves > 0, "{:?}", s.trace[1]);
+    assert!(s.design.v0.norm() > 0.0);
+}
