@@ -550,6 +550,63 @@ mod tests {
     use crate::stage1_input::{judge, scale};
     use bdris_channel::{ErrorModel, Preset, ScenarioConfig};
 
+    /// Without a common stream (SDMA) a step meets every QoS target by the private rate
+    /// alone, with the evaluator's margin (1 + 1e-9) and the rows' (1e-5 max(R_min, 1)):
+    /// one minorant step from SDMA designs at R_min = 0.5 bit/s/Hz, where the weakest
+    /// user's rate binds, has every exact private rate at least R_min + 0.9e-5 (the rows'
+    /// margin, 1e-5 here, less the solver's tolerance), the weakest within 1e-3 of it on
+    /// some of seeds 1–3.
+    #[test]
+    fn an_sdma_step_meets_every_qos_target_with_its_margin() {
+        use crate::schemes::{Scheme, solve_scheme};
+        let mut binding = 0;
+        for seed in 1..=3u64 {
+            let cfg = ScenarioConfig::preset(Preset::Default);
+            let inst = cfg.validate().unwrap().realize(seed, 0).instance;
+            let mut p = *inst.params();
+            p.r_min_bps_hz = 0.5;
+            let inst = inst.with_params(p).unwrap();
+            let st = AoSettings::with_effort(Effort::Fast);
+            let Outcome::Solved(x) = solve_scheme(&inst, Scheme::Sdma, &st).unwrap().outcome else {
+                panic!("seed {seed}: SDMA solves");
+            };
+            let d = x.design;
+            let cx = &crate::Context::new(&inst).unwrap();
+            let h = effective_channels(&inst, &d.theta);
+            let p = inst.params();
+            let sc = scale(cx, &h, &d.beta);
+            let unit = C64::new(p.p_max_w.sqrt(), 0.0);
+            let x0: Vec<CVec> = d.streams().iter().map(|v| v / unit).collect();
+            let pt = Point::new(&sc, &x0);
+            let rows = vec![true; inst.m()];
+            let mut resolver = Resolver::new(Stage1Settings::default().socp_solver);
+            let (next, _) = socp_step(
+                &sc,
+                &d.beta,
+                p.r_min_bps_hz,
+                &pt,
+                Stage1Goal::SumRate,
+                true,
+                &rows,
+                false,
+                &mut resolver,
+            )
+            .unwrap();
+            let tot: f64 = next.iter().map(|v| v.norm_squared()).sum::<f64>().sqrt();
+            let mut cand = d.clone();
+            cand.set_streams(next.iter().map(|v| v * (unit / tot)).collect());
+            let ev = crate::evaluate(&inst, &cand).unwrap();
+            let weakest = ev
+                .users
+                .iter()
+                .map(|u| u.r_private)
+                .fold(f64::INFINITY, f64::min);
+            assert!(weakest >= 0.5 + 0.9e-5, "seed {seed}: {weakest}");
+            binding += usize::from(weakest < 0.5 + 1e-3);
+        }
+        assert!(binding > 0, "no step where QoS binds");
+    }
+
     /// A call needs the relaxation when a stream it optimizes is zero: a zero private
     /// stream always, a zero common stream unless the common stream is off (SDMA).
     #[test]
