@@ -88,8 +88,9 @@ pub struct AoSettings {
     pub nest: bool,
     /// What a scheme switches ([`crate::schemes::solve_scheme`]): not a user's setting.
     pub(crate) plan: Plan,
-    /// The first start's design instead of Θ = I's [`initial_design`] (its Θ must lie on
-    /// the architecture's manifold); with `starts` > 1 the others are random as without it.
+    /// The first start's design instead of Θ = I's [`initial_design`]; with `starts` > 1
+    /// the others are random as without it. A solve refuses it (naming `initial.theta`)
+    /// unless its Θ lies on the architecture's manifold to 1e-8 (1 + L).
     pub initial: Option<Design>,
     /// One more start: a design of a tighter instance on the same channel (a smaller
     /// P_max, a larger R_min or ϱ), feasible here too, so the result is at least its
@@ -763,9 +764,9 @@ struct Screened {
 /// all continued from its design for the remaining iterations, unless it had converged.
 /// Returns the continued outcome (its trace and SDP count include the screening part)
 /// beside the others' screened ones, for [`better`] to choose from, each one's start kind,
-/// the index of the best (the one that ran to the end; `None`
-/// if no start found a feasible design), and with `share_first_half` the Θ = I start's
-/// design after its first Stages 1–2.
+/// the index of the best (the one that ran to the end; `None` if no start found a
+/// feasible design), and with `share_first_half` the Θ = I start's design after its
+/// first Stages 1–2.
 fn screened(
     inst: &Instance,
     settings: &AoSettings,
