@@ -545,10 +545,63 @@ pub(crate) fn stage1_vectors(
 mod tests {
     use super::*;
     use crate::ao::{AoSettings, Effort};
+    use crate::design::Design;
     use crate::eval::effective_channels;
     use crate::outcome::Outcome;
     use crate::stage1_input::{judge, scale};
     use bdris_channel::{ErrorModel, Preset, ScenarioConfig};
+
+    /// The default preset's instance of seed `seed` at R_min = `r_min` bit/s/Hz and the
+    /// fast design of `scheme` on it.
+    fn binding_qos(
+        seed: u64,
+        r_min: f64,
+        scheme: crate::schemes::Scheme,
+    ) -> (crate::Instance, Design) {
+        let cfg = ScenarioConfig::preset(Preset::Default);
+        let inst = cfg.validate().unwrap().realize(seed, 0).instance;
+        let mut p = *inst.params();
+        p.r_min_bps_hz = r_min;
+        let inst = inst.with_params(p).unwrap();
+        let st = AoSettings::with_effort(Effort::Fast);
+        let out = crate::schemes::solve_scheme(&inst, scheme, &st)
+            .unwrap()
+            .outcome;
+        let Outcome::Solved(x) = out else {
+            panic!("seed {seed}: {scheme:?} solves");
+        };
+        (inst, x.design)
+    }
+
+    /// The exact evaluation of one minorant step (every EH row, no proposal) from `d`.
+    fn one_step(inst: &crate::Instance, d: &Design, no_common: bool) -> crate::Evaluation {
+        let cx = &crate::Context::new(inst).unwrap();
+        let h = effective_channels(inst, &d.theta);
+        let p = inst.params();
+        let sc = scale(cx, &h, &d.beta);
+        let unit = C64::new(p.p_max_w.sqrt(), 0.0);
+        let x0: Vec<CVec> = d.streams().iter().map(|v| v / unit).collect();
+        let pt = Point::new(&sc, &x0);
+        let rows = vec![true; inst.m()];
+        let mut resolver = Resolver::new(Stage1Settings::default().socp_solver);
+        let goal = Stage1Goal::SumRate;
+        let (next, _) = socp_step(
+            &sc,
+            &d.beta,
+            p.r_min_bps_hz,
+            &pt,
+            goal,
+            no_common,
+            &rows,
+            false,
+            &mut resolver,
+        )
+        .unwrap();
+        let tot: f64 = next.iter().map(|v| v.norm_squared()).sum::<f64>().sqrt();
+        let mut cand = d.clone();
+        cand.set_streams(next.iter().map(|v| v * (unit / tot)).collect());
+        crate::evaluate(inst, &cand).unwrap()
+    }
 
     /// Without a common stream (SDMA) a step meets every QoS target by the private rate
     /// alone, with the evaluator's margin (1 + 1e-9) and the rows' (1e-5 max(R_min, 1)):
@@ -558,44 +611,10 @@ mod tests {
     /// some of seeds 1–3.
     #[test]
     fn an_sdma_step_meets_every_qos_target_with_its_margin() {
-        use crate::schemes::{Scheme, solve_scheme};
         let mut binding = 0;
         for seed in 1..=3u64 {
-            let cfg = ScenarioConfig::preset(Preset::Default);
-            let inst = cfg.validate().unwrap().realize(seed, 0).instance;
-            let mut p = *inst.params();
-            p.r_min_bps_hz = 0.5;
-            let inst = inst.with_params(p).unwrap();
-            let st = AoSettings::with_effort(Effort::Fast);
-            let Outcome::Solved(x) = solve_scheme(&inst, Scheme::Sdma, &st).unwrap().outcome else {
-                panic!("seed {seed}: SDMA solves");
-            };
-            let d = x.design;
-            let cx = &crate::Context::new(&inst).unwrap();
-            let h = effective_channels(&inst, &d.theta);
-            let p = inst.params();
-            let sc = scale(cx, &h, &d.beta);
-            let unit = C64::new(p.p_max_w.sqrt(), 0.0);
-            let x0: Vec<CVec> = d.streams().iter().map(|v| v / unit).collect();
-            let pt = Point::new(&sc, &x0);
-            let rows = vec![true; inst.m()];
-            let mut resolver = Resolver::new(Stage1Settings::default().socp_solver);
-            let (next, _) = socp_step(
-                &sc,
-                &d.beta,
-                p.r_min_bps_hz,
-                &pt,
-                Stage1Goal::SumRate,
-                true,
-                &rows,
-                false,
-                &mut resolver,
-            )
-            .unwrap();
-            let tot: f64 = next.iter().map(|v| v.norm_squared()).sum::<f64>().sqrt();
-            let mut cand = d.clone();
-            cand.set_streams(next.iter().map(|v| v * (unit / tot)).collect());
-            let ev = crate::evaluate(&inst, &cand).unwrap();
+            let (inst, d) = binding_qos(seed, 0.5, crate::schemes::Scheme::Sdma);
+            let ev = one_step(&inst, &d, true);
             let weakest = ev
                 .users
                 .iter()
@@ -605,6 +624,30 @@ mod tests {
             binding += usize::from(weakest < 0.5 + 1e-3);
         }
         assert!(binding > 0, "no step where QoS binds");
+    }
+
+    /// With a common stream each user's private rate and common share meet R_min plus the
+    /// rows' margin, so the common rate exceeds the users' deficits by at least that margin
+    /// per user with a deficit: one minorant step from the RSMA design of seed 2 at
+    /// R_min = 1 bit/s/Hz, whose split margin binds (below 1e-3), keeps a split margin of
+    /// at least 0.9e-5 per user short of R_min privately.
+    #[test]
+    fn an_rsma_step_covers_the_deficits_with_its_margin() {
+        let (inst, d) = binding_qos(2, 1.0, crate::schemes::Scheme::Proposed);
+        let start = crate::evaluate(&inst, &d).unwrap();
+        assert!(
+            start.split_margin_bps_hz < 1e-3,
+            "{}",
+            start.split_margin_bps_hz
+        );
+        let ev = one_step(&inst, &d, false);
+        let short = ev.users.iter().filter(|u| u.r_private < 1.0).count();
+        assert!(short > 0, "no deficit to cover");
+        assert!(
+            ev.split_margin_bps_hz >= 0.9e-5 * short as f64,
+            "margin {} for {short} users short",
+            ev.split_margin_bps_hz
+        );
     }
 
     /// A call needs the relaxation when a stream it optimizes is zero: a zero private
