@@ -426,9 +426,7 @@ fn solve_sharing(
     }
     if let Some(w) = &settings.warm_start {
         let on_manifold = w.check(inst).is_ok()
-            && manifold
-                .check_point(&w.theta, 1e-8 * (1.0 + l as f64))
-                .is_ok()
+            && manifold.check_point(&w.theta, given_design_tol(l)).is_ok()
             && w.power() <= inst.params().p_max_w * (1.0 + 1e-12);
         if on_manifold {
             starts.push(Start::new(StartKind::Warm, w.clone()));
@@ -442,10 +440,7 @@ fn solve_sharing(
     let mut below: Option<Design> = None;
     if nested {
         let given = settings.nest_design.as_ref().filter(|d| {
-            d.check(inst).is_ok()
-                && manifold
-                    .check_point(&d.theta, 1e-8 * (1.0 + l as f64))
-                    .is_ok()
+            d.check(inst).is_ok() && manifold.check_point(&d.theta, given_design_tol(l)).is_ok()
         });
         if let Some(d) = given {
             let diagonal =
@@ -600,6 +595,12 @@ fn solve_sharing(
     Ok((out, half))
 }
 
+/// How far off its architecture's manifold a given design's Θ (first start, warm start,
+/// nest design) may be: 1e-8 (1 + L), far above the ~1e-14 of a design a solve wrote.
+fn given_design_tol(l: usize) -> f64 {
+    1e-8 * (1.0 + l as f64)
+}
+
 /// Refuses a given first start ([`AoSettings::initial`]) whose sizes or numbers do not
 /// check or whose Θ is off the architecture's manifold by more than 1e-8 (1 + L), the
 /// tolerance of the other given designs: Algorithm 1 from it would return a Θ the
@@ -616,13 +617,14 @@ fn check_initial(
         }
         e => e,
     })?;
-    let tol = 1e-8 * (1.0 + inst.l() as f64);
-    manifold.check_point(&d0.theta, tol).map_err(|e| {
-        SystemError::invalid(
-            "initial.theta",
-            format!("not a scattering matrix of the {architecture:?} architecture ({e})"),
-        )
-    })
+    manifold
+        .check_point(&d0.theta, given_design_tol(inst.l()))
+        .map_err(|e| {
+            SystemError::invalid(
+                "initial.theta",
+                format!("not a scattering matrix of the {architecture:?} architecture ({e})"),
+            )
+        })
 }
 
 /// The relative residual of [`crate::starts::mapped_start`] below which the graph
@@ -1149,7 +1151,7 @@ mod tests {
 
     /// The first half a solve shares is its Θ = I start's, whichever other starts run and
     /// whether they are screened: one start, two unscreened, two screened for 2
-    /// iterations (single-connected, fast effort, seed 2).
+    /// iterations (single-connected, fast effort).
     #[test]
     fn the_shared_first_half_is_the_identity_starts() {
         let inst = preset(2);

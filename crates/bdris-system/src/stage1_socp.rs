@@ -608,7 +608,7 @@ mod tests {
     /// one minorant step from SDMA designs at R_min = 0.5 bit/s/Hz, where the weakest
     /// user's rate binds, has every exact private rate at least R_min + 0.9e-5 (the rows'
     /// margin, 1e-5 here, less the solver's tolerance), the weakest within 1e-3 of it on
-    /// some of seeds 1–3.
+    /// at least one of the instances.
     #[test]
     fn an_sdma_step_meets_every_qos_target_with_its_margin() {
         let mut binding = 0;
@@ -628,9 +628,9 @@ mod tests {
 
     /// With a common stream each user's private rate and common share meet R_min plus the
     /// rows' margin, so the common rate exceeds the users' deficits by at least that margin
-    /// per user with a deficit: one minorant step from the RSMA design of seed 2 at
-    /// R_min = 1 bit/s/Hz, whose split margin binds (below 1e-3), keeps a split margin of
-    /// at least 0.9e-5 per user short of R_min privately.
+    /// per user with a deficit: one minorant step from an RSMA design whose split margin
+    /// binds (below 1e-3, checked) keeps a split margin of at least 0.9e-5 per user short
+    /// of R_min privately.
     #[test]
     fn an_rsma_step_covers_the_deficits_with_its_margin() {
         let (inst, d) = binding_qos(2, 1.0, crate::schemes::Scheme::Proposed);

@@ -669,8 +669,7 @@ fn a_nest_design_is_checked_before_it_is_used() {
 /// exactly when that design is feasible and serves one user (at most one private rate
 /// above 1e-3 of the sum-rate): a group-connected design serving several users does not
 /// bring it in (the solve's own result serves several too, so it does not run after
-/// either), while a group-connected design at 20 dBm serving one user does (the first of
-/// seeds 1–8 whose design does).
+/// either), while a group-connected design at 20 dBm serving one user does.
 #[test]
 fn a_nest_design_serving_one_user_brings_in_the_strongest_user_start() {
     use bdris_system::{Architecture, StartKind};
@@ -794,7 +793,7 @@ fn a_graph_solve_counts_the_solves_it_started_from() {
 /// Without a design below (a single-connected solve), the strongest-user start runs after
 /// the starts when their result serves one user and the settings ask for it
 /// (`strongest_user`), and never where Stage 3 does not run (the no-RIS benchmark, whose
-/// Θ does not act): at 20 dBm, on the first of seeds 1–8 whose results serve one user.
+/// Θ does not act): at 20 dBm, on an instance whose results serve one user.
 /// Its solves count with the others', with either Stage-1 engine.
 #[test]
 fn the_strongest_user_start_runs_after_only_where_asked() {
@@ -893,7 +892,7 @@ fn screening_as_long_as_the_solve_is_no_screening() {
         Some(lead.evaluation.sum_rate_bps_hz.to_bits())
     );
     // It is the best of the starts after 2 iterations, and the others report their rate
-    // there: each start run alone for 2 iterations (seeds 2–4, where the starts differ).
+    // there: each start run alone for 2 iterations.
     for seed in 2..=4 {
         let inst = instance(seed);
         st.screen_iterations = Some(2);
@@ -948,7 +947,7 @@ fn screening_as_long_as_the_solve_is_no_screening() {
 
 /// A screened lead continued to the end is the run of its start alone: with 5 AO
 /// iterations, 2 of them screening, a Θ = I lead has the one-start solve's design, trace
-/// rows (numbered from the start) and solve counts (the first of seeds 1–8 where Θ = I leads, with either
+/// rows (numbered from the start) and solve counts (where Θ = I leads, with either
 /// Stage-1 engine).
 #[test]
 fn a_continued_lead_is_its_start_run_alone() {
@@ -983,8 +982,8 @@ fn a_continued_lead_is_its_start_run_alone() {
 
 /// A nested solve's Θ = I start continues from Benchmark-1's Θ = I start after its first
 /// Stages 1–2 (the same computation, shared): where that start wins, the design is the
-/// unnested solve's to the bit with fewer SOCPs of its own (seeds 1–8, fast effort; the
-/// first seed where Θ = I wins both).
+/// unnested solve's to the bit with fewer SOCPs of its own (fast effort, on an instance
+/// where Θ = I wins both).
 #[test]
 fn a_nested_identity_start_shares_benchmark_1s_first_half() {
     use bdris_system::StartKind;
@@ -1014,7 +1013,7 @@ fn a_nested_identity_start_shares_benchmark_1s_first_half() {
 
 /// A start's solve counts are phase one's and its trace rows': the count beyond the rows
 /// is the same for 1, 2 and 3 AO iterations (phase one does not depend on them), while the
-/// rows' grow with the iterations (fast effort, seed 1, either Stage-1 engine).
+/// rows' grow with the iterations (fast effort, either Stage-1 engine).
 #[test]
 fn a_starts_solve_counts_are_phase_one_and_its_rows() {
     use bdris_system::stage1::Stage1Engine;
@@ -1049,7 +1048,7 @@ fn a_starts_solve_counts_are_phase_one_and_its_rows() {
 }
 
 /// Algorithm 1 stops at the first iteration whose gain is at most `rel_tol` max(|R|, 1)
-/// (R the sum-rate after it), or after `max_outer`: on seeds 1–4 (fast effort) every
+/// (R the sum-rate after it), or after `max_outer`: on each instance (fast effort) every
 /// iteration but the last gained more, and the last gained at most that or was the
 /// last allowed; at least one solve stopped on the tolerance.
 #[test]
@@ -1087,7 +1086,7 @@ fn algorithm_1_stops_on_its_relative_gain() {
 /// A Stage-1 call whose expansion point has a zero stream goes to the SDR engine, which
 /// can switch it on (SCA on the vectors keeps a zero stream zero): from Θ = I's start
 /// with its common stream zeroed, the first AO iteration solves SDPs and the design
-/// ends with a common stream (default preset, seed 1, fast effort).
+/// ends with a common stream (fast effort).
 #[test]
 fn a_zero_stream_goes_to_the_sdr_engine_which_switches_it_on() {
     let inst = instance(1);

@@ -428,8 +428,8 @@ fn a_start_without_a_feasible_point_is_rescued_by_other_theta() {
                     && r.sum_rate_bps_hz == Some(s.evaluation.sum_rate_bps_hz))
         );
         // The solve counts are the rescue's (the infeasible starts report none; nothing
-        // runs after without the strongest-user start), with either Stage-1 engine (the
-        // SDR engine's rescue finds no feasible design on seed 51).
+        // runs after without the strongest-user start), with either Stage-1 engine where
+        // its rescue finds a feasible design.
         st.strongest_user = false;
         let engines: &[Stage1Engine] = match seed {
             31 => &[Stage1Engine::Socp, Stage1Engine::Sdr],
