@@ -575,6 +575,17 @@ mod tests {
 
     /// The exact evaluation of one minorant step (every EH row, no proposal) from `d`.
     fn one_step(inst: &crate::Instance, d: &Design, no_common: bool) -> crate::Evaluation {
+        step_for(inst, d, no_common, Stage1Goal::SumRate).0
+    }
+
+    /// One minorant step for `goal` (every EH row, no proposal) from `d`: the exact
+    /// evaluation of its candidate and the step's objective.
+    fn step_for(
+        inst: &crate::Instance,
+        d: &Design,
+        no_common: bool,
+        goal: Stage1Goal,
+    ) -> (crate::Evaluation, f64) {
         let cx = &crate::Context::new(inst).unwrap();
         let h = effective_channels(inst, &d.theta);
         let p = inst.params();
@@ -584,8 +595,7 @@ mod tests {
         let pt = Point::new(&sc, &x0);
         let rows = vec![true; inst.m()];
         let mut resolver = Resolver::new(Stage1Settings::default().socp_solver);
-        let goal = Stage1Goal::SumRate;
-        let (next, _) = socp_step(
+        let (next, objective) = socp_step(
             &sc,
             &d.beta,
             p.r_min_bps_hz,
@@ -600,7 +610,33 @@ mod tests {
         let tot: f64 = next.iter().map(|v| v.norm_squared()).sum::<f64>().sqrt();
         let mut cand = d.clone();
         cand.set_streams(next.iter().map(|v| v * (unit / tot)).collect());
-        crate::evaluate(inst, &cand).unwrap()
+        (crate::evaluate(inst, &cand).unwrap(), objective)
+    }
+
+    /// The QoS-margin goal maximizes τ with every user's rate at least R_min + τ (plus
+    /// the rows' margin): one such step from SDMA designs at R_min = 0.5 bit/s/Hz, where
+    /// the weakest private rate binds, returns τ below its cap of 1 and at least the
+    /// start's margin (the minorants are tight there, so the start is feasible for the
+    /// step; less 1e-4 for the NO_COMMON_QOS_MARGIN and rows' margins and the solver), and
+    /// the candidate's weakest exact private rate is at least R_min + τ (the minorants
+    /// bound the rates from below).
+    #[test]
+    fn a_qos_margin_step_clears_r_min_by_its_objective() {
+        for seed in 1..=3u64 {
+            let (inst, d) = binding_qos(seed, 0.5, crate::schemes::Scheme::Sdma);
+            let weakest = |ev: &crate::Evaluation| {
+                ev.users
+                    .iter()
+                    .map(|u| u.r_private)
+                    .fold(f64::INFINITY, f64::min)
+            };
+            let start = weakest(&crate::evaluate(&inst, &d).unwrap());
+            let (ev, tau) = step_for(&inst, &d, true, Stage1Goal::QosMargin);
+            assert!(tau < 1.0, "seed {seed}: τ = {tau} at its cap");
+            assert!(tau >= start - 0.5 - 1e-4, "seed {seed}: τ = {tau}, start {start}");
+            let end = weakest(&ev);
+            assert!(end >= 0.5 + tau, "seed {seed}: weakest {end} < 0.5 + {tau}");
+        }
     }
 
     /// Without a common stream (SDMA) a step meets every QoS target by the private rate
