@@ -119,24 +119,18 @@ fn re_conj(c: C64, (wr, wi): &(Affine, Affine)) -> Affine {
     wr.clone() * c.re + wi.clone() * c.im
 }
 
-/// Builds and solves the SOCP convexified at `pt`, with the EH rows of the users in
-/// `eh_rows`. Returns the new precoders (solver units) and the step's objective.
-#[allow(clippy::too_many_arguments)]
-fn socp_step(
+/// The step's variables at the expansion point `pt` (the common stream pinned to zero
+/// when `no_common`), with the rows that define the norms n_i and the interference
+/// bounds q[u][i], and the power row Σ n_i² ≤ 1.
+fn step_vars(
+    model: &mut Model,
     sc: &Scaled,
-    beta: &[f64],
-    r_min: f64,
     pt: &Point,
-    goal: Stage1Goal,
     no_common: bool,
-    eh_rows: &[bool],
-    optimistic: bool,
-    resolver: &mut Resolver,
-) -> Result<(Vec<CVec>, f64), ConvexError> {
+) -> Result<Vars, ConvexError> {
     let n_streams = pt.x.len();
     let m_users = n_streams - 1;
     let k = pt.x[0].len();
-    let mut model = Model::new();
     let x: Vec<CVar> = (0..n_streams).map(|_| model.complex_vector(k)).collect();
     if no_common {
         for i in 0..k {
@@ -190,6 +184,27 @@ fn socp_step(
         }
         vars.q.push(row);
     }
+    Ok(vars)
+}
+
+/// Builds and solves the SOCP convexified at `pt`, with the EH rows of the users in
+/// `eh_rows`. Returns the new precoders (solver units) and the step's objective.
+#[allow(clippy::too_many_arguments)]
+fn socp_step(
+    sc: &Scaled,
+    beta: &[f64],
+    r_min: f64,
+    pt: &Point,
+    goal: Stage1Goal,
+    no_common: bool,
+    eh_rows: &[bool],
+    optimistic: bool,
+    resolver: &mut Resolver,
+) -> Result<(Vec<CVec>, f64), ConvexError> {
+    let n_streams = pt.x.len();
+    let m_users = n_streams - 1;
+    let mut model = Model::new();
+    let vars = step_vars(&mut model, sc, pt, no_common)?;
     let shares: Vec<Scalar> = if no_common {
         Vec::new()
     } else {
@@ -633,9 +648,70 @@ mod tests {
             let start = weakest(&crate::evaluate(&inst, &d).unwrap());
             let (ev, tau) = step_for(&inst, &d, true, Stage1Goal::QosMargin);
             assert!(tau < 1.0, "seed {seed}: τ = {tau} at its cap");
-            assert!(tau >= start - 0.5 - 1e-4, "seed {seed}: τ = {tau}, start {start}");
+            assert!(
+                tau >= start - 0.5 - 1e-4,
+                "seed {seed}: τ = {tau}, start {start}"
+            );
             let end = weakest(&ev);
             assert!(end >= 0.5 + tau, "seed {seed}: weakest {end} < 0.5 + {tau}");
+        }
+    }
+
+    /// Both models of a rate, the concave minorant and the optimistic tangent plane, equal
+    /// the exact worst-case rate at the expansion point: with the precoders pinned at the
+    /// Θ = I start (every stream well away from zero, where the cones degenerate),
+    /// the largest value of each user's private and common rate model is the evaluator's
+    /// R^p_m and R^o_m (to 1e-8 bit/s/Hz: the SOCPs are solved to gap and feasibility
+    /// tolerances of 1e-9 here, on rates of a few bit/s/Hz), under both error models.
+    #[test]
+    fn both_rate_models_are_tight_at_the_expansion_point() {
+        for model in [ErrorModel::Covariance, ErrorModel::Vector] {
+            let mut cfg = ScenarioConfig::preset(Preset::Default);
+            cfg.design.error_model = model;
+            let inst = cfg.validate().unwrap().realize(1, 0).instance;
+            let l = inst.l();
+            let d = &crate::starts::initial_design(&inst, crate::CMat::identity(l, l));
+            let ev = crate::evaluate(&inst, d).unwrap();
+            let cx = &crate::Context::new(&inst).unwrap();
+            let h = effective_channels(&inst, &d.theta);
+            let sc = scale(cx, &h, &d.beta);
+            let unit = C64::new(inst.params().p_max_w.sqrt(), 0.0);
+            let x0: Vec<CVec> = d.streams().iter().map(|v| v / unit).collect();
+            let pt = Point::new(&sc, &x0);
+            let n = x0.len();
+            let privates: Vec<usize> = (1..n).collect();
+            let mut tight = Stage1Settings::default().socp_solver;
+            (tight.tol_gap_abs, tight.tol_gap_rel, tight.tol_feas) = (1e-9, 1e-9, 1e-9);
+            for optimistic in [false, true] {
+                for u in 0..inst.m() {
+                    let others: Vec<usize> = (1..n).filter(|&i| i != u + 1).collect();
+                    let wanted = [
+                        (u + 1, &others, ev.users[u].r_private),
+                        (0, &privates, ev.users[u].r_common),
+                    ];
+                    for (useful, interferers, exact) in wanted {
+                        let mut m = Model::new();
+                        let vars = step_vars(&mut m, &sc, &pt, false).unwrap();
+                        for (xi, v) in vars.x.iter().zip(&x0) {
+                            for j in 0..v.len() {
+                                m.constrain_eq(xi.re(j), v[j].re).unwrap();
+                                m.constrain_eq(xi.im(j), v[j].im).unwrap();
+                            }
+                        }
+                        let pair = (useful, &interferers[..]);
+                        let r = rate_bound(&mut m, &sc, &pt, &vars, d.beta[u], u, pair, optimistic)
+                            .unwrap();
+                        m.maximize(r).unwrap();
+                        let mut resolver = Resolver::new(tight.clone());
+                        let got = resolver.solve(&m).unwrap().objective;
+                        assert!(
+                            (got - exact).abs() <= 1e-8,
+                            "{model} optimistic {optimistic} user {u} stream {useful}: \
+                             {got} vs {exact}"
+                        );
+                    }
+                }
+            }
         }
     }
 
