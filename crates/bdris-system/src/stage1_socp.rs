@@ -715,6 +715,45 @@ mod tests {
         }
     }
 
+    /// A user's EH row enters a step when its worst-case harvested RF power at the
+    /// expansion point, (1 − β)(Σ_i s̄_i + σ̃²), is below 10 Ψ̃, and never when Ψ̃ = 0: the
+    /// Θ = I start with the noise set to the signal's worst-case power (so that both count)
+    /// and Ψ̃ a factor 1 ± 1e-6 either side of the threshold, and 10 or 0.1 times it.
+    #[test]
+    fn an_eh_row_enters_below_ten_times_the_target() {
+        let inst = ScenarioConfig::preset(Preset::Default)
+            .validate()
+            .unwrap()
+            .realize(1, 0)
+            .instance;
+        let l = inst.l();
+        let d = crate::starts::initial_design(&inst, crate::CMat::identity(l, l));
+        let cx = &crate::Context::new(&inst).unwrap();
+        let h = effective_channels(&inst, &d.theta);
+        let mut sc = scale(cx, &h, &d.beta);
+        let unit = C64::new(inst.params().p_max_w.sqrt(), 0.0);
+        let x0: Vec<CVec> = d.streams().iter().map(|v| v / unit).collect();
+        let pt = Point::new(&sc, &x0);
+        let b = 0.3;
+        for u in 0..inst.m() {
+            let signal: f64 = (0..x0.len()).map(|i| pt.terms(&sc, u, i).0).sum();
+            assert!(signal > 0.0);
+            sc.noise = signal;
+            let threshold = (1.0 - b) * 2.0 * signal / EH_ROW_SLACK;
+            for (factor, needed) in [
+                (1.0 + 1e-6, true),
+                (1.0 - 1e-6, false),
+                (10.0, true),
+                (0.1, false),
+            ] {
+                sc.psi = threshold * factor;
+                assert_eq!(eh_row_needed(&sc, &pt, b, u), needed, "user {u}, ×{factor}");
+            }
+            sc.psi = 0.0;
+            assert!(!eh_row_needed(&sc, &pt, b, u));
+        }
+    }
+
     /// Without a common stream (SDMA) a step meets every QoS target by the private rate
     /// alone, with the evaluator's margin (1 + 1e-9) and the rows' (1e-5 max(R_min, 1)):
     /// one minorant step from SDMA designs at R_min = 0.5 bit/s/Hz, where the weakest
