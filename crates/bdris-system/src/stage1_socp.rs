@@ -666,22 +666,11 @@ mod tests {
     #[test]
     fn both_rate_models_are_tight_at_the_expansion_point() {
         for model in [ErrorModel::Covariance, ErrorModel::Vector] {
-            let mut cfg = ScenarioConfig::preset(Preset::Default);
-            cfg.design.error_model = model;
-            let inst = cfg.validate().unwrap().realize(1, 0).instance;
-            let l = inst.l();
-            let d = &crate::starts::initial_design(&inst, crate::CMat::identity(l, l));
-            let ev = crate::evaluate(&inst, d).unwrap();
-            let cx = &crate::Context::new(&inst).unwrap();
-            let h = effective_channels(&inst, &d.theta);
-            let sc = scale(cx, &h, &d.beta);
-            let unit = C64::new(inst.params().p_max_w.sqrt(), 0.0);
-            let x0: Vec<CVec> = d.streams().iter().map(|v| v / unit).collect();
+            let (inst, d, sc, x0) = theta_identity_start(model);
+            let ev = crate::evaluate(&inst, &d).unwrap();
             let pt = Point::new(&sc, &x0);
             let n = x0.len();
             let privates: Vec<usize> = (1..n).collect();
-            let mut tight = Stage1Settings::default().socp_solver;
-            (tight.tol_gap_abs, tight.tol_gap_rel, tight.tol_feas) = (1e-9, 1e-9, 1e-9);
             for optimistic in [false, true] {
                 for u in 0..inst.m() {
                     let others: Vec<usize> = (1..n).filter(|&i| i != u + 1).collect();
@@ -690,20 +679,12 @@ mod tests {
                         (0, &privates, ev.users[u].r_common),
                     ];
                     for (useful, interferers, exact) in wanted {
-                        let mut m = Model::new();
-                        let vars = step_vars(&mut m, &sc, &pt, false).unwrap();
-                        for (xi, v) in vars.x.iter().zip(&x0) {
-                            for j in 0..v.len() {
-                                m.constrain_eq(xi.re(j), v[j].re).unwrap();
-                                m.constrain_eq(xi.im(j), v[j].im).unwrap();
-                            }
-                        }
+                        let (mut m, vars) = pinned(&sc, &pt, &x0);
                         let pair = (useful, &interferers[..]);
                         let r = rate_bound(&mut m, &sc, &pt, &vars, d.beta[u], u, pair, optimistic)
                             .unwrap();
                         m.maximize(r).unwrap();
-                        let mut resolver = Resolver::new(tight.clone());
-                        let got = resolver.solve(&m).unwrap().objective;
+                        let got = tight_resolver().solve(&m).unwrap().objective;
                         assert!(
                             (got - exact).abs() <= 1e-8,
                             "{model} optimistic {optimistic} user {u} stream {useful}: \
@@ -715,24 +696,75 @@ mod tests {
         }
     }
 
+    /// The Θ = I start on seed 1 of the default preset under `model`: the instance, the
+    /// design, its scaled data and its precoders in solver units (total power 1; every
+    /// stream well away from zero, where the cones degenerate).
+    fn theta_identity_start(model: ErrorModel) -> (crate::Instance, Design, Scaled, Vec<CVec>) {
+        let mut cfg = ScenarioConfig::preset(Preset::Default);
+        cfg.design.error_model = model;
+        let inst = cfg.validate().unwrap().realize(1, 0).instance;
+        let l = inst.l();
+        let d = crate::starts::initial_design(&inst, crate::CMat::identity(l, l));
+        let cx = &crate::Context::new(&inst).unwrap();
+        let h = effective_channels(&inst, &d.theta);
+        let sc = scale(cx, &h, &d.beta);
+        let unit = C64::new(inst.params().p_max_w.sqrt(), 0.0);
+        let x0: Vec<CVec> = d.streams().iter().map(|v| v / unit).collect();
+        (inst, d, sc, x0)
+    }
+
+    /// A step's variables at `pt` with the precoders pinned to `x0`.
+    fn pinned(sc: &Scaled, pt: &Point, x0: &[CVec]) -> (Model, Vars) {
+        let mut m = Model::new();
+        let vars = step_vars(&mut m, sc, pt, false).unwrap();
+        for (xi, v) in vars.x.iter().zip(x0) {
+            for j in 0..v.len() {
+                m.constrain_eq(xi.re(j), v[j].re).unwrap();
+                m.constrain_eq(xi.im(j), v[j].im).unwrap();
+            }
+        }
+        (m, vars)
+    }
+
+    /// The step's solver with gap and feasibility tolerances of 1e-9.
+    fn tight_resolver() -> Resolver {
+        let mut tight = Stage1Settings::default().socp_solver;
+        (tight.tol_gap_abs, tight.tol_gap_rel, tight.tol_feas) = (1e-9, 1e-9, 1e-9);
+        Resolver::new(tight)
+    }
+
+    /// The EH row's minorant of Σ_i s_m(x_i) is tight at the expansion point: with the
+    /// precoders pinned at the Θ = I start, a target 1e-4 below the worst-case useful power
+    /// there is met and one 1e-4 above it is not, for every user under both error models
+    /// (the SOCPs solved to 1e-9, far inside the 1e-4 either side).
+    #[test]
+    fn the_eh_row_is_tight_at_the_expansion_point() {
+        let b = 0.3;
+        for model in [ErrorModel::Covariance, ErrorModel::Vector] {
+            let (inst, _, mut sc, x0) = theta_identity_start(model);
+            let pt = Point::new(&sc, &x0);
+            for u in 0..inst.m() {
+                let signal: f64 = (0..x0.len()).map(|i| pt.terms(&sc, u, i).0).sum();
+                for (factor, met) in [(1.0 - 1e-4, true), (1.0 + 1e-4, false)] {
+                    // target = Ψ̃ (1 + ROW_MARGIN) / (1 − β) − σ̃² = factor · Σ s̄.
+                    sc.psi = (signal * factor + sc.noise) * (1.0 - b) / (1.0 + ROW_MARGIN);
+                    let (mut m, vars) = pinned(&sc, &pt, &x0);
+                    eh_row(&mut m, &sc, &pt, &vars, b, u).unwrap();
+                    m.maximize(Affine::zero()).unwrap();
+                    let got = tight_resolver().solve(&m);
+                    assert_eq!(got.is_ok(), met, "{model} user {u} ×{factor}: {got:?}");
+                }
+            }
+        }
+    }
+
     /// A user's EH row enters a step when its worst-case harvested RF power at the
     /// expansion point, (1 − β)(Σ_i s̄_i + σ̃²), is below 10 Ψ̃, and never when Ψ̃ = 0: the
     /// Θ = I start with the noise set to the signal's worst-case power (so that both count)
     /// and Ψ̃ a factor 1 ± 1e-6 either side of the threshold, and 10 or 0.1 times it.
     #[test]
     fn an_eh_row_enters_below_ten_times_the_target() {
-        let inst = ScenarioConfig::preset(Preset::Default)
-            .validate()
-            .unwrap()
-            .realize(1, 0)
-            .instance;
-        let l = inst.l();
-        let d = crate::starts::initial_design(&inst, crate::CMat::identity(l, l));
-        let cx = &crate::Context::new(&inst).unwrap();
-        let h = effective_channels(&inst, &d.theta);
-        let mut sc = scale(cx, &h, &d.beta);
-        let unit = C64::new(inst.params().p_max_w.sqrt(), 0.0);
-        let x0: Vec<CVec> = d.streams().iter().map(|v| v / unit).collect();
+        let (inst, _, mut sc, x0) = theta_identity_start(ErrorModel::Covariance);
         let pt = Point::new(&sc, &x0);
         let b = 0.3;
         for u in 0..inst.m() {
@@ -857,7 +889,7 @@ mod tests {
     /// sum-rate rises and its candidate is feasible.
     #[test]
     fn steps_are_bounded_by_the_truth_tight_at_the_expansion_point_and_monotone() {
-        let (mut bounded, mut proposals) = (0, 0);
+        let (mut bounded, mut proposals, mut capped) = (0, 0, 0);
         for (model, optimistic) in [
             (ErrorModel::Covariance, false),
             (ErrorModel::Vector, false),
@@ -905,6 +937,12 @@ mod tests {
                     score,
                 )
                 .unwrap();
+                // A minorant run solves at most max_iters SOCPs (an optimistic one may add
+                // the fallback of its last step).
+                if !optimistic {
+                    assert!(run.solves <= 8, "{model} seed {seed}: {} SOCPs", run.solves);
+                    capped += usize::from(run.solves == 8);
+                }
                 let mut prev = start;
                 for &(obj, s, proposal) in &run.steps {
                     assert!(optimistic || !proposal);
@@ -927,6 +965,7 @@ mod tests {
         }
         assert!(bounded >= 10, "only {bounded} minorant steps checked");
         assert!(proposals >= 3, "only {proposals} accepted proposals");
+        assert!(capped > 0, "no minorant run stopped by its SOCP budget");
     }
 
     use crate::stage1_input::Stage1Settings;
