@@ -451,15 +451,17 @@ impl VectorSca<'_> {
                 );
                 let (next, obj) = match step {
                     Ok(r) => r,
-                    Err(_) if optimistic => {
-                        optimistic = false;
-                        continue;
-                    }
-                    Err(e) if out.steps.is_empty() => return Err(e),
-                    Err(_) => break 'steps,
+                    Err(e) => match after_failure(optimistic, out.steps.len()) {
+                        AfterFailure::Minorant => {
+                            optimistic = false;
+                            continue;
+                        }
+                        AfterFailure::Fail => return Err(e),
+                        AfterFailure::Stop => break 'steps,
+                    },
                 };
                 let cand = to_watts(&next);
-                let omitted = eh_rows.iter().any(|&r| !r) && sc.psi > 0.0;
+                let omitted = rows_left_out(&eh_rows, sc.psi);
                 match judge(&cand) {
                     Some(s) if optimistic && score.is_some_and(|c| s <= c) => optimistic = false,
                     Some(s) => break (cand, s, obj, optimistic),
@@ -488,6 +490,36 @@ impl VectorSca<'_> {
         }
         Ok(out)
     }
+}
+
+/// What a run does after a step's SOCP failed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum AfterFailure {
+    /// Solve the minorant step instead (the failed one was optimistic).
+    Minorant,
+    /// Return the error: no step is accepted yet, so the caller can hand over to the
+    /// other engine.
+    Fail,
+    /// End the run with the steps accepted so far.
+    Stop,
+}
+
+/// See [`AfterFailure`]: after an optimistic step the minorant one; else the error if
+/// `accepted` (the steps accepted so far) is 0, or the end of the run.
+fn after_failure(optimistic: bool, accepted: usize) -> AfterFailure {
+    if optimistic {
+        AfterFailure::Minorant
+    } else if accepted == 0 {
+        AfterFailure::Fail
+    } else {
+        AfterFailure::Stop
+    }
+}
+
+/// True when the step left out some EH row (`eh_rows[u]` false) that exists (Ψ̃ > 0):
+/// an infeasible candidate is then solved once more with every row.
+fn rows_left_out(eh_rows: &[bool], psi: f64) -> bool {
+    psi > 0.0 && eh_rows.iter().any(|&r| !r)
 }
 
 /// Stage 1 on the SOCP engine (`crate::stage1_socp`): SCA on the rank-one precoders
@@ -756,6 +788,29 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// After a failed SOCP an optimistic step falls back to the minorant one, a minorant
+    /// step's failure is returned before any step is accepted and ends the run after.
+    #[test]
+    fn a_failed_step_falls_back_then_fails_then_stops() {
+        for accepted in [0, 1, 3] {
+            assert_eq!(after_failure(true, accepted), AfterFailure::Minorant);
+        }
+        assert_eq!(after_failure(false, 0), AfterFailure::Fail);
+        assert_eq!(after_failure(false, 1), AfterFailure::Stop);
+        assert_eq!(after_failure(false, 3), AfterFailure::Stop);
+    }
+
+    /// A step left out an EH row when some user's row is off and the rows exist (Ψ̃ > 0).
+    #[test]
+    fn rows_are_left_out_only_when_some_is_off_and_they_exist() {
+        assert!(rows_left_out(&[true, false, true], 1e-3));
+        assert!(rows_left_out(&[false], 2.0));
+        assert!(!rows_left_out(&[true, true], 1e-3));
+        assert!(!rows_left_out(&[true, false], 0.0));
+        assert!(!rows_left_out(&[false, false], 0.0));
+        assert!(!rows_left_out(&[false], -1.0));
     }
 
     /// A user's EH row enters a step when its worst-case harvested RF power at the
