@@ -790,6 +790,103 @@ mod tests {
         }
     }
 
+    /// An SCA run from the one-iteration fast design of seed 1 (default preset) with the
+    /// scaled EH threshold Ψ̃ set to `psi` (Ψ̃ = 0: no EH rows), `max_iters` SOCPs and
+    /// optimistic proposals or not; judge call n (from 0) gets `fake(n)` when that is
+    /// `Some` and the exact evaluator's verdict otherwise. Returns the run and its number
+    /// of judge calls.
+    fn scripted_run(
+        optimistic: bool,
+        psi: f64,
+        max_iters: usize,
+        fake: impl Fn(usize) -> Option<Option<f64>>,
+    ) -> (VectorRun, usize) {
+        let inst = ScenarioConfig::preset(Preset::Default)
+            .validate()
+            .unwrap()
+            .realize(1, 0)
+            .instance;
+        let mut st = AoSettings::with_effort(Effort::Fast);
+        st.max_outer = 1;
+        let Outcome::Solved(x) = crate::solve(&inst, &st).unwrap() else {
+            panic!("seed 1 solves");
+        };
+        let d = x.design;
+        let cx = &crate::Context::new(&inst).unwrap();
+        let h = effective_channels(&inst, &d.theta);
+        let mut sc = scale(cx, &h, &d.beta);
+        sc.psi = psi;
+        let unit = C64::new(inst.params().p_max_w.sqrt(), 0.0);
+        let streams = d.streams();
+        let x0: Vec<CVec> = streams.iter().map(|v| v / unit).collect();
+        let exact = |c: &[CVec]| judge(cx, &h, &d.beta, Stage1Goal::SumRate, false, c);
+        let start = exact(&streams).expect("the AO's design is feasible");
+        let calls = std::cell::Cell::new(0);
+        let scripted = |c: &[CVec]| {
+            let n = calls.get();
+            calls.set(n + 1);
+            fake(n).unwrap_or_else(|| exact(c))
+        };
+        let to_watts = |x: &[CVec]| {
+            let tot: f64 = x.iter().map(|v| v.norm_squared()).sum::<f64>().sqrt();
+            x.iter().map(|v| v * (unit / tot)).collect::<Vec<_>>()
+        };
+        let run = VectorSca {
+            sc: &sc,
+            beta: &d.beta,
+            r_min: inst.params().r_min_bps_hz,
+            goal: Stage1Goal::SumRate,
+            no_common: false,
+            max_iters,
+            rel_tol: 0.0,
+            optimistic,
+        }
+        .run(
+            x0,
+            Some(start),
+            &mut Resolver::new(Stage1Settings::default().socp_solver),
+            to_watts,
+            scripted,
+        )
+        .unwrap();
+        let n = calls.get();
+        (run, n)
+    }
+
+    /// An optimistic proposal that is infeasible, or feasible and no better, is followed by
+    /// the minorant step from the same point: with a budget of two SOCPs, both are solved
+    /// and judged, and a step accepted, if any, is the minorant one.
+    #[test]
+    fn a_failed_proposal_falls_back_to_the_minorant_step() {
+        for verdict in [None, Some(f64::NEG_INFINITY)] {
+            let (run, calls) = scripted_run(true, 0.0, 2, |n| (n == 0).then_some(verdict));
+            assert_eq!((run.solves, calls), (2, 2), "{verdict:?}");
+            assert!(
+                run.steps.iter().all(|s| !s.2),
+                "{verdict:?}: a proposal accepted"
+            );
+        }
+    }
+
+    /// An infeasible minorant candidate from a step that left EH rows out (Ψ̃ tiny: every
+    /// row 10 times slack) is solved once more with every row, budget permitting; with
+    /// every row in (Ψ̃ = 0) or no budget left the run ends there, with no step.
+    #[test]
+    fn an_infeasible_step_is_retried_with_every_eh_row_only_if_rows_were_left_out() {
+        let first_infeasible = |n: usize| (n == 0).then_some(None);
+        let (run, calls) = scripted_run(false, 1e-12, 3, first_infeasible);
+        assert!(
+            run.solves >= 2 && calls == run.solves,
+            "{} {calls}",
+            run.solves
+        );
+        for (psi, budget) in [(0.0, 3), (1e-12, 1)] {
+            let (run, calls) = scripted_run(false, psi, budget, first_infeasible);
+            assert_eq!((run.solves, calls), (1, 1), "Ψ̃ {psi}, budget {budget}");
+            assert!(run.steps.is_empty() && run.best.is_none());
+        }
+    }
+
     /// After a failed SOCP an optimistic step falls back to the minorant one, a minorant
     /// step's failure is returned before any step is accepted and ends the run after.
     #[test]
