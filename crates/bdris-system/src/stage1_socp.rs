@@ -791,15 +791,16 @@ mod tests {
     }
 
     /// An SCA run from the one-iteration fast design of seed 1 (default preset) with the
-    /// scaled EH threshold Ψ̃ set to `psi` (Ψ̃ = 0: no EH rows), `max_iters` SOCPs and
-    /// optimistic proposals or not; judge call n (from 0) gets `fake(n)` when that is
-    /// `Some` and the exact evaluator's verdict otherwise. Returns the run and its number
+    /// scaled EH threshold Ψ̃ set to `psi` (Ψ̃ = 0: no EH rows), `max_iters` SOCPs, the
+    /// stopping rule `rel_tol` and optimistic proposals or not; judge call n (from 0) gets
+    /// `fake(n, start's score)` when that is `Some` and the exact evaluator's verdict
+    /// otherwise. Returns the run and its number
     /// of judge calls.
     fn scripted_run(
         optimistic: bool,
         psi: f64,
-        max_iters: usize,
-        fake: impl Fn(usize) -> Option<Option<f64>>,
+        (max_iters, rel_tol): (usize, f64),
+        fake: impl Fn(usize, f64) -> Option<Option<f64>>,
     ) -> (VectorRun, usize) {
         let inst = ScenarioConfig::preset(Preset::Default)
             .validate()
@@ -825,7 +826,7 @@ mod tests {
         let scripted = |c: &[CVec]| {
             let n = calls.get();
             calls.set(n + 1);
-            fake(n).unwrap_or_else(|| exact(c))
+            fake(n, start).unwrap_or_else(|| exact(c))
         };
         let to_watts = |x: &[CVec]| {
             let tot: f64 = x.iter().map(|v| v.norm_squared()).sum::<f64>().sqrt();
@@ -838,7 +839,7 @@ mod tests {
             goal: Stage1Goal::SumRate,
             no_common: false,
             max_iters,
-            rel_tol: 0.0,
+            rel_tol,
             optimistic,
         }
         .run(
@@ -859,7 +860,8 @@ mod tests {
     #[test]
     fn a_failed_proposal_falls_back_to_the_minorant_step() {
         for verdict in [None, Some(f64::NEG_INFINITY)] {
-            let (run, calls) = scripted_run(true, 0.0, 2, |n| (n == 0).then_some(verdict));
+            let (run, calls) =
+                scripted_run(true, 0.0, (2, 0.0), |n, _| (n == 0).then_some(verdict));
             assert_eq!((run.solves, calls), (2, 2), "{verdict:?}");
             assert!(
                 run.steps.iter().all(|s| !s.2),
@@ -873,18 +875,33 @@ mod tests {
     /// every row in (Ψ̃ = 0) or no budget left the run ends there, with no step.
     #[test]
     fn an_infeasible_step_is_retried_with_every_eh_row_only_if_rows_were_left_out() {
-        let first_infeasible = |n: usize| (n == 0).then_some(None);
-        let (run, calls) = scripted_run(false, 1e-12, 3, first_infeasible);
+        let first_infeasible = |n: usize, _| (n == 0).then_some(None);
+        let (run, calls) = scripted_run(false, 1e-12, (3, 0.0), first_infeasible);
         assert!(
             run.solves >= 2 && calls == run.solves,
             "{} {calls}",
             run.solves
         );
         for (psi, budget) in [(0.0, 3), (1e-12, 1)] {
-            let (run, calls) = scripted_run(false, psi, budget, first_infeasible);
+            let (run, calls) = scripted_run(false, psi, (budget, 0.0), first_infeasible);
             assert_eq!((run.solves, calls), (1, 1), "Ψ̃ {psi}, budget {budget}");
             assert!(run.steps.is_empty() && run.best.is_none());
         }
+    }
+
+    /// A run stops at the first accepted step whose gain is at most rel_tol max(|score|, 1):
+    /// with rel_tol = 1e-2 and scores (judged) start + 0.5, then + 0.05 more (below 1e-2 of
+    /// a sum-rate above 5 bit/s/Hz), the run ends after the second SOCP of five allowed.
+    #[test]
+    fn a_run_stops_at_its_first_small_relative_gain() {
+        let scores = |n: usize, start: f64| match n {
+            0 => Some(Some(start + 0.5)),
+            1 => Some(Some(start + 0.55)),
+            _ => Some(Some(start + 10.0)),
+        };
+        let (run, calls) = scripted_run(false, 0.0, (5, 1e-2), scores);
+        assert_eq!((run.solves, calls), (2, 2));
+        assert!(run.steps[0].1 > 5.0, "a sum-rate above 5: {:?}", run.steps);
     }
 
     /// After a failed SOCP an optimistic step falls back to the minorant one, a minorant
