@@ -140,10 +140,24 @@ fn stage3_cost_against_the_evaluator_under_the_vector_error_model() {
     cost_against_the_evaluator(ErrorModel::Vector);
 }
 
+/// The same where EH binds (a −156 dBm threshold moves every β below 1, as in the Stage-2
+/// test): the implicit form's β*(Θ) is then far from the β = 1 it takes without EH.
+#[test]
+fn stage3_cost_against_the_evaluator_where_eh_binds() {
+    cost_against_the_evaluator_at(ErrorModel::Covariance, Some(-156.0));
+}
+
 fn cost_against_the_evaluator(model: ErrorModel) {
+    cost_against_the_evaluator_at(model, None);
+}
+
+fn cost_against_the_evaluator_at(model: ErrorModel, threshold_dbm: Option<f64>) {
     use bdris_system::{AoSettings, Effort, Outcome, solve};
     let mut cfg = ScenarioConfig::preset(Preset::Default);
     cfg.design.error_model = model;
+    if let Some(t) = threshold_dbm {
+        cfg.eh.threshold_dbm = t;
+    }
     let s = cfg.validate().unwrap();
     let inst = s.realize(2, 0).instance;
     let cx = &bdris_system::Context::new(&inst).unwrap();
@@ -160,6 +174,13 @@ fn cost_against_the_evaluator(model: ErrorModel) {
     let d = &sol.design;
     let streams = d.streams();
     let sum_rate = sol.evaluation.sum_rate_bps_hz;
+    if threshold_dbm.is_some() {
+        assert!(
+            d.beta.iter().all(|&b| b < 0.995),
+            "β = {:?}: EH binds",
+            d.beta
+        );
+    }
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
     let m = Unitary::new(inst.l());
     // With β fixed at β*(Θ) every EH constraint is tight at the design, so the largest
