@@ -790,33 +790,47 @@ mod tests {
         }
     }
 
-    /// An SCA run from the one-iteration fast design of seed 1 (default preset) with the
-    /// scaled EH threshold Ψ̃ set to `psi` (Ψ̃ = 0: no EH rows), `max_iters` SOCPs, the
-    /// stopping rule `rel_tol` and optimistic proposals or not; judge call n (from 0) gets
-    /// `fake(n, start's score)` when that is `Some` and the exact evaluator's verdict
-    /// otherwise. Returns the run and its number
-    /// of judge calls.
+    /// Seed 1 of the default preset.
+    const SEED_1: (ErrorModel, u64) = (ErrorModel::Covariance, 1);
+
+    /// What [`scripted_run`] returns: the run, its number of judge calls, the start's
+    /// score, and the instance and design it started from.
+    struct Scripted {
+        run: VectorRun,
+        calls: usize,
+        start: f64,
+        inst: crate::Instance,
+        design: Design,
+    }
+
+    /// An SCA run from the one-iteration fast design of `seed` (default preset, error
+    /// `model`) with the scaled EH threshold Ψ̃ set to `psi` if given (0: no EH rows),
+    /// `max_iters` SOCPs, the stopping rule `rel_tol` and optimistic proposals or not; judge
+    /// call n (from 0) gets `fake(n, start's score)` when that is `Some` and the exact
+    /// evaluator's verdict otherwise.
     fn scripted_run(
+        (model, seed): (ErrorModel, u64),
+        psi: Option<f64>,
         optimistic: bool,
-        psi: f64,
         (max_iters, rel_tol): (usize, f64),
         fake: impl Fn(usize, f64) -> Option<Option<f64>>,
-    ) -> (VectorRun, usize) {
-        let inst = ScenarioConfig::preset(Preset::Default)
-            .validate()
-            .unwrap()
-            .realize(1, 0)
-            .instance;
+    ) -> Scripted {
+        let mut cfg = ScenarioConfig::preset(Preset::Default);
+        cfg.design.error_model = model;
+        let inst = cfg.validate().unwrap().realize(seed, 0).instance;
         let mut st = AoSettings::with_effort(Effort::Fast);
         st.max_outer = 1;
+        st.seed = seed;
         let Outcome::Solved(x) = crate::solve(&inst, &st).unwrap() else {
-            panic!("seed 1 solves");
+            panic!("{model} seed {seed} solves");
         };
         let d = x.design;
         let cx = &crate::Context::new(&inst).unwrap();
         let h = effective_channels(&inst, &d.theta);
         let mut sc = scale(cx, &h, &d.beta);
-        sc.psi = psi;
+        if let Some(psi) = psi {
+            sc.psi = psi;
+        }
         let unit = C64::new(inst.params().p_max_w.sqrt(), 0.0);
         let streams = d.streams();
         let x0: Vec<CVec> = streams.iter().map(|v| v / unit).collect();
@@ -850,8 +864,13 @@ mod tests {
             scripted,
         )
         .unwrap();
-        let n = calls.get();
-        (run, n)
+        Scripted {
+            run,
+            calls: calls.get(),
+            start,
+            inst: inst.clone(),
+            design: d,
+        }
     }
 
     /// An optimistic proposal that is infeasible, or feasible and no better, is followed by
@@ -860,8 +879,8 @@ mod tests {
     #[test]
     fn a_failed_proposal_falls_back_to_the_minorant_step() {
         for verdict in [None, Some(f64::NEG_INFINITY)] {
-            let (run, calls) =
-                scripted_run(true, 0.0, (2, 0.0), |n, _| (n == 0).then_some(verdict));
+            let fake = |n: usize, _| (n == 0).then_some(verdict);
+            let Scripted { run, calls, .. } = scripted_run(SEED_1, Some(0.0), true, (2, 0.0), fake);
             assert_eq!((run.solves, calls), (2, 2), "{verdict:?}");
             assert!(
                 run.steps.iter().all(|s| !s.2),
@@ -876,14 +895,16 @@ mod tests {
     #[test]
     fn an_infeasible_step_is_retried_with_every_eh_row_only_if_rows_were_left_out() {
         let first_infeasible = |n: usize, _| (n == 0).then_some(None);
-        let (run, calls) = scripted_run(false, 1e-12, (3, 0.0), first_infeasible);
+        let Scripted { run, calls, .. } =
+            scripted_run(SEED_1, Some(1e-12), false, (3, 0.0), first_infeasible);
         assert!(
             run.solves >= 2 && calls == run.solves,
             "{} {calls}",
             run.solves
         );
         for (psi, budget) in [(0.0, 3), (1e-12, 1)] {
-            let (run, calls) = scripted_run(false, psi, (budget, 0.0), first_infeasible);
+            let Scripted { run, calls, .. } =
+                scripted_run(SEED_1, Some(psi), false, (budget, 0.0), first_infeasible);
             assert_eq!((run.solves, calls), (1, 1), "Ψ̃ {psi}, budget {budget}");
             assert!(run.steps.is_empty() && run.best.is_none());
         }
@@ -899,7 +920,7 @@ mod tests {
             1 => Some(Some(start + 0.55)),
             _ => Some(Some(start + 10.0)),
         };
-        let (run, calls) = scripted_run(false, 0.0, (5, 1e-2), scores);
+        let Scripted { run, calls, .. } = scripted_run(SEED_1, Some(0.0), false, (5, 1e-2), scores);
         assert_eq!((run.solves, calls), (2, 2));
         assert!(run.steps[0].1 > 5.0, "a sum-rate above 5: {:?}", run.steps);
     }
@@ -1065,47 +1086,14 @@ mod tests {
             (ErrorModel::Covariance, true),
         ] {
             for seed in 1..=5u64 {
-                let mut cfg = ScenarioConfig::preset(Preset::Default);
-                cfg.design.error_model = model;
-                let inst = cfg.validate().unwrap().realize(seed, 0).instance;
-                let mut st = AoSettings::with_effort(Effort::Fast);
-                st.max_outer = 1;
-                st.seed = seed;
-                let Outcome::Solved(x) = crate::solve(&inst, &st).unwrap() else {
-                    panic!("seed {seed} solves");
-                };
-                let d = x.design;
-                let cx = &crate::Context::new(&inst).unwrap();
-                let h = effective_channels(&inst, &d.theta);
-                let streams = d.streams();
-                let p = inst.params();
-                let sc = scale(cx, &h, &d.beta);
-                let unit = C64::new(p.p_max_w.sqrt(), 0.0);
-                let x0: Vec<CVec> = streams.iter().map(|v| v / unit).collect();
-                let score = |c: &[CVec]| judge(cx, &h, &d.beta, Stage1Goal::SumRate, false, c);
-                let start = score(&streams).expect("the AO's design is feasible");
-                let to_watts = |x: &[CVec]| {
-                    let tot: f64 = x.iter().map(|v| v.norm_squared()).sum::<f64>().sqrt();
-                    x.iter().map(|v| v * (unit / tot)).collect::<Vec<_>>()
-                };
-                let run = VectorSca {
-                    sc: &sc,
-                    beta: &d.beta,
-                    r_min: p.r_min_bps_hz,
-                    goal: Stage1Goal::SumRate,
-                    no_common: false,
-                    max_iters: 8,
-                    rel_tol: 0.0,
-                    optimistic,
-                }
-                .run(
-                    x0,
-                    Some(start),
-                    &mut Resolver::new(Stage1Settings::default().socp_solver),
-                    to_watts,
-                    score,
-                )
-                .unwrap();
+                let no_fake = |_: usize, _: f64| None;
+                let Scripted {
+                    run,
+                    start,
+                    inst,
+                    design: d,
+                    ..
+                } = scripted_run((model, seed), None, optimistic, (8, 0.0), no_fake);
                 // A minorant run solves at most max_iters SOCPs (an optimistic one may add
                 // the fallback of its last step).
                 if !optimistic {
@@ -1125,6 +1113,9 @@ mod tests {
                     assert!(s > prev, "{model} seed {seed}: {s} ≤ {prev}");
                     prev = s;
                 }
+                let cx = &crate::Context::new(&inst).unwrap();
+                let h = effective_channels(&inst, &d.theta);
+                let streams = d.streams();
                 let refs: Vec<&CVec> = run
                     .best
                     .as_ref()
