@@ -22,14 +22,29 @@ fn stage3_gradient_under_the_vector_error_model() {
     gradient_check(ErrorModel::Vector);
 }
 
+/// Without an EH target (Ψ = 0) the EH slack is the constant 1 and takes no part.
+#[test]
+fn stage3_gradient_without_an_eh_target() {
+    gradient_check_at(ErrorModel::Covariance, false);
+}
+
 fn gradient_check(model: ErrorModel) {
+    gradient_check_at(model, true);
+}
+
+fn gradient_check_at(model: ErrorModel, eh_target: bool) {
     let mut cfg = ScenarioConfig::preset(Preset::Default);
     cfg.csi_error_ratio = 0.05;
     cfg.design.error_model = model;
     // A QoS target above some users' private rates, so deficits enter the cost.
     cfg.r_min_mbps = 1.0;
     let s = cfg.validate().unwrap();
-    let inst = s.realize(3, 0).instance;
+    let mut inst = s.realize(3, 0).instance;
+    if !eh_target {
+        let mut p = *inst.params();
+        p.eh.threshold_w = 0.0;
+        inst = inst.with_params(p).unwrap();
+    }
     let cx = &bdris_system::Context::new(&inst).unwrap();
     let k = inst.k();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
@@ -144,22 +159,41 @@ fn stage3_cost_against_the_evaluator_under_the_vector_error_model() {
 /// test): the implicit form's β*(Θ) is then far from the β = 1 it takes without EH.
 #[test]
 fn stage3_cost_against_the_evaluator_where_eh_binds() {
-    cost_against_the_evaluator_at(ErrorModel::Covariance, Some(-156.0));
+    cost_against_the_evaluator_at(ErrorModel::Covariance, EhTarget::Dbm(-156.0));
+}
+
+/// And without an EH target (Ψ = 0), where the EH slack is the constant 1.
+#[test]
+fn stage3_cost_against_the_evaluator_without_an_eh_target() {
+    cost_against_the_evaluator_at(ErrorModel::Covariance, EhTarget::Off);
+}
+
+/// The EH threshold of a check: the preset's, another one, or none (Ψ = 0).
+#[derive(Clone, Copy, Debug)]
+enum EhTarget {
+    Preset,
+    Dbm(f64),
+    Off,
 }
 
 fn cost_against_the_evaluator(model: ErrorModel) {
-    cost_against_the_evaluator_at(model, None);
+    cost_against_the_evaluator_at(model, EhTarget::Preset);
 }
 
-fn cost_against_the_evaluator_at(model: ErrorModel, threshold_dbm: Option<f64>) {
+fn cost_against_the_evaluator_at(model: ErrorModel, eh: EhTarget) {
     use bdris_system::{AoSettings, Effort, Outcome, solve};
     let mut cfg = ScenarioConfig::preset(Preset::Default);
     cfg.design.error_model = model;
-    if let Some(t) = threshold_dbm {
+    if let EhTarget::Dbm(t) = eh {
         cfg.eh.threshold_dbm = t;
     }
     let s = cfg.validate().unwrap();
-    let inst = s.realize(2, 0).instance;
+    let mut inst = s.realize(2, 0).instance;
+    if let EhTarget::Off = eh {
+        let mut p = *inst.params();
+        p.eh.threshold_w = 0.0;
+        inst = inst.with_params(p).unwrap();
+    }
     let cx = &bdris_system::Context::new(&inst).unwrap();
     // The design of the SDR engine: the SOCP engine's design of this seed keeps private
     // streams whose worst-case useful power is barely positive (rates ~1e-6 to 1e-5
@@ -174,7 +208,7 @@ fn cost_against_the_evaluator_at(model: ErrorModel, threshold_dbm: Option<f64>) 
     let d = &sol.design;
     let streams = d.streams();
     let sum_rate = sol.evaluation.sum_rate_bps_hz;
-    if threshold_dbm.is_some() {
+    if let EhTarget::Dbm(_) = eh {
         assert!(
             d.beta.iter().all(|&b| b < 0.995),
             "β = {:?}: EH binds",
