@@ -596,6 +596,52 @@ mod tests {
     use crate::eval::evaluate;
     use bdris_channel::{Preset, ScenarioConfig};
 
+    /// J = +∞ outside the feasible set, whichever constraint fails alone, and whichever
+    /// user: the common stream short of the QoS deficits (R_min = 50 bit/s/Hz) with EH met,
+    /// EH short for every user (a threshold of 0.9 of the harvester's maximum) with no QoS
+    /// target, both β forms; EH short for the last user only (its β = 1) in the fixed form
+    /// (the implicit one takes β*(Θ), which meets it). Finite with both met: the Θ = I start
+    /// with β = 0.5, feasible for the preset without a QoS target.
+    #[test]
+    fn the_cost_is_infinite_outside_the_feasible_set() {
+        use BetaMode::{Fixed, Implicit};
+        let s = ScenarioConfig::preset(Preset::Default).validate().unwrap();
+        let inst = s.realize(4, 0).instance;
+        let mut d = initial_design(&inst, CMat::identity(inst.l(), inst.l()));
+        d.beta = vec![0.5; inst.m()];
+        let mut last_off = d.beta.clone();
+        last_off[inst.m() - 1] = 1.0;
+        let streams = d.streams();
+        let mut qos = *inst.params();
+        qos.r_min_bps_hz = 50.0;
+        let mut eh = *inst.params();
+        eh.r_min_bps_hz = 0.0;
+        eh.eh.threshold_w = 0.9 * eh.eh.c_max_w;
+        let mut met = *inst.params();
+        met.r_min_bps_hz = 0.0;
+        let both: &[BetaMode] = &[Fixed, Implicit];
+        let cases = [
+            (qos, &d.beta, both, false),
+            (eh, &d.beta, both, false),
+            (met, &last_off, &[Fixed][..], false),
+            (met, &d.beta, both, true),
+        ];
+        for (params, beta, modes, finite) in cases {
+            let inst = inst.with_params(params).unwrap();
+            let cx = &Context::new(&inst).unwrap();
+            for &mode in modes {
+                let j = ThetaCost::new(cx, &streams, beta, mode).cost(&d.theta);
+                let what = (params.r_min_bps_hz, params.eh.threshold_w, beta, mode);
+                if finite {
+                    assert!(evaluate(&inst, &d).unwrap().feasible);
+                    assert!(j.is_finite(), "{what:?}: {j}");
+                } else {
+                    assert_eq!(j, f64::INFINITY, "{what:?}");
+                }
+            }
+        }
+    }
+
     /// A private stream orthogonal to its user's channel has worst-case useful power
     /// −δ²‖v‖² < 0: the evaluator rejects the design until the stream is switched off.
     #[test]
