@@ -522,6 +522,27 @@ fn rows_left_out(eh_rows: &[bool], psi: f64) -> bool {
     psi > 0.0 && eh_rows.iter().any(|&r| !r)
 }
 
+/// Precoders (watts scale) in the step's units: total power P_max becomes 1.
+fn in_solver_units(streams: &[CVec], p_max_w: f64) -> Vec<CVec> {
+    let unit = C64::new((1.0 / p_max_w).sqrt(), 0.0);
+    streams.iter().map(|v| v * unit).collect()
+}
+
+/// A step's precoders (solver units) back in watts, rescaled to total power P_max, the
+/// common stream zeroed when `no_common` (a zero solution stays zero).
+fn in_watts(x: &[CVec], p_max_w: f64, no_common: bool) -> Vec<CVec> {
+    let mut c: Vec<CVec> = x.to_vec();
+    if no_common {
+        c[0].fill(C64::new(0.0, 0.0));
+    }
+    let tot: f64 = c.iter().map(|v| v.norm_squared()).sum();
+    if tot > 0.0 {
+        let k = C64::new(p_max_w.sqrt(), 0.0) / C64::new(tot.sqrt(), 0.0);
+        c.iter_mut().for_each(|v| *v *= k);
+    }
+    c
+}
+
 /// Stage 1 on the SOCP engine (`crate::stage1_socp`): SCA on the rank-one precoders
 /// from the current ones; every accepted step is feasible and better by the exact
 /// evaluator.
@@ -539,22 +560,9 @@ pub(crate) fn stage1_vectors(
     let inst = cx.inst();
     let p = inst.params();
     let sc = scale(cx, h, beta);
-    let unit = C64::new((1.0 / p.p_max_w).sqrt(), 0.0);
-    let full = C64::new(p.p_max_w.sqrt(), 0.0);
-    let x0: Vec<CVec> = streams.iter().map(|v| v * unit).collect();
+    let x0 = in_solver_units(streams, p.p_max_w);
     let current = judge(cx, h, beta, goal, settings.no_common, streams);
-    let to_watts = |x: &[CVec]| -> Vec<CVec> {
-        let mut c: Vec<CVec> = x.to_vec();
-        if settings.no_common {
-            c[0].fill(C64::new(0.0, 0.0));
-        }
-        let tot: f64 = c.iter().map(|v| v.norm_squared()).sum();
-        if tot > 0.0 {
-            let k = full / C64::new(tot.sqrt(), 0.0);
-            c.iter_mut().for_each(|v| *v *= k);
-        }
-        c
-    };
+    let to_watts = |x: &[CVec]| in_watts(x, p.p_max_w, settings.no_common);
     let mut resolver = Resolver::new(settings.socp_solver.clone());
     let sca = crate::stage1_socp::VectorSca {
         sc: &sc,
@@ -637,8 +645,7 @@ mod tests {
         let h = effective_channels(inst, &d.theta);
         let p = inst.params();
         let sc = scale(cx, &h, &d.beta);
-        let unit = C64::new(p.p_max_w.sqrt(), 0.0);
-        let x0: Vec<CVec> = d.streams().iter().map(|v| v / unit).collect();
+        let x0 = in_solver_units(&d.streams(), p.p_max_w);
         let pt = Point::new(&sc, &x0);
         let rows = vec![true; inst.m()];
         let mut resolver = Resolver::new(Stage1Settings::default().socp_solver);
@@ -654,9 +661,8 @@ mod tests {
             &mut resolver,
         )
         .unwrap();
-        let tot: f64 = next.iter().map(|v| v.norm_squared()).sum::<f64>().sqrt();
         let mut cand = d.clone();
-        cand.set_streams(next.iter().map(|v| v * (unit / tot)).collect());
+        cand.set_streams(in_watts(&next, p.p_max_w, no_common));
         (crate::evaluate(inst, &cand).unwrap(), objective)
     }
 
@@ -740,8 +746,7 @@ mod tests {
         let cx = &crate::Context::new(&inst).unwrap();
         let h = effective_channels(&inst, &d.theta);
         let sc = scale(cx, &h, &d.beta);
-        let unit = C64::new(inst.params().p_max_w.sqrt(), 0.0);
-        let x0: Vec<CVec> = d.streams().iter().map(|v| v / unit).collect();
+        let x0 = in_solver_units(&d.streams(), inst.params().p_max_w);
         (inst, d, sc, x0)
     }
 
@@ -831,9 +836,9 @@ mod tests {
         if let Some(psi) = psi {
             sc.psi = psi;
         }
-        let unit = C64::new(inst.params().p_max_w.sqrt(), 0.0);
+        let p_max = inst.params().p_max_w;
         let streams = d.streams();
-        let x0: Vec<CVec> = streams.iter().map(|v| v / unit).collect();
+        let x0 = in_solver_units(&streams, p_max);
         let exact = |c: &[CVec]| judge(cx, &h, &d.beta, Stage1Goal::SumRate, false, c);
         let start = exact(&streams).expect("the AO's design is feasible");
         let calls = std::cell::Cell::new(0);
@@ -842,10 +847,7 @@ mod tests {
             calls.set(n + 1);
             fake(n, start).unwrap_or_else(|| exact(c))
         };
-        let to_watts = |x: &[CVec]| {
-            let tot: f64 = x.iter().map(|v| v.norm_squared()).sum::<f64>().sqrt();
-            x.iter().map(|v| v * (unit / tot)).collect::<Vec<_>>()
-        };
+        let to_watts = |x: &[CVec]| in_watts(x, p_max, false);
         let run = VectorSca {
             sc: &sc,
             beta: &d.beta,

@@ -629,11 +629,11 @@ mod tests {
         for (params, beta, modes, finite) in cases {
             let inst = inst.with_params(params).unwrap();
             let cx = &Context::new(&inst).unwrap();
+            assert!(!finite || evaluate(&inst, &d).unwrap().feasible);
             for &mode in modes {
                 let j = ThetaCost::new(cx, &streams, beta, mode).cost(&d.theta);
                 let what = (params.r_min_bps_hz, params.eh.threshold_w, beta, mode);
                 if finite {
-                    assert!(evaluate(&inst, &d).unwrap().feasible);
                     assert!(j.is_finite(), "{what:?}: {j}");
                 } else {
                     assert_eq!(j, f64::INFINITY, "{what:?}");
