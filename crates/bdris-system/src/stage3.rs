@@ -643,7 +643,8 @@ mod tests {
     }
 
     /// A private stream orthogonal to its user's channel has worst-case useful power
-    /// −δ²‖v‖² < 0: the evaluator rejects the design until the stream is switched off.
+    /// −δ²‖v‖² < 0: the evaluator rejects the design until the stream is switched off;
+    /// switching off again changes and counts nothing.
     #[test]
     fn dead_private_streams_are_switched_off() {
         let s = ScenarioConfig::preset(Preset::Default).validate().unwrap();
@@ -662,5 +663,9 @@ mod tests {
         assert_eq!(&d.v[1..], &others[..], "live streams are untouched");
         let after = evaluate(&inst, &d).unwrap();
         assert!(after.checks.signal_terms_nonneg && after.users[0].r_private == 0.0);
+        // A stream already off has useful power 0, not below: it is not counted again.
+        let off = d.clone();
+        assert_eq!(switch_off_dead_private_streams(&inst, &h, &mut d), 0);
+        assert_eq!(d, off);
     }
 }
