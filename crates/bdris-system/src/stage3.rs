@@ -642,6 +642,57 @@ mod tests {
         }
     }
 
+    /// The work a step reports is its CG runs': with both β forms, the sum of what each
+    /// form's own step from the same design reports (iterations and cost evaluations),
+    /// each run within the iteration cap. The preset's seed 4 without a QoS target, from
+    /// Θ = I with β = 0.5 (feasible, so CG runs in both forms).
+    #[test]
+    fn a_step_with_both_forms_reports_the_work_of_each() {
+        let s = ScenarioConfig::preset(Preset::Default).validate().unwrap();
+        let inst = s.realize(4, 0).instance;
+        let mut p = *inst.params();
+        p.r_min_bps_hz = 0.0;
+        let inst = inst.with_params(p).unwrap();
+        let cx = &Context::new(&inst).unwrap();
+        let mut d0 = initial_design(&inst, CMat::identity(inst.l(), inst.l()));
+        d0.beta = vec![0.5; inst.m()];
+        let ev0 = evaluate(&inst, &d0).unwrap();
+        assert!(ev0.feasible);
+        let settings = Stage3Settings::default();
+        let run = |mode| {
+            let (mut d, mut ev) = (d0.clone(), ev0.clone());
+            step(
+                cx,
+                &mut d,
+                &mut ev,
+                Architecture::FullyConnected,
+                mode,
+                &settings,
+            )
+            .unwrap()
+        };
+        let fixed = run(BetaMode::Fixed);
+        let implicit = run(BetaMode::Implicit);
+        let both = run(BetaMode::Both);
+        for one in [&fixed, &implicit] {
+            assert!(
+                one.iterations > 0 && one.iterations <= settings.max_iters,
+                "{one:?}"
+            );
+            // Per iteration at most two line searches (the CG direction, then −grad) of
+            // 30 Armijo trials and one refinement each, and the gradient; one more
+            // iteration's searches where CG stops on a failed one; the start's evaluation.
+            let cap = 1 + (one.iterations + 1) * (2 * 31 + 1);
+            assert!(one.cost_evaluations > one.iterations, "{one:?}");
+            assert!(one.cost_evaluations <= cap, "{one:?}");
+        }
+        assert_eq!(both.iterations, fixed.iterations + implicit.iterations);
+        assert_eq!(
+            both.cost_evaluations,
+            fixed.cost_evaluations + implicit.cost_evaluations
+        );
+    }
+
     /// A private stream orthogonal to its user's channel has worst-case useful power
     /// −δ²‖v‖² < 0: the evaluator rejects the design until the stream is switched off;
     /// switching off again changes and counts nothing.
