@@ -644,7 +644,8 @@ mod tests {
 
     /// The work a step reports is its CG runs': with both β forms, the sum of what each
     /// form's own step from the same design reports (iterations and cost evaluations),
-    /// each run within the iteration cap. The preset's seed 4 without a QoS target, from
+    /// each run within the iteration cap; and it reports an acceptance exactly when the
+    /// design changed (and the sum-rate rose). The preset's seed 4 without a QoS target, from
     /// Θ = I with β = 0.5 (feasible, so CG runs in both forms).
     #[test]
     fn a_step_with_both_forms_reports_the_work_of_each() {
@@ -659,21 +660,26 @@ mod tests {
         let ev0 = evaluate(&inst, &d0).unwrap();
         assert!(ev0.feasible);
         let settings = Stage3Settings::default();
+        // A step reports it accepted a candidate exactly when the design changed.
         let run = |mode| {
             let (mut d, mut ev) = (d0.clone(), ev0.clone());
-            step(
-                cx,
-                &mut d,
-                &mut ev,
-                Architecture::FullyConnected,
-                mode,
-                &settings,
-            )
-            .unwrap()
+            let arch = Architecture::FullyConnected;
+            let out = step(cx, &mut d, &mut ev, arch, mode, &settings).unwrap();
+            assert_eq!(out.accepted, d != d0, "{mode:?}: {out:?}");
+            assert_eq!(
+                out.accepted,
+                ev.sum_rate_bps_hz > ev0.sum_rate_bps_hz,
+                "{mode:?}"
+            );
+            out
         };
         let fixed = run(BetaMode::Fixed);
         let implicit = run(BetaMode::Implicit);
         let both = run(BetaMode::Both);
+        assert!(
+            fixed.accepted && both.accepted,
+            "Stage 3 improves on Θ = I here"
+        );
         for one in [&fixed, &implicit] {
             assert!(
                 one.iterations > 0 && one.iterations <= settings.max_iters,
