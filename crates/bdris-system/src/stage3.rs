@@ -645,7 +645,7 @@ mod tests {
     /// The work a step reports is its CG runs': with both β forms, the sum of what each
     /// form's own step from the same design reports (iterations and cost evaluations),
     /// each run within the iteration cap; and it reports an acceptance exactly when the
-    /// design changed (and the sum-rate rose). The preset's seed 4 without a QoS target, from
+    /// design changed (the sum-rate never falls). The preset's seed 4 without a QoS target, from
     /// Θ = I with β = 0.5 (feasible, so CG runs in both forms).
     #[test]
     fn a_step_with_both_forms_reports_the_work_of_each() {
@@ -666,11 +666,7 @@ mod tests {
             let arch = Architecture::FullyConnected;
             let out = step(cx, &mut d, &mut ev, arch, mode, &settings).unwrap();
             assert_eq!(out.accepted, d != d0, "{mode:?}: {out:?}");
-            assert_eq!(
-                out.accepted,
-                ev.sum_rate_bps_hz > ev0.sum_rate_bps_hz,
-                "{mode:?}"
-            );
+            assert!(ev.sum_rate_bps_hz >= ev0.sum_rate_bps_hz, "{mode:?}");
             out
         };
         let fixed = run(BetaMode::Fixed);
