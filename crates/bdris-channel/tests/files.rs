@@ -29,10 +29,17 @@ fn instance_json_round_trip_is_exact() {
 fn reads_the_cross_check_instances() {
     // The cross-check vectors of the workspace's tests/data (a missing file fails).
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data");
-    for n in [201, 202, 203] {
+    // 201–203: 30 dBm, K = 3; 204 (where EH binds): 47 dBm, K = 4.
+    for (n, k, p_max_w) in [
+        (201, 3, 1.0),
+        (202, 3, 1.0),
+        (203, 3, 1.0),
+        (204, 4, 50.118),
+    ] {
         let inst = Instance::load(dir.join(format!("instance-{n}.json"))).unwrap();
-        assert_eq!((inst.k(), inst.l(), inst.m()), (3, 30, 4));
-        assert_eq!(inst.params().p_max_w, 1.0);
+        assert_eq!((inst.k(), inst.l(), inst.m()), (k, 30, 4));
+        let p = inst.params().p_max_w;
+        assert!((p - p_max_w).abs() <= 1e-3, "instance {n}: P_max {p} W");
         // Round trip of a file written by another tool.
         assert_eq!(
             Instance::from_json_str(&inst.to_json_string(), "mem").unwrap(),

@@ -119,17 +119,23 @@ pub fn eh_phase_one(
     let w = model.hermitian_psd(k);
     let t = model.scalar();
     model.constrain_le(w.trace_identity(), 1.0)?;
+    // Every row relative to Ψ (t, the smallest ratio received / Ψ, is O(1)): in solver
+    // units a watt-scale Ψ is 1e8 or more, where Clarabel fails numerically on the raw
+    // rows. The channels and error radii scale by √(1/Ψ), the received powers by 1/Ψ.
+    let unit = if sc.psi > 0.0 { 1.0 / sc.psi } else { 1.0 };
+    let root = unit.sqrt();
     for (u, a) in sc.minus.iter().enumerate() {
         let worst = if sc.vector {
             // The exact worst case over the error ball; equal to the evaluator's per-term
             // bound for the rank-one (common-stream only) precoders extracted below.
             let su = model.scalar();
-            worst_case_quadratic_ge(&mut model, &w, &sc.hs[u], sc.delta[u], su)?;
+            let hu = &sc.hs[u] * C64::new(root, 0.0);
+            worst_case_quadratic_ge(&mut model, &w, &hu, sc.delta[u] * root, su)?;
             Affine::from(su)
         } else {
-            w.trace(a)
+            w.trace(a) * unit
         };
-        model.constrain_ge(worst + sc.noise, Affine::term(t, sc.psi))?;
+        model.constrain_ge(worst + sc.noise * unit, Affine::term(t, sc.psi * unit))?;
     }
     model.maximize(t)?;
     let sol = model.solve(&settings.solver)?;
@@ -173,4 +179,64 @@ pub fn eh_phase_one(
     let mut streams = vec![best];
     streams.extend((0..inst.m()).map(|_| CVec::zeros(k)));
     Ok((streams, best_ratio))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use bdris_channel::ScenarioConfig;
+
+    /// The EH phase one where Ψ is watt-scale (the paper's harvester and ϑ = −28 dBm:
+    /// Ψ = 2.2e-3 W, 1e8 in solver units; users 1.5–3.5 m from a 46 dBm BS), under each
+    /// error model: it solves (its rows relative to Ψ; on the raw rows Clarabel stopped
+    /// with a numerical error here under covariance errors, and on instance 204 of
+    /// tests/data under vector ones: tests/solver.rs), with the common stream at full power, and its
+    /// ratio is the smallest worst-case received power / Ψ of that stream (closed forms:
+    /// |hᴴv|² − δ²‖v‖² for covariance errors, (|hᴴv| − δ‖v‖)² for vector ones), below
+    /// every user's single-user bound.
+    #[test]
+    fn the_eh_phase_one_solves_where_psi_is_watt_scale() {
+        let base = "preset = \"paper\"\np_max_dbm = 46.0\n[geometry]\nris = [3.0, 2.0, 0.0]\n\
+                    user_center = [2.5, 0.0, 0.0]\nuser_radius = 1.0\n";
+        for (vector, design) in [(false, ""), (true, "[design]\nerror_model = \"vector\"\n")] {
+            let text = format!("{base}{design}");
+            let s = ScenarioConfig::from_toml_str(&text, "test")
+                .unwrap()
+                .validate()
+                .unwrap();
+            let inst = s.realize(1, 0).instance;
+            let cx = Context::new(&inst).unwrap();
+            assert!(cx.psi() > 2e-3);
+            let h = cx.channels(&crate::CMat::identity(inst.l(), inst.l()));
+            let mut rng = <rand_chacha::ChaCha20Rng as rand::SeedableRng>::seed_from_u64(1);
+            let (streams, ratio) =
+                eh_phase_one(&cx, &h, &Stage1Settings::default(), &mut rng).unwrap();
+            let p = inst.params();
+            assert!((streams[0].norm_squared() - p.p_max_w).abs() <= 1e-9 * p.p_max_w);
+            assert!(streams[1..].iter().all(|v| v.norm() == 0.0));
+            let v = &streams[0];
+            let received = |hu: &CVec| {
+                let d2 = p.csi_error_ratio * hu.norm_squared();
+                let worst = if vector {
+                    (hu.dotc(v).norm() - (d2 * v.norm_squared()).sqrt())
+                        .max(0.0)
+                        .powi(2)
+                } else {
+                    hu.dotc(v).norm_sqr() - d2 * v.norm_squared()
+                };
+                worst + p.noise_w
+            };
+            let smallest = h.iter().map(received).fold(f64::INFINITY, f64::min) / cx.psi();
+            let what = format!("vector errors {vector}");
+            assert!(
+                (ratio - smallest).abs() <= 1e-9 * smallest,
+                "{what}: {ratio} vs {smallest}"
+            );
+            for hu in &h {
+                let bound = p.p_max_w * hu.norm_squared() + p.noise_w;
+                assert!(ratio * cx.psi() <= bound * (1.0 + 1e-12), "{what}");
+            }
+            assert!(ratio > 0.0 && ratio < 1.0, "{what}: {ratio}");
+        }
+    }
 }

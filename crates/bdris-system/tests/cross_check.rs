@@ -40,10 +40,16 @@ fn close_relative(ours: f64, theirs: f64, what: &str) {
 /// The fields of a user's evaluation in watts (or W-scale channel gains).
 const WATT_SCALE: [&str; 5] = ["delta2", "gain_h2", "rf_in_w", "eh_rf_w", "psi_w"];
 
+/// The cross-check instances: 201–203 with the independent implementation's solutions,
+/// where EH barely binds (ϑ = −160 dBm, Ψ ≈ 1.7e-11 W, β ≈ 0.98); 204 with a bdris
+/// design, where it binds hard (the paper's harvester and ϑ = −28 dBm: Ψ = 2.2e-3 W,
+/// β from 0.05 to 0.77, every user harvesting exactly Ψ).
+const CROSS_CHECKS: [u32; 4] = [201, 202, 203, 204];
+
 #[test]
 fn evaluator_matches_the_independent_implementation() {
     let dir = testdata();
-    for n in [201, 202, 203] {
+    for n in CROSS_CHECKS {
         let inst = Instance::load(dir.join(format!("instance-{n}.json"))).unwrap();
         let design = Design::load(dir.join(format!("solution-{n}.json")), &inst).unwrap();
         let ev = evaluate(&inst, &design).unwrap();
@@ -93,6 +99,19 @@ fn evaluator_matches_the_independent_implementation() {
                     "instance {n} slack {key}[{i}]"
                 );
             }
+        }
+        // The EH slacks relative to Ψ: where EH binds they are rounding in both.
+        for (i, x) in theirs["slack"]["eh_rel"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .enumerate()
+        {
+            let mine = ours["slack"]["eh_rel"][i].as_f64().unwrap();
+            assert!(
+                (mine - x.as_f64().unwrap()).abs() < 1e-9,
+                "instance {n} slack eh_rel[{i}]: ours {mine:e}, theirs {x}"
+            );
         }
         for (key, val) in theirs["checks"].as_object().unwrap() {
             assert_eq!(

@@ -185,6 +185,39 @@ fn reaches_the_cross_check_solutions_within_five_percent() {
     }
 }
 
+/// Where EH binds hard (instance 204 of tests/data: the paper's harvester and ϑ = −28 dBm,
+/// so Ψ = 2.2e-3 W, at 47 dBm): the default solve is feasible, every user harvests
+/// exactly Ψ (1e-9 relative: Stage 2 lowers β until EH binds), and the sum-rate is the
+/// file's design's (bdris's own, 30.88 bit/s/Hz) within 5 %; the vector-error design is
+/// feasible too. In solver units Ψ is 1e8 there, and the EH phase one failed in Clarabel
+/// under vector errors until its rows were taken relative to Ψ.
+#[test]
+fn solves_the_instance_where_eh_binds() {
+    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/data");
+    let inst = Instance::load(dir.join("instance-204.json")).unwrap();
+    let file = Design::load(dir.join("solution-204.json"), &inst).unwrap();
+    let reference = evaluate(&inst, &file).unwrap().sum_rate_bps_hz;
+    let s = solved(&inst, &AoSettings::default());
+    assert!(s.evaluation.feasible);
+    for (m, u) in s.evaluation.users.iter().enumerate() {
+        assert!(
+            (u.eh_rf_w - u.psi_w).abs() <= 1e-9 * u.psi_w && u.beta < 1.0,
+            "user {m}: harvests {} W for Ψ = {} W (β = {})",
+            u.eh_rf_w,
+            u.psi_w,
+            u.beta
+        );
+    }
+    let ours = s.evaluation.sum_rate_bps_hz;
+    assert!(ours >= 0.95 * reference, "{ours} vs {reference}");
+    // Under vector errors too (the EH phase one's S-procedure rows relative to Ψ as well:
+    // on the raw ones Clarabel made no progress).
+    let mut p = *inst.params();
+    p.set("design.error_model", "vector").unwrap();
+    let vector = solved(&inst.with_params(p).unwrap(), &AoSettings::default());
+    assert!(vector.evaluation.feasible);
+}
+
 #[test]
 fn bad_inputs_are_typed_errors() {
     let inst = default_instance(1);
