@@ -54,7 +54,8 @@ pub struct SolveArgs {
     pub stage1: Option<String>,
     /// How β enters Stage 3: `implicit` (β = β*(Θ)), `fixed` (the paper's) or `both`
     /// (each step runs both and keeps the better). Default: the effort's (fast: implicit,
-    /// otherwise fixed).
+    /// otherwise fixed). Where EH binds hard (β well below 1 for every user) the fixed
+    /// form can stall, and `implicit` or `both` usually do better (docs/quality.md).
     #[arg(long)]
     pub beta_mode: Option<String>,
     /// What the CSI error bound bounds, and so what the design is robust to:
