@@ -190,10 +190,10 @@ mod tests {
     /// Ψ = 2.2e-3 W, 1e8 in solver units; users 1.5–3.5 m from a 46 dBm BS), under each
     /// error model: it solves (its rows relative to Ψ; on the raw rows Clarabel stopped
     /// with a numerical error here under covariance errors, and on instance 204 of
-    /// tests/data under vector ones: tests/solver.rs), with the common stream at full power, and its
-    /// ratio is the smallest worst-case received power / Ψ of that stream (closed forms:
-    /// |hᴴv|² − δ²‖v‖² for covariance errors, (|hᴴv| − δ‖v‖)² for vector ones), below
-    /// every user's single-user bound.
+    /// tests/data under vector ones: tests/solver.rs), with the common stream at full
+    /// power, and its ratio is the smallest worst-case received power / Ψ of that stream
+    /// (closed forms: |hᴴv|² − δ²‖v‖² for covariance errors, (|hᴴv| − δ‖v‖)² for vector
+    /// ones), below every user's single-user bound.
     #[test]
     fn the_eh_phase_one_solves_where_psi_is_watt_scale() {
         let base = "preset = \"paper\"\np_max_dbm = 46.0\n[geometry]\nris = [3.0, 2.0, 0.0]\n\

@@ -645,8 +645,8 @@ mod tests {
     /// The work a step reports is its CG runs': with both β forms, the sum of what each
     /// form's own step from the same design reports (iterations and cost evaluations),
     /// each run within the iteration cap; and it reports an acceptance exactly when the
-    /// design changed (the sum-rate never falls). The preset's seed 4 without a QoS target, from
-    /// Θ = I with β = 0.5 (feasible, so CG runs in both forms).
+    /// design changed (the sum-rate never falls). The preset's seed 4 without a QoS
+    /// target, from Θ = I with β = 0.5 (feasible, so CG runs in both forms).
     #[test]
     fn a_step_with_both_forms_reports_the_work_of_each() {
         let s = ScenarioConfig::preset(Preset::Default).validate().unwrap();
