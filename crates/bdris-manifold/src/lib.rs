@@ -15,6 +15,8 @@
 //! - [`BlockDiagonalUnitary`]: block-diagonal with unitary blocks (group-connected BD-RIS);
 //! - [`SymmetricUnitary`]: Θ Θᴴ = I and Θ = Θᵀ (reciprocal fully-connected BD-RIS: the
 //!   scattering matrix of a lossless reciprocal network);
+//! - [`SymmetricUnitaryLie`]: the same set with tangent vectors in Lie-algebra
+//!   coordinates (transport is free), the faster one for large n;
 //! - [`GraphConnected`]: Θ(X) = (I + jX)⁻¹(I − jX) with X real symmetric on a [`Graph`]
 //!   (tree-, forest-, band-, stem-connected reciprocal BD-RIS), optimized in X; on
 //!   sparse graphs through a sparse LDLᵀ of I + jX, so a step costs O(n²) rather than
@@ -77,6 +79,7 @@ mod problem;
 mod solver;
 mod stiefel;
 mod symmetric;
+mod symmetric_lie;
 mod tangent;
 mod unitary;
 mod unitary_lie;
@@ -93,6 +96,7 @@ pub use problem::{FnProblem, Problem, ProductForm};
 pub use solver::{BetaRule, ConjugateGradient, Report, Settings, SteepestDescent, StopReason};
 pub use stiefel::Stiefel;
 pub use symmetric::SymmetricUnitary;
+pub use symmetric_lie::SymmetricUnitaryLie;
 pub use unitary::Unitary;
 pub use unitary_lie::UnitaryLie;
 

@@ -53,6 +53,10 @@ fn dim_is_the_rank_of_the_tangent_projection() {
         ),
         (Box::new(SymmetricUnitary::new(4)), "symmetric"),
         (
+            Box::new(SymmetricUnitaryLie::new(4)),
+            "symmetric, Lie coordinates",
+        ),
+        (
             Box::new(SymmetricUnitary::block_diagonal(6, 2).unwrap()),
             "symmetric blocks of 2",
         ),
@@ -61,7 +65,7 @@ fn dim_is_the_rank_of_the_tangent_projection() {
             "path graph",
         ),
     ];
-    let expected = [16, 16, 16, 9, 4, 4, 18, 14, 10, 9, 9];
+    let expected = [16, 16, 16, 9, 4, 4, 18, 14, 10, 10, 9, 9];
     for ((m, name), want) in manifolds.iter().zip(expected) {
         assert_eq!(m.dim(), want, "{name}: dim");
         for seed in 0..3 {

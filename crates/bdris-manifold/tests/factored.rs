@@ -58,6 +58,7 @@ fn manifold_of(kind: u8, n: usize) -> Box<dyn Manifold> {
         4 => Box::new(UnitaryLie::new(n)),
         6 => Box::new(SymmetricUnitary::new(n)),
         7 => Box::new(GraphConnected::new(Graph::band(n, 2).unwrap())),
+        8 => Box::new(SymmetricUnitaryLie::new(n)),
         _ => {
             let g = (1..=4).rev().find(|g| n % g == 0).unwrap();
             Box::new(BlockDiagonalUnitary::uniform(n, g))
@@ -189,7 +190,7 @@ proptest! {
     /// relative: both are a few products of O(1) entries), on every manifold and on
     /// St(n, p) with p < n.
     #[test]
-    fn factored_gradients_are_the_projection(kind in 0u8..6, n in 1usize..=24, r in 1usize..=4, pfrac in 0.0f64..1.0, seed in 0u64..1000) {
+    fn factored_gradients_are_the_projection(kind in prop::sample::select(vec![0u8, 1, 2, 3, 4, 5, 8]), n in 1usize..=24, r in 1usize..=4, pfrac in 0.0f64..1.0, seed in 0u64..1000) {
         let mut rng = rng(seed);
         let m: Box<dyn Manifold> = if kind == 5 {
             let p = 1 + ((n - 1) as f64 * pfrac) as usize;
@@ -211,7 +212,7 @@ proptest! {
     /// ⟨ξ, T(old)⟩ without the transport equals the transported inner product, and the
     /// trait's default computes the latter.
     #[test]
-    fn polak_ribiere_inner_products_need_no_transport(kind in 0u8..7, n in 1usize..=24, t in 0.0f64..2.0, seed in 0u64..1000) {
+    fn polak_ribiere_inner_products_need_no_transport(kind in prop::sample::select(vec![0u8, 1, 2, 3, 4, 5, 6, 8]), n in 1usize..=24, t in 0.0f64..2.0, seed in 0u64..1000) {
         let mut rng = rng(seed);
         let m: Box<dyn Manifold> = if kind == 5 { Box::new(Defaults(Unitary::new(n))) } else { manifold_of(kind, n) };
         let x = m.random_point(&mut rng);
@@ -225,10 +226,10 @@ proptest! {
     }
 
     /// Where a curve offers the product R_x(tξ)·B (U(n) in both tangent conventions, the
-    /// complex circle, the symmetric unitaries, a band's Cayley chart), it is the formed
+    /// complex circle, the symmetric unitaries in both, a band's Cayley chart), it is the formed
     /// point times B (1e-12·n), and the formed point is the retraction's.
     #[test]
-    fn curve_products_are_the_point_times_b(kind in prop::sample::select(vec![0u8, 2, 4, 6, 7]), n in 1usize..=40, r in 1usize..=4, t in 0.0f64..10.0, seed in 0u64..1000) {
+    fn curve_products_are_the_point_times_b(kind in prop::sample::select(vec![0u8, 2, 4, 6, 7, 8]), n in 1usize..=40, r in 1usize..=4, t in 0.0f64..10.0, seed in 0u64..1000) {
         let mut rng = rng(seed);
         let m = manifold_of(kind, n);
         let x = m.random_point(&mut rng);
@@ -248,7 +249,7 @@ proptest! {
     /// The Armijo search through the factored cost never returns a higher cost, and the
     /// point it returns has the cost it reports.
     #[test]
-    fn factored_armijo_never_increases_the_cost(kind in 0u8..5, n in 2usize..=16, t0 in 1e-6f64..100.0, seed in 0u64..1000) {
+    fn factored_armijo_never_increases_the_cost(kind in prop::sample::select(vec![0u8, 1, 2, 3, 4, 8]), n in 2usize..=16, t0 in 1e-6f64..100.0, seed in 0u64..1000) {
         let m = manifold_of(kind, n);
         let mut rng = rng(seed);
         let mut p = Factored::new(SingleUser::random(&mut rng, n));

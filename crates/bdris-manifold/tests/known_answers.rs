@@ -78,8 +78,8 @@ fn single_user_bound_on_unitary_group() {
 #[test]
 fn single_user_bound_on_symmetric_unitaries() {
     for (i, n) in [1usize, 2, 8, 32].into_iter().enumerate() {
-        let m = SymmetricUnitary::new(n);
         let seeds = (300 + i as u64, 31 + i as u64);
+        let m = SymmetricUnitary::new(n);
         let rep = reaches(
             &m,
             n,
@@ -88,6 +88,16 @@ fn single_user_bound_on_symmetric_unitaries() {
             (REL, 1e-12 * n as f64),
         );
         assert_eq!(rep.x, rep.x.transpose(), "n = {n}");
+        // The same set with Lie-algebra tangents (another transport, the same optimum).
+        let m = SymmetricUnitaryLie::new(n);
+        let rep = reaches(
+            &m,
+            n,
+            seeds,
+            SingleUser::unitary_bound,
+            (REL, 1e-12 * n as f64),
+        );
+        assert_eq!(rep.x, rep.x.transpose(), "n = {n}, Lie coordinates");
     }
     // Block by block (reciprocal group-connected, groups of 4): the block bound
     // (|f| + Σ_b ‖g_b‖‖h_b‖)², as for unitary blocks.
@@ -312,6 +322,7 @@ fn gradient_checks_pass_on_every_test_cost_and_fail_on_a_wrong_gradient() {
         Box::new(ComplexCircle::new(n)),
         Box::new(BlockDiagonalUnitary::uniform(n, 3)),
         Box::new(SymmetricUnitary::new(n)),
+        Box::new(SymmetricUnitaryLie::new(n)),
         Box::new(GraphConnected::new(Graph::path(n).unwrap())),
         Box::new(GraphConnected::new(Graph::stem(n, 2).unwrap())),
     ];

@@ -129,6 +129,38 @@ proptest! {
     }
 }
 
+/// τ-symmetry of Lie coordinates Ω at a symmetric Θ: ‖Ω − Θ̄ΩᵀΘ‖ (0 for a tangent).
+fn tau_error(x: &CMat, w: &CMat) -> f64 {
+    (w - x.map(|z| z.conj()) * w.transpose() * x).norm()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// The symmetric unitaries in Lie coordinates: a projected Ω is skew-Hermitian,
+    /// τ-symmetric and projects to itself; the retraction is symmetric unitary; and the
+    /// direction is still tangent at the point its curve reaches (the identity transport
+    /// is exact for it), for steps up to 5 (1e-12 relative).
+    #[test]
+    fn symmetric_lie_coordinates(n in 1usize..=32, t in 0.0f64..5.0, seed in 0u64..1000) {
+        let m = SymmetricUnitaryLie::new(n);
+        let mut r = rng(seed);
+        let x = m.random_point(&mut r);
+        let w = m.project(&x, &gaussian_matrix(&mut r, n, n));
+        let scale = 1.0 + w.norm();
+        prop_assert!((&w + w.adjoint()).norm() == 0.0);
+        prop_assert!(tau_error(&x, &w) <= 1e-12 * scale);
+        prop_assert!((m.project(&x, &m.ambient_tangent(&x, &w)) - &w).norm() <= 1e-12 * scale);
+        let xi = m.random_tangent(&x, &mut r);
+        let y = m.retract(&x, &xi, t);
+        prop_assert_eq!(&y, &y.transpose());
+        prop_assert!(m.offmanifold(&y) <= 1e-12 * n as f64);
+        let mut moved = CMat::zeros(n, n);
+        m.transport_into(&y, &xi, &mut moved);
+        prop_assert!(tau_error(&y, &moved) <= 1e-12 * (1.0 + moved.norm()));
+    }
+}
+
 /// n = p = 1, seed 559: a Gaussian draw almost normal to the tangent space, whose
 /// projection's rounding residual a single projection and normalization magnify to
 /// 5e-12; `random_tangent`'s second projection removes it.
