@@ -7,7 +7,7 @@
 use crate::error::SystemError;
 use bdris_manifold::{
     BlockDiagonalUnitary, ComplexCircle, Graph, GraphConnected, Manifold, Retraction,
-    SymmetricUnitary, UnitaryLie,
+    SymmetricUnitary, SymmetricUnitaryLie, UnitaryLie,
 };
 use serde::Serialize;
 
@@ -193,7 +193,7 @@ impl Architecture {
     pub fn manifold(self, l: usize) -> Result<Box<dyn Manifold>, SystemError> {
         Ok(match self {
             Architecture::FullyConnected => Box::new(UnitaryLie::new(l)),
-            Architecture::Reciprocal => Box::new(SymmetricUnitary::try_new(l)?),
+            Architecture::Reciprocal => Box::new(SymmetricUnitaryLie::try_new(l)?),
             Architecture::SingleConnected => Box::new(ComplexCircle::new(l)),
             Architecture::GroupConnected(g)
             | Architecture::GroupReciprocal(g)
