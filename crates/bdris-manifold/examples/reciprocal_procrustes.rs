@@ -6,12 +6,27 @@
 //! `cargo run --release -p bdris-manifold --example reciprocal_procrustes -- 16`
 
 use bdris_manifold::{
-    C64, CMat, ConjugateGradient, FnProblem, Manifold, Settings, SymmetricUnitary, gaussian_matrix,
+    C64, CMat, ConjugateGradient, FnProblem, Manifold, Settings, SymmetricUnitary,
+    SymmetricUnitaryLie, gaussian_matrix,
 };
 use rand::SeedableRng;
 
-/// Solves an n × n instance from a random start; returns the relative gap to the optimum.
+/// Solves an n × n instance from a random start on both representations of the
+/// symmetric unitaries (ambient and Lie-algebra tangents); returns the larger relative
+/// gap to the optimum.
 pub fn run(n: usize) -> f64 {
+    let ambient = run_on(&SymmetricUnitary::new(n), "ambient tangents");
+    let lie = run_on(&SymmetricUnitaryLie::new(n), "Lie-algebra tangents");
+    if ambient.abs() > lie.abs() {
+        ambient
+    } else {
+        lie
+    }
+}
+
+/// One solve on `m` (n × n symmetric unitaries), printed with `what`; the relative gap.
+fn run_on(m: &dyn Manifold, what: &str) -> f64 {
+    let n = m.shape().0;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12);
     let a = gaussian_matrix(&mut rng, n, n);
     // B with orthonormal rows (B Bᴴ = I): the rows of a random unitary.
@@ -25,9 +40,8 @@ pub fn run(n: usize) -> f64 {
         r.norm_squared()
     });
     let cg = ConjugateGradient::default().settings(Settings::default().grad_tol(1e-9));
-    let m = SymmetricUnitary::new(n);
     let report = cg
-        .solve_from_random(&m, &mut problem, &mut rng)
+        .solve_from_random(m, &mut problem, &mut rng)
         .expect("a valid problem");
     let c = &a * b.adjoint();
     let sym = (&c + c.transpose()) * C64::new(0.5, 0.0);
@@ -35,7 +49,7 @@ pub fn run(n: usize) -> f64 {
     let optimum = a.norm_squared() + n as f64 - 2.0 * nuclear;
     let gap = (report.cost - optimum) / optimum.abs().max(1.0);
     println!(
-        "symmetric U({n}) Procrustes: cost {:.12e}, optimum {optimum:.12e}, gap {gap:.1e}, {} iterations ({}), ‖Θ − Θᵀ‖ = {:e}",
+        "symmetric U({n}) Procrustes, {what}: cost {:.12e}, optimum {optimum:.12e}, gap {gap:.1e}, {} iterations ({}), ‖Θ − Θᵀ‖ = {:e}",
         report.cost,
         report.iterations,
         report.stop_reason,
