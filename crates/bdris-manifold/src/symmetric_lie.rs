@@ -278,6 +278,41 @@ mod tests {
         }
     }
 
+    /// The tangency error is the size of what the projection removes: 0 for projected
+    /// coordinates, ‖H‖ for a Hermitian H and ‖A‖ for a skew-Hermitian A with τ(A) = −A
+    /// (both project to 0). Coordinates that are not tangent are retracted as the
+    /// symmetrized polar factor of Θ(I + tΩ). The nearest point and the distance from the
+    /// manifold are [`SymmetricUnitary`]'s (2Θ is 3√n off and Θ its nearest point).
+    #[test]
+    fn tangency_non_tangent_steps_and_the_points_are_the_symmetric_unitaries() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(21);
+        let n = 6;
+        let m = SymmetricUnitaryLie::new(n);
+        let ambient = SymmetricUnitary::new(n);
+        let x = m.random_point(&mut rng);
+        let w = m.project(&x, &gaussian_matrix(&mut rng, n, n));
+        assert!(m.tangency_error(&x, &w) <= 1e-13 * w.norm());
+        let g = gaussian_matrix(&mut rng, n, n);
+        let h = (&g + g.adjoint()) * C64::new(0.5, 0.0);
+        assert!((m.tangency_error(&x, &h) - h.norm()).abs() <= 1e-12 * h.norm());
+        let mut s = (&g - g.adjoint()) * C64::new(0.5, 0.0);
+        let tau = x.map(|z| z.conj()) * s.transpose() * &x;
+        s = (&s - tau) * C64::new(0.5, 0.0);
+        assert!((m.tangency_error(&x, &s) - s.norm()).abs() <= 1e-12 * s.norm());
+        let t = 0.4;
+        let mut want = polar(&x + &x * &g * C64::new(t, 0.0));
+        symmetrize(&mut want);
+        assert!((m.retract(&x, &g, t) - want).norm() <= 1e-12);
+        assert!((m.nearest_point(&x) - &x).norm() <= 1e-13);
+        let twice = &x * C64::new(2.0, 0.0);
+        assert!((m.nearest_point(&twice) - &x).norm() <= 1e-13);
+        assert_eq!(m.nearest_point(&g), ambient.nearest_point(&g));
+        assert!(m.offmanifold(&x) <= 1e-13);
+        let off = m.offmanifold(&twice);
+        assert_eq!(off, ambient.offmanifold(&twice));
+        assert!((off - 3.0 * (n as f64).sqrt()).abs() <= 1e-12, "{off}");
+    }
+
     /// The identity transport is exact for the direction: a tangent Ω at Θ is still
     /// tangent (τ-symmetric) at every point Θ·f(tΩ) of its curve, and the points are
     /// symmetric unitary (n = 8, t up to 3: 1e-12).
