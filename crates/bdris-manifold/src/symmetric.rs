@@ -323,9 +323,9 @@ fn one() -> C64 {
 
 /// U(n)'s polar curve along a symmetric tangent, its points made exactly symmetric
 /// (products with a right factor are U(n)'s: symmetric to rounding).
-struct SymmetricCurve<'a> {
-    inner: UnitaryPolarCurve<'a>,
-    manifold: &'a SymmetricUnitary,
+pub(crate) struct SymmetricCurve<'a> {
+    pub(crate) inner: UnitaryPolarCurve<'a>,
+    pub(crate) manifold: &'a SymmetricUnitary,
 }
 
 impl RetractionCurve for SymmetricCurve<'_> {

@@ -5,7 +5,8 @@ use crate::error::ManifoldError;
 use crate::faer_bridge::{SEQ, view as fref, view_mut as fmut};
 use crate::linalg::{UnitaryPolarCurve, polar, skew_of_factors};
 use crate::manifold::{Manifold, PlainCurve, RetractionCurve};
-use crate::symmetric::{SymmetricUnitary, symmetrize};
+use crate::symmetric::{SymmetricCurve, SymmetricUnitary, symmetrize};
+use crate::unitary_lie::skew_in_place;
 use crate::{C64, CMat};
 use faer::Accum::Replace;
 use faer::linalg::matmul::matmul;
@@ -83,20 +84,7 @@ fn onto_tangent(x: &CMat, w: &mut CMat) {
     matmul(fmut(&mut tau), Replace, fref(&t), fref(x), one, SEQ);
     *w += tau;
     *w *= C64::new(0.5, 0.0);
-    skew_hermitian(w);
-}
-
-/// S ← ½(S − Sᴴ).
-fn skew_hermitian(s: &mut CMat) {
-    let n = s.nrows();
-    for j in 0..n {
-        s[(j, j)].re = 0.0;
-        for i in 0..j {
-            let v = (s[(i, j)] - s[(j, i)].conj()) * 0.5;
-            s[(i, j)] = v;
-            s[(j, i)] = -v.conj();
-        }
-    }
+    skew_in_place(w);
 }
 
 impl Manifold for SymmetricUnitaryLie {
@@ -118,7 +106,7 @@ impl Manifold for SymmetricUnitaryLie {
             C64::new(1.0, 0.0),
             SEQ,
         );
-        skew_hermitian(out);
+        skew_in_place(out);
         onto_tangent(x, out);
     }
 
@@ -126,7 +114,7 @@ impl Manifold for SymmetricUnitaryLie {
     /// Hermitian part and the τ-antisymmetric part of Ω.
     fn tangency_error(&self, x: &CMat, xi: &CMat) -> f64 {
         let mut p = xi.clone();
-        skew_hermitian(&mut p);
+        skew_in_place(&mut p);
         onto_tangent(x, &mut p);
         (xi - p).norm()
     }
@@ -166,7 +154,7 @@ impl Manifold for SymmetricUnitaryLie {
             }
         }
         skew_of_factors(&c, &bb, out);
-        skew_hermitian(out);
+        skew_in_place(out);
     }
 
     fn inner_transported(&self, _x_new: &CMat, xi: &CMat, old: &CMat) -> f64 {
@@ -189,7 +177,12 @@ impl Manifold for SymmetricUnitaryLie {
 
     fn curve<'a>(&'a self, x: &'a CMat, xi: &'a CMat) -> Box<dyn RetractionCurve + 'a> {
         match UnitaryPolarCurve::from_algebra(x, xi) {
-            Some(inner) => Box::new(SymmetricLieCurve { inner }),
+            // The curve of `SymmetricUnitary` (one block): U(n)'s polar curve, made
+            // exactly symmetric.
+            Some(inner) => Box::new(SymmetricCurve {
+                inner,
+                manifold: &self.points,
+            }),
             None => Box::new(PlainCurve {
                 manifold: self,
                 x,
@@ -208,28 +201,6 @@ impl Manifold for SymmetricUnitaryLie {
 
     fn offmanifold(&self, x: &CMat) -> f64 {
         self.points.offmanifold(x)
-    }
-}
-
-/// U(n)'s polar curve in Lie coordinates along a symmetric tangent, its points made
-/// exactly symmetric (products with a right factor are U(n)'s: symmetric to rounding).
-struct SymmetricLieCurve<'a> {
-    inner: UnitaryPolarCurve<'a>,
-}
-
-impl RetractionCurve for SymmetricLieCurve<'_> {
-    fn at(&self, t: f64) -> CMat {
-        let mut y = self.inner.at(t);
-        symmetrize(&mut y);
-        y
-    }
-
-    fn prepare_product(&mut self, b: &CMat) -> bool {
-        self.inner.prepare_product(b)
-    }
-
-    fn product_at(&self, t: f64) -> Option<CMat> {
-        self.inner.product_at(t)
     }
 }
 

@@ -166,7 +166,7 @@ impl FactoredTangents for UnitaryLie {
 }
 
 /// S ← ½(S − Sᴴ).
-fn skew_in_place(s: &mut CMat) {
+pub(crate) fn skew_in_place(s: &mut CMat) {
     let n = s.nrows();
     for j in 0..n {
         s[(j, j)].re = 0.0;
