@@ -13,7 +13,12 @@ fn tight() -> Settings {
     s
 }
 
-fn solve_single_user<M: Manifold>(m: &M, p: &mut SingleUser, seed: u64, beta: BetaRule) -> Report {
+fn solve_single_user<M: Manifold + ?Sized>(
+    m: &M,
+    p: &mut SingleUser,
+    seed: u64,
+    beta: BetaRule,
+) -> Report {
     let mut r = rng(seed);
     let x0 = m.random_point(&mut r);
     let mut settings = tight();
@@ -32,7 +37,7 @@ const REL: f64 = 1e-10;
 /// Solves the single-user instance of `rng(instance_seed)` on `m` from a random start of
 /// `start_seed` and checks the bound `bound(p)` is reached to `rel` and the point is on
 /// the manifold to `on`; returns the report.
-fn reaches<M: Manifold>(
+fn reaches<M: Manifold + ?Sized>(
     m: &M,
     n: usize,
     (instance_seed, start_seed): (u64, u64),
@@ -79,25 +84,16 @@ fn single_user_bound_on_unitary_group() {
 fn single_user_bound_on_symmetric_unitaries() {
     for (i, n) in [1usize, 2, 8, 32].into_iter().enumerate() {
         let seeds = (300 + i as u64, 31 + i as u64);
-        let m = SymmetricUnitary::new(n);
-        let rep = reaches(
-            &m,
-            n,
-            seeds,
-            SingleUser::unitary_bound,
-            (REL, 1e-12 * n as f64),
-        );
-        assert_eq!(rep.x, rep.x.transpose(), "n = {n}");
-        // The same set with Lie-algebra tangents (another transport, the same optimum).
-        let m = SymmetricUnitaryLie::new(n);
-        let rep = reaches(
-            &m,
-            n,
-            seeds,
-            SingleUser::unitary_bound,
-            (REL, 1e-12 * n as f64),
-        );
-        assert_eq!(rep.x, rep.x.transpose(), "n = {n}, Lie coordinates");
+        // Ambient and Lie-algebra tangents: another transport, the same optimum.
+        let both: [Box<dyn Manifold>; 2] = [
+            Box::new(SymmetricUnitary::new(n)),
+            Box::new(SymmetricUnitaryLie::new(n)),
+        ];
+        for m in &both {
+            let bound = SingleUser::unitary_bound;
+            let rep = reaches(m.as_ref(), n, seeds, bound, (REL, 1e-12 * n as f64));
+            assert_eq!(rep.x, rep.x.transpose(), "n = {n}");
+        }
     }
     // Block by block (reciprocal group-connected, groups of 4): the block bound
     // (|f| + Σ_b ‖g_b‖‖h_b‖)², as for unitary blocks.
