@@ -3,7 +3,7 @@
 //! connect the ports: a self-loop per port, an edge per inter-port admittance).
 
 use crate::error::ManifoldError;
-use crate::linalg::{Elimination, fmut, fref, gaussian_matrix, lu_solve, product3};
+use crate::linalg::{Elimination, fmut, fref, gaussian_matrix, lu_solve, min_norm_lstsq, product3};
 use crate::manifold::{Manifold, RetractionCurve};
 use crate::symmetric::symmetrize;
 use crate::{C64, CMat};
@@ -357,9 +357,11 @@ impl GraphConnected {
         let u = h + t;
         let v = (h - t) * C64::new(0.0, -1.0);
         let edges = self.graph.edges();
-        // Row (i, k) of X U = V, real part at 2(i + k n), imaginary part next.
-        let mut a = nalgebra::DMatrix::<f64>::zeros(2 * n * d, edges.len());
-        let mut b = nalgebra::DVector::<f64>::zeros(2 * n * d);
+        // Row (i, k) of X U = V, real part at 2(i + k n), imaginary part next; A column
+        // by column, one column per edge.
+        let rows = 2 * n * d;
+        let mut a = vec![0.0; rows * edges.len()];
+        let mut b = vec![0.0; rows];
         for k in 0..d {
             for i in 0..n {
                 let r = 2 * (i + k * n);
@@ -368,22 +370,23 @@ impl GraphConnected {
             }
         }
         for (e, &(i, j)) in edges.iter().enumerate() {
+            let col = &mut a[e * rows..(e + 1) * rows];
             for k in 0..d {
                 let ri = 2 * (i + k * n);
-                a[(ri, e)] += u[(j, k)].re;
-                a[(ri + 1, e)] += u[(j, k)].im;
+                col[ri] += u[(j, k)].re;
+                col[ri + 1] += u[(j, k)].im;
                 if i != j {
                     let rj = 2 * (j + k * n);
-                    a[(rj, e)] += u[(i, k)].re;
-                    a[(rj + 1, e)] += u[(i, k)].im;
+                    col[rj] += u[(i, k)].re;
+                    col[rj + 1] += u[(i, k)].im;
                 }
             }
         }
-        let svd = a.svd(true, true);
-        let cut = 1e-12 * svd.singular_values.max();
-        let coef = svd.solve(&b, cut).map_err(|e| ManifoldError::Invalid {
-            field: "h",
-            reason: format!("the least-squares system failed: {e}"),
+        let coef = min_norm_lstsq(&a, rows, edges.len(), &b, 1e-12).ok_or_else(|| {
+            ManifoldError::Invalid {
+                field: "h",
+                reason: "the least-squares system's SVD did not converge".into(),
+            }
         })?;
         let mut x = CMat::zeros(n, n);
         for (e, &(i, j)) in edges.iter().enumerate() {

@@ -93,6 +93,39 @@ pub(crate) fn lu_solve(a: &CMat, mut r: CMat) -> CMat {
     r
 }
 
+/// The minimum-norm least-squares solution of the real system A x ≈ b (A stored column
+/// by column, `rows` × `cols`) by faer's thin SVD, the directions whose singular value
+/// is at most `rel_cut` times the largest counted as null (so rounding never makes x blow
+/// up); `None` when the SVD does not converge. faer's bidiagonalization is blocked, and
+/// the thin factors are all the solve needs.
+pub(crate) fn min_norm_lstsq(
+    a: &[f64],
+    rows: usize,
+    cols: usize,
+    b: &[f64],
+    rel_cut: f64,
+) -> Option<Vec<f64>> {
+    debug_assert_eq!(a.len(), rows * cols);
+    debug_assert_eq!(b.len(), rows);
+    let fa = faer::MatRef::from_column_major_slice(a, rows, cols);
+    let svd = fa.thin_svd().ok()?;
+    let (u, s, v) = (svd.U(), svd.S(), svd.V());
+    let k = rows.min(cols);
+    let top = (0..k).map(|i| s[i]).fold(0.0, f64::max);
+    let cut = rel_cut * top;
+    let mut x = vec![0.0; cols];
+    for i in 0..k {
+        if s[i].is_nan() || s[i] <= cut {
+            continue;
+        }
+        let c = (0..rows).map(|r| u[(r, i)] * b[r]).sum::<f64>() / s[i];
+        for (j, xj) in x.iter_mut().enumerate() {
+            *xj += c * v[(j, i)];
+        }
+    }
+    Some(x)
+}
+
 /// A·B·C by faer's products (nalgebra's complex products are plain loops).
 pub(crate) fn product3(a: &CMat, b: &CMat, c: &CMat) -> CMat {
     let mut ab = CMat::zeros(a.nrows(), b.ncols());
@@ -159,5 +192,39 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// Known answers of the minimum-norm least-squares solve: an underdetermined full-rank
+    /// system gives Aᵀ(AAᵀ)⁻¹b (formed here by nalgebra's Cholesky), an overdetermined one
+    /// nalgebra's SVD solution, and a repeated column splits its coefficient equally
+    /// (rank deficient: the minimum norm). 1e-12: well-conditioned 5 × 8 and 8 × 5
+    /// Gaussian systems, a few ulps times their condition number.
+    #[test]
+    fn min_norm_lstsq_is_the_pseudo_inverse_solution() {
+        use nalgebra::{DMatrix, DVector};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let real = |rng: &mut rand_chacha::ChaCha8Rng, r, c| {
+            gaussian_matrix(rng, r, c).map(|z| z.re * std::f64::consts::SQRT_2)
+        };
+        for (rows, cols) in [(5, 8), (8, 5)] {
+            let a: DMatrix<f64> = real(&mut rng, rows, cols);
+            let b: DVector<f64> = real(&mut rng, rows, 1).column(0).into_owned();
+            let x = min_norm_lstsq(a.as_slice(), rows, cols, b.as_slice(), 1e-12).unwrap();
+            let want = if rows < cols {
+                a.transpose() * (&a * a.transpose()).cholesky().unwrap().solve(&b)
+            } else {
+                a.clone().svd(true, true).solve(&b, 1e-12).unwrap()
+            };
+            let err = (DVector::from_vec(x) - &want).norm();
+            assert!(err < 1e-12 * want.norm(), "{rows} × {cols}: {err}");
+        }
+        // x₁ + x₂ = 2, twice: the minimum-norm solution is (1, 1), not (2, 0).
+        let a = [1.0, 1.0, 1.0, 1.0];
+        let x = min_norm_lstsq(&a, 2, 2, &[2.0, 2.0], 1e-12).unwrap();
+        assert!(
+            (x[0] - 1.0).abs() < 1e-14 && (x[1] - 1.0).abs() < 1e-14,
+            "{x:?}"
+        );
+        assert!(min_norm_lstsq(&[0.0; 4], 2, 2, &[1.0, 1.0], 1e-12) == Some(vec![0.0, 0.0]));
     }
 }

@@ -13,7 +13,8 @@ pub(crate) use crate::faer_bridge::{view as fref, view_mut as fmut};
 pub(crate) use chordal::Elimination;
 pub(crate) use curve::UnitaryPolarCurve;
 pub(crate) use dense::{
-    hermitian_part_in_place, inner, lu_solve, orthonormality_error, product3, qf, stiefel_project,
+    hermitian_part_in_place, inner, lu_solve, min_norm_lstsq, orthonormality_error, product3, qf,
+    stiefel_project,
 };
 pub(crate) use factors::{
     adjoint_times, factored_projection, factored_skew, skew_factor_inner, skew_of_factors,
