@@ -94,10 +94,12 @@ pub(crate) fn lu_solve(a: &CMat, mut r: CMat) -> CMat {
 }
 
 /// The minimum-norm least-squares solution of the real system A x ≈ b (A stored column
-/// by column, `rows` × `cols`) by faer's thin SVD, the directions whose singular value
-/// is at most `rel_cut` times the largest counted as null (so rounding never makes x blow
-/// up); `None` when the SVD does not converge. faer's bidiagonalization is blocked, and
-/// the thin factors are all the solve needs.
+/// by column, `rows` × `cols`); `None` when the SVD does not converge. A system with at
+/// least as many rows as columns whose Householder QR has every |R_ii| above
+/// [`QR_RANK_RATIO`] of the largest has full column rank, and its least-squares solution
+/// (unique, so the minimum-norm one) comes from the QR; any other by faer's thin SVD, the
+/// directions whose singular value is at most `rel_cut` times the largest counted as null
+/// (so rounding never makes x blow up). Both are faer's blocked factorizations.
 pub(crate) fn min_norm_lstsq(
     a: &[f64],
     rows: usize,
@@ -105,9 +107,24 @@ pub(crate) fn min_norm_lstsq(
     b: &[f64],
     rel_cut: f64,
 ) -> Option<Vec<f64>> {
+    use faer::linalg::solvers::SolveLstsq;
     debug_assert_eq!(a.len(), rows * cols);
     debug_assert_eq!(b.len(), rows);
     let fa = faer::MatRef::from_column_major_slice(a, rows, cols);
+    if rows >= cols && cols > 0 {
+        let qr = fa.qr();
+        let r = qr.thin_R();
+        let diag: Vec<f64> = (0..cols).map(|i| r[(i, i)].abs()).collect();
+        let top = diag.iter().cloned().fold(0.0, f64::max);
+        if top.is_finite() && diag.iter().all(|&d| d > QR_RANK_RATIO * top) {
+            let rhs = faer::MatRef::from_column_major_slice(b, rows, 1);
+            let x = qr.solve_lstsq(rhs);
+            let x: Vec<f64> = (0..cols).map(|i| x[(i, 0)]).collect();
+            if x.iter().all(|v| v.is_finite()) {
+                return Some(x);
+            }
+        }
+    }
     let svd = fa.thin_svd().ok()?;
     let (u, s, v) = (svd.U(), svd.S(), svd.V());
     let k = rows.min(cols);
@@ -125,6 +142,11 @@ pub(crate) fn min_norm_lstsq(
     }
     Some(x)
 }
+
+/// The smallest |R_ii| / max |R_ii| of a Householder QR that [`min_norm_lstsq`] takes for
+/// full column rank: far above the 1e-12 singular-value cut, so a system the SVD would
+/// truncate never takes the QR path for want of a small diagonal entry.
+const QR_RANK_RATIO: f64 = 1e-8;
 
 /// A·B·C by faer's products (nalgebra's complex products are plain loops).
 pub(crate) fn product3(a: &CMat, b: &CMat, c: &CMat) -> CMat {
@@ -218,6 +240,14 @@ mod tests {
             let err = (DVector::from_vec(x) - &want).norm();
             assert!(err < 1e-12 * want.norm(), "{rows} × {cols}: {err}");
         }
+        // An overdetermined system with a repeated column (rank deficient: the SVD path)
+        // splits the coefficient equally: x₁ + x₂ = 2 on three rows.
+        let a = [1.0, 1.0, 1.0, 1.0, 1.0, 1.0];
+        let x = min_norm_lstsq(&a, 3, 2, &[2.0, 2.0, 2.0], 1e-12).unwrap();
+        assert!(
+            (x[0] - 1.0).abs() < 1e-14 && (x[1] - 1.0).abs() < 1e-14,
+            "{x:?}"
+        );
         // x₁ + x₂ = 2, twice: the minimum-norm solution is (1, 1), not (2, 0).
         let a = [1.0, 1.0, 1.0, 1.0];
         let x = min_norm_lstsq(&a, 2, 2, &[2.0, 2.0], 1e-12).unwrap();
