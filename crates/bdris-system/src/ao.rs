@@ -204,6 +204,7 @@ impl AoSettings {
                 "max_iters": self.stage3.max_iters,
                 "rel_tol": self.stage3.rel_tol,
                 "skip_after_rejection": self.stage3.skip_after_rejection,
+                "subspace": self.stage3.subspace,
             },
             "phase_one_rounds": self.phase_one_rounds,
             "seed": self.seed,

@@ -51,6 +51,7 @@ pub mod eval;
 pub mod feasibility;
 mod names;
 pub mod outcome;
+mod reduction;
 pub mod robustness;
 pub mod schemes;
 pub mod solution_file;

@@ -33,6 +33,7 @@ use crate::error::SystemError;
 use crate::eval::{
     Evaluation, accept_if_not_worse, channels_from_product, channels_through, user_terms,
 };
+use crate::reduction::Reduction;
 use crate::stage2::optimal_beta;
 use crate::{C64, CMat, CVec, Context, Instance};
 use bdris_channel::ErrorModel;
@@ -446,6 +447,12 @@ pub struct Stage3Settings {
     /// constraint slack (the barrier is worth more than what is left to gain), and after
     /// Stage 1's small change from the same Θ it is rejected again (docs/benchmarks.md).
     pub skip_after_rejection: bool,
+    /// Run CG on the subspace the users see (docs/model.md: p = K + M dimensions for a
+    /// fully-connected surface, 2(K + M) for a reciprocal one, where that is at most
+    /// L / 2). Default true: the same steps as on L × L (exact arithmetic; rounding
+    /// moves them), in O(p³) a step instead of O(L² M). False runs on L × L (the
+    /// reference the tests compare with).
+    pub subspace: bool,
 }
 
 impl Default for Stage3Settings {
@@ -455,6 +462,7 @@ impl Default for Stage3Settings {
             max_iters: 100,
             rel_tol: 1e-6,
             skip_after_rejection: true,
+            subspace: true,
         }
     }
 }
@@ -542,7 +550,19 @@ fn candidate(
 ) -> Result<(Option<Design>, usize, usize), SystemError> {
     let inst = cx.inst();
     let streams = d.streams();
-    let mut cost = ThetaCost::new(cx, &streams, &d.beta, mode);
+    // A fully-connected or reciprocal surface: the same CG on the subspace the users
+    // see (crate::reduction), Θ lifted back.
+    let reduced = if settings.subspace {
+        Reduction::new(inst, &d.theta, architecture)?
+    } else {
+        None
+    };
+    let reduced_cx = match &reduced {
+        Some(r) => Some(Context::new(r.instance())?),
+        None => None,
+    };
+    let cost_cx = reduced_cx.as_ref().unwrap_or(cx);
+    let mut cost = ThetaCost::new(cost_cx, &streams, &d.beta, mode);
     // A single-connected Θ = diag(θ) runs CG on the column θ: O(L) per operation where
     // the diagonal matrix costs O(L²) passes (most of a CG iteration at L = 256).
     let column = architecture == Architecture::SingleConnected;
@@ -562,6 +582,9 @@ fn candidate(
     let (manifold, x0): (Box<dyn Manifold>, CMat) = if column {
         let theta = CMat::from_fn(inst.l(), 1, |l, _| d.theta[(l, l)]);
         (Box::new(ComplexCircle::try_column(inst.l())?), theta)
+    } else if let Some(r) = &reduced {
+        let n = r.dim();
+        (architecture.manifold(n)?, CMat::identity(n, n))
     } else {
         (architecture.manifold(inst.l())?, d.theta.clone())
     };
@@ -575,6 +598,8 @@ fn candidate(
     let mut cand = d.clone();
     cand.theta = if column {
         CMat::from_diagonal(&report.x.column(0))
+    } else if let Some(r) = &reduced {
+        r.lift(&d.theta, &report.x)
     } else {
         report.x
     };
@@ -693,6 +718,50 @@ mod tests {
             both.cost_evaluations,
             fixed.cost_evaluations + implicit.cost_evaluations
         );
+    }
+
+    /// Known answer: CG on the subspace the users see takes the steps CG on L × L takes
+    /// (crate::reduction: the gradient lies in the subspace, and the polar curve and the
+    /// transport of the Lie coordinates map onto the subspace's). Fully-connected and
+    /// reciprocal surfaces at L = 64 (seed 4 of the preset, no QoS target, β = 0.5), from
+    /// Θ = I and from the design after a first step (a dense Θ₀), 10 CG iterations: the
+    /// same iterations and cost evaluations, and the same Θ to 1e-10 relative. The two
+    /// paths round differently and CG amplifies it (here 1e-16 after 3 iterations, 1e-12
+    /// after 10 to 20, 1e-7 after 40), so the runs are compared over 10.
+    #[test]
+    fn cg_on_the_subspace_takes_the_steps_of_cg_on_the_surface() {
+        let mut cfg = ScenarioConfig::preset(Preset::Default);
+        cfg.ris_elements = 64;
+        let inst = cfg.validate().unwrap().realize(4, 0).instance;
+        let mut p = *inst.params();
+        p.r_min_bps_hz = 0.0;
+        let inst = inst.with_params(p).unwrap();
+        let cx = &Context::new(&inst).unwrap();
+        let mut d0 = initial_design(&inst, CMat::identity(inst.l(), inst.l()));
+        d0.beta = vec![0.5; inst.m()];
+        let sub = Stage3Settings {
+            max_iters: 10,
+            ..Stage3Settings::default()
+        };
+        let full = Stage3Settings {
+            subspace: false,
+            ..sub.clone()
+        };
+        for arch in [Architecture::FullyConnected, Architecture::Reciprocal] {
+            let mut d = d0.clone();
+            for round in 0..2 {
+                let (a, ia, ea) = candidate(cx, &d, arch, BetaMode::Fixed, &full).unwrap();
+                let (b, ib, eb) = candidate(cx, &d, arch, BetaMode::Fixed, &sub).unwrap();
+                let (a, b) = (a.unwrap(), b.unwrap());
+                let what = format!("{arch:?}, round {round}");
+                assert_eq!((ia, ea), (ib, eb), "{what}");
+                assert_eq!(ia, 10, "{what}");
+                let diff = (&a.theta - &b.theta).norm() / a.theta.norm();
+                assert!(diff < 1e-10, "{what}: {diff}");
+                assert!((&a.theta - &d.theta).norm() > 1e-3, "{what}: CG moved Θ");
+                d = a;
+            }
+        }
     }
 
     /// A private stream orthogonal to its user's channel has worst-case useful power

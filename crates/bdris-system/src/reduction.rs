@@ -1,0 +1,373 @@
+//! Stage 3 in the subspace the users see (docs/model.md, "Stage 3 in a subspace").
+//!
+//! Every quantity of (P1) depends on Θ only through the K × M matrix Gᴴ Θ H_r, so a
+//! fully-connected or reciprocal surface of L elements acts on the users like one on a
+//! subspace of small dimension:
+//! - **Fully connected**: with Q₁ an orthonormal basis (L × p, p = K + M) of
+//!   span(G) + span(Θ₀ H_r), padded to p columns, Θ = Θ₀ + Q₁ (Φ − I) Q₁ᴴ Θ₀ for Φ ∈ U(p)
+//!   gives Gᴴ Θ H_r = G'ᴴ Φ H'_r with G' = Q₁ᴴ G and H'_r = Q₁ᴴ Θ₀ H_r. Every
+//!   Gᴴ Θ H_r that some Θ ∈ U(L) gives is reached so (a K × M contraction between the
+//!   two spans has a unitary dilation on p = K + M dimensions), and the Riemannian
+//!   gradient of U(L) at Θ₀, Θ₀ skew(Θ₀ᴴ A H_rᴴ) with A's columns in span(G), is the
+//!   lifted gradient of U(p): CG on U(p) takes the steps CG on U(L) takes, in O(p³) a
+//!   step instead of O(L² M).
+//! - **Reciprocal** (Θ = Θᵀ): with Θ₀ = V Vᵀ (Takagi, V unitary) and R a real
+//!   orthonormal basis (L × q, q = 2(K + M)) of the real and imaginary parts of Vᴴ G and
+//!   Vᵀ H_r, padded to q columns, Θ = Θ₀ + W (Φ − I) Wᵀ with W = V R, for Φ a symmetric
+//!   unitary of order q (Θ₀ + W (Φ − I) Wᵀ with V Vᵀ written for Θ₀), gives
+//!   Gᴴ Θ H_r = G'ᴴ Φ H'_r with G' = Rᵀ Vᴴ G, H'_r = Rᵀ Vᵀ H_r.
+//!   Θ is symmetric and unitary (V (I + R (Φ − I) Rᵀ) Vᵀ, R real); every symmetric
+//!   contraction between the p-dimensional span and itself is the corner of a symmetric
+//!   unitary of order 2p, so nothing a symmetric Θ ∈ U(L) gives is lost.
+//!
+//! Where the subspace is not smaller than half of L the reduction is not used.
+
+use crate::architecture::Architecture;
+use crate::error::SystemError;
+use crate::{C64, CMat, CVec, Instance};
+
+/// Stage 3's problem on the subspace, and how its points map back to L × L.
+pub(crate) struct Reduction {
+    /// The instance with G' and H'_r on the subspace (same direct channels and
+    /// parameters).
+    instance: Instance,
+    /// Fully connected: Θ = Θ₀ + Q₁ (Φ − I) (Q₁ᴴ Θ₀); reciprocal: Θ = V Vᵀ + W (Φ − I) Wᵀ.
+    lift: Lift,
+}
+
+enum Lift {
+    Left {
+        q1: CMat,
+        q1h_theta0: CMat,
+    },
+    /// V Vᵀ (Θ₀ to [`TAKAGI_TOL`]) rather than Θ₀: the lift V (I + R (Φ − I) Rᵀ) Vᵀ is
+    /// then unitary to rounding however closely V Vᵀ matches Θ₀.
+    Congruence {
+        w: CMat,
+        vvt: CMat,
+    },
+}
+
+/// Relative norm below which a column counts as in the span of the previous ones.
+const SPAN_TOL: f64 = 1e-10;
+
+/// Largest ‖Θ₀ − V Vᵀ‖_F / √L a Takagi factor may leave: how far the lift at Φ = I
+/// may be from Θ₀ (the lift is unitary to rounding whatever it is).
+const TAKAGI_TOL: f64 = 1e-13;
+
+impl Reduction {
+    /// The reduction of `architecture` at Θ₀ = `theta0` on `inst`, or `None` where it
+    /// does not apply: an architecture other than fully-connected and reciprocal, a
+    /// subspace of more than L / 2 dimensions, or (reciprocal) a Θ₀ whose Takagi factor
+    /// is not found to [`TAKAGI_TOL`]; Stage 3 then runs on L × L.
+    pub(crate) fn new(
+        inst: &Instance,
+        theta0: &CMat,
+        architecture: Architecture,
+    ) -> Result<Option<Self>, SystemError> {
+        let (l, k, m) = (inst.l(), inst.k(), inst.m());
+        let g = inst.g();
+        let hr = CMat::from_columns(inst.h_r());
+        let build = |g2: CMat, hr2: CMat, lift: Lift| -> Result<Option<Self>, SystemError> {
+            let h_r: Vec<CVec> = (0..m).map(|u| hr2.column(u).into_owned()).collect();
+            let instance = Instance::new(g2, h_r, inst.f().to_vec(), *inst.params())
+                .map_err(|e| SystemError::invalid("reduction", e.to_string()))?;
+            Ok(Some(Reduction { instance, lift }))
+        };
+        match architecture {
+            Architecture::FullyConnected => {
+                let p = k + m;
+                if 2 * p > l {
+                    return Ok(None);
+                }
+                let th_hr = theta0 * &hr;
+                let cols: Vec<CVec> = (0..k)
+                    .map(|j| g.column(j).into_owned())
+                    .chain((0..m).map(|u| th_hr.column(u).into_owned()))
+                    .collect();
+                let Some(q1) = orthonormal_basis(&cols, l, p) else {
+                    return Ok(None);
+                };
+                let q1h = q1.adjoint();
+                let q1h_theta0 = &q1h * theta0;
+                build(&q1h * g, &q1h * th_hr, Lift::Left { q1, q1h_theta0 })
+            }
+            Architecture::Reciprocal => {
+                let q = 2 * (k + m);
+                if 2 * q > l {
+                    return Ok(None);
+                }
+                let Some(v) = takagi(theta0) else {
+                    return Ok(None);
+                };
+                let gt = v.adjoint() * g;
+                let ht = v.transpose() * &hr;
+                let real = |z: C64| C64::new(z.re, 0.0);
+                let imag = |z: C64| C64::new(z.im, 0.0);
+                let mut cols = Vec::with_capacity(q);
+                for x in [&gt, &ht] {
+                    for j in 0..x.ncols() {
+                        cols.push(x.column(j).map(real));
+                        cols.push(x.column(j).map(imag));
+                    }
+                }
+                let Some(r) = orthonormal_basis(&cols, l, q) else {
+                    return Ok(None);
+                };
+                let rt = r.transpose();
+                let w = &v * &r;
+                let vvt = &v * v.transpose();
+                build(&rt * gt, &rt * ht, Lift::Congruence { w, vvt })
+            }
+            _ => Ok(None),
+        }
+    }
+
+    /// The instance on the subspace.
+    pub(crate) fn instance(&self) -> &Instance {
+        &self.instance
+    }
+
+    /// The subspace's dimension (the order of Φ).
+    pub(crate) fn dim(&self) -> usize {
+        self.instance.l()
+    }
+
+    /// Θ for the point Φ of the subspace's manifold (Θ₀ at Φ = I; for the reciprocal
+    /// surface V Vᵀ, within [`TAKAGI_TOL`] of it).
+    pub(crate) fn lift(&self, theta0: &CMat, phi: &CMat) -> CMat {
+        let n = phi.nrows();
+        let dphi = phi - CMat::identity(n, n);
+        match &self.lift {
+            Lift::Left { q1, q1h_theta0 } => theta0 + q1 * (dphi * q1h_theta0),
+            Lift::Congruence { w, vvt } => {
+                let t = vvt + w * (dphi * w.transpose());
+                // Symmetric to rounding; made exactly so.
+                (&t + t.transpose()) * C64::new(0.5, 0.0)
+            }
+        }
+    }
+}
+
+/// An orthonormal basis (L × `dim`) of the span of `cols` (Gram–Schmidt, twice; a column
+/// within [`SPAN_TOL`] of the span of the previous ones is left out), padded with unit
+/// vectors e_i (each orthogonalized the same way, taken when at least half of it is
+/// left) to `dim` columns. Real columns give a real basis. `None` if `dim` columns are
+/// not found (only for `dim` close to L).
+fn orthonormal_basis(cols: &[CVec], l: usize, dim: usize) -> Option<CMat> {
+    let mut basis: Vec<CVec> = Vec::with_capacity(dim);
+    let push = |mut v: CVec, keep: f64, basis: &mut Vec<CVec>| {
+        let n0 = v.norm();
+        if !(n0 > 0.0 && n0.is_finite()) {
+            return;
+        }
+        for _ in 0..2 {
+            for b in basis.iter() {
+                let c = b.dotc(&v);
+                v.axpy(-c, b, C64::new(1.0, 0.0));
+            }
+        }
+        let n = v.norm();
+        if n > keep * n0 {
+            basis.push(v / C64::new(n, 0.0));
+        }
+    };
+    for c in cols {
+        if basis.len() == dim {
+            break;
+        }
+        push(c.clone(), SPAN_TOL, &mut basis);
+    }
+    for i in 0..l {
+        if basis.len() == dim {
+            break;
+        }
+        let mut e = CVec::zeros(l);
+        e[i] = C64::new(1.0, 0.0);
+        push(e, 0.5, &mut basis);
+    }
+    (basis.len() == dim).then(|| CMat::from_columns(&basis))
+}
+
+/// A unitary V with V Vᵀ = Θ for a symmetric unitary Θ (Takagi), or `None` when Θ is not
+/// symmetric or no factor is found to [`TAKAGI_TOL`]. Θ = A + iB with A, B real
+/// symmetric and commuting (Θ Θ̄ = I), so a real orthogonal O diagonalizes both: the
+/// eigenvectors of A + cB for a c that separates the eigenvalues (e^{iφ} and e^{iφ'}
+/// collide only where cos φ + c sin φ = cos φ' + c sin φ'; three values of c are
+/// tried). Then Oᵀ Θ O = diag(e^{iφ}) and V = O diag(e^{iφ/2}).
+pub(crate) fn takagi(theta: &CMat) -> Option<CMat> {
+    let l = theta.nrows();
+    if theta.ncols() != l || (theta - theta.transpose()).norm() > TAKAGI_TOL * (l as f64).sqrt() {
+        return None;
+    }
+    let a = nalgebra::DMatrix::<f64>::from_fn(l, l, |i, j| theta[(i, j)].re);
+    let b = nalgebra::DMatrix::<f64>::from_fn(l, l, |i, j| theta[(i, j)].im);
+    for c in [
+        0.618_033_988_749_895,
+        -1.324_717_957_244_746,
+        2.236_067_977_499_79,
+    ] {
+        let s = &a + &b * c;
+        let fs = faer::MatRef::from_column_major_slice(s.as_slice(), l, l);
+        let Ok(eig) = fs.self_adjoint_eigen(faer::Side::Lower) else {
+            continue;
+        };
+        let u = eig.U();
+        let o = nalgebra::DMatrix::<f64>::from_fn(l, l, |i, j| u[(i, j)]);
+        let (da, db) = (o.transpose() * &a * &o, o.transpose() * &b * &o);
+        let mut off2 = 0.0;
+        let mut half = Vec::with_capacity(l);
+        for j in 0..l {
+            for i in 0..l {
+                if i != j {
+                    off2 += da[(i, j)].powi(2) + db[(i, j)].powi(2);
+                }
+            }
+            let z = C64::new(da[(j, j)], db[(j, j)]);
+            // |z| = 1 to rounding; its deviation adds to the residual.
+            off2 += (z.norm() - 1.0).powi(2);
+            half.push(C64::from_polar(1.0, z.arg() / 2.0));
+        }
+        if off2.sqrt() <= TAKAGI_TOL * (l as f64).sqrt() {
+            return Some(CMat::from_fn(l, l, |i, j| half[j] * o[(i, j)]));
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use bdris_channel::{Preset, ScenarioConfig};
+    use rand::SeedableRng;
+
+    fn preset(seed: u64, l: usize) -> Instance {
+        let mut s = ScenarioConfig::preset(Preset::Default);
+        s.ris_elements = l;
+        s.validate().unwrap().realize(seed, 0).instance
+    }
+
+    /// Gᴴ Θ H_r of an L × L Θ.
+    fn seen(inst: &Instance, theta: &CMat) -> CMat {
+        inst.g().adjoint() * theta * CMat::from_columns(inst.h_r())
+    }
+
+    /// Known answer: the lift of Φ gives the users the channels the subspace's instance
+    /// gives them through Φ (1e-12 relative: products of unit-norm bases), Θ₀ at Φ = I
+    /// exactly, and a point of the architecture (unitary, and symmetric for the
+    /// reciprocal surface, to 1e-12), for random Θ₀ and Φ on each manifold.
+    #[test]
+    fn the_lift_gives_the_channels_of_the_subspace() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        for arch in [Architecture::FullyConnected, Architecture::Reciprocal] {
+            for seed in 1..=3 {
+                let inst = preset(seed, 64);
+                let theta0 = arch.manifold(64).unwrap().random_point(&mut rng);
+                let red = Reduction::new(&inst, &theta0, arch).unwrap().unwrap();
+                let n = red.dim();
+                assert_eq!(
+                    n,
+                    if arch == Architecture::Reciprocal {
+                        14
+                    } else {
+                        7
+                    }
+                );
+                let at_identity = red.lift(&theta0, &CMat::identity(n, n));
+                if arch == Architecture::Reciprocal {
+                    assert!((&at_identity - &theta0).norm() <= TAKAGI_TOL * 8.0);
+                } else {
+                    assert_eq!(at_identity, theta0);
+                }
+                let phi = arch.manifold(n).unwrap().random_point(&mut rng);
+                let theta = red.lift(&theta0, &phi);
+                let (want, got) = (seen(red.instance(), &phi), seen(&inst, &theta));
+                let err = (&got - &want).norm() / want.norm();
+                assert!(err < 1e-12, "{arch:?} seed {seed}: {err}");
+                let m = arch.manifold(64).unwrap();
+                assert!(m.check_point(&theta, 1e-12).is_ok(), "{arch:?} seed {seed}");
+            }
+        }
+    }
+
+    /// Known answer: nothing is lost. A Haar-random Θ ∈ U(L) (or symmetric unitary) gives
+    /// the users a Gᴴ Θ H_r that the subspace reaches from another Θ₀: CG on
+    /// ‖G'ᴴ Φ H'_r − Gᴴ Θ H_r‖² over Φ reaches it to 1e-10 relative (an exact
+    /// representation; a lost direction would leave a residual of order 1).
+    #[test]
+    fn the_subspace_reaches_what_the_surface_reaches() {
+        use bdris_manifold::{BetaRule, ConjugateGradient, Problem, Settings};
+        struct Fit {
+            g: CMat,
+            hr: CMat,
+            target: CMat,
+        }
+        impl Problem for Fit {
+            fn cost(&mut self, x: &CMat) -> f64 {
+                (self.g.adjoint() * x * &self.hr - &self.target).norm_squared()
+            }
+            fn cost_and_gradient(&mut self, x: &CMat, egrad: &mut CMat) -> f64 {
+                let r = self.g.adjoint() * x * &self.hr - &self.target;
+                *egrad = &self.g * &r * self.hr.adjoint() * C64::new(2.0, 0.0);
+                r.norm_squared()
+            }
+        }
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        for arch in [Architecture::FullyConnected, Architecture::Reciprocal] {
+            let inst = preset(2, 64);
+            let m = arch.manifold(64).unwrap();
+            let target = seen(&inst, &m.random_point(&mut rng));
+            let theta0 = m.random_point(&mut rng);
+            let red = Reduction::new(&inst, &theta0, arch).unwrap().unwrap();
+            // Unit scale, so that CG's absolute gradient tolerance means the same here as
+            // for any channel strength.
+            let (gn, hn) = (inst.g().norm(), CMat::from_columns(inst.h_r()).norm());
+            let target = target / C64::new(gn * hn, 0.0);
+            let mut fit = Fit {
+                g: red.instance().g() / C64::new(gn, 0.0),
+                hr: CMat::from_columns(red.instance().h_r()) / C64::new(hn, 0.0),
+                target: target.clone(),
+            };
+            let mut st = Settings::default();
+            st.max_iters = 5000;
+            st.grad_tol = 1e-14;
+            st.rel_cost_tol = 0.0;
+            let cg = ConjugateGradient::new(st, BetaRule::PolakRibierePlus);
+            let n = red.dim();
+            let best = (0..4)
+                .map(|_| {
+                    let x0 = arch.manifold(n).unwrap().random_point(&mut rng);
+                    let r = cg
+                        .solve(arch.manifold(n).unwrap().as_ref(), &mut fit, x0)
+                        .unwrap();
+                    fit.cost(&r.x).sqrt() / target.norm()
+                })
+                .fold(f64::INFINITY, f64::min);
+            assert!(best < 1e-10, "{arch:?}: {best}");
+        }
+    }
+
+    /// Known answer: the Takagi factor of a symmetric unitary (random, the identity, a
+    /// diagonal with repeated phases) is unitary with V Vᵀ = Θ to 1e-12; a non-symmetric
+    /// unitary has none.
+    #[test]
+    fn takagi_factors_symmetric_unitaries() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let l = 12;
+        let sym = Architecture::Reciprocal.manifold(l).unwrap();
+        let mut diag = CMat::identity(l, l);
+        for i in 0..l {
+            diag[(i, i)] = C64::from_polar(1.0, [0.3, -2.0, 0.3][i % 3]);
+        }
+        for theta in [sym.random_point(&mut rng), CMat::identity(l, l), diag] {
+            let v = takagi(&theta).unwrap();
+            assert!((&v * v.transpose() - &theta).norm() < 1e-12 * l as f64);
+            assert!((v.adjoint() * &v - CMat::identity(l, l)).norm() < 1e-12 * l as f64);
+        }
+        let u = Architecture::FullyConnected
+            .manifold(l)
+            .unwrap()
+            .random_point(&mut rng);
+        assert!(takagi(&u).is_none());
+    }
+}
