@@ -384,11 +384,23 @@ fn solve_sharing(
     settings: &AoSettings,
     share_first_half: bool,
 ) -> Result<(Outcome, Option<Design>), SystemError> {
+    solve_given_half(inst, settings, share_first_half, None)
+}
+
+/// [`solve_sharing`], with the Θ = I start's first half (`first_half`, from a solve that
+/// shared it) given: the reciprocal solve of a graph surface starts where the
+/// stand-alone reciprocal solve does.
+fn solve_given_half(
+    inst: &Instance,
+    settings: &AoSettings,
+    share_first_half: bool,
+    first_half: Option<Design>,
+) -> Result<(Outcome, Option<Design>), SystemError> {
     let canonical = settings.architecture.canonical(inst.l());
     if canonical != settings.architecture {
         let mut s = settings.clone();
         s.architecture = canonical;
-        return solve_sharing(inst, &s, share_first_half);
+        return solve_given_half(inst, &s, share_first_half, first_half);
     }
     let start = Instant::now();
     let l = inst.l();
@@ -439,6 +451,15 @@ fn solve_sharing(
     let (mut sdp_before, mut socp_before) = (0, 0);
     let mut one_user = false;
     let mut below: Option<Design> = None;
+    if let (Some(h), Some(first)) = (first_half, starts.first_mut()) {
+        if first.kind == StartKind::Identity {
+            first.design = h;
+            first.stage1_done = true;
+        }
+    }
+    // The Θ = I start's first half from the nested single-connected solve, for the
+    // reciprocal solve of a graph surface.
+    let mut shared_half: Option<Design> = None;
     if nested {
         let given = settings.nest_design.as_ref().filter(|d| {
             d.check(inst).is_ok() && manifold.check_point(&d.theta, given_design_tol(l)).is_ok()
@@ -464,6 +485,7 @@ fn solve_sharing(
             let (b1, half) = solve_sharing(inst, &single, true)?;
             if let (Some(half), Some(first)) = (half, starts.first_mut()) {
                 if first.kind == StartKind::Identity {
+                    shared_half = Some(half.clone());
                     first.design = half;
                     first.stage1_done = true;
                 }
@@ -476,13 +498,39 @@ fn solve_sharing(
                 starts.push(Start::new(StartKind::SingleConnected, b1.design));
             }
         }
-        if let Some(m) = mapped_reciprocal(inst, settings, below)? {
+        if let Some(m) = mapped_reciprocal(inst, settings, below, shared_half)? {
             sdp_before += m.sdp_solves;
             socp_before += m.socp_solves;
             // An exact copy has the reciprocal design's rates, which are at least every
             // other start's guarantee (the reciprocal solve had the same warm start,
-            // continuation and design below): the graph's own starts are not run.
+            // continuation and design below): the graph's own starts are not run, nor
+            // Algorithm 1 from the copy, which would start where the reciprocal solve
+            // stopped (the same channels, so the same Stage 1; and the graph's Θ reaches
+            // no direction of Gᴴ Θ H_r the reciprocal surface does not). A copy the
+            // exact evaluation does not find feasible (a constraint tight to within the
+            // residual) is iterated as a start.
             if m.residual <= MAPPED_EXACT {
+                let ev = evaluate(inst, &m.start.design)?;
+                if ev.feasible && ev.split_margin_bps_hz >= 0.0 {
+                    let rate = ev.sum_rate_bps_hz;
+                    let solved = Solved {
+                        design: m.start.design,
+                        evaluation: ev,
+                        trace: m.trace,
+                        sdp_solves: m.winner_solves.0,
+                        sdp_solves_all_starts: sdp_before,
+                        socp_solves: m.winner_solves.1,
+                        socp_solves_all_starts: socp_before,
+                        start: StartKind::MappedReciprocal,
+                        starts: vec![StartResult {
+                            kind: StartKind::MappedReciprocal,
+                            sum_rate_bps_hz: Some(rate),
+                            continued: true,
+                        }],
+                        elapsed: start.elapsed(),
+                    };
+                    return Ok((Outcome::Solved(Box::new(solved)), None));
+                }
                 starts.clear();
             }
             starts.push(m.start);
@@ -640,12 +688,17 @@ struct MappedReciprocal {
     residual: f64,
     sdp_solves: usize,
     socp_solves: usize,
+    /// The reciprocal solve's trace and its winning start's SDP and SOCP solves: an
+    /// exact copy's record.
+    trace: Vec<crate::outcome::TraceRow>,
+    winner_solves: (usize, usize),
 }
 
 /// For a reciprocal surface below the reciprocal fully-connected one (group-reciprocal,
 /// tree, forest, band, stem): the reciprocal fully-connected
 /// design of the same instance, solved with these settings from `below` (the design of
-/// the architecture below, so Benchmark-1 is not solved twice), copied onto the graph
+/// the architecture below, so Benchmark-1 is not solved twice) and with the Θ = I
+/// start's `first_half` where the nested solve shared it, copied onto the graph
 /// ([`crate::starts::mapped_start`]), with the SDP and SOCP solves it took. The reciprocal
 /// surface contains the graph's, and where the graph can carry the reciprocal design's
 /// action on the channels the copy has its rates: Algorithm 1 from the graph's own
@@ -655,6 +708,7 @@ fn mapped_reciprocal(
     inst: &Instance,
     settings: &AoSettings,
     below: Option<Design>,
+    first_half: Option<Design>,
 ) -> Result<Option<MappedReciprocal>, SystemError> {
     if !settings.architecture.copies_reciprocal(inst.l()) {
         return Ok(None);
@@ -662,7 +716,7 @@ fn mapped_reciprocal(
     let mut rec = settings.clone();
     rec.architecture = Architecture::Reciprocal;
     rec.nest_design = below;
-    let Outcome::Solved(r) = solve_sharing(inst, &rec, false)?.0 else {
+    let Outcome::Solved(r) = solve_given_half(inst, &rec, false, first_half)?.0 else {
         return Ok(None);
     };
     Ok(
@@ -672,6 +726,8 @@ fn mapped_reciprocal(
                 residual,
                 sdp_solves: r.sdp_solves_all_starts,
                 socp_solves: r.socp_solves_all_starts,
+                trace: r.trace.clone(),
+                winner_solves: (r.sdp_solves, r.socp_solves),
             },
         ),
     )

@@ -237,7 +237,9 @@ pub enum StartKind {
     Continuation,
     /// The reciprocal fully-connected design of the same instance copied onto a reciprocal
     /// group-connected or graph family's network ([`crate::starts::mapped_start`], with
-    /// [`AoSettings::nest`](crate::AoSettings::nest)).
+    /// [`AoSettings::nest`](crate::AoSettings::nest)). Where the network carries it
+    /// exactly (and the copy is feasible) the copy is the result, with the reciprocal
+    /// solve's trace and solve counts; elsewhere a start.
     MappedReciprocal,
 }
 

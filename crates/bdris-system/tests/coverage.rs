@@ -756,36 +756,48 @@ fn a_given_design_belongs_to_the_architecture() {
 }
 
 /// A graph solve's solve counts include the solves of the designs it started from: where
-/// the band carries the reciprocal design exactly (band:5, the copy the only start),
-/// its SDP and SOCP counts over all starts are Benchmark-1's, the reciprocal solve's
-/// from Benchmark-1's design, and the copy's own, exactly, with either Stage-1 engine.
+/// the band carries the reciprocal design exactly (band:5), the band's design is the
+/// reciprocal solve's copied, not iterated again: its counts over all starts are the
+/// stand-alone reciprocal solve's (Benchmark-1's, and the reciprocal starts' from
+/// Benchmark-1's design and shared first half), exactly, with either Stage-1 engine, and
+/// so are its winning start's counts and trace length; its sum-rate is the reciprocal
+/// design's to 1e-9 relative (the copy's residual bound).
 #[test]
 fn a_graph_solve_counts_the_solves_it_started_from() {
     use bdris_system::stage1::Stage1Engine;
     use bdris_system::{Architecture, StartKind};
     let inst = instance(1);
     for engine in [Stage1Engine::Socp, Stage1Engine::Sdr] {
-        let nested = |arch: Architecture, below: Option<Design>| {
+        let nested = |arch: Architecture| {
             let mut st = AoSettings::with_effort(Effort::Fast);
             st.stage1.engine = engine;
             st.nest = true;
             st.architecture = arch;
-            st.nest_design = below;
             solved(&inst, &st)
         };
-        let b1 = nested(Architecture::SingleConnected, None);
-        let rec = nested(Architecture::Reciprocal, Some(b1.design.clone()));
-        let band = nested(Architecture::Band(5), None);
+        let rec = nested(Architecture::Reciprocal);
+        let band = nested(Architecture::Band(5));
         let kinds: Vec<StartKind> = band.starts.iter().map(|r| r.kind).collect();
         assert_eq!(kinds, [StartKind::MappedReciprocal], "{engine:?}");
-        let counts = |s: &Solved| (s.sdp_solves_all_starts, s.socp_solves_all_starts);
-        assert_eq!(
-            counts(&band),
+        assert_eq!(band.start, StartKind::MappedReciprocal, "{engine:?}");
+        let counts = |s: &Solved| {
             (
-                b1.sdp_solves_all_starts + rec.sdp_solves_all_starts + band.sdp_solves,
-                b1.socp_solves_all_starts + rec.socp_solves_all_starts + band.socp_solves
-            ),
-            "{engine:?}"
+                s.sdp_solves_all_starts,
+                s.socp_solves_all_starts,
+                s.sdp_solves,
+                s.socp_solves,
+                s.trace.len(),
+            )
+        };
+        assert_eq!(counts(&band), counts(&rec), "{engine:?}");
+        let (b, r) = (
+            band.evaluation.sum_rate_bps_hz,
+            rec.evaluation.sum_rate_bps_hz,
+        );
+        assert!((b - r).abs() <= 1e-9 * r, "{engine:?}: {b} vs {r}");
+        assert!(
+            band.design.theta != rec.design.theta,
+            "{engine:?}: a band network"
         );
     }
 }
