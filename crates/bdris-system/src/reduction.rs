@@ -97,7 +97,7 @@ impl Reduction {
                 if 2 * q > l {
                     return Ok(None);
                 }
-                let Some(v) = takagi(theta0) else {
+                let Some((v, vvt)) = takagi(theta0) else {
                     return Ok(None);
                 };
                 let gt = v.adjoint() * g;
@@ -115,8 +115,10 @@ impl Reduction {
                     return Ok(None);
                 };
                 let rt = r.transpose();
-                let w = &v * &r;
-                let vvt = &v * v.transpose();
+                // R is real: V R by two real products.
+                let rr = r.map(|z| z.re);
+                let (vre, vim) = (v.map(|z| z.re) * &rr, v.map(|z| z.im) * &rr);
+                let w = CMat::from_fn(l, q, |i, j| C64::new(vre[(i, j)], vim[(i, j)]));
                 build(&rt * gt, &rt * ht, Lift::Congruence { w, vvt })
             }
             _ => Ok(None),
@@ -189,24 +191,22 @@ fn orthonormal_basis(cols: &[CVec], l: usize, dim: usize) -> Option<CMat> {
     (basis.len() == dim).then(|| CMat::from_columns(&basis))
 }
 
-/// A unitary V with V Vᵀ = Θ for a symmetric unitary Θ (Takagi), or `None` when Θ is not
-/// symmetric or no factor is found to [`TAKAGI_TOL`]. Θ = A + iB with A, B real
-/// symmetric and commuting (Θ Θ̄ = I), so a real orthogonal O diagonalizes both: the
+/// A unitary V with V Vᵀ = Θ for a symmetric unitary Θ (Takagi), as (V, V Vᵀ), or `None`
+/// when Θ is not symmetric or no factor is found to [`TAKAGI_TOL`]. Θ = A + iB with A, B
+/// real symmetric and commuting (Θ Θ̄ = I), so a real orthogonal O diagonalizes both: the
 /// eigenvectors of A + cB for a c that separates the eigenvalues (e^{iφ} and e^{iφ'}
 /// collide only where cos φ + c sin φ = cos φ' + c sin φ'; three values of c are
-/// tried). Then Oᵀ Θ O = diag(e^{iφ}) and V = O diag(e^{iφ/2}).
-pub(crate) fn takagi(theta: &CMat) -> Option<CMat> {
+/// tried). Then A O = O diag(a), B O = O diag(b) (the residual of these is checked),
+/// a + ib = e^{iφ} and V = O diag(e^{iφ/2}).
+pub(crate) fn takagi(theta: &CMat) -> Option<(CMat, CMat)> {
     let l = theta.nrows();
-    if theta.ncols() != l || (theta - theta.transpose()).norm() > TAKAGI_TOL * (l as f64).sqrt() {
+    if theta.ncols() != l || (theta - theta.transpose()).norm() > TAKAGI_TOL * (l as f64).sqrt()
+    {
         return None;
     }
     let a = nalgebra::DMatrix::<f64>::from_fn(l, l, |i, j| theta[(i, j)].re);
     let b = nalgebra::DMatrix::<f64>::from_fn(l, l, |i, j| theta[(i, j)].im);
-    for c in [
-        0.618_033_988_749_895,
-        -1.324_717_957_244_746,
-        2.236_067_977_499_79,
-    ] {
+    for c in [0.618_033_988_749_895, -1.324_717_957_244_746, 2.236_067_977_499_79] {
         let s = &a + &b * c;
         let fs = faer::MatRef::from_column_major_slice(s.as_slice(), l, l);
         let Ok(eig) = fs.self_adjoint_eigen(faer::Side::Lower) else {
@@ -214,22 +214,31 @@ pub(crate) fn takagi(theta: &CMat) -> Option<CMat> {
         };
         let u = eig.U();
         let o = nalgebra::DMatrix::<f64>::from_fn(l, l, |i, j| u[(i, j)]);
-        let (da, db) = (o.transpose() * &a * &o, o.transpose() * &b * &o);
-        let mut off2 = 0.0;
-        let mut half = Vec::with_capacity(l);
+        let (ao, bo) = (&a * &o, &b * &o);
+        let mut res2 = 0.0;
+        let mut phase = Vec::with_capacity(l);
         for j in 0..l {
-            for i in 0..l {
-                if i != j {
-                    off2 += da[(i, j)].powi(2) + db[(i, j)].powi(2);
-                }
-            }
-            let z = C64::new(da[(j, j)], db[(j, j)]);
+            let (oj, aj, bj) = (o.column(j), ao.column(j), bo.column(j));
+            let (x, y) = (oj.dot(&aj), oj.dot(&bj));
+            res2 += (aj - oj * x).norm_squared() + (bj - oj * y).norm_squared();
+            let z = C64::new(x, y);
             // |z| = 1 to rounding; its deviation adds to the residual.
-            off2 += (z.norm() - 1.0).powi(2);
-            half.push(C64::from_polar(1.0, z.arg() / 2.0));
+            res2 += (z.norm() - 1.0).powi(2);
+            phase.push(z.arg());
         }
-        if off2.sqrt() <= TAKAGI_TOL * (l as f64).sqrt() {
-            return Some(CMat::from_fn(l, l, |i, j| half[j] * o[(i, j)]));
+        if res2.sqrt() <= TAKAGI_TOL * (l as f64).sqrt() {
+            let v = CMat::from_fn(l, l, |i, j| C64::from_polar(1.0, phase[j] / 2.0) * o[(i, j)]);
+            // V Vᵀ = O diag(e^{iφ}) Oᵀ, by two real products.
+            let scaled = |f: fn(f64) -> f64| {
+                let mut od = o.clone();
+                for (j, p) in phase.iter().enumerate() {
+                    od.column_mut(j).scale_mut(f(*p));
+                }
+                od * o.transpose()
+            };
+            let (re, im) = (scaled(f64::cos), scaled(f64::sin));
+            let vvt = CMat::from_fn(l, l, |i, j| C64::new(re[(i, j)], im[(i, j)]));
+            return Some((v, vvt));
         }
     }
     None
@@ -360,8 +369,9 @@ mod tests {
             diag[(i, i)] = C64::from_polar(1.0, [0.3, -2.0, 0.3][i % 3]);
         }
         for theta in [sym.random_point(&mut rng), CMat::identity(l, l), diag] {
-            let v = takagi(&theta).unwrap();
+            let (v, vvt) = takagi(&theta).unwrap();
             assert!((&v * v.transpose() - &theta).norm() < 1e-12 * l as f64);
+            assert!((&v * v.transpose() - &vvt).norm() < 1e-13 * l as f64);
             assert!((v.adjoint() * &v - CMat::identity(l, l)).norm() < 1e-12 * l as f64);
         }
         let u = Architecture::FullyConnected
