@@ -34,6 +34,11 @@ pub(crate) struct UnitaryPolarCurve<'a> {
 /// bounds n / 4 and n / 2 measure alike).
 const THIN_RANK_DIVISOR: usize = 2;
 
+/// Below this order the full eigendecomposition is taken at once: a thin one could save
+/// at most a few microseconds, and the directions there (a subspace's Stage 3, n = 2(K +
+/// M)) are mostly of full rank, where the thin attempt is wasted.
+const THIN_MIN_ORDER: usize = 32;
+
 /// The thin path's accuracy: it is taken only when the Hermitian H is reproduced by its
 /// projection on the basis found to ‖H − QQᴴH‖_F ≤ this · ‖H‖_F. A CG direction of
 /// rank r built in floating point is of rank r to ~1e-15 relative; anything not of low
@@ -261,7 +266,10 @@ impl<'a> UnitaryPolarCurve<'a> {
         if !(herm2.is_finite() && all2.is_finite()) || herm2 > TANGENT_TOL * TANGENT_TOL * all2 {
             return None;
         }
-        let (q, lambda) = match thin_eigen(h, n / THIN_RANK_DIVISOR) {
+        let thin = (n >= THIN_MIN_ORDER)
+            .then(|| thin_eigen(h, n / THIN_RANK_DIVISOR))
+            .flatten();
+        let (q, lambda) = match thin {
             Some(thin) => thin,
             None => {
                 let eig = h.self_adjoint_eigen(faer::Side::Lower).ok()?;
@@ -554,14 +562,21 @@ mod tests {
         }
     }
 
+    /// The thin path from order [`THIN_MIN_ORDER`] on (n = 40, 96), the full one below it
+    /// (n = 20, the same rank 4): both the polar retraction.
     #[test]
     fn the_thin_curve_is_the_polar_retraction() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(23);
-        for (n, r) in [(40, 4), (96, 2)] {
+        for (n, r) in [(40, 4), (96, 2), (20, 2)] {
             let x = qf(gaussian_matrix(&mut rng, n, n));
             let omega = low_rank_skew(&mut rng, n, r);
             let mut curve = UnitaryPolarCurve::from_algebra(&x, &omega).expect("tangent");
-            assert_eq!(curve.lambda.len(), 2 * r, "the thin path is taken");
+            let rank = if n >= THIN_MIN_ORDER { 2 * r } else { n };
+            assert_eq!(
+                curve.lambda.len(),
+                rank,
+                "n = {n}: the thin path from order 32"
+            );
             let b = gaussian_matrix(&mut rng, n, 3);
             assert!(curve.prepare_product(&b));
             for t in [0.0, 1e-6, 0.1, 2.0] {
