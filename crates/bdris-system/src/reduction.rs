@@ -200,13 +200,16 @@ fn orthonormal_basis(cols: &[CVec], l: usize, dim: usize) -> Option<CMat> {
 /// a + ib = e^{iφ} and V = O diag(e^{iφ/2}).
 pub(crate) fn takagi(theta: &CMat) -> Option<(CMat, CMat)> {
     let l = theta.nrows();
-    if theta.ncols() != l || (theta - theta.transpose()).norm() > TAKAGI_TOL * (l as f64).sqrt()
-    {
+    if theta.ncols() != l || (theta - theta.transpose()).norm() > TAKAGI_TOL * (l as f64).sqrt() {
         return None;
     }
     let a = nalgebra::DMatrix::<f64>::from_fn(l, l, |i, j| theta[(i, j)].re);
     let b = nalgebra::DMatrix::<f64>::from_fn(l, l, |i, j| theta[(i, j)].im);
-    for c in [0.618_033_988_749_895, -1.324_717_957_244_746, 2.236_067_977_499_79] {
+    for c in [
+        0.618_033_988_749_895,
+        -1.324_717_957_244_746,
+        2.236_067_977_499_79,
+    ] {
         let s = &a + &b * c;
         let fs = faer::MatRef::from_column_major_slice(s.as_slice(), l, l);
         let Ok(eig) = fs.self_adjoint_eigen(faer::Side::Lower) else {
@@ -227,7 +230,9 @@ pub(crate) fn takagi(theta: &CMat) -> Option<(CMat, CMat)> {
             phase.push(z.arg());
         }
         if res2.sqrt() <= TAKAGI_TOL * (l as f64).sqrt() {
-            let v = CMat::from_fn(l, l, |i, j| C64::from_polar(1.0, phase[j] / 2.0) * o[(i, j)]);
+            let v = CMat::from_fn(l, l, |i, j| {
+                C64::from_polar(1.0, phase[j] / 2.0) * o[(i, j)]
+            });
             // V Vᵀ = O diag(e^{iφ}) Oᵀ, by two real products.
             let scaled = |f: fn(f64) -> f64| {
                 let mut od = o.clone();
