@@ -173,7 +173,15 @@ def test_evaluate_and_verify():
     # The Solution knows the model it was made for: no need to change the instance.
     rv = bdris.verify(inst, vec, 300, "vector")
     assert rv["qos_outage"] == 0.0 and rv["eh_outage"] == 0.0
-    assert vec.sum_rate < cov.sum_rate  # the price of robustness to vector errors
+    # The price of robustness to vector errors, design by design: a vector error of norm
+    # δ lowers every useful power and raises every interference at least as much as
+    # Lemma 1's covariance error, so each design's vector worst case is the lower one.
+    # (Comparing the two solves' rates instead would compare two local optima.)
+    vinst = realize(4, csi_error_ratio=0.05, design__error_model="vector")
+    assert vinst.params["error_model"] == "vector"
+    assert bdris.evaluate(vinst, cov)["sum_rate_bps_hz"] < cov.sum_rate
+    assert bdris.evaluate(inst, vec)["sum_rate_bps_hz"] > vec.sum_rate
+    assert bdris.evaluate(vinst, vec)["sum_rate_bps_hz"] == vec.sum_rate
     with pytest.raises(ValueError, match=r"missing `beta`"):
         bdris.evaluate(inst, {"theta": cov.theta, "v0": cov.v0, "V": cov.V})
 

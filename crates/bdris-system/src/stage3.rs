@@ -672,16 +672,24 @@ mod tests {
     /// each run within the iteration cap; and it reports an acceptance exactly when the
     /// design changed (the sum-rate never falls). The preset's seed 4 without a QoS
     /// target, from Θ = I with β = 0.5 (feasible, so CG runs in both forms).
-    #[test]
-    fn a_step_with_both_forms_reports_the_work_of_each() {
-        let s = ScenarioConfig::preset(Preset::Default).validate().unwrap();
-        let inst = s.realize(4, 0).instance;
+    /// Seed 4 of the preset on `l` elements without a QoS target, and the design Θ = I
+    /// with β = 0.5 on it (feasible, so CG runs in both β forms).
+    fn seed4_without_qos(l: usize) -> (Instance, Design) {
+        let mut cfg = ScenarioConfig::preset(Preset::Default);
+        cfg.ris_elements = l;
+        let inst = cfg.validate().unwrap().realize(4, 0).instance;
         let mut p = *inst.params();
         p.r_min_bps_hz = 0.0;
         let inst = inst.with_params(p).unwrap();
-        let cx = &Context::new(&inst).unwrap();
-        let mut d0 = initial_design(&inst, CMat::identity(inst.l(), inst.l()));
+        let mut d0 = initial_design(&inst, CMat::identity(l, l));
         d0.beta = vec![0.5; inst.m()];
+        (inst, d0)
+    }
+
+    #[test]
+    fn a_step_with_both_forms_reports_the_work_of_each() {
+        let (inst, d0) = seed4_without_qos(30);
+        let cx = &Context::new(&inst).unwrap();
         let ev0 = evaluate(&inst, &d0).unwrap();
         assert!(ev0.feasible);
         let settings = Stage3Settings::default();
@@ -730,15 +738,8 @@ mod tests {
     /// after 10 to 20, 1e-7 after 40), so the runs are compared over 10.
     #[test]
     fn cg_on_the_subspace_takes_the_steps_of_cg_on_the_surface() {
-        let mut cfg = ScenarioConfig::preset(Preset::Default);
-        cfg.ris_elements = 64;
-        let inst = cfg.validate().unwrap().realize(4, 0).instance;
-        let mut p = *inst.params();
-        p.r_min_bps_hz = 0.0;
-        let inst = inst.with_params(p).unwrap();
+        let (inst, d0) = seed4_without_qos(64);
         let cx = &Context::new(&inst).unwrap();
-        let mut d0 = initial_design(&inst, CMat::identity(inst.l(), inst.l()));
-        d0.beta = vec![0.5; inst.m()];
         let sub = Stage3Settings {
             max_iters: 10,
             ..Stage3Settings::default()
