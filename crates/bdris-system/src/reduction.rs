@@ -23,7 +23,6 @@
 //! Where the subspace is not smaller than half of L the reduction is not used.
 
 use crate::architecture::Architecture;
-use crate::error::SystemError;
 use crate::{C64, CMat, CVec, Instance};
 
 /// Stage 3's problem on the subspace, and how its points map back to L × L.
@@ -59,35 +58,32 @@ impl Reduction {
     /// The reduction of `architecture` at Θ₀ = `theta0` on `inst`, or `None` where it
     /// does not apply: an architecture other than fully-connected and reciprocal, a
     /// subspace of more than L / 2 dimensions, or (reciprocal) a Θ₀ whose Takagi factor
-    /// is not found to [`TAKAGI_TOL`]; Stage 3 then runs on L × L.
-    pub(crate) fn new(
-        inst: &Instance,
-        theta0: &CMat,
-        architecture: Architecture,
-    ) -> Result<Option<Self>, SystemError> {
+    /// is not found to [`TAKAGI_TOL`], or projected channels the instance checks refuse
+    /// (entries beyond the supported size); Stage 3 then runs on L × L.
+    pub(crate) fn new(inst: &Instance, theta0: &CMat, architecture: Architecture) -> Option<Self> {
         let (l, k, m) = (inst.l(), inst.k(), inst.m());
         let g = inst.g();
         let hr = CMat::from_columns(inst.h_r());
-        let build = |g2: CMat, hr2: CMat, lift: Lift| -> Result<Option<Self>, SystemError> {
+        // An instance the checks refuse (a projected entry beyond the supported size, for
+        // channels near it) runs on L × L instead.
+        let build = |g2: CMat, hr2: CMat, lift: Lift| -> Option<Self> {
             let h_r: Vec<CVec> = (0..m).map(|u| hr2.column(u).into_owned()).collect();
-            let instance = Instance::new(g2, h_r, inst.f().to_vec(), *inst.params())
-                .map_err(|e| SystemError::invalid("reduction", e.to_string()))?;
-            Ok(Some(Reduction { instance, lift }))
+            Instance::new(g2, h_r, inst.f().to_vec(), *inst.params())
+                .ok()
+                .map(|instance| Reduction { instance, lift })
         };
         match architecture {
             Architecture::FullyConnected => {
                 let p = k + m;
                 if 2 * p > l {
-                    return Ok(None);
+                    return None;
                 }
                 let th_hr = theta0 * &hr;
                 let cols: Vec<CVec> = (0..k)
                     .map(|j| g.column(j).into_owned())
                     .chain((0..m).map(|u| th_hr.column(u).into_owned()))
                     .collect();
-                let Some(q1) = orthonormal_basis(&cols, l, p) else {
-                    return Ok(None);
-                };
+                let q1 = orthonormal_basis(&cols, l, p)?;
                 let q1h = q1.adjoint();
                 let q1h_theta0 = &q1h * theta0;
                 build(&q1h * g, &q1h * th_hr, Lift::Left { q1, q1h_theta0 })
@@ -95,11 +91,9 @@ impl Reduction {
             Architecture::Reciprocal => {
                 let q = 2 * (k + m);
                 if 2 * q > l {
-                    return Ok(None);
+                    return None;
                 }
-                let Some((v, vvt)) = takagi(theta0) else {
-                    return Ok(None);
-                };
+                let (v, vvt) = takagi(theta0)?;
                 let gt = v.adjoint() * g;
                 let ht = v.transpose() * &hr;
                 let real = |z: C64| C64::new(z.re, 0.0);
@@ -111,9 +105,7 @@ impl Reduction {
                         cols.push(x.column(j).map(imag));
                     }
                 }
-                let Some(r) = orthonormal_basis(&cols, l, q) else {
-                    return Ok(None);
-                };
+                let r = orthonormal_basis(&cols, l, q)?;
                 let rt = r.transpose();
                 // R is real: V R by two real products.
                 let rr = r.map(|z| z.re);
@@ -121,7 +113,7 @@ impl Reduction {
                 let w = CMat::from_fn(l, q, |i, j| C64::new(vre[(i, j)], vim[(i, j)]));
                 build(&rt * gt, &rt * ht, Lift::Congruence { w, vvt })
             }
-            _ => Ok(None),
+            _ => None,
         }
     }
 
@@ -277,7 +269,7 @@ mod tests {
             for seed in 1..=3 {
                 let inst = preset(seed, 64);
                 let theta0 = arch.manifold(64).unwrap().random_point(&mut rng);
-                let red = Reduction::new(&inst, &theta0, arch).unwrap().unwrap();
+                let red = Reduction::new(&inst, &theta0, arch).unwrap();
                 let n = red.dim();
                 assert_eq!(
                     n,
@@ -332,7 +324,7 @@ mod tests {
             let m = arch.manifold(64).unwrap();
             let target = seen(&inst, &m.random_point(&mut rng));
             let theta0 = m.random_point(&mut rng);
-            let red = Reduction::new(&inst, &theta0, arch).unwrap().unwrap();
+            let red = Reduction::new(&inst, &theta0, arch).unwrap();
             // Unit scale, so that CG's absolute gradient tolerance means the same here as
             // for any channel strength.
             let (gn, hn) = (inst.g().norm(), CMat::from_columns(inst.h_r()).norm());
@@ -358,6 +350,26 @@ mod tests {
                 })
                 .fold(f64::INFINITY, f64::min);
             assert!(best < 1e-10, "{arch:?}: {best}");
+        }
+    }
+
+    /// Channels at the edge of the supported size (the largest entry of G at 0.9 of
+    /// `MAX_CHANNEL_ENTRY`): the projected G' = Q₁ᴴ G has an entry ‖g₁‖ beyond it, so the
+    /// instance checks refuse the subspace's instance and Stage 3 runs on L × L (no
+    /// reduction, no error); the preset's own channels reduce.
+    #[test]
+    fn channels_the_checks_refuse_run_on_the_surface() {
+        let inst = preset(1, 64);
+        let theta0 = CMat::identity(64, 64);
+        assert!(Reduction::new(&inst, &theta0, Architecture::FullyConnected).is_some());
+        let top = inst.g().iter().map(|z| z.norm()).fold(0.0, f64::max);
+        let scale = 0.9 * bdris_channel::instance::MAX_CHANNEL_ENTRY / top;
+        let g = inst.g() * C64::new(scale, 0.0);
+        assert!(g.column(0).norm() > bdris_channel::instance::MAX_CHANNEL_ENTRY);
+        let big = Instance::new(g, inst.h_r().to_vec(), inst.f().to_vec(), *inst.params())
+            .expect("every entry within the supported size");
+        for arch in [Architecture::FullyConnected, Architecture::Reciprocal] {
+            assert!(Reduction::new(&big, &theta0, arch).is_none(), "{arch:?}");
         }
     }
 

@@ -553,7 +553,7 @@ fn candidate(
     // A fully-connected or reciprocal surface: the same CG on the subspace the users
     // see (crate::reduction), Θ lifted back.
     let reduced = if settings.subspace {
-        Reduction::new(inst, &d.theta, architecture)?
+        Reduction::new(inst, &d.theta, architecture)
     } else {
         None
     };
