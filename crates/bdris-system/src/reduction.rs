@@ -151,10 +151,8 @@ impl Reduction {
 fn orthonormal_basis(cols: &[CVec], l: usize, dim: usize) -> Option<CMat> {
     let mut basis: Vec<CVec> = Vec::with_capacity(dim);
     let push = |mut v: CVec, keep: f64, basis: &mut Vec<CVec>| {
+        // A zero column fails the test below (0 > 0), a non-finite one too (NaN or ∞ > ∞).
         let n0 = v.norm();
-        if !(n0 > 0.0 && n0.is_finite()) {
-            return;
-        }
         for _ in 0..2 {
             for b in basis.iter() {
                 let c = b.dotc(&v);
@@ -184,44 +182,24 @@ fn orthonormal_basis(cols: &[CVec], l: usize, dim: usize) -> Option<CMat> {
 }
 
 /// A unitary V with V Vᵀ = Θ for a symmetric unitary Θ (Takagi), as (V, V Vᵀ), or `None`
-/// when Θ is not symmetric or no factor is found to [`TAKAGI_TOL`]. Θ = A + iB with A, B
-/// real symmetric and commuting (Θ Θ̄ = I), so a real orthogonal O diagonalizes both: the
-/// eigenvectors of A + cB for a c that separates the eigenvalues (e^{iφ} and e^{iφ'}
-/// collide only where cos φ + c sin φ = cos φ' + c sin φ'; three values of c are
-/// tried). Then A O = O diag(a), B O = O diag(b) (the residual of these is checked),
-/// a + ib = e^{iφ} and V = O diag(e^{iφ/2}).
+/// when no factor is found to [`TAKAGI_TOL`] (a non-square, non-symmetric or
+/// non-unitary Θ among them). Θ = A + iB with A, B real symmetric and commuting
+/// (Θ Θ̄ = I), so a real orthogonal O diagonalizes both: the eigenvectors of A + cB for a
+/// c that separates the eigenvalues (e^{iφ} and e^{iφ'} collide only where
+/// cos φ + c sin φ = cos φ' + c sin φ'; three values of c are tried, [`takagi_at`]).
+/// Then a + ib = e^{iφ} and V = O diag(e^{iφ/2}).
 pub(crate) fn takagi(theta: &CMat) -> Option<(CMat, CMat)> {
     let l = theta.nrows();
-    if theta.ncols() != l || (theta - theta.transpose()).norm() > TAKAGI_TOL * (l as f64).sqrt() {
+    if theta.ncols() != l {
         return None;
     }
     let a = nalgebra::DMatrix::<f64>::from_fn(l, l, |i, j| theta[(i, j)].re);
     let b = nalgebra::DMatrix::<f64>::from_fn(l, l, |i, j| theta[(i, j)].im);
-    for c in [
-        0.618_033_988_749_895,
-        -1.324_717_957_244_746,
-        2.236_067_977_499_79,
-    ] {
-        let s = &a + &b * c;
-        let fs = faer::MatRef::from_column_major_slice(s.as_slice(), l, l);
-        let Ok(eig) = fs.self_adjoint_eigen(faer::Side::Lower) else {
+    for c in TAKAGI_SEPARATORS {
+        let Some((o, phase, residual)) = takagi_at(&a, &b, c) else {
             continue;
         };
-        let u = eig.U();
-        let o = nalgebra::DMatrix::<f64>::from_fn(l, l, |i, j| u[(i, j)]);
-        let (ao, bo) = (&a * &o, &b * &o);
-        let mut res2 = 0.0;
-        let mut phase = Vec::with_capacity(l);
-        for j in 0..l {
-            let (oj, aj, bj) = (o.column(j), ao.column(j), bo.column(j));
-            let (x, y) = (oj.dot(&aj), oj.dot(&bj));
-            res2 += (aj - oj * x).norm_squared() + (bj - oj * y).norm_squared();
-            let z = C64::new(x, y);
-            // |z| = 1 to rounding; its deviation adds to the residual.
-            res2 += (z.norm() - 1.0).powi(2);
-            phase.push(z.arg());
-        }
-        if res2.sqrt() <= TAKAGI_TOL * (l as f64).sqrt() {
+        if residual <= TAKAGI_TOL * (l as f64).sqrt() {
             let v = CMat::from_fn(l, l, |i, j| {
                 C64::from_polar(1.0, phase[j] / 2.0) * o[(i, j)]
             });
@@ -239,6 +217,44 @@ pub(crate) fn takagi(theta: &CMat) -> Option<(CMat, CMat)> {
         }
     }
     None
+}
+
+/// The values of c in A + cB that [`takagi`] tries, in order: irrational, so that no
+/// simple pair of phases collides at all three.
+const TAKAGI_SEPARATORS: [f64; 3] = [
+    0.618_033_988_749_895,
+    -1.324_717_957_244_746,
+    2.236_067_977_499_79,
+];
+
+/// The eigenvectors O of A + cB (read from its lower triangle), the phases φ_j of
+/// a_j + i b_j = o_jᵀ (A + iB) o_j, and the residual
+/// (‖A O − O diag(a)‖² + ‖B O − O diag(b)‖² + Σ_j (|a_j + i b_j| − 1)²)^{1/2}, which
+/// vanishes exactly when O diagonalizes a symmetric unitary A + iB; `None` when the
+/// eigendecomposition fails.
+fn takagi_at(
+    a: &nalgebra::DMatrix<f64>,
+    b: &nalgebra::DMatrix<f64>,
+    c: f64,
+) -> Option<(nalgebra::DMatrix<f64>, Vec<f64>, f64)> {
+    let l = a.nrows();
+    let s = a + b * c;
+    let fs = faer::MatRef::from_column_major_slice(s.as_slice(), l, l);
+    let eig = fs.self_adjoint_eigen(faer::Side::Lower).ok()?;
+    let u = eig.U();
+    let o = nalgebra::DMatrix::<f64>::from_fn(l, l, |i, j| u[(i, j)]);
+    let (ao, bo) = (a * &o, b * &o);
+    let mut res2 = 0.0;
+    let mut phase = Vec::with_capacity(l);
+    for j in 0..l {
+        let (oj, aj, bj) = (o.column(j), ao.column(j), bo.column(j));
+        let (x, y) = (oj.dot(&aj), oj.dot(&bj));
+        res2 += (aj - oj * x).norm_squared() + (bj - oj * y).norm_squared();
+        let z = C64::new(x, y);
+        res2 += (z.norm() - 1.0).powi(2);
+        phase.push(z.arg());
+    }
+    Some((o, phase, res2.sqrt()))
 }
 
 #[cfg(test)]
@@ -371,6 +387,97 @@ mod tests {
         for arch in [Architecture::FullyConnected, Architecture::Reciprocal] {
             assert!(Reduction::new(&big, &theta0, arch).is_none(), "{arch:?}");
         }
+    }
+
+    /// Known answers of the Takagi residual: ~0 for a symmetric unitary; 0.5 √L for half
+    /// of one (every |a_j + i b_j| = 1/2); large at a c where two phases collide
+    /// (φ = φ_c ± 0.7, φ_c = atan c, turned by a random real orthogonal Q so that the
+    /// eigenvectors of A + cB mix them), where `takagi` goes on to the next c and still
+    /// finds the factor.
+    #[test]
+    fn the_takagi_residual_sees_what_it_must() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+        let l = 10;
+        let parts = |t: &CMat| (t.map(|z| z.re), t.map(|z| z.im));
+        let theta = Architecture::Reciprocal
+            .manifold(l)
+            .unwrap()
+            .random_point(&mut rng);
+        let (a, b) = parts(&theta);
+        let c1 = TAKAGI_SEPARATORS[0];
+        assert!(takagi_at(&a, &b, c1).unwrap().2 < 1e-12);
+        let (a, b) = parts(&(&theta * C64::new(0.5, 0.0)));
+        let half = takagi_at(&a, &b, c1).unwrap().2;
+        assert!((half - 0.5 * (l as f64).sqrt()).abs() < 1e-10, "{half}");
+        let fc = c1.atan();
+        let mut d = CMat::identity(l, l);
+        for (i, phi) in [
+            fc + 0.7,
+            fc - 0.7,
+            0.1,
+            1.3,
+            -2.2,
+            2.9,
+            -0.8,
+            0.45,
+            -1.7,
+            2.3,
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            d[(i, i)] = C64::from_polar(1.0, phi);
+        }
+        let q = real_orthonormal(
+            &bdris_manifold::gaussian_matrix(&mut rng, l, l).map(|z| C64::new(z.re, 0.0)),
+        );
+        let colliding = &q * d * q.transpose();
+        let (a, b) = parts(&colliding);
+        let r1 = takagi_at(&a, &b, c1).unwrap().2;
+        assert!(r1 > 1e-3, "the phases collide at c = {c1}: residual {r1}");
+        let (v, vvt) = takagi(&colliding).unwrap();
+        assert!((&v * v.transpose() - &colliding).norm() < 1e-12 * l as f64);
+        assert!((&vvt - &colliding).norm() < 1e-12 * l as f64);
+    }
+
+    /// An orthonormal basis of `q`'s columns (Gram–Schmidt; real for a real `q`).
+    fn real_orthonormal(q: &CMat) -> CMat {
+        let cols: Vec<CVec> = (0..q.ncols()).map(|j| q.column(j).into_owned()).collect();
+        orthonormal_basis(&cols, q.nrows(), q.ncols()).unwrap()
+    }
+
+    /// Known answers of the basis: columns of any scale (1e-8 and 1e8) are kept, a
+    /// column within 1e-12 of the span of the previous ones (relative) and zero or
+    /// non-finite columns are left out, the rest is padded with unit vectors to `dim`:
+    /// orthonormal to 1e-14, and spanning every column kept.
+    #[test]
+    fn the_basis_keeps_independent_columns_of_any_scale() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+        let l = 12;
+        let g = bdris_manifold::gaussian_matrix(&mut rng, l, 3);
+        let tiny = g.column(0) * C64::new(1e-8, 0.0);
+        let huge = g.column(1) * C64::new(1e8, 0.0);
+        let near = &tiny * C64::new(2.0, 0.0) + g.column(2) * C64::new(1e-21, 0.0);
+        let nan = CVec::from_element(l, C64::new(f64::NAN, 0.0));
+        let inf = CVec::from_element(l, C64::new(f64::INFINITY, 0.0));
+        let cols = [tiny.clone(), CVec::zeros(l), near, nan, huge.clone(), inf];
+        let q = orthonormal_basis(&cols, l, 5).unwrap();
+        assert_eq!(q.shape(), (l, 5));
+        assert!((q.adjoint() * &q - CMat::identity(5, 5)).norm() < 1e-14);
+        for (x, what) in [(&tiny, "tiny"), (&huge, "huge")] {
+            let off = x - &q * (q.adjoint() * x);
+            assert!(
+                off.norm() < 1e-12 * x.norm(),
+                "{what}: {}",
+                off.norm() / x.norm()
+            );
+        }
+        // The two kept columns come first, then three unit vectors.
+        assert!((q.column(0) - &tiny / C64::new(tiny.norm(), 0.0)).norm() < 1e-14);
+        assert!(
+            orthonormal_basis(&cols, l, 13).is_none(),
+            "13 columns in 12 dimensions"
+        );
     }
 
     /// Known answer: the Takagi factor of a symmetric unitary (random, the identity, a
