@@ -500,7 +500,7 @@ fn target_dir() -> std::path::PathBuf {
 }
 
 /// The files that compute results, for `cargo xtask mutants` without a path.
-const MUTANTS_FILES: [&str; 40] = [
+const MUTANTS_FILES: [&str; 42] = [
     "crates/bdris-system/src/eval/channels.rs",
     "crates/bdris-system/src/eval/terms.rs",
     "crates/bdris-system/src/eval/evaluation.rs",
@@ -512,6 +512,7 @@ const MUTANTS_FILES: [&str; 40] = [
     "crates/bdris-system/src/stage1_socp.rs",
     "crates/bdris-system/src/stage2.rs",
     "crates/bdris-system/src/stage3.rs",
+    "crates/bdris-system/src/reduction.rs",
     "crates/bdris-system/src/ao.rs",
     "crates/bdris-system/src/starts.rs",
     "crates/bdris-system/src/schemes.rs",
@@ -527,6 +528,7 @@ const MUTANTS_FILES: [&str; 40] = [
     "crates/bdris-manifold/src/circle.rs",
     "crates/bdris-manifold/src/blocks.rs",
     "crates/bdris-manifold/src/symmetric.rs",
+    "crates/bdris-manifold/src/symmetric_lie.rs",
     "crates/bdris-manifold/src/graph.rs",
     "crates/bdris-manifold/src/tangent.rs",
     "crates/bdris-manifold/src/linalg/dense.rs",
