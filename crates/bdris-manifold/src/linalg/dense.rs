@@ -107,6 +107,24 @@ pub(crate) fn min_norm_lstsq(
     b: &[f64],
     rel_cut: f64,
 ) -> Option<Vec<f64>> {
+    lstsq_by(a, rows, cols, b, rel_cut).map(|(x, _)| x)
+}
+
+/// Which factorization [`min_norm_lstsq`] solved with.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum LstsqPath {
+    Qr,
+    Svd,
+}
+
+/// [`min_norm_lstsq`] and the factorization it took.
+fn lstsq_by(
+    a: &[f64],
+    rows: usize,
+    cols: usize,
+    b: &[f64],
+    rel_cut: f64,
+) -> Option<(Vec<f64>, LstsqPath)> {
     use faer::linalg::solvers::SolveLstsq;
     debug_assert_eq!(a.len(), rows * cols);
     debug_assert_eq!(b.len(), rows);
@@ -121,7 +139,7 @@ pub(crate) fn min_norm_lstsq(
             let x = qr.solve_lstsq(rhs);
             let x: Vec<f64> = (0..cols).map(|i| x[(i, 0)]).collect();
             if x.iter().all(|v| v.is_finite()) {
-                return Some(x);
+                return Some((x, LstsqPath::Qr));
             }
         }
     }
@@ -140,7 +158,7 @@ pub(crate) fn min_norm_lstsq(
             *xj += c * v[(j, i)];
         }
     }
-    Some(x)
+    Some((x, LstsqPath::Svd))
 }
 
 /// The smallest |R_ii| / max |R_ii| of a Householder QR that [`min_norm_lstsq`] takes for
@@ -220,7 +238,9 @@ mod tests {
     /// system gives Aᵀ(AAᵀ)⁻¹b (formed here by nalgebra's Cholesky), an overdetermined one
     /// nalgebra's SVD solution, and a repeated column splits its coefficient equally
     /// (rank deficient: the minimum norm). 1e-12: well-conditioned 5 × 8 and 8 × 5
-    /// Gaussian systems, a few ulps times their condition number.
+    /// Gaussian systems, a few ulps times their condition number. The full-rank 8 × 5
+    /// system takes the QR, the others the SVD (both give the same solution where both
+    /// apply; the QR is the faster).
     #[test]
     fn min_norm_lstsq_is_the_pseudo_inverse_solution() {
         use nalgebra::{DMatrix, DVector};
@@ -231,7 +251,14 @@ mod tests {
         for (rows, cols) in [(5, 8), (8, 5)] {
             let a: DMatrix<f64> = real(&mut rng, rows, cols);
             let b: DVector<f64> = real(&mut rng, rows, 1).column(0).into_owned();
-            let x = min_norm_lstsq(a.as_slice(), rows, cols, b.as_slice(), 1e-12).unwrap();
+            let (x, path) = lstsq_by(a.as_slice(), rows, cols, b.as_slice(), 1e-12).unwrap();
+            // Full column rank takes the QR, an underdetermined system the SVD.
+            let want_path = if rows < cols {
+                LstsqPath::Svd
+            } else {
+                LstsqPath::Qr
+            };
+            assert_eq!(path, want_path, "{rows} × {cols}");
             let want = if rows < cols {
                 a.transpose() * (&a * a.transpose()).cholesky().unwrap().solve(&b)
             } else {
@@ -243,7 +270,12 @@ mod tests {
         // An overdetermined system with a repeated column (rank deficient: the SVD path)
         // splits the coefficient equally: x₁ + x₂ = 2 on three rows.
         let a = [1.0, 1.0, 1.0, 1.0, 1.0, 1.0];
-        let x = min_norm_lstsq(&a, 3, 2, &[2.0, 2.0, 2.0], 1e-12).unwrap();
+        let (x, path) = lstsq_by(&a, 3, 2, &[2.0, 2.0, 2.0], 1e-12).unwrap();
+        assert_eq!(
+            path,
+            LstsqPath::Svd,
+            "rank deficient: R's second diagonal entry is 0"
+        );
         assert!(
             (x[0] - 1.0).abs() < 1e-14 && (x[1] - 1.0).abs() < 1e-14,
             "{x:?}"
