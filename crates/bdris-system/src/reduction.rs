@@ -23,7 +23,7 @@
 //! Where the subspace is not smaller than half of L the reduction is not used.
 
 use crate::architecture::Architecture;
-use crate::{C64, CMat, CVec, Instance};
+use crate::{C64, CMat, CVec, Context, Instance};
 
 /// Stage 3's problem on the subspace, and how its points map back to L × L.
 pub(crate) struct Reduction {
@@ -60,10 +60,10 @@ impl Reduction {
     /// subspace of more than L / 2 dimensions, or (reciprocal) a Θ₀ whose Takagi factor
     /// is not found to [`TAKAGI_TOL`], or projected channels the instance checks refuse
     /// (entries beyond the supported size); Stage 3 then runs on L × L.
-    pub(crate) fn new(inst: &Instance, theta0: &CMat, architecture: Architecture) -> Option<Self> {
+    pub(crate) fn new(cx: &Context, theta0: &CMat, architecture: Architecture) -> Option<Self> {
+        let inst = cx.inst();
         let (l, k, m) = (inst.l(), inst.k(), inst.m());
-        let g = inst.g();
-        let hr = CMat::from_columns(inst.h_r());
+        let (g, hr) = (inst.g(), cx.h_r());
         // An instance the checks refuse (a projected entry beyond the supported size, for
         // channels near it) runs on L × L instead.
         let build = |g2: CMat, hr2: CMat, lift: Lift| -> Option<Self> {
@@ -78,7 +78,7 @@ impl Reduction {
                 if 2 * p > l {
                     return None;
                 }
-                let th_hr = theta0 * &hr;
+                let th_hr = theta0 * hr;
                 let cols: Vec<CVec> = (0..k)
                     .map(|j| g.column(j).into_owned())
                     .chain((0..m).map(|u| th_hr.column(u).into_owned()))
@@ -95,7 +95,7 @@ impl Reduction {
                 }
                 let (v, vvt) = takagi(theta0)?;
                 let gt = v.adjoint() * g;
-                let ht = v.transpose() * &hr;
+                let ht = v.transpose() * hr;
                 let real = |z: C64| C64::new(z.re, 0.0);
                 let imag = |z: C64| C64::new(z.im, 0.0);
                 let mut cols = Vec::with_capacity(q);
@@ -285,7 +285,7 @@ mod tests {
             for seed in 1..=3 {
                 let inst = preset(seed, 64);
                 let theta0 = arch.manifold(64).unwrap().random_point(&mut rng);
-                let red = Reduction::new(&inst, &theta0, arch).unwrap();
+                let red = Reduction::new(&Context::new(&inst).unwrap(), &theta0, arch).unwrap();
                 let n = red.dim();
                 assert_eq!(
                     n,
@@ -340,7 +340,7 @@ mod tests {
             let m = arch.manifold(64).unwrap();
             let target = seen(&inst, &m.random_point(&mut rng));
             let theta0 = m.random_point(&mut rng);
-            let red = Reduction::new(&inst, &theta0, arch).unwrap();
+            let red = Reduction::new(&Context::new(&inst).unwrap(), &theta0, arch).unwrap();
             // Unit scale, so that CG's absolute gradient tolerance means the same here as
             // for any channel strength.
             let (gn, hn) = (inst.g().norm(), CMat::from_columns(inst.h_r()).norm());
@@ -377,7 +377,8 @@ mod tests {
     fn channels_the_checks_refuse_run_on_the_surface() {
         let inst = preset(1, 64);
         let theta0 = CMat::identity(64, 64);
-        assert!(Reduction::new(&inst, &theta0, Architecture::FullyConnected).is_some());
+        let cx = Context::new(&inst).unwrap();
+        assert!(Reduction::new(&cx, &theta0, Architecture::FullyConnected).is_some());
         let top = inst.g().iter().map(|z| z.norm()).fold(0.0, f64::max);
         let scale = 0.9 * bdris_channel::instance::MAX_CHANNEL_ENTRY / top;
         let g = inst.g() * C64::new(scale, 0.0);
@@ -385,7 +386,8 @@ mod tests {
         let big = Instance::new(g, inst.h_r().to_vec(), inst.f().to_vec(), *inst.params())
             .expect("every entry within the supported size");
         for arch in [Architecture::FullyConnected, Architecture::Reciprocal] {
-            assert!(Reduction::new(&big, &theta0, arch).is_none(), "{arch:?}");
+            let cx = Context::new(&big).unwrap();
+            assert!(Reduction::new(&cx, &theta0, arch).is_none(), "{arch:?}");
         }
     }
 

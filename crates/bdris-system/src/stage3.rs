@@ -552,15 +552,14 @@ fn candidate(
     let streams = d.streams();
     // A fully-connected or reciprocal surface: the same CG on the subspace the users
     // see (crate::reduction), Θ lifted back.
-    let reduced = if settings.subspace {
-        Reduction::new(inst, &d.theta, architecture)
-    } else {
-        None
-    };
-    let reduced_cx = match &reduced {
-        Some(r) => Some(Context::new(r.instance())?),
-        None => None,
-    };
+    let reduced = settings
+        .subspace
+        .then(|| Reduction::new(cx, &d.theta, architecture))
+        .flatten();
+    let reduced_cx = reduced
+        .as_ref()
+        .map(|r| Context::new(r.instance()))
+        .transpose()?;
     let cost_cx = reduced_cx.as_ref().unwrap_or(cx);
     let mut cost = ThetaCost::new(cost_cx, &streams, &d.beta, mode);
     // A single-connected Θ = diag(θ) runs CG on the column θ: O(L) per operation where
