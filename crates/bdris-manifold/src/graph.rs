@@ -304,9 +304,9 @@ impl GraphConnected {
     /// The network on this graph closest to mapping the columns of `h` to those of `t`
     /// (both n × D): Θ(X) H = T is X U = V with U = H + T, V = −j(H − T), linear in the
     /// graph's real susceptances, solved in least squares (the minimum-norm X when the
-    /// graph has more admittances than the 2nD real equations fix; directions whose
-    /// singular value is below 10⁻¹² of the largest count as null, so rounding never
-    /// makes X blow up). Since Θ H − T =
+    /// graph has more admittances than the 2nD real equations fix; a full-rank system by
+    /// Householder QR, any other by the SVD, where directions whose singular value is
+    /// below 10⁻¹² of the largest count as null, so rounding never makes X blow up). Since Θ H − T =
     /// −j(I + jX)⁻¹(X U − V) and ‖(I + jX)⁻¹‖₂ ≤ 1 for real symmetric X, an exact X is
     /// an exact map and a small residual in X a small one in Θ. A lossless reciprocal map
     /// needs Tᴴ T = Hᴴ H and Hᵀ T symmetric (true when T = Θ₀ H for a symmetric unitary
