@@ -11,14 +11,18 @@
 //!   gradient of U(L) at Θ₀, Θ₀ skew(Θ₀ᴴ A H_rᴴ) with A's columns in span(G), is the
 //!   lifted gradient of U(p): CG on U(p) takes the steps CG on U(L) takes, in O(p³) a
 //!   step instead of O(L² M).
-//! - **Reciprocal** (Θ = Θᵀ): with Θ₀ = V Vᵀ (Takagi, V unitary) and R a real
-//!   orthonormal basis (L × q, q = 2(K + M)) of the real and imaginary parts of Vᴴ G and
-//!   Vᵀ H_r, padded to q columns, Θ = Θ₀ + W (Φ − I) Wᵀ with W = V R, for Φ a symmetric
-//!   unitary of order q (Θ₀ + W (Φ − I) Wᵀ with V Vᵀ written for Θ₀), gives
-//!   Gᴴ Θ H_r = G'ᴴ Φ H'_r with G' = Rᵀ Vᴴ G, H'_r = Rᵀ Vᵀ H_r.
-//!   Θ is symmetric and unitary (V (I + R (Φ − I) Rᵀ) Vᵀ, R real); every symmetric
+//! - **Reciprocal** (Θ = Θᵀ): J x = Θ₀ x̄ is an antiunitary involution (Θ₀ Θ̄₀ = I), and
+//!   with W an orthonormal basis (L × q, q = 2(K + M)) of J-real vectors (J w = w:
+//!   the vectors y + J y and i (y − J y) for y among the columns of G and H̄_r, padded
+//!   with those of the unit vectors), Θ = Θ₀ + W (Φ − I) Wᵀ, for Φ a symmetric unitary
+//!   of order q, gives Gᴴ Θ H_r = G'ᴴ Φ H'_r with G' = Wᴴ G, H'_r = Wᵀ H_r (J-real
+//!   columns give Θ₀ W̄ = W, so Gᴴ Θ₀ H_r = Gᴴ W Wᵀ H_r). Θ is symmetric, and unitary
+//!   as Θ₀ is (Θ Θᴴ = I + W (Φ Φᴴ − I) Wᴴ); the span of W is span[G, Θ₀ Ḡ, H̄_r, Θ₀ H_r],
+//!   closed under J. With a Takagi factor Θ₀ = V Vᵀ, W = V R for the real orthonormal
+//!   R = Vᴴ W: the symmetric unitaries V (I + R (Φ − I) Rᵀ) Vᵀ, and every symmetric
 //!   contraction between the p-dimensional span and itself is the corner of a symmetric
-//!   unitary of order 2p, so nothing a symmetric Θ ∈ U(L) gives is lost.
+//!   unitary of order 2p, so nothing a symmetric Θ ∈ U(L) gives is lost. No factor is
+//!   computed: the basis needs Θ₀ times K + M vectors.
 //!
 //! Where the subspace is not smaller than half of L the reduction is not used.
 
@@ -39,27 +43,26 @@ enum Lift {
         q1: CMat,
         q1h_theta0: CMat,
     },
-    /// V Vᵀ (Θ₀ to [`TAKAGI_TOL`]) rather than Θ₀: the lift V (I + R (Φ − I) Rᵀ) Vᵀ is
-    /// then unitary to rounding however closely V Vᵀ matches Θ₀.
+    /// Θ = Θ₀ + W (Φ − I) Wᵀ.
     Congruence {
         w: CMat,
-        vvt: CMat,
     },
 }
 
 /// Relative norm below which a column counts as in the span of the previous ones.
 const SPAN_TOL: f64 = 1e-10;
 
-/// Largest ‖Θ₀ − V Vᵀ‖_F / √L a Takagi factor may leave: how far the lift at Φ = I
-/// may be from Θ₀ (the lift is unitary to rounding whatever it is).
-const TAKAGI_TOL: f64 = 1e-13;
+/// Largest ‖Θ₀ − Θ₀ᵀ‖_F / √L of a reciprocal Θ₀ the reduction takes: the lift is
+/// then symmetric (made exactly so) and as unitary as Θ₀, with W's J-reality to about
+/// this; a Θ₀ farther from symmetric runs on L × L.
+const SYMMETRY_TOL: f64 = 1e-13;
 
 impl Reduction {
     /// The reduction of `architecture` at Θ₀ = `theta0` on `inst`, or `None` where it
     /// does not apply: an architecture other than fully-connected and reciprocal, a
-    /// subspace of more than L / 2 dimensions, or (reciprocal) a Θ₀ whose Takagi factor
-    /// is not found to [`TAKAGI_TOL`], or projected channels the instance checks refuse
-    /// (entries beyond the supported size); Stage 3 then runs on L × L.
+    /// subspace of more than L / 2 dimensions, (reciprocal) a Θ₀ not symmetric to
+    /// [`SYMMETRY_TOL`], or projected channels the instance checks refuse (entries
+    /// beyond the supported size); Stage 3 then runs on L × L.
     pub(crate) fn new(cx: &Context, theta0: &CMat, architecture: Architecture) -> Option<Self> {
         let inst = cx.inst();
         let (l, k, m) = (inst.l(), inst.k(), inst.m());
@@ -93,25 +96,33 @@ impl Reduction {
                 if 2 * q > l {
                     return None;
                 }
-                let (v, vvt) = takagi(theta0)?;
-                let gt = v.adjoint() * g;
-                let ht = v.transpose() * hr;
-                let real = |z: C64| C64::new(z.re, 0.0);
-                let imag = |z: C64| C64::new(z.im, 0.0);
-                let mut cols = Vec::with_capacity(q);
-                for x in [&gt, &ht] {
-                    for j in 0..x.ncols() {
-                        cols.push(x.column(j).map(real));
-                        cols.push(x.column(j).map(imag));
-                    }
+                let asym = (theta0 - theta0.transpose()).norm();
+                if !(asym <= SYMMETRY_TOL * (l as f64).sqrt()) {
+                    return None;
                 }
-                let r = orthonormal_basis(&cols, l, q)?;
-                let rt = r.transpose();
-                // R is real: V R by two real products.
-                let rr = r.map(|z| z.re);
-                let (vre, vim) = (v.map(|z| z.re) * &rr, v.map(|z| z.im) * &rr);
-                let w = CMat::from_fn(l, q, |i, j| C64::new(vre[(i, j)], vim[(i, j)]));
-                build(&rt * gt, &rt * ht, Lift::Congruence { w, vvt })
+                // J y = Θ₀ ȳ for y = g_k and h̄_m, by one product.
+                let mut ys = CMat::zeros(l, k + m);
+                ys.columns_mut(0, k).copy_from(g);
+                ys.columns_mut(k, m).copy_from(&hr.map(|z| z.conj()));
+                let jys = theta0 * ys.map(|z| z.conj());
+                let i = C64::new(0.0, 1.0);
+                let mut cols = Vec::with_capacity(q);
+                for j in 0..k + m {
+                    let (y, jy) = (ys.column(j), jys.column(j));
+                    cols.push(y + jy);
+                    cols.push((y - jy) * i);
+                }
+                // The unit vectors' J-real vectors: e_i + θ_i and i (e_i − θ_i), θ_i the
+                // i-th column of Θ₀.
+                let pads = (0..l).flat_map(|c| {
+                    let mut e = theta0.column(c).into_owned();
+                    e[c] += C64::new(1.0, 0.0);
+                    let mut f = theta0.column(c) * C64::new(-1.0, 0.0);
+                    f[c] += C64::new(1.0, 0.0);
+                    [e, f * i]
+                });
+                let w = basis_of(&cols, pads, q, true)?;
+                build(w.adjoint() * g, w.transpose() * hr, Lift::Congruence { w })
             }
             _ => None,
         }
@@ -128,14 +139,14 @@ impl Reduction {
     }
 
     /// Θ for the point Φ of the subspace's manifold (Θ₀ at Φ = I; for the reciprocal
-    /// surface V Vᵀ, within [`TAKAGI_TOL`] of it).
+    /// surface Θ₀ made exactly symmetric).
     pub(crate) fn lift(&self, theta0: &CMat, phi: &CMat) -> CMat {
         let n = phi.nrows();
         let dphi = phi - CMat::identity(n, n);
         match &self.lift {
             Lift::Left { q1, q1h_theta0 } => theta0 + q1 * (dphi * q1h_theta0),
-            Lift::Congruence { w, vvt } => {
-                let t = vvt + w * (dphi * w.transpose());
+            Lift::Congruence { w } => {
+                let t = theta0 + w * (dphi * w.transpose());
                 // Symmetric to rounding; made exactly so.
                 (&t + t.transpose()) * C64::new(0.5, 0.0)
             }
@@ -149,13 +160,35 @@ impl Reduction {
 /// left) to `dim` columns. Real columns give a real basis. `None` if `dim` columns are
 /// not found (only for `dim` close to L).
 fn orthonormal_basis(cols: &[CVec], l: usize, dim: usize) -> Option<CMat> {
+    let units = (0..l).map(|i| {
+        let mut e = CVec::zeros(l);
+        e[i] = C64::new(1.0, 0.0);
+        e
+    });
+    basis_of(cols, units, dim, false)
+}
+
+/// [`orthonormal_basis`] with the padding vectors `pads` (taken when at least half of
+/// one is left after orthogonalization) and, with `real`, real projection coefficients
+/// (the real parts of the inner products): a real combination of J-real vectors is
+/// J-real, and the inner products of J-real vectors are real, so J-real columns and pads
+/// give a J-real orthonormal basis.
+fn basis_of(
+    cols: &[CVec],
+    pads: impl Iterator<Item = CVec>,
+    dim: usize,
+    real: bool,
+) -> Option<CMat> {
     let mut basis: Vec<CVec> = Vec::with_capacity(dim);
     let push = |mut v: CVec, keep: f64, basis: &mut Vec<CVec>| {
         // A zero column fails the test below (0 > 0), a non-finite one too (NaN or ∞ > ∞).
         let n0 = v.norm();
         for _ in 0..2 {
             for b in basis.iter() {
-                let c = b.dotc(&v);
+                let mut c = b.dotc(&v);
+                if real {
+                    c.im = 0.0;
+                }
                 v.axpy(-c, b, C64::new(1.0, 0.0));
             }
         }
@@ -170,91 +203,13 @@ fn orthonormal_basis(cols: &[CVec], l: usize, dim: usize) -> Option<CMat> {
         }
         push(c.clone(), SPAN_TOL, &mut basis);
     }
-    for i in 0..l {
+    for p in pads {
         if basis.len() == dim {
             break;
         }
-        let mut e = CVec::zeros(l);
-        e[i] = C64::new(1.0, 0.0);
-        push(e, 0.5, &mut basis);
+        push(p, 0.5, &mut basis);
     }
     (basis.len() == dim).then(|| CMat::from_columns(&basis))
-}
-
-/// A unitary V with V Vᵀ = Θ for a symmetric unitary Θ (Takagi), as (V, V Vᵀ), or `None`
-/// when no factor is found to [`TAKAGI_TOL`] (a non-square, non-symmetric or
-/// non-unitary Θ among them). Θ = A + iB with A, B real symmetric and commuting
-/// (Θ Θ̄ = I), so a real orthogonal O diagonalizes both: the eigenvectors of A + cB for a
-/// c that separates the eigenvalues (e^{iφ} and e^{iφ'} collide only where
-/// cos φ + c sin φ = cos φ' + c sin φ'; three values of c are tried, [`takagi_at`]).
-/// Then a + ib = e^{iφ} and V = O diag(e^{iφ/2}).
-pub(crate) fn takagi(theta: &CMat) -> Option<(CMat, CMat)> {
-    let l = theta.nrows();
-    if theta.ncols() != l {
-        return None;
-    }
-    let a = nalgebra::DMatrix::<f64>::from_fn(l, l, |i, j| theta[(i, j)].re);
-    let b = nalgebra::DMatrix::<f64>::from_fn(l, l, |i, j| theta[(i, j)].im);
-    for c in TAKAGI_SEPARATORS {
-        let Some((o, phase, residual)) = takagi_at(&a, &b, c) else {
-            continue;
-        };
-        if residual <= TAKAGI_TOL * (l as f64).sqrt() {
-            let v = CMat::from_fn(l, l, |i, j| {
-                C64::from_polar(1.0, phase[j] / 2.0) * o[(i, j)]
-            });
-            // V Vᵀ = O diag(e^{iφ}) Oᵀ, by two real products.
-            let scaled = |f: fn(f64) -> f64| {
-                let mut od = o.clone();
-                for (j, p) in phase.iter().enumerate() {
-                    od.column_mut(j).scale_mut(f(*p));
-                }
-                od * o.transpose()
-            };
-            let (re, im) = (scaled(f64::cos), scaled(f64::sin));
-            let vvt = CMat::from_fn(l, l, |i, j| C64::new(re[(i, j)], im[(i, j)]));
-            return Some((v, vvt));
-        }
-    }
-    None
-}
-
-/// The values of c in A + cB that [`takagi`] tries, in order: irrational, so that no
-/// simple pair of phases collides at all three.
-const TAKAGI_SEPARATORS: [f64; 3] = [
-    0.618_033_988_749_895,
-    -1.324_717_957_244_746,
-    2.236_067_977_499_79,
-];
-
-/// The eigenvectors O of A + cB (read from its lower triangle), the phases φ_j of
-/// a_j + i b_j = o_jᵀ (A + iB) o_j, and the residual
-/// (‖A O − O diag(a)‖² + ‖B O − O diag(b)‖² + Σ_j (|a_j + i b_j| − 1)²)^{1/2}, which
-/// vanishes exactly when O diagonalizes a symmetric unitary A + iB; `None` when the
-/// eigendecomposition fails.
-fn takagi_at(
-    a: &nalgebra::DMatrix<f64>,
-    b: &nalgebra::DMatrix<f64>,
-    c: f64,
-) -> Option<(nalgebra::DMatrix<f64>, Vec<f64>, f64)> {
-    let l = a.nrows();
-    let s = a + b * c;
-    let fs = faer::MatRef::from_column_major_slice(s.as_slice(), l, l);
-    let eig = fs.self_adjoint_eigen(faer::Side::Lower).ok()?;
-    let u = eig.U();
-    let o = nalgebra::DMatrix::<f64>::from_fn(l, l, |i, j| u[(i, j)]);
-    let (ao, bo) = (a * &o, b * &o);
-    let mut res2 = 0.0;
-    let mut phase = Vec::with_capacity(l);
-    for j in 0..l {
-        let (oj, aj, bj) = (o.column(j), ao.column(j), bo.column(j));
-        let (x, y) = (oj.dot(&aj), oj.dot(&bj));
-        res2 += (aj - oj * x).norm_squared() + (bj - oj * y).norm_squared();
-        let z = C64::new(x, y);
-        res2 += (z.norm() - 1.0).powi(2);
-        phase.push(z.arg());
-    }
-    Some((o, phase, res2.sqrt()))
 }
 
 #[cfg(test)]
@@ -296,11 +251,8 @@ mod tests {
                     }
                 );
                 let at_identity = red.lift(&theta0, &CMat::identity(n, n));
-                if arch == Architecture::Reciprocal {
-                    assert!((&at_identity - &theta0).norm() <= TAKAGI_TOL * 8.0);
-                } else {
-                    assert_eq!(at_identity, theta0);
-                }
+                // The reciprocal lift symmetrizes, which leaves a symmetric Θ₀ as it is.
+                assert_eq!(at_identity, theta0);
                 let phi = arch.manifold(n).unwrap().random_point(&mut rng);
                 let theta = red.lift(&theta0, &phi);
                 let (want, got) = (seen(red.instance(), &phi), seen(&inst, &theta));
@@ -391,63 +343,6 @@ mod tests {
         }
     }
 
-    /// Known answers of the Takagi residual: ~0 for a symmetric unitary; 0.5 √L for half
-    /// of one (every |a_j + i b_j| = 1/2); large at a c where two phases collide
-    /// (φ = φ_c ± 0.7, φ_c = atan c, turned by a random real orthogonal Q so that the
-    /// eigenvectors of A + cB mix them), where `takagi` goes on to the next c and still
-    /// finds the factor.
-    #[test]
-    fn the_takagi_residual_sees_what_it_must() {
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
-        let l = 10;
-        let parts = |t: &CMat| (t.map(|z| z.re), t.map(|z| z.im));
-        let theta = Architecture::Reciprocal
-            .manifold(l)
-            .unwrap()
-            .random_point(&mut rng);
-        let (a, b) = parts(&theta);
-        let c1 = TAKAGI_SEPARATORS[0];
-        assert!(takagi_at(&a, &b, c1).unwrap().2 < 1e-12);
-        let (a, b) = parts(&(&theta * C64::new(0.5, 0.0)));
-        let half = takagi_at(&a, &b, c1).unwrap().2;
-        assert!((half - 0.5 * (l as f64).sqrt()).abs() < 1e-10, "{half}");
-        let fc = c1.atan();
-        let mut d = CMat::identity(l, l);
-        for (i, phi) in [
-            fc + 0.7,
-            fc - 0.7,
-            0.1,
-            1.3,
-            -2.2,
-            2.9,
-            -0.8,
-            0.45,
-            -1.7,
-            2.3,
-        ]
-        .into_iter()
-        .enumerate()
-        {
-            d[(i, i)] = C64::from_polar(1.0, phi);
-        }
-        let q = real_orthonormal(
-            &bdris_manifold::gaussian_matrix(&mut rng, l, l).map(|z| C64::new(z.re, 0.0)),
-        );
-        let colliding = &q * d * q.transpose();
-        let (a, b) = parts(&colliding);
-        let r1 = takagi_at(&a, &b, c1).unwrap().2;
-        assert!(r1 > 1e-3, "the phases collide at c = {c1}: residual {r1}");
-        let (v, vvt) = takagi(&colliding).unwrap();
-        assert!((&v * v.transpose() - &colliding).norm() < 1e-12 * l as f64);
-        assert!((&vvt - &colliding).norm() < 1e-12 * l as f64);
-    }
-
-    /// An orthonormal basis of `q`'s columns (Gram–Schmidt; real for a real `q`).
-    fn real_orthonormal(q: &CMat) -> CMat {
-        let cols: Vec<CVec> = (0..q.ncols()).map(|j| q.column(j).into_owned()).collect();
-        orthonormal_basis(&cols, q.nrows(), q.ncols()).unwrap()
-    }
-
     /// Known answers of the basis: columns of any scale (1e-8 and 1e8) are kept, a
     /// column within 1e-12 of the span of the previous ones (relative) and zero or
     /// non-finite columns are left out, the rest is padded with unit vectors to `dim`:
@@ -482,28 +377,52 @@ mod tests {
         );
     }
 
-    /// Known answer: the Takagi factor of a symmetric unitary (random, the identity, a
-    /// diagonal with repeated phases) is unitary with V Vᵀ = Θ to 1e-12; a non-symmetric
-    /// unitary has none.
+    /// Known answers of the reciprocal basis W, for a random symmetric unitary, the
+    /// identity (J is then plain conjugation, so W is real) and a diagonal with repeated
+    /// phases: orthonormal to 1e-13, J-real (Θ₀ W̄ = W) to 1e-13, and spanning G, H̄_r,
+    /// Θ₀ Ḡ and Θ₀ H_r (1e-12 relative). A Θ₀ symmetric only to 1e-9 (and a
+    /// non-symmetric unitary) has no reduction.
     #[test]
-    fn takagi_factors_symmetric_unitaries() {
+    fn the_reciprocal_basis_is_j_real_and_spans_the_channels() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
-        let l = 12;
+        let l = 40;
+        let inst = preset(2, l);
+        let cx = Context::new(&inst).unwrap();
         let sym = Architecture::Reciprocal.manifold(l).unwrap();
         let mut diag = CMat::identity(l, l);
         for i in 0..l {
             diag[(i, i)] = C64::from_polar(1.0, [0.3, -2.0, 0.3][i % 3]);
         }
-        for theta in [sym.random_point(&mut rng), CMat::identity(l, l), diag] {
-            let (v, vvt) = takagi(&theta).unwrap();
-            assert!((&v * v.transpose() - &theta).norm() < 1e-12 * l as f64);
-            assert!((&v * v.transpose() - &vvt).norm() < 1e-13 * l as f64);
-            assert!((v.adjoint() * &v - CMat::identity(l, l)).norm() < 1e-12 * l as f64);
+        let (g, hr) = (inst.g(), CMat::from_columns(inst.h_r()));
+        for theta0 in [sym.random_point(&mut rng), CMat::identity(l, l), diag] {
+            let red = Reduction::new(&cx, &theta0, Architecture::Reciprocal).unwrap();
+            let Lift::Congruence { w } = &red.lift else {
+                panic!("the reciprocal lift is a congruence")
+            };
+            let q = w.ncols();
+            assert_eq!(q, 14);
+            assert!((w.adjoint() * w - CMat::identity(q, q)).norm() < 1e-13);
+            assert!((&theta0 * w.map(|z| z.conj()) - w).norm() < 1e-13);
+            let hr_conj = hr.map(|z| z.conj());
+            for x in [
+                g.clone(),
+                hr_conj.clone(),
+                &theta0 * g.map(|z| z.conj()),
+                &theta0 * &hr,
+            ] {
+                let off = &x - w * (w.adjoint() * &x);
+                assert!(off.norm() < 1e-12 * x.norm(), "{}", off.norm() / x.norm());
+            }
+            assert_eq!(red.lift(&theta0, &CMat::identity(q, q)), theta0);
         }
+        let theta0 = sym.random_point(&mut rng);
+        let mut near = theta0.clone();
+        near[(0, 1)] += C64::new(1e-9, 0.0);
+        assert!(Reduction::new(&cx, &near, Architecture::Reciprocal).is_none());
         let u = Architecture::FullyConnected
             .manifold(l)
             .unwrap()
             .random_point(&mut rng);
-        assert!(takagi(&u).is_none());
+        assert!(Reduction::new(&cx, &u, Architecture::Reciprocal).is_none());
     }
 }
