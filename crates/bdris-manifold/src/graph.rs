@@ -305,7 +305,9 @@ impl GraphConnected {
     /// (both n × D): Θ(X) H = T is X U = V with U = H + T, V = −j(H − T), linear in the
     /// graph's real susceptances, solved in least squares (the minimum-norm X when the
     /// graph has more admittances than the 2nD real equations fix; a full-rank system by
-    /// Householder QR, any other by the SVD, where directions whose singular value is
+    /// Householder QR, within the system's envelope where that is much cheaper (the
+    /// equations of a port and the admittances in order of their larger port make a
+    /// band's or forest's system banded), any other by the SVD, where directions whose singular value is
     /// below 10⁻¹² of the largest count as null, so rounding never makes X blow up). Since Θ H − T =
     /// −j(I + jX)⁻¹(X U − V) and ‖(I + jX)⁻¹‖₂ ≤ 1 for real symmetric X, an exact X is
     /// an exact map and a small residual in X a small one in Θ. A lossless reciprocal map
@@ -357,14 +359,16 @@ impl GraphConnected {
         let u = h + t;
         let v = (h - t) * C64::new(0.0, -1.0);
         let edges = self.graph.edges();
-        // Row (i, k) of X U = V, real part at 2(i + k n), imaginary part next; A column
-        // by column, one column per edge.
+        // Row (i, k) of X U = V, real part at 2(k + i d), imaginary part next (the rows
+        // of port i together, and the edges in order of their larger port, so that a
+        // band's or forest's system is banded: min_norm_lstsq then skips its zeros); A
+        // column by column, one column per edge.
         let rows = 2 * n * d;
         let mut a = vec![0.0; rows * edges.len()];
         let mut b = vec![0.0; rows];
         for k in 0..d {
             for i in 0..n {
-                let r = 2 * (i + k * n);
+                let r = 2 * (k + i * d);
                 b[r] = v[(i, k)].re;
                 b[r + 1] = v[(i, k)].im;
             }
@@ -372,11 +376,11 @@ impl GraphConnected {
         for (e, &(i, j)) in edges.iter().enumerate() {
             let col = &mut a[e * rows..(e + 1) * rows];
             for k in 0..d {
-                let ri = 2 * (i + k * n);
+                let ri = 2 * (k + i * d);
                 col[ri] += u[(j, k)].re;
                 col[ri + 1] += u[(j, k)].im;
                 if i != j {
-                    let rj = 2 * (j + k * n);
+                    let rj = 2 * (k + j * d);
                     col[rj] += u[(i, k)].re;
                     col[rj + 1] += u[(i, k)].im;
                 }

@@ -99,7 +99,10 @@ pub(crate) fn lu_solve(a: &CMat, mut r: CMat) -> CMat {
 /// [`QR_RANK_RATIO`] of the largest has full column rank, and its least-squares solution
 /// (unique, so the minimum-norm one) comes from the QR; any other by faer's thin SVD, the
 /// directions whose singular value is at most `rel_cut` times the largest counted as null
-/// (so rounding never makes x blow up). Both are faer's blocked factorizations.
+/// (so rounding never makes x blow up). The QR is faer's blocked one, or, where A's
+/// nonzeros lie in an envelope that makes it at least [`ENVELOPE_GAIN`] times cheaper
+/// (a banded system, as a band or forest network's), [`envelope_qr_solve`]: the same
+/// Householder reflections with the known zeros skipped.
 pub(crate) fn min_norm_lstsq(
     a: &[f64],
     rows: usize,
@@ -114,7 +117,121 @@ pub(crate) fn min_norm_lstsq(
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum LstsqPath {
     Qr,
+    Envelope,
     Svd,
+}
+
+/// How much cheaper (in multiply-adds) than the dense QR the envelope must make the
+/// factorization for [`min_norm_lstsq`] to take [`envelope_qr_solve`]: below that the
+/// blocked dense QR is the faster.
+const ENVELOPE_GAIN: usize = 4;
+
+/// Where Householder QR of A (column-major, `rows` ≥ `cols`) can leave nonzeros: the
+/// reflection of column j acts on rows j…`last_row[j]` (every row below holds zeros in
+/// columns ≤ j, before and after the earlier reflections) and touches columns
+/// j…`last_col[j]` (no row it acts on has a nonzero beyond, fill included). Both are
+/// nondecreasing.
+struct Envelope {
+    last_row: Vec<usize>,
+    last_col: Vec<usize>,
+    /// Σ_j (rows acted on) × (columns touched).
+    cost: usize,
+}
+
+impl Envelope {
+    fn of(a: &[f64], rows: usize, cols: usize) -> Self {
+        // The last nonzero row of each column and the last nonzero column of each row.
+        let mut row_end = vec![0usize; rows];
+        let mut last_row = Vec::with_capacity(cols);
+        let mut reach = 0;
+        for j in 0..cols {
+            let col = &a[j * rows..(j + 1) * rows];
+            if let Some(r) = col.iter().rposition(|&v| v != 0.0) {
+                reach = reach.max(r);
+            }
+            for (r, &v) in col.iter().enumerate() {
+                if v != 0.0 {
+                    row_end[r] = j;
+                }
+            }
+            last_row.push(reach.max(j).min(rows - 1));
+        }
+        // The last column of rows 0…r, for every r.
+        let mut prefix = row_end;
+        for r in 1..rows {
+            prefix[r] = prefix[r].max(prefix[r - 1]);
+        }
+        let last_col: Vec<usize> = (0..cols)
+            .map(|j| prefix[last_row[j]].max(j).min(cols - 1))
+            .collect();
+        let cost = (0..cols)
+            .map(|j| (last_row[j] - j + 1) * (last_col[j] - j + 1))
+            .sum();
+        Envelope {
+            last_row,
+            last_col,
+            cost,
+        }
+    }
+}
+
+/// The least-squares solution of A x ≈ b (column-major, `rows` ≥ `cols`) by unblocked
+/// Householder QR within `env` (zeros outside it are never touched, so this is the dense
+/// Householder QR to rounding), or `None` when some |R_jj| is at most [`QR_RANK_RATIO`]
+/// of the largest (rank deficient: the caller takes the SVD) or x is not finite.
+fn envelope_qr_solve(
+    a: &[f64],
+    rows: usize,
+    cols: usize,
+    b: &[f64],
+    env: &Envelope,
+) -> Option<Vec<f64>> {
+    let mut r = a.to_vec();
+    let mut y = b.to_vec();
+    let mut diag = vec![0.0; cols];
+    for j in 0..cols {
+        let (top, bottom) = (j, env.last_row[j]);
+        let col = &r[j * rows + top..=j * rows + bottom];
+        let norm = col.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if !(norm > 0.0 && norm.is_finite()) {
+            return None;
+        }
+        // v = x − α e₁ with α = −sign(x₀) ‖x‖ (no cancellation); H = I − 2 v vᵀ / vᵀv.
+        let x0 = col[0];
+        let alpha = if x0 >= 0.0 { -norm } else { norm };
+        let mut v: Vec<f64> = col.to_vec();
+        v[0] = x0 - alpha;
+        let vtv = v.iter().map(|t| t * t).sum::<f64>();
+        diag[j] = alpha;
+        r[j * rows + top] = alpha;
+        for t in &mut r[j * rows + top + 1..=j * rows + bottom] {
+            *t = 0.0;
+        }
+        let apply = |w: &mut [f64]| {
+            let s = 2.0 * v.iter().zip(w.iter()).map(|(p, q)| p * q).sum::<f64>() / vtv;
+            for (q, p) in w.iter_mut().zip(&v) {
+                *q -= s * p;
+            }
+        };
+        for c in j + 1..=env.last_col[j] {
+            apply(&mut r[c * rows + top..=c * rows + bottom]);
+        }
+        apply(&mut y[top..=bottom]);
+    }
+    let top = diag.iter().map(|d| d.abs()).fold(0.0, f64::max);
+    if !(top.is_finite() && diag.iter().all(|d| d.abs() > QR_RANK_RATIO * top)) {
+        return None;
+    }
+    // R x = Qᵀ b, row j of R nonzero up to column last_col[j].
+    let mut x = vec![0.0; cols];
+    for j in (0..cols).rev() {
+        let mut acc = y[j];
+        for c in j + 1..=env.last_col[j] {
+            acc -= r[c * rows + j] * x[c];
+        }
+        x[j] = acc / diag[j];
+    }
+    x.iter().all(|v| v.is_finite()).then_some(x)
 }
 
 /// [`min_norm_lstsq`] and the factorization it took.
@@ -130,16 +247,25 @@ fn lstsq_by(
     debug_assert_eq!(b.len(), rows);
     let fa = faer::MatRef::from_column_major_slice(a, rows, cols);
     if rows >= cols && cols > 0 {
-        let qr = fa.qr();
-        let r = qr.thin_R();
-        let diag: Vec<f64> = (0..cols).map(|i| r[(i, i)].abs()).collect();
-        let top = diag.iter().cloned().fold(0.0, f64::max);
-        if top.is_finite() && diag.iter().all(|&d| d > QR_RANK_RATIO * top) {
-            let rhs = faer::MatRef::from_column_major_slice(b, rows, 1);
-            let x = qr.solve_lstsq(rhs);
-            let x: Vec<f64> = (0..cols).map(|i| x[(i, 0)]).collect();
-            if x.iter().all(|v| v.is_finite()) {
-                return Some((x, LstsqPath::Qr));
+        let env = Envelope::of(a, rows, cols);
+        let dense = (0..cols).map(|j| (rows - j) * (cols - j)).sum::<usize>();
+        if env.cost * ENVELOPE_GAIN <= dense {
+            if let Some(x) = envelope_qr_solve(a, rows, cols, b, &env) {
+                return Some((x, LstsqPath::Envelope));
+            }
+            // Rank deficient (or not finite): the SVD below.
+        } else {
+            let qr = fa.qr();
+            let r = qr.thin_R();
+            let diag: Vec<f64> = (0..cols).map(|i| r[(i, i)].abs()).collect();
+            let top = diag.iter().cloned().fold(0.0, f64::max);
+            if top.is_finite() && diag.iter().all(|&d| d > QR_RANK_RATIO * top) {
+                let rhs = faer::MatRef::from_column_major_slice(b, rows, 1);
+                let x = qr.solve_lstsq(rhs);
+                let x: Vec<f64> = (0..cols).map(|i| x[(i, 0)]).collect();
+                if x.iter().all(|v| v.is_finite()) {
+                    return Some((x, LstsqPath::Qr));
+                }
             }
         }
     }
@@ -288,5 +414,72 @@ mod tests {
             "{x:?}"
         );
         assert!(min_norm_lstsq(&[0.0; 4], 2, 2, &[1.0, 1.0], 1e-12) == Some(vec![0.0, 0.0]));
+    }
+
+    /// A banded system (a random band of half-width 3 in a 120 × 100 matrix, each row's
+    /// nonzeros in a window that moves right) takes the envelope QR, with the solution
+    /// of the dense SVD to 1e-12 (relative; a well-conditioned system), while the same
+    /// system made dense takes faer's QR. Made rank deficient (a column repeated), it
+    /// takes the SVD and splits the repeated column's coefficient equally.
+    #[test]
+    fn a_banded_system_is_solved_within_its_envelope() {
+        use nalgebra::{DMatrix, DVector};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(21);
+        let (rows, cols) = (120, 100);
+        let g = gaussian_matrix(&mut rng, rows, cols + 1).map(|z| z.re);
+        let mut a = DMatrix::<f64>::zeros(rows, cols);
+        for j in 0..cols {
+            let centre = j * rows / cols;
+            for i in centre.saturating_sub(3)..(centre + 4).min(rows) {
+                a[(i, j)] = g[(i, j)] + if i == centre { 3.0 } else { 0.0 };
+            }
+        }
+        let b: DVector<f64> = g.column(cols).into_owned();
+        let want = a.clone().svd(true, true).solve(&b, 1e-14).unwrap();
+        let env = Envelope::of(a.as_slice(), rows, cols);
+        let dense: usize = (0..cols).map(|j| (rows - j) * (cols - j)).sum();
+        assert!(env.cost * 20 < dense, "{} vs {dense}", env.cost);
+        let (x, path) = lstsq_by(a.as_slice(), rows, cols, b.as_slice(), 1e-12).unwrap();
+        assert_eq!(path, LstsqPath::Envelope);
+        let err = (DVector::from_vec(x) - &want).norm();
+        assert!(err < 1e-12 * want.norm(), "{err}");
+        let full = &a + DMatrix::from_element(rows, cols, 1e-3);
+        let (_, path) = lstsq_by(full.as_slice(), rows, cols, b.as_slice(), 1e-12).unwrap();
+        assert_eq!(path, LstsqPath::Qr);
+        let mut deficient = a.clone();
+        let c = deficient.column(10).into_owned();
+        deficient.set_column(11, &c);
+        let (x, path) = lstsq_by(deficient.as_slice(), rows, cols, b.as_slice(), 1e-12).unwrap();
+        assert_eq!(path, LstsqPath::Svd);
+        assert!(
+            (x[10] - x[11]).abs() < 1e-10 * x[10].abs().max(1.0),
+            "{} {}",
+            x[10],
+            x[11]
+        );
+    }
+
+    /// Known answer of the envelope of a small staircase: columns 0–1 reach rows 0–2,
+    /// column 2 row 3, column 3 row 4 (of 5); the rows' last columns are 0, 1, 2, 3, 3.
+    #[test]
+    fn the_envelope_follows_the_staircase() {
+        let (rows, cols) = (5, 4);
+        let mut a = vec![0.0; rows * cols];
+        for (r, c) in [
+            (0, 0),
+            (1, 0),
+            (1, 1),
+            (2, 1),
+            (2, 2),
+            (3, 2),
+            (3, 3),
+            (4, 3),
+        ] {
+            a[r + c * rows] = 1.0 + r as f64;
+        }
+        let env = Envelope::of(&a, rows, cols);
+        assert_eq!(env.last_row, vec![1, 2, 3, 4]);
+        assert_eq!(env.last_col, vec![1, 2, 3, 3]);
+        assert_eq!(env.cost, 2 * 2 + 2 * 2 + 2 * 2 + 2);
     }
 }
