@@ -97,7 +97,8 @@ impl Reduction {
                     return None;
                 }
                 let asym = (theta0 - theta0.transpose()).norm();
-                if !(asym <= SYMMETRY_TOL * (l as f64).sqrt()) {
+                // A NaN (a non-finite Θ₀) is refused too.
+                if asym.is_nan() || asym > SYMMETRY_TOL * (l as f64).sqrt() {
                     return None;
                 }
                 // J y = Θ₀ ȳ for y = g_k and h̄_m, by one product.

@@ -154,16 +154,15 @@ impl Envelope {
                     row_end[r] = j;
                 }
             }
-            last_row.push(reach.max(j).min(rows - 1));
+            // j < cols ≤ rows: a row index.
+            last_row.push(reach.max(j));
         }
         // The last column of rows 0…r, for every r.
         let mut prefix = row_end;
         for r in 1..rows {
             prefix[r] = prefix[r].max(prefix[r - 1]);
         }
-        let last_col: Vec<usize> = (0..cols)
-            .map(|j| prefix[last_row[j]].max(j).min(cols - 1))
-            .collect();
+        let last_col: Vec<usize> = (0..cols).map(|j| prefix[last_row[j]].max(j)).collect();
         let cost = (0..cols)
             .map(|j| (last_row[j] - j + 1) * (last_col[j] - j + 1))
             .sum();
@@ -193,20 +192,16 @@ fn envelope_qr_solve(
         let (top, bottom) = (j, env.last_row[j]);
         let col = &r[j * rows + top..=j * rows + bottom];
         let norm = col.iter().map(|v| v * v).sum::<f64>().sqrt();
-        if !(norm > 0.0 && norm.is_finite()) {
-            return None;
-        }
         // v = x − α e₁ with α = −sign(x₀) ‖x‖ (no cancellation); H = I − 2 v vᵀ / vᵀv.
+        // A zero or non-finite column leaves a zero or NaN α, which the rank test below
+        // refuses. Column j itself is not updated: R_jj = α is kept in `diag`, and no
+        // later step reads column j's rows ≥ j.
         let x0 = col[0];
         let alpha = if x0 >= 0.0 { -norm } else { norm };
         let mut v: Vec<f64> = col.to_vec();
         v[0] = x0 - alpha;
         let vtv = v.iter().map(|t| t * t).sum::<f64>();
         diag[j] = alpha;
-        r[j * rows + top] = alpha;
-        for t in &mut r[j * rows + top + 1..=j * rows + bottom] {
-            *t = 0.0;
-        }
         let apply = |w: &mut [f64]| {
             let s = 2.0 * v.iter().zip(w.iter()).map(|(p, q)| p * q).sum::<f64>() / vtv;
             for (q, p) in w.iter_mut().zip(&v) {
@@ -457,6 +452,50 @@ mod tests {
             x[10],
             x[11]
         );
+        // Nearly so (column 11 = column 10 + 1e-9 e₁₃, inside the band; entries ×100:
+        // R_11 about 1e-9, far below 1e-8 of the largest |R_jj|, far above rounding): the
+        // rank test refuses the envelope QR's solution, whose x would be of order 1e9.
+        let mut near = &a * 100.0;
+        let mut c = near.column(10).into_owned();
+        c[13] += 1e-9;
+        near.set_column(11, &c);
+        let env_near = Envelope::of(near.as_slice(), rows, cols);
+        assert!(env_near.cost * ENVELOPE_GAIN <= dense, "still banded");
+        let (_, path) = lstsq_by(near.as_slice(), rows, cols, b.as_slice(), 1e-12).unwrap();
+        assert_eq!(path, LstsqPath::Svd);
+        // One row late in the band reaches the last column: the reflections acting on it
+        // and the rows below must touch every column to its right (the envelope's prefix
+        // maximum over the rows), still far cheaper than dense.
+        let mut reach = a.clone();
+        reach[(105, cols - 1)] = 1.0;
+        let want = reach.clone().svd(true, true).solve(&b, 1e-14).unwrap();
+        let (x, path) = lstsq_by(reach.as_slice(), rows, cols, b.as_slice(), 1e-12).unwrap();
+        assert_eq!(path, LstsqPath::Envelope);
+        let err = (DVector::from_vec(x) - &want).norm();
+        assert!(err < 1e-12 * want.norm(), "{err}");
+
+        // Columns almost along e_j (subdiagonal 1e-9): the reflection's sign must avoid
+        // the cancellation x₀ − ‖x‖ = 0, which would leave the 1e-9 entries in place and
+        // the solution wrong at 1e-9.
+        let (rows, cols) = (40, 30);
+        let mut tri = DMatrix::<f64>::zeros(rows, cols);
+        for j in 0..cols {
+            tri[(j, j)] = 1.0 + j as f64 / 10.0;
+            tri[(j + 1, j)] = 1e-9;
+        }
+        let b = DVector::from_fn(rows, |i, _| 1.0 / (1.0 + i as f64));
+        // The reference: faer's dense QR (nalgebra's SVD is off by 4e-11 on this one).
+        let want = {
+            use faer::linalg::solvers::SolveLstsq;
+            let fa = faer::MatRef::from_column_major_slice(tri.as_slice(), rows, cols);
+            let rhs = faer::MatRef::from_column_major_slice(b.as_slice(), rows, 1);
+            let x = fa.qr().solve_lstsq(rhs);
+            DVector::from_fn(cols, |i, _| x[(i, 0)])
+        };
+        let (x, path) = lstsq_by(tri.as_slice(), rows, cols, b.as_slice(), 1e-12).unwrap();
+        assert_eq!(path, LstsqPath::Envelope);
+        let err = (DVector::from_vec(x) - &want).norm();
+        assert!(err < 1e-13 * want.norm(), "{err}");
     }
 
     /// Known answer of the envelope of a small staircase: columns 0–1 reach rows 0–2,
