@@ -9,9 +9,9 @@ use crate::solve::point_record;
 use crate::sweep::{Kind, Sweep};
 use crate::task::TaskId;
 use bdris_channel::ScenarioConfig;
-use bdris_system::Outcome;
 use bdris_system::schemes::{Scheme, solve_scheme};
 use bdris_system::stage1::Stage1Engine;
+use bdris_system::{Architecture, Instance, Outcome, StartKind};
 use std::time::Instant;
 
 /// Whether a sweep runs one task per realization, solving its points in an order where
@@ -68,6 +68,8 @@ struct ChainPoint {
     rest: serde_json::Value,
     outcome: Outcome,
     time_s: f64,
+    /// The instance it was solved on (for a copy of another point's design).
+    inst: Instance,
 }
 
 impl ChainPoint {
@@ -103,7 +105,9 @@ fn best_design(
 /// nests the best design of the architectures it contains at the same point, so
 /// proposed ≥ group:G ≥ Benchmark-1 per realization. A point that is the same problem as
 /// one already solved (two series meeting at ϱ = 0) takes its outcome, so the curves meet
-/// there exactly instead of at two local optima.
+/// there exactly instead of at two local optima. A point whose network carries the
+/// reciprocal design exactly takes the chain's reciprocal design where that is better
+/// ([`adopt_reciprocal`]). The realization's records are written when its chain is done.
 pub(crate) fn run_chain(
     s: &Sweep,
     r: usize,
@@ -111,11 +115,13 @@ pub(crate) fn run_chain(
     emit: &(dyn Fn(Record) -> Msg<()> + Sync),
 ) -> Msg<()> {
     let mut done: Vec<ChainPoint> = Vec::new();
+    // Each task with the point whose outcome it reports, in solve order.
+    let mut written: Vec<(TaskId, usize)> = Vec::new();
     for Job { task, key, rest, p } in ordered_jobs(s, r, run)? {
-        if let Some(same) = done.iter().find(|c| {
+        if let Some(same) = done.iter().position(|c| {
             c.scheme == p.scheme && c.engine == p.st.stage1.engine && c.key == key && c.rest == rest
         }) {
-            emit(point_record(s, task, &same.outcome, same.time_s))?;
+            written.push((task, same));
             continue;
         }
         let engine = p.st.stage1.engine;
@@ -143,7 +149,7 @@ pub(crate) fn run_chain(
             .map_err(|e| e.to_string())?
             .outcome;
         let time_s = t0.elapsed().as_secs_f64();
-        emit(point_record(s, task, &outcome, time_s))?;
+        written.push((task, done.len()));
         done.push(ChainPoint {
             scheme: p.scheme,
             engine,
@@ -151,7 +157,81 @@ pub(crate) fn run_chain(
             rest,
             outcome,
             time_s,
+            inst: p.inst,
         });
+    }
+    adopt_reciprocal(&mut done)?;
+    for (task, k) in written {
+        emit(point_record(s, task, &done[k].outcome, done[k].time_s))?;
+    }
+    Ok(())
+}
+
+/// Bands and stems of half-width or count at least 2D − 1 (D = min(K, M)) carry any
+/// reciprocal design's action on the channels exactly (docs/schemes.md), so their best
+/// design is as good as the reciprocal fully-connected surface's. Each one's own solve
+/// copies the reciprocal design its nested reciprocal solve finds from the designs below
+/// that surface, while the chain's reciprocal point starts from the best design of every
+/// surface it contains and ends at least as high: a point of such an architecture whose
+/// outcome is below the reciprocal point's (same P_max, R_min, ϱ, engine and scenario)
+/// takes the exact copy of that design ([`bdris_system::starts::exact_copy`], evaluated
+/// again), with the start `MappedReciprocal` and its own solve's trace and counts. A
+/// point that cannot carry the design exactly keeps its outcome. The copy's time (a least
+/// squares, 2–3 ms at L = 64) is added to the point's.
+fn adopt_reciprocal(done: &mut [ChainPoint]) -> Msg<()> {
+    for i in 0..done.len() {
+        let l = done[i].inst.l();
+        let Some(arch) = done[i]
+            .scheme
+            .architecture()
+            .filter(|a| a.copies_reciprocal(l))
+        else {
+            continue;
+        };
+        let own = done[i].feasible().map(|(rate, _)| rate);
+        // The best feasible reciprocal fully-connected point here (a figure may reach that
+        // surface under several names: reciprocal, group-reciprocal:L, band:L−1).
+        let reciprocal = done
+            .iter()
+            .filter(|c| {
+                c.key == done[i].key
+                    && c.engine == done[i].engine
+                    && c.rest == done[i].rest
+                    && c.scheme
+                        .architecture()
+                        .is_some_and(|a| a.canonical(l) == Architecture::Reciprocal)
+            })
+            .filter_map(|c| match &c.outcome {
+                Outcome::Solved(x) if x.evaluation.feasible => Some(x),
+                _ => None,
+            })
+            .max_by(|a, b| (a.evaluation.sum_rate_bps_hz).total_cmp(&b.evaluation.sum_rate_bps_hz));
+        let Some(rec) = reciprocal else {
+            continue;
+        };
+        if own.is_some_and(|o| o >= rec.evaluation.sum_rate_bps_hz) {
+            continue;
+        }
+        let t0 = Instant::now();
+        let copy = bdris_system::starts::exact_copy(&done[i].inst, arch, &rec.design)
+            .map_err(|e| e.to_string())?;
+        let Some((design, evaluation)) = copy else {
+            done[i].time_s += t0.elapsed().as_secs_f64();
+            continue;
+        };
+        if own.is_some_and(|o| o >= evaluation.sum_rate_bps_hz) {
+            done[i].time_s += t0.elapsed().as_secs_f64();
+            continue;
+        }
+        let mut solved = match &done[i].outcome {
+            Outcome::Solved(x) => x.clone(),
+            Outcome::Infeasible(_) => rec.clone(),
+        };
+        solved.design = design;
+        solved.evaluation = evaluation;
+        solved.start = StartKind::MappedReciprocal;
+        done[i].outcome = Outcome::Solved(solved);
+        done[i].time_s += t0.elapsed().as_secs_f64();
     }
     Ok(())
 }
@@ -249,6 +329,62 @@ mod tests {
             }
         }
         assert!(chains >= 5, "{chains} chained figures");
+    }
+
+    /// Known answer of the adoption: a band of half-width 5 (= 2D − 1 for K = 3, M = 4)
+    /// holding a worse design (the single-connected one, on every network) takes the
+    /// chain's reciprocal design, at its sum-rate to 1e-9 relative (the copy's residual
+    /// is ~1e-13), symmetric and on the band's network; the tree, which cannot carry it,
+    /// and a band at another P_max keep theirs.
+    #[test]
+    fn a_band_that_carries_the_reciprocal_design_takes_it() {
+        use bdris_system::{AoSettings, Effort};
+        let mut cfg = ScenarioConfig::preset(bdris_channel::Preset::Default);
+        cfg.ris_elements = 32;
+        let inst = cfg.validate().unwrap().realize(3, 0).instance;
+        let st = AoSettings::with_effort(Effort::Fast);
+        let solved = |scheme: Scheme| solve_scheme(&inst, scheme, &st).unwrap().outcome;
+        let rate = |o: &Outcome| match o {
+            Outcome::Solved(x) if x.evaluation.feasible => x.evaluation.sum_rate_bps_hz,
+            _ => panic!("infeasible"),
+        };
+        let rec = solved(Scheme::Reciprocal);
+        let single = solved(Scheme::B1);
+        assert!(rate(&single) < rate(&rec) * (1.0 - 1e-3));
+        let point = |scheme: Scheme, p_max: f64, outcome: Outcome| ChainPoint {
+            scheme,
+            engine: Stage1Engine::default(),
+            key: (p_max, 0.0, 0.1),
+            rest: serde_json::Value::Null,
+            outcome,
+            time_s: 0.0,
+            inst: inst.clone(),
+        };
+        let mut done = vec![
+            point(Scheme::B1, 30.0, single.clone()),
+            point(Scheme::Tree, 30.0, single.clone()),
+            point(Scheme::Band(5), 30.0, single.clone()),
+            point(Scheme::Band(5), 20.0, single.clone()),
+            point(Scheme::Reciprocal, 30.0, rec.clone()),
+        ];
+        adopt_reciprocal(&mut done).unwrap();
+        let r = rate(&rec);
+        assert!((rate(&done[2].outcome) - r).abs() <= 1e-9 * r);
+        let Outcome::Solved(band) = &done[2].outcome else {
+            unreachable!()
+        };
+        assert_eq!(band.start, StartKind::MappedReciprocal);
+        let theta = &band.design.theta;
+        assert_eq!(theta, &theta.transpose());
+        Architecture::Band(5)
+            .manifold(32)
+            .unwrap()
+            .check_point(theta, 1e-9)
+            .unwrap();
+        for k in [0, 1, 3] {
+            assert_eq!(rate(&done[k].outcome), rate(&single), "point {k}");
+        }
+        assert_eq!(rate(&done[4].outcome), r);
     }
 
     /// A sweep over the system's size draws a channel per point: no chain.

@@ -46,7 +46,7 @@ impl Claims {
     }
 
     fn check_in(&mut self, what: &str, margin: f64, unit: &str) {
-        let ok = margin >= 0.0;
+        let ok = margin >= -ROUNDING;
         if ok {
             self.held += 1;
         } else {
@@ -58,6 +58,12 @@ impl Claims {
         ));
     }
 }
+
+/// The most negative margin that still holds: two points of equal rates by construction
+/// (a band's exact copy of the reciprocal design, reproduced to its residual of ~1e-13
+/// relative) have means that differ by rounding, ~1e-12 Mbit/s; anything a claim can
+/// really break by is many orders larger.
+const ROUNDING: f64 = 1e-9;
 
 fn series<'a>(t: &'a Table, prefix: &str) -> Vec<(&'a String, &'a Vec<Row>)> {
     t.iter().filter(|(k, _)| k.starts_with(prefix)).collect()
@@ -536,6 +542,22 @@ mod tests {
     /// with P_max, the BD-RIS above the RIS at every x) held with the smallest margin,
     /// broken where one point says otherwise; Fig. 5 grows with L; a figure not run is
     /// skipped; a directory without any figure is an error.
+    /// A tie broken by rounding holds (two evaluations of one design's copy); a margin of
+    /// 1e-6 Mbit/s below, a thousand times the rounding bound, breaks.
+    #[test]
+    fn a_tie_within_rounding_holds() {
+        let mut c = Claims {
+            held: 0,
+            broken: 0,
+            unshown: 0,
+            out: String::new(),
+        };
+        c.check("tie", -1e-12);
+        c.check("drop", -1e-6);
+        assert_eq!((c.held, c.broken), (1, 1), "{}", c.out);
+        assert!(c.out.contains("BROKEN drop"), "{}", c.out);
+    }
+
     #[test]
     fn claims_are_judged_by_their_margins() {
         let bd: &[(f64, f64)] = &[(20.0, 5.0), (30.0, 8.0), (40.0, 12.0)];

@@ -15,6 +15,7 @@ use crate::outcome::{Outcome, Solved, StartKind, StartResult, row};
 use crate::stage1::{Stage1Engine, Stage1Goal, Stage1Input, Stage1Settings, stage1};
 use crate::stage2::optimal_beta;
 use crate::stage3::{self, BetaMode, Stage3Settings};
+use crate::starts::MAPPED_EXACT;
 /// Re-exported from [`crate::starts`], where the starts live.
 pub use crate::starts::initial_design;
 use crate::{C64, CMat, CVec, Context, Instance};
@@ -675,11 +676,6 @@ fn check_initial(
             )
         })
 }
-
-/// The relative residual of [`crate::starts::mapped_start`] below which the graph
-/// carries the reciprocal design exactly (a least-squares solve of exact equations
-/// leaves about 1e-13; a graph that cannot carry it misses by 1e-2 or more).
-const MAPPED_EXACT: f64 = 1e-9;
 
 /// What [`mapped_reciprocal`] found: the start, how exactly it copies the reciprocal
 /// design, and the solves that design took.

@@ -196,6 +196,31 @@ pub fn strongest_user_start(
     Ok(d)
 }
 
+/// The relative residual of [`mapped_start`] below which the graph carries the
+/// reciprocal design exactly (a least-squares solve of exact equations leaves about
+/// 1e-13; a graph that cannot carry it misses by 1e-2 or more).
+pub const MAPPED_EXACT: f64 = 1e-9;
+
+/// The reciprocal design `from` on `architecture` when that network carries it exactly
+/// ([`mapped_start`] to [`MAPPED_EXACT`]) and the copy's exact evaluation finds it
+/// feasible with a non-negative split margin, with that evaluation; `None` otherwise
+/// (a graph that cannot carry it, a constraint tight to within the residual, another
+/// architecture, a non-symmetric Θ). The copy has the design's rates to the residual.
+pub fn exact_copy(
+    inst: &Instance,
+    architecture: Architecture,
+    from: &Design,
+) -> Result<Option<(Design, crate::Evaluation)>, SystemError> {
+    let Some((d, residual)) = mapped_start(inst, architecture, from)? else {
+        return Ok(None);
+    };
+    if residual > MAPPED_EXACT {
+        return Ok(None);
+    }
+    let ev = crate::evaluate(inst, &d)?;
+    Ok((ev.feasible && ev.split_margin_bps_hz >= 0.0).then_some((d, ev)))
+}
+
 /// A reciprocal design copied onto a reciprocal group-connected or graph-connected
 /// `architecture` (group-reciprocal, tree, forest, band, stem; the groups are a graph of
 /// complete blocks): the same precoders and ratios with the network on the graph that acts as the
