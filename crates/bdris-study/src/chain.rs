@@ -212,26 +212,24 @@ fn adopt_reciprocal(done: &mut [ChainPoint]) -> Msg<()> {
         if own.is_some_and(|o| o >= rec.evaluation.sum_rate_bps_hz) {
             continue;
         }
+        let rec = rec.clone();
         let t0 = Instant::now();
         let copy = bdris_system::starts::exact_copy(&done[i].inst, arch, &rec.design)
             .map_err(|e| e.to_string())?;
-        let Some((design, evaluation)) = copy else {
-            done[i].time_s += t0.elapsed().as_secs_f64();
+        done[i].time_s += t0.elapsed().as_secs_f64();
+        let Some((design, evaluation)) =
+            copy.filter(|(_, ev)| own.is_none_or(|o| ev.sum_rate_bps_hz > o))
+        else {
             continue;
         };
-        if own.is_some_and(|o| o >= evaluation.sum_rate_bps_hz) {
-            done[i].time_s += t0.elapsed().as_secs_f64();
-            continue;
-        }
         let mut solved = match &done[i].outcome {
             Outcome::Solved(x) => x.clone(),
-            Outcome::Infeasible(_) => rec.clone(),
+            Outcome::Infeasible(_) => rec,
         };
         solved.design = design;
         solved.evaluation = evaluation;
         solved.start = StartKind::MappedReciprocal;
         done[i].outcome = Outcome::Solved(solved);
-        done[i].time_s += t0.elapsed().as_secs_f64();
     }
     Ok(())
 }
@@ -360,14 +358,24 @@ mod tests {
             time_s: 0.0,
             inst: inst.clone(),
         };
+        // A reciprocal point without a feasible design is no source, whatever its rate.
+        let mut unfit = single.clone();
+        if let Outcome::Solved(x) = &mut unfit {
+            x.evaluation.feasible = false;
+            x.evaluation.sum_rate_bps_hz = 1e3;
+        }
         let mut done = vec![
             point(Scheme::B1, 30.0, single.clone()),
             point(Scheme::Tree, 30.0, single.clone()),
             point(Scheme::Band(5), 30.0, single.clone()),
             point(Scheme::Band(5), 20.0, single.clone()),
+            point(Scheme::GroupReciprocal(32), 30.0, unfit),
             point(Scheme::Reciprocal, 30.0, rec.clone()),
         ];
         adopt_reciprocal(&mut done).unwrap();
+        // The copies tried (the tree's fails) are timed; the points not tried are not.
+        assert!(done[1].time_s > 0.0 && done[2].time_s > 0.0);
+        assert!(done[0].time_s == 0.0 && done[3].time_s == 0.0);
         let r = rate(&rec);
         assert!((rate(&done[2].outcome) - r).abs() <= 1e-9 * r);
         let Outcome::Solved(band) = &done[2].outcome else {
@@ -384,7 +392,7 @@ mod tests {
         for k in [0, 1, 3] {
             assert_eq!(rate(&done[k].outcome), rate(&single), "point {k}");
         }
-        assert_eq!(rate(&done[4].outcome), r);
+        assert_eq!(rate(&done[5].outcome), r);
     }
 
     /// A sweep over the system's size draws a channel per point: no chain.
