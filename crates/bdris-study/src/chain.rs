@@ -175,9 +175,9 @@ pub(crate) fn run_chain(
 /// surface it contains and ends at least as high: a point of such an architecture whose
 /// outcome is below the reciprocal point's (same P_max, R_min, ϱ, engine and scenario)
 /// takes the exact copy of that design ([`bdris_system::starts::exact_copy`], evaluated
-/// again), with the start `MappedReciprocal` and its own solve's trace and counts. A
-/// point that cannot carry the design exactly keeps its outcome. The copy's time (a least
-/// squares, 2–3 ms at L = 64) is added to the point's.
+/// again), with the start `MappedReciprocal` and its own solve's trace and counts (an
+/// infeasible point: the reciprocal point's). A point that cannot carry the design
+/// exactly keeps its outcome. The time of each copy tried is added to the point's.
 fn adopt_reciprocal(done: &mut [ChainPoint]) -> Msg<()> {
     for i in 0..done.len() {
         let l = done[i].inst.l();

@@ -538,10 +538,6 @@ mod tests {
         dir
     }
 
-    /// The claims read the CSVs and judge them by their margins: Fig. 6 (both curves grow
-    /// with P_max, the BD-RIS above the RIS at every x) held with the smallest margin,
-    /// broken where one point says otherwise; Fig. 5 grows with L; a figure not run is
-    /// skipped; a directory without any figure is an error.
     /// A tie broken by rounding holds (two evaluations of one design's copy); a margin of
     /// 1e-6 Mbit/s below, a thousand times the rounding bound, breaks.
     #[test]
@@ -558,6 +554,10 @@ mod tests {
         assert!(c.out.contains("BROKEN drop"), "{}", c.out);
     }
 
+    /// The claims read the CSVs and judge them by their margins: Fig. 6 (both curves grow
+    /// with P_max, the BD-RIS above the RIS at every x) held with the smallest margin,
+    /// broken where one point says otherwise; Fig. 5 grows with L; a figure not run is
+    /// skipped; a directory without any figure is an error.
     #[test]
     fn claims_are_judged_by_their_margins() {
         let bd: &[(f64, f64)] = &[(20.0, 5.0), (30.0, 8.0), (40.0, 12.0)];

@@ -511,8 +511,7 @@ fn solve_given_half(
             // exact evaluation does not find feasible (a constraint tight to within the
             // residual) is iterated as a start.
             if m.residual <= MAPPED_EXACT {
-                let ev = evaluate(inst, &m.start.design)?;
-                if ev.feasible && ev.split_margin_bps_hz >= 0.0 {
+                if let Some(ev) = crate::starts::copy_evaluation(inst, &m.start.design)? {
                     let rate = ev.sum_rate_bps_hz;
                     let solved = Solved {
                         design: m.start.design,

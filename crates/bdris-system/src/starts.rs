@@ -217,8 +217,18 @@ pub fn exact_copy(
     if residual > MAPPED_EXACT {
         return Ok(None);
     }
-    let ev = crate::evaluate(inst, &d)?;
-    Ok((ev.feasible && ev.split_margin_bps_hz >= 0.0).then_some((d, ev)))
+    Ok(copy_evaluation(inst, &d)?.map(|ev| (d, ev)))
+}
+
+/// The exact evaluation of an exact copy `d` when it may stand for the design it copies
+/// (feasible, with a non-negative split margin); `None` when a constraint is tight to
+/// within the copy's residual and fails.
+pub(crate) fn copy_evaluation(
+    inst: &Instance,
+    d: &Design,
+) -> Result<Option<crate::Evaluation>, SystemError> {
+    let ev = crate::evaluate(inst, d)?;
+    Ok((ev.feasible && ev.split_margin_bps_hz >= 0.0).then_some(ev))
 }
 
 /// A reciprocal design copied onto a reciprocal group-connected or graph-connected
